@@ -1,0 +1,33 @@
+# sk_tracking: the README's commands.
+#   make setup   install ROS (Debian), the venv, registry media; build the catkin workspace
+#   make demo    the main job on an embedded default input (no camera needed)
+#   make test    every pytest test and every rostest
+#   make bench   benchmarks (not part of make test), results under results/
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+
+.PHONY: help setup demo test test-unit test-ros bench clean
+
+help:
+	@sed -n 's/^#   //p' Makefile
+
+setup:
+	@bash tools/setup.sh
+
+demo: setup
+	@bash tools/demo.sh
+
+test: setup
+	@bash tools/run_tests.sh
+
+test-unit: setup
+	@bash tools/run_tests.sh --unit
+
+test-ros: setup
+	@bash tools/run_tests.sh --ros
+
+bench: setup
+	@bash tools/bench.sh
+
+clean:
+	rm -rf .ws .cache/stamps results

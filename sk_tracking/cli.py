@@ -1,0 +1,42 @@
+"""Command-line entry point: ``python -m sk_tracking <subcommand> ...``.
+
+Each subcommand lives in its own module under ``sk_tracking.commands`` and exposes
+``register(subparsers)``, which adds its parser and sets ``func``; ``func(args)``
+returns the exit status. Errors the user can fix are raised as :class:`CommandError`
+and printed without a traceback.
+"""
+
+import argparse
+import importlib
+import sys
+
+#: Subcommand modules, in the order ``--help`` lists them.
+COMMAND_MODULES = (
+    'sk_tracking.commands.landmarks',
+)
+
+
+class CommandError(Exception):
+    """A user-facing error: printed as ``sk_tracking <cmd>: message``, exit status 2."""
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(prog='python -m sk_tracking',
+                                     description='Offline tools of sk_tracking.')
+    subparsers = parser.add_subparsers(dest='command', metavar='COMMAND')
+    subparsers.required = True
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).register(subparsers)
+    return parser
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args) or 0
+    except CommandError as exc:
+        print('sk_tracking %s: %s' % (args.command, exc), file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # e.g. piped into head
+        return 0

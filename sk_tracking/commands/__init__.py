@@ -1,0 +1,1 @@
+"""Subcommands of ``python -m sk_tracking`` (see sk_tracking.cli)."""

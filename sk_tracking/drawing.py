@@ -1,0 +1,68 @@
+"""Drawing landmarks and text on frames for the annotated image topics."""
+
+import cv2
+import numpy as np
+
+_CONNECTIONS = {}
+
+#: BGR colours per part.
+PART_COLOURS = {
+    'right_hand': (80, 200, 80),
+    'left_hand': (80, 80, 230),
+    'pose': (230, 160, 60),
+    'face': (200, 200, 200),
+}
+
+
+def connections(part):
+    """MediaPipe's landmark connections for a part (pairs of indices)."""
+    if part not in _CONNECTIONS:
+        if part in ('right_hand', 'left_hand'):
+            from mediapipe.python.solutions.hands_connections import HAND_CONNECTIONS as conn
+        elif part == 'pose':
+            from mediapipe.python.solutions.pose_connections import POSE_CONNECTIONS as conn
+        else:
+            conn = ()  # the face is drawn as points only
+        _CONNECTIONS[part] = tuple(sorted(conn))
+    return _CONNECTIONS[part]
+
+
+def draw_landmarks(image, landmarks, min_visibility=0.3):
+    """Draws every present part onto ``image`` (in place) and returns it.
+
+    Args:
+        image: BGR uint8 array.
+        landmarks: dict part -> (n, 4) array of normalised x, y, z, visibility, or None.
+        min_visibility: pose landmarks less visible than this are not drawn.
+    """
+    height, width = image.shape[:2]
+    for part, values in landmarks.items():
+        if values is None:
+            continue
+        colour = PART_COLOURS.get(part, (255, 255, 255))
+        pts = np.column_stack((values[:, 0] * width, values[:, 1] * height)).round().astype(int)
+        visible = values[:, 3] >= min_visibility if part == 'pose' else np.ones(len(values), bool)
+        for a, b in connections(part):
+            if visible[a] and visible[b]:
+                cv2.line(image, tuple(pts[a]), tuple(pts[b]), colour, 2, cv2.LINE_AA)
+        radius = 1 if part == 'face' else 3
+        for (x, y), vis in zip(pts, visible):
+            if vis:
+                cv2.circle(image, (int(x), int(y)), radius, colour, -1, cv2.LINE_AA)
+    return image
+
+
+def draw_text_box(image, lines, origin=(10, 10), scale=0.6, fg=(255, 255, 255), bg=(40, 40, 40)):
+    """Draws lines of text on a filled box whose top-left corner is ``origin`` (pixels)."""
+    x, y = int(origin[0]), int(origin[1])
+    sizes = [cv2.getTextSize(line, cv2.FONT_HERSHEY_SIMPLEX, scale, 1)[0] for line in lines]
+    line_h = max([h for _, h in sizes] + [1]) + 8
+    box_w = max([w for w, _ in sizes] + [1]) + 12
+    height, width = image.shape[:2]
+    x = max(0, min(x, width - box_w))
+    y = max(0, min(y, height - line_h * len(lines) - 4))
+    cv2.rectangle(image, (x, y), (x + box_w, y + line_h * len(lines) + 4), bg, -1)
+    for i, line in enumerate(lines):
+        cv2.putText(image, line, (x + 6, y + (i + 1) * line_h - 2), cv2.FONT_HERSHEY_SIMPLEX,
+                    scale, fg, 1, cv2.LINE_AA)
+    return image

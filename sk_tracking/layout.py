@@ -1,0 +1,223 @@
+"""The fixed landmark layout shared by the Holistic message, the CSV files and the models.
+
+A layout is an ordered tuple of parts. Each part has a fixed number of landmarks and
+every landmark has four values (x, y, z, visibility), so the same parts always give an
+``H_Key`` of the same length: a missing part is zero-filled and flagged absent, never
+skipped and never left over from an earlier frame.
+
+This module is plain numpy; it never imports rospy or mediapipe.
+"""
+
+import math
+
+import numpy as np
+
+#: Landmarks per part, as MediaPipe's legacy solutions return them.
+PART_SIZES = {
+    'right_hand': 21,
+    'left_hand': 21,
+    'pose': 33,
+    'face': 468,
+}
+
+#: The canonical order of parts (the original project's: right hand, left hand, pose).
+PART_ORDER = ('right_hand', 'left_hand', 'pose', 'face')
+
+#: Values per landmark: x, y, z, visibility.
+VALUES_PER_LANDMARK = 4
+
+#: Parts a message carries when nothing else is said (the original launch defaults).
+DEFAULT_PARTS = ('right_hand', 'left_hand', 'pose')
+
+
+class LayoutError(ValueError):
+    """Raised when parts or values do not fit a layout."""
+
+
+def parse_parts(parts):
+    """Returns a validated tuple of part names.
+
+    Args:
+        parts: a comma-separated string ("right_hand,pose") or a sequence of names.
+
+    Raises:
+        LayoutError: on an empty list, an unknown name or a repeated name.
+    """
+    if isinstance(parts, str):
+        names = [p.strip() for p in parts.split(',') if p.strip()]
+    else:
+        names = [str(p).strip() for p in parts]
+    if not names:
+        raise LayoutError('no parts given: choose from %s' % ', '.join(PART_ORDER))
+    for name in names:
+        if name not in PART_SIZES:
+            raise LayoutError('unknown part %r: choose from %s' % (name, ', '.join(PART_ORDER)))
+    if len(set(names)) != len(names):
+        raise LayoutError('part listed twice in %s' % ','.join(names))
+    return tuple(names)
+
+
+class Layout:
+    """An ordered set of parts and the flat vector it maps to.
+
+    Args:
+        parts: part names (see :data:`PART_SIZES`), in the order they appear in H_Key.
+    """
+
+    def __init__(self, parts=DEFAULT_PARTS):
+        self.parts = parse_parts(parts)
+        self.sizes = tuple(PART_SIZES[p] for p in self.parts)
+        self.n_landmarks = sum(self.sizes)
+        self.n_values = self.n_landmarks * VALUES_PER_LANDMARK
+        self._slices = {}
+        start = 0
+        for part, size in zip(self.parts, self.sizes):
+            stop = start + size * VALUES_PER_LANDMARK
+            self._slices[part] = slice(start, stop)
+            start = stop
+
+    def __eq__(self, other):
+        return isinstance(other, Layout) and self.parts == other.parts
+
+    def __hash__(self):
+        return hash(self.parts)
+
+    def __repr__(self):
+        return 'Layout(%s)' % ','.join(self.parts)
+
+    def describe(self):
+        """A short human-readable description, e.g. 'right_hand,pose (54 landmarks, 216 values)'."""
+        return '%s (%d landmarks, %d values)' % (','.join(self.parts), self.n_landmarks, self.n_values)
+
+    def slice_of(self, part):
+        """The slice of H_Key that holds ``part``.
+
+        Raises:
+            LayoutError: if the layout does not contain ``part``.
+        """
+        try:
+            return self._slices[part]
+        except KeyError:
+            raise LayoutError('layout %s has no part %r' % (','.join(self.parts), part)) from None
+
+    def column_names(self):
+        """The CSV value columns: x1, y1, z1, v1, ..., xN, yN, zN, vN."""
+        names = []
+        for i in range(1, self.n_landmarks + 1):
+            names.extend(('x%d' % i, 'y%d' % i, 'z%d' % i, 'v%d' % i))
+        return names
+
+    def csv_header(self):
+        """The full CSV header row of the original project: class, x1, y1, ..."""
+        return ['class'] + self.column_names()
+
+    def pack(self, landmarks):
+        """Builds the flat H_Key vector and the presence flags.
+
+        Args:
+            landmarks: mapping part -> array-like of shape (n, 4), or None for a part that
+                was not detected. Parts outside the layout are ignored.
+
+        Returns:
+            (h_key, present): a float64 array of length ``n_values`` and a list of bools,
+            one per part. Absent parts are zero-filled.
+
+        Raises:
+            LayoutError: if a detected part has the wrong shape.
+        """
+        h_key = np.zeros(self.n_values, dtype=np.float64)
+        present = []
+        for part, size in zip(self.parts, self.sizes):
+            values = landmarks.get(part)
+            if values is None:
+                present.append(False)
+                continue
+            arr = np.asarray(values, dtype=np.float64)
+            if arr.shape != (size, VALUES_PER_LANDMARK):
+                raise LayoutError('part %s needs shape (%d, 4), got %s' % (part, size, arr.shape))
+            h_key[self._slices[part]] = arr.ravel()
+            present.append(True)
+        return h_key, present
+
+    def unpack(self, h_key, present=None):
+        """Splits a flat H_Key into per-part (n, 4) arrays, None for absent parts.
+
+        Args:
+            h_key: sequence of ``n_values`` finite numbers.
+            present: optional per-part flags; when given, absent parts come back as None.
+
+        Raises:
+            LayoutError: on a wrong length, non-finite values, or presence flags of the
+                wrong length.
+        """
+        arr = self.check_values(h_key)
+        if present is not None and len(present) != len(self.parts):
+            raise LayoutError('present has %d flags for %d parts (%s)'
+                              % (len(present), len(self.parts), ','.join(self.parts)))
+        out = {}
+        for i, (part, size) in enumerate(zip(self.parts, self.sizes)):
+            if present is not None and not present[i]:
+                out[part] = None
+            else:
+                out[part] = arr[self._slices[part]].reshape(size, VALUES_PER_LANDMARK)
+        return out
+
+    def check_values(self, h_key):
+        """Returns ``h_key`` as a float64 array after checking its length and finiteness.
+
+        Raises:
+            LayoutError: naming the expected and actual length, or the first bad index.
+        """
+        arr = np.asarray(h_key, dtype=np.float64)
+        if arr.ndim != 1 or arr.shape[0] != self.n_values:
+            raise LayoutError('H_Key has %d values, layout %s needs %d'
+                              % (arr.size, ','.join(self.parts), self.n_values))
+        finite = np.isfinite(arr)
+        if not finite.all():
+            bad = int(np.argmin(finite))
+            raise LayoutError('H_Key value %d is %r (not finite)' % (bad, float(arr[bad])))
+        return arr
+
+    @classmethod
+    def from_width(cls, n_values, parts=None):
+        """The layout for a CSV or message of ``n_values`` numbers.
+
+        Args:
+            n_values: number of landmark values (CSV columns without ``class``).
+            parts: the parts when known; then the width is only checked.
+
+        Raises:
+            LayoutError: when the width fits no combination, or fits several (84 values
+                is either hand) and ``parts`` does not say which.
+        """
+        if parts is not None:
+            layout = cls(parts)
+            if layout.n_values != n_values:
+                raise LayoutError('%d values do not fit parts %s, which need %d'
+                                  % (n_values, ','.join(layout.parts), layout.n_values))
+            return layout
+        candidates = [c for c in candidate_layouts() if c.n_values == n_values]
+        if not candidates:
+            raise LayoutError('%d values fit no combination of parts (%s)'
+                              % (n_values, ', '.join('%s=%d' % (p, 4 * PART_SIZES[p]) for p in PART_ORDER)))
+        if len(candidates) > 1:
+            raise LayoutError('%d values fit several layouts (%s): say which with --parts'
+                              % (n_values, ' or '.join(','.join(c.parts) for c in candidates)))
+        return candidates[0]
+
+
+def candidate_layouts():
+    """Every layout whose parts keep the canonical order (15 of them)."""
+    out = []
+    for mask in range(1, 2 ** len(PART_ORDER)):
+        parts = [p for i, p in enumerate(PART_ORDER) if mask & (1 << i)]
+        out.append(Layout(parts))
+    return out
+
+
+def is_finite_number(value):
+    """True for a real number that is neither NaN nor infinite."""
+    try:
+        return math.isfinite(float(value))
+    except (TypeError, ValueError):
+        return False

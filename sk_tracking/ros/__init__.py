@@ -1,0 +1,1 @@
+"""Thin ROS glue: message conversion, parameter lookup and image topics (imports rospy)."""
