@@ -11,13 +11,12 @@ ends the node with exit code 1 and a message naming it; a bad parameter, exit 2.
 """
 
 import sys
-import threading
 
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import Image
 
-from sk_tracking.drawing import draw_landmarks, draw_text_box
+from sk_tracking.drawing import DisplayWindow, draw_landmarks, draw_text_box
 from sk_tracking.params import ParameterError, publisher_config
 from sk_tracking.perception import LandmarkDetector
 from sk_tracking.pipeline import LandmarkPipeline
@@ -118,37 +117,6 @@ class HolisticPublisherNode:
         array.header.stamp = rospy.Time.now()
         array.status = [status]
         self.diag_pub.publish(array)
-
-
-class DisplayWindow:
-    """An OpenCV window owned by one thread, as HighGUI requires."""
-
-    def __init__(self, title):
-        import cv2
-        self._cv2 = cv2
-        self._title = title
-        self._lock = threading.Lock()
-        self._image = None
-        self._stop = False
-        self._thread = threading.Thread(target=self._run, daemon=True)
-        self._thread.start()
-
-    def show(self, image):
-        with self._lock:
-            self._image = image
-
-    def _run(self):
-        while not self._stop:
-            with self._lock:
-                image, self._image = self._image, None
-            if image is not None:
-                self._cv2.imshow(self._title, image)
-            self._cv2.waitKey(15)
-        self._cv2.destroyWindow(self._title)
-
-    def close(self):
-        self._stop = True
-        self._thread.join(timeout=1.0)
 
 
 def open_configured_source(config):

@@ -1,5 +1,7 @@
 """Drawing landmarks and text on frames for the annotated image topics."""
 
+import threading
+
 import cv2
 import numpy as np
 
@@ -66,3 +68,33 @@ def draw_text_box(image, lines, origin=(10, 10), scale=0.6, fg=(255, 255, 255), 
         cv2.putText(image, line, (x + 6, y + (i + 1) * line_h - 2), cv2.FONT_HERSHEY_SIMPLEX,
                     scale, fg, 1, cv2.LINE_AA)
     return image
+
+
+class DisplayWindow:
+    """An OpenCV window owned by one thread, as HighGUI requires."""
+
+    def __init__(self, title):
+        self._cv2 = cv2
+        self._title = title
+        self._lock = threading.Lock()
+        self._image = None
+        self._stop = False
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def show(self, image):
+        with self._lock:
+            self._image = image
+
+    def _run(self):
+        while not self._stop:
+            with self._lock:
+                image, self._image = self._image, None
+            if image is not None:
+                self._cv2.imshow(self._title, image)
+            self._cv2.waitKey(15)
+        self._cv2.destroyWindow(self._title)
+
+    def close(self):
+        self._stop = True
+        self._thread.join(timeout=1.0)

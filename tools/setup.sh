@@ -17,6 +17,10 @@ STAMPS="$ROOT/.cache/stamps"
 MEDIA="$ROOT/.cache/media"
 mkdir -p "$STAMPS" "$MEDIA"
 
+# One set-up at a time (parallel make targets, several shells).
+exec 9>"$ROOT/.cache/setup.lock"
+flock 9
+
 say() { printf '\033[1msetup:\033[0m %s\n' "$*"; }
 sudo_if_needed() { if [ "$(id -u)" = 0 ]; then "$@"; else sudo "$@"; fi; }
 
