@@ -1,0 +1,147 @@
+"""Gesture class -> robot action mapping, loaded from YAML and validated at start-up.
+
+Replaces the original project's interactive set-up (a keyboard prompt per class) with a
+file, in the shape joy_teleop uses for its commands: one entry per class, each naming
+the action and the lowest probability at which it fires::
+
+    mapping:
+      GO:    {action: GO,    min_probability: 0.7}
+      RIGHT: {action: RIGHT, min_probability: 0.6}
+
+Every action any node understands is listed once, in :data:`KNOWN_ACTIONS`.
+"""
+
+import math
+
+import yaml
+
+#: Every action a gesture can map to. Mobile base: GO, BACK, LEFT, RIGHT, STOP. Drone:
+#: TAKEOFF, LAND, EMERGENCY, FLIP_L/R/F/B, UP, DOWN, FORWARD, BACKWARD. Body demos: SWAY.
+#: NONE maps a class on purpose to nothing (a "rest" pose), so it is not an error.
+KNOWN_ACTIONS = (
+    'GO', 'BACK', 'LEFT', 'RIGHT', 'STOP',
+    'TAKEOFF', 'LAND', 'EMERGENCY', 'FLIP_L', 'FLIP_R', 'FLIP_F', 'FLIP_B',
+    'UP', 'DOWN', 'FORWARD', 'BACKWARD', 'SWAY', 'NONE',
+)
+
+#: Default ``min_probability`` of an entry that does not give one.
+DEFAULT_MIN_PROBABILITY = 0.7
+
+_ENTRY_KEYS = ('action', 'min_probability')
+
+
+class ActionMapError(ValueError):
+    """The mapping cannot be used. The message names the file and entry at fault."""
+
+
+class ActionMap:
+    """Looks up the action of a recognised class, honouring the class's threshold.
+
+    Args:
+        entries: dict class name -> (action, min_probability), already validated; use
+            :meth:`from_dict` or :meth:`from_yaml` to build one from user data.
+    """
+
+    def __init__(self, entries):
+        self._entries = dict(entries)
+
+    @classmethod
+    def from_dict(cls, data, origin='mapping'):
+        """Builds a map from ``{'mapping': {class: {action, min_probability}}}``.
+
+        Args:
+            data: the parsed YAML document.
+            origin: how error messages name the source (a file path, "mapping").
+
+        Raises:
+            ActionMapError: the document has no ``mapping`` dict, or an entry is not a
+                dict, has unknown keys, an action not in KNOWN_ACTIONS, or a
+                min_probability that is not a number in [0, 1]. The message names the entry.
+        """
+        if not isinstance(data, dict) or 'mapping' not in data:
+            raise ActionMapError('%s: expected a top-level "mapping:" dict of class -> '
+                                 '{action, min_probability}' % origin)
+        mapping = data['mapping']
+        if not isinstance(mapping, dict) or not mapping:
+            raise ActionMapError('%s: "mapping" must be a non-empty dict of class -> '
+                                 '{action, min_probability}, got %r' % (origin, mapping))
+        entries = {}
+        for name, entry in mapping.items():
+            entries[str(name)] = _parse_entry(origin, str(name), entry)
+        return cls(entries)
+
+    @classmethod
+    def from_yaml(cls, path):
+        """Reads and validates a mapping file.
+
+        Raises:
+            ActionMapError: the file cannot be read or parsed, or an entry is bad (see
+                :meth:`from_dict`).
+        """
+        try:
+            with open(path, encoding='utf-8') as stream:
+                data = yaml.safe_load(stream)
+        except OSError as exc:
+            raise ActionMapError('%s: cannot read the action mapping: %s' % (path, exc.strerror)) from None
+        except yaml.YAMLError as exc:
+            raise ActionMapError('%s: not valid YAML: %s' % (path, exc)) from None
+        return cls.from_dict(data, origin=str(path))
+
+    @property
+    def classes(self):
+        """The mapped class names, in file order."""
+        return tuple(self._entries)
+
+    def entry(self, class_name):
+        """(action, min_probability) of ``class_name``; raises KeyError when unmapped."""
+        return self._entries[class_name]
+
+    def lookup(self, class_name, probability):
+        """The action of ``class_name`` at ``probability``.
+
+        Args:
+            class_name: recognised class ("" for nobody).
+            probability: classifier confidence in [0, 1].
+
+        Returns:
+            The action (a member of KNOWN_ACTIONS), or "" when the class is unmapped,
+            the probability is below the class's min_probability, or not a number.
+        """
+        entry = self._entries.get(class_name)
+        if entry is None:
+            return ''
+        action, min_probability = entry
+        try:
+            probability = float(probability)
+        except (TypeError, ValueError):
+            return ''
+        if math.isnan(probability) or probability < min_probability:
+            return ''
+        return action
+
+    def __repr__(self):
+        return 'ActionMap(%r)' % self._entries
+
+
+def _parse_entry(origin, name, entry):
+    where = '%s: entry %s' % (origin, name)
+    if not isinstance(entry, dict):
+        raise ActionMapError('%s must be a dict {action: ..., min_probability: ...}, got %r'
+                             % (where, entry))
+    unknown = sorted(str(k) for k in entry if k not in _ENTRY_KEYS)
+    if unknown:
+        raise ActionMapError('%s has unknown key(s) %s; allowed: %s'
+                             % (where, ', '.join(unknown), ', '.join(_ENTRY_KEYS)))
+    if 'action' not in entry:
+        raise ActionMapError('%s has no "action"' % where)
+    action = entry['action']
+    if not isinstance(action, str) or action not in KNOWN_ACTIONS:
+        raise ActionMapError('%s: unknown action %r; known actions: %s'
+                             % (where, action, ', '.join(KNOWN_ACTIONS)))
+    min_probability = entry.get('min_probability', DEFAULT_MIN_PROBABILITY)
+    if isinstance(min_probability, bool) or not isinstance(min_probability, (int, float)):
+        raise ActionMapError('%s: min_probability must be a number in [0, 1], got %r'
+                             % (where, min_probability))
+    if not 0.0 <= min_probability <= 1.0:  # also refuses NaN
+        raise ActionMapError('%s: min_probability must be in [0, 1], got %g' % (where, min_probability))
+    return action, float(min_probability)
