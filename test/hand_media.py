@@ -1,0 +1,73 @@
+"""Real hand landmarks for the hand-gesture tests: MediaPipe Hands on the shared photos.
+
+Detection runs once per (photo, rotation) per process (``functools.lru_cache``), so
+pytest files and rostest nodes share the cost. ``rotate_padded`` turns a photo by a
+given angle after padding it, so the hand stays inside the frame.
+"""
+
+import functools
+import math
+import os
+
+import cv2
+import numpy as np
+
+import media
+
+FIST = 'hands/fist__tfjs_asl_f250.jpg'
+INDEX_UP = 'hands/index_up__tfjs_asl_f150.jpg'
+OPEN_PALMS = 'hands/open_palm_two_hands__tfjs.jpg'
+
+
+def rotate_padded(image, angle_deg):
+    """The image turned by ``angle_deg`` (counter-clockwise) on a canvas big enough for all of it."""
+    h, w = image.shape[:2]
+    theta = math.radians(angle_deg)
+    new_w = int(math.ceil(abs(w * math.cos(theta)) + abs(h * math.sin(theta))))
+    new_h = int(math.ceil(abs(w * math.sin(theta)) + abs(h * math.cos(theta))))
+    matrix = cv2.getRotationMatrix2D((w / 2.0, h / 2.0), angle_deg, 1.0)
+    matrix[0, 2] += (new_w - w) / 2.0
+    matrix[1, 2] += (new_h - h) / 2.0
+    return cv2.warpAffine(image, matrix, (new_w, new_h), borderMode=cv2.BORDER_CONSTANT,
+                          borderValue=(0, 0, 0))
+
+
+@functools.lru_cache(maxsize=None)
+def _detector():
+    from sk_tracking.perception import LandmarkDetector
+    return LandmarkDetector('hands', ('right_hand', 'left_hand'), static_image_mode=True)
+
+
+@functools.lru_cache(maxsize=None)
+def detect_path(path, angle_deg=0):
+    """MediaPipe Hands on an image file, rotated first when ``angle_deg`` is not 0.
+
+    Returns:
+        perception.Detection (landmarks: dict side -> (21, 4) array or None).
+    """
+    image = cv2.imread(path)
+    assert image is not None, 'cannot read %s' % path
+    if angle_deg:
+        image = rotate_padded(image, angle_deg)
+    return _detector().process(image)
+
+
+def detect(rel, angle_deg=0):
+    """Like :func:`detect_path` for a file of ../shared/media (skips when absent)."""
+    return detect_path(media.shared(rel), angle_deg)
+
+
+def found_hands(detection):
+    """The detected hands only: dict side -> array."""
+    return {side: arr for side, arr in detection.landmarks.items() if arr is not None}
+
+
+def rotate_landmarks(hand, angle_deg, width, height):
+    """Real landmarks turned in the image plane about the wrist (pixel space), renormalised."""
+    pts = np.asarray(hand, dtype=np.float64).copy()
+    px = pts[:, :2] * [width, height]
+    theta = math.radians(angle_deg)
+    rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
+    px = (px - px[0]) @ rot.T + px[0]
+    pts[:, :2] = px / [width, height]
+    return pts
