@@ -13,6 +13,7 @@ import sys
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMAND_MODULES = (
     'sk_tracking.commands.landmarks',
+    'sk_tracking.commands.gestures',
 )
 
 
