@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""rostest node: a killed gesture source, and a killed robot control, both give a zero Twist."""
+
+import sys
+import time
+import unittest
+
+import rosnode
+import rospy
+import rostest
+
+from cmd_vel_probe import TOPICS, GestureSender, TwistProbe, is_zero
+
+TIMEOUT_S = 0.5  # robot_control's timeout_s in robot_control_faults.test
+
+
+def moving(twist):
+    return twist.linear.x > 0
+
+
+class RobotControlFaults(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('robot_control_faults_test')
+        cls.probe = TwistProbe()
+
+    def test_1_killing_gesture_source_gives_zero(self):
+        for topic in TOPICS:
+            self.assertIsNotNone(self.probe.wait_for(moving, topic, 10.0),
+                                 'gesture_source never made robot control move on %s' % topic)
+        killed_s = time.monotonic()
+        _, failed = rosnode.kill_nodes(['gesture_source'])
+        self.assertEqual(failed, [])
+        for topic in TOPICS:
+            hit = self.probe.wait_for(is_zero, topic, TIMEOUT_S + 1.0, after_s=killed_s)
+            self.assertIsNotNone(hit, 'no zero on %s after the gesture source died' % topic)
+            rospy.loginfo('zero on %s %.3f s after killing the source', topic, hit[0] - killed_s)
+            self.assertLessEqual(hit[0] - killed_s, TIMEOUT_S + 0.1)
+
+    def test_2_shutting_robot_control_down_gives_zero(self):
+        time.sleep(TIMEOUT_S + 0.3)
+        sender = GestureSender(rate_hz=20.0)
+        self.assertTrue(sender.wait_for_subscriber())
+        # Fresh gestures keep flowing, so the watchdog cannot be what stops it.
+        sender.start('GO', 'GO')
+        try:
+            start_s = time.monotonic()
+            for topic in TOPICS:
+                self.assertIsNotNone(self.probe.wait_for(moving, topic, 5.0, after_s=start_s))
+            killed_s = time.monotonic()
+            _, failed = rosnode.kill_nodes(['robot_control'])
+            self.assertEqual(failed, [])
+            for topic in TOPICS:
+                hit = self.probe.wait_for(is_zero, topic, 2.0, after_s=killed_s)
+                self.assertIsNotNone(hit, 'no zero on %s when robot control shut down' % topic)
+                rospy.loginfo('zero on %s %.3f s after the shutdown request', topic, hit[0] - killed_s)
+                self.assertLess(hit[0] - killed_s, TIMEOUT_S, 'the zero came from the watchdog, not shutdown')
+        finally:
+            sender.stop()
+
+
+if __name__ == '__main__':
+    rostest.rosrun('sk_tracking', 'robot_control_faults', RobotControlFaults, sys.argv)
