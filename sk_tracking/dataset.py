@@ -500,3 +500,46 @@ def info(csv_path):
             out[key] = meta.get(key)
     return out
 
+
+
+LoggerConfig = collections.namedtuple('LoggerConfig', [
+    'data_dir', 'project', 'required_parts', 'flush_period_s', 'source_name'])
+
+
+def logger_config(lookup):
+    """The CSV logger node's configuration from its parameters.
+
+    Parameters: ``data_dir`` (default :data:`DEFAULT_DATA_DIR`, expanded here, at run
+    time), ``project`` (default ``demo``), ``required_parts`` (comma list, default none),
+    ``flush_period_s`` (default 1.0), ``source_name`` (default: the topic, as the node
+    passes it).
+
+    Args:
+        lookup: callable name -> value or :data:`sk_tracking.params.MISSING`.
+
+    Raises:
+        ParameterError: naming the first bad parameter.
+    """
+    from sk_tracking.layout import parse_parts
+    from sk_tracking.params import MISSING, ParameterError, parse_float
+
+    def get(name, default):
+        value = lookup(name)
+        return default if value is MISSING else value
+
+    data_dir = get('data_dir', DEFAULT_DATA_DIR)
+    if not isinstance(data_dir, str) or not data_dir.strip():
+        raise ParameterError('parameter data_dir must be a folder path, got %r' % (data_dir,))
+    try:
+        project = check_project_name(get('project', 'demo'))
+    except DatasetError as exc:
+        raise ParameterError('parameter project: %s' % exc) from None
+    required = get('required_parts', '')
+    try:
+        required_parts = parse_parts(required) if required not in ('', None, []) else ()
+    except LayoutError as exc:
+        raise ParameterError('parameter required_parts: %s' % exc) from None
+    return LoggerConfig(
+        data_dir=expand_data_dir(data_dir), project=project, required_parts=required_parts,
+        flush_period_s=parse_float(get('flush_period_s', 1.0), 'flush_period_s', minimum=0.001),
+        source_name=str(get('source_name', '')))

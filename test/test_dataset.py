@@ -272,3 +272,23 @@ def test_info_refuses_a_file_that_is_not_a_dataset(tmp_path):
     path.write_text('a,b\n')
     with pytest.raises(dataset.DatasetError, match='not a dataset CSV'):
         dataset.info(str(path))
+
+
+def test_logger_config_defaults_and_expands_data_dir(monkeypatch, tmp_path):
+    from sk_tracking.params import MISSING
+    monkeypatch.setenv('HOME', str(tmp_path))
+    config = dataset.logger_config(lambda name: MISSING)
+    assert config.data_dir == str(tmp_path / '.ros' / 'sk_tracking')
+    assert (config.project, config.required_parts, config.flush_period_s) == ('demo', (), 1.0)
+    params = {'data_dir': '~/x', 'project': 'p', 'required_parts': 'pose,right_hand', 'flush_period_s': 0.2}
+    config = dataset.logger_config(lambda name: params.get(name, MISSING))
+    assert config.data_dir == str(tmp_path / 'x') and config.required_parts == ('pose', 'right_hand')
+
+
+@pytest.mark.parametrize('name, value', [
+    ('data_dir', ''), ('project', 'a/b'), ('required_parts', 'tail'), ('flush_period_s', 0),
+    ('flush_period_s', 'often')])
+def test_logger_config_names_the_bad_parameter(name, value):
+    from sk_tracking.params import MISSING, ParameterError
+    with pytest.raises(ParameterError, match='parameter %s' % name):
+        dataset.logger_config(lambda n: value if n == name else MISSING)

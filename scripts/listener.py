@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""The CSV logger: appends every labelled Holistic message on ``H_Topic`` to a project CSV.
+
+One row per message with a non-empty ``Name``; unlabelled frames, frames missing a
+``required_parts`` part and frames of another layout than the file's are skipped and
+counted. The file is created (or checked, when it exists) with the first message's
+layout; an existing file of another layout is refused, untouched, and the node ends
+with exit code 1. Rows are buffered and flushed every ``flush_period_s`` and on
+shutdown: SIGINT and SIGTERM both end the node after every received row is written.
+A bad parameter ends the node with exit code 2.
+"""
+
+import os
+import signal
+import sys
+import threading
+
+import rospy
+
+from sk_tracking.dataset import DatasetError, DatasetWriter, logger_config, project_paths
+from sk_tracking.layout import LayoutError
+from sk_tracking.msg import Holistic
+from sk_tracking.params import ParameterError
+from sk_tracking.ros.convert import HolisticReader
+from sk_tracking.ros.params import lookup
+
+TOPIC = 'H_Topic'
+
+
+class ListenerNode:
+    """Owns the subscription and the writer; the lock serialises callback, timer and close."""
+
+    def __init__(self, config):
+        self.config = config
+        self.csv_path, _ = project_paths(config.data_dir, config.project)
+        self.source_name = config.source_name or rospy.resolve_name(TOPIC)
+        self.reader = HolisticReader(config.required_parts)
+        self.lock = threading.Lock()
+        self.writer = None
+        self.failed = False
+        os.makedirs(config.data_dir, exist_ok=True)
+        # No queue limit: a burst of messages is written, not dropped (a row takes ~20 us).
+        self.sub = rospy.Subscriber(TOPIC, Holistic, self._on_message, queue_size=None)
+        self.timer = rospy.Timer(rospy.Duration(min(config.flush_period_s, 1.0)), self._on_timer)
+        rospy.loginfo('logging labelled %s to %s (required parts: %s, flush every %.2f s)',
+                      rospy.resolve_name(TOPIC), self.csv_path,
+                      ','.join(config.required_parts) or 'none', config.flush_period_s)
+
+    def _on_message(self, msg):
+        got = self.reader.read_or_warn(msg, TOPIC)
+        if got is None:
+            return
+        layout, _ = got
+        with self.lock:
+            if self.failed:
+                return
+            if self.writer is None:
+                if not msg.Name:
+                    return  # no file for a session that never labels a frame
+                try:
+                    self.writer = DatasetWriter(self.csv_path, layout, self.source_name,
+                                                self.config.required_parts, self.config.flush_period_s)
+                except (DatasetError, LayoutError) as exc:
+                    self.failed = True
+                    rospy.logfatal('%s: %s', rospy.get_name(), exc)
+                    rospy.signal_shutdown('refused project file')
+                    return
+                rospy.loginfo('writing %s rows to %s from row %d', layout.describe(),
+                              self.csv_path, self.writer.first_row)
+            if not self.writer.write(msg.Name, msg.H_Key, msg.present, layout):
+                rospy.loginfo_throttle(10.0, 'skipped frames so far: %s' % self._skipped_text())
+            elif self.writer.rows_written % 500 == 0:
+                rospy.loginfo('%d rows written: %s', self.writer.rows_written, dict(self.writer.classes))
+
+    def _on_timer(self, _event):
+        with self.lock:
+            if self.writer is not None:
+                self.writer.flush_if_due()
+
+    def _skipped_text(self):
+        return ', '.join('%s %d' % kv for kv in sorted(self.writer.skipped.items())) or 'none'
+
+    def close(self):
+        """Stops receiving, then writes out everything received."""
+        self.timer.shutdown()
+        self.sub.unregister()
+        with self.lock:
+            if self.writer is None:
+                rospy.loginfo('no labelled message received; nothing written')
+                return
+            self.writer.close()
+            rospy.loginfo('closed %s: %d rows this session %s; skipped: %s', self.csv_path,
+                          self.writer.rows_written, dict(self.writer.classes), self._skipped_text())
+
+
+def main():
+    # rospy's own handlers are replaced by ours so both signals take the same path:
+    # request shutdown, leave spin(), then close() flushes every received row.
+    rospy.init_node('listener', disable_signals=True)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda signum, _frame: rospy.signal_shutdown(signal.Signals(signum).name))
+    try:
+        config = logger_config(lookup)
+    except ParameterError as exc:
+        rospy.logfatal('%s: %s', rospy.get_name(), exc)
+        return 2
+    node = ListenerNode(config)
+    rospy.spin()
+    node.close()
+    return 1 if node.failed else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,172 @@
+#!/usr/bin/env python3
+"""rostest node for the CSV logger (``listener``): publishes labelled Holistic messages fast
+and checks the rows in the project file.
+
+Private parameters: ``mode`` (``signal``, ``flush``, ``mismatch``, ``bad_param``),
+``signal`` (SIGINT or SIGTERM, for mode ``signal``), ``n_rows``, ``data_dir``, ``project``.
+The listener under test runs with ``required_parts: right_hand``.
+"""
+
+import csv
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import unittest
+import xmlrpc.client
+
+import rosgraph
+import rospy
+import rostest
+
+from sk_tracking.layout import Layout
+from sk_tracking.msg import Holistic
+
+LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
+CLASSES = ('GO', 'STOP', 'LEFT')
+
+
+def message(index, name, present=(True, True, True), n_values=None):
+    msg = Holistic()
+    msg.header.stamp = rospy.Time.now()
+    msg.parts = list(LAYOUT.parts)
+    msg.present = list(present)
+    # Distinct, exactly representable values: row i holds i + k / 1024.
+    msg.H_Key = [index + k / 1024.0 for k in range(n_values or LAYOUT.n_values)]
+    msg.Name = name
+    msg.width, msg.height = 640, 480
+    return msg
+
+
+def listener_pid():
+    uri = rosgraph.Master('/logger_test').lookupNode('/listener')
+    code, _, pid = xmlrpc.client.ServerProxy(uri).getPid('/logger_test')
+    assert code == 1
+    return pid
+
+
+def is_running(pid):
+    try:
+        with open('/proc/%d/status' % pid) as f:
+            return not any(line.startswith('State:') and 'Z' in line.split()[1] for line in f)
+    except FileNotFoundError:
+        return False
+
+
+def wait_exit(pid, timeout_s=20.0):
+    deadline = time.monotonic() + timeout_s
+    while is_running(pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return not is_running(pid)
+
+
+def read_rows(path):
+    with open(path, newline='') as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+class LoggerTest(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('logger_test')
+        cls.mode = rospy.get_param('~mode', 'signal')
+        cls.n_rows = int(rospy.get_param('~n_rows', 1000))
+        cls.data_dir = rospy.get_param('~data_dir')
+        cls.project = rospy.get_param('~project', 'test')
+        cls.csv_path = os.path.join(cls.data_dir, cls.project + '.csv')
+        cls.pub = rospy.Publisher('H_Topic', Holistic, queue_size=4 * cls.n_rows + 100)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.data_dir, ignore_errors=True)
+
+    def wait_for_listener(self):
+        deadline = time.monotonic() + 20.0
+        while self.pub.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self.assertGreater(self.pub.get_num_connections(), 0, 'the listener never subscribed')
+
+    def publish_burst(self):
+        """n_rows labelled rows among unlabelled, part-missing and malformed messages."""
+        expected = []
+        for i in range(self.n_rows):
+            name = CLASSES[i % len(CLASSES)]
+            self.pub.publish(message(i, name))
+            expected.append((i, name))
+            if i % 10 == 0:
+                self.pub.publish(message(i, ''))                                   # unlabelled
+                self.pub.publish(message(i, 'GO', present=(False, True, True)))    # right hand missing
+                self.pub.publish(message(i, 'GO', n_values=LAYOUT.n_values - 4))   # malformed
+        return expected
+
+    def check_rows(self, expected):
+        header, rows = read_rows(self.csv_path)
+        self.assertEqual(header, LAYOUT.csv_header())
+        self.assertEqual(len(rows), len(expected))
+        for row, (i, name) in zip(rows, expected):
+            self.assertEqual(row[0], name)
+            self.assertEqual(float(row[1]), float(i))
+        self.assertEqual([float(v) for v in rows[-1][1:]], message(expected[-1][0], '').H_Key)
+        with open(os.path.join(self.data_dir, self.project + '.json')) as f:
+            meta = json.load(f)
+        counts = {c: sum(1 for _, n in expected if n == c) for c in CLASSES}
+        self.assertEqual(meta['classes'], counts)
+        self.assertEqual(meta['sources'][0]['n_rows'], len(expected))
+
+    def test_logger(self):
+        getattr(self, 'run_' + self.mode)()
+
+    def run_signal(self):
+        """Every received row is in the file after SIGINT or SIGTERM (flush_period_s is long)."""
+        sig = getattr(signal, rospy.get_param('~signal'))
+        self.wait_for_listener()
+        pid = listener_pid()
+        expected = self.publish_burst()
+        time.sleep(3.0)  # the messages are received; with a 60 s flush period rows sit in the buffer
+        os.kill(pid, sig)
+        self.assertTrue(wait_exit(pid), 'the listener did not exit after %s' % sig.name)
+        self.check_rows(expected)
+
+    def run_flush(self):
+        """With the default period, rows reach the file within about a second, node running."""
+        self.wait_for_listener()
+        pid = listener_pid()
+        expected = self.publish_burst()
+        time.sleep(2.0)
+        self.assertTrue(is_running(pid))
+        self.check_rows(expected)
+
+    def run_mismatch(self):
+        """An existing file of another layout is refused, left untouched, and the node ends."""
+        os.makedirs(self.data_dir, exist_ok=True)
+        other = Layout(('pose',))
+        content = ','.join(other.csv_header()) + '\nUP,' + ','.join(['0.5'] * other.n_values) + '\n'
+        with open(self.csv_path, 'w') as f:
+            f.write(content)
+        self.wait_for_listener()
+        pid = listener_pid()
+        for i in range(20):
+            self.pub.publish(message(i, 'GO'))
+        self.assertTrue(wait_exit(pid), 'the listener kept running on a mismatching file')
+        with open(self.csv_path) as f:
+            self.assertEqual(f.read(), content)
+        self.assertFalse(os.path.exists(os.path.join(self.data_dir, self.project + '.json')))
+
+    def run_bad_param(self):
+        """A bad parameter ends the node with exit code 2 and a message naming it."""
+        for param, value in (('flush_period_s', 'often'), ('required_parts', 'tail'), ('project', 'a/b')):
+            proc = subprocess.run(['rosrun', 'sk_tracking', 'listener.py', '__name:=bad_listener',
+                                   '_%s:=%s' % (param, value), '_data_dir:=' + self.data_dir],
+                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=60,
+                                  universal_newlines=True)
+            self.assertEqual(proc.returncode, 2, proc.stdout)
+            self.assertIn('parameter %s' % param, proc.stdout)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('sk_tracking', 'logger_test', LoggerTest, sys.argv)
