@@ -284,3 +284,30 @@ class ExtensionRules:
         gesture = _EXTENSION_TABLE.get(key, NO_GESTURE)
         return HandGesture(gesture, finger_angles(hand, width, height),
                            0.0 if gesture == NO_GESTURE else 1.0)
+
+
+#: Values of a ``hand`` parameter: a side, or whichever hand is present (right first).
+HAND_CHOICES = ('right_hand', 'left_hand', 'any')
+
+
+def select_hand(landmarks, choice='any'):
+    """The hand a demo follows.
+
+    Args:
+        landmarks: dict part -> (21, 4) array or None (a HolisticReader result).
+        choice: 'right_hand', 'left_hand' or 'any' (the right hand when both are seen).
+
+    Returns:
+        (side, array), or (None, None) when that hand is not present.
+
+    Raises:
+        HandRuleError: on an unknown choice.
+    """
+    if choice not in HAND_CHOICES:
+        raise HandRuleError('hand must be one of %s, got %r' % (', '.join(HAND_CHOICES), choice))
+    sides = ('right_hand', 'left_hand') if choice == 'any' else (choice,)
+    for side in sides:
+        hand = landmarks.get(side)
+        if hand is not None:
+            return side, hand
+    return None, None

@@ -1,0 +1,101 @@
+#!/usr/bin/env python3
+"""Fingertip trajectory game: "one" held starts drawing with the index tip, "five" clears.
+
+Subscribes ``H_Topic`` (sk_tracking/Holistic) and, for drawing on, ``image``
+(sensor_msgs/Image, newest frame only; a black canvas of the message's size without it).
+Publishes ``trajectory`` (nav_msgs/Path, x/y in image pixels, frame ``frame_id``),
+``trajectory_image`` (sensor_msgs/Image) and ``trajectory_state`` (std_msgs/String).
+"""
+
+import threading
+
+import numpy as np
+import rospy
+from cv_bridge import CvBridge
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
+from sensor_msgs.msg import Image
+from std_msgs.msg import String
+
+from sk_tracking.drawing import draw_text_box
+from sk_tracking.hand_rules import HAND_CHOICES, AngleRules, HandRuleError, select_hand, to_pixels
+from sk_tracking.landmarks import Hand
+from sk_tracking.msg import Holistic
+from sk_tracking.params import ParameterError
+from sk_tracking.ros.convert import HolisticReader
+from sk_tracking.ros.demo import NodeParams, build_or_exit
+from sk_tracking.trajectory import FingertipTrajectory, TrajectoryError, draw_trajectory
+
+
+class TrajectoryNode:
+    def __init__(self, p):
+        self.hand = p.text('hand', 'any', HAND_CHOICES)
+        self.frame_id = p.text('frame_id', 'camera')
+        self.rules = AngleRules(p.number('bent_deg', 65.0), p.number('thumb_bent_deg', 53.0),
+                                p.number('straight_deg', 49.0))
+        self.tracker = FingertipTrajectory(p.integer('start_frames', 5), p.number('min_step_px', 5.0),
+                                           pause_gesture=p.text('pause_gesture', 'two'))
+        self.reader = HolisticReader(('right_hand', 'left_hand') if self.hand == 'any' else (self.hand,))
+        self.bridge = CvBridge()
+        self.lock = threading.Lock()
+        self.image = None
+        self.path_pub = rospy.Publisher('trajectory', Path, queue_size=1, latch=True)
+        self.image_pub = rospy.Publisher('trajectory_image', Image, queue_size=1)
+        self.state_pub = rospy.Publisher('trajectory_state', String, queue_size=1, latch=True)
+        rospy.Subscriber('image', Image, self.on_image, queue_size=1, buff_size=2 ** 24)
+        rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
+
+    def on_image(self, msg):
+        with self.lock:
+            self.image = msg
+
+    def on_holistic(self, msg):
+        read = self.reader.read_or_warn(msg, 'H_Topic')
+        if read is None:
+            return
+        _, hand = select_hand(read[1], self.hand)
+        gesture, tip = '', None
+        if hand is not None and msg.width and msg.height:
+            gesture = self.rules.classify(hand, msg.width, msg.height).gesture
+            tip = to_pixels(hand, msg.width, msg.height)[Hand.INDEX_FINGER_TIP]
+        with self.lock:
+            self.tracker.update(gesture, tip)
+            points = list(self.tracker.points)
+            state = self.tracker.state
+            image_msg = self.image
+        self.path_pub.publish(self.to_path(points, msg.header.stamp))
+        self.state_pub.publish(String(data=state))
+        if self.image_pub.get_num_connections() > 0:
+            self.publish_image(image_msg, msg, points, state, gesture)
+
+    def to_path(self, points, stamp):
+        path = Path()
+        path.header.stamp, path.header.frame_id = stamp, self.frame_id
+        for x, y in points:
+            pose = PoseStamped()
+            pose.header = path.header
+            pose.pose.position.x, pose.pose.position.y = x, y
+            pose.pose.orientation.w = 1.0
+            path.poses.append(pose)
+        return path
+
+    def publish_image(self, image_msg, msg, points, state, gesture):
+        if image_msg is not None:
+            canvas = self.bridge.imgmsg_to_cv2(image_msg, 'bgr8').copy()
+        else:
+            canvas = np.zeros((max(msg.height, 1), max(msg.width, 1), 3), np.uint8)
+        draw_trajectory(canvas, points)
+        draw_text_box(canvas, ['%s  %s' % (state, gesture or '-'), '%d points' % len(points)])
+        out = self.bridge.cv2_to_imgmsg(canvas, 'bgr8')
+        out.header = msg.header
+        self.image_pub.publish(out)
+
+
+def main():
+    rospy.init_node('fingertip_trajectory')
+    build_or_exit(lambda: TrajectoryNode(NodeParams()), (ParameterError, HandRuleError, TrajectoryError))
+    rospy.spin()
+
+
+if __name__ == '__main__':
+    main()
