@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""A simulated drone: takes ``takeoff``, ``land``, ``emergency``, ``flip`` and ``cmd_vel``.
+
+Publishes ``drone_state`` (std_msgs/String: landed or flying, latched), ``drone_events``
+(std_msgs/String per executed command: takeoff, land, emergency, "flip l") and ``odom``
+(nav_msgs/Odometry, frame ``odom``) at ``rate_hz``.
+"""
+
+import math
+import threading
+
+import rospy
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Empty, String
+
+from sk_tracking.drone import DroneConfigError, SimulatedDrone
+from sk_tracking.params import ParameterError
+from sk_tracking.ros.demo import NodeParams, build_or_exit
+
+
+class DroneSimNode:
+    def __init__(self, p):
+        self.drone = SimulatedDrone(p.number('takeoff_height_m', 1.0), p.number('max_linear_mps', 1.0),
+                                    p.number('max_angular_rps', 1.5), p.number('cmd_timeout_s', 0.5))
+        self.rate_hz = p.number('rate_hz', 30.0, 1.0, 1000.0)
+        self.lock = threading.Lock()
+        self.n_events = 0
+        self.state_pub = rospy.Publisher('drone_state', String, queue_size=1, latch=True)
+        self.event_pub = rospy.Publisher('drone_events', String, queue_size=20)
+        self.odom_pub = rospy.Publisher('odom', Odometry, queue_size=5)
+        rospy.Subscriber('takeoff', Empty, lambda _m: self.act(self.drone.takeoff))
+        rospy.Subscriber('land', Empty, lambda _m: self.act(self.drone.land))
+        rospy.Subscriber('emergency', Empty, lambda _m: self.act(self.drone.emergency))
+        rospy.Subscriber('flip', String, self.on_flip)
+        rospy.Subscriber('cmd_vel', Twist, self.on_cmd_vel, queue_size=1)
+        self.state_pub.publish(String(data=self.drone.state))
+
+    def act(self, fn, *args):
+        with self.lock:
+            fn(*args)
+            new = self.drone.events[self.n_events:]
+            self.n_events = len(self.drone.events)
+            state = self.drone.state
+        for event in new:
+            rospy.loginfo('drone: %s', event)
+            self.event_pub.publish(String(data=event))
+        self.state_pub.publish(String(data=state))
+
+    def on_flip(self, msg):
+        try:
+            self.act(self.drone.flip, msg.data)
+        except DroneConfigError as exc:
+            rospy.logwarn_throttle(5.0, 'dropping flip: %s' % exc)
+
+    def on_cmd_vel(self, msg):
+        values = (msg.linear.x, msg.linear.y, msg.linear.z, msg.angular.x, msg.angular.y, msg.angular.z)
+        if not all(math.isfinite(v) for v in values):
+            rospy.logwarn_throttle(5.0, 'dropping non-finite cmd_vel')
+            return
+        with self.lock:
+            self.drone.command_velocity(values[:3], values[3:])
+
+    def spin(self):
+        rate, dt_s = rospy.Rate(self.rate_hz), 1.0 / self.rate_hz
+        while not rospy.is_shutdown():
+            with self.lock:
+                self.drone.step(dt_s)
+                position, yaw, (lin, ang) = list(self.drone.position), self.drone.yaw, self.drone.velocity
+            odom = Odometry()
+            odom.header.stamp, odom.header.frame_id, odom.child_frame_id = rospy.Time.now(), 'odom', 'base_link'
+            p = odom.pose.pose
+            p.position.x, p.position.y, p.position.z = position
+            p.orientation.z, p.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+            t = odom.twist.twist
+            (t.linear.x, t.linear.y, t.linear.z), (t.angular.x, t.angular.y, t.angular.z) = lin, ang
+            self.odom_pub.publish(odom)
+            try:
+                rate.sleep()
+            except rospy.ROSInterruptException:
+                break
+
+
+def main():
+    rospy.init_node('drone_sim')
+    build_or_exit(lambda: DroneSimNode(NodeParams()), (ParameterError, DroneConfigError)).spin()
+
+
+if __name__ == '__main__':
+    main()

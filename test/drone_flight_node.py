@@ -1,0 +1,152 @@
+#!/usr/bin/env python3
+"""rostest: real hand landmarks, as Holistic messages, fly the simulated drone.
+
+The hands come from MediaPipe Hands on the shared ASL video (../shared/media), run once
+per test: the first frame the drone rule set names thumb, one, L and fist gives that
+gesture's message. Skips when the shared media are absent.
+"""
+
+import os
+import sys
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from nav_msgs.msg import Odometry
+from std_msgs.msg import String
+
+HERE = os.path.dirname(os.path.realpath(__file__))  # the repository, not the workspace link
+sys.path.insert(0, HERE)
+os.environ.setdefault('SK_TRACKING_SHARED_MEDIA', os.path.join(os.path.dirname(os.path.dirname(HERE)), 'shared', 'media'))
+import media  # noqa: E402  (test helpers beside this file)
+from sk_tracking.hand_rules import ExtensionRules  # noqa: E402
+from sk_tracking.layout import Layout  # noqa: E402
+from sk_tracking.msg import Holistic  # noqa: E402
+from sk_tracking.perception import Detection  # noqa: E402
+from sk_tracking.ros.convert import to_holistic  # noqa: E402
+
+VIDEO = 'video/asl_hand_13s__tfjs.mp4'
+WANTED = ('thumb', 'one', 'L', 'fist')
+LAYOUT = Layout(('right_hand', 'left_hand'))
+
+
+def real_hand_messages():
+    """gesture -> Holistic message with that real hand; 'nobody' -> all-absent message."""
+    if not os.path.isdir(media.SHARED_MEDIA):
+        return None
+    from sk_tracking.perception import LandmarkDetector
+    from sk_tracking.sources import open_source
+    rules, found = ExtensionRules(), {}
+    with open_source(os.path.join(media.SHARED_MEDIA, VIDEO)) as source, \
+            LandmarkDetector('hands', LAYOUT.parts) as detector:
+        for frame in source:
+            det = detector.process(frame.image)
+            for side, hand in det.landmarks.items():
+                if hand is not None:
+                    g = rules.classify(hand, det.width, det.height).gesture
+                    if g in WANTED and g not in found:
+                        found[g] = det
+            if len(found) == len(WANTED) or frame.index > 200:
+                break
+    msgs = {g: to_holistic(LAYOUT, d, rospy.Time(0)) for g, d in found.items()}
+    msgs['nobody'] = to_holistic(LAYOUT, Detection({}, 640, 480, 0.0), rospy.Time(0))
+    return msgs
+
+
+class DroneFlight(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('drone_flight_test')
+        cls.msgs = real_hand_messages()
+        cls.lock = threading.Lock()
+        cls.events, cls.state, cls.odom = [], None, None
+        cls.pub = rospy.Publisher('H_Topic', Holistic, queue_size=10)
+        rospy.Subscriber('drone_events', String, cls.on_event)
+        rospy.Subscriber('drone_state', String, cls.on_state)
+        rospy.Subscriber('odom', Odometry, cls.on_odom)
+        deadline = time.time() + 20
+        while cls.pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.1)
+
+    @classmethod
+    def on_event(cls, msg):
+        with cls.lock:
+            cls.events.append(msg.data)
+
+    @classmethod
+    def on_state(cls, msg):
+        with cls.lock:
+            cls.state = msg.data
+
+    @classmethod
+    def on_odom(cls, msg):
+        with cls.lock:
+            cls.odom = msg
+
+    def send(self, gesture, n, rate_hz=20.0):
+        for _ in range(n):
+            msg = self.msgs[gesture]
+            msg.header.stamp = rospy.Time.now()
+            self.pub.publish(msg)
+            time.sleep(1.0 / rate_hz)
+
+    def x_and_speed(self):
+        with self.lock:
+            o = self.odom
+        return o.pose.pose.position.x, o.twist.twist.linear.x
+
+    def wait_for(self, predicate, timeout_s=3.0):
+        deadline = time.time() + timeout_s
+        while time.time() < deadline:
+            with self.lock:
+                if predicate():
+                    return True
+            time.sleep(0.05)
+        return False
+
+    def setUp(self):
+        if self.msgs is None:
+            self.skipTest('../shared/media is absent: no real hand landmarks for the flight')
+        self.assertEqual(set(self.msgs), set(WANTED) | {'nobody'}, 'gestures missing from the ASL video')
+
+    def test_a_takeoff_move_flip_land_and_hand_loss_stops_motion(self):
+        self.assertTrue(self.wait_for(lambda: self.state == 'landed'))
+        self.send('thumb', 8)
+        self.assertTrue(self.wait_for(lambda: self.state == 'flying'), 'no takeoff; events %s' % self.events)
+        x0, _ = self.x_and_speed()
+        self.send('one', 20)  # 1 s forward
+        x1, v1 = self.x_and_speed()
+        self.assertGreater(v1, 0.2)
+        self.assertGreater(x1 - x0, 0.15)
+        self.send('nobody', 3)  # the hand leaves mid-flight
+        time.sleep(0.2)
+        x2, v2 = self.x_and_speed()
+        self.assertEqual(v2, 0.0)
+        time.sleep(0.5)
+        self.assertAlmostEqual(self.x_and_speed()[0], x2, places=6)
+        self.send('L', 10)
+        self.assertTrue(self.wait_for(lambda: 'flip l' in self.events))
+        self.send('fist', 5)  # five land detections are not enough
+        time.sleep(0.3)
+        self.assertEqual(self.state, 'flying')
+        self.send('fist', 3)
+        self.assertTrue(self.wait_for(lambda: self.state == 'landed'))
+        with self.lock:
+            self.assertEqual(self.events, ['takeoff', 'flip l', 'land'])
+
+    def test_b_silent_source_stops_motion(self):
+        self.send('thumb', 8)
+        self.assertTrue(self.wait_for(lambda: self.state == 'flying'))
+        self.send('one', 10)
+        self.assertGreater(self.x_and_speed()[1], 0.2)
+        time.sleep(1.0)  # no messages at all: the controller's timeout (0.5 s) zeroes cmd_vel
+        x, v = self.x_and_speed()
+        self.assertEqual(v, 0.0)
+        time.sleep(0.5)
+        self.assertAlmostEqual(self.x_and_speed()[0], x, places=6)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('sk_tracking', 'drone_flight', DroneFlight)
