@@ -1,0 +1,174 @@
+"""The PyBullet simulator without ROS: the Husky follows velocity commands, the xarm6 joint targets."""
+
+import math
+import time
+
+import pytest
+
+from sk_tracking.sim import Arm, ArmError, DiffDriveBase, JointTrajectory, SimWorld, TrajectoryError
+
+XARM6_JOINTS = ('joint1', 'joint2', 'joint3', 'joint4', 'joint5', 'joint6')
+
+
+@pytest.fixture
+def world():
+    with SimWorld() as w:
+        yield w
+
+
+def drive(world, base, linear_mps, angular_radps, seconds, period_s=0.05):
+    """Sends the command every period_s (as robot control does) for ``seconds``."""
+    for _ in range(int(round(seconds / period_s))):
+        base.set_twist(linear_mps, angular_radps)
+        world.run_for(period_s)
+
+
+# --- base ----------------------------------------------------------------------------------
+
+def test_go_for_2_s_moves_forward_along_x(world):
+    base = DiffDriveBase(world)
+    world.run_for(0.5)  # settle on the ground
+    drive(world, base, 0.1, 0.0, 2.0)
+    odom = base.odometry()
+    assert 0.15 < odom.x_m < 0.25, odom
+    assert abs(odom.y_m) < 0.02 and abs(odom.yaw_rad) < 0.02, odom
+    assert odom.linear_mps == pytest.approx(0.1, abs=0.03)
+
+
+def test_back_moves_negative_x(world):
+    base = DiffDriveBase(world)
+    world.run_for(0.5)
+    drive(world, base, -0.1, 0.0, 2.0)
+    assert base.odometry().x_m < -0.15
+
+
+def test_left_turns_counter_clockwise(world):
+    base = DiffDriveBase(world)
+    world.run_for(0.5)
+    drive(world, base, 0.0, 0.5, 2.0)
+    odom = base.odometry()
+    assert odom.yaw_rad > 0.7, odom           # about 1 rad commanded, less the spin-up
+    assert odom.angular_radps == pytest.approx(0.5, abs=0.1)
+    assert math.hypot(odom.x_m, odom.y_m) < 0.3, odom
+
+
+def test_right_turns_clockwise(world):
+    base = DiffDriveBase(world)
+    world.run_for(0.5)
+    drive(world, base, 0.0, -0.5, 2.0)
+    assert base.odometry().yaw_rad < -0.7
+
+
+def test_odometry_is_relative_to_start_pose(world):
+    base = DiffDriveBase(world, position=(3.0, -1.0), yaw_rad=math.pi / 2)
+    world.run_for(0.5)
+    drive(world, base, 0.1, 0.0, 2.0)
+    odom = base.odometry()
+    assert odom.x_m > 0.15 and abs(odom.y_m) < 0.02 and abs(odom.yaw_rad) < 0.02, odom
+
+
+def test_base_stops_when_commands_go_silent(world):
+    base = DiffDriveBase(world, cmd_timeout_s=0.5)
+    world.run_for(0.5)
+    drive(world, base, 0.3, 0.0, 1.0)
+    assert base.odometry().linear_mps > 0.2
+    world.run_for(0.4)
+    assert base.command == (0.3, 0.0)  # still within the timeout
+    world.run_for(0.2)
+    assert base.command == (0.0, 0.0)
+    world.run_for(1.0)
+    x = base.odometry().x_m
+    world.run_for(1.0)
+    assert abs(base.odometry().x_m - x) < 0.005
+    assert abs(base.odometry().linear_mps) < 0.01
+
+
+def test_commands_are_clamped_and_nan_is_zero(world):
+    base = DiffDriveBase(world, max_linear_mps=0.5, max_angular_radps=1.0)
+    base.set_twist(5.0, -9.0)
+    assert base.command == (0.5, -1.0)
+    base.set_twist(float('nan'), 0.2)
+    assert base.command == (0.0, 0.2)
+
+
+def test_faster_than_real_time(world):
+    base = DiffDriveBase(world)
+    Arm(world)
+    start = time.perf_counter()
+    drive(world, base, 0.1, 0.1, 2.0)
+    factor = 2.0 / (time.perf_counter() - start)
+    print('real-time factor with base and arm: %.1f' % factor)
+    assert factor > 1.0
+
+
+# --- arm -------------------------------------------------------------------------------------
+
+def test_arm_joint_names_are_the_urdf_names(world):
+    assert Arm(world).joint_names == XARM6_JOINTS
+
+
+def test_arm_reaches_target_within_tolerance(world):
+    arm = Arm(world)
+    target = {'joint1': 0.8, 'joint2': -0.4, 'joint3': -0.6, 'joint4': 0.3, 'joint5': 0.5, 'joint6': -1.0}
+    arm.set_targets(target)
+    world.run_for(3.0)
+    state = arm.joint_state()
+    for name, position in zip(state.names, state.positions):
+        assert position == pytest.approx(target[name], abs=0.02), name
+    assert max(abs(v) for v in state.velocities) < 0.05
+
+
+def test_arm_partial_target_keeps_other_joints(world):
+    arm = Arm(world)
+    arm.set_targets({'joint1': 0.5})
+    world.run_for(2.0)
+    positions = dict(zip(*arm.joint_state()[:2]))
+    assert positions['joint1'] == pytest.approx(0.5, abs=0.02)
+    assert positions['joint4'] == pytest.approx(0.0, abs=0.02)
+
+
+def test_arm_follows_trajectory_in_time(world):
+    arm = Arm(world)
+    arm.follow(['joint1'], [((0.5,), 1.0), ((1.0,), 2.0)])
+    world.run_for(0.5)
+    mid = dict(zip(*arm.joint_state()[:2]))['joint1']
+    assert 0.1 < mid < 0.4, mid  # on the way, not jumped to the end
+    world.run_for(3.0)
+    assert dict(zip(*arm.joint_state()[:2]))['joint1'] == pytest.approx(1.0, abs=0.02)
+
+
+def test_arm_refuses_unknown_joint_and_out_of_limit_target(world):
+    arm = Arm(world)
+    with pytest.raises(ArmError, match='unknown joint.*elbow'):
+        arm.set_targets({'elbow': 0.1})
+    with pytest.raises(ArmError, match=r'joint joint2 target 3\.0 outside its limits'):
+        arm.set_targets({'joint2': 3.0})
+    with pytest.raises(ArmError, match='joint3'):
+        arm.follow(['joint3'], [((1.0,), 1.0)])
+    assert arm.targets == dict.fromkeys(XARM6_JOINTS, 0.0)
+
+
+# --- trajectory sampling ------------------------------------------------------------------------
+
+def test_trajectory_interpolates_from_start():
+    traj = JointTrajectory(['a', 'b'], [((1.0, 2.0), 1.0), ((3.0, 2.0), 3.0)], (0.0, 0.0), start_s=10.0)
+    assert traj.sample(10.5) == pytest.approx((0.5, 1.0))
+    assert traj.sample(12.0) == pytest.approx((2.0, 2.0))
+    assert traj.sample(99.0) == (3.0, 2.0)
+
+
+def test_trajectory_with_zero_time_jumps_to_point():
+    traj = JointTrajectory(['a'], [((1.0,), 0.0)], (0.0,), start_s=0.0)
+    assert traj.sample(0.0) == (1.0,)
+
+
+@pytest.mark.parametrize('names, points, message', [
+    ([], [((1.0,), 1.0)], 'no joint_names'),
+    (['a', 'a'], [((1.0, 1.0), 1.0)], 'repeats a joint name'),
+    (['a'], [], 'no points'),
+    (['a'], [((1.0, 2.0), 1.0)], 'point 0 has 2 positions for 1 joints'),
+    (['a'], [((float('nan'),), 1.0)], 'point 0 has a position that is not a finite number'),
+    (['a'], [((1.0,), 2.0), ((1.0,), 1.0)], 'point 1: time_from_start 1 s is before')])
+def test_trajectory_validation(names, points, message):
+    with pytest.raises(TrajectoryError, match=message):
+        JointTrajectory(names, points, [0.0] * len(names), 0.0)
