@@ -14,6 +14,8 @@ import sys
 COMMAND_MODULES = (
     'sk_tracking.commands.landmarks',
     'sk_tracking.commands.gestures',
+    'sk_tracking.commands.record',
+    'sk_tracking.commands.dataset',
 )
 
 

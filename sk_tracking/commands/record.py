@@ -1,0 +1,226 @@
+"""``record``: write a labelled landmark dataset offline, from a video, a camera or a bag.
+
+Labels come from one of:
+
+- ``--labels LABELS.csv`` (``start_s,end_s,class`` rows): frames inside a span get its
+  class, the others are not written; video time for videos, message time since the
+  bag's first message for bags;
+- ``--classes A,B --samples-per-class N --countdown S``: the class-by-class schedule of
+  ``sk_tracking.recording`` (for a camera: a person takes each position in turn);
+- for a bag without either: the class each message already carries (``Name``).
+
+``--interactive`` asks the original project's questions (project name, positions)
+instead; it is never the default. Several runs append to one project; the metadata
+records which rows came from which source.
+"""
+
+import json
+import os
+import sys
+
+from sk_tracking import dataset
+from sk_tracking.layout import Layout, LayoutError, parse_parts
+from sk_tracking.params import ParameterError
+from sk_tracking.perception import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
+from sk_tracking.recording import (LabelsError, RecordingSchedule, SpanLabels, ask_interactively,
+                                   parse_classes)
+from sk_tracking.sources import SourceError, open_source
+
+HOLISTIC_TYPE = 'sk_tracking/Holistic'
+
+
+def register(subparsers):
+    p = subparsers.add_parser('record', help='write a labelled landmark CSV from a video, camera or bag',
+                              description=__doc__.split('\n\n', 1)[1],
+                              formatter_class=__import__('argparse').RawDescriptionHelpFormatter)
+    p.add_argument('--source', required=True,
+                   help='a video file, a camera index or device, an image folder, or a .bag of Holistic messages')
+    p.add_argument('--project', help='project name: writes DATA_DIR/PROJECT.csv and .json')
+    p.add_argument('--data-dir', default=dataset.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--labels', help='LABELS.csv of start_s,end_s,class rows')
+    p.add_argument('--classes', help='comma list of classes to record in turn (schedule mode)')
+    p.add_argument('--samples-per-class', type=int, default=100, help='schedule mode (default %(default)s)')
+    p.add_argument('--countdown', type=float, default=3.0, help='schedule mode, seconds (default %(default)s)')
+    p.add_argument('--interactive', action='store_true',
+                   help="ask for the project and positions at the terminal (the original project's prompts)")
+    p.add_argument('--solution', choices=SOLUTIONS, default='holistic', help='videos and cameras')
+    p.add_argument('--parts', help='comma list of parts (default: every part of the solution but face)')
+    p.add_argument('--required-parts', default='', help='frames missing one of these parts are skipped')
+    p.add_argument('--topic', help='bag topic (default: the only sk_tracking/Holistic topic)')
+    p.add_argument('--mirrored', action='store_true', help='the input is a mirrored selfie view')
+    p.add_argument('--max-frames', type=int, help='stop after this many frames or messages')
+    p.add_argument('--json', action='store_true', help='print the summary as JSON')
+    p.set_defaults(func=run)
+
+
+def is_bag(path):
+    return str(path).lower().endswith('.bag') and os.path.isfile(path)
+
+
+def record_frames(source, detector, writer, labeller, live=False, max_frames=None):
+    """Runs MediaPipe on the frames that get a label and writes them.
+
+    Args:
+        source: a sources.FrameSource.
+        detector: a perception.LandmarkDetector (anything with ``process`` and ``layout``).
+        writer: a dataset.DatasetWriter of ``detector.layout``.
+        labeller: a SpanLabels (video time) or a RecordingSchedule (frame time).
+        live: take a frame's wall-clock stamp as its time (cameras), not its video time.
+        max_frames: stop after this many frames.
+
+    Returns:
+        the number of frames read.
+    """
+    frames = 0
+    for frame in source:
+        if max_frames is not None and frames >= max_frames:
+            break
+        frames += 1
+        t_s = frame.stamp_s if live else frame.source_time_s
+        if isinstance(labeller, RecordingSchedule):
+            label = labeller.label(t_s)
+        else:
+            if t_s >= labeller.end_s:
+                break  # nothing labelled after the last span
+            label = labeller.label_at(t_s)
+        if not label:
+            writer.write('', ())  # counted as unlabelled; no need to run MediaPipe
+        else:
+            h_key, present = detector.layout.pack(detector.process(frame.image).landmarks)
+            writer.write(label, h_key.tolist(), present)
+        if isinstance(labeller, RecordingSchedule) and labeller.done:
+            break
+    return frames
+
+
+def bag_messages(path, topic=None):
+    """Yields (t_s, msg) of the Holistic messages in a bag, t_s from the header stamp
+    (the bag's receive time when the stamp is zero).
+
+    Raises:
+        CommandError: when the bag cannot be read, or the topic is absent or ambiguous.
+    """
+    import rosbag
+    from sk_tracking.cli import CommandError
+    try:
+        bag = rosbag.Bag(path)
+    except Exception as exc:  # rosbag raises ROSBagException, ValueError, OSError alike
+        raise CommandError('%s: not a readable bag: %s' % (path, exc)) from None
+    with bag:
+        topics = bag.get_type_and_topic_info().topics
+        holistic = sorted(t for t, info in topics.items() if info.msg_type == HOLISTIC_TYPE)
+        if topic is None:
+            if len(holistic) != 1:
+                raise CommandError('%s has %s %s topics (%s): choose one with --topic'
+                                   % (path, 'no' if not holistic else len(holistic), HOLISTIC_TYPE,
+                                      ', '.join(holistic) or 'topics: ' + ', '.join(sorted(topics))))
+            topic = holistic[0]
+        elif topic not in holistic:
+            raise CommandError('%s has no %s topic %s (it has: %s)'
+                               % (path, HOLISTIC_TYPE, topic, ', '.join(holistic) or 'none'))
+        for _, msg, t in bag.read_messages(topics=[topic]):
+            stamp = msg.header.stamp
+            yield (stamp.to_sec() if not stamp.is_zero() else t.to_sec()), msg
+
+
+def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frames=None):
+    """Writes the labelled messages of a bag (relabelled by ``spans`` when given).
+
+    Returns:
+        (writer or None when nothing was labelled, messages read, malformed messages).
+    """
+    writer = None
+    layouts = {}
+    messages = malformed = 0
+    t0 = None
+    for t_s, msg in bag_messages(path, topic):
+        if max_frames is not None and messages >= max_frames:
+            break
+        messages += 1
+        t0 = t_s if t0 is None else t0
+        try:
+            parts = tuple(msg.parts)
+            layout = layouts.get(parts) or layouts.setdefault(parts, Layout(parts))
+            layout.unpack(msg.H_Key, list(msg.present))  # the listener's checks: length, NaN, flags
+        except LayoutError:
+            malformed += 1
+            continue
+        label = spans.label_at(t_s - t0) if spans is not None else msg.Name
+        if writer is None:
+            if not label:
+                continue
+            writer = dataset.DatasetWriter(csv_path, layout, os.path.basename(path), required_parts)
+        writer.write(label, msg.H_Key, msg.present, layout)
+    return writer, messages, malformed
+
+
+def print_summary(summary, as_json):
+    if as_json:
+        print(json.dumps(summary, indent=1))
+        return
+    print('%s: %d rows written from %s (%d %s read)' % (summary['csv'], summary['rows_written'],
+                                                       summary['source'], summary['frames_read'],
+                                                       summary['unit']))
+    width = max([len(c) for c in summary['project_classes']] + [5])
+    print('  %-*s  %8s  %8s' % (width, 'class', 'this run', 'project'))
+    for name, total in summary['project_classes'].items():
+        print('  %-*s  %8d  %8d' % (width, name, summary['classes'].get(name, 0), total))
+    if summary['skipped']:
+        print('  skipped: ' + ', '.join('%s %d' % kv for kv in summary['skipped'].items()))
+
+
+def run(args):
+    from sk_tracking.cli import CommandError
+    project, classes = args.project, args.classes
+    if args.interactive:
+        if not sys.stdin.isatty():
+            raise CommandError('--interactive needs a terminal; give --project and --classes or --labels')
+        project, asked = ask_interactively()
+        classes = classes or ','.join(asked)
+    if not project:
+        raise CommandError('--project is required (or --interactive)')
+    if args.labels and classes:
+        raise CommandError('give --labels or --classes, not both')
+    try:
+        csv_path, _ = dataset.project_paths(args.data_dir, project)
+        required = parse_parts(args.required_parts) if args.required_parts else ()
+        spans = SpanLabels.from_csv(args.labels) if args.labels else None
+        schedule = None
+        if classes:
+            schedule = RecordingSchedule(parse_classes(classes), args.samples_per_class, args.countdown,
+                                         log=lambda text: print(text, file=sys.stderr))
+    except (dataset.DatasetError, LayoutError, LabelsError, ParameterError) as exc:
+        raise CommandError(str(exc)) from None
+    except OSError as exc:
+        raise CommandError('%s: %s' % (exc.filename, exc.strerror)) from None
+    try:
+        if is_bag(args.source):
+            if schedule is not None:
+                raise CommandError('a bag is labelled by its messages or by --labels, not --classes')
+            writer, n_read, malformed = record_bag(args.source, csv_path, required, spans, args.topic,
+                                                   args.max_frames)
+            if writer is None:
+                raise CommandError('%s: no labelled message among %d (give --labels to label them)'
+                                   % (args.source, n_read))
+            unit = 'messages'
+            if malformed:
+                writer.skipped['malformed'] += malformed
+        else:
+            if spans is None and schedule is None:
+                raise CommandError('a video or camera needs --labels or --classes (or --interactive)')
+            parts = parse_parts(args.parts) if args.parts else tuple(
+                p for p in SOLUTION_PARTS[args.solution] if p != 'face')
+            source = open_source(args.source, realtime=False)
+            live = bool(getattr(source, 'is_camera', False))
+            with source, LandmarkDetector(args.solution, parts, mirrored=args.mirrored) as detector:
+                writer = dataset.DatasetWriter(csv_path, detector.layout, os.path.basename(str(args.source)),
+                                               required)
+                n_read = record_frames(source, detector, writer, spans or schedule, live, args.max_frames)
+            unit = 'frames'
+        writer.close()
+    except (dataset.DatasetError, LayoutError, SourceError, PerceptionError) as exc:
+        raise CommandError(str(exc)) from None
+    summary = writer.summary()
+    summary.update(frames_read=n_read, unit=unit, project_classes=writer.metadata()['classes'])
+    print_summary(summary, args.json)
+    return 0
