@@ -1,0 +1,55 @@
+"""A small PID controller over the simple-pid package (the arm manual's choice).
+
+The wrapper fixes the conventions the followers need: the caller passes the error
+(setpoint - measurement) and the time step explicitly, so it runs the same under
+rospy timers, simulated time and tests; the output is clamped to ``output_limits``
+and the integral does not wind up beyond them (simple-pid clamps its integral term).
+"""
+
+import math
+
+from simple_pid import PID as _SimplePID
+
+
+class PIDError(ValueError):
+    """Raised on bad gains or limits."""
+
+
+class PID:
+    """PID on an error signal with output limits.
+
+    Args:
+        kp, ki, kd: gains (>= 0), output units per error unit (per second for ki,
+            times seconds for kd).
+        output_min, output_max: output limits (output_min < output_max).
+
+    Raises:
+        PIDError: on a negative or non-finite gain, or limits in the wrong order.
+    """
+
+    def __init__(self, kp, ki=0.0, kd=0.0, output_min=-1.0, output_max=1.0):
+        for name, value in (('kp', kp), ('ki', ki), ('kd', kd)):
+            if not (math.isfinite(float(value)) and float(value) >= 0.0):
+                raise PIDError('%s must be a finite gain >= 0, got %r' % (name, value))
+        if not float(output_min) < float(output_max):
+            raise PIDError('output_min (%r) must be below output_max (%r)' % (output_min, output_max))
+        self.output_limits = (float(output_min), float(output_max))
+        # setpoint 0 and input -error: simple-pid's error (setpoint - input) is then ours.
+        self._pid = _SimplePID(float(kp), float(ki), float(kd), setpoint=0.0, sample_time=None,
+                               output_limits=self.output_limits)
+
+    def update(self, error, dt_s):
+        """The control output for ``error`` after ``dt_s`` seconds (> 0).
+
+        Raises:
+            PIDError: on a non-positive dt_s or a non-finite error.
+        """
+        if not dt_s > 0.0:
+            raise PIDError('dt_s must be > 0, got %r' % (dt_s,))
+        if not math.isfinite(error):
+            raise PIDError('error must be finite, got %r' % (error,))
+        return float(self._pid(-float(error), dt=float(dt_s)))
+
+    def reset(self):
+        """Clears the integral and derivative memory (after the target was lost)."""
+        self._pid.reset()
