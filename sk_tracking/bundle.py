@@ -24,6 +24,7 @@ import zipfile
 
 import numpy as np
 
+from sk_tracking.dataset import expand_data_dir
 from sk_tracking.layout import Layout, LayoutError
 
 FORMAT = 1
@@ -55,14 +56,9 @@ def trust_type(name):
         TRUSTED_TYPES.append(name)
 
 
-def default_data_dir():
-    """``~/.ros/sk_tracking``, expanded now (the ``data_dir`` parameter's default)."""
-    return os.path.join(os.path.expanduser('~'), '.ros', 'sk_tracking')
-
-
 def models_dir(data_dir):
-    """Where bundles live: ``<data_dir>/models``."""
-    return os.path.join(data_dir, MODELS_SUBDIR)
+    """Where bundles live: ``<data_dir>/models`` (``~`` and variables expanded)."""
+    return os.path.join(expand_data_dir(data_dir), MODELS_SUBDIR)
 
 
 def resolve(model, data_dir, allow_outside=False):
@@ -81,7 +77,7 @@ def resolve(model, data_dir, allow_outside=False):
     model = str(model or '').strip()
     if not model:
         raise BundleError('no model given')
-    data_dir = os.path.expanduser(data_dir)
+    data_dir = expand_data_dir(data_dir)
     if os.sep not in model and not model.startswith('.'):
         name = model if model.endswith(EXTENSION) else model + EXTENSION
         path = os.path.join(models_dir(data_dir), name)
@@ -317,7 +313,7 @@ def list_bundles(data_dir):
     Returns:
         list of (path, meta) pairs; meta is None for a file that is not a readable bundle.
     """
-    folder = models_dir(os.path.expanduser(data_dir))
+    folder = models_dir(expand_data_dir(data_dir))
     if not os.path.isdir(folder):
         return []
     out = []

@@ -16,6 +16,7 @@ COMMAND_MODULES = (
     'sk_tracking.commands.gestures',
     'sk_tracking.commands.record',
     'sk_tracking.commands.dataset',
+    'sk_tracking.commands.train', 'sk_tracking.commands.predict', 'sk_tracking.commands.models',
 )
 
 

@@ -19,12 +19,15 @@ import time
 
 import numpy as np
 
-from sk_tracking.features import make_features
 from sk_tracking.layout import VALUES_PER_LANDMARK, Layout, LayoutError
 
 #: The original project's split.
 DEFAULT_TEST_SIZE = 0.3
 DEFAULT_RANDOM_STATE = 1234
+
+#: Feature kinds (see ``sk_tracking.features.FEATURES``; listed here so that importing
+#: this module does not import scikit-learn).
+FEATURE_KINDS = ('normalised', 'raw')
 
 #: Algorithms in the order the original project listed them.
 DEFAULT_ALGORITHMS = ('lr', 'rc', 'rf', 'gb')
@@ -259,6 +262,8 @@ def make_pipeline(algorithm, layout, features='normalised', random_state=DEFAULT
     """
     from sklearn.pipeline import Pipeline
     from sklearn.preprocessing import StandardScaler
+
+    from sk_tracking.features import make_features
     if algorithm not in ALGORITHMS:
         raise TrainingError('unknown algorithm %s: choose from %s' % (algorithm, ', '.join(ALGORITHMS)))
     return Pipeline([
@@ -581,3 +586,78 @@ def save_confusion_png(result, path, name=None):
     fig.tight_layout()
     fig.savefig(path, format='png')
     return path
+
+
+def parse_param_settings(items):
+    """Classifier parameters from ``ALGO.PARAM=VALUE`` strings (``gb.n_estimators=50``).
+
+    Values are read as Python literals (numbers, True/False/None, quoted strings), else
+    kept as text.
+
+    Raises:
+        TrainingError: on a malformed item or an unknown algorithm.
+    """
+    import ast
+    params = {}
+    for item in items or ():
+        key, sep, value = str(item).partition('=')
+        algo, dot, name = key.strip().partition('.')
+        if not sep or not dot or not name:
+            raise TrainingError('expected ALGO.PARAM=VALUE, got %r' % item)
+        if algo not in ALGORITHMS:
+            raise TrainingError('unknown algorithm %s in %r: choose from %s' % (algo, item, ', '.join(ALGORITHMS)))
+        try:
+            parsed = ast.literal_eval(value.strip())
+        except (ValueError, SyntaxError):
+            parsed = value.strip()
+        params.setdefault(algo, {})[name] = parsed
+    return params
+
+
+TrainingRun = collections.namedtuple('TrainingRun', ['result', 'bundle_path', 'confusion_png', 'report_json'])
+
+
+def default_bundle_path(data_dir, csv_path):
+    """``<data_dir>/models/<csv name>.skbundle``."""
+    from sk_tracking.bundle import EXTENSION, models_dir
+    return os.path.join(models_dir(data_dir), os.path.splitext(os.path.basename(csv_path))[0] + EXTENSION)
+
+
+def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, confusion_png=None,
+                    **train_kwargs):
+    """Loads a CSV, trains, and writes the bundle, the confusion-matrix PNG and the report.
+
+    The trainer command and the trainer node both call this.
+
+    Args:
+        csv_path: the dataset CSV.
+        data_dir: the data directory (the bundle goes to ``<data_dir>/models`` by default).
+        out: bundle path; default :func:`default_bundle_path`.
+        parts: parts of a bare CSV (see :func:`load_dataset`).
+        report_json: path of the ``--report-json`` document, or None.
+        confusion_png: PNG path; default beside the bundle (``NAME.confusion.png``);
+            '' for none.
+        train_kwargs: passed to :func:`train`.
+
+    Returns:
+        a :class:`TrainingRun`.
+
+    Raises:
+        DatasetError, TrainingError, sk_tracking.bundle.BundleError.
+    """
+    from sk_tracking.bundle import EXTENSION, Bundle
+    dataset = load_dataset(csv_path, parts)
+    result = train(dataset, **train_kwargs)
+    out = out or default_bundle_path(data_dir, csv_path)
+    bundle_path = Bundle.from_training(result, source=os.path.abspath(csv_path)).save(out)
+    if confusion_png is None:
+        confusion_png = bundle_path[:-len(EXTENSION)] + '.confusion.png'
+    if confusion_png:
+        save_confusion_png(result, confusion_png)
+    if report_json:
+        folder = os.path.dirname(os.path.abspath(report_json))
+        os.makedirs(folder, exist_ok=True)
+        with open(report_json, 'w') as f:
+            json.dump(result.report(), f, indent=2)
+            f.write('\n')
+    return TrainingRun(result, bundle_path, confusion_png, report_json)

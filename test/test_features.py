@@ -125,3 +125,8 @@ def test_make_features_knows_both_kinds_and_refuses_others():
     assert isinstance(make_features('raw', ('pose',)), RawFeatures)
     with pytest.raises(ValueError, match='unknown features'):
         make_features('polar', ('pose',))
+
+
+def test_training_lists_the_same_feature_kinds():
+    from sk_tracking.training import FEATURE_KINDS
+    assert sorted(FEATURE_KINDS) == sorted(FEATURES)

@@ -1,0 +1,50 @@
+"""``models list``: the model bundles in the data directory, newest first."""
+
+import json
+import os
+
+from sk_tracking import bundle as bundles
+from sk_tracking import dataset as dataset_files
+
+
+def register(subparsers):
+    p = subparsers.add_parser('models', help='list the model bundles in the data directory',
+                              description='Reads only the metadata of each bundle in DATA_DIR/models '
+                                          '(no model is loaded): classes, parts, algorithm, accuracy.')
+    sub = p.add_subparsers(dest='action', metavar='ACTION')
+    sub.required = True
+    q = sub.add_parser('list', help='the bundles, newest first')
+    q.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
+    q.add_argument('--json', action='store_true', help='print the list as JSON')
+    q.set_defaults(func=run_list)
+
+
+def summary(path, meta):
+    """One bundle's listing entry."""
+    name = os.path.basename(path)[:-len(bundles.EXTENSION)]
+    if meta is None:
+        return {'name': name, 'path': path, 'error': 'not a readable bundle'}
+    metrics = meta.get('metrics') or {}
+    return {'name': name, 'path': path, 'created': meta.get('created'), 'classes': meta.get('classes'),
+            'parts': meta.get('parts'), 'features': meta.get('features'),
+            'algorithm': metrics.get('algorithm'), 'accuracy': metrics.get('accuracy'),
+            'split': metrics.get('split'), 'source': meta.get('source')}
+
+
+def run_list(args):
+    entries = [summary(p, m) for p, m in bundles.list_bundles(args.data_dir)]
+    if args.json:
+        print(json.dumps(entries, indent=1))
+        return 0
+    if not entries:
+        print('no bundles in %s' % bundles.models_dir(args.data_dir))
+        return 0
+    for e in entries:
+        if 'error' in e:
+            print('%-20s  (%s)' % (e['name'], e['error']))
+            continue
+        accuracy = '%.3f' % e['accuracy'] if isinstance(e['accuracy'], float) else '-'
+        print('%-20s  %s  %-3s %s  %s  classes: %s' % (
+            e['name'], e['created'], e['algorithm'], accuracy, ','.join(e['parts'] or []),
+            ', '.join(e['classes'] or [])))
+    return 0

@@ -1,0 +1,64 @@
+"""``train --csv FILE``: fit the four pipelines, keep the best as a model bundle."""
+
+from sk_tracking import dataset as dataset_files
+from sk_tracking import training
+from sk_tracking.bundle import BundleError
+from sk_tracking.layout import LayoutError, parse_parts
+
+
+def register(subparsers):
+    p = subparsers.add_parser(
+        'train', help='train pose classifiers from a dataset CSV and save the best as a bundle',
+        description='Fits StandardScaler + LogisticRegression (lr), RidgeClassifier (rc), '
+                    'RandomForestClassifier (rf) and GradientBoostingClassifier (gb) on a 70/30 '
+                    'split (random_state 1234), prints their accuracies, and saves the best one, '
+                    'with its feature transform, as DATA_DIR/models/NAME.skbundle.')
+    p.add_argument('--csv', required=True, help='dataset CSV (its .json metadata is read when present)')
+    p.add_argument('--parts', default=None,
+                   help='comma list of parts of a CSV without metadata (84 columns could be either hand)')
+    p.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--out', default=None, help='bundle path (default: DATA_DIR/models/<csv name>.skbundle)')
+    p.add_argument('--report-json', default=None, help='write accuracies, choice and sizes as JSON here')
+    p.add_argument('--confusion-png', default=None,
+                   help="confusion matrix PNG (default: beside the bundle; '' for none)")
+    p.add_argument('--algorithms', default=','.join(training.DEFAULT_ALGORITHMS),
+                   help='comma list from %s (default: %%(default)s)' % ', '.join(training.ALGORITHMS))
+    p.add_argument('--features', choices=training.FEATURE_KINDS, default='normalised',
+                   help='normalised: hands relative to the wrist, pose to the torso, scaled (default); '
+                        'raw: the values as recorded')
+    p.add_argument('--test-size', type=float, default=training.DEFAULT_TEST_SIZE, help='default: %(default)s')
+    p.add_argument('--random-state', type=int, default=training.DEFAULT_RANDOM_STATE, help='default: %(default)s')
+    p.add_argument('--split', choices=training.SPLIT_MODES, default='auto',
+                   help='auto: by recording source when the metadata lists several, else stratified')
+    p.add_argument('--cv', type=int, default=0, metavar='K',
+                   help='also K-fold cross-validate on the training rows and choose by the mean')
+    p.add_argument('--set', action='append', default=[], metavar='ALGO.PARAM=VALUE',
+                   help='classifier parameter, e.g. gb.n_estimators=50 (repeatable)')
+    p.add_argument('--no-progress', action='store_true', help='no progress bar')
+    p.set_defaults(func=run)
+
+
+def run(args):
+    from sk_tracking.cli import CommandError
+    try:
+        parts = parse_parts(args.parts) if args.parts else None
+        run_ = training.train_to_bundle(
+            args.csv, dataset_files.expand_data_dir(args.data_dir), out=args.out, parts=parts,
+            report_json=args.report_json, confusion_png=args.confusion_png,
+            algorithms=args.algorithms, features=args.features, test_size=args.test_size,
+            random_state=args.random_state, split=args.split, cv_folds=args.cv,
+            params=training.parse_param_settings(args.set), progress=not args.no_progress)
+    except (LayoutError, training.DatasetError, training.TrainingError, BundleError) as exc:
+        raise CommandError(str(exc)) from None
+    result = run_.result
+    print(result.table())
+    print()
+    print('chosen: %s' % result.chosen)
+    print(result.per_class_table())
+    print()
+    print('bundle: %s' % run_.bundle_path)
+    if run_.confusion_png:
+        print('confusion matrix: %s' % run_.confusion_png)
+    if run_.report_json:
+        print('report: %s' % run_.report_json)
+    return 0
