@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""Headless PyBullet simulator: a Husky base on ``cmd_vel`` and an xarm6 arm on ``arm/command``.
+
+Publishes nav_msgs/Odometry on ``odom`` and sensor_msgs/JointState on ``joint_states`` at
+``rate_hz``; with ``publish_clock`` it also publishes the simulated time on /clock (for
+nodes run with use_sim_time). Runs at ``real_time_factor`` times real time (0: as fast as
+possible). The base stops when cmd_vel is silent for ``cmd_timeout_s`` (wall time);
+malformed commands are logged and dropped. A bad parameter ends the node with exit code 2.
+"""
+
+import sys
+import threading
+import time
+
+import rospy
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory
+
+from sk_tracking.params import ParameterError
+from sk_tracking.ros.params import private_lookup
+from sk_tracking.sim import Arm, ArmError, DiffDriveBase, SimWorld, TrajectoryError
+from sk_tracking.sim.config import simulator_config
+
+
+class SimulatorNode:
+    """Steps the world, wires commands in and states out; one lock guards PyBullet."""
+
+    def __init__(self, config):
+        self.config = config
+        self.lock = threading.Lock()
+        self.world = SimWorld(config.time_step_s)
+        self.base = self.arm = None
+        self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=1) if config.publish_clock else None
+        if config.base:
+            self.base = DiffDriveBase(self.world, cmd_timeout_s=config.cmd_timeout_s,
+                                      max_linear_mps=config.max_linear_mps,
+                                      max_angular_radps=config.max_angular_radps, clock=time.monotonic)
+            self.odom_pub = rospy.Publisher('odom', Odometry, queue_size=10)
+            rospy.Subscriber('cmd_vel', Twist, self._on_twist, queue_size=1)
+        if config.arm:
+            self.arm = Arm(self.world)
+            self.joint_pub = rospy.Publisher('joint_states', JointState, queue_size=10)
+            rospy.Subscriber('arm/command', JointTrajectory, self._on_trajectory, queue_size=1)
+
+    def _on_twist(self, msg):
+        with self.lock:
+            self.base.set_twist(msg.linear.x, msg.angular.z)
+
+    def _on_trajectory(self, msg):
+        points = [(tuple(p.positions), p.time_from_start.to_sec()) for p in msg.points]
+        try:
+            with self.lock:
+                self.arm.follow(msg.joint_names, points)
+        except (ArmError, TrajectoryError) as exc:
+            rospy.logwarn_throttle(2.0, 'arm/command dropped: %s' % exc)
+
+    def spin(self):
+        period_s = 1.0 / self.config.rate_hz
+        rospy.loginfo('simulator: %s%s, %.0f Hz, real-time factor %s', 'husky ' if self.base else '',
+                      'xarm6 (%s)' % ', '.join(self.arm.joint_names) if self.arm else '',
+                      self.config.rate_hz, self.config.real_time_factor or 'max')
+        wall_start_s = time.monotonic()
+        while not rospy.is_shutdown():
+            with self.lock:
+                self.world.run_for(period_s)
+                self._publish_states()
+            if self.config.real_time_factor > 0:
+                delay_s = wall_start_s + self.world.time_s / self.config.real_time_factor - time.monotonic()
+                if delay_s > 0:
+                    time.sleep(delay_s)
+                elif delay_s < -1.0:
+                    rospy.logwarn_throttle(10.0, 'simulator is %.1f s behind real time' % -delay_s)
+        self.world.close()
+
+    def _publish_states(self):
+        if self.clock_pub is not None:
+            stamp = rospy.Time.from_sec(self.world.time_s)
+            self.clock_pub.publish(Clock(clock=stamp))
+        else:
+            stamp = rospy.Time.now()
+        if self.base is not None:
+            odom = self.base.odometry()
+            msg = Odometry()
+            msg.header.stamp, msg.header.frame_id = stamp, self.config.odom_frame
+            msg.child_frame_id = self.config.base_frame
+            msg.pose.pose.position.x, msg.pose.pose.position.y = odom.x_m, odom.y_m
+            q = msg.pose.pose.orientation
+            q.x, q.y, q.z, q.w = self.base.pose_quaternion()
+            msg.twist.twist.linear.x, msg.twist.twist.angular.z = odom.linear_mps, odom.angular_radps
+            self.odom_pub.publish(msg)
+        if self.arm is not None:
+            state = self.arm.joint_state()
+            msg = JointState(name=list(state.names), position=list(state.positions),
+                             velocity=list(state.velocities), effort=list(state.efforts))
+            msg.header.stamp = stamp
+            self.joint_pub.publish(msg)
+
+
+def main():
+    rospy.init_node('simulator')
+    try:
+        config = simulator_config(private_lookup)
+    except ParameterError as exc:
+        rospy.logfatal('%s: %s', rospy.get_name(), exc)
+        return 2
+    SimulatorNode(config).spin()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,36 @@
+"""The simulator node's parameters: defaults and one error naming each bad parameter."""
+
+import pytest
+
+from sk_tracking.params import MISSING, ParameterError
+from sk_tracking.sim.config import simulator_config
+
+
+def config(**params):
+    return simulator_config(lambda name: params.get(name, MISSING))
+
+
+def test_defaults():
+    c = config()
+    assert (c.rate_hz, c.real_time_factor, c.publish_clock, c.cmd_timeout_s) == (50.0, 1.0, False, 0.5)
+    assert c.base and c.arm and (c.odom_frame, c.base_frame) == ('odom', 'base_link')
+
+
+def test_enable_strings_and_fast_mode():
+    c = config(publish_clock='enable', arm='disable', real_time_factor=0)
+    assert c.publish_clock and not c.arm and c.real_time_factor == 0.0
+
+
+@pytest.mark.parametrize('params, name', [
+    ({'rate_hz': 0}, 'rate_hz'), ({'rate_hz': 'x'}, 'rate_hz'), ({'real_time_factor': -1}, 'real_time_factor'),
+    ({'publish_clock': 'maybe'}, 'publish_clock'), ({'cmd_timeout_s': 0}, 'cmd_timeout_s'),
+    ({'time_step_s': 0.5}, 'time_step_s'), ({'max_linear_mps': -0.1}, 'max_linear_mps'),
+    ({'rate_hz': 500}, 'rate_hz'), ({'odom_frame': ''}, 'odom_frame')])
+def test_bad_parameter_is_named(params, name):
+    with pytest.raises(ParameterError, match='parameter %s ' % name):
+        config(**params)
+
+
+def test_no_robot_enabled():
+    with pytest.raises(ParameterError, match='parameters base and arm'):
+        config(base=False, arm=False)
