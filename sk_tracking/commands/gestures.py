@@ -37,11 +37,37 @@ def _hand_rule_set(rules, text):
     return RuleSet('hands', HAND_SIDES, lambda detection: hand_records(rules, detection), text)
 
 
+def _body_rule_set(key, frame_rule, text):
+    """A pose rule set: ``key`` is the person's per-frame result (no debounce or window,
+    so photos in a folder do not leak into each other)."""
+    def evaluate(detection):
+        pose = detection.landmarks.get('pose')
+        return {key: frame_rule(pose, detection.width, detection.height)}
+    return RuleSet('pose', ('pose',), evaluate, text)
+
+
+def _body_rule_sets():
+    from sk_tracking.body_rules import ArmPoseRules, PostureRules
+    from sk_tracking.fall import FallDetector
+    from sk_tracking.rccar import WristStates, rc_command
+    posture, arms, fall, wrists = PostureRules(), ArmPoseRules(), FallDetector(), WristStates()
+    return {
+        'posture': _body_rule_set('posture', posture.action,
+                                  "the manual's posture control: LEFT, RIGHT, GO, BACK or \"\""),
+        'fall': _body_rule_set('fall', lambda p, w, h: p is not None and fall.frame_is_fallen(p, w, h),
+                               "the manual's fall rule plus the torso tilt: true or false"),
+        'arm': _body_rule_set('arm', arms.classify, "the arm manual's poses (NORMAL, ALL_HANDS_UP, ...) or \"\""),
+        'rccar': _body_rule_set('rccar', lambda p, w, h: rc_command(wrists.states(p, w, h)),
+                                'the Robomaster report\'s "direction,movement" or ""'),
+    }
+
+
 #: Rule-set name -> RuleSet. Add an entry to add a ``--rules`` choice.
 RULE_SETS = {
     'hand': _hand_rule_set(AngleRules(), "the manual's finger-angle gestures (fist, one ... six, OK, ...)"),
     'drone': _hand_rule_set(ExtensionRules(), "the drone report's tip-beyond-PIP rules in the hand frame"),
 }
+RULE_SETS.update(_body_rule_sets())
 
 
 def register(subparsers):
