@@ -64,10 +64,10 @@ class DroneControlNode:
         read = self.reader.read_or_warn(msg, 'H_Topic')
         if read is None:
             return
-        _, hand = select_hand(read[1], self.hand)
+        side, hand = select_hand(read[1], self.hand)
         gesture, probability = '', 0.0
         if hand is not None and msg.width and msg.height:
-            gesture, probability = self.interpreter.interpret(hand, msg.width, msg.height)
+            gesture, probability = self.interpreter.interpret(hand, msg.width, msg.height, side)
         with self.lock:
             self.last_msg_s = rospy.get_time()
             out = self.commander.update(gesture, probability, hand is not None)

@@ -313,7 +313,87 @@ class RulesInterpreter:
         from sk_tracking.hand_rules import ExtensionRules
         self.rules = rules or ExtensionRules()
 
-    def interpret(self, hand, width, height):
+    def interpret(self, hand, width, height, side='right_hand'):
         """(gesture, probability) of a (21, 4) normalised hand in a width x height image."""
+        del side  # the hand frame makes the rules side-independent
         result = self.rules.classify(hand, width, height)
         return result.gesture, result.confidence
+
+
+MLP_ALGORITHM = 'mlp'
+
+
+def register_mlp():
+    """Adds the ``mlp`` algorithm (scikit-learn MLPClassifier) to the trainer and the bundle allow-list.
+
+    It stands in for the drone report's 1-D CNN over the 21 hand landmarks: a small
+    dense network on the trainer's normalised hand features.
+    """
+    from sk_tracking import bundle, training
+
+    def factory(random_state, **params):
+        from sklearn.neural_network import MLPClassifier
+        params.setdefault('hidden_layer_sizes', (64, 32))
+        params.setdefault('max_iter', 800)
+        return MLPClassifier(random_state=random_state, **params)
+
+    training.register_algorithm(MLP_ALGORITHM, factory, 'MLPClassifier')
+    bundle.trust_type('sklearn.neural_network._multilayer_perceptron.MLPClassifier')
+    bundle.trust_type('sklearn.preprocessing._label.LabelBinarizer')
+    bundle.trust_type('sklearn.neural_network._stochastic_optimizers.AdamOptimizer')
+
+
+def as_right_hand(hand, side):
+    """A left hand mirrored (x -> 1 - x) so that a one-hand model sees every hand as a right one."""
+    import numpy as np
+    arr = np.array(hand, dtype=np.float64, copy=True)
+    if side == 'left_hand':
+        arr[:, 0] = 1.0 - arr[:, 0]
+    return arr
+
+
+class LearnedInterpreter:
+    """Gesture of one hand by a trained one-hand bundle (``sk_tracking.bundle``).
+
+    The bundle's layout must be one hand part (right_hand); left hands are mirrored.
+
+    Args:
+        bundle: a loaded :class:`sk_tracking.bundle.Bundle`.
+
+    Raises:
+        DroneConfigError: if the bundle's layout is not a single hand.
+    """
+
+    name = 'learned'
+
+    def __init__(self, bundle):
+        if tuple(bundle.layout.parts) != ('right_hand',):
+            raise DroneConfigError('model %s reads %s; the drone needs a one-hand (right_hand) model'
+                                   % (bundle.name or '(unsaved)', bundle.layout.describe()))
+        self.bundle = bundle
+
+    @classmethod
+    def load(cls, model, data_dir):
+        """Loads bundle ``model`` from ``data_dir`` (~ expanded).
+
+        Raises:
+            DroneConfigError: naming the ``model`` parameter when it is empty or unloadable.
+        """
+        import os
+
+        from sk_tracking import bundle as bundles
+        register_mlp()
+        if not model:
+            raise DroneConfigError('parameter model must name a trained bundle when interpreter is learned')
+        try:
+            return cls(bundles.load(model, os.path.expanduser(data_dir)))
+        except bundles.BundleError as exc:
+            raise DroneConfigError('parameter model: %s' % exc) from None
+
+    def interpret(self, hand, width, height, side='right_hand'):
+        """(gesture, probability) of a (21, 4) normalised hand (image size unused)."""
+        del width, height
+        row = as_right_hand(hand, side).reshape(1, -1)
+        proba = self.bundle.model.predict_proba(row)[0]
+        best = int(proba.argmax())
+        return str(self.bundle.model.classes_[best]), float(proba[best])

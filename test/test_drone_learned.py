@@ -1,0 +1,76 @@
+"""The learned drone interpreter: an MLP trained through the trainer on real hand landmarks."""
+
+import os
+
+import numpy as np
+import pytest
+
+import hand_media
+import media
+from sk_tracking import bundle, training
+from sk_tracking.drone import (DroneCommander, DroneConfig, DroneConfigError, LearnedInterpreter, as_right_hand,
+                               register_mlp)
+from sk_tracking.hand_rules import ExtensionRules
+from sk_tracking.layout import Layout
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+LAYOUT = Layout(('right_hand',))
+VIDEO = 'video/asl_hand_13s__tfjs.mp4'
+
+
+@pytest.fixture(scope='module')
+def recorded():
+    """Real hands of the ASL video and the photos, labelled by the drone rule set (the teacher)."""
+    from sk_tracking.perception import LandmarkDetector
+    from sk_tracking.sources import open_source
+    rules, rows, labels, groups = ExtensionRules(), [], [], []
+    with open_source(media.shared(VIDEO)) as source, \
+            LandmarkDetector('hands', ('right_hand', 'left_hand')) as detector:
+        for frame in source:
+            det = detector.process(frame.image)
+            for side, hand in det.landmarks.items():
+                if hand is not None:
+                    g = rules.classify(hand, det.width, det.height).gesture
+                    if g != 'none':
+                        rows.append(as_right_hand(hand, side).ravel())
+                        labels.append(g)
+                        groups.append('asl_%d' % (frame.index // 40))  # takes of 1.6 s
+    return np.array(rows), np.array(labels), np.array(groups)
+
+
+@pytest.fixture(scope='module')
+def trained(recorded, tmp_path_factory):
+    register_mlp()
+    X, y, groups = recorded
+    keep = np.isin(y, [c for c in set(y) if (y == c).sum() >= 5])
+    dataset = training.Dataset(X[keep], y[keep], LAYOUT, groups[keep], {}, '')
+    result = training.train(dataset, algorithms=('mlp',), split='stratified')
+    data_dir = tmp_path_factory.mktemp('data')
+    path = os.path.join(bundle.models_dir(str(data_dir)), 'drone_hands' + bundle.EXTENSION)
+    bundle.Bundle.from_training(result, source='asl video').save(path)
+    return result, str(data_dir)
+
+
+def test_mlp_learns_the_recorded_hands(trained):
+    result, _ = trained
+    assert result.chosen == 'mlp'
+    print('mlp test accuracy %.3f on %d rows' % (result.results['mlp'].accuracy, result.n_test))
+    assert result.results['mlp'].accuracy >= 0.9
+
+
+def test_loaded_bundle_names_the_photos_and_steers(trained):
+    _, data_dir = trained
+    interp = LearnedInterpreter.load('drone_hands', data_dir)
+    det = hand_media.detect(hand_media.FIST)
+    gesture, probability = interp.interpret(det.landmarks['right_hand'], det.width, det.height)
+    assert gesture == 'fist' and 0.0 <= probability <= 1.0
+    commander = DroneCommander(DroneConfig.from_yaml(os.path.join(ROOT, 'config', 'drone_gestures.yaml')))
+    fired = [c.topic for _ in range(8) for c in commander.update(gesture, probability).fire]
+    assert fired == (['land'] if probability >= 0.95 else [])
+
+
+def test_learned_interpreter_refuses_a_missing_model_naming_the_parameter(tmp_path):
+    with pytest.raises(DroneConfigError, match='parameter model'):
+        LearnedInterpreter.load('', str(tmp_path))
+    with pytest.raises(DroneConfigError, match='parameter model'):
+        LearnedInterpreter.load('nothing_here', str(tmp_path))
