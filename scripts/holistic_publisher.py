@@ -4,7 +4,9 @@
 Frames come from a camera, a video file, an image folder or a sensor_msgs/Image topic
 (``source: topic:NAME``). A frame with nobody in it is still published, every part
 absent, so consumers can tell "no person" from "no frames". When the source ends the
-node publishes one more all-absent message and exits 0; a source that does not open
+node publishes one more all-absent message and exits 0, and so it does when the
+recording schedule (parameters ``classes``, ``samples_per_class``, ``countdown``; see
+sk_tracking.recording) has labelled every class; a source that does not open
 ends the node with exit code 1 and a message naming it; a bad parameter, exit 2.
 
 (Not named mediapipe.py: run from scripts/, that name would shadow the mediapipe package.)
@@ -20,6 +22,7 @@ from sk_tracking.drawing import DisplayWindow, draw_landmarks, draw_text_box
 from sk_tracking.params import ParameterError, publisher_config
 from sk_tracking.perception import LandmarkDetector
 from sk_tracking.pipeline import LandmarkPipeline
+from sk_tracking.recording import schedule_from_params
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.params import lookup
 from sk_tracking.sources import SourceError, open_source
@@ -31,10 +34,11 @@ TOPIC_PREFIX = 'topic:'
 class HolisticPublisherNode:
     """Wires the perception pipeline to the Holistic and annotated-image topics."""
 
-    def __init__(self, config, source, label_fn=None):
+    def __init__(self, config, source, label_fn=None, schedule=None):
         self.config = config
         self.source = source
-        self.label_fn = label_fn or (lambda frame: config.name)
+        self.schedule = schedule
+        self.label_fn = label_fn or (schedule.label_frame if schedule else (lambda frame: config.name))
         self.detector = LandmarkDetector(
             config.solution, config.parts, static_image_mode=config.static_image_mode,
             min_detection_confidence=config.min_detection_confidence,
@@ -52,10 +56,11 @@ class HolisticPublisherNode:
         rospy.loginfo('publishing %s landmarks (%s) from %s on %s', self.config.solution,
                       ','.join(self.config.parts), self.source.description,
                       rospy.resolve_name(self.config.topic))
-        outcome = self.pipeline.run(self._on_result, rospy.is_shutdown, self._on_idle)
-        if outcome == 'ended':
-            rospy.loginfo('%s ended after %d frames; publishing "nobody" and exiting',
-                          self.source.description, self.pipeline.stats.frames)
+        outcome = self.pipeline.run(self._on_result, self._should_stop, self._on_idle)
+        done = self.schedule is not None and self.schedule.done
+        if done or outcome == 'ended':
+            rospy.loginfo('%s; publishing "nobody" and exiting', 'recording schedule done' if done else
+                          '%s ended after %d frames' % (self.source.description, self.pipeline.stats.frames))
             self._publish_nobody()
             rospy.sleep(0.3)  # let the last message leave before the node goes
         self._diag_timer.shutdown()
@@ -71,6 +76,9 @@ class HolisticPublisherNode:
         self._last_size = (result.detection.width, result.detection.height)
         if self.image_pub.get_num_connections() > 0 or self._display is not None or self.config.display:
             self._publish_annotated(result, msg)
+
+    def _should_stop(self):
+        return rospy.is_shutdown() or (self.schedule is not None and self.schedule.done)
 
     def _on_idle(self, silent_s):
         rospy.logwarn_throttle(5.0, 'no frames from %s for %.1f s: publishing "nobody"'
@@ -90,6 +98,8 @@ class HolisticPublisherNode:
                  'found: %s' % (', '.join(found) or 'nobody')]
         if msg.Name:
             lines.append('class: %s' % msg.Name)
+        if self.schedule is not None:
+            lines.extend(self.schedule.status_lines())
         draw_text_box(image, lines)
         if self.image_pub.get_num_connections() > 0:
             if self._bridge is None:
@@ -132,6 +142,7 @@ def main():
     rospy.init_node('mediapipe')
     try:
         config = publisher_config(lookup)
+        schedule = schedule_from_params(lookup, log=rospy.loginfo)
     except ParameterError as exc:
         rospy.logfatal('%s: %s', rospy.get_name(), exc)
         return 2
@@ -140,7 +151,7 @@ def main():
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1
-    HolisticPublisherNode(config, source).spin()
+    HolisticPublisherNode(config, source, schedule=schedule).spin()
     return 0
 
 

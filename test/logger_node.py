@@ -83,6 +83,12 @@ class LoggerTest(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
+        try:  # stop a listener still running before its folder goes
+            pid = listener_pid()
+            os.kill(pid, signal.SIGINT)
+            wait_exit(pid)
+        except Exception:  # already gone: nothing to stop
+            pass
         shutil.rmtree(cls.data_dir, ignore_errors=True)
 
     def wait_for_listener(self):

@@ -149,8 +149,9 @@ def test_bag_rows_keep_their_recorded_classes(tmp_path, capsys):
     t0 = 1000.0
     msgs = [holistic(i, ('GO', '', 'STOP')[i % 3], layout, t0 + i / 30.0) for i in range(30)]
     msgs.insert(5, holistic(99, 'GO', layout, t0 + 0.17, n_values=10))  # malformed: dropped
-    bag = write_bag(tmp_path / 's.bag', msgs)
-    assert record('--source', bag, '--project', 'b', '--data-dir', str(tmp_path), '--json') == 0
+    bag = write_bag(tmp_path / 's.bag', msgs, topic='H_Topic')  # rosbag record keeps relative names
+    assert record('--source', bag, '--project', 'b', '--data-dir', str(tmp_path), '--json',
+                  '--topic', '/H_Topic') == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary['classes'] == {'GO': 10, 'STOP': 10}
     assert summary['skipped'] == {'malformed': 1, 'unlabelled': 10}

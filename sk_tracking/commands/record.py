@@ -116,6 +116,11 @@ def bag_messages(path, topic=None):
                                       ', '.join(holistic) or 'topics: ' + ', '.join(sorted(topics))))
             topic = holistic[0]
         elif topic not in holistic:
+            # rosbag record keeps a relative topic as given ("H_Topic"): match either spelling.
+            same = [t for t in holistic if t.lstrip('/') == topic.lstrip('/')]
+            if len(same) == 1:
+                topic = same[0]
+        if topic not in holistic:
             raise CommandError('%s has no %s topic %s (it has: %s)'
                                % (path, HOLISTIC_TYPE, topic, ', '.join(holistic) or 'none'))
         for _, msg, t in bag.read_messages(topics=[topic]):
