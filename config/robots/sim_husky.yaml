@@ -1,0 +1,11 @@
+# Robot control driving the simulated Husky (sim.launch): one topic, brisker speeds.
+cmd_vel_topics: [cmd_vel]
+linear_speed_mps: 0.3
+angular_speed_radps: 0.5
+max_linear_mps: 1.0
+max_angular_radps: 2.0
+max_linear_accel_mps2: 1.0
+max_angular_accel_radps2: 2.0
+timeout_s: 0.5
+rate_hz: 20.0
+stop_repeats: 3

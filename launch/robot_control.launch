@@ -1,0 +1,15 @@
+<launch>
+  <!-- Robot control alone: sk_tracking/Gesture on `gesture` (from the detector or any demo)
+       becomes geometry_msgs/Twist on every topic of cmd_vel_topics (robot config file).
+       Zero Twist on gesture timeout, "nobody", STOP and shutdown.
+         roslaunch sk_tracking robot_control.launch robot:=$(rospack find sk_tracking)/config/robots/summit_xl_slow.yaml -->
+  <arg name="robot" default="$(find sk_tracking)/config/robots/summit_xl.yaml" doc="robot control parameters (speeds, limits, topics)"/>
+  <arg name="gesture_topic" default="gesture" doc="Gesture messages to act on"/>
+  <arg name="node_name" default="robot_control"/>
+  <arg name="output" default="screen"/>
+
+  <node pkg="sk_tracking" type="robot_control.py" name="$(arg node_name)" output="$(arg output)">
+    <rosparam command="load" file="$(arg robot)"/>
+    <remap from="gesture" to="$(arg gesture_topic)"/>
+  </node>
+</launch>

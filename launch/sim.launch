@@ -1,0 +1,32 @@
+<launch>
+  <!-- The PyBullet simulator alone (headless): the Husky follows Twist on cmd_vel_topic and
+       publishes nav_msgs/Odometry on odom; the xarm6 follows trajectory_msgs/JointTrajectory on
+       arm/command and publishes joint_states.
+       Real time by default; for fast tests: use_sim_time:=true real_time_factor:=4 (or 0 = max),
+       which makes the simulator publish /clock. -->
+  <arg name="cmd_vel_topic" default="cmd_vel" doc="Twist the base follows"/>
+  <arg name="arm_command_topic" default="arm/command" doc="JointTrajectory the arm follows"/>
+  <arg name="odom_topic" default="odom"/>
+  <arg name="joint_states_topic" default="joint_states"/>
+  <arg name="use_sim_time" default="false" doc="publish /clock and let every node use simulated time"/>
+  <arg name="real_time_factor" default="1.0" doc="1 real time, 4 four times faster, 0 as fast as possible"/>
+  <arg name="rate_hz" default="50.0" doc="odom and joint_states rate (simulated time)"/>
+  <arg name="cmd_timeout_s" default="0.5" doc="the base stops when cmd_vel is silent this long"/>
+  <arg name="base" default="true"/>
+  <arg name="arm" default="true"/>
+  <arg name="output" default="log"/>
+
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <node pkg="sk_tracking" type="simulator.py" name="simulator" output="$(arg output)">
+    <param name="publish_clock" value="$(arg use_sim_time)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="rate_hz" value="$(arg rate_hz)"/>
+    <param name="cmd_timeout_s" value="$(arg cmd_timeout_s)"/>
+    <param name="base" value="$(arg base)"/>
+    <param name="arm" value="$(arg arm)"/>
+    <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
+    <remap from="arm/command" to="$(arg arm_command_topic)"/>
+    <remap from="odom" to="$(arg odom_topic)"/>
+    <remap from="joint_states" to="$(arg joint_states_topic)"/>
+  </node>
+</launch>
