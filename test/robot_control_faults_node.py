@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
 """rostest node: a killed gesture source, and a killed robot control, both give a zero Twist."""
 
+import os
+import signal
+import subprocess
 import sys
 import time
 import unittest
 
 import rosnode
+import rospkg
 import rospy
 import rostest
 
@@ -57,6 +61,29 @@ class RobotControlFaults(unittest.TestCase):
                 self.assertLess(hit[0] - killed_s, TIMEOUT_S, 'the zero came from the watchdog, not shutdown')
         finally:
             sender.stop()
+
+    def test_3_ctrl_c_gives_zero(self):
+        """SIGINT, as Ctrl-C and roslaunch send it, gets the last zero out before the node exits."""
+        script = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts', 'robot_control.py')
+        proc = subprocess.Popen([sys.executable, script, '__name:=robot_control_sigint'])
+        sender = GestureSender(rate_hz=20.0)
+        try:
+            self.assertTrue(sender.wait_for_subscriber(20.0))
+            sender.start('GO', 'GO')
+            start_s = time.monotonic()
+            for topic in TOPICS:
+                self.assertIsNotNone(self.probe.wait_for(moving, topic, 10.0, after_s=start_s))
+            killed_s = time.monotonic()
+            proc.send_signal(signal.SIGINT)
+            for topic in TOPICS:
+                hit = self.probe.wait_for(is_zero, topic, 2.0, after_s=killed_s)
+                self.assertIsNotNone(hit, 'no zero on %s after SIGINT' % topic)
+                self.assertLess(hit[0] - killed_s, TIMEOUT_S)
+            self.assertEqual(proc.wait(timeout=10), 0)
+        finally:
+            sender.stop()
+            if proc.poll() is None:
+                proc.kill()
 
 
 if __name__ == '__main__':
