@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""Posture control (the manual's body control): raised limbs -> sk_tracking/Gesture on ``gesture``.
+
+Left arm raised: LEFT (the robot turns to its own left), right arm: RIGHT, left leg: GO,
+right leg: BACK; sides are the person's own. A limb must be held for ``hold_frames``
+frames. robot_control turns the action into a Twist. Nobody seen: an empty Gesture.
+"""
+
+import sys
+
+import rospy
+
+from sk_tracking.body_rules import BodyRuleError, HeldGesture, PostureRules
+from sk_tracking.msg import Gesture, Holistic
+from sk_tracking.params import MISSING, ParameterError, parse_float
+from sk_tracking.ros.convert import HolisticReader
+from sk_tracking.ros.params import private_lookup
+
+
+def param(name, default, minimum=None, maximum=None):
+    value = private_lookup(name)
+    return parse_float(default if value is MISSING else value, name, minimum, maximum)
+
+
+class PostureControlNode:
+    def __init__(self):
+        self.rules = PostureRules(arm_ratio_max=param('arm_ratio_max', 1.0, 0.0),
+                                  leg_ratio_max=param('leg_ratio_max', 2.0, 0.0),
+                                  min_visibility=param('min_visibility', 0.5, 0.0, 1.0))
+        frames = param('hold_frames', 3, 1)
+        if frames != int(frames):
+            raise ParameterError('parameter hold_frames must be an integer, got %g' % frames)
+        self.held = HeldGesture(int(frames))
+        self.reader = HolisticReader(('pose',))
+        self.pub = rospy.Publisher('gesture', Gesture, queue_size=10)
+        rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
+
+    def _on_holistic(self, msg):
+        read = self.reader.read_or_warn(msg, 'H_Topic')
+        if read is None:
+            return
+        pose = read[1].get('pose')
+        out = Gesture()
+        out.header = msg.header
+        out.source = 'posture'
+        if pose is None or msg.width == 0 or msg.height == 0:
+            self.held.reset()
+        else:
+            action = self.held.update(self.rules.action(pose, msg.width, msg.height))
+            out.name = action.lower()
+            out.action = action
+            out.probability = 1.0 if action else 0.0
+        self.pub.publish(out)
+
+
+def main():
+    rospy.init_node('posture_control')
+    try:
+        PostureControlNode()
+    except (ParameterError, BodyRuleError) as exc:
+        rospy.logfatal(str(exc))
+        sys.exit(2)
+    rospy.spin()
+
+
+if __name__ == '__main__':
+    main()
