@@ -19,6 +19,7 @@ import unittest
 import xmlrpc.client
 
 import rosgraph
+import rospkg
 import rospy
 import rostest
 
@@ -166,7 +167,9 @@ class LoggerTest(unittest.TestCase):
     def run_bad_param(self):
         """A bad parameter ends the node with exit code 2 and a message naming it."""
         for param, value in (('flush_period_s', 'often'), ('required_parts', 'tail'), ('project', 'a/b')):
-            proc = subprocess.run(['rosrun', 'sk_tracking', 'listener.py', '__name:=bad_listener',
+            # The script itself, not rosrun: rosrun's search trips over the workspace symlink.
+            script = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts', 'listener.py')
+            proc = subprocess.run([sys.executable, script, '__name:=bad_listener',
                                    '_%s:=%s' % (param, value), '_data_dir:=' + self.data_dir],
                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=60,
                                   universal_newlines=True)
