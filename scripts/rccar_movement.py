@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""The Robomaster report's movement node: ``/cmd_command`` averaged every ``period_s`` -> Twist on ``cmd_vel``.
+
+linear.x = mean movement * velocity_speed, angular.z = mean direction * direction_speed
+(positive turns left, REP 103). An empty window sends zero; so does shutdown.
+"""
+
+import sys
+import threading
+
+import rospy
+from geometry_msgs.msg import Twist
+from std_msgs.msg import String
+
+from sk_tracking.body_rules import BodyRuleError
+from sk_tracking.params import MISSING, ParameterError, parse_float
+from sk_tracking.rccar import CommandAverager, CommandError, parse_command
+from sk_tracking.ros.params import private_lookup
+
+
+def param(name, default, minimum=None, maximum=None):
+    value = private_lookup(name)
+    return parse_float(default if value is MISSING else value, name, minimum, maximum)
+
+
+def main():
+    rospy.init_node('rccar_movement')
+    try:
+        averager = CommandAverager(param('velocity_speed', 0.3, 0.0, 2.0), param('direction_speed', 0.8, 0.0, 4.0))
+        period_s = param('period_s', 0.5, 0.05)
+        topic = private_lookup('command_topic')
+        topic = '/cmd_command' if topic is MISSING else str(topic)
+    except (ParameterError, BodyRuleError) as exc:
+        rospy.logfatal(str(exc))
+        sys.exit(2)
+    lock = threading.Lock()
+    pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)
+
+    def on_command(msg):
+        try:
+            d, m = parse_command(msg.data)
+        except CommandError as exc:
+            rospy.logwarn_throttle(5.0, 'dropping %s: %s' % (topic, exc))
+            return
+        with lock:
+            averager.add(d, m)
+
+    def on_timer(_event):
+        with lock:
+            speed, turn = averager.flush()
+        twist = Twist()
+        twist.linear.x, twist.angular.z = speed, turn
+        pub.publish(twist)
+
+    rospy.Subscriber(topic, String, on_command, queue_size=50)
+    timer = rospy.Timer(rospy.Duration(period_s), on_timer)
+
+    def stop():
+        timer.shutdown()
+        pub.publish(Twist())
+        rospy.sleep(0.2)
+
+    rospy.on_shutdown(stop)
+    rospy.spin()
+
+
+if __name__ == '__main__':
+    main()
