@@ -138,6 +138,7 @@ class VideoCaptureSource(FrameSource):
         self.fps = fps if fps and fps > 0 and fps < 1000 else 30.0
         self._realtime = bool(realtime) and not self.is_camera
         self._t_start = None
+        self._loop_start = 0
         self._pending = None
         # Read the first frame now so that a camera that opens but delivers nothing,
         # or a file that is not a video, fails here with its name.
@@ -160,13 +161,13 @@ class VideoCaptureSource(FrameSource):
             if (not ok or image is None) and self.loop:
                 self._cap.set(self._cv2.CAP_PROP_POS_FRAMES, 0)
                 self._t_start = None
+                self._loop_start = self.frames_read
                 ok, image = self._cap.read()
             if not ok or image is None:
                 return None
-        if self.is_camera:
-            source_time = self.frames_read / self.fps
-        else:
-            source_time = max(0.0, self._cap.get(self._cv2.CAP_PROP_POS_MSEC) / 1000.0 - 1.0 / self.fps)
+        # Position in the source from the frame count: container timestamps differ
+        # between OpenCV back-ends, the count does not.
+        source_time = (self.frames_read - self._loop_start) / self.fps
         if self._realtime:
             now = time.monotonic()
             if self._t_start is None:

@@ -1,0 +1,57 @@
+<launch>
+  <!-- The holistic publisher: MediaPipe landmarks of every frame on H_Topic.
+
+       The original project's args keep their names and defaults (webcam 0, both hands
+       and the pose enabled, the face mesh disabled) and are also set as the global
+       parameters its tools read (/webcam, /enable_right_hand, ...).
+
+       Modes:
+         camera:        roslaunch sk_tracking mediapipe.launch webcam:=0
+         video file:    roslaunch sk_tracking mediapipe.launch source:=/path/clip.mp4 realtime:=false
+         image folder:  roslaunch sk_tracking mediapipe.launch source:=/path/photos/ static_image_mode:=true
+         image topic:   roslaunch sk_tracking mediapipe.launch source:=topic:/camera/image_raw
+         hands close-up: add solution:=hands  (Holistic finds hands only through the body)
+  -->
+  <arg name="webcam" default="0" doc="camera index or /dev/videoN, used when source is empty"/>
+  <arg name="enable_right_hand" default="enable"/>
+  <arg name="enable_left_hand" default="enable"/>
+  <arg name="enable_pose" default="enable"/>
+  <arg name="enable_face_mesh" default="disable"/>
+
+  <arg name="source" default="" doc="camera index, /dev/videoN, video file, image or folder, or topic:NAME"/>
+  <arg name="solution" default="holistic" doc="holistic, hands or pose"/>
+  <arg name="topic" default="H_Topic"/>
+  <arg name="image_topic" default="annotated_image" doc="landmarks drawn on the frame (published when subscribed)"/>
+  <arg name="rate_hz" default="0" doc="upper bound on frames per second, 0 for none"/>
+  <arg name="realtime" default="true" doc="video files: pace at the video's frame rate (false: as fast as possible)"/>
+  <arg name="loop" default="false" doc="video files and folders: start again at the end"/>
+  <arg name="roi" default="" doc="crop x,y,w,h in pixels before MediaPipe"/>
+  <arg name="static_image_mode" default="false" doc="true for unrelated photos"/>
+  <arg name="mirrored" default="false" doc="true when the input is a mirrored selfie image"/>
+  <arg name="display" default="false" doc="show an OpenCV window"/>
+  <arg name="name" default="" doc="class label put in every message (recording)"/>
+  <arg name="node_name" default="mediapipe"/>
+  <arg name="required" default="false" doc="end the whole launch when the publisher ends"/>
+
+  <param name="webcam" value="$(arg webcam)"/>
+  <param name="enable_right_hand" value="$(arg enable_right_hand)"/>
+  <param name="enable_left_hand" value="$(arg enable_left_hand)"/>
+  <param name="enable_pose" value="$(arg enable_pose)"/>
+  <param name="enable_face_mesh" value="$(arg enable_face_mesh)"/>
+
+  <node pkg="sk_tracking" type="holistic_publisher.py" name="$(arg node_name)" output="screen"
+        required="$(arg required)">
+    <param name="source" value="$(arg source)" type="str"/>
+    <param name="solution" value="$(arg solution)"/>
+    <param name="topic" value="$(arg topic)"/>
+    <param name="image_topic" value="$(arg image_topic)"/>
+    <param name="rate_hz" value="$(arg rate_hz)"/>
+    <param name="realtime" value="$(arg realtime)"/>
+    <param name="loop" value="$(arg loop)"/>
+    <param name="roi" value="$(arg roi)" type="str"/>
+    <param name="static_image_mode" value="$(arg static_image_mode)"/>
+    <param name="mirrored" value="$(arg mirrored)"/>
+    <param name="display" value="$(arg display)"/>
+    <param name="name" value="$(arg name)" type="str"/>
+  </node>
+</launch>

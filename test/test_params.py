@@ -1,0 +1,100 @@
+"""Publisher parameters: the report's names and values, validation that names the parameter."""
+
+import pytest
+
+from sk_tracking.params import MISSING, ParameterError, parse_enable, parse_float, publisher_config
+
+
+def lookup_from(private=None, global_=None):
+    private, global_ = private or {}, global_ or {}
+
+    def lookup(name):
+        if name in private:
+            return private[name]
+        return global_.get(name, MISSING)
+    return lookup
+
+
+@pytest.mark.parametrize('value, expected', [
+    ('enable', True), ('disable', False), ('Enable', True), (True, True), (False, False),
+    ('true', True), ('false', False), (1, True), (0, False),
+])
+def test_enable_accepts_the_reports_words_and_booleans(value, expected):
+    assert parse_enable(value, 'enable_pose') is expected
+
+
+@pytest.mark.parametrize('value', ['enabled please', 2, None, 'maybe'])
+def test_enable_refuses_anything_else_naming_the_parameter(value):
+    with pytest.raises(ParameterError, match='enable_pose'):
+        parse_enable(value, 'enable_pose')
+
+
+def test_defaults_are_the_reports_launch_file():
+    cfg = publisher_config(lookup_from())
+    assert cfg.source == 0
+    assert cfg.parts == ('right_hand', 'left_hand', 'pose')
+    assert cfg.topic == 'H_Topic'
+    assert cfg.solution == 'holistic'
+    assert cfg.display is False
+
+
+def test_global_parameters_are_honoured():
+    cfg = publisher_config(lookup_from(global_={'webcam': 2, 'enable_left_hand': 'disable',
+                                                'enable_face_mesh': 'enable'}))
+    assert cfg.source == 2
+    assert cfg.parts == ('right_hand', 'pose', 'face')
+
+
+def test_private_parameters_win_over_global_ones():
+    cfg = publisher_config(lookup_from(private={'enable_pose': False},
+                                       global_={'enable_pose': 'enable'}))
+    assert 'pose' not in cfg.parts
+
+
+def test_source_overrides_webcam():
+    cfg = publisher_config(lookup_from(private={'source': '/tmp/x.mp4', 'webcam': 1}))
+    assert cfg.source == '/tmp/x.mp4'
+
+
+def test_webcam_device_path_is_kept():
+    assert publisher_config(lookup_from(global_={'webcam': '/dev/video2'})).source == '/dev/video2'
+
+
+def test_parts_parameter_overrides_the_enables():
+    cfg = publisher_config(lookup_from(private={'parts': 'pose,left_hand'}))
+    assert cfg.parts == ('pose', 'left_hand')
+
+
+def test_hands_solution_keeps_only_the_hands():
+    cfg = publisher_config(lookup_from(private={'solution': 'hands'}))
+    assert cfg.parts == ('right_hand', 'left_hand')
+
+
+@pytest.mark.parametrize('private, name', [
+    ({'solution': 'face'}, 'solution'),
+    ({'parts': 'pose,tail'}, 'parts'),
+    ({'solution': 'pose', 'parts': 'right_hand'}, 'parts'),
+    ({'enable_pose': 'yes please'}, 'enable_pose'),
+    ({'rate_hz': -1}, 'rate_hz'),
+    ({'rate_hz': 'fast'}, 'rate_hz'),
+    ({'min_detection_confidence': 1.5}, 'min_detection_confidence'),
+    ({'roi': '1,2,3'}, 'roi'),
+    ({'topic': ''}, 'topic'),
+])
+def test_bad_values_name_their_parameter(private, name):
+    with pytest.raises(ParameterError, match=name):
+        publisher_config(lookup_from(private=private))
+
+
+def test_disabling_every_part_is_refused():
+    off = {k: 'disable' for k in ('enable_right_hand', 'enable_left_hand', 'enable_pose')}
+    with pytest.raises(ParameterError, match='disabled'):
+        publisher_config(lookup_from(private=off))
+
+
+def test_parse_float_bounds():
+    assert parse_float('2.5', 'x', 0, 3) == 2.5
+    with pytest.raises(ParameterError, match='x must be <= 3'):
+        parse_float(4, 'x', 0, 3)
+    with pytest.raises(ParameterError, match='x must be a number'):
+        parse_float(True, 'x')
