@@ -30,4 +30,4 @@ bench: setup
 	@bash tools/bench.sh
 
 clean:
-	rm -rf .ws .cache/stamps results
+	rm -rf build .ws .cache/stamps results
