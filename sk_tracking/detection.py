@@ -251,3 +251,91 @@ def draw_overlay(image, result, landmarks):
     x, y = overlay_anchor(landmarks, width, height)
     colour = (16, 117, 245) if result.name else (90, 90, 90)  # the report's orange when recognised
     return draw_text_box(image, overlay_lines(result), origin=(x + 10, y - 30), bg=colour)
+
+
+DetectorConfig = collections.namedtuple('DetectorConfig', [
+    'model', 'data_dir', 'allow_outside_data_dir', 'model_sha256', 'threshold', 'thresholds',
+    'smoothing_frames', 'actions', 'required_parts', 'image_topic', 'source'])
+
+
+def detector_config(lookup):
+    """The detector node's parameters, validated (those that need the model come raw).
+
+    Parameters: ``model`` (bundle name or path, required), ``data_dir`` (default
+    ``~/.ros/sk_tracking``, expanded here), ``allow_outside_data_dir`` (false),
+    ``model_sha256`` ('' for no extra check), ``threshold`` (0.7), ``thresholds`` (dict
+    class -> probability; checked against the model by :func:`parse_thresholds`),
+    ``smoothing_frames`` (1), ``actions`` (YAML path, '' for none), ``required_parts``
+    ('' for the model's own), ``image_topic`` ('' for no overlay), ``source`` (the
+    Gesture ``source`` field; '' for the model's name).
+
+    Args:
+        lookup: callable name -> value or ``params.MISSING``.
+
+    Raises:
+        ParameterError: naming the first bad parameter.
+    """
+    from sk_tracking.dataset import DEFAULT_DATA_DIR, expand_data_dir
+    from sk_tracking.layout import LayoutError, parse_parts
+    from sk_tracking.params import MISSING, parse_enable
+
+    def get(name, default):
+        value = lookup(name)
+        return default if value is MISSING else value
+
+    def text(name, default=''):
+        value = get(name, default)
+        if not isinstance(value, str):
+            raise ParameterError('parameter %s must be a string, got %r' % (name, value))
+        return value.strip()
+
+    model = text('model')
+    if not model:
+        raise ParameterError('parameter model is required: a bundle name in <data_dir>/models or a path')
+    data_dir = text('data_dir', DEFAULT_DATA_DIR)
+    if not data_dir:
+        raise ParameterError('parameter data_dir must be a folder path')
+    frames = get('smoothing_frames', 1)
+    if isinstance(frames, bool) or not isinstance(frames, int) or frames < 1:
+        raise ParameterError('parameter smoothing_frames must be a whole number >= 1, got %r' % (frames,))
+    parts = get('required_parts', '')
+    try:
+        required = parse_parts(parts) if parts not in ('', None, []) else None
+    except LayoutError as exc:
+        raise ParameterError('parameter required_parts: %s' % exc) from None
+    thresholds = get('thresholds', {})
+    if not isinstance(thresholds, (dict, str)):
+        raise ParameterError('parameter thresholds must be a dict class -> probability, got %r' % (thresholds,))
+    return DetectorConfig(
+        model=model, data_dir=expand_data_dir(data_dir),
+        allow_outside_data_dir=parse_enable(get('allow_outside_data_dir', False), 'allow_outside_data_dir'),
+        model_sha256=text('model_sha256') or None,
+        threshold=parse_float(get('threshold', DEFAULT_THRESHOLD), 'threshold', 0.0, 1.0),
+        thresholds=thresholds, smoothing_frames=frames, actions=text('actions'),
+        required_parts=required, image_topic=text('image_topic'), source=text('source'))
+
+
+def build_detector(config):
+    """Loads the bundle and the action map of a :class:`DetectorConfig` into a :class:`Detector`.
+
+    Raises:
+        ParameterError: naming ``model``, ``thresholds``, ``required_parts`` or ``actions``.
+    """
+    from sk_tracking.actions import ActionMap, ActionMapError
+    from sk_tracking.bundle import BundleError, load
+    try:
+        bundle = load(config.model, config.data_dir, config.allow_outside_data_dir, config.model_sha256)
+    except BundleError as exc:
+        raise ParameterError('parameter model: %s' % exc) from None
+    thresholds = parse_thresholds(config.thresholds, bundle.classes)
+    action_map = None
+    if config.actions:
+        try:
+            action_map = ActionMap.from_yaml(config.actions)
+        except ActionMapError as exc:
+            raise ParameterError('parameter actions: %s' % exc) from None
+    try:
+        return Detector(bundle, thresholds, config.threshold, config.smoothing_frames, action_map,
+                        config.required_parts)
+    except ValueError as exc:
+        raise ParameterError('parameter required_parts: %s' % exc) from None

@@ -176,3 +176,46 @@ def test_overlay_box_sits_beside_the_left_ear():
     ys, xs = np.nonzero(image.any(axis=2))
     assert 160 <= xs.min() <= 180 and 200 <= ys.min() <= 215  # right of and above the ear
     assert image[:, :150].sum() == 0  # nothing left of the ear
+
+
+def config_lookup(values):
+    from sk_tracking.params import MISSING
+    return lambda name: values.get(name, MISSING)
+
+
+def test_detector_config_reads_defaults_and_names_bad_parameters(tmp_path):
+    from sk_tracking.detection import detector_config
+    config = detector_config(config_lookup({'model': 'arms', 'data_dir': str(tmp_path)}))
+    assert (config.threshold, config.smoothing_frames, config.actions, config.image_topic) == (0.7, 1, '', '')
+    assert config.data_dir == str(tmp_path) and config.required_parts is None
+    home = detector_config(config_lookup({'model': 'arms'})).data_dir
+    assert home.endswith('/.ros/sk_tracking') and '~' not in home
+    for values, text in (({}, 'parameter model is required'),
+                         ({'model': 'a', 'smoothing_frames': 0}, 'parameter smoothing_frames'),
+                         ({'model': 'a', 'smoothing_frames': 2.5}, 'parameter smoothing_frames'),
+                         ({'model': 'a', 'threshold': 'high'}, 'parameter threshold must be a number'),
+                         ({'model': 'a', 'required_parts': 'tail'}, 'parameter required_parts'),
+                         ({'model': 'a', 'thresholds': [0.6]}, 'parameter thresholds'),
+                         ({'model': 'a', 'allow_outside_data_dir': 'maybe'}, 'allow_outside_data_dir')):
+        with pytest.raises(ParameterError, match=text):
+            detector_config(config_lookup(values))
+
+
+def test_build_detector_loads_bundle_thresholds_and_actions(bundles, tmp_path):
+    import os
+    from sk_tracking.bundle import models_dir
+    from sk_tracking.detection import build_detector, detector_config
+    bundles['lr'].save(os.path.join(models_dir(str(tmp_path)), 'demo'))
+    actions = tmp_path / 'actions.yaml'
+    actions.write_text('mapping:\n  GO: {action: GO, min_probability: 0.5}\n')
+    values = {'model': 'demo', 'data_dir': str(tmp_path), 'thresholds': {'LEFT': 0.6},
+              'actions': str(actions), 'smoothing_frames': 2}
+    det = build_detector(detector_config(config_lookup(values)))
+    assert det.threshold('LEFT') == 0.6 and det.smoother.frames == 2
+    assert det.action_map.lookup('GO', 0.9) == 'GO'
+    for bad, text in (({'thresholds': {'UP': 0.5}}, 'parameter thresholds'),
+                      ({'actions': str(tmp_path / 'none.yaml')}, 'parameter actions'),
+                      ({'model': 'other'}, 'parameter model: .*no such bundle'),
+                      ({'required_parts': 'face'}, 'parameter required_parts')):
+        with pytest.raises(ParameterError, match=text):
+            build_detector(detector_config(config_lookup(dict(values, **bad))))

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""The pose classifier node: Holistic landmarks on ``H_Topic`` in, ``Gesture`` on ``gesture`` out.
+
+Every frame is classified with a trained model bundle (``sk_tracking.detection``):
+per-class thresholds, N-frame smoothing, and the mapped action from the ``actions``
+YAML. A frame missing a part the model needs publishes an empty name. With
+``image_topic`` set, the report's CLASS/PROB box is drawn beside the person's left ear
+on each incoming image and published on ``gesture_image`` while someone subscribes.
+Malformed messages are logged (throttled) and dropped; a bad parameter ends the node
+with exit code 2.
+"""
+
+import sys
+import threading
+
+import rospy
+from sensor_msgs.msg import Image
+
+from sk_tracking.bundle import LayoutMismatchError, version_warnings
+from sk_tracking.detection import build_detector, detector_config, draw_overlay
+from sk_tracking.msg import Gesture, Holistic
+from sk_tracking.params import ParameterError
+from sk_tracking.ros.convert import HolisticReader
+from sk_tracking.ros.params import lookup
+
+TOPIC = 'H_Topic'
+GESTURE_TOPIC = 'gesture'
+OVERLAY_TOPIC = 'gesture_image'
+
+
+class DetectorNode:
+    """Wires a library Detector to the topics; the lock guards the detector and the last frame."""
+
+    def __init__(self, config, detector):
+        self.detector = detector
+        self.source = config.source or detector.bundle.name
+        self.reader = HolisticReader()
+        self.lock = threading.Lock()
+        self.last = None  # (result, landmarks) of the newest frame, for the overlay
+        self.pub = rospy.Publisher(GESTURE_TOPIC, Gesture, queue_size=10)
+        self.overlay_pub = None
+        if config.image_topic:
+            from cv_bridge import CvBridge
+            self.bridge = CvBridge()
+            self.overlay_pub = rospy.Publisher(OVERLAY_TOPIC, Image, queue_size=1)
+            rospy.Subscriber(config.image_topic, Image, self._on_image, queue_size=1, buff_size=2 ** 24)
+        rospy.Subscriber(TOPIC, Holistic, self._on_holistic, queue_size=1)
+        bundle = detector.bundle
+        rospy.loginfo('detector: model %s (%s, accuracy %s) on %s, classes %s, required parts %s, '
+                      'smoothing %d frames', bundle.path, bundle.metrics.get('algorithm'),
+                      bundle.metrics.get('accuracy'), bundle.layout.describe(), ', '.join(bundle.classes),
+                      ','.join(detector.required_parts) or 'none', detector.smoother.frames)
+        for warning in version_warnings(bundle):
+            rospy.logwarn('detector: %s', warning)
+
+    def _on_holistic(self, msg):
+        got = self.reader.read_or_warn(msg, TOPIC)
+        if got is None:
+            return
+        layout, landmarks = got
+        with self.lock:
+            try:
+                result = self.detector.update(layout, landmarks)
+            except LayoutMismatchError as exc:
+                rospy.logerr_throttle(5.0, 'dropping Holistic message: %s' % exc)
+                return
+            self.last = (result, landmarks)
+        out = Gesture()
+        out.header = msg.header
+        out.name = result.name
+        out.probability = result.probability
+        out.action = result.action
+        out.source = self.source
+        self.pub.publish(out)
+
+    def _on_image(self, msg):
+        if self.overlay_pub.get_num_connections() == 0:
+            return
+        with self.lock:
+            last = self.last
+        if last is None:
+            return
+        try:
+            image = self.bridge.imgmsg_to_cv2(msg, 'bgr8')
+        except Exception as exc:  # cv_bridge raises CvBridgeError and others on bad encodings
+            rospy.logwarn_throttle(5.0, 'dropping image on the overlay input: %s' % exc)
+            return
+        draw_overlay(image, last[0], last[1])
+        overlay = self.bridge.cv2_to_imgmsg(image, 'bgr8')
+        overlay.header = msg.header
+        self.overlay_pub.publish(overlay)
+
+
+def main():
+    rospy.init_node('detector')
+    try:
+        config = detector_config(lookup)
+        detector = build_detector(config)
+    except ParameterError as exc:
+        rospy.logfatal('%s: %s', rospy.get_name(), exc)
+        sys.exit(2)
+    DetectorNode(config, detector)
+    rospy.spin()
+
+
+if __name__ == '__main__':
+    main()
