@@ -4,17 +4,18 @@
 #   1. Debian's ROS packages (tools/apt-packages.txt), only those missing;
 #   2. .venv from /usr/bin/python3 with --system-site-packages, and requirements.txt;
 #   3. test and demo media from package registries, into .cache/media;
-#   4. a git-ignored catkin workspace build/ws whose src/sk_tracking links to this
-#      repository, built with catkin_make against the venv's python. It lives under
-#      build/ because rosrun searches the package folder for executables and skips
-#      only build/: the workspace's own copies of the scripts stay out of its way.
+#   4. a git-ignored catkin workspace .ws whose src/sk_tracking links to this repository,
+#      built with catkin_make against the venv's python into build/ (build and devel
+#      spaces). Why there: the package folder is the repository, so its tools search it;
+#      roslib and rostest skip hidden folders (.ws, whose link would loop), and rosrun
+#      skips build/ (the workspace's copies of the scripts).
 #
 # Each step is skipped when its stamp is newer than its inputs, so a second run is quick.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 VENV="$ROOT/.venv"
-WS="$ROOT/build/ws"
+WS="$ROOT/.ws"
 STAMPS="$ROOT/.cache/stamps"
 MEDIA="$ROOT/.cache/media"
 mkdir -p "$STAMPS" "$MEDIA"
@@ -89,7 +90,8 @@ say "building the catkin workspace $WS"
   globbed=$(cd "$ROOT" && ls msg scripts test/*.test 2>/dev/null | sha1sum | cut -d' ' -f1)
   force=()
   [ "$(cat "$STAMPS/catkin-glob" 2>/dev/null)" = "$globbed" ] || force=(--force-cmake)
-  catkin_make "${force[@]}" -DPYTHON_EXECUTABLE="$VENV/bin/python" -DCATKIN_ENABLE_TESTING=ON \
+  catkin_make "${force[@]}" --build "$ROOT/build/catkin" \
+    -DCATKIN_DEVEL_PREFIX="$ROOT/build/devel" -DPYTHON_EXECUTABLE="$VENV/bin/python" -DCATKIN_ENABLE_TESTING=ON \
     > "$ROOT/.cache/catkin_make.log" 2>&1 || { tail -40 "$ROOT/.cache/catkin_make.log"; exit 1; }
   echo "$globbed" > "$STAMPS/catkin-glob"
 )
