@@ -661,3 +661,64 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
             json.dump(result.report(), f, indent=2)
             f.write('\n')
     return TrainingRun(result, bundle_path, confusion_png, report_json)
+
+
+TrainerConfig = collections.namedtuple('TrainerConfig', [
+    'csv', 'data_dir', 'out', 'parts', 'report_json', 'algorithms', 'features', 'test_size',
+    'random_state', 'split', 'cv_folds'])
+
+
+def trainer_config(lookup):
+    """The trainer node's parameters, validated.
+
+    Parameters: ``csv`` (required; relative paths are taken in ``data_dir``), ``data_dir``
+    (default ``~/.ros/sk_tracking``), ``out`` ('' for ``<data_dir>/models/<csv name>``),
+    ``parts`` ('' for the metadata's or the width's), ``report_json`` (''), ``algorithms``
+    ('lr,rc,rf,gb'), ``features`` ('normalised'), ``test_size`` (0.3), ``random_state``
+    (1234), ``split`` ('auto'), ``cv_folds`` (0).
+
+    Raises:
+        sk_tracking.params.ParameterError: naming the first bad parameter.
+    """
+    from sk_tracking.dataset import DEFAULT_DATA_DIR, expand_data_dir
+    from sk_tracking.layout import parse_parts
+    from sk_tracking.params import MISSING, ParameterError, parse_float
+
+    def get(name, default):
+        value = lookup(name)
+        return default if value is MISSING else value
+
+    data_dir = expand_data_dir(str(get('data_dir', DEFAULT_DATA_DIR)))
+    csv_path = str(get('csv', '')).strip()
+    if not csv_path:
+        raise ParameterError('parameter csv is required: the dataset CSV to train on')
+    csv_path = os.path.join(data_dir, os.path.expanduser(csv_path))
+    parts = get('parts', '')
+    try:
+        parts = parse_parts(parts) if parts not in ('', None, []) else None
+    except LayoutError as exc:
+        raise ParameterError('parameter parts: %s' % exc) from None
+    try:
+        algorithms = parse_algorithms(get('algorithms', ','.join(DEFAULT_ALGORITHMS)))
+    except TrainingError as exc:
+        raise ParameterError('parameter algorithms: %s' % exc) from None
+    features = get('features', 'normalised')
+    if features not in FEATURE_KINDS:
+        raise ParameterError('parameter features must be one of %s, got %r' % (', '.join(FEATURE_KINDS), features))
+    split = get('split', 'auto')
+    if split not in SPLIT_MODES:
+        raise ParameterError('parameter split must be one of %s, got %r' % (', '.join(SPLIT_MODES), split))
+    random_state = get('random_state', DEFAULT_RANDOM_STATE)
+    cv_folds = get('cv_folds', 0)
+    for name, value in (('random_state', random_state), ('cv_folds', cv_folds)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise ParameterError('parameter %s must be a whole number >= 0, got %r' % (name, value))
+    if cv_folds == 1:
+        raise ParameterError('parameter cv_folds must be 0 (none) or >= 2, got 1')
+    out = str(get('out', '')).strip()
+    report = str(get('report_json', '')).strip()
+    return TrainerConfig(
+        csv=csv_path, data_dir=data_dir, out=os.path.join(data_dir, out) if out else None, parts=parts,
+        report_json=os.path.join(data_dir, report) if report else None, algorithms=algorithms,
+        features=features, test_size=parse_float(get('test_size', DEFAULT_TEST_SIZE), 'test_size', 0.01, 0.99),
+        random_state=random_state, split=split, cv_folds=cv_folds)

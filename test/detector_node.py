@@ -170,6 +170,9 @@ class DetectorBadParamTest(unittest.TestCase):
     def run_detector(self, *params):
         proc = start_detector(*params)
         out, _ = proc.communicate(timeout=60)
+        # _name:=value parameters stay on the parameter server; the next run starts clean.
+        if rospy.has_param('/detector'):
+            rospy.delete_param('/detector')
         return proc.returncode, out
 
     def test_bad_parameters_end_the_node_with_code_2_naming_them(self):

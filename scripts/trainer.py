@@ -1,0 +1,43 @@
+#!/usr/bin/env python3
+"""The trainer node: trains the four pipelines on a dataset CSV, saves the best bundle, exits.
+
+A launch-file wrapper around ``python -m sk_tracking train`` (see
+``sk_tracking.training.trainer_config`` for the parameters). It logs the accuracy table
+and the chosen model, and ends with exit code 0; a bad parameter ends it with code 2,
+a dataset or training failure with code 1.
+"""
+
+import sys
+
+import rospy
+
+from sk_tracking.bundle import BundleError
+from sk_tracking.params import ParameterError
+from sk_tracking.ros.params import lookup
+from sk_tracking.training import DatasetError, TrainingError, train_to_bundle, trainer_config
+
+
+def main():
+    rospy.init_node('trainer')
+    try:
+        config = trainer_config(lookup)
+    except ParameterError as exc:
+        rospy.logfatal('%s: %s', rospy.get_name(), exc)
+        sys.exit(2)
+    rospy.loginfo('training on %s', config.csv)
+    try:
+        run = train_to_bundle(config.csv, config.data_dir, out=config.out, parts=config.parts,
+                              report_json=config.report_json, algorithms=config.algorithms,
+                              features=config.features, test_size=config.test_size,
+                              random_state=config.random_state, split=config.split,
+                              cv_folds=config.cv_folds, progress=False)
+    except (DatasetError, TrainingError, BundleError) as exc:
+        rospy.logfatal('%s: %s', rospy.get_name(), exc)
+        sys.exit(1)
+    rospy.loginfo('\n%s\n%s', run.result.table(), run.result.per_class_table())
+    rospy.loginfo('chosen %s; bundle %s; confusion matrix %s%s', run.result.chosen, run.bundle_path,
+                  run.confusion_png, '; report %s' % run.report_json if run.report_json else '')
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,59 @@
+"""The trainer's parameters, and the detector and train launch files."""
+
+import os
+import subprocess
+
+import pytest
+
+from sk_tracking.params import MISSING, ParameterError
+from sk_tracking.training import trainer_config
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def lookup(values):
+    return lambda name: values.get(name, MISSING)
+
+
+def test_trainer_config_defaults_are_the_reports(tmp_path):
+    config = trainer_config(lookup({'csv': 'demo.csv', 'data_dir': str(tmp_path)}))
+    assert config.csv == os.path.join(str(tmp_path), 'demo.csv')
+    assert config.algorithms == ('lr', 'rc', 'rf', 'gb')
+    assert (config.test_size, config.random_state, config.split, config.cv_folds) == (0.3, 1234, 'auto', 0)
+    assert config.out is None and config.report_json is None and config.features == 'normalised'
+
+
+@pytest.mark.parametrize('values, text', [
+    ({}, 'parameter csv is required'),
+    ({'csv': 'a.csv', 'algorithms': 'lr,svm'}, 'parameter algorithms'),
+    ({'csv': 'a.csv', 'features': 'polar'}, 'parameter features'),
+    ({'csv': 'a.csv', 'split': 'halves'}, 'parameter split'),
+    ({'csv': 'a.csv', 'test_size': 1.5}, 'parameter test_size'),
+    ({'csv': 'a.csv', 'cv_folds': 1}, 'parameter cv_folds'),
+    ({'csv': 'a.csv', 'random_state': -1}, 'parameter random_state'),
+    ({'csv': 'a.csv', 'parts': 'tail'}, 'parameter parts'),
+])
+def test_trainer_config_names_bad_parameters(values, text):
+    with pytest.raises(ParameterError, match=text):
+        trainer_config(lookup(values))
+
+
+def dump_params(launch, *args):
+    out = subprocess.run(['roslaunch', '--dump-params', os.path.join(ROOT, 'launch', launch)] + list(args),
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def test_detector_launch_passes_every_parameter():
+    text = dump_params('detector.launch', 'model:=arms', 'thresholds:={RIGHT: 0.6}', 'smoothing_frames:=3')
+    for line in ('/detector/model: arms', '/detector/smoothing_frames: 3', '/detector/threshold: 0.7',
+                 'RIGHT: 0.6', '/detector/actions:', '/detector/data_dir: ~/.ros/sk_tracking'):
+        assert line in text, text
+
+
+def test_train_launch_passes_every_parameter():
+    text = dump_params('train.launch', 'csv:=demo.csv', 'cv_folds:=3')
+    for line in ('/trainer/csv: demo.csv', '/trainer/cv_folds: 3', '/trainer/random_state: 1234',
+                 '/trainer/algorithms: lr,rc,rf,gb', '/trainer/test_size: 0.3'):
+        assert line in text, text

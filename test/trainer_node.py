@@ -1,0 +1,72 @@
+#!/usr/bin/env python3
+"""rostest node for the trainer: writes a dataset, runs ``trainer.py`` on it, checks that it
+exits 0 with a loadable bundle and report, and exits 2 naming a bad parameter."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import rospkg
+import rospy
+import rostest
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+sys.path.insert(0, HERE)
+import synthetic  # noqa: E402  (test helper beside this file)
+
+from sk_tracking.bundle import load  # noqa: E402
+
+
+def run_trainer(*params):
+    script = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts', 'trainer.py')
+    try:
+        proc = subprocess.run([sys.executable, script, '__name:=trainer'] + list(params), capture_output=True,
+                              text=True, timeout=120)
+    finally:
+        # _name:=value parameters stay on the parameter server; the next run starts clean.
+        if rospy.has_param('/trainer'):
+            rospy.delete_param('/trainer')
+    return proc.returncode, proc.stdout + proc.stderr
+
+
+class TrainerTest(unittest.TestCase):
+
+    def setUp(self):
+        self.data_dir = tempfile.mkdtemp(prefix='sk_tracking_trainer_')
+        synthetic.write_project(self.data_dir, n_sources=3)
+
+    def tearDown(self):
+        shutil.rmtree(self.data_dir, ignore_errors=True)
+
+    def test_trains_from_a_csv_saves_the_bundle_and_exits(self):
+        code, out = run_trainer('_csv:=demo.csv', '_data_dir:=' + self.data_dir, '_algorithms:=lr,rc',
+                                '_report_json:=report.json')
+        self.assertEqual(code, 0, out)
+        bundle = load('demo', self.data_dir)
+        with open(os.path.join(self.data_dir, 'report.json')) as f:
+            report = json.load(f)
+        self.assertEqual(bundle.metrics['algorithm'], report['chosen'])
+        self.assertEqual(bundle.metrics['split'], 'grouped')
+        self.assertIn('chosen %s' % report['chosen'], out)
+
+    def test_bad_parameter_ends_it_with_code_2(self):
+        code, out = run_trainer('_csv:=demo.csv', '_data_dir:=' + self.data_dir, '_algorithms:=svm')
+        self.assertEqual(code, 2, out)
+        self.assertIn('parameter algorithms', out)
+        code, out = run_trainer('_data_dir:=' + self.data_dir)
+        self.assertEqual(code, 2, out)
+        self.assertIn('parameter csv is required', out)
+
+    def test_missing_csv_ends_it_with_code_1(self):
+        code, out = run_trainer('_csv:=none.csv', '_data_dir:=' + self.data_dir)
+        self.assertEqual(code, 1, out)
+        self.assertIn('no such file', out)
+
+
+if __name__ == '__main__':
+    rospy.init_node('trainer_test')
+    rostest.rosrun('sk_tracking', 'detector_trainer', TrainerTest)
