@@ -48,6 +48,7 @@ def register(subparsers):
     p.add_argument('--required-parts', default='', help='frames missing one of these parts are skipped')
     p.add_argument('--topic', help='bag topic (default: the only sk_tracking/Holistic topic)')
     p.add_argument('--mirrored', action='store_true', help='the input is a mirrored selfie view')
+    p.add_argument('--roi', default='', help='videos and cameras: crop x,y,w,h in pixels before MediaPipe')
     p.add_argument('--max-frames', type=int, help='stop after this many frames or messages')
     p.add_argument('--json', action='store_true', help='print the summary as JSON')
     p.set_defaults(func=run)
@@ -215,7 +216,7 @@ def run(args):
                 raise CommandError('a video or camera needs --labels or --classes (or --interactive)')
             parts = parse_parts(args.parts) if args.parts else tuple(
                 p for p in SOLUTION_PARTS[args.solution] if p != 'face')
-            source = open_source(args.source, realtime=False)
+            source = open_source(args.source, realtime=False, roi=args.roi)
             live = bool(getattr(source, 'is_camera', False))
             with source, LandmarkDetector(args.solution, parts, mirrored=args.mirrored) as detector:
                 writer = dataset.DatasetWriter(csv_path, detector.layout, os.path.basename(str(args.source)),

@@ -1,0 +1,57 @@
+<launch>
+  <!-- The live loop: publisher (camera or video) -> detector (trained bundle) -> robot control.
+         roslaunch sk_tracking detect.launch model:=demo
+         roslaunch sk_tracking detect.launch model:=demo source:=/path/clip.mp4 robot:=$(rospack find sk_tracking)/config/robots/summit_xl_slow.yaml
+       Gestures map to actions through `actions` (config/actions.yaml: GO, BACK, LEFT, RIGHT,
+       STOP); robot control publishes Twist on cmd_vel and /summit_xl_control/cmd_vel (robot
+       config) and stops on timeout, when nobody is seen and on shutdown. -->
+  <arg name="source" default="" doc="camera index, /dev/videoN, video, folder or topic:NAME; '' uses webcam"/>
+  <arg name="webcam" default="0"/>
+  <arg name="roi" default="" doc="crop x,y,w,h before MediaPipe"/>
+  <arg name="solution" default="holistic"/>
+  <arg name="enable_right_hand" default="enable"/>
+  <arg name="enable_left_hand" default="enable"/>
+  <arg name="enable_pose" default="enable"/>
+  <arg name="realtime" default="true"/>
+  <arg name="loop" default="false"/>
+  <arg name="mirrored" default="false"/>
+  <arg name="display" default="false"/>
+  <arg name="model" doc="bundle name in data_dir/models, or a path"/>
+  <arg name="data_dir" default="~/.ros/sk_tracking"/>
+  <arg name="allow_outside_data_dir" default="false"/>
+  <arg name="actions" default="$(find sk_tracking)/config/actions.yaml" doc="class -> action map"/>
+  <arg name="threshold" default="0.7"/>
+  <arg name="smoothing_frames" default="2"/>
+  <arg name="robot" default="$(find sk_tracking)/config/robots/summit_xl.yaml" doc="robot control parameters"/>
+  <arg name="overlay" default="true" doc="draw CLASS/PROB on the annotated frames (gesture_image)"/>
+  <arg name="publisher_required" default="false" doc="end everything when the publisher ends"/>
+
+  <include file="$(find sk_tracking)/launch/mediapipe.launch">
+    <arg name="source" value="$(arg source)"/>
+    <arg name="webcam" value="$(arg webcam)"/>
+    <arg name="roi" value="$(arg roi)"/>
+    <arg name="solution" value="$(arg solution)"/>
+    <arg name="enable_right_hand" value="$(arg enable_right_hand)"/>
+    <arg name="enable_left_hand" value="$(arg enable_left_hand)"/>
+    <arg name="enable_pose" value="$(arg enable_pose)"/>
+    <arg name="realtime" value="$(arg realtime)"/>
+    <arg name="loop" value="$(arg loop)"/>
+    <arg name="mirrored" value="$(arg mirrored)"/>
+    <arg name="display" value="$(arg display)"/>
+    <arg name="required" value="$(arg publisher_required)"/>
+  </include>
+
+  <include file="$(find sk_tracking)/launch/detector.launch">
+    <arg name="model" value="$(arg model)"/>
+    <arg name="data_dir" value="$(arg data_dir)"/>
+    <arg name="allow_outside_data_dir" value="$(arg allow_outside_data_dir)"/>
+    <arg name="actions" value="$(arg actions)"/>
+    <arg name="threshold" value="$(arg threshold)"/>
+    <arg name="smoothing_frames" value="$(arg smoothing_frames)"/>
+    <arg name="image_topic" value="annotated_image" if="$(arg overlay)"/>
+  </include>
+
+  <include file="$(find sk_tracking)/launch/robot_control.launch">
+    <arg name="robot" value="$(arg robot)"/>
+  </include>
+</launch>

@@ -1,0 +1,188 @@
+"""What happened in a run of the main job: frames, gestures, and where the base went.
+
+:class:`RunLog` collects timestamped events from the demo monitor node (frames seen,
+gestures published, odometry poses) and turns them into a summary a newcomer can read,
+and a PNG of the base's path with the gestures along it. Plain Python and matplotlib
+(Agg): no ROS.
+"""
+
+import collections
+import json
+import math
+
+
+def unwrap_angles(angles_rad):
+    """Removes the 2*pi jumps of a yaw sequence so that a full turn reads as 2*pi."""
+    out = []
+    offset = 0.0
+    prev = None
+    for a in angles_rad:
+        if prev is not None:
+            d = a - prev
+            if d > math.pi:
+                offset -= 2 * math.pi
+            elif d < -math.pi:
+                offset += 2 * math.pi
+        out.append(a + offset)
+        prev = a
+    return out
+
+
+def yaw_from_quaternion(x, y, z, w):
+    """Yaw (rotation about z) in radians of a unit quaternion."""
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+class RunLog:
+    """Accumulates one run's events. Times are seconds on any common clock."""
+
+    def __init__(self):
+        self.frames = []          # (t, person_seen)
+        self.gestures = []        # (t, name, action, probability)
+        self.poses = []           # (t, x, y, yaw)
+
+    def add_frame(self, t, person_seen):
+        self.frames.append((float(t), bool(person_seen)))
+
+    def add_gesture(self, t, name, action, probability):
+        self.gestures.append((float(t), str(name), str(action), float(probability)))
+
+    def add_pose(self, t, x, y, yaw):
+        self.poses.append((float(t), float(x), float(y), float(yaw)))
+
+    def action_at(self, t):
+        """The action of the newest gesture at or before ``t`` ("" before the first)."""
+        action = ''
+        for tg, _, a, _ in self.gestures:
+            if tg > t:
+                break
+            action = a
+        return action
+
+    def summary(self):
+        """A dict of the run's figures (see the keys); safe to dump as JSON."""
+        frames = len(self.frames)
+        duration_s = (self.frames[-1][0] - self.frames[0][0]) if frames > 1 else 0.0
+        names = collections.Counter(n for _, n, _, _ in self.gestures if n)
+        # An action "episode" is a run of consecutive gestures with the same action.
+        episodes = collections.Counter()
+        last = None
+        for _, _, action, _ in self.gestures:
+            if action != last and action:
+                episodes[action] += 1
+            last = action
+        distance = 0.0
+        for (_, x0, y0, _), (_, x1, y1, _) in zip(self.poses, self.poses[1:]):
+            distance += math.hypot(x1 - x0, y1 - y0)
+        if self.poses:
+            (_, xs, ys, _), (_, xe, ye, _) = self.poses[0], self.poses[-1]
+            yaws = unwrap_angles([p[3] for p in self.poses])
+            heading_deg = math.degrees(yaws[-1] - yaws[0])
+        else:
+            xs = ys = xe = ye = 0.0
+            heading_deg = 0.0
+        return {
+            'frames': frames,
+            'frames_with_person': sum(1 for _, seen in self.frames if seen),
+            'duration_s': round(duration_s, 2),
+            'frames_per_s': round((frames - 1) / duration_s, 1) if duration_s > 0 else 0.0,
+            'gesture_messages': len(self.gestures),
+            'gestures_seen': dict(names),
+            'action_episodes': dict(episodes),
+            'distance_m': round(distance, 3),
+            'displacement_m': [round(xe - xs, 3), round(ye - ys, 3)],
+            'heading_change_deg': round(heading_deg, 1),
+        }
+
+    def summary_text(self, extra_lines=()):
+        """The summary as a few lines of plain text."""
+        s = self.summary()
+        gestures = ', '.join('%s x%d' % kv for kv in sorted(s['gestures_seen'].items())) or 'none'
+        episodes = ', '.join('%s %d time(s)' % kv for kv in sorted(s['action_episodes'].items())) or 'none'
+        lines = [
+            'frames: %d in %.1f s (%.1f frames/s), a person in %d of them'
+            % (s['frames'], s['duration_s'], s['frames_per_s'], s['frames_with_person']),
+            'gestures recognised (per frame): %s' % gestures,
+            'robot actions started: %s' % episodes,
+            'base moved %.2f m along its path, ended %.2f m ahead and %.2f m to the left of its start, '
+            'heading changed %+.0f deg (positive = counter-clockwise)'
+            % (s['distance_m'], s['displacement_m'][0], s['displacement_m'][1], s['heading_change_deg']),
+        ]
+        return '\n'.join(list(extra_lines) + lines)
+
+    def plot_path(self, path_png, title='Base path'):
+        """Writes the base's x-y path, coloured by the action in force, to ``path_png``."""
+        import matplotlib
+        from matplotlib.figure import Figure
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        del matplotlib
+        colours = {'GO': 'tab:green', 'BACK': 'tab:purple', 'LEFT': 'tab:blue', 'RIGHT': 'tab:orange',
+                   'STOP': 'tab:red', '': 'tab:gray'}
+        fig = Figure(figsize=(6.4, 7.2), dpi=100)
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot(2, 1, 1)
+        if self.poses:
+            segments = []
+            for (t0, x0, y0, _), (t1, x1, y1, _) in zip(self.poses, self.poses[1:]):
+                segments.append((self.action_at(t0), (x0, x1), (y0, y1)))
+            seen = set()
+            for action, xs, ys in segments:
+                label = (action or 'none') if action not in seen else None
+                seen.add(action)
+                ax.plot(xs, ys, '-', color=colours.get(action, 'black'), lw=3, label=label)
+            ax.plot(self.poses[0][1], self.poses[0][2], 'ko', ms=8, label='start')
+            ax.plot(self.poses[-1][1], self.poses[-1][2], 'k^', ms=9, label='end')
+            # Mark where each new action began.
+            last = None
+            for t, _, action, _ in self.gestures:
+                if action and action != last:
+                    pose = min(self.poses, key=lambda p: abs(p[0] - t))
+                    ax.annotate(action, (pose[1], pose[2]), textcoords='offset points', xytext=(4, 6),
+                                fontsize=8, color=colours.get(action, 'black'))
+                last = action
+            ax.legend(loc='best', fontsize=8)
+        ax.set_xlabel('x (m, odom)')
+        ax.set_ylabel('y (m, odom)')
+        ax.set_title(title)
+        ax.set_aspect('equal', adjustable='datalim')
+        ax.grid(True, alpha=0.3)
+        self._plot_timeline(fig.add_subplot(2, 1, 2), colours)
+        fig.tight_layout()
+        fig.savefig(path_png)
+
+    def _plot_timeline(self, ax, colours):
+        """Action in force over time (bands) and the base's forward speed (line)."""
+        t0 = min([p[0] for p in self.poses] + [g[0] for g in self.gestures] + [0.0 if not
+                 (self.poses or self.gestures) else float('inf')])
+        for (ta, _, action, _), nxt in zip(self.gestures, self.gestures[1:] + [None]):
+            tb = nxt[0] if nxt is not None else ta + 0.05
+            if action:
+                ax.axvspan(ta - t0, tb - t0, color=colours.get(action, 'black'), alpha=0.25, lw=0)
+        speeds = []
+        for (ta, xa, ya, _), (tb, xb, yb, _) in zip(self.poses, self.poses[1:]):
+            if tb > ta:
+                speeds.append(((ta + tb) / 2 - t0, math.hypot(xb - xa, yb - ya) / (tb - ta)))
+        if speeds:
+            ax.plot([s[0] for s in speeds], [s[1] for s in speeds], 'k-', lw=1, label='base speed')
+            ax.legend(loc='upper left', fontsize=8)
+            heading = ax.twinx()
+            yaws = unwrap_angles([p[3] for p in self.poses])
+            heading.plot([p[0] - t0 for p in self.poses], [math.degrees(y - yaws[0]) for y in yaws],
+                         '--', color='tab:blue', lw=1, label='heading change')
+            heading.set_ylabel('heading change (deg, CCW +)')
+            heading.legend(loc='upper right', fontsize=8)
+        ax.set_xlabel('time (s); bands: action in force (colours as above)')
+        ax.set_ylabel('speed (m/s)')
+        ax.grid(True, alpha=0.3)
+
+    def write(self, out_dir, extra_lines=()):
+        """Writes summary.json, summary.txt and path.png into ``out_dir``; returns the text."""
+        import os
+        os.makedirs(out_dir, exist_ok=True)
+        text = self.summary_text(extra_lines)
+        with open(os.path.join(out_dir, 'summary.json'), 'w') as f:
+            json.dump(self.summary(), f, indent=2, sort_keys=True)
+        with open(os.path.join(out_dir, 'summary.txt'), 'w') as f:
+            f.write(text + '\n')
+        self.plot_path(os.path.join(out_dir, 'path.png'))
+        return text

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The main job, end to end, on an embedded default input (no camera needed):
+#   1. record labelled landmark rows from the demo video (Sports2D's, fetched by set-up),
+#      jumping-jack spans labelled in config/demo_labels.csv (UP, OUT, DOWN);
+#   2. train the four classifiers, keep the best;
+#   3. run publisher -> detector -> robot control -> simulated Husky on the whole video;
+#   4. print what happened; pictures in results/demo/.
+# SOURCE=0 (a camera) records class by class instead (UP, OUT, DOWN; follow the log).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+# shellcheck disable=SC1091
+source env.sh
+export GLOG_minloglevel=2 TF_CPP_MIN_LOG_LEVEL=2 MPLBACKEND=Agg
+OUT="${SK_DEMO_DIR:-$(pwd)/results/demo}"
+DATA="$OUT/data"
+VIDEO="$(pwd)/.cache/media/sports2d_demo.mp4"
+SOURCE="${SOURCE:-$VIDEO}"
+ROI="${ROI-350,0,650,500}"
+rm -rf "$OUT"
+mkdir -p "$DATA"
+
+echo "== 1/3 record: landmarks of labelled frames -> $DATA/demo.csv"
+if [ "$SOURCE" = "$VIDEO" ]; then
+  python -m sk_tracking record --source "$SOURCE" --roi "$ROI" --solution pose \
+    --labels config/demo_labels.csv --project demo --data-dir "$DATA"
+else
+  ROI=""
+  python -m sk_tracking record --source "$SOURCE" --solution pose --classes UP,OUT,DOWN \
+    --samples-per-class 60 --countdown 3 --project demo --data-dir "$DATA"
+fi
+
+echo "== 2/3 train: four classifiers, the best kept"
+python -m sk_tracking train --csv "$DATA/demo.csv" --data-dir "$DATA" --no-progress \
+  --report-json "$OUT/train_report.json"
+
+echo "== 3/3 detect and drive the simulated base (runs as long as the video)"
+PORT="${ROS_PORT:-11311}"
+export ROS_MASTER_URI="http://localhost:$PORT"
+roslaunch -p "$PORT" --screen sk_tracking demo.launch source:="$SOURCE" roi:="$ROI" \
+  model:=demo data_dir:="$DATA" out_dir:="$OUT" 2>&1 \
+  | grep -vE 'b3Warning|inertial|^W0000|^I0000|XNNPACK|absl::InitializeLog' || true
+test -f "$OUT/summary.txt" || { echo "demo: no summary was written" >&2; exit 1; }
+echo "pictures: $OUT/path.png and $OUT/frames/"
