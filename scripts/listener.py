@@ -7,7 +7,9 @@ counted. The file is created (or checked, when it exists) with the first message
 layout; an existing file of another layout is refused, untouched, and the node ends
 with exit code 1. Rows are buffered and flushed every ``flush_period_s`` and on
 shutdown: SIGINT and SIGTERM both end the node after every received row is written.
-A bad parameter ends the node with exit code 2.
+When rows cannot be written (disk full), the file is cut back to its last whole row,
+the error is logged once and the node ends with exit code 1. A bad parameter ends the
+node with exit code 2.
 """
 
 import os
@@ -17,7 +19,7 @@ import threading
 
 import rospy
 
-from sk_tracking.dataset import DatasetError, DatasetWriter, logger_config, project_paths
+from sk_tracking.dataset import DatasetError, DatasetWriter, WriteFailedError, logger_config, project_paths
 from sk_tracking.layout import LayoutError
 from sk_tracking.msg import Holistic
 from sk_tracking.params import ParameterError
@@ -67,15 +69,31 @@ class ListenerNode:
                     return
                 rospy.loginfo('writing %s rows to %s from row %d', layout.describe(),
                               self.csv_path, self.writer.first_row)
-            if not self.writer.write(msg.Name, msg.H_Key, msg.present, layout):
+                if self.writer.repaired:
+                    rospy.logwarn('%s', self.writer.repaired)
+            try:
+                written = self.writer.write(msg.Name, msg.H_Key, msg.present, layout)
+            except WriteFailedError as exc:
+                self._stop_on_write_error(exc)
+                return
+            if not written:
                 rospy.loginfo_throttle(10.0, 'skipped frames so far: %s' % self._skipped_text())
             elif self.writer.rows_written % 500 == 0:
                 rospy.loginfo('%d rows written: %s', self.writer.rows_written, dict(self.writer.classes))
 
     def _on_timer(self, _event):
         with self.lock:
-            if self.writer is not None:
-                self.writer.flush_if_due()
+            if self.writer is not None and not self.failed:
+                try:
+                    self.writer.flush_if_due()
+                except WriteFailedError as exc:
+                    self._stop_on_write_error(exc)
+
+    def _stop_on_write_error(self, exc):
+        """Called with the lock held: one clear error, then the node ends (no retry loop)."""
+        self.failed = True
+        rospy.logfatal('%s: %s', rospy.get_name(), exc)
+        rospy.signal_shutdown('cannot write rows')
 
     def _skipped_text(self):
         return ', '.join('%s %d' % kv for kv in sorted(self.writer.skipped.items())) or 'none'
@@ -88,7 +106,12 @@ class ListenerNode:
             if self.writer is None:
                 rospy.loginfo('no labelled message received; nothing written')
                 return
-            self.writer.close()
+            try:
+                self.writer.close()
+            except WriteFailedError as exc:
+                self.failed = True
+                rospy.logfatal('%s: %s', rospy.get_name(), exc)
+                return
             rospy.loginfo('closed %s: %d rows this session %s; skipped: %s', self.csv_path,
                           self.writer.rows_written, dict(self.writer.classes), self._skipped_text())
 

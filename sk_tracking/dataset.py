@@ -21,6 +21,7 @@ This module is plain Python; it never imports rospy or mediapipe.
 import collections
 import csv
 import datetime
+import io
 import json
 import math
 import os
@@ -47,6 +48,10 @@ class DatasetError(ValueError):
 
 class HeaderMismatchError(DatasetError):
     """An existing project file has another layout than the rows to append."""
+
+
+class WriteFailedError(DatasetError):
+    """Rows could not be written (disk full, I/O error). The file keeps only whole rows."""
 
 
 def expand_data_dir(data_dir):
@@ -144,6 +149,32 @@ def _ends_with_newline(path):
         return f.read(1) == b'\n'
 
 
+def partial_last_line(csv_path, width=None):
+    """The torn last line of a CSV, as (1-based line number, byte offset where it starts), or None.
+
+    A recorder killed in the middle of a write can leave a last line without its newline
+    and with fewer fields than the header. A last line without newline that has every
+    field (an older file, an editor) is not torn.
+
+    Args:
+        csv_path: the CSV file.
+        width: fields per row; the header's when None.
+    """
+    if _ends_with_newline(csv_path):
+        return None
+    with open(csv_path, 'rb') as f:
+        data = f.read()
+    start = data.rfind(b'\n') + 1
+    if start == 0:
+        return None  # only a header line: nothing to drop
+    if width is None:
+        width = len(next(csv.reader(io.StringIO(data[:start].decode('utf-8', 'replace'))), []))
+    fields = next(csv.reader([data[start:].decode('utf-8', 'replace')]), [])
+    if len(fields) == width:
+        return None
+    return data.count(b'\n') + 1, start
+
+
 def read_metadata(json_path):
     """The metadata dict of ``json_path``, or None if the file does not exist.
 
@@ -165,12 +196,21 @@ def read_metadata(json_path):
 
 
 def write_metadata(json_path, meta):
-    """Writes ``meta`` atomically (temporary file, then rename), so a reader never sees half."""
+    """Writes ``meta`` atomically (temporary file, then rename), so a reader never sees half.
+
+    Raises:
+        OSError: when the file cannot be written (the temporary file is removed).
+    """
     tmp = json_path + '.tmp'
-    with open(tmp, 'w') as f:
-        json.dump(meta, f, indent=1)
-        f.write('\n')
-    os.replace(tmp, json_path)
+    try:
+        with open(tmp, 'w') as f:
+            json.dump(meta, f, indent=1)
+            f.write('\n')
+        os.replace(tmp, json_path)
+    except OSError:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
 
 
 class DatasetWriter:
@@ -178,9 +218,15 @@ class DatasetWriter:
 
     Opening checks an existing CSV: its header must be exactly this layout's, otherwise
     :class:`HeaderMismatchError` names both layouts and the file is left as it was. Rows
-    are buffered; :meth:`write` flushes when ``flush_period_s`` has passed since the last
-    flush, :meth:`flush` and :meth:`close` always do. The metadata is rewritten on every
-    flush. Not thread-safe: a caller with several threads holds one lock around it.
+    are buffered in memory; :meth:`write` flushes when ``flush_period_s`` has passed since
+    the last flush, :meth:`flush` and :meth:`close` always do. A flush writes whole rows in
+    one go, then the metadata, then syncs, so a process killed at any moment leaves the
+    CSV and its metadata in step (at most one torn last line, which readers drop). When a
+    flush fails (disk full), the CSV is cut back to its last whole flushed row, the
+    metadata rewritten for those rows, and :class:`WriteFailedError` raised; the writer
+    then refuses further rows. A torn last line found on opening is cut off
+    (``repaired`` says so). Not thread-safe: a caller with several threads holds one lock
+    around it.
 
     Args:
         csv_path: the project CSV (created with its header when absent; the folder too).
@@ -194,6 +240,7 @@ class DatasetWriter:
 
     Raises:
         HeaderMismatchError: the existing CSV has another header.
+        WriteFailedError: the header could not be written (disk full).
         DatasetError: unreadable metadata, metadata of other parts, a CSV shorter than its
             metadata says, or a required part not in ``layout``.
     """
@@ -217,10 +264,20 @@ class DatasetWriter:
         self.classes = collections.Counter()
         self.skipped = collections.Counter()
         self.closed = False
+        self.failed = None  # the WriteFailedError once a flush failed
+        self.lost_rows = 0
+        self.repaired = None  # what was cut from a torn file on opening
 
         meta = read_metadata(self.json_path)
         exists = os.path.exists(self.csv_path) and os.path.getsize(self.csv_path) > 0
         if exists:
+            torn = partial_last_line(self.csv_path, len(self.header))
+            if torn is not None:
+                line, offset = torn
+                with open(self.csv_path, 'r+b') as f:
+                    f.truncate(offset)
+                self.repaired = ('cut the partial last line %d of %s (a recording stopped in the middle '
+                                 'of a row)' % (line, self.csv_path))
             existing = _read_header(self.csv_path)
             if existing != self.header:
                 raise HeaderMismatchError(
@@ -236,14 +293,24 @@ class DatasetWriter:
 
         os.makedirs(os.path.dirname(self.csv_path), exist_ok=True)
         needs_newline = exists and not _ends_with_newline(self.csv_path)
-        self._file = open(self.csv_path, 'a', newline='', buffering=1 << 20)
-        self._csv = csv.writer(self._file, lineterminator='\n')
-        if needs_newline:  # a row cut short by a crash must not swallow the next one
-            self._file.write('\n')
+        # Unbuffered file, rows buffered here: a flush then writes whole rows or, when it
+        # fails, can be undone exactly (a library buffer would keep half a row to retry).
+        self._file = open(self.csv_path, 'ab', buffering=0)
+        self._committed_size = os.fstat(self._file.fileno()).st_size
+        self._committed_classes = collections.Counter()
+        self._buffer = io.StringIO()
+        self._csv = csv.writer(self._buffer, lineterminator='\n')
+        if needs_newline:  # a complete last row without its newline must not swallow the next one
+            self._buffer.write('\n')
         if not exists:
             self._csv.writerow(self.header)
         self._last_flush = self._clock()
-        self.flush()
+        try:
+            self.flush()
+        except WriteFailedError:
+            self._file.close()
+            self.closed = True
+            raise
 
     def _reconcile(self, meta, exists):
         """Metadata that accounts for every row already in the CSV."""
@@ -290,6 +357,8 @@ class DatasetWriter:
         """
         if self.closed:
             raise DatasetError('%s: write after close' % self.csv_path)
+        if self.failed is not None:
+            raise self.failed
         if not label:
             self.skipped[SKIP_UNLABELLED] += 1
             return False
@@ -318,17 +387,51 @@ class DatasetWriter:
 
     def flush_if_due(self):
         """Flushes when ``flush_period_s`` has passed since the last flush (for timers)."""
-        if not self.closed and self._clock() - self._last_flush >= self.flush_period_s:
+        if not self.closed and self.failed is None and self._clock() - self._last_flush >= self.flush_period_s:
             self.flush()
 
     def flush(self):
-        """Writes buffered rows to the file and rewrites the metadata."""
+        """Writes buffered rows to the file, rewrites the metadata, then syncs both.
+
+        Raises:
+            WriteFailedError: the rows could not be written; the file is cut back to the
+                rows of the previous flush and every later call raises it again.
+        """
         if self.closed:
             return
-        self._file.flush()
-        os.fsync(self._file.fileno())
-        write_metadata(self.json_path, self.metadata())
+        if self.failed is not None:
+            raise self.failed
+        data = self._buffer.getvalue().encode('utf-8')
+        fd = self._file.fileno()
+        try:
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view):]
+            write_metadata(self.json_path, self.metadata())
+            os.fsync(fd)
+        except OSError as exc:
+            self._undo_flush(exc)
+        self._committed_size += len(data)
+        self._committed_classes = collections.Counter(self.classes)
+        self._buffer.seek(0)
+        self._buffer.truncate()
         self._last_flush = self._clock()
+
+    def _undo_flush(self, exc):
+        """Cuts the CSV back to its last flushed row, records the loss and raises."""
+        lost = self.rows_written - sum(self._committed_classes.values())
+        self.lost_rows += lost
+        self.rows_written -= lost
+        self.classes = collections.Counter(self._committed_classes)
+        try:
+            os.ftruncate(self._file.fileno(), self._committed_size)
+            write_metadata(self.json_path, self.metadata())
+        except OSError:
+            pass  # the metadata then lags the CSV; the next writer accounts for the rows
+        self.failed = WriteFailedError(
+            '%s: cannot write rows (%s); the file keeps the %d rows written before, the last %d '
+            'rows are lost and recording stops' % (self.csv_path, exc.strerror or exc, self.rows_written, lost))
+        raise self.failed
 
     def metadata(self):
         """The metadata dict as it stands, this session's rows included."""
@@ -351,18 +454,79 @@ class DatasetWriter:
                 'skipped': dict(sorted(self.skipped.items()))}
 
     def close(self):
-        """Flushes and closes the file. Safe to call twice."""
+        """Flushes and closes the file. Safe to call twice.
+
+        Raises:
+            WriteFailedError: the last rows could not be written (the file is closed).
+        """
         if self.closed:
             return
-        self.flush()
-        self._file.close()
-        self.closed = True
+        try:
+            if self.failed is None:
+                self.flush()
+        finally:
+            self._file.close()
+            self.closed = True
 
     def __enter__(self):
         return self
 
     def __exit__(self, *exc):
         self.close()
+
+
+#: How :func:`validate` and the trainer name a torn last line.
+PARTIAL_LINE = 'partial last line (the recording stopped in the middle of a row); readers drop it'
+
+
+def _row_problems(reader, header, torn_line=None):
+    """Yields (line, row or None, problem message or None) for each data line of ``reader``.
+
+    ``row`` is None for lines that are not counted as rows (empty, torn).
+    """
+    width = len(header)
+    for row in reader:
+        line = reader.line_num
+        if line == torn_line:
+            yield line, None, PARTIAL_LINE
+            continue
+        if not row:
+            yield line, None, 'empty line'
+            continue
+        if len(row) != width:
+            yield line, row, ('row has %d values, the header has %d (%s)'
+                              % (len(row) - 1, width - 1, 'truncated' if len(row) < width else 'too long'))
+            continue
+        message = None if row[0] else 'empty class'
+        for column, value in zip(header[1:], row[1:]):
+            try:
+                ok = math.isfinite(float(value))
+            except ValueError:
+                ok = False
+            if not ok:
+                message = 'column %s is %r, not a finite number' % (column, value)
+                break
+        yield line, row, message
+
+
+def row_problems(csv_path):
+    """Every bad data line of a CSV whose header is already checked, and its torn last line.
+
+    Returns:
+        (problems, torn_line): a list of :class:`Problem` for lines that are not whole rows
+        of finite numbers with a class (the torn last line excluded), and the 1-based line
+        number of a torn last line (see :func:`partial_last_line`) or None.
+    """
+    torn = partial_last_line(csv_path)
+    torn_line = torn[0] if torn else None
+    problems = []
+    with open(csv_path, newline='') as f:
+        reader = csv.reader(f)
+        header = next(reader, [])
+        for line, _, message in _row_problems(reader, header, torn_line):
+            if message and line != torn_line:
+                problems.append(Problem(line, message))
+    return problems, torn_line
 
 
 Problem = collections.namedtuple('Problem', ['line', 'message'])
@@ -432,28 +596,13 @@ def validate(csv_path, max_problems=100):
         if problem:
             report(1, problem)
             return problems, 0
-        width = len(header)
-        for row in reader:
-            line = reader.line_num
-            if not row:
-                report(line, 'empty line')
-                continue
-            n_rows += 1
-            classes[row[0]] += 1
-            if len(row) != width:
-                report(line, 'row has %d values, the header has %d (%s)'
-                       % (len(row) - 1, width - 1, 'truncated' if len(row) < width else 'too long'))
-                continue
-            if not row[0]:
-                report(line, 'empty class')
-            for column, value in zip(header[1:], row[1:]):
-                try:
-                    ok = math.isfinite(float(value))
-                except ValueError:
-                    ok = False
-                if not ok:
-                    report(line, 'column %s is %r, not a finite number' % (column, value))
-                    break
+        torn = partial_last_line(csv_path, len(header))
+        for line, row, message in _row_problems(reader, header, torn[0] if torn else None):
+            if row:
+                n_rows += 1
+                classes[row[0]] += 1
+            if message:
+                report(line, message)
     if meta is not None:
         if dict(classes) != meta.get('classes'):
             report(0, 'metadata classes %s differ from the rows %s' % (meta.get('classes'), dict(sorted(classes.items()))))

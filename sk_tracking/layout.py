@@ -147,8 +147,9 @@ class Layout:
             present: optional per-part flags; when given, absent parts come back as None.
 
         Raises:
-            LayoutError: on a wrong length, non-finite values, or presence flags of the
-                wrong length.
+            LayoutError: on a wrong length, non-finite values, presence flags of the
+                wrong length, or a part flagged absent whose values are not all zero (the
+                sender mixed frames up: absent parts are zero-filled, never left over).
         """
         arr = self.check_values(h_key)
         if present is not None and len(present) != len(self.parts):
@@ -157,6 +158,8 @@ class Layout:
         out = {}
         for i, (part, size) in enumerate(zip(self.parts, self.sizes)):
             if present is not None and not present[i]:
+                if arr[self._slices[part]].any():
+                    raise LayoutError('part %s is flagged absent but has non-zero values' % part)
                 out[part] = None
             else:
                 out[part] = arr[self._slices[part]].reshape(size, VALUES_PER_LANDMARK)

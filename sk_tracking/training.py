@@ -16,9 +16,11 @@ import collections
 import json
 import os
 import time
+import warnings
 
 import numpy as np
 
+from sk_tracking import dataset as recorded
 from sk_tracking.layout import VALUES_PER_LANDMARK, Layout, LayoutError
 
 #: The original project's split.
@@ -35,6 +37,10 @@ DEFAULT_ALGORITHMS = ('lr', 'rc', 'rf', 'gb')
 
 class DatasetError(ValueError):
     """A CSV or its metadata cannot be used for training. The message says why."""
+
+
+class DatasetWarning(UserWarning):
+    """A dataset CSV was read with a repair (a torn last line dropped)."""
 
 
 class TrainingError(ValueError):
@@ -78,8 +84,10 @@ def load_dataset(csv_path, parts=None):
     import pandas as pd
     if not os.path.isfile(csv_path):
         raise DatasetError('%s: no such file' % csv_path)
+    if os.path.getsize(csv_path) == 0:
+        raise DatasetError('%s: the file is empty (no header, no rows)' % csv_path)
     try:
-        frame = pd.read_csv(csv_path)
+        frame = pd.read_csv(csv_path, nrows=0)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         raise DatasetError('%s: not a readable CSV (%s)' % (csv_path, exc)) from None
     if len(frame.columns) == 0 or frame.columns[0] != 'class':
@@ -109,7 +117,19 @@ def load_dataset(csv_path, parts=None):
         bad = next(i for i, (a, b) in enumerate(zip(frame.columns[1:], expected)) if a != b)
         raise DatasetError('%s: column %d is %r, expected %r'
                            % (csv_path, bad + 2, frame.columns[bad + 1], expected[bad]))
+    # Every row is checked before any is used: garbage is refused by line, never trained on.
+    problems, torn_line = recorded.row_problems(csv_path)
+    if problems:
+        shown = '; '.join('line %d: %s' % p for p in problems[:5])
+        more = ' (and %d more)' % (len(problems) - 5) if len(problems) > 5 else ''
+        raise DatasetError('%s: %d bad rows, refusing to train on them: %s%s (check with "dataset validate")'
+                           % (csv_path, len(problems), shown, more))
+    if torn_line is not None:
+        warnings.warn('%s: line %d: %s' % (csv_path, torn_line, recorded.PARTIAL_LINE), DatasetWarning,
+                      stacklevel=2)
     try:
+        frame = pd.read_csv(csv_path, keep_default_na=False, dtype={'class': str},
+                            nrows=None if torn_line is None else torn_line - 2)
         X = frame.iloc[:, 1:].to_numpy(dtype=np.float64)
     except ValueError as exc:
         raise DatasetError('%s: non-numeric landmark value (%s)' % (csv_path, exc)) from None
