@@ -1,0 +1,49 @@
+"""``train-motion --csv NAME.csv``: a motion classifier from a motion dataset, saved as a bundle.
+
+The trainer's machinery (``sk_tracking.training.train``: split by recording source,
+per-class scores, the best algorithm kept) with the ``motion`` feature step
+(``sk_tracking.motion.MotionFeatures``); the bundle records the window (``window_s``,
+``n_frames``) the live recogniser must use.
+"""
+
+import os
+
+from sk_tracking import dataset as dataset_files
+from sk_tracking import motion, training
+from sk_tracking.bundle import BundleError, models_dir
+
+
+def register(subparsers):
+    p = subparsers.add_parser(
+        'train-motion', help='train a motion classifier on a motion dataset (see augment)',
+        description='Fits the given algorithms on MotionFeatures of the windows, keeps the best by '
+                    'its test accuracy and saves it as DATA_DIR/models/NAME.skbundle.')
+    p.add_argument('--csv', required=True, help='motion dataset CSV written by augment')
+    p.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--out', default=None, help='bundle path (default: DATA_DIR/models/<csv name>.skbundle)')
+    p.add_argument('--algorithms', default='lr,rf', help='comma list (lr, rc, rf, gb, mlp; default: %(default)s)')
+    p.add_argument('--test-size', type=float, default=training.DEFAULT_TEST_SIZE, help='default: %(default)s')
+    p.add_argument('--random-state', type=int, default=training.DEFAULT_RANDOM_STATE, help='default: %(default)s')
+    p.add_argument('--split', choices=training.SPLIT_MODES, default='auto',
+                   help='auto: by recorded motion when every class has two, else stratified')
+    p.set_defaults(func=run)
+
+
+def run(args):
+    from sk_tracking.cli import CommandError
+    from sk_tracking import drone
+    drone.register_mlp()
+    out = args.out or os.path.join(models_dir(args.data_dir),
+                                   os.path.splitext(os.path.basename(args.csv))[0])
+    try:
+        result, path = motion.train_motion(args.csv, out, algorithms=args.algorithms, test_size=args.test_size,
+                                           random_state=args.random_state, split=args.split)
+    except (motion.MotionError, training.TrainingError, BundleError) as exc:
+        raise CommandError(str(exc)) from None
+    print(result.table())
+    print()
+    print('chosen: %s' % result.chosen)
+    print(result.per_class_table())
+    print()
+    print('bundle: %s' % path)
+    return 0
