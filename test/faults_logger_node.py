@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""rostest node: the CSV logger under SIGKILL and on a full disk.
+
+SIGKILL mid-recording: no handler runs, so only rows flushed before the kill survive; at
+most the last flush period (1 s) of rows may be lost, the kept rows are a gap-free prefix
+of what was sent, and the file still validates and loads for training.
+
+Disk full: the data directory is a 64 KiB tmpfs mounted here (root needed; skipped with
+the reason otherwise). The logger must end with exit code 1 and one clear error naming
+the device error, leaving only whole rows that agree with the metadata.
+"""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import rospy
+import rostest
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+sys.path.insert(0, HERE)
+from faults_replay_node import Node, go_frame, wait_until  # noqa: E402
+
+from sk_tracking import dataset  # noqa: E402
+from sk_tracking.msg import Holistic  # noqa: E402
+from sk_tracking.training import load_dataset  # noqa: E402
+
+RATE_HZ = 30.0
+FLUSH_S = 1.0
+SEQ_INDEX = 168  # H_Key index of the first pose x: carries the frame number in the rows
+SLACK_S = 0.3    # delivery and timer jitter on top of the flush period
+
+
+def numbered_frame(seq):
+    msg = go_frame(seq, 'GO')
+    msg.H_Key = list(msg.H_Key)
+    msg.H_Key[SEQ_INDEX] = 0.1 + seq * 1e-5
+    return msg
+
+
+def frame_number(row):
+    return int(round((float(row[1 + SEQ_INDEX]) - 0.1) / 1e-5))
+
+
+class LoggerFaultsTest(unittest.TestCase):
+
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix='sk_faults_logger_')
+        self.mounted = None
+        self.node = None
+        self.pub = rospy.Publisher('H_Topic', Holistic, queue_size=100)
+
+    def tearDown(self):
+        if self.node is not None:
+            self.node.kill()
+        self.pub.unregister()
+        if self.mounted:
+            subprocess.run(['umount', '-l', self.mounted], check=False)
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def start_listener(self, data_dir, flush_s=FLUSH_S):
+        self.node = Node('listener.py', 'listener', ['_data_dir:=' + data_dir, '_project:=take',
+                                                     '_flush_period_s:=%g' % flush_s], self.dir).start()
+        self.assertTrue(wait_until(lambda: self.pub.get_num_connections() > 0 or not self.node.alive(), 30.0))
+        self.assertTrue(self.node.alive(), self.node.output())
+        time.sleep(0.3)  # the connection is made; let it settle before the first frame
+
+    def test_sigkill_mid_recording_loses_at_most_the_last_second(self):
+        self.start_listener(self.dir)
+        sent = []
+        t_kill = None
+        t_start = time.monotonic()
+        while time.monotonic() - t_start < 5.0:
+            if t_kill is None and time.monotonic() - t_start > 3.4:
+                t_kill = time.monotonic()
+                self.node.kill(signal.SIGKILL)
+            if t_kill is None:
+                sent.append(time.monotonic())
+                self.pub.publish(numbered_frame(len(sent) - 1))
+            time.sleep(1.0 / RATE_HZ)
+        self.assertEqual(self.node.proc.returncode, -signal.SIGKILL)
+        csv_path, _ = dataset.project_paths(self.dir, 'take')
+        problems, n_rows = dataset.validate(csv_path)
+        self.assertTrue(all(p.message == dataset.PARTIAL_LINE for p in problems), problems)
+        import csv
+        with open(csv_path, newline='') as f:
+            rows = [r for r in csv.reader(f)][1:]
+        numbers = [frame_number(r) for r in rows if len(r) > SEQ_INDEX + 1]
+        self.assertEqual(numbers, list(range(len(numbers))), 'the kept rows must be a gap-free prefix')
+        self.assertGreater(len(numbers), 0, 'nothing was flushed in 3 s')
+        lost = sent[len(numbers):]
+        print('SIGKILL: %d frames sent, %d rows kept, %d lost (%.2f s)'
+              % (len(sent), len(numbers), len(lost), t_kill - lost[0] if lost else 0.0))
+        if lost:
+            self.assertLess(t_kill - lost[0], FLUSH_S + SLACK_S,
+                            '%d rows lost, sent from %.2f s before the kill' % (len(lost), t_kill - lost[0]))
+        data = load_dataset(csv_path)  # the trainer reads what is left
+        self.assertEqual(len(data.y), n_rows)
+
+    def test_disk_full_ends_the_logger_with_one_clear_error_and_whole_rows(self):
+        mount_point = os.path.join(self.dir, 'tiny')
+        os.makedirs(mount_point)
+        out = subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=64k', 'tmpfs', mount_point],
+                             capture_output=True, text=True)
+        if out.returncode != 0:
+            self.skipTest('cannot mount a tmpfs (%s): the disk-full case needs root' % out.stderr.strip())
+        self.mounted = mount_point
+        # A row is ~3 KB: flush every 0.25 s so that some flushes fit before the disk fills.
+        self.start_listener(mount_point, flush_s=0.25)
+        n = 0
+        t_start = time.monotonic()
+        while self.node.alive() and time.monotonic() - t_start < 30.0:
+            self.pub.publish(numbered_frame(n))
+            n += 1
+            time.sleep(1.0 / RATE_HZ)
+        self.assertFalse(self.node.alive(), 'the logger kept running on a full disk')
+        self.assertEqual(self.node.proc.returncode, 1, self.node.output()[-2000:])
+        output = self.node.output()
+        self.assertIn('No space left on device', output)
+        self.assertEqual(output.count('cannot write rows'), 1, output[-3000:])
+        csv_path, _ = dataset.project_paths(mount_point, 'take')
+        problems, n_rows = dataset.validate(csv_path)
+        self.assertEqual(problems, [], 'corrupt rows or metadata after disk full')
+        self.assertGreater(n_rows, 0)
+        print('disk full: %d frames sent, %d whole rows kept, exit after %.1f s'
+              % (n, n_rows, time.monotonic() - t_start))
+
+
+if __name__ == '__main__':
+    rospy.init_node('faults_logger')
+    rostest.rosrun('sk_tracking', 'faults_logger', LoggerFaultsTest)
