@@ -3,10 +3,11 @@
 #   make demo    the main job on an embedded default input (no camera needed)
 #   make test    every pytest test and every rostest
 #   make bench   benchmarks (not part of make test), results under results/
+#   make soak    10-minute soak at 30 frames/s: node memory flat, no backlog (results/soak.json)
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
 
-.PHONY: help setup demo test test-unit test-ros bench clean
+.PHONY: help setup demo test test-unit test-ros bench soak clean
 
 help:
 	@sed -n 's/^#   //p' Makefile
@@ -28,6 +29,9 @@ test-ros: setup
 
 bench: setup
 	@bash tools/bench.sh
+
+soak: setup
+	@source env.sh && python tools/soak.py
 
 clean:
 	rm -rf build .ws .cache/stamps results
