@@ -46,9 +46,9 @@ DEFAULT_START_FRAME = 100
 LATENCY_GOAL_MS = 15.0
 THROUGHPUT_GOAL = 0.9
 
-FULL = dict(frames=120, solutions=('holistic', 'hands', 'pose'), rounds=2, consumers=(0, 1, 2, 4), latency_fps=15.0, latency_s=20.0, overload_fps=60.0,
-            overload_s=20.0, warmup_s=4.0, logger_messages=5000, detector_rows=2000, detector_frames=300,
-            grid_rows=(1000, 5000, 20000), grid_cap_s=60.0)
+FULL = dict(frames=120, solutions=('holistic', 'hands', 'pose'), rounds=4, consumers=(0, 1, 2, 4), latency_fps=15.0, latency_s=20.0, overload_fps=60.0,
+            overload_s=20.0, warmup_s=4.0, logger_messages=20000, detector_rows=2000, detector_frames=300,
+            grid_rows=(1000, 5000, 20000), grid_cap_s=150.0)
 QUICK = dict(frames=14, solutions=('holistic',), rounds=1, consumers=(1,), latency_fps=10.0, latency_s=3.0, overload_fps=30.0,
              overload_s=2.0, warmup_s=3.0, logger_messages=50, detector_rows=60, detector_frames=5,
              grid_rows=(40,), grid_cap_s=60.0)

@@ -361,10 +361,15 @@ def latency_run(master, probe, video_path, n_frames, start_frame, fps, duration_
     except subprocess.TimeoutExpired:
         raise RuntimeError('feeder did not finish; see %s' % master.log_dir)
     time.sleep(0.5)
+    # Snapshot before stopping: a stopping publisher sends "nobody" stamped now, not a frame.
+    holistic, gestures, twists = probe.snapshot()
     master.stop_nodes()
     with open(sent_log) as f:
         sent = json.load(f)['sent']
-    holistic, gestures, twists = probe.snapshot()
+    # Only messages carrying a sent frame's stamp count (the idle "nobody" has its own).
+    stamps = {round(stamp, 6) for stamp, _ in sent}
+    holistic = [h for h in holistic if round(h[2], 6) in stamps]
+    gestures = [g for g in gestures if round(g[1], 6) in stamps]
     return sent, holistic, gestures, twists
 
 
