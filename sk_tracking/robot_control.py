@@ -191,26 +191,38 @@ class RobotControl:
     def apply_gesture(self, name, action, now=None):
         """Takes one Gesture message's ``name`` and ``action``; feeds the watchdog.
 
+        A gesture that changes the command is published at once rather than at the next
+        tick, so a stop (or a start) does not wait up to one period (measured by make
+        bench: change -> Twist p95 fell by about the 50 ms tick).
+
         Args:
             name: the recognised class, "" for nobody in view.
             action: the mapped action, "" for none.
         """
         with self._lock:
-            self.watchdog.feed(now)
-            if self._halted:
-                return
-            if name == '':
-                self._set_target_locked(ZERO, 'nobody in view')
-            elif action in MOTION_ACTIONS:
-                lin, ang = MOTION_ACTIONS[action]
-                self._set_target_locked(Velocity(lin * self.linear_speed_mps, ang * self.angular_speed_radps), action)
-            elif action == '':
-                self._set_target_locked(ZERO, 'no action for %s' % name)
-            elif action in KNOWN_ACTIONS:
-                self._set_target_locked(ZERO, action)
-            else:
-                self._warn('gesture %r has unknown action %r: stopping' % (name, action))
-                self._set_target_locked(ZERO, 'unknown action %s' % action)
+            before = self._target
+            self._apply_gesture_locked(name, action, now)
+            changed = self._target != before
+        if changed:
+            self.publish_once_in_cmd_vel(now)
+
+    def _apply_gesture_locked(self, name, action, now):
+        """apply_gesture's decision; the caller holds the lock."""
+        self.watchdog.feed(now)
+        if self._halted:
+            return
+        if name == '':
+            self._set_target_locked(ZERO, 'nobody in view')
+        elif action in MOTION_ACTIONS:
+            lin, ang = MOTION_ACTIONS[action]
+            self._set_target_locked(Velocity(lin * self.linear_speed_mps, ang * self.angular_speed_radps), action)
+        elif action == '':
+            self._set_target_locked(ZERO, 'no action for %s' % name)
+        elif action in KNOWN_ACTIONS:
+            self._set_target_locked(ZERO, action)
+        else:
+            self._warn('gesture %r has unknown action %r: stopping' % (name, action))
+            self._set_target_locked(ZERO, 'unknown action %s' % action)
 
     def command(self, linear_mps, angular_radps, now=None):
         """Sets an arbitrary velocity (for callers beyond the five actions); feeds the watchdog.

@@ -91,7 +91,18 @@ def test_motion_actions(action, expected):
 def test_publishes_steadily_while_action_holds():
     rc, clock, published, _ = make()
     run(rc, clock, 1.0, feed=lambda: rc.apply_gesture('GO', 'GO'))
-    assert len(published) == 20 and all(v == Velocity(0.1, 0.0) for v in published)
+    # One Twist at once when GO arrives, then one per tick.
+    assert len(published) == 21 and all(v == Velocity(0.1, 0.0) for v in published)
+
+
+def test_a_changed_command_is_published_at_once_not_at_the_next_tick():
+    rc, clock, published, _ = make()
+    rc.apply_gesture('GO', 'GO')
+    assert published == [Velocity(0.1, 0.0)]
+    rc.apply_gesture('GO', 'GO')  # the same command: waits for the tick
+    assert len(published) == 1
+    rc.apply_gesture('', '')      # nobody: the stop goes out immediately
+    assert published[-1] == ZERO and len(published) == 2
 
 
 def test_silent_before_first_motion():
@@ -183,10 +194,11 @@ def test_acceleration_is_limited():
 
 def test_acceleration_limit_uses_at_most_one_period_after_a_gap():
     rc, clock, _, _ = make(linear_speed_mps=0.4, max_linear_accel_mps2=1.0)
-    rc.apply_gesture('GO', 'GO')
+    rc.apply_gesture('GO', 'GO')  # published at once: one period's ramp
     clock.now += 5.0  # long gap between ticks, gesture still fresh
     rc.apply_gesture('GO', 'GO')
-    assert rc.publish_once_in_cmd_vel().linear_mps == pytest.approx(0.05)
+    # After the gap the ramp advances by one period (0.05 m/s more), not by 5 s.
+    assert rc.publish_once_in_cmd_vel().linear_mps == pytest.approx(0.10)
 
 
 def test_angular_acceleration_is_limited():

@@ -39,11 +39,14 @@ if [ $run_ros = 1 ]; then
     [ -e "$t" ] || continue
     name=$(basename "$t")
     echo "=== rostest $name"
-    if rostest --text sk_tracking "$name" > ".cache/test-results/${name%.test}.log" 2>&1; then
+    log=".cache/test-results/${name%.test}.log"
+    # No --text: with it rostest exits 0 even when a test fails. The log's own
+    # RESULT line is checked too.
+    if rostest sk_tracking "$name" > "$log" 2>&1 && grep -q 'RESULT: SUCCESS' "$log"; then
       echo "PASS rostest $name"; passed=$((passed + 1))
     else
       echo "FAIL rostest $name"; failed=$((failed + 1))
-      tail -60 ".cache/test-results/${name%.test}.log"
+      tail -60 "$log"
     fi
   done
 fi
