@@ -7,8 +7,13 @@ cd "$(dirname "$0")/.."
 # shellcheck disable=SC1091
 source env.sh
 export MPLBACKEND=Agg GLOG_minloglevel=2 TF_CPP_MIN_LOG_LEVEL=2
-mkdir -p results/bench
+out=results/bench
+args=("$@")
+for ((i = 0; i < ${#args[@]}; i++)); do
+  [ "${args[$i]}" = --out ] && out=${args[$((i + 1))]:-$out}
+done
+mkdir -p "$out"
 python tools/bench.py "$@" 2> >(grep -v -e '^W0000' -e '^INFO: Created TensorFlow' -e '^WARNING: All log messages' >&2)
 echo
-cat results/bench/summary.txt
-echo "tables: results/bench/summary.md; plots: results/bench/*.png"
+cat "$out/summary.txt"
+echo "tables: $out/summary.md; plots: $out/*.png"

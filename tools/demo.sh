@@ -38,6 +38,7 @@ PORT="${ROS_PORT:-11311}"
 export ROS_MASTER_URI="http://localhost:$PORT"
 roslaunch -p "$PORT" --screen sk_tracking demo.launch source:="$SOURCE" roi:="$ROI" \
   model:=demo data_dir:="$DATA" out_dir:="$OUT" 2>&1 \
-  | grep -vE 'b3Warning|inertial|^W0000|^I0000|XNNPACK|absl::InitializeLog' || true
+  | grep -vE 'b3Warning|inertial|^W0000|^I0000|XNNPACK|absl::InitializeLog|REQUIRED process \[demo_monitor|Initiating shutdown!|={20,}' || true
+# (The monitor is the launch's required node: its normal exit is what ends the run.)
 test -f "$OUT/summary.txt" || { echo "demo: no summary was written" >&2; exit 1; }
 echo "pictures: $OUT/path.png and $OUT/frames/"
