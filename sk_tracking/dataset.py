@@ -670,11 +670,9 @@ def logger_config(lookup):
         ParameterError: naming the first bad parameter.
     """
     from sk_tracking.layout import parse_parts
-    from sk_tracking.params import MISSING, ParameterError, parse_float
+    from sk_tracking.params import ParameterError, Params, parse_float
 
-    def get(name, default):
-        value = lookup(name)
-        return default if value is MISSING else value
+    get = Params(lookup).raw
 
     data_dir = get('data_dir', DEFAULT_DATA_DIR)
     if not isinstance(data_dir, str) or not data_dir.strip():

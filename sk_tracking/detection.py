@@ -277,17 +277,10 @@ def detector_config(lookup):
     """
     from sk_tracking.dataset import DEFAULT_DATA_DIR, expand_data_dir
     from sk_tracking.layout import LayoutError, parse_parts
-    from sk_tracking.params import MISSING, parse_enable
+    from sk_tracking.params import Params, parse_enable
 
-    def get(name, default):
-        value = lookup(name)
-        return default if value is MISSING else value
-
-    def text(name, default=''):
-        value = get(name, default)
-        if not isinstance(value, str):
-            raise ParameterError('parameter %s must be a string, got %r' % (name, value))
-        return value.strip()
+    params = Params(lookup)
+    get, text = params.raw, params.text
 
     model = text('model')
     if not model:

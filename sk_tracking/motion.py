@@ -643,17 +643,10 @@ def motion_config(lookup):
         sk_tracking.params.ParameterError: naming the first bad parameter.
     """
     from sk_tracking.dataset import DEFAULT_DATA_DIR, expand_data_dir
-    from sk_tracking.params import MISSING, ParameterError, parse_enable, parse_float
+    from sk_tracking.params import ParameterError, Params, parse_enable, parse_float
 
-    def get(name, default):
-        value = lookup(name)
-        return default if value is MISSING else value
-
-    def text(name, default=''):
-        value = get(name, default)
-        if not isinstance(value, str):
-            raise ParameterError('parameter %s must be a string, got %r' % (name, value))
-        return value.strip()
+    params = Params(lookup)
+    get, text = params.raw, params.text
 
     model = text('model')
     if not model:

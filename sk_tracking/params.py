@@ -58,6 +58,60 @@ def parse_float(value, name, minimum=None, maximum=None):
     return number
 
 
+class Params:
+    """Typed, validated reads of a node's parameters through a ``lookup`` callable.
+
+    Every read takes the parameter's default and raises :class:`ParameterError` naming
+    the parameter when the value does not fit. Config builders of every node use it, so
+    the checks and their messages are the same everywhere.
+
+    Args:
+        lookup: callable name -> value or :data:`MISSING`.
+    """
+
+    def __init__(self, lookup):
+        self._lookup = lookup
+
+    def raw(self, name, default):
+        """The value as given, or ``default`` when the parameter is not set."""
+        value = self._lookup(name)
+        return default if value is MISSING else value
+
+    def number(self, name, default, minimum=None, maximum=None):
+        """A float within the optional bounds."""
+        return parse_float(self.raw(name, default), name, minimum, maximum)
+
+    def positive(self, name, default, maximum=None):
+        """A float > 0 (and <= ``maximum``)."""
+        value = self.number(name, default, 0.0, maximum)
+        if value <= 0:
+            raise ParameterError('parameter %s must be > 0, got %g' % (name, value))
+        return value
+
+    def integer(self, name, default, minimum=None):
+        """A whole number (2 or 2.0, not 2.5 or true) >= ``minimum``."""
+        value = self.raw(name, default)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or value != int(value):
+            raise ParameterError('parameter %s must be a whole number, got %r' % (name, value))
+        if minimum is not None and value < minimum:
+            raise ParameterError('parameter %s must be a whole number >= %d, got %r' % (name, minimum, value))
+        return int(value)
+
+    def flag(self, name, default):
+        """An on/off value (see :func:`parse_enable`)."""
+        return parse_enable(self.raw(name, default), name)
+
+    def text(self, name, default='', choices=None):
+        """A string, stripped, optionally one of ``choices``."""
+        value = self.raw(name, default)
+        if not isinstance(value, str):
+            raise ParameterError('parameter %s must be a string, got %r' % (name, value))
+        value = value.strip()
+        if choices is not None and value not in choices:
+            raise ParameterError('parameter %s must be one of %s, got %r' % (name, ', '.join(choices), value))
+        return value
+
+
 PublisherConfig = collections.namedtuple('PublisherConfig', [
     'source', 'solution', 'parts', 'topic', 'image_topic', 'rate_hz', 'realtime', 'loop',
     'roi', 'display', 'mirrored', 'static_image_mode', 'min_detection_confidence',
@@ -78,9 +132,7 @@ def publisher_config(lookup):
     Raises:
         ParameterError: naming the first parameter with a bad value.
     """
-    def get(name, default):
-        value = lookup(name)
-        return default if value is MISSING else value
+    get = Params(lookup).raw
 
     solution = str(get('solution', 'holistic'))
     if solution not in SOLUTIONS:

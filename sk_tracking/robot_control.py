@@ -17,7 +17,7 @@ import threading
 import time
 
 from sk_tracking.actions import KNOWN_ACTIONS
-from sk_tracking.params import MISSING, ParameterError, parse_float
+from sk_tracking.params import ParameterError, Params, parse_float
 
 #: A base command: forward speed in m/s (negative backwards) and yaw rate in rad/s
 #: (positive counter-clockwise, REP 103).
@@ -312,9 +312,7 @@ def robot_control_config(lookup):
     Raises:
         ParameterError: naming the first bad parameter.
     """
-    def get(name, default):
-        value = lookup(name)
-        return default if value is MISSING else value
+    get = Params(lookup).raw
 
     topics = get('cmd_vel_topics', list(DEFAULT_CMD_VEL_TOPICS))
     if isinstance(topics, str):

@@ -702,11 +702,9 @@ def trainer_config(lookup):
     """
     from sk_tracking.dataset import DEFAULT_DATA_DIR, expand_data_dir
     from sk_tracking.layout import parse_parts
-    from sk_tracking.params import MISSING, ParameterError, parse_float
+    from sk_tracking.params import ParameterError, Params, parse_float
 
-    def get(name, default):
-        value = lookup(name)
-        return default if value is MISSING else value
+    get = Params(lookup).raw
 
     data_dir = expand_data_dir(str(get('data_dir', DEFAULT_DATA_DIR)))
     csv_path = str(get('csv', '')).strip()

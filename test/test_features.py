@@ -121,7 +121,9 @@ def test_absent_part_stays_all_zero():
 
 
 def test_make_features_knows_both_kinds_and_refuses_others():
-    assert set(FEATURES) == {'raw', 'normalised'}
+    # Other modules may register more kinds at run time (motion.register_motion adds
+    # 'motion'), so the built-in two must be there, not necessarily alone.
+    assert {'raw', 'normalised'} <= set(FEATURES)
     assert isinstance(make_features('raw', ('pose',)), RawFeatures)
     with pytest.raises(ValueError, match='unknown features'):
         make_features('polar', ('pose',))
@@ -129,4 +131,7 @@ def test_make_features_knows_both_kinds_and_refuses_others():
 
 def test_training_lists_the_same_feature_kinds():
     from sk_tracking.training import FEATURE_KINDS
-    assert sorted(FEATURE_KINDS) == sorted(FEATURES)
+    # The trainer's options are the built-in kinds (registered extensions such as
+    # 'motion' are used by their own commands).
+    assert set(FEATURE_KINDS) <= set(FEATURES)
+    assert set(FEATURE_KINDS) == {'raw', 'normalised'}

@@ -2,7 +2,7 @@
 
 import collections
 
-from sk_tracking.params import MISSING, ParameterError, parse_enable, parse_float
+from sk_tracking.params import ParameterError, Params, parse_enable, parse_float
 from sk_tracking.sim.world import DEFAULT_TIME_STEP_S
 
 SimulatorConfig = collections.namedtuple('SimulatorConfig', [
@@ -19,15 +19,9 @@ def simulator_config(lookup):
     Raises:
         ParameterError: naming the first bad parameter.
     """
-    def get(name, default):
-        value = lookup(name)
-        return default if value is MISSING else value
+    get = Params(lookup).raw
 
-    def positive(name, default, maximum=None):
-        value = parse_float(get(name, default), name, minimum=0.0, maximum=maximum)
-        if value <= 0:
-            raise ParameterError('parameter %s must be > 0, got %g' % (name, value))
-        return value
+    positive = Params(lookup).positive
 
     config = SimulatorConfig(
         rate_hz=positive('rate_hz', 50.0, maximum=1000.0),
