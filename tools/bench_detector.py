@@ -24,24 +24,11 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from sk_tracking.bundle import Bundle  # noqa: E402
 from sk_tracking.detection import Detector  # noqa: E402
 from sk_tracking.layout import DEFAULT_PARTS, Layout  # noqa: E402
-from sk_tracking.training import DEFAULT_ALGORITHMS, Dataset, augment, parse_param_settings, train  # noqa: E402
+from sk_tracking.bench.training_grid import synthetic_rows  # noqa: E402
+from sk_tracking.training import DEFAULT_ALGORITHMS, Dataset, parse_param_settings, train  # noqa: E402
 
 HOLISTIC_FRAME_S = 0.026  # DESIGN.md: Holistic(model_complexity=1) on 640x480, 2 cores
 BUDGET = 0.05             # the issue: at most 5% of that frame
-
-
-def synthetic_rows(layout, n_rows, n_classes, seed=0):
-    """n_rows augmented copies of one random template person per class."""
-    rng = np.random.default_rng(seed)
-    per_class = n_rows // n_classes
-    X, y = [], []
-    for c in range(n_classes):
-        template = np.zeros((layout.n_landmarks, 4))
-        template[:, :2] = rng.uniform(0.3, 0.7, (layout.n_landmarks, 2))
-        template[:, 3] = 0.9
-        X.append(augment(template.reshape(1, -1), layout, per_class, rng, jitter=0.02))
-        y += ['C%d' % c] * per_class
-    return np.vstack(X), np.array(y)
 
 
 def gesture_bytes(result, source):
