@@ -6,7 +6,6 @@ Poses from ``H_Topic`` go to their targets in ``config`` (YAML, degrees); after
 Also back to reset on shutdown.
 """
 
-import sys
 import threading
 
 import rospy
@@ -17,7 +16,7 @@ from sk_tracking.body_rules import ArmPoseRules, BodyRuleError
 from sk_tracking.msg import Holistic
 from sk_tracking.params import MISSING, ParameterError, parse_float
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import private_lookup
+from sk_tracking.ros.params import build_or_exit, private_lookup
 
 
 class ArmPosesNode:
@@ -80,11 +79,7 @@ class ArmPosesNode:
 
 def main():
     rospy.init_node('arm_poses')
-    try:
-        node = ArmPosesNode()
-    except (ParameterError, ArmConfigError, BodyRuleError) as exc:
-        rospy.logfatal(str(exc))
-        sys.exit(2)
+    node = build_or_exit(ArmPosesNode, (ParameterError, ArmConfigError, BodyRuleError))
     rospy.on_shutdown(node.stop)
     rospy.spin()
 

@@ -10,7 +10,6 @@ Malformed messages are logged (throttled) and dropped; a bad parameter ends the 
 with exit code 2.
 """
 
-import sys
 import threading
 
 import rospy
@@ -19,9 +18,8 @@ from sensor_msgs.msg import Image
 from sk_tracking.bundle import LayoutMismatchError, version_warnings
 from sk_tracking.detection import build_detector, detector_config, draw_overlay
 from sk_tracking.msg import Gesture, Holistic
-from sk_tracking.params import ParameterError
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import lookup
+from sk_tracking.ros.params import build_or_exit, lookup
 
 TOPIC = 'H_Topic'
 GESTURE_TOPIC = 'gesture'
@@ -93,12 +91,8 @@ class DetectorNode:
 
 def main():
     rospy.init_node('detector')
-    try:
-        config = detector_config(lookup)
-        detector = build_detector(config)
-    except ParameterError as exc:
-        rospy.logfatal('%s: %s', rospy.get_name(), exc)
-        sys.exit(2)
+    config = build_or_exit(lambda: detector_config(lookup))
+    detector = build_or_exit(lambda: build_detector(config))
     DetectorNode(config, detector)
     rospy.spin()
 

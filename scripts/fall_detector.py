@@ -7,7 +7,6 @@ clear beep (inactive alarm with the 1900 Hz pattern) and a zero Twist. The sway 
 stops when landmarks stop arriving for ``timeout_s`` and on shutdown.
 """
 
-import sys
 import threading
 
 import rospy
@@ -18,7 +17,7 @@ from sk_tracking.fall import CLEAR_BEEP, FALL_ALARM, FallDetector, Sway
 from sk_tracking.msg import Alarm, Holistic
 from sk_tracking.params import MISSING, ParameterError, parse_float
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import private_lookup
+from sk_tracking.ros.params import build_or_exit, private_lookup
 
 
 def param(name, default, minimum=None, maximum=None):
@@ -87,11 +86,7 @@ class FallDetectorNode:
 
 def main():
     rospy.init_node('fall_detector')
-    try:
-        node = FallDetectorNode()
-    except (ParameterError, BodyRuleError) as exc:
-        rospy.logfatal(str(exc))
-        sys.exit(2)
+    node = build_or_exit(FallDetectorNode, (ParameterError, BodyRuleError))
     rospy.on_shutdown(node.stop)
     rospy.spin()
 

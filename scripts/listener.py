@@ -22,9 +22,8 @@ import rospy
 from sk_tracking.dataset import DatasetError, DatasetWriter, WriteFailedError, logger_config, project_paths
 from sk_tracking.layout import LayoutError
 from sk_tracking.msg import Holistic
-from sk_tracking.params import ParameterError
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import lookup
+from sk_tracking.ros.params import build_or_exit, lookup
 
 TOPIC = 'H_Topic'
 
@@ -122,11 +121,7 @@ def main():
     rospy.init_node('listener', disable_signals=True)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda signum, _frame: rospy.signal_shutdown(signal.Signals(signum).name))
-    try:
-        config = logger_config(lookup)
-    except ParameterError as exc:
-        rospy.logfatal('%s: %s', rospy.get_name(), exc)
-        return 2
+    config = build_or_exit(lambda: logger_config(lookup))
     node = ListenerNode(config)
     rospy.spin()
     node.close()

@@ -17,9 +17,8 @@ import rospy
 from geometry_msgs.msg import Twist
 
 from sk_tracking.msg import Gesture
-from sk_tracking.params import ParameterError
 from sk_tracking.robot_control import RobotControl, robot_control_config
-from sk_tracking.ros.params import private_lookup
+from sk_tracking.ros.params import build_or_exit, private_lookup
 
 SHUTDOWN_FLUSH_S = 0.3  # rospy publishes asynchronously: let the last zero leave
 
@@ -92,11 +91,7 @@ class RobotControlNode:
 
 def main():
     rospy.init_node('robot_control')
-    try:
-        config = robot_control_config(private_lookup)
-    except ParameterError as exc:
-        rospy.logfatal('%s: %s', rospy.get_name(), exc)
-        return 2
+    config = build_or_exit(lambda: robot_control_config(private_lookup))
     RobotControlNode(config).spin()
     return 0
 

@@ -19,8 +19,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
-from sk_tracking.params import ParameterError
-from sk_tracking.ros.params import private_lookup
+from sk_tracking.ros.params import build_or_exit, private_lookup
 from sk_tracking.sim import Arm, ArmError, DiffDriveBase, SimWorld, TrajectoryError
 from sk_tracking.sim.config import simulator_config
 
@@ -101,11 +100,7 @@ class SimulatorNode:
 
 def main():
     rospy.init_node('simulator')
-    try:
-        config = simulator_config(private_lookup)
-    except ParameterError as exc:
-        rospy.logfatal('%s: %s', rospy.get_name(), exc)
-        return 2
+    config = build_or_exit(lambda: simulator_config(private_lookup))
     SimulatorNode(config).spin()
     return 0
 

@@ -12,18 +12,13 @@ import sys
 import rospy
 
 from sk_tracking.bundle import BundleError
-from sk_tracking.params import ParameterError
-from sk_tracking.ros.params import lookup
+from sk_tracking.ros.params import build_or_exit, lookup
 from sk_tracking.training import DatasetError, TrainingError, train_to_bundle, trainer_config
 
 
 def main():
     rospy.init_node('trainer')
-    try:
-        config = trainer_config(lookup)
-    except ParameterError as exc:
-        rospy.logfatal('%s: %s', rospy.get_name(), exc)
-        sys.exit(2)
+    config = build_or_exit(lambda: trainer_config(lookup))
     rospy.loginfo('training on %s', config.csv)
     try:
         run = train_to_bundle(config.csv, config.data_dir, out=config.out, parts=config.parts,

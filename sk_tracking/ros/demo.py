@@ -1,11 +1,9 @@
 """Start-up helpers shared by the hand-demo nodes: typed parameters, fatal exit on bad ones."""
 
-import sys
+from sk_tracking.params import Params
+from sk_tracking.ros.params import build_or_exit, lookup
 
-import rospy
-
-from sk_tracking.params import ParameterError, Params
-from sk_tracking.ros.params import lookup
+__all__ = ['NodeParams', 'build_or_exit']
 
 
 class NodeParams(Params):
@@ -13,16 +11,3 @@ class NodeParams(Params):
 
     def __init__(self, lookup_fn=lookup):
         super().__init__(lookup_fn)
-
-
-def build_or_exit(build, errors=(ParameterError,)):
-    """Calls ``build()``; on one of ``errors`` logs it as fatal and exits with status 2.
-
-    Library constructors raise their own ValueError subclasses whose messages use the
-    parameter names, so nodes list those here.
-    """
-    try:
-        return build()
-    except errors as exc:
-        rospy.logfatal('bad parameter: %s', exc)
-        sys.exit(2)
