@@ -145,3 +145,18 @@ def _parse_entry(origin, name, entry):
     if not 0.0 <= min_probability <= 1.0:  # also refuses NaN
         raise ActionMapError('%s: min_probability must be in [0, 1], got %g' % (where, min_probability))
     return action, float(min_probability)
+
+
+def action_map_parameter(path, name='actions'):
+    """The ActionMap a node's YAML-path parameter names; None for "" (no mapping).
+
+    Raises:
+        sk_tracking.params.ParameterError: naming the parameter, with the map's own error.
+    """
+    if not path:
+        return None
+    from sk_tracking.params import ParameterError
+    try:
+        return ActionMap.from_yaml(path)
+    except ActionMapError as exc:
+        raise ParameterError('parameter %s: %s' % (name, exc)) from None

@@ -314,19 +314,14 @@ def build_detector(config):
     Raises:
         ParameterError: naming ``model``, ``thresholds``, ``required_parts`` or ``actions``.
     """
-    from sk_tracking.actions import ActionMap, ActionMapError
+    from sk_tracking.actions import action_map_parameter
     from sk_tracking.bundle import BundleError, load
     try:
         bundle = load(config.model, config.data_dir, config.allow_outside_data_dir, config.model_sha256)
     except BundleError as exc:
         raise ParameterError('parameter model: %s' % exc) from None
     thresholds = parse_thresholds(config.thresholds, bundle.classes)
-    action_map = None
-    if config.actions:
-        try:
-            action_map = ActionMap.from_yaml(config.actions)
-        except ActionMapError as exc:
-            raise ParameterError('parameter actions: %s' % exc) from None
+    action_map = action_map_parameter(config.actions)
     try:
         return Detector(bundle, thresholds, config.threshold, config.smoothing_frames, action_map,
                         config.required_parts)

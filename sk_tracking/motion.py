@@ -679,7 +679,7 @@ def build_recogniser(config):
     Raises:
         ParameterError: naming ``model`` or ``actions``.
     """
-    from sk_tracking.actions import ActionMap, ActionMapError
+    from sk_tracking.actions import action_map_parameter
     from sk_tracking.bundle import BundleError
     from sk_tracking.params import ParameterError
     try:
@@ -687,12 +687,7 @@ def build_recogniser(config):
                                                         config.allow_outside_data_dir)
     except (BundleError, MotionError) as exc:
         raise ParameterError('parameter model: %s' % exc) from None
-    action_map = None
-    if config.actions:
-        try:
-            action_map = ActionMap.from_yaml(config.actions)
-        except ActionMapError as exc:
-            raise ParameterError('parameter actions: %s' % exc) from None
+    action_map = action_map_parameter(config.actions)
     window = MotionWindow(window_s, n_frames, config.max_gap_s)
     trigger = MotionTrigger(config.threshold, config.peak_frames, config.refractory_s, config.settle_s,
                             config.settle_speed_palms_per_s, config.peak_speed_palms_per_s)

@@ -4,7 +4,6 @@
 import math
 import os
 import sys
-import threading
 import unittest
 
 import rospy
@@ -19,24 +18,10 @@ from sk_tracking.layout import Layout  # noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
 from sk_tracking.perception import Detection  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
+from ros_helpers import Collector  # noqa: E402
 
 LAYOUT = Layout(('pose',))
 UP = Detection({'pose': figure(left_wrist=(500, 40), right_wrist=(140, 40))}, W, H, 0.0)
-
-
-class Collector:
-    def __init__(self, topic, cls):
-        self.lock, self.msgs = threading.Lock(), []
-        rospy.Subscriber(topic, cls, self._cb, queue_size=100)
-
-    def _cb(self, msg):
-        with self.lock:
-            self.msgs.append(msg)
-
-    def take(self):
-        with self.lock:
-            out, self.msgs = self.msgs, []
-        return out
 
 
 class ArmRccarTest(unittest.TestCase):

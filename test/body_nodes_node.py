@@ -4,7 +4,6 @@ from real photos (a standing person, and the same photo turned 90 degrees: lying
 
 import os
 import sys
-import threading
 import unittest
 
 import cv2
@@ -19,6 +18,7 @@ from sk_tracking.layout import Layout  # noqa: E402
 from sk_tracking.msg import Alarm, Gesture, Holistic  # noqa: E402
 from sk_tracking.perception import Detection, LandmarkDetector  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
+from ros_helpers import Collector  # noqa: E402
 
 LAYOUT = Layout(('pose',))
 
@@ -34,22 +34,6 @@ def detect(rotate=None):
         image = cv2.rotate(image, rotate)
     with LandmarkDetector('pose', ('pose',), static_image_mode=True) as d:
         return d.process(image)
-
-
-class Collector:
-    def __init__(self, topic, cls):
-        self.lock = threading.Lock()
-        self.msgs = []
-        rospy.Subscriber(topic, cls, self._cb, queue_size=100)
-
-    def _cb(self, msg):
-        with self.lock:
-            self.msgs.append(msg)
-
-    def take(self):
-        with self.lock:
-            out, self.msgs = self.msgs, []
-        return out
 
 
 class BodyNodesTest(unittest.TestCase):

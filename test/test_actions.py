@@ -134,3 +134,16 @@ def test_file_error_names_file_and_entry(tmp_path):
     path.write_text('mapping:\n  GO: {action: GO}\n  BACK: {action: REVERSE}\n')
     with pytest.raises(ActionMapError, match=r"map\.yaml: entry BACK: unknown action 'REVERSE'"):
         ActionMap.from_yaml(str(path))
+
+
+def test_action_map_parameter_names_the_parameter(tmp_path):
+    from sk_tracking.actions import action_map_parameter
+    from sk_tracking.params import ParameterError
+    assert action_map_parameter('') is None
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('mapping:\n  GO: {action: FLY}\n')
+    with pytest.raises(ParameterError, match=r'parameter actions: .*FLY'):
+        action_map_parameter(str(bad))
+    good = tmp_path / 'good.yaml'
+    good.write_text('mapping:\n  GO: {action: GO, min_probability: 0.5}\n')
+    assert action_map_parameter(str(good)).lookup('GO', 0.6) == 'GO'
