@@ -13,7 +13,6 @@ Every action any node understands is listed once, in :data:`KNOWN_ACTIONS`.
 
 import math
 
-import yaml
 
 #: Every action a gesture can map to. Mobile base: GO, BACK, LEFT, RIGHT, STOP. Drone:
 #: TAKEOFF, LAND, EMERGENCY, FLIP_L/R/F/B, UP, DOWN, FORWARD, BACKWARD. Body demos: SWAY.
@@ -78,14 +77,8 @@ class ActionMap:
             ActionMapError: the file cannot be read or parsed, or an entry is bad (see
                 :meth:`from_dict`).
         """
-        try:
-            with open(path, encoding='utf-8') as stream:
-                data = yaml.safe_load(stream)
-        except OSError as exc:
-            raise ActionMapError('%s: cannot read the action mapping: %s' % (path, exc.strerror)) from None
-        except yaml.YAMLError as exc:
-            raise ActionMapError('%s: not valid YAML: %s' % (path, exc)) from None
-        return cls.from_dict(data, origin=str(path))
+        from sk_tracking.config_files import load_yaml
+        return cls.from_dict(load_yaml(path, ActionMapError, 'the action mapping'), origin=str(path))
 
     @property
     def classes(self):

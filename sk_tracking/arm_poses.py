@@ -11,9 +11,9 @@ arm went back to reset, the person must leave the pose before it fires again.
 import collections
 import math
 
-import yaml
 
 from sk_tracking.body_rules import ARM_POSES, BodyRuleError, HeldGesture
+from sk_tracking.config_files import load_yaml
 
 
 class ArmConfigError(ValueError):
@@ -89,11 +89,7 @@ def load_arm_config(path):
     Raises:
         ArmConfigError: unreadable file or bad content (names the file).
     """
-    try:
-        with open(path) as f:
-            data = yaml.safe_load(f)
-    except (OSError, yaml.YAMLError) as exc:
-        raise ArmConfigError('cannot read %s: %s' % (path, exc)) from None
+    data = load_yaml(path, ArmConfigError, 'the arm poses')
     try:
         return parse_arm_config(data)
     except ArmConfigError as exc:

@@ -22,9 +22,9 @@ Nothing here imports rospy.
 import collections
 import math
 
-import yaml
 
 from sk_tracking.actions import ActionMap, ActionMapError
+from sk_tracking.config_files import load_yaml
 
 FLIP_DIRECTIONS = ('l', 'r', 'f', 'b')
 COMMAND_TYPES = ('empty', 'string', 'twist')
@@ -150,13 +150,7 @@ class DroneConfig:
     @classmethod
     def from_yaml(cls, path, **limits):
         """Reads and validates a file (see :meth:`from_dict`)."""
-        try:
-            with open(path, encoding='utf-8') as stream:
-                data = yaml.safe_load(stream)
-        except OSError as exc:
-            raise DroneConfigError('%s: cannot read: %s' % (path, exc.strerror)) from None
-        except yaml.YAMLError as exc:
-            raise DroneConfigError('%s: not valid YAML: %s' % (path, exc)) from None
+        data = load_yaml(path, DroneConfigError)
         if not isinstance(data, dict):
             raise DroneConfigError('%s: expected a mapping document' % path)
         return cls.from_dict(data, str(path), **limits)

@@ -147,3 +147,19 @@ def test_action_map_parameter_names_the_parameter(tmp_path):
     good = tmp_path / 'good.yaml'
     good.write_text('mapping:\n  GO: {action: GO, min_probability: 0.5}\n')
     assert action_map_parameter(str(good)).lookup('GO', 0.6) == 'GO'
+
+
+def test_config_files_name_the_file_when_unreadable_or_not_yaml(tmp_path):
+    from sk_tracking.config_files import load_yaml
+
+    class Oops(ValueError):
+        pass
+    with pytest.raises(Oops, match='missing.yaml: cannot read'):
+        load_yaml(str(tmp_path / 'missing.yaml'), Oops)
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('mapping: [unclosed\n')
+    with pytest.raises(Oops, match='bad.yaml: not valid YAML'):
+        load_yaml(str(bad), Oops)
+    good = tmp_path / 'good.yaml'
+    good.write_text('a: 1\n')
+    assert load_yaml(str(good), Oops) == {'a': 1}
