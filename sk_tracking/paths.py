@@ -1,0 +1,209 @@
+"""Where the package may write, and writing so that a file is either whole or absent.
+
+Every file the package writes (dataset CSV and metadata, model bundles, training
+reports, confusion-matrix PNGs, generated datasets) goes through
+:func:`writable_path` first: the path is resolved against the data directory,
+symlinks included, and refused when it lands outside it (unless the user explicitly
+allowed that), names an existing folder, has a file name the file system cannot
+hold, or sits under something that is not a folder. The checks run before any work,
+so a bad path costs nothing and leaves nothing.
+
+:func:`atomic_write` then writes a new file as a temporary file in the same folder,
+renamed into place only when complete: a crash, a full disk or an exception leaves
+either the old file or nothing, never half a file.
+
+This module is plain Python; it never imports rospy.
+"""
+
+import contextlib
+import os
+import tempfile
+
+#: Longest file name (one path component, in bytes) assumed when the file system
+#: cannot say; 255 is the limit of ext4, xfs, btrfs and tmpfs.
+DEFAULT_NAME_MAX = 255
+
+
+class PathError(ValueError):
+    """A path cannot be written. The message names the path and what it was for."""
+
+
+class OutsideDataDirError(PathError):
+    """A path resolves (after symlinks) outside the data directory."""
+
+
+def _name_max(folder):
+    """The longest file name ``folder``'s file system accepts, in bytes."""
+    try:
+        return os.pathconf(folder, 'PC_NAME_MAX')
+    except (OSError, ValueError):  # pathconf unsupported or folder missing
+        return DEFAULT_NAME_MAX
+
+
+def _existing_ancestor(path):
+    """The nearest ancestor of ``path`` (or ``path`` itself) that exists."""
+    current = path
+    while not os.path.lexists(current):
+        parent = os.path.dirname(current)
+        if parent == current:
+            break
+        current = parent
+    return current
+
+
+def check_data_dir(data_dir, what='data directory'):
+    """Returns the absolute, symlink-resolved data directory, checked to be usable.
+
+    The folder need not exist yet (writers create it), but whatever part of it
+    exists must be a folder.
+
+    Args:
+        data_dir: the data directory (``~`` and variables already expanded or not).
+        what: how the path is named in an error message.
+
+    Raises:
+        PathError: when the path, or an existing part of it, is not a folder.
+    """
+    text = os.path.expandvars(os.path.expanduser(str(data_dir)))
+    if not text.strip():
+        raise PathError('the %s is empty' % what)
+    if '\x00' in text:
+        raise PathError('the %s %r contains a NUL character' % (what, text))
+    root = os.path.realpath(text)
+    ancestor = _existing_ancestor(root)
+    if ancestor == root and not os.path.isdir(root):
+        raise PathError('the %s %s is not a folder' % (what, root))
+    if not os.path.isdir(ancestor):
+        raise PathError('the %s %s cannot be created: %s is not a folder' % (what, root, ancestor))
+    return root
+
+
+def writable_path(path, data_dir, allow_outside=False, what='file'):
+    """The resolved path to write ``path`` to, checked before anything is written.
+
+    Args:
+        path: absolute, or relative to ``data_dir``; ``~`` is expanded.
+        data_dir: the data directory every write stays under.
+        allow_outside: accept a path outside ``data_dir`` (an explicit user choice,
+            ``--allow-outside`` / ``allow_outside_data_dir``).
+        what: what the file is ("bundle", "report", "dataset"...), for the message.
+
+    Returns:
+        str: the absolute path with every symlink resolved, so a write follows no
+        link the check did not see.
+
+    Raises:
+        OutsideDataDirError: when the resolved path is outside ``data_dir`` and
+            ``allow_outside`` is false.
+        PathError: for an empty path, a NUL character, an existing folder at the path,
+            a file name longer than the file system allows, a parent that is not a
+            folder, or a parent folder that exists but cannot be written.
+    """
+    root = check_data_dir(data_dir)
+    text = str(path if path is not None else '')
+    if not text.strip():
+        raise PathError('no %s path given' % what)
+    if '\x00' in text:
+        raise PathError('%s path %r contains a NUL character' % (what, text))
+    joined = os.path.join(root, os.path.expanduser(text))
+    if joined.endswith(os.sep) or os.path.basename(joined) in ('', '.', '..'):
+        raise PathError('%s path %s names a folder, not a file' % (what, joined))
+    real = os.path.realpath(joined)
+    if not allow_outside and os.path.commonpath([real, root]) != root:
+        raise OutsideDataDirError(
+            '%s path %s resolves to %s, outside the data directory %s; writing there needs an '
+            'explicit --allow-outside (allow_outside_data_dir)' % (what, joined, real, root))
+    if os.path.isdir(real):
+        raise PathError('%s path %s is a folder, not a file' % (what, real))
+    name = os.path.basename(real)
+    limit = _name_max(_existing_ancestor(os.path.dirname(real)))
+    if len(os.fsencode(name)) > limit:
+        raise PathError('%s file name %s... is %d bytes long; the file system allows %d'
+                        % (what, name[:40], len(os.fsencode(name)), limit))
+    ancestor = _existing_ancestor(os.path.dirname(real))
+    if not os.path.isdir(ancestor):
+        raise PathError('%s path %s cannot be created: %s is not a folder' % (what, real, ancestor))
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise PathError('%s path %s cannot be written: no write permission in %s' % (what, real, ancestor))
+    if os.path.exists(real) and not os.access(real, os.W_OK):
+        raise PathError('%s path %s cannot be written: the file is read-only' % (what, real))
+    return real
+
+
+def make_parent(path):
+    """Creates the folder ``path`` goes in (and its parents) if missing.
+
+    Raises:
+        PathError: when the folder cannot be created (the message says why).
+    """
+    folder = os.path.dirname(path)
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as exc:
+        raise PathError('cannot create folder %s: %s' % (folder, exc.strerror or exc)) from exc
+
+
+@contextlib.contextmanager
+def atomic_write(path, mode='w', encoding='utf-8', newline=None):
+    """Opens a temporary file beside ``path`` and renames it onto ``path`` when the block ends.
+
+    If the block raises (or the rename fails) the temporary file is removed and an
+    existing file at ``path`` is left as it was. ``path`` should come from
+    :func:`writable_path`. The folder is created if missing.
+
+    Args:
+        path: the final file path.
+        mode: ``'w'`` (text) or ``'wb'`` (bytes).
+        encoding: text encoding (ignored for ``'wb'``).
+        newline: passed to :func:`open` for text mode (``''`` for the csv module).
+
+    Yields:
+        the open temporary file.
+
+    Raises:
+        PathError: when the file cannot be created or completed (disk full, I/O error);
+            nothing is left behind.
+    """
+    if mode not in ('w', 'wb'):
+        raise ValueError('atomic_write mode must be "w" or "wb", got %r' % (mode,))
+    make_parent(path)
+    folder, name = os.path.split(path)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix='.%s.' % name[:100], suffix='.tmp', dir=folder)
+    except OSError as exc:
+        raise PathError('cannot write %s: %s' % (path, exc.strerror or exc)) from exc
+    try:
+        kwargs = {} if 'b' in mode else {'encoding': encoding, 'newline': newline}
+        with os.fdopen(fd, mode, **kwargs) as handle:
+            yield handle
+            handle.flush()
+            os.fsync(handle.fileno())
+        # mkstemp makes the file 0600; a finished file gets the usual umask-based mode.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except OSError as exc:
+        _remove_quietly(tmp)
+        raise PathError('cannot write %s: %s' % (path, exc.strerror or exc)) from exc
+    except BaseException:
+        _remove_quietly(tmp)
+        raise
+
+
+def atomic_write_bytes(path, data):
+    """Writes ``data`` (bytes) to ``path`` whole or not at all (see :func:`atomic_write`)."""
+    with atomic_write(path, 'wb') as handle:
+        handle.write(data)
+
+
+def atomic_write_text(path, text):
+    """Writes ``text`` (UTF-8) to ``path`` whole or not at all (see :func:`atomic_write`)."""
+    with atomic_write(path, 'w') as handle:
+        handle.write(text)
+
+
+def _remove_quietly(path):
+    """Removes ``path``; a file that is already gone (or cannot go) is no further error."""
+    with contextlib.suppress(OSError):
+        os.unlink(path)
