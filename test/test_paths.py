@@ -77,8 +77,9 @@ def test_parent_that_is_a_file_is_refused(tmp_path):
 
 def test_data_dir_that_is_a_file_is_refused(tmp_path):
     (tmp_path / 'afile').write_text('')
-    with pytest.raises(PathError, match='data directory .*afile is not a folder$'):
+    with pytest.raises(PathError, match='data directory .*afile is not a folder$') as error:
         paths.writable_path('x.csv', tmp_path / 'afile')
+    assert 'cannot be created' not in str(error.value)
     with pytest.raises(PathError, match='cannot be created'):
         paths.check_data_dir(tmp_path / 'afile' / 'sub')
 
