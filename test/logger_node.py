@@ -14,6 +14,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 import unittest
 import xmlrpc.client
@@ -22,12 +23,18 @@ import rosgraph
 import rospkg
 import rospy
 import rostest
+from rosgraph_msgs.msg import Log
 
-from sk_tracking.layout import Layout
-from sk_tracking.msg import Holistic
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ros_helpers import wait_for, wait_for_connections  # noqa: E402
+from sk_tracking.layout import Layout  # noqa: E402
+from sk_tracking.msg import Holistic  # noqa: E402
 
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
 CLASSES = ('GO', 'STOP', 'LEFT')
+#: The listener logs "N rows written" every this many rows: the signal tests wait for that
+#: line to know every row was received before they stop the node.
+LOG_EVERY_ROWS = 500
 
 
 def message(index, name, present=(True, True, True), n_values=None):
@@ -70,6 +77,44 @@ def read_rows(path):
     return rows[0], rows[1:]
 
 
+def flushed_state(csv_path, json_path):
+    """(data rows in the CSV, rows the metadata accounts for); (0, 0) before the first flush.
+
+    A flush writes the CSV rows first and the metadata (atomically) after, so once the
+    metadata counts every row, every row is in the CSV too.
+    """
+    try:
+        with open(csv_path, newline='') as f:
+            n_csv = max(sum(1 for _ in csv.reader(f)) - 1, 0)
+        with open(json_path) as f:
+            n_meta = json.load(f)['sources'][0]['n_rows']
+    except (OSError, ValueError, KeyError, IndexError):
+        return 0, 0
+    return n_csv, n_meta
+
+
+class ListenerLog:
+    """The listener's own log lines, from /rosout.
+
+    rospy latches /rosout, so the first line arrives as soon as the connection is made:
+    once one line is in, every later one will be.
+    """
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.lines = []
+        self.sub = rospy.Subscriber('/rosout', Log, self._on_log, queue_size=1000)
+
+    def _on_log(self, msg):
+        if msg.name.rstrip('/').endswith('listener'):
+            with self.lock:
+                self.lines.append(msg.msg)
+
+    def snapshot(self):
+        with self.lock:
+            return list(self.lines)
+
+
 class LoggerTest(unittest.TestCase):
 
     @classmethod
@@ -80,7 +125,9 @@ class LoggerTest(unittest.TestCase):
         cls.data_dir = rospy.get_param('~data_dir')
         cls.project = rospy.get_param('~project', 'test')
         cls.csv_path = os.path.join(cls.data_dir, cls.project + '.csv')
+        cls.json_path = os.path.join(cls.data_dir, cls.project + '.json')
         cls.pub = rospy.Publisher('H_Topic', Holistic, queue_size=4 * cls.n_rows + 100)
+        cls.log = ListenerLog()
 
     @classmethod
     def tearDownClass(cls):
@@ -93,10 +140,7 @@ class LoggerTest(unittest.TestCase):
         shutil.rmtree(cls.data_dir, ignore_errors=True)
 
     def wait_for_listener(self):
-        deadline = time.monotonic() + 20.0
-        while self.pub.get_num_connections() == 0 and time.monotonic() < deadline:
-            time.sleep(0.05)
-        self.assertGreater(self.pub.get_num_connections(), 0, 'the listener never subscribed')
+        wait_for_connections(self.pub)
 
     def publish_burst(self):
         """n_rows labelled rows among unlabelled, part-missing and malformed messages."""
@@ -131,20 +175,30 @@ class LoggerTest(unittest.TestCase):
     def run_signal(self):
         """Every received row is in the file after SIGINT or SIGTERM (flush_period_s is long)."""
         sig = getattr(signal, rospy.get_param('~signal'))
+        self.assertEqual(self.n_rows % LOG_EVERY_ROWS, 0, 'n_rows must be a multiple of %d' % LOG_EVERY_ROWS)
         self.wait_for_listener()
+        wait_for(self.log.snapshot, what="the listener's latched /rosout line (connected)")
         pid = listener_pid()
         expected = self.publish_burst()
-        time.sleep(3.0)  # the messages are received; with a 60 s flush period rows sit in the buffer
+        # Every row received (its log line says so); with a 60 s flush period they sit in
+        # the buffer, so only the shutdown flush can write them.
+        wait_for(self.log.snapshot, lambda lines: any(line.startswith('%d rows written' % self.n_rows)
+                                                      for line in lines),
+                 what='the listener to log "%d rows written"' % self.n_rows)
+        self.assertEqual(flushed_state(self.csv_path, self.json_path)[1], 0, 'rows flushed before the signal')
         os.kill(pid, sig)
         self.assertTrue(wait_exit(pid), 'the listener did not exit after %s' % sig.name)
         self.check_rows(expected)
 
     def run_flush(self):
-        """With the default period, rows reach the file within about a second, node running."""
+        """With a 1 s flush period, every row reaches the file while the node keeps running."""
         self.wait_for_listener()
         pid = listener_pid()
         expected = self.publish_burst()
-        time.sleep(2.0)
+        # No new message arrives after the burst: only the periodic flush can write the tail.
+        wait_for(lambda: flushed_state(self.csv_path, self.json_path),
+                 lambda got: got == (len(expected), len(expected)),
+                 what='%d rows in the CSV and its metadata (csv rows, metadata rows)' % len(expected))
         self.assertTrue(is_running(pid))
         self.check_rows(expected)
 

@@ -1,8 +1,66 @@
-"""Helpers shared by the rostest nodes (imported from test/, which rostest puts on sys.path)."""
+"""Helpers shared by the rostest nodes (imported from test/, which rostest puts on sys.path).
+
+Tests wait for a state, never for the machine's speed: instead of sleeping a fixed time and
+then counting messages, rows or frames, they poll with :func:`wait_for` until the expected
+state holds, with a deadline generous enough for a slow, busy machine (``DEADLINE_S``).
+A correct program reaches the state sooner on a fast machine; only a wrong one waits out
+the deadline, and the failure then says what was awaited and what was last seen.
+"""
 
 import threading
+import time
 
 import rospy
+
+#: Default deadline of a wait: long enough for a 2-core machine running the suite beside
+#: two busy processes; a passing test never waits it out.
+DEADLINE_S = 30.0
+
+
+def _short(value, limit=300):
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit] + '... (%d chars)' % len(text)
+
+
+def wait_for(observe, until=bool, timeout_s=DEADLINE_S, what='the expected state', period_s=0.05):
+    """Polls ``observe()`` until ``until(state)`` holds, and returns that state.
+
+    Args:
+        observe: callable returning the current state (a count, a list, a file's rows...).
+        until: predicate on the state; the default accepts any truthy state.
+        timeout_s: wall-clock deadline in seconds (wall clock, so a stalled ``/clock``
+            cannot stretch it).
+        what: what is awaited, for the failure message ("1000 rows in test.csv").
+        period_s: polling period in seconds.
+
+    Returns:
+        The first observed state for which ``until`` is true.
+
+    Raises:
+        AssertionError: the deadline passed or ROS shut down first; the message names
+            ``what`` and the last state observed.
+    """
+    deadline = time.monotonic() + timeout_s
+    while True:
+        state = observe()
+        if until(state):
+            return state
+        if time.monotonic() >= deadline:
+            raise AssertionError('timed out after %.0f s waiting for %s; last saw %s'
+                                 % (timeout_s, what, _short(state)))
+        if rospy.is_shutdown():
+            raise AssertionError('ROS shut down while waiting for %s; last saw %s' % (what, _short(state)))
+        time.sleep(period_s)
+
+
+def wait_for_connections(endpoint, n=1, timeout_s=DEADLINE_S):
+    """Waits until a rospy Publisher (Subscriber) has ``n`` subscribers (publishers) connected.
+
+    Raises:
+        AssertionError: naming the topic and the connections last counted.
+    """
+    wait_for(endpoint.get_num_connections, lambda got: got >= n, timeout_s,
+             '%d connection(s) on %s' % (n, endpoint.resolved_name))
 
 
 class Collector:
@@ -11,6 +69,7 @@ class Collector:
     def __init__(self, topic, cls):
         self.lock = threading.Lock()
         self.msgs = []
+        self.topic = topic
         rospy.Subscriber(topic, cls, self._cb, queue_size=100)
 
     def _cb(self, msg):
@@ -22,3 +81,16 @@ class Collector:
         with self.lock:
             out, self.msgs = self.msgs, []
         return out
+
+    def messages(self):
+        """A copy of the messages received since the last take(), which stay kept."""
+        with self.lock:
+            return list(self.msgs)
+
+    def wait_for(self, until, what, timeout_s=DEADLINE_S):
+        """Waits until ``until(messages since the last take())`` holds; returns those messages.
+
+        Raises:
+            AssertionError: naming ``what``, the topic and the messages last seen.
+        """
+        return wait_for(self.messages, until, timeout_s, '%s on %s' % (what, self.topic))
