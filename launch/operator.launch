@@ -1,0 +1,56 @@
+<launch>
+  <!-- The operator publisher: every person in view is tracked, only the one who claimed
+       control (claim gesture held for claim_duration_s) reaches H_Topic. Nobody in
+       control: H_Topic carries "nobody" and the robot stays stopped.
+
+       Modes:
+         camera:       roslaunch sk_tracking operator.launch webcam:=0
+         video file:   roslaunch sk_tracking operator.launch source:=/path/clip.mp4 loop:=true
+         image topic:  roslaunch sk_tracking operator.launch source:=topic:/camera/image_raw
+       Feed the detector and robot control as with mediapipe.launch (they read H_Topic).
+  -->
+  <arg name="webcam" default="0" doc="camera index or /dev/videoN, used when source is empty"/>
+  <arg name="source" default="" doc="camera index, /dev/videoN, video file, image or folder, or topic:NAME"/>
+  <arg name="loop" default="false" doc="video files and folders: start again at the end"/>
+  <arg name="realtime" default="true" doc="video files: pace at the video's frame rate"/>
+  <arg name="solution" default="holistic" doc="holistic or pose (the gestures need pose landmarks)"/>
+  <arg name="topic" default="H_Topic" doc="the operator's landmarks (Holistic, operator_id set)"/>
+  <arg name="image_topic" default="annotated_image" doc="frame with every tracked person and the operator drawn"/>
+  <arg name="rate_hz" default="0" doc="upper bound on frames per second, 0 for none"/>
+  <arg name="mirrored" default="false" doc="true when the input is a mirrored selfie image"/>
+  <arg name="claim_gesture" default="both_hands_up"
+       doc="gesture that claims control: both_hands_up, one_hand_up, left_hand_up, right_hand_up"/>
+  <arg name="release_gesture" default="one_hand_up" doc="gesture that releases control (none: only leaving does)"/>
+  <arg name="claim_duration_s" default="1.0" doc="seconds the claim gesture must be held"/>
+  <arg name="release_duration_s" default="1.0" doc="seconds the release gesture must be held"/>
+  <arg name="lost_timeout_s" default="2.0" doc="the operator out of view this long loses control"/>
+  <arg name="max_people" default="3" doc="people tracked at most (the nearest first)"/>
+  <arg name="min_face_confidence" default="0.5" doc="lowest face detector score that counts as a person"/>
+  <arg name="people_topic" default="humans/bodies/tracked" doc="TrackedPeople: every tracked person"/>
+  <arg name="operator_topic" default="operator" doc="std_msgs/String, latched: operator's id, empty for nobody"/>
+  <arg name="node_name" default="mediapipe"/>
+  <arg name="required" default="false" doc="end the whole launch when the publisher ends"/>
+
+  <param name="webcam" value="$(arg webcam)"/>
+
+  <node pkg="sk_tracking" type="operator_publisher.py" name="$(arg node_name)" output="screen"
+        required="$(arg required)">
+    <param name="source" value="$(arg source)" type="str"/>
+    <param name="loop" value="$(arg loop)"/>
+    <param name="realtime" value="$(arg realtime)"/>
+    <param name="solution" value="$(arg solution)"/>
+    <param name="topic" value="$(arg topic)"/>
+    <param name="image_topic" value="$(arg image_topic)"/>
+    <param name="rate_hz" value="$(arg rate_hz)"/>
+    <param name="mirrored" value="$(arg mirrored)"/>
+    <param name="claim_gesture" value="$(arg claim_gesture)"/>
+    <param name="release_gesture" value="$(arg release_gesture)"/>
+    <param name="claim_duration_s" value="$(arg claim_duration_s)"/>
+    <param name="release_duration_s" value="$(arg release_duration_s)"/>
+    <param name="lost_timeout_s" value="$(arg lost_timeout_s)"/>
+    <param name="max_people" value="$(arg max_people)"/>
+    <param name="min_face_confidence" value="$(arg min_face_confidence)"/>
+    <param name="people_topic" value="$(arg people_topic)"/>
+    <param name="operator_topic" value="$(arg operator_topic)"/>
+  </node>
+</launch>

@@ -1,0 +1,135 @@
+#!/usr/bin/env python3
+"""Publishes the *operator's* landmarks on ``H_Topic``; every tracked person on ``humans/bodies/tracked``.
+
+Like holistic_publisher.py (same source, solution and part parameters, same Holistic
+messages), but it tracks every person in view (sk_tracking.people) and only the person
+who claimed control with the claim gesture (sk_tracking.operator) reaches ``H_Topic``;
+``operator_id`` says who. While nobody holds control every message is "nobody" (all
+parts absent), so the detector sends no gesture and robot control keeps the robot
+stopped. Control changes are logged and published, latched, on ``operator``
+(std_msgs/String, "" = nobody). Parameters: see launch/operator.launch. A bad parameter
+ends the node with exit code 2, a source that does not open with 1.
+"""
+
+import sys
+
+import rospy
+from sensor_msgs.msg import Image
+from std_msgs.msg import String
+
+from sk_tracking.drawing import draw_landmarks, draw_text_box
+from sk_tracking.operator import operator_config
+from sk_tracking.operator_tracking import build_operator_tracker, draw_people
+from sk_tracking.params import ParameterError, publisher_config
+from sk_tracking.pipeline import LandmarkPipeline
+from sk_tracking.ros.convert import to_holistic
+from sk_tracking.ros.params import build_or_exit, lookup
+from sk_tracking.sources import SourceError, open_source
+from sk_tracking.msg import Holistic, TrackedPeople, TrackedPerson
+
+TOPIC_PREFIX = 'topic:'
+
+
+def configs(lookup_fn):
+    """Both configurations; the operator publisher needs pose landmarks for its gestures."""
+    config = publisher_config(lookup_fn)
+    if 'pose' not in config.parts:
+        raise ParameterError('parameter parts (or solution): the operator publisher needs pose '
+                             'landmarks for the claim and release gestures; got %s' % ','.join(config.parts))
+    return config, operator_config(lookup_fn)
+
+
+def people_message(state, header):
+    msg = TrackedPeople(header=header, operator_id=state.operator_id)
+    for p in state.people:
+        msg.people.append(TrackedPerson(
+            id=p.id, x_offset=int(p.body.x), y_offset=int(p.body.y), width=int(p.body.w), height=int(p.body.h),
+            face_x_offset=int(max(0, p.face.x)), face_y_offset=int(max(0, p.face.y)),
+            face_width=int(p.face.w), face_height=int(p.face.h), confidence=p.score, visible=p.visible,
+            is_operator=p.is_operator, seen_s=p.seen_s, claim_progress=p.claim_progress))
+    return msg
+
+
+class OperatorPublisherNode:
+    """Wires the operator tracker to H_Topic, the people list, the operator topic and an image."""
+
+    def __init__(self, config, op_config, source):
+        self.config, self.source = config, source
+        self.tracker = build_operator_tracker(op_config, config, clock=lambda: rospy.get_time())
+        self.pipeline = LandmarkPipeline(source, self.tracker, config.rate_hz, config.frame_timeout_s)
+        self.pub = rospy.Publisher(config.topic, Holistic, queue_size=10)
+        self.people_pub = rospy.Publisher(op_config.people_topic, TrackedPeople, queue_size=10)
+        self.operator_pub = rospy.Publisher(op_config.operator_topic, String, queue_size=1, latch=True)
+        self.image_pub = rospy.Publisher(config.image_topic, Image, queue_size=1)
+        self.operator_pub.publish(String(''))
+        self._bridge = None
+        self._last_size = (0, 0)
+
+    def spin(self):
+        rospy.loginfo('operator publisher: %s landmarks of the operator from %s on %s; nobody in control',
+                      self.config.solution, self.source.description, rospy.resolve_name(self.config.topic))
+        outcome = self.pipeline.run(self._on_result, rospy.is_shutdown, self._on_idle)
+        if outcome == 'ended':
+            rospy.loginfo('%s ended: publishing "nobody" and exiting', self.source.description)
+        self._publish_nobody()
+        rospy.sleep(0.3)  # let the last "nobody" leave before the node goes
+        self.tracker.close()
+
+    def _on_result(self, result):
+        state = self.tracker.state
+        for event in state.events:
+            if event.kind == 'claimed':
+                rospy.loginfo('operator: %s claimed control', event.track_id)
+            else:
+                rospy.loginfo('operator: %s released control (%s)', event.track_id,
+                              'out of view' if event.reason == 'lost' else 'release gesture')
+            self.operator_pub.publish(String(state.operator_id))
+        stamp = rospy.Time.from_sec(result.frame.stamp_s)
+        msg = to_holistic(self.tracker.layout, result.detection, stamp, self.config.frame_id, self.config.name)
+        msg.operator_id = state.operator_id if any(msg.present) else ''
+        self.pub.publish(msg)
+        self.people_pub.publish(people_message(state, msg.header))
+        self._last_size = (result.detection.width, result.detection.height)
+        if self.image_pub.get_num_connections() > 0:
+            image = result.frame.image.copy()
+            draw_people(image, state)
+            draw_landmarks(image, result.detection.landmarks)
+            draw_text_box(image, ['operator: %s' % (state.operator_id or 'nobody'),
+                                  '%.0f fps' % self.pipeline.stats.fps])
+            if self._bridge is None:
+                from cv_bridge import CvBridge
+                self._bridge = CvBridge()
+            out = self._bridge.cv2_to_imgmsg(image, encoding='bgr8')
+            out.header = msg.header
+            self.image_pub.publish(out)
+
+    def _on_idle(self, silent_s):
+        rospy.logwarn_throttle(5.0, 'no frames from %s for %.1f s: publishing "nobody"'
+                               % (self.source.description, silent_s))
+        self._publish_nobody()
+
+    def _publish_nobody(self):
+        msg = to_holistic(self.tracker.layout, None, rospy.Time.now(), self.config.frame_id)
+        msg.width, msg.height = self._last_size
+        self.pub.publish(msg)
+
+
+def main():
+    rospy.init_node('mediapipe')
+    config, op_config = build_or_exit(lambda: configs(lookup))
+    try:
+        if isinstance(config.source, str) and config.source.startswith(TOPIC_PREFIX):
+            from sk_tracking.ros.image_source import ImageTopicSource
+            source = ImageTopicSource(config.source[len(TOPIC_PREFIX):], roi=config.roi)
+        else:
+            source = open_source(config.source, realtime=config.realtime, loop=config.loop,
+                                 roi=config.roi, rate_hz=config.rate_hz)
+    except SourceError as exc:
+        rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
+        return 1
+    OperatorPublisherNode(config, op_config, source).spin()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
