@@ -18,7 +18,7 @@ from sk_tracking.layout import Layout  # noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
 from sk_tracking.perception import Detection  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
-from ros_helpers import Collector  # noqa: E402
+from ros_helpers import Collector, wait_for, wait_for_connections  # noqa: E402
 
 LAYOUT = Layout(('pose',))
 UP = Detection({'pose': figure(left_wrist=(500, 40), right_wrist=(140, 40))}, W, H, 0.0)
@@ -31,28 +31,34 @@ class ArmRccarTest(unittest.TestCase):
         cls.arm = Collector('arm/command', JointTrajectory)
         cls.commands = Collector('/cmd_command', String)
         cls.twists = Collector('cmd_vel', Twist)
-        deadline = rospy.get_time() + 10
-        while cls.pub.get_num_connections() < 2 and rospy.get_time() < deadline:
-            rospy.sleep(0.1)
-        rospy.sleep(0.5)
+        wait_for_connections(cls.pub, 2)  # arm_poses and rccar_command
+        for collector in (cls.arm, cls.commands, cls.twists):
+            wait_for_connections(collector.sub)
 
     def test_arms_up_drives_arm_then_reset_and_rccar_forward_left(self):
         self.arm.take()
-        t_end = rospy.get_time() + 2.0  # hold_s is 1.0 in the .test file
-        while rospy.get_time() < t_end:
+        # Arms up until the arm has had its pose and, hold_s (1.0) later, its reset; held
+        # on, the pose does not fire again (the commander re-arms only when it ends).
+        def arm_commands():
             self.pub.publish(to_holistic(LAYOUT, UP, rospy.Time.now()))
-            rospy.sleep(1 / 15.0)
-        arm = self.arm.take()
-        self.assertEqual(len(arm), 2, arm)
+            return self.arm.messages()
+        arm = wait_for(arm_commands, lambda got: len(got) >= 2, what='the arm pose then its reset', period_s=1 / 15.0)
+
+        def twists():
+            self.pub.publish(to_holistic(LAYOUT, UP, rospy.Time.now()))
+            return self.twists.messages()
+        wait_for(twists, lambda ts: any(abs(t.linear.x - 0.3) < 1e-6 and abs(t.angular.z - 0.8) < 1e-6 for t in ts),
+                 what='a forward-left Twist (0.3, 0.8) on cmd_vel', period_s=1 / 15.0)
+        self.assertEqual(self.arm.take(), arm, 'the held pose fired again')
         self.assertEqual(arm[0].joint_names, ['joint%d' % i for i in range(1, 7)])
         self.assertAlmostEqual(arm[0].points[0].positions[3], math.radians(80))
         self.assertAlmostEqual(arm[1].points[0].positions[5], math.radians(-45))
         self.assertAlmostEqual(arm[1].points[0].positions[3], 0.0)
         self.assertTrue(self.commands.take()[-1].data == '1,1')
-        twists = self.twists.take()
-        self.assertTrue(any(abs(t.linear.x - 0.3) < 1e-6 and abs(t.angular.z - 0.8) < 1e-6 for t in twists))
-        rospy.sleep(1.2)  # two empty windows
-        self.assertEqual(self.twists.take()[-1].linear.x, 0.0)
+        self.twists.take()
+        # No landmarks: the next averaging window is empty and sends zero.
+        self.twists.wait_for(lambda ts: ts and ts[-1].linear.x == 0.0 and ts[-1].angular.z == 0.0,
+                             'a zero Twist after the frames stop')
 
 
 if __name__ == '__main__':

@@ -18,7 +18,7 @@ from sk_tracking.layout import Layout  # noqa: E402
 from sk_tracking.msg import Alarm, Gesture, Holistic  # noqa: E402
 from sk_tracking.perception import Detection, LandmarkDetector  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
-from ros_helpers import Collector  # noqa: E402
+from ros_helpers import Collector, RosoutLog, wait_for, wait_for_connections  # noqa: E402
 
 LAYOUT = Layout(('pose',))
 
@@ -45,60 +45,62 @@ class BodyNodesTest(unittest.TestCase):
         cls.twists = Collector('cmd_vel', Twist)
         cls.standing = detect()
         cls.lying = detect(cv2.ROTATE_90_CLOCKWISE)
-        deadline = rospy.get_time() + 10
-        while cls.pub.get_num_connections() < 2 and rospy.get_time() < deadline:
-            rospy.sleep(0.1)
+        cls.log = RosoutLog()
+        wait_for_connections(cls.pub, 2)  # posture_control and fall_detector
+        for collector in (cls.gestures, cls.alarms, cls.twists):
+            wait_for_connections(collector.sub)
+        cls.log.wait_connected('/posture_control')
 
-    def send(self, detection, n, rate_hz=15):
-        for _ in range(n):
+    def send_until(self, detection, collector, until, what, rate_hz=15):
+        """Publishes ``detection`` at ``rate_hz`` until ``until(collector's messages)``.
+
+        Both nodes keep only the newest frame (queue_size 1), so on a busy machine some
+        frames are skipped: the test sends until the state is reached, not a fixed count.
+        """
+        def observe():
             self.pub.publish(to_holistic(LAYOUT, detection, rospy.Time.now()))
-            rospy.sleep(1.0 / rate_hz)
+            return collector.messages()
+        return wait_for(observe, until, what='%s on %s' % (what, collector.topic), period_s=1.0 / rate_hz)
 
     def test_1_posture_left_arm_after_hold_and_empty_when_nobody(self):
         self.gestures.take()
         raised = Detection({'pose': figure(left_wrist=(400, 20))}, W, H, 0.0)
-        self.send(raised, 5)
-        rospy.sleep(0.3)
+        self.send_until(raised, self.gestures, lambda gs: gs and gs[-1].action == 'LEFT', 'a LEFT gesture')
         actions = [g.action for g in self.gestures.take()]
         self.assertEqual(actions[:2], ['', ''], actions)  # held for 3 frames first
-        self.assertEqual(actions[-1], 'LEFT', actions)
-        self.send(None, 2)
-        rospy.sleep(0.3)
-        last = self.gestures.take()[-1]
-        self.assertEqual((last.name, last.action), ('', ''))
+        self.send_until(None, self.gestures, lambda gs: gs and (gs[-1].name, gs[-1].action) == ('', ''),
+                        'an empty gesture when nobody is seen')
 
     def test_2_posture_drops_malformed(self):
         self.gestures.take()
         bad = to_holistic(LAYOUT, self.standing, rospy.Time.now())
         bad.H_Key = bad.H_Key[:10]
         self.pub.publish(bad)
-        rospy.sleep(0.5)
-        self.assertEqual(self.gestures.take(), [])
+        # The node says it dropped it; a good frame sent after that is answered, the bad one never.
+        self.log.wait_for_line('/posture_control', 'dropping malformed Holistic message')
+        gestures = self.send_until(self.standing, self.gestures, bool, 'a gesture for a good frame')
+        self.assertNotIn(bad.header.stamp, [g.header.stamp for g in gestures])
 
     def test_3_fall_alarm_sway_and_recovery(self):
-        self.send(self.standing, 6)
+        self.send_until(self.standing, self.alarms, lambda al: not al or not al[-1].active, 'no active alarm')
         self.alarms.take(), self.twists.take()
-        self.send(self.lying, 12)
-        alarms = self.alarms.take()
-        self.assertTrue(alarms and alarms[-1].active, alarms)
-        self.assertEqual(alarms[-1].frequency_hz, 1000.0)
-        speeds = [t.linear.x for t in self.twists.take()]
-        self.assertIn(0.2, speeds)
-        self.assertIn(-0.2, speeds)
-        self.send(self.standing, 6)
-        rospy.sleep(0.3)
-        alarms = self.alarms.take()
-        self.assertTrue(alarms and not alarms[-1].active, alarms)
-        self.assertEqual(self.twists.take()[-1].linear.x, 0.0)
+        self.send_until(self.lying, self.alarms, lambda al: al and al[-1].active, 'an active alarm')
+        self.assertEqual(self.alarms.messages()[-1].frequency_hz, 1000.0)
+        self.send_until(self.lying, self.twists, lambda ts: {0.2, -0.2} <= {t.linear.x for t in ts},
+                        'the sway forward and back (0.2 and -0.2 m/s)')
+        self.send_until(self.standing, self.alarms, lambda al: al and not al[-1].active, 'the alarm cleared')
+        self.twists.wait_for(lambda ts: ts and ts[-1].linear.x == 0.0, 'a zero Twist once the person is up')
 
     def test_4_sway_stops_when_landmarks_stop(self):
-        self.send(self.lying, 12)
-        rospy.sleep(1.5)  # timeout_s is 1.0
         self.twists.take()
-        rospy.sleep(0.5)
-        self.assertEqual(self.twists.take(), [])  # silent after the zero
-        self.send(self.standing, 6)
-
+        self.send_until(self.lying, self.twists, lambda ts: any(t.linear.x != 0.0 for t in ts), 'the sway')
+        # No more landmarks: the timeout (timeout_s 1.0) stops the sway with one zero Twist...
+        self.twists.wait_for(lambda ts: ts and ts[-1].linear.x == 0.0, 'a zero Twist after the landmarks stop')
+        self.twists.take()
+        # ...and then cmd_vel stays silent. A bounded wait: silence cannot be polled for.
+        rospy.sleep(1.0)
+        self.assertEqual(self.twists.take(), [])
+        self.send_until(self.standing, self.alarms, lambda al: al and not al[-1].active, 'the alarm cleared')
 
 if __name__ == '__main__':
     rospy.init_node('body_nodes_test')

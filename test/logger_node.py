@@ -14,7 +14,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import threading
 import time
 import unittest
 import xmlrpc.client
@@ -23,10 +22,9 @@ import rosgraph
 import rospkg
 import rospy
 import rostest
-from rosgraph_msgs.msg import Log
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ros_helpers import wait_for, wait_for_connections  # noqa: E402
+from ros_helpers import RosoutLog, wait_for, wait_for_connections  # noqa: E402
 from sk_tracking.layout import Layout  # noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
 
@@ -93,28 +91,6 @@ def flushed_state(csv_path, json_path):
     return n_csv, n_meta
 
 
-class ListenerLog:
-    """The listener's own log lines, from /rosout.
-
-    rospy latches /rosout, so the first line arrives as soon as the connection is made:
-    once one line is in, every later one will be.
-    """
-
-    def __init__(self):
-        self.lock = threading.Lock()
-        self.lines = []
-        self.sub = rospy.Subscriber('/rosout', Log, self._on_log, queue_size=1000)
-
-    def _on_log(self, msg):
-        if msg.name.rstrip('/').endswith('listener'):
-            with self.lock:
-                self.lines.append(msg.msg)
-
-    def snapshot(self):
-        with self.lock:
-            return list(self.lines)
-
-
 class LoggerTest(unittest.TestCase):
 
     @classmethod
@@ -127,7 +103,7 @@ class LoggerTest(unittest.TestCase):
         cls.csv_path = os.path.join(cls.data_dir, cls.project + '.csv')
         cls.json_path = os.path.join(cls.data_dir, cls.project + '.json')
         cls.pub = rospy.Publisher('H_Topic', Holistic, queue_size=4 * cls.n_rows + 100)
-        cls.log = ListenerLog()
+        cls.log = RosoutLog()
 
     @classmethod
     def tearDownClass(cls):
@@ -177,14 +153,12 @@ class LoggerTest(unittest.TestCase):
         sig = getattr(signal, rospy.get_param('~signal'))
         self.assertEqual(self.n_rows % LOG_EVERY_ROWS, 0, 'n_rows must be a multiple of %d' % LOG_EVERY_ROWS)
         self.wait_for_listener()
-        wait_for(self.log.snapshot, what="the listener's latched /rosout line (connected)")
+        self.log.wait_connected('/listener')
         pid = listener_pid()
         expected = self.publish_burst()
         # Every row received (its log line says so); with a 60 s flush period they sit in
         # the buffer, so only the shutdown flush can write them.
-        wait_for(self.log.snapshot, lambda lines: any(line.startswith('%d rows written' % self.n_rows)
-                                                      for line in lines),
-                 what='the listener to log "%d rows written"' % self.n_rows)
+        self.log.wait_for_line('/listener', '%d rows written' % self.n_rows)
         self.assertEqual(flushed_state(self.csv_path, self.json_path)[1], 0, 'rows flushed before the signal')
         os.kill(pid, sig)
         self.assertTrue(wait_exit(pid), 'the listener did not exit after %s' % sig.name)

@@ -10,7 +10,9 @@ the deadline, and the failure then says what was awaited and what was last seen.
 import threading
 import time
 
+import rosgraph
 import rospy
+from rosgraph_msgs.msg import Log
 
 #: Default deadline of a wait: long enough for a 2-core machine running the suite beside
 #: two busy processes; a passing test never waits it out.
@@ -70,7 +72,7 @@ class Collector:
         self.lock = threading.Lock()
         self.msgs = []
         self.topic = topic
-        rospy.Subscriber(topic, cls, self._cb, queue_size=100)
+        self.sub = rospy.Subscriber(topic, cls, self._cb, queue_size=100)
 
     def _cb(self, msg):
         with self.lock:
@@ -94,3 +96,43 @@ class Collector:
             AssertionError: naming ``what``, the topic and the messages last seen.
         """
         return wait_for(self.messages, until, timeout_s, '%s on %s' % (what, self.topic))
+
+
+def publishers_of(topic):
+    """The nodes the master lists as publishing ``topic`` (resolved name)."""
+    publishers, _, _ = rosgraph.Master(rospy.get_name()).getSystemState()
+    return next((nodes for name, nodes in publishers if name == topic), [])
+
+
+class RosoutLog:
+    """Every node's log lines from /rosout, to wait for a line a node under test logs."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.records = []
+        self.sub = rospy.Subscriber('/rosout', Log, self._on_log, queue_size=1000)
+
+    def _on_log(self, msg):
+        with self.lock:
+            self.records.append((msg.name, msg.msg))
+
+    def lines(self, node):
+        """The lines logged by ``node`` (a node name, e.g. ``/listener``) so far."""
+        with self.lock:
+            return [text for name, text in self.records if name == node]
+
+    def wait_connected(self, node, timeout_s=DEADLINE_S):
+        """Waits until /rosout is connected to ``node`` and every other node publishing it.
+
+        Lines logged before the connection are lost (apart from rospy's latched last line).
+        """
+        def state():
+            nodes = publishers_of('/rosout')
+            return node in nodes, self.sub.get_num_connections(), len(nodes)
+        wait_for(state, lambda got: got[0] and got[1] >= got[2], timeout_s,
+                 '/rosout connected to %s (listed, connections, publishers)' % node)
+
+    def wait_for_line(self, node, text, timeout_s=DEADLINE_S):
+        """Waits until ``node`` logs a line containing ``text``; returns its lines so far."""
+        return wait_for(lambda: self.lines(node), lambda lines: any(text in line for line in lines),
+                        timeout_s, '%s to log "%s"' % (node, text))
