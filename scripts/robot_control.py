@@ -7,6 +7,11 @@ of ``cmd_vel_topics`` while the base moves; a zero Twist goes out when gestures 
 arriving for ``timeout_s`` (a dead source is the same as stop), when the gesture name is
 "" (nobody in view), and on shutdown. All decisions live in sk_tracking.robot_control.
 A bad parameter ends the node with exit code 2.
+
+With use_sim_time (video-time replays, sk_tracking.video_time) time is ROS time: each
+gesture is applied and ticked at its own header stamp, then acknowledged on ``~acted``
+(std_msgs/Header, the gesture's header), and the free-running tick only enforces the
+watchdog, so the commands depend on the frames alone and not on the machine's speed.
 """
 
 import sys
@@ -15,6 +20,7 @@ import time
 
 import rospy
 from geometry_msgs.msg import Twist
+from std_msgs.msg import Header
 
 from sk_tracking.msg import Gesture
 from sk_tracking.robot_control import RobotControl, robot_control_config
@@ -36,6 +42,8 @@ class RobotControlNode:
     def __init__(self, config):
         self.config = config
         self.publishers = [rospy.Publisher(topic, Twist, queue_size=1) for topic in config.cmd_vel_topics]
+        self.sim_time = bool(rospy.get_param('/use_sim_time', False))
+        self.ack_pub = rospy.Publisher('~acted', Header, queue_size=100) if self.sim_time else None
         self.control = RobotControl(
             self._publish, linear_speed_mps=config.linear_speed_mps,
             angular_speed_radps=config.angular_speed_radps, max_linear_mps=config.max_linear_mps,
@@ -43,6 +51,7 @@ class RobotControlNode:
             max_linear_accel_mps2=config.max_linear_accel_mps2,
             max_angular_accel_radps2=config.max_angular_accel_radps2, timeout_s=config.timeout_s,
             rate_hz=config.rate_hz, stop_repeats=config.stop_repeats,
+            clock=rospy.get_time if self.sim_time else time.monotonic,
             warn=lambda message: rospy.logwarn_throttle(2.0, message))
         self._last_reason = None
         self._reason_lock = threading.Lock()
@@ -55,7 +64,14 @@ class RobotControlNode:
             publisher.publish(twist)
 
     def _on_gesture(self, msg):
-        self.control.apply_gesture(msg.name, msg.action)
+        if self.ack_pub is None:
+            self.control.apply_gesture(msg.name, msg.action)
+            return
+        # Video time: act and tick at the frame's own time, then tell the publisher.
+        now_s = msg.header.stamp.to_sec() or rospy.get_time()
+        self.control.apply_gesture(msg.name, msg.action, now=now_s)
+        self.control.publish_once_in_cmd_vel(now_s)
+        self.ack_pub.publish(msg.header)
 
     def spin(self):
         """Ticks at rate_hz on the wall clock, so a stalled /clock cannot freeze the watchdog."""
@@ -66,7 +82,10 @@ class RobotControlNode:
         period_s = 1.0 / self.config.rate_hz
         next_s = time.monotonic()
         while not rospy.is_shutdown():
-            self.control.publish_once_in_cmd_vel()
+            # In video time the gestures tick (above); here only the watchdog may act, so a
+            # tick racing a /clock step cannot change the path.
+            if not self.sim_time or self.control.watchdog.expired():
+                self.control.publish_once_in_cmd_vel()
             self._log_stop_reason()
             next_s += period_s
             delay_s = next_s - time.monotonic()
