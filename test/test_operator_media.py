@@ -1,0 +1,150 @@
+"""The operator tracker on real pixels: sequences composed from real photos.
+
+No single shared video shows two people, so the test pastes real photos side by side:
+a person with both arms up (the claim gesture) next to one with arms down, then the two
+swapped, then the operator gone. Frames advance a simulated clock at 30 frames/s, so
+the claim and lost timeouts are counted as a replay in video time counts them.
+"""
+
+import cv2
+import numpy as np
+import pytest
+
+from media import registry, shared
+from sk_tracking.landmarks import Pose
+from sk_tracking.operator import OperatorArbiter
+from sk_tracking.operator_tracking import OperatorTracker
+from sk_tracking.people import FacePeopleDetector, PeopleTracker
+from sk_tracking.perception import LandmarkDetector
+
+FPS = 30.0
+CLAIM_S = 1.0
+LOST_S = 2.0
+PARTS = ('right_hand', 'left_hand', 'pose')
+
+
+def load(path, height=576):
+    image = cv2.imread(path)
+    scale = height / image.shape[0]
+    return cv2.resize(image, (int(round(image.shape[1] * scale)), height))
+
+
+def make_tracker(clock):
+    return OperatorTracker(
+        FacePeopleDetector(), PeopleTracker(3, track_timeout_s=LOST_S),
+        OperatorArbiter('both_hands_up', 'one_hand_up', CLAIM_S, 1.0, LOST_S),
+        lambda: LandmarkDetector('holistic', PARTS), LandmarkDetector('pose', ('pose',), static_image_mode=True),
+        clock=lambda: clock[0])
+
+
+def play(frames):
+    """Runs the frames through a fresh tracker; returns (detection, state) per frame."""
+    clock = [0.0]
+    tracker = make_tracker(clock)
+    out = []
+    try:
+        for image in frames:
+            out.append((tracker.process(image), tracker.state))
+            clock[0] += 1.0 / FPS
+    finally:
+        tracker.close()
+    return out
+
+
+def nose_x(detection):
+    pose = detection.landmarks['pose']
+    return None if pose is None else pose[Pose.NOSE, 0]
+
+
+@pytest.fixture(scope='module')
+def photos():
+    body = 'body/%s'
+    return {name: load(shared(body % f)) for name, f in (
+        ('up', 'arms_up__tfjs_pose1_f60.jpg'), ('down', 'arms_down__tfjs_pose1_f10.jpg'),
+        ('up2', 'arms_up__sports2d_f54.jpg'), ('down2', 'arms_down__sports2d_f0.jpg'))}
+
+
+@pytest.fixture(scope='module')
+def claim_sequence(photos):
+    """1.5 s: left claims; 2 s: swapped poses (the bystander raises both arms); 3 s: left gone."""
+    p = photos
+    empty = np.full_like(p['down'], 90)
+    phases = [('claim', np.hstack([p['up'], p['down2']]), 45),
+              ('bystander_up', np.hstack([p['down'], p['up2']]), 60),
+              ('operator_gone', np.hstack([empty, p['up2']]), 90)]
+    frames, labels = [], []
+    for label, image, n in phases:
+        frames += [image] * n
+        labels += [label] * n
+    return labels, play(frames), p['down'].shape[1] / float(frames[0].shape[1])
+
+
+def test_claim_gesture_gives_that_person_control(claim_sequence):
+    labels, results, split = claim_sequence
+    claims = [(i, e) for i, (_, s) in enumerate(results) for e in s.events if e.kind == 'claimed']
+    assert claims, 'nobody claimed control'
+    index, event = claims[0]
+    assert labels[index] == 'claim'
+    assert CLAIM_S <= index / FPS <= CLAIM_S + 0.5, 'claimed after %.2f s' % (index / FPS)
+    left = [p for p in results[0][1].people if p.face.x < split * 1226]
+    assert [p.id for p in left] == [event.track_id], 'the person with arms up (left) is the operator'
+    before = [d for (d, s), lab in zip(results[:index], labels) if lab == 'claim']
+    assert all(not any(v is not None for v in d.landmarks.values()) for d in before), \
+        'landmarks reached H_Topic before anyone claimed control'
+
+
+def test_bystander_never_reaches_h_topic_while_the_operator_is_in_view(claim_sequence):
+    labels, results, split = claim_sequence
+    operator = next(e.track_id for _, s in results for e in s.events if e.kind == 'claimed')
+    during = [(d, s) for (d, s), lab in zip(results, labels) if lab == 'bystander_up']
+    assert all(s.operator_id == operator for _, s in during), 'the bystander with both arms up took over'
+    xs = [nose_x(d) for d, _ in during]
+    assert sum(x is not None for x in xs) >= 0.9 * len(xs), 'the operator was not followed'
+    assert all(x < split for x in xs if x is not None), 'landmarks of the bystander (right) were published'
+
+
+def test_operator_leaving_for_lost_timeout_releases_and_nobody_is_published(claim_sequence):
+    labels, results, _ = claim_sequence
+    gone = labels.index('operator_gone')
+    releases = [(i, e) for i, (_, s) in enumerate(results) for e in s.events if e.kind == 'released']
+    assert releases, 'control was never released'
+    index, event = releases[0]
+    assert event.reason == 'lost'
+    assert LOST_S - 0.1 <= (index - gone) / FPS <= LOST_S + 0.3, 'released %.2f s after leaving' % ((index - gone) / FPS)
+    operator = event.track_id
+    # After the release the bystander may claim in turn (both arms up), never before.
+    later_claims = [i for i, (_, s) in enumerate(results) for e in s.events if e.kind == 'claimed' and i > index]
+    assert all(i - index >= CLAIM_S * FPS - 1 for i in later_claims)
+    for d, s in results[index:index + int(CLAIM_S * FPS) - 1]:
+        assert s.operator_id != operator
+        assert all(v is None for v in d.landmarks.values()), 'landmarks published with nobody in control'
+
+
+def test_nobody_in_control_publishes_nobody(photos):
+    frames = [np.hstack([photos['down'], photos['down2']])] * 60
+    results = play(frames)
+    assert all(len([p for p in s.people if p.visible]) == 2 for _, s in results[5:])
+    assert all(s.operator_id == '' for _, s in results)
+    assert all(all(v is None for v in d.landmarks.values()) for d, _ in results)
+
+
+def test_three_people_keep_their_ids():
+    image = cv2.imread(shared('body/one_arm_up_wave__tfjs.jpg'))
+    frames = []
+    for step in range(30):  # the camera pans a little: the photo slides 2 px a frame
+        frames.append(np.ascontiguousarray(image[:, step * 2:step * 2 + image.shape[1] - 60]))
+    results = play(frames)
+    ids = [sorted(p.id for p in s.people if p.visible) for _, s in results]
+    assert ids[0] == ['b1', 'b2', 'b3']
+    assert all(i == ids[0] for i in ids), ids
+    assert all(s.operator_id == '' for _, s in results), 'a wave with one arm is not the claim gesture'
+
+
+def test_registry_photo_two_people_tracked_nobody_published():
+    """A fresh clone's check on real pixels: two astronauts, neither claims."""
+    astronaut = load(registry('astronaut.png'), 400)
+    frames = [np.hstack([astronaut, cv2.flip(astronaut, 1)])] * 30
+    results = play(frames)
+    people = [sorted(p.id for p in s.people if p.visible) for _, s in results]
+    assert people[-1] == ['b1', 'b2'] and all(p == people[-1] for p in people)
+    assert all(all(v is None for v in d.landmarks.values()) for d, _ in results)
