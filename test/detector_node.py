@@ -16,7 +16,6 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
 
 import cv2
@@ -31,6 +30,7 @@ from sensor_msgs.msg import Image
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 import body_samples  # noqa: E402  (test helper beside this file)
+from ros_helpers import messages_taken, wait_for  # noqa: E402
 from media import SHARED_MEDIA, REGISTRY_MEDIA  # noqa: E402
 
 from sk_tracking.bundle import Bundle, models_dir  # noqa: E402
@@ -116,36 +116,43 @@ class DetectorSequenceTest(unittest.TestCase):
                                          '_threshold:=0.5', '_image_topic:=camera_image',
                                          '_actions:=' + os.path.join(self.data_dir, 'actions.yaml'),
                                          log=open(os.path.join(self.data_dir, 'detector.log'), 'w'))
-        deadline = time.time() + 60
-        while pub.get_num_connections() == 0 or image_pub.get_num_connections() == 0:
+        gesture_sub = rospy.Subscriber('gesture', Gesture, lambda m: None)  # counts the connection only
+        image_sub = rospy.Subscriber('gesture_image', Image, lambda m: None)
+
+        def connected():
             if self.proc.poll() is not None:
                 with open(os.path.join(self.data_dir, 'detector.log')) as f:
                     self.fail('detector ended: %s' % f.read())
-            self.assertLess(time.time(), deadline, 'detector never subscribed')
-            time.sleep(0.1)
-        time.sleep(0.5)
+            return [e.get_num_connections() for e in (pub, image_pub, gesture_sub, image_sub)]
+        wait_for(connected, lambda got: min(got) > 0, timeout_s=60,
+                 what='the detector connected (H_Topic, camera_image, gesture, gesture_image)')
         # (frame, expected name): smoothing 2 hides each pose's first frame; a frame
-        # without a pose is "" and restarts the count.
+        # without a pose is "" and restarts the count. The detector keeps only the newest
+        # frame, so each frame waits for its own gesture before the next one goes.
         plan = [('arms_up', ''), ('arms_up', 'arms_up'), ('arms_up', 'arms_up'), (None, ''),
                 ('arms_out', ''), ('arms_out', 'arms_out'), ('arms_down', ''), ('arms_down', 'arms_down'),
                 ('arms_down', 'arms_down')]
         for i, (label, _) in enumerate(plan):
             pub.publish(holistic(i, frames[label] if label else None))
-            time.sleep(0.15)
+            wait_for(lambda: sorted(got), lambda seen, i=i: i in seen, what='the gesture of frame %d' % i)
         # A message with the wrong number of values and one without the pose part: dropped.
+        # Each is sent once the previous one has been taken in, so neither is displaced
+        # unread; a frame after them is answered, so an answer to them would be in by then.
         bad = holistic(50, frames['arms_up'])
         bad.H_Key = bad.H_Key[:-4]
-        pub.publish(bad)
-        pub.publish(holistic(51, None, parts=('right_hand',)))
-        time.sleep(0.3)
+        for msg in (bad, holistic(51, None, parts=('right_hand',))):
+            before = messages_taken('/detector', '/H_Topic')
+            pub.publish(msg)
+            wait_for(lambda: messages_taken('/detector', '/H_Topic'), lambda n, b=before: n > b,
+                     what='the detector to take in frame %d' % (msg.header.stamp.secs - 1000))
+        pub.publish(holistic(52, frames['arms_down']))  # the overlay below draws its landmarks
+        wait_for(lambda: sorted(got), lambda seen: 52 in seen, what='the gesture of frame 52')
         # The overlay: an image arrives after an arms_down frame.
         bridge = CvBridge()
         canvas = np.zeros((480, 640, 3), np.uint8)
         image_pub.publish(bridge.cv2_to_imgmsg(canvas, 'bgr8'))
-        deadline = time.time() + 10
-        while (len(got) < len(plan) or not images) and time.time() < deadline:
-            time.sleep(0.1)
-        self.assertEqual([got[i].name if i in got else None for i in range(len(plan))],
+        wait_for(lambda: len(images), what='an overlay image on gesture_image')
+        self.assertEqual([got[i].name for i in range(len(plan))],
                          [name for _, name in plan])
         self.assertNotIn(50, got)
         self.assertNotIn(51, got)

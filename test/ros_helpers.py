@@ -9,6 +9,7 @@ the deadline, and the failure then says what was awaited and what was last seen.
 
 import threading
 import time
+import xmlrpc.client
 
 import rosgraph
 import rospy
@@ -102,6 +103,22 @@ def publishers_of(topic):
     """The nodes the master lists as publishing ``topic`` (resolved name)."""
     publishers, _, _ = rosgraph.Master(rospy.get_name()).getSystemState()
     return next((nodes for name, nodes in publishers if name == topic), [])
+
+
+def messages_taken(node, topic):
+    """How many ``topic`` messages ``node``'s subscription has taken off the wire so far.
+
+    From the node's own bus statistics (XML-RPC getBusStats). rospy counts a message
+    there only once it is past the subscriber's queue_size trimming, so a counted message
+    reaches the callback (in order, on the connection's thread) unless the node stops:
+    a newer message published after it cannot displace it any more.
+    """
+    uri = rosgraph.Master(rospy.get_name()).lookupNode(node)
+    code, status, stats = xmlrpc.client.ServerProxy(uri).getBusStats(rospy.get_name())
+    if code != 1:
+        raise AssertionError('getBusStats of %s failed: %s' % (node, status))
+    _, subscriptions, _ = stats
+    return sum(conn[2] for name, conns in subscriptions if name == topic for conn in conns)
 
 
 class RosoutLog:
