@@ -3,8 +3,9 @@
 
 A launch-file wrapper around ``python -m sk_tracking train`` (see
 ``sk_tracking.training.trainer_config`` for the parameters). It logs the accuracy table
-and the chosen model, and ends with exit code 0; a bad parameter ends it with code 2,
-a dataset or training failure with code 1.
+and the chosen model, and ends with exit code 0; a bad parameter (an output path outside the data directory
+included) ends it with code 2 before any training, a dataset, training or write failure
+with code 1, leaving no new file behind.
 """
 
 import sys
@@ -12,6 +13,7 @@ import sys
 import rospy
 
 from sk_tracking.bundle import BundleError
+from sk_tracking.paths import PathError
 from sk_tracking.ros.params import build_or_exit, lookup
 from sk_tracking.training import DatasetError, TrainingError, train_to_bundle, trainer_config
 
@@ -22,11 +24,12 @@ def main():
     rospy.loginfo('training on %s', config.csv)
     try:
         run = train_to_bundle(config.csv, config.data_dir, out=config.out, parts=config.parts,
-                              report_json=config.report_json, algorithms=config.algorithms,
+                              report_json=config.report_json, confusion_png=config.confusion_png,
+                              allow_outside=config.allow_outside_data_dir, algorithms=config.algorithms,
                               features=config.features, test_size=config.test_size,
                               random_state=config.random_state, split=config.split,
                               cv_folds=config.cv_folds, progress=False)
-    except (DatasetError, TrainingError, BundleError) as exc:
+    except (DatasetError, TrainingError, BundleError, PathError) as exc:
         rospy.logfatal('%s: %s', rospy.get_name(), exc)
         sys.exit(1)
     rospy.loginfo('\n%s\n%s', run.result.table(), run.result.per_class_table())

@@ -22,7 +22,17 @@ COMMAND_MODULES = (
 
 
 class CommandError(Exception):
-    """A user-facing error: printed as ``sk_tracking <cmd>: message``, exit status 2."""
+    """A user-facing error: printed as ``sk_tracking <cmd>: message``, no traceback.
+
+    Args:
+        message: the one line to print.
+        status: the exit status: 2 (the default) for a usage error the user can fix in
+            the command line or the input files, 1 for a failure to write.
+    """
+
+    def __init__(self, message, status=2):
+        super().__init__(message)
+        self.status = status
 
 
 def build_parser():
@@ -42,6 +52,6 @@ def main(argv=None):
         return args.func(args) or 0
     except CommandError as exc:
         print('sk_tracking %s: %s' % (args.command, exc), file=sys.stderr)
-        return 2
+        return exc.status
     except BrokenPipeError:  # e.g. piped into head
         return 0

@@ -26,7 +26,11 @@ import json
 import math
 import os
 import time
+import warnings
 
+import numpy as np
+
+from sk_tracking import paths
 from sk_tracking.layout import Layout, LayoutError
 
 #: The metadata format this module writes.
@@ -40,6 +44,10 @@ SKIP_UNLABELLED = 'unlabelled'
 
 #: Skip reason for a frame whose layout is not the file's.
 SKIP_OTHER_LAYOUT = 'other layout'
+
+#: Skip reason for a frame whose class name has a control character (see
+#: :func:`class_name_problem`): it would be cut or split by CSV readers.
+SKIP_BAD_CLASS = 'bad class name'
 
 
 class DatasetError(ValueError):
@@ -63,18 +71,37 @@ def check_project_name(project):
     """Returns ``project`` if it can name a file in the data directory.
 
     Raises:
-        DatasetError: for an empty name, a path separator or a leading dot.
+        DatasetError: for an empty name, a path separator, a leading dot, a control
+            character, or a name too long for a file name (with ``.json`` added).
     """
     name = str(project).strip()
     if not name or '/' in name or '\\' in name or name.startswith('.'):
         raise DatasetError('project name %r must be a plain file name (no "/", no leading ".")' % (project,))
+    if any(ord(ch) < 32 or ord(ch) == 127 for ch in name):
+        raise DatasetError('project name %r has a control character' % (name,))
+    n_bytes = len(os.fsencode(name + '.json'))
+    if n_bytes > paths.DEFAULT_NAME_MAX:
+        raise DatasetError('project name of %d characters is too long: with ".json" it takes %d bytes, '
+                           'a file name holds at most %d' % (len(name), n_bytes, paths.DEFAULT_NAME_MAX))
     return name
 
 
 def project_paths(data_dir, project):
-    """The (csv_path, json_path) of ``project`` in ``data_dir`` (expanded)."""
-    base = os.path.join(expand_data_dir(data_dir), check_project_name(project))
-    return base + '.csv', base + '.json'
+    """The (csv_path, json_path) of ``project`` in ``data_dir`` (expanded), checked for writing.
+
+    Both paths go through :func:`sk_tracking.paths.writable_path`: a symlink out of the
+    data directory, a folder in the file's place or a data directory that is a file is
+    refused here, before anything is recorded.
+
+    Raises:
+        DatasetError: for a bad project name or a path that cannot be written.
+    """
+    name = check_project_name(project)
+    root = expand_data_dir(data_dir)
+    try:
+        return tuple(paths.writable_path(name + ext, root, what='project file') for ext in ('.csv', '.json'))
+    except paths.PathError as exc:
+        raise DatasetError(str(exc)) from None
 
 
 def metadata_path(csv_path):
@@ -123,58 +150,6 @@ def describe_header(header, parts=None):
     return 'a header of %d columns starting %s' % (len(header), ','.join(header[:3]))
 
 
-def _read_header(csv_path):
-    with open(csv_path, newline='') as f:
-        return next(csv.reader(f), [])
-
-
-def _scan_rows(csv_path):
-    """The classes of every data row, in order (fast: only the first field is parsed)."""
-    classes = []
-    with open(csv_path, newline='') as f:
-        reader = csv.reader(f)
-        next(reader, None)
-        for row in reader:
-            if row:
-                classes.append(row[0])
-    return classes
-
-
-def _ends_with_newline(path):
-    with open(path, 'rb') as f:
-        f.seek(0, os.SEEK_END)
-        if f.tell() == 0:
-            return True
-        f.seek(-1, os.SEEK_END)
-        return f.read(1) == b'\n'
-
-
-def partial_last_line(csv_path, width=None):
-    """The torn last line of a CSV, as (1-based line number, byte offset where it starts), or None.
-
-    A recorder killed in the middle of a write can leave a last line without its newline
-    and with fewer fields than the header. A last line without newline that has every
-    field (an older file, an editor) is not torn.
-
-    Args:
-        csv_path: the CSV file.
-        width: fields per row; the header's when None.
-    """
-    if _ends_with_newline(csv_path):
-        return None
-    with open(csv_path, 'rb') as f:
-        data = f.read()
-    start = data.rfind(b'\n') + 1
-    if start == 0:
-        return None  # only a header line: nothing to drop
-    if width is None:
-        width = len(next(csv.reader(io.StringIO(data[:start].decode('utf-8', 'replace'))), []))
-    fields = next(csv.reader([data[start:].decode('utf-8', 'replace')]), [])
-    if len(fields) == width:
-        return None
-    return data.count(b'\n') + 1, start
-
-
 def read_metadata(json_path):
     """The metadata dict of ``json_path``, or None if the file does not exist.
 
@@ -201,16 +176,10 @@ def write_metadata(json_path, meta):
     Raises:
         OSError: when the file cannot be written (the temporary file is removed).
     """
-    tmp = json_path + '.tmp'
     try:
-        with open(tmp, 'w') as f:
-            json.dump(meta, f, indent=1)
-            f.write('\n')
-        os.replace(tmp, json_path)
-    except OSError:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+        paths.atomic_write_text(json_path, json.dumps(meta, indent=1) + '\n')
+    except paths.PathError as exc:
+        raise OSError(getattr(exc.__cause__, 'errno', None), str(exc)) from exc
 
 
 class DatasetWriter:
@@ -269,30 +238,37 @@ class DatasetWriter:
         self.repaired = None  # what was cut from a torn file on opening
 
         meta = read_metadata(self.json_path)
+        # What existed before, so that a session that writes nothing can leave nothing.
+        self._created = (not os.path.lexists(self.csv_path), not os.path.lexists(self.json_path))
         exists = os.path.exists(self.csv_path) and os.path.getsize(self.csv_path) > 0
+        labels = []
         if exists:
-            torn = partial_last_line(self.csv_path, len(self.header))
-            if torn is not None:
-                line, offset = torn
-                with open(self.csv_path, 'r+b') as f:
-                    f.truncate(offset)
-                self.repaired = ('cut the partial last line %d of %s (a recording stopped in the middle '
-                                 'of a row)' % (line, self.csv_path))
-            existing = _read_header(self.csv_path)
-            if existing != self.header:
+            found = scan(self.csv_path, values=False)
+            if found.header_error and not found.header:
+                raise DatasetError('%s: %s' % (self.csv_path, found.header_error))
+            # The header is compared before anything is cut: a file of another layout
+            # is refused exactly as it is.
+            if found.header != self.header:
                 raise HeaderMismatchError(
                     '%s has layout %s; the rows to append have layout %s: refusing to mix '
                     'layouts in one file (choose another project or the same parts)'
-                    % (self.csv_path, describe_header(existing, meta and meta.get('parts')),
+                    % (self.csv_path, describe_header(found.header, meta and meta.get('parts')),
                        layout.describe()))
+            if found.torn is not None:
+                line, n_bytes = found.torn
+                with open(self.csv_path, 'r+b') as f:
+                    f.truncate(os.path.getsize(self.csv_path) - n_bytes)
+                self.repaired = ('cut the partial last line %d (%d bytes) of %s (a recording stopped in the '
+                                 'middle of a row)' % (line, n_bytes, self.csv_path))
+            labels = found.labels
         if meta is not None and tuple(meta.get('parts', ())) != layout.parts:
             raise DatasetError('%s records parts %s, the rows have parts %s'
                                % (self.json_path, ','.join(meta.get('parts', ())), ','.join(layout.parts)))
-        self._meta = self._reconcile(meta, exists)
+        self._meta = self._reconcile(meta, exists, labels)
         self.first_row = sum(self._meta['classes'].values())
 
         os.makedirs(os.path.dirname(self.csv_path), exist_ok=True)
-        needs_newline = exists and not _ends_with_newline(self.csv_path)
+        needs_newline = exists and not self._ends_with_newline()
         # Unbuffered file, rows buffered here: a flush then writes whole rows or, when it
         # fails, can be undone exactly (a library buffer would keep half a row to retry).
         self._file = open(self.csv_path, 'ab', buffering=0)
@@ -312,8 +288,16 @@ class DatasetWriter:
             self.closed = True
             raise
 
-    def _reconcile(self, meta, exists):
-        """Metadata that accounts for every row already in the CSV."""
+    def _ends_with_newline(self):
+        with open(self.csv_path, 'rb') as f:
+            f.seek(0, os.SEEK_END)
+            if f.tell() == 0:
+                return True
+            f.seek(-1, os.SEEK_END)
+            return f.read(1) == b'\n'
+
+    def _reconcile(self, meta, exists, rows):
+        """Metadata that accounts for every row already in the CSV (``rows``: their classes)."""
         now = utc_now_iso()
         if meta is None:
             meta = {'format': FORMAT_VERSION, 'project': os.path.splitext(os.path.basename(self.csv_path))[0],
@@ -323,7 +307,6 @@ class DatasetWriter:
         if not exists:
             meta['classes'], meta['sources'] = {}, []
             return meta
-        rows = _scan_rows(self.csv_path)
         covered = sum(s.get('n_rows', 0) for s in meta['sources'])
         if len(rows) < covered:
             raise DatasetError('%s has %d rows but its metadata accounts for %d: the CSV was cut or '
@@ -361,6 +344,9 @@ class DatasetWriter:
             raise self.failed
         if not label:
             self.skipped[SKIP_UNLABELLED] += 1
+            return False
+        if class_name_problem(label):
+            self.skipped[SKIP_BAD_CLASS] += 1
             return False
         if layout is not None and layout != self.layout:
             self.skipped[SKIP_OTHER_LAYOUT] += 1
@@ -468,6 +454,28 @@ class DatasetWriter:
             self._file.close()
             self.closed = True
 
+    def discard_if_empty(self):
+        """Closes, then removes the project files this writer created if no row was written.
+
+        A failed or empty session then leaves no header-only project behind; files that
+        existed before are never removed.
+
+        Returns:
+            True when the files were removed.
+        """
+        try:
+            self.close()
+        except WriteFailedError:
+            pass  # nothing written either way; the files go below when this writer made them
+        if self.rows_written:
+            return False
+        removed = False
+        for path, created in zip((self.csv_path, self.json_path), self._created):
+            if created and os.path.exists(path):
+                os.remove(path)
+                removed = True
+        return removed
+
     def __enter__(self):
         return self
 
@@ -475,90 +483,383 @@ class DatasetWriter:
         self.close()
 
 
+# --- reading: one reader for the dataset CSV and its metadata ---------------------------
+
+#: Largest magnitude a landmark value may have. MediaPipe's normalised coordinates lie
+#: near [0, 1] (a little outside for a landmark beyond the image edge), visibility in
+#: [0, 1]; a value a thousand image widths away is a broken file, and values like 1e308
+#: overflow the scaler into NaN, so they are refused like text.
+MAX_ABS_VALUE = 1000.0
+
 #: How :func:`validate` and the trainer name a torn last line.
 PARTIAL_LINE = 'partial last line (the recording stopped in the middle of a row); readers drop it'
 
-
-def _row_problems(reader, header, torn_line=None):
-    """Yields (line, row or None, problem message or None) for each data line of ``reader``.
-
-    ``row`` is None for lines that are not counted as rows (empty, torn).
-    """
-    width = len(header)
-    for row in reader:
-        line = reader.line_num
-        if line == torn_line:
-            yield line, None, PARTIAL_LINE
-            continue
-        if not row:
-            yield line, None, 'empty line'
-            continue
-        if len(row) != width:
-            yield line, row, ('row has %d values, the header has %d (%s)'
-                              % (len(row) - 1, width - 1, 'truncated' if len(row) < width else 'too long'))
-            continue
-        message = None if row[0] else 'empty class'
-        for column, value in zip(header[1:], row[1:]):
-            try:
-                ok = math.isfinite(float(value))
-            except ValueError:
-                ok = False
-            if not ok:
-                message = 'column %s is %r, not a finite number' % (column, value)
-                break
-        yield line, row, message
-
-
-def row_problems(csv_path):
-    """Every bad data line of a CSV whose header is already checked, and its torn last line.
-
-    Returns:
-        (problems, torn_line): a list of :class:`Problem` for lines that are not whole rows
-        of finite numbers with a class (the torn last line excluded), and the 1-based line
-        number of a torn last line (see :func:`partial_last_line`) or None.
-    """
-    torn = partial_last_line(csv_path)
-    torn_line = torn[0] if torn else None
-    problems = []
-    with open(csv_path, newline='') as f:
-        reader = csv.reader(f)
-        header = next(reader, [])
-        for line, _, message in _row_problems(reader, header, torn_line):
-            if message and line != torn_line:
-                problems.append(Problem(line, message))
-    return problems, torn_line
-
+#: Rows converted to numbers in one numpy call (a bad one is then looked for in its block).
+_BLOCK_ROWS = 2048
 
 Problem = collections.namedtuple('Problem', ['line', 'message'])
 Problem.__doc__ = """One finding of :func:`validate`: 1-based file line (0: the metadata file)."""
 
+Dataset = collections.namedtuple('Dataset', ['X', 'y', 'layout', 'groups', 'metadata', 'path'])
+Dataset.__doc__ = """The rows of one dataset CSV, as the trainer uses them.
 
-def _header_problem(header, parts):
-    if not header:
-        return 'the file is empty (no header)'
-    if header[0] != 'class':
-        return 'the header starts with %r, not "class"' % header[0]
-    try:
-        layout = Layout.from_width(len(header) - 1, parts)
-    except LayoutError as exc:
-        return 'header: %s' % exc
-    if header != layout.csv_header():
-        for i, (got, want) in enumerate(zip(header, layout.csv_header())):
-            if got != want:
-                return 'header column %d is %r, expected %r' % (i + 1, got, want)
+Attributes:
+    X: float64 array (n_rows, n_values): ``layout.n_values`` for a per-frame dataset,
+        ``n_frames * layout.n_values`` for a motion dataset (metadata ``kind: motion``).
+    y: array of class names (str), one per row.
+    layout: the Layout of the value columns (of one frame, for a motion dataset).
+    groups: array of source names per row (for grouped splits), or None.
+    metadata: the metadata dict (empty for a bare CSV).
+    path: the CSV path ('' when built in memory).
+"""
+
+
+def class_name_problem(name):
+    """Why ``name`` cannot be a class, or None when it can.
+
+    A class is one plain CSV field: not empty, no control characters (a NUL or a line
+    break in a class name is cut or split by CSV readers, which merges classes).
+    """
+    if not name:
+        return 'empty class'
+    bad = [ch for ch in name if ord(ch) < 32 or ord(ch) == 127]
+    if bad:
+        return 'class %r has a control character (%r)' % (name, bad[0])
     return None
+
+
+def _read_bytes(csv_path):
+    """The bytes of a dataset CSV.
+
+    Raises:
+        DatasetError: when the file cannot be opened or read (missing, a folder).
+    """
+    try:
+        with open(csv_path, 'rb') as f:
+            return f.read()
+    except OSError as exc:
+        raise DatasetError('%s: %s' % (csv_path, exc.strerror or exc)) from None
+
+
+def _decode_problem(data, exc):
+    """A :class:`Problem` naming the line of the first byte that is not UTF-8."""
+    line = data.count(b'\n', 0, exc.start) + 1
+    return Problem(line, 'byte 0x%02x is not UTF-8 text (the file must be UTF-8)' % data[exc.start])
+
+
+def _torn_last_line(text, width):
+    """(1-based line number, bytes) of a torn last line of ``text``, or None.
+
+    A recorder killed in the middle of a write leaves a last line without its newline
+    and with fewer fields than the header. A last line without newline that has every
+    field (an older file, an editor) is not torn.
+    """
+    if not text or text.endswith('\n'):
+        return None
+    start = text.rfind('\n') + 1
+    if start == 0:
+        return None  # only a header line: nothing to drop
+    last = text[start:]
+    try:
+        fields = next(csv.reader([last]), [])
+    except csv.Error:
+        fields = []
+    if len(fields) == width:
+        return None
+    return text.count('\n') + 1, len(last.encode('utf-8'))
+
+
+def _meta_parts(meta):
+    """The metadata's parts as a tuple, or None; DatasetError when they are not a list of names."""
+    parts = meta.get('parts') if meta else None
+    if parts in (None, []):
+        return None
+    if not isinstance(parts, list) or not all(isinstance(p, str) for p in parts):
+        raise DatasetError('metadata parts must be a list of part names, got %r' % (parts,))
+    return tuple(parts)
+
+
+def _motion_frames(meta):
+    """Frames per row of a motion dataset (metadata ``kind: motion``), 0 otherwise."""
+    if not meta or meta.get('kind') != 'motion':
+        return 0
+    n_frames = meta.get('n_frames')
+    if isinstance(n_frames, bool) or not isinstance(n_frames, int) or n_frames < 1:
+        raise DatasetError('a motion dataset needs n_frames >= 1 in its metadata, got %r' % (n_frames,))
+    return n_frames
+
+
+def _column_names(n_landmarks):
+    return ['%s%d' % (c, i) for i in range(1, n_landmarks + 1) for c in 'xyzv']
+
+
+def _header_layout(header, meta, parts):
+    """(layout, expected header) for a header row, or raises DatasetError saying what is wrong."""
+    if not header:
+        raise DatasetError('the file is empty (no header)')
+    if header[0] != 'class':
+        raise DatasetError('the first column must be "class", got %r' % header[0])
+    n_values = len(header) - 1
+    meta_parts = _meta_parts(meta)
+    n_frames = _motion_frames(meta)
+    try:
+        if n_frames:
+            layout = Layout(meta_parts or ('right_hand',))
+            expected = ['class'] + _column_names(n_frames * layout.n_landmarks)
+            if n_values != n_frames * layout.n_values:
+                raise DatasetError('%d values per row, but n_frames %d of %s needs %d'
+                                   % (n_values, n_frames, ','.join(layout.parts), n_frames * layout.n_values))
+        else:
+            if meta_parts:
+                layout = Layout.from_width(n_values, meta_parts)
+                if parts is not None and Layout(parts) != layout:
+                    raise DatasetError('--parts %s disagree with the metadata, which says %s'
+                                       % (','.join(Layout(parts).parts), ','.join(layout.parts)))
+            else:
+                layout = Layout.from_width(n_values, parts)
+            expected = layout.csv_header()
+    except LayoutError as exc:
+        raise DatasetError('header: %s' % exc) from None
+    if header != expected:
+        bad = next(i for i, (a, b) in enumerate(zip(header, expected)) if a != b)
+        raise DatasetError('column %d is %r, expected %r' % (bad + 1, header[bad], expected[bad]))
+    return layout
+
+
+class Scan:
+    """What one pass over a dataset CSV (and its metadata) found.
+
+    Built by :func:`scan`; :func:`read_dataset`, :func:`validate`, :func:`info` and
+    :class:`DatasetWriter` all read files through it, so every reader treats a
+    byte-order mark, a torn last line, bad rows and bad metadata the same way.
+
+    Attributes:
+        path: the CSV path.
+        metadata: the metadata dict, or None (no file, or unreadable: see ``problems``).
+        header: the header row (list of names; [] when unreadable).
+        layout: the Layout of the values, or None when the header fits none.
+        n_rows: data rows (non-empty lines after the header, bad ones included, a torn
+            last line not).
+        classes: Counter of the classes of those rows.
+        labels: class per data row, in file order.
+        X: float64 array of the values of every row when ``values`` was asked for and no
+            row has a problem, else None.
+        problems: list of :class:`Problem` (line 0: the metadata; line 1: the header).
+        torn: (line, bytes) of a torn last line (not counted as a row), or None.
+        header_error: why the header cannot be used, or None.
+    """
+
+    def __init__(self, path):
+        self.path = path
+        self.metadata = None
+        self.header = []
+        self.layout = None
+        self.n_rows = 0
+        self.classes = collections.Counter()
+        self.labels = []
+        self.X = None
+        self.problems = []
+        self.torn = None
+        self.header_error = None
+
+    @property
+    def row_problems(self):
+        """Problems of the CSV lines (the header included), not of the metadata."""
+        return [p for p in self.problems if p.line > 0]
+
+
+def scan(csv_path, parts=None, values=True):
+    """Reads a dataset CSV and its metadata once and checks both.
+
+    Args:
+        csv_path: the CSV file.
+        parts: the parts of a bare CSV whose width fits several layouts.
+        values: parse and check every value (``False``: classes and widths only, for
+            the writer and ``info``, which do not need the numbers).
+
+    Returns:
+        a :class:`Scan`.
+
+    Raises:
+        DatasetError: when the CSV cannot be opened (missing, a folder, unreadable).
+    """
+    result = Scan(csv_path)
+    try:
+        result.metadata = read_metadata(metadata_path(csv_path))
+    except DatasetError as exc:
+        result.problems.append(Problem(0, str(exc)))
+    data = _read_bytes(csv_path)
+    try:
+        text = data.decode('utf-8-sig')  # a byte-order mark (spreadsheet export) is not data
+    except UnicodeDecodeError as exc:
+        result.problems.append(_decode_problem(data, exc))
+        result.header_error = 'line %d: %s' % result.problems[-1]
+        return result
+    reader = csv.reader(io.StringIO(text))
+    try:
+        result.header = next(reader, [])
+        result.layout = _header_layout(result.header, result.metadata, parts)
+    except (DatasetError, csv.Error) as exc:
+        result.header_error = str(exc)
+        result.problems.append(Problem(1, str(exc)))
+        if not result.header or result.header[0] != 'class':
+            return result  # not a dataset: its rows mean nothing
+    width = len(result.header)
+    result.torn = _torn_last_line(text, width)
+    torn_line = result.torn[0] if result.torn else None
+    block, block_lines = [], []
+    blocks = []
+    try:
+        for row in reader:
+            line = reader.line_num
+            if line == torn_line:
+                continue
+            if not row:
+                result.problems.append(Problem(line, 'empty line'))
+                continue
+            result.n_rows += 1
+            result.classes[row[0]] += 1
+            result.labels.append(row[0])
+            if len(row) != width:
+                result.problems.append(Problem(line, 'row has %d values, the header has %d (%s)' % (
+                    len(row) - 1, width - 1, 'truncated' if len(row) < width else 'too long')))
+                continue
+            problem = class_name_problem(row[0])
+            if problem:
+                result.problems.append(Problem(line, problem))
+            if values:
+                block.append(row)
+                block_lines.append(line)
+                if len(block) >= _BLOCK_ROWS:
+                    blocks.append(_block_values(block, block_lines, result.header, result.problems))
+                    block, block_lines = [], []
+    except csv.Error as exc:
+        result.problems.append(Problem(reader.line_num, 'not readable as CSV: %s' % exc))
+    if values and block:
+        blocks.append(_block_values(block, block_lines, result.header, result.problems))
+    if values and not result.row_problems:
+        result.X = (np.vstack(blocks) if blocks else np.zeros((0, width - 1)))
+    result.problems.sort(key=lambda p: p.line)
+    return result
+
+
+def _block_values(rows, lines, header, problems):
+    """The values of ``rows`` as an array; bad cells are added to ``problems`` by line and column."""
+    try:
+        block = np.array([row[1:] for row in rows], dtype=np.float64)
+    except ValueError:
+        block = None
+    if block is not None:
+        bad = ~np.isfinite(block) | (np.abs(block) > MAX_ABS_VALUE)
+        if not bad.any():
+            return block
+        check = np.flatnonzero(bad.any(axis=1))
+    else:
+        check = range(len(rows))
+    for i in check:
+        for column, value in zip(header[1:], rows[i][1:]):
+            try:
+                number = float(value)
+            except ValueError:
+                number = float('nan')
+            if not math.isfinite(number):
+                problems.append(Problem(lines[i], 'column %s is %r, not a finite number' % (column, value)))
+                break
+            if abs(number) > MAX_ABS_VALUE:
+                problems.append(Problem(lines[i], 'column %s is %r, out of range (landmark values lie '
+                                                  'within +-%g)' % (column, value, MAX_ABS_VALUE)))
+                break
+    return np.zeros((len(rows), len(header) - 1))
+
+
+def groups_from_sources(sources, n_rows, csv_path=''):
+    """Per-row source names from the metadata's ``sources``, or None without sources.
+
+    Args:
+        sources: the metadata's list of ``{name, first_row, n_rows}``.
+        n_rows: data rows in the CSV.
+        csv_path: for messages.
+
+    Raises:
+        DatasetError: for a source without those keys or one reaching past the rows.
+    """
+    if not sources:
+        return None
+    if not isinstance(sources, list):
+        raise DatasetError('%s: metadata sources must be a list, got %r' % (csv_path, sources))
+    groups = np.array(['<unlisted>'] * n_rows, dtype=object)
+    for source in sources:
+        try:
+            first, count, name = int(source['first_row']), int(source['n_rows']), str(source['name'])
+        except (KeyError, TypeError, ValueError):
+            raise DatasetError('%s: metadata source %r needs name, first_row and n_rows'
+                               % (csv_path, source)) from None
+        if first < 0 or count < 0 or first + count > n_rows:
+            raise DatasetError('%s: source %s covers rows %d..%d but the CSV has %d rows'
+                               % (csv_path, name, first, first + count - 1, n_rows))
+        groups[first:first + count] = name
+    return groups
+
+
+class DatasetWarning(UserWarning):
+    """A dataset CSV was read with a repair (a torn last line dropped)."""
+
+
+def read_dataset(csv_path, parts=None):
+    """Reads a dataset CSV and its metadata, checked, for training.
+
+    The one reader the trainer, ``predict``, ``augment`` and the motion trainer use:
+    the file is parsed once, every row checked before any is used (garbage is refused
+    by line, never trained on), a torn last line dropped with a :class:`DatasetWarning`.
+
+    Args:
+        csv_path: a CSV with header ``class,x1,y1,z1,v1,...``.
+        parts: the parts of the value columns; needed for a bare CSV whose width fits
+            several layouts (84 values is either hand). With metadata, it must agree.
+
+    Returns:
+        a :class:`Dataset`.
+
+    Raises:
+        DatasetError: on a missing file, unreadable metadata, a bad header, bad rows
+            (width, class, values that are not numbers or out of range), or sources
+            that do not fit the rows. The message names the file and the lines.
+    """
+    if not os.path.isfile(csv_path):
+        raise DatasetError('%s: no such file' % csv_path)
+    if os.path.getsize(csv_path) == 0:
+        raise DatasetError('%s: the file is empty (no header, no rows)' % csv_path)
+    found = scan(csv_path, parts)
+    meta_problems = [p for p in found.problems if p.line == 0]
+    if meta_problems and found.metadata is None:
+        raise DatasetError(meta_problems[0].message)
+    if found.header_error:
+        raise DatasetError('%s: %s' % (csv_path, found.header_error))
+    problems = found.row_problems
+    if problems:
+        shown = '; '.join('line %d: %s' % p for p in problems[:5])
+        more = ' (and %d more)' % (len(problems) - 5) if len(problems) > 5 else ''
+        raise DatasetError('%s: %d bad rows, refusing to train on them: %s%s (check with "dataset validate")'
+                           % (csv_path, len(problems), shown, more))
+    if found.torn is not None:
+        warnings.warn('%s: line %d: %s' % (csv_path, found.torn[0], PARTIAL_LINE), DatasetWarning, stacklevel=2)
+    metadata = found.metadata or {}
+    groups = groups_from_sources(metadata.get('sources') or [], found.n_rows, csv_path)
+    return Dataset(found.X, np.array(found.labels, dtype=str) if found.labels else np.array([], dtype=str),
+                   found.layout, groups, metadata, csv_path)
 
 
 def validate(csv_path, max_problems=100):
     """Checks a dataset CSV row by row, and its metadata when present.
 
-    Findings: a bad header; rows of the wrong width; empty classes; values that are not
-    finite numbers (the first per row, with its column name); metadata that disagrees
-    with the file. The header is line 1.
+    Findings: a bad header; rows of the wrong width; empty classes or classes with
+    control characters; values that are not finite numbers or out of range (the first
+    per row, with its column name); bytes that are not UTF-8; a torn last line;
+    metadata that disagrees with the file. The header is line 1.
 
     Args:
         csv_path: the CSV file.
-        max_problems: stop collecting after this many (the rest are counted).
+        max_problems: stop listing after this many (the rest are counted).
 
     Returns:
         (problems, n_rows): a list of :class:`Problem` (empty: valid) and the number of
@@ -567,56 +868,32 @@ def validate(csv_path, max_problems=100):
     Raises:
         DatasetError: if the file cannot be opened.
     """
-    problems = []
-    extra = 0
-
-    def report(line, message):
-        nonlocal extra
-        if len(problems) < max_problems:
-            problems.append(Problem(line, message))
-        else:
-            extra += 1
-
-    try:
-        meta = read_metadata(metadata_path(csv_path))
-    except DatasetError as exc:
-        meta = None
-        report(0, str(exc))
-    parts = meta.get('parts') if meta else None
-    classes = collections.Counter()
-    n_rows = 0
-    try:
-        f = open(csv_path, newline='')
-    except OSError as exc:
-        raise DatasetError('%s: %s' % (csv_path, exc.strerror)) from None
-    with f:
-        reader = csv.reader(f)
-        header = next(reader, [])
-        problem = _header_problem(header, parts)
-        if problem:
-            report(1, problem)
-            return problems, 0
-        torn = partial_last_line(csv_path, len(header))
-        for line, row, message in _row_problems(reader, header, torn[0] if torn else None):
-            if row:
-                n_rows += 1
-                classes[row[0]] += 1
-            if message:
-                report(line, message)
-    if meta is not None:
-        if dict(classes) != meta.get('classes'):
-            report(0, 'metadata classes %s differ from the rows %s' % (meta.get('classes'), dict(sorted(classes.items()))))
+    found = scan(csv_path)
+    problems = list(found.problems)
+    if found.torn is not None:
+        problems.append(Problem(found.torn[0], PARTIAL_LINE))
+    meta = found.metadata
+    if meta is not None and found.header_error is None:
+        if dict(found.classes) != meta.get('classes'):
+            problems.append(Problem(0, 'metadata classes %s differ from the rows %s'
+                                    % (meta.get('classes'), dict(sorted(found.classes.items())))))
         end = 0
-        for source in meta.get('sources', []):
-            if source.get('first_row') != end:
-                report(0, 'metadata source %r starts at row %r, expected %d'
-                       % (source.get('name'), source.get('first_row'), end))
-            end = source.get('first_row', end) + source.get('n_rows', 0)
-        if end != n_rows:
-            report(0, 'metadata sources cover %d rows, the file has %d' % (end, n_rows))
-    if extra:
-        problems.append(Problem(0, '%d more problems not listed' % extra))
-    return problems, n_rows
+        sources = meta.get('sources', [])
+        for source in sources if isinstance(sources, list) else [{'name': repr(sources)}]:
+            source = source if isinstance(source, dict) else {'name': repr(source)}
+            first, count = source.get('first_row'), source.get('n_rows', 0)
+            if first != end:
+                problems.append(Problem(0, 'metadata source %r starts at row %r, expected %d'
+                                        % (source.get('name'), first, end)))
+            if isinstance(first, int) and isinstance(count, int):
+                end = first + count
+        if end != found.n_rows:
+            problems.append(Problem(0, 'metadata sources cover %d rows, the file has %d' % (end, found.n_rows)))
+    problems.sort(key=lambda p: p.line)
+    if len(problems) > max_problems:
+        extra = len(problems) - max_problems
+        problems = problems[:max_problems] + [Problem(0, '%d more problems not listed' % extra)]
+    return problems, found.n_rows
 
 
 def info(csv_path):
@@ -630,25 +907,21 @@ def info(csv_path):
     Raises:
         DatasetError: if the file cannot be read or is not a dataset CSV.
     """
-    try:
-        header = _read_header(csv_path)
-    except OSError as exc:
-        raise DatasetError('%s: %s' % (csv_path, exc.strerror)) from None
-    if not header or header[0] != 'class':
-        raise DatasetError('%s is not a dataset CSV: its header does not start with "class"' % csv_path)
-    meta = read_metadata(metadata_path(csv_path))
-    layout = header_layout(header, meta.get('parts') if meta else None)
-    rows = _scan_rows(csv_path)
+    found = scan(csv_path, values=False)
+    if not found.header or found.header[0] != 'class':
+        raise DatasetError('%s is not a dataset CSV: %s' % (csv_path, found.header_error))
+    meta_problems = [p for p in found.problems if p.line == 0]
+    if meta_problems:
+        raise DatasetError(meta_problems[0].message)
     out = {'csv': os.path.abspath(csv_path),
-           'parts': list(layout.parts) if layout else None,
-           'n_values': len(header) - 1,
-           'n_rows': len(rows),
-           'classes': dict(sorted(collections.Counter(rows).items()))}
-    if meta is not None:
+           'parts': list(found.layout.parts) if found.layout else None,
+           'n_values': len(found.header) - 1,
+           'n_rows': found.n_rows,
+           'classes': dict(sorted(found.classes.items()))}
+    if found.metadata is not None:
         for key in ('sources', 'mediapipe_version', 'created', 'updated'):
-            out[key] = meta.get(key)
+            out[key] = found.metadata.get(key)
     return out
-
 
 
 LoggerConfig = collections.namedtuple('LoggerConfig', [

@@ -312,10 +312,11 @@ def save_motion_dataset(csv_path, rows, labels, meta, groups=None):
         raise MotionError('motion rows must be (n, n_frames * %d), got %s' % (VALUES_PER_FRAME, rows.shape))
     n_frames = rows.shape[1] // VALUES_PER_FRAME
     labels = [str(c) for c in labels]
-    folder = os.path.dirname(os.path.abspath(csv_path))
-    os.makedirs(folder, exist_ok=True)
     import csv
-    with open(csv_path, 'w', newline='') as f:
+
+    from sk_tracking.paths import atomic_write, atomic_write_text
+    csv_existed = os.path.exists(csv_path)
+    with atomic_write(csv_path, newline='') as f:  # whole or absent, never half a dataset
         writer = csv.writer(f)
         writer.writerow(motion_header(n_frames))
         for label, row in zip(labels, rows):
@@ -335,51 +336,42 @@ def save_motion_dataset(csv_path, rows, labels, meta, groups=None):
            'classes': dict(sorted(collections.Counter(labels).items())), 'sources': sources,
            'created': now, 'updated': now}
     doc.update(meta)
-    with open(os.path.splitext(csv_path)[0] + '.json', 'w') as f:
-        json.dump(doc, f, indent=2)
-        f.write('\n')
+    try:
+        atomic_write_text(os.path.splitext(csv_path)[0] + '.json', json.dumps(doc, indent=2) + '\n')
+    except Exception:
+        if not csv_existed:
+            os.remove(csv_path)  # a CSV without its metadata is not a motion dataset
+        raise
     return doc
 
 
 def load_motion_dataset(csv_path):
-    """Reads a motion dataset into a ``training.Dataset`` the trainer can use.
+    """Reads a motion dataset into a ``Dataset`` the trainer can use.
 
-    The Dataset's layout is the per-frame :data:`FRAME_LAYOUT`; its X rows are whole
-    windows (``n_frames * 84`` values), which :class:`MotionFeatures` reads.
+    Read with the project's one dataset reader (:func:`sk_tracking.dataset.read_dataset`,
+    which checks every row and the header against the metadata's ``n_frames``). The
+    Dataset's layout is the per-frame :data:`FRAME_LAYOUT`; its X rows are whole windows
+    (``n_frames * 84`` values), which :class:`MotionFeatures` reads.
 
     Raises:
         MotionError: on a missing file or metadata, metadata that is not a motion
-            dataset's, or a width that disagrees with ``n_frames``.
+            dataset's, a width that disagrees with ``n_frames``, or any bad row.
     """
-    import pandas as pd
-    from sk_tracking.training import Dataset, _groups_from_sources
-    meta_path = os.path.splitext(csv_path)[0] + '.json'
+    from sk_tracking import dataset as recorded
+    meta_path = recorded.metadata_path(csv_path)
     if not os.path.isfile(csv_path):
         raise MotionError('%s: no such file' % csv_path)
+    if not os.path.isfile(meta_path):
+        raise MotionError('%s: a motion dataset needs its metadata %s' % (csv_path, meta_path))
     try:
-        with open(meta_path) as f:
-            meta = json.load(f)
-    except (OSError, ValueError) as exc:
-        raise MotionError('%s: a motion dataset needs its metadata %s (%s)' % (csv_path, meta_path, exc)) from None
-    if meta.get('kind') != 'motion':
-        raise MotionError('%s: not a motion dataset (metadata kind %r; write one with '
-                          '"python -m sk_tracking augment")' % (csv_path, meta.get('kind')))
-    frame = pd.read_csv(csv_path)
-    if frame.columns[0] != 'class':
-        raise MotionError('%s: the first column must be "class"' % csv_path)
-    X = frame.iloc[:, 1:].to_numpy(dtype=np.float64)
-    n_frames = int(meta.get('n_frames', 0))
-    if X.shape[1] != n_frames * VALUES_PER_FRAME:
-        raise MotionError('%s: %d values per row, but n_frames %d needs %d'
-                          % (csv_path, X.shape[1], n_frames, n_frames * VALUES_PER_FRAME))
-    if not np.isfinite(X).all():
-        raise MotionError('%s: a missing or non-finite value' % csv_path)
-    y = frame['class'].astype(str).to_numpy()
-    try:
-        groups = _groups_from_sources(meta.get('sources') or [], len(y), csv_path)
-    except ValueError as exc:
+        meta = recorded.read_metadata(meta_path)
+        if meta.get('kind') != 'motion':
+            raise MotionError('%s: not a motion dataset (metadata kind %r; write one with '
+                              '"python -m sk_tracking augment")' % (csv_path, meta.get('kind')))
+        dataset = recorded.read_dataset(csv_path)
+    except recorded.DatasetError as exc:
         raise MotionError(str(exc)) from None
-    return Dataset(X, y, FRAME_LAYOUT, groups, meta, csv_path)
+    return dataset._replace(layout=FRAME_LAYOUT)
 
 
 def train_motion(csv_path, out, algorithms=('lr', 'rf'), test_size=0.3, random_state=1234, split='auto',
@@ -389,7 +381,7 @@ def train_motion(csv_path, out, algorithms=('lr', 'rf'), test_size=0.3, random_s
     Args:
         csv_path: a motion dataset (see :func:`save_motion_dataset`).
         out: the bundle path.
-        algorithms: trainer algorithm names (``mlp`` is registered too).
+        algorithms: trainer algorithm names (``sk_tracking.training.ALGORITHMS``).
         test_size, random_state, split, params: see ``sk_tracking.training.train``.
 
     Returns:

@@ -32,6 +32,10 @@ class OutsideDataDirError(PathError):
     """A path resolves (after symlinks) outside the data directory."""
 
 
+class WriteError(PathError):
+    """A checked path could not be written (disk full, I/O error); nothing was left behind."""
+
+
 def _name_max(folder):
     """The longest file name ``folder``'s file system accepts, in bytes."""
     try:
@@ -134,13 +138,13 @@ def make_parent(path):
     """Creates the folder ``path`` goes in (and its parents) if missing.
 
     Raises:
-        PathError: when the folder cannot be created (the message says why).
+        WriteError: when the folder cannot be created (the message says why).
     """
     folder = os.path.dirname(path)
     try:
         os.makedirs(folder, exist_ok=True)
     except OSError as exc:
-        raise PathError('cannot create folder %s: %s' % (folder, exc.strerror or exc)) from exc
+        raise WriteError('cannot create folder %s: %s' % (folder, exc.strerror or exc)) from exc
 
 
 @contextlib.contextmanager
@@ -161,7 +165,7 @@ def atomic_write(path, mode='w', encoding='utf-8', newline=None):
         the open temporary file.
 
     Raises:
-        PathError: when the file cannot be created or completed (disk full, I/O error);
+        WriteError: when the file cannot be created or completed (disk full, I/O error);
             nothing is left behind.
     """
     if mode not in ('w', 'wb'):
@@ -171,7 +175,7 @@ def atomic_write(path, mode='w', encoding='utf-8', newline=None):
     try:
         fd, tmp = tempfile.mkstemp(prefix='.%s.' % name[:100], suffix='.tmp', dir=folder)
     except OSError as exc:
-        raise PathError('cannot write %s: %s' % (path, exc.strerror or exc)) from exc
+        raise WriteError('cannot write %s: %s' % (path, exc.strerror or exc)) from exc
     try:
         kwargs = {} if 'b' in mode else {'encoding': encoding, 'newline': newline}
         with os.fdopen(fd, mode, **kwargs) as handle:
@@ -185,7 +189,7 @@ def atomic_write(path, mode='w', encoding='utf-8', newline=None):
         os.replace(tmp, path)
     except OSError as exc:
         _remove_quietly(tmp)
-        raise PathError('cannot write %s: %s' % (path, exc.strerror or exc)) from exc
+        raise WriteError('cannot write %s: %s' % (path, exc.strerror or exc)) from exc
     except BaseException:
         _remove_quietly(tmp)
         raise

@@ -13,10 +13,10 @@ Algorithms are a registry (:data:`ALGORITHMS`, name -> factory) so that other mo
 """
 
 import collections
+import io
 import json
 import os
 import time
-import warnings
 
 import numpy as np
 
@@ -35,128 +35,26 @@ FEATURE_KINDS = ('normalised', 'raw')
 DEFAULT_ALGORITHMS = ('lr', 'rc', 'rf', 'gb')
 
 
-class DatasetError(ValueError):
-    """A CSV or its metadata cannot be used for training. The message says why."""
+#: One error type for unusable datasets, whichever module reads them.
+DatasetError = recorded.DatasetError
 
+#: A dataset CSV was read with a repair (a torn last line dropped).
+DatasetWarning = recorded.DatasetWarning
 
-class DatasetWarning(UserWarning):
-    """A dataset CSV was read with a repair (a torn last line dropped)."""
+#: Rows of one CSV (see :class:`sk_tracking.dataset.Dataset`).
+Dataset = recorded.Dataset
+
+#: Fewest rows a class needs to be trained on: one for the training rows, one to test.
+MIN_ROWS_PER_CLASS = 2
 
 
 class TrainingError(ValueError):
     """Training cannot go ahead (too few rows or classes, unknown algorithm)."""
 
 
-Dataset = collections.namedtuple('Dataset', ['X', 'y', 'layout', 'groups', 'metadata', 'path'])
-Dataset.__doc__ = """Rows of one CSV.
-
-Attributes:
-    X: float64 array (n_rows, layout.n_values).
-    y: array of class names (str), one per row.
-    layout: the Layout of the value columns.
-    groups: array of source names per row (for grouped splits), or None.
-    metadata: the metadata dict (empty for a bare CSV).
-    path: the CSV path ('' when built in memory).
-"""
-
-
-def metadata_path(csv_path):
-    """The metadata JSON beside a dataset CSV (``demo.csv`` -> ``demo.json``)."""
-    return os.path.splitext(csv_path)[0] + '.json'
-
-
 def load_dataset(csv_path, parts=None):
-    """Reads a dataset CSV and, when present, its metadata JSON.
-
-    Args:
-        csv_path: a CSV with header ``class,x1,y1,z1,v1,...``.
-        parts: the parts of the value columns; needed for a bare CSV whose width fits
-            several layouts (84 values is either hand). With metadata, it must agree.
-
-    Returns:
-        a :class:`Dataset`.
-
-    Raises:
-        DatasetError: on a missing file, a bad header, non-numeric values, a width that
-            fits no layout or disagrees with the metadata, or sources that do not fit
-            the rows.
-    """
-    import pandas as pd
-    if not os.path.isfile(csv_path):
-        raise DatasetError('%s: no such file' % csv_path)
-    if os.path.getsize(csv_path) == 0:
-        raise DatasetError('%s: the file is empty (no header, no rows)' % csv_path)
-    try:
-        frame = pd.read_csv(csv_path, nrows=0)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise DatasetError('%s: not a readable CSV (%s)' % (csv_path, exc)) from None
-    if len(frame.columns) == 0 or frame.columns[0] != 'class':
-        raise DatasetError('%s: the first column must be "class", got %r'
-                           % (csv_path, frame.columns[0] if len(frame.columns) else None))
-    n_values = len(frame.columns) - 1
-    metadata = {}
-    meta_file = metadata_path(csv_path)
-    if os.path.isfile(meta_file):
-        try:
-            with open(meta_file) as f:
-                metadata = json.load(f)
-        except (OSError, ValueError) as exc:
-            raise DatasetError('%s: unreadable metadata (%s)' % (meta_file, exc)) from None
-    try:
-        if metadata.get('parts'):
-            layout = Layout.from_width(n_values, metadata['parts'])
-            if parts is not None and Layout(parts) != layout:
-                raise DatasetError('%s: --parts %s disagree with the metadata, which says %s'
-                                   % (csv_path, ','.join(Layout(parts).parts), ','.join(layout.parts)))
-        else:
-            layout = Layout.from_width(n_values, parts)
-    except LayoutError as exc:
-        raise DatasetError('%s: %s' % (csv_path, exc)) from None
-    expected = layout.column_names()
-    if list(frame.columns[1:]) != expected:
-        bad = next(i for i, (a, b) in enumerate(zip(frame.columns[1:], expected)) if a != b)
-        raise DatasetError('%s: column %d is %r, expected %r'
-                           % (csv_path, bad + 2, frame.columns[bad + 1], expected[bad]))
-    # Every row is checked before any is used: garbage is refused by line, never trained on.
-    problems, torn_line = recorded.row_problems(csv_path)
-    if problems:
-        shown = '; '.join('line %d: %s' % p for p in problems[:5])
-        more = ' (and %d more)' % (len(problems) - 5) if len(problems) > 5 else ''
-        raise DatasetError('%s: %d bad rows, refusing to train on them: %s%s (check with "dataset validate")'
-                           % (csv_path, len(problems), shown, more))
-    if torn_line is not None:
-        warnings.warn('%s: line %d: %s' % (csv_path, torn_line, recorded.PARTIAL_LINE), DatasetWarning,
-                      stacklevel=2)
-    try:
-        frame = pd.read_csv(csv_path, keep_default_na=False, dtype={'class': str},
-                            nrows=None if torn_line is None else torn_line - 2)
-        X = frame.iloc[:, 1:].to_numpy(dtype=np.float64)
-    except ValueError as exc:
-        raise DatasetError('%s: non-numeric landmark value (%s)' % (csv_path, exc)) from None
-    if not np.isfinite(X).all():
-        row = int(np.argmax(~np.isfinite(X).all(axis=1)))
-        raise DatasetError('%s: data row %d has a missing or non-finite value' % (csv_path, row))
-    y = frame['class'].astype(str).to_numpy()
-    groups = _groups_from_sources(metadata.get('sources') or [], len(y), csv_path)
-    return Dataset(X, y, layout, groups, metadata, csv_path)
-
-
-def _groups_from_sources(sources, n_rows, csv_path):
-    """Per-row source names from the metadata's sources, or None without sources."""
-    if not sources:
-        return None
-    groups = np.array(['<unlisted>'] * n_rows, dtype=object)
-    for source in sources:
-        try:
-            first, count, name = int(source['first_row']), int(source['n_rows']), str(source['name'])
-        except (KeyError, TypeError, ValueError):
-            raise DatasetError('%s: metadata source %r needs name, first_row and n_rows'
-                               % (csv_path, source)) from None
-        if first < 0 or count < 0 or first + count > n_rows:
-            raise DatasetError('%s: source %s covers rows %d..%d but the CSV has %d rows'
-                               % (csv_path, name, first, first + count - 1, n_rows))
-        groups[first:first + count] = name
-    return groups
+    """Reads a dataset CSV and its metadata: :func:`sk_tracking.dataset.read_dataset`."""
+    return recorded.read_dataset(csv_path, parts)
 
 
 def save_dataset(path, X, y, layout):
@@ -166,9 +64,12 @@ def save_dataset(path, X, y, layout):
     that derived data (augmented rows, synthetic sets) uses the same format.
     """
     import pandas as pd
+
+    from sk_tracking.paths import atomic_write
     frame = pd.DataFrame(np.asarray(X, dtype=np.float64), columns=layout.column_names())
     frame.insert(0, 'class', list(y))
-    frame.to_csv(path, index=False, float_format='%.6f')
+    with atomic_write(path, newline='') as f:
+        frame.to_csv(f, index=False, float_format='%.6f')
     return path
 
 
@@ -477,6 +378,64 @@ def required_parts(X, layout):
     return tuple(out)
 
 
+def drop_classes(dataset, names):
+    """``dataset`` without the rows of the classes ``names`` (an explicit user choice).
+
+    Raises:
+        TrainingError: for a name that is not a class of the dataset.
+    """
+    names = [str(n) for n in names or ()]
+    if not names:
+        return dataset
+    unknown = sorted(set(names) - set(dataset.y))
+    if unknown:
+        raise TrainingError('cannot drop class %s: the dataset has classes %s'
+                            % (', '.join(unknown), ', '.join(sorted(set(dataset.y)))))
+    keep = ~np.isin(dataset.y, names)
+    groups = dataset.groups[keep] if dataset.groups is not None else None
+    return dataset._replace(X=dataset.X[keep], y=dataset.y[keep], groups=groups)
+
+
+def check_class_counts(y, minimum=MIN_ROWS_PER_CLASS):
+    """Refuses classes with fewer than ``minimum`` rows, naming each with its count.
+
+    A class with one row cannot be both trained on and tested; left in, it ends up on
+    one side only and the saved model silently lacks it.
+
+    Raises:
+        TrainingError: naming the classes and their counts.
+    """
+    counts = collections.Counter(y)
+    small = sorted((c, n) for c, n in counts.items() if n < minimum)
+    if small:
+        raise TrainingError('class %s: each class needs at least %d rows to be trained and tested; record '
+                            'more, or leave it out explicitly with --drop-class NAME'
+                            % (', '.join('%s has %d row%s' % (c, n, '' if n == 1 else 's') for c, n in small),
+                               minimum))
+
+
+def check_params(algorithms, params, random_state=DEFAULT_RANDOM_STATE):
+    """Builds each classifier with its parameters and checks them, before any fit.
+
+    Raises:
+        TrainingError: naming the algorithm and the parameter scikit-learn refuses
+            (an unknown name such as ``rc.foo`` or a value such as ``rc.alpha=-5``).
+    """
+    for name in algorithms:
+        settings = (params or {}).get(name, {})
+        if not settings:
+            continue
+        try:
+            estimator = ALGORITHMS[name](random_state, **dict(settings))
+            validate = getattr(estimator, '_validate_params', None)
+            if validate is not None:  # scikit-learn >= 1.2 checks types and ranges here
+                validate()
+        except (TypeError, ValueError) as exc:
+            raise TrainingError('%s (%s) parameters %s: %s'
+                                % (name, ALGORITHM_NAMES.get(name, name),
+                                   ', '.join('%s=%r' % kv for kv in settings.items()), exc)) from None
+
+
 def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_size=DEFAULT_TEST_SIZE,
           random_state=DEFAULT_RANDOM_STATE, split='auto', cv_folds=0, params=None, progress=False):
     """Fits every algorithm on the training rows and scores it on the test rows.
@@ -499,7 +458,9 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
         a :class:`TrainingResult`.
 
     Raises:
-        TrainingError: on fewer than two classes, an unknown algorithm or a bad split.
+        TrainingError: on fewer than two classes, a class with fewer than
+            :data:`MIN_ROWS_PER_CLASS` rows, a class missing from the training rows,
+            an unknown algorithm, parameters the classifier refuses, or a bad split.
     """
     from sklearn.metrics import accuracy_score, confusion_matrix, precision_recall_fscore_support
     from tqdm import tqdm
@@ -510,11 +471,18 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
         raise TrainingError('need at least two classes to train, found %s' % (classes or 'none'))
     if cv_folds and cv_folds < 2:
         raise TrainingError('cross-validation needs at least 2 folds, got %d' % cv_folds)
+    check_class_counts(dataset.y)
+    check_params(algorithms, params, random_state)
     the_split = split_dataset(dataset, test_size, random_state, split)
     X_train, y_train = dataset.X[the_split.train], dataset.y[the_split.train]
     X_test, y_test = dataset.X[the_split.test], dataset.y[the_split.test]
-    if len(set(y_train)) < 2:
-        raise TrainingError('the training rows hold only one class')
+    missing = sorted(set(classes) - set(y_train))
+    if missing:
+        # The saved model would not know these classes at all: refuse rather than drop them.
+        raise TrainingError('the %s split put no row of class %s in the training rows (%s); record more '
+                            'rows of it, or leave it out explicitly with --drop-class NAME'
+                            % (the_split.kind, ', '.join(missing),
+                               ', '.join('%s %d' % (c, int((dataset.y == c).sum())) for c in missing)))
     results = collections.OrderedDict()
     bar = tqdm(algorithms, desc='training', unit='model', disable=not progress, leave=False)
     for name in bar:
@@ -525,7 +493,10 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
                                         params.get(name, {}))
         model = make_pipeline(name, dataset.layout, features, random_state, **params.get(name, {}))
         t0 = time.perf_counter()
-        model.fit(X_train, y_train)
+        try:
+            model.fit(X_train, y_train)
+        except (TypeError, ValueError) as exc:  # a parameter combination only the fit refuses
+            raise TrainingError('%s (%s) cannot be fitted: %s' % (name, ALGORITHM_NAMES.get(name, name), exc)) from None
         fit_s = time.perf_counter() - t0
         y_hat = model.predict(X_test)
         precision, recall, _, _ = precision_recall_fscore_support(
@@ -570,15 +541,14 @@ def _cross_validate(name, dataset, the_split, features, random_state, folds, par
     return [float(s) for s in cross_val_score(model, X, y, cv=cv, **kwargs)]
 
 
-def save_confusion_png(result, path, name=None):
-    """Draws a confusion matrix (rows true, columns predicted) into a PNG file.
+def confusion_png_bytes(result, name=None):
+    """Draws a confusion matrix (rows true, columns predicted) as PNG bytes.
 
     Uses matplotlib's Agg canvas directly, so it works without a display and leaves the
     global pyplot backend alone.
 
     Args:
         result: a :class:`TrainingResult`.
-        path: the PNG to write.
         name: the algorithm to draw; the chosen one by default.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -604,7 +574,15 @@ def save_confusion_png(result, path, name=None):
             ax.text(j, i, str(matrix[i, j]), ha='center', va='center',
                     color='white' if matrix[i, j] > top / 2 else 'black')
     fig.tight_layout()
-    fig.savefig(path, format='png')
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format='png')
+    return buffer.getvalue()
+
+
+def save_confusion_png(result, path, name=None):
+    """Writes :func:`confusion_png_bytes` to ``path``, whole or not at all."""
+    from sk_tracking.paths import atomic_write_bytes
+    atomic_write_bytes(path, confusion_png_bytes(result, name))
     return path
 
 
@@ -643,49 +621,112 @@ def default_bundle_path(data_dir, csv_path):
     return os.path.join(models_dir(data_dir), os.path.splitext(os.path.basename(csv_path))[0] + EXTENSION)
 
 
+def output_paths(csv_path, data_dir, out=None, report_json=None, confusion_png=None, allow_outside=False):
+    """The checked (bundle, confusion PNG or '', report JSON or None) paths of a training run.
+
+    Every path goes through :func:`sk_tracking.paths.writable_path` before anything is
+    trained or written, so a bad report path leaves no bundle behind.
+
+    Args:
+        csv_path: the dataset CSV (names the default bundle).
+        data_dir: the data directory; relative paths are taken in it.
+        out: bundle path; default :func:`default_bundle_path`; ``.skbundle`` is added
+            when missing.
+        report_json: path of the report, or None.
+        confusion_png: PNG path; None for beside the bundle (``NAME.confusion.png``), ''
+            for none.
+        allow_outside: accept paths outside ``data_dir`` (``--allow-outside``).
+
+    Raises:
+        sk_tracking.paths.PathError: naming the first path that cannot be written.
+    """
+    from sk_tracking.bundle import EXTENSION
+    from sk_tracking.paths import PathError, writable_path
+    out = out or default_bundle_path(data_dir, csv_path)
+    if not str(out).endswith(EXTENSION):
+        out = str(out) + EXTENSION
+    bundle_path = writable_path(out, data_dir, allow_outside, what='bundle')
+    if confusion_png is None:
+        confusion_png = bundle_path[:-len(EXTENSION)] + '.confusion.png'
+    if confusion_png:
+        confusion_png = writable_path(confusion_png, data_dir, allow_outside, what='confusion matrix PNG')
+    if report_json:
+        report_json = writable_path(report_json, data_dir, allow_outside, what='report JSON')
+    chosen = [p for p in (bundle_path, confusion_png, report_json) if p]
+    if len(set(chosen)) != len(chosen):
+        raise PathError('the bundle, the confusion matrix and the report must be three different files, got %s'
+                        % ', '.join(chosen))
+    return bundle_path, confusion_png, report_json
+
+
+def write_outputs(files):
+    """Writes ``[(path, bytes), ...]`` in order; when one fails, removes the ones written before.
+
+    Raises:
+        sk_tracking.paths.PathError: naming the file that could not be written.
+    """
+    from sk_tracking.paths import PathError, atomic_write_bytes
+    done = []
+    try:
+        for path, data in files:
+            existed = os.path.exists(path)
+            atomic_write_bytes(path, data)
+            done.append((path, existed))
+    except PathError:
+        for path, existed in done:
+            if not existed:
+                os.remove(path)
+        raise
+
+
 def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, confusion_png=None,
-                    **train_kwargs):
+                    allow_outside=False, drop=(), **train_kwargs):
     """Loads a CSV, trains, and writes the bundle, the confusion-matrix PNG and the report.
 
-    The trainer command and the trainer node both call this.
+    The trainer command and the trainer node both call this. The output paths are
+    checked first (:func:`output_paths`), the PNG and the report are made in memory
+    after training, and the three files are written last: a failure at any step leaves
+    none of them new.
 
     Args:
         csv_path: the dataset CSV.
         data_dir: the data directory (the bundle goes to ``<data_dir>/models`` by default).
-        out: bundle path; default :func:`default_bundle_path`.
+        out, report_json, confusion_png, allow_outside: see :func:`output_paths`.
         parts: parts of a bare CSV (see :func:`load_dataset`).
-        report_json: path of the ``--report-json`` document, or None.
-        confusion_png: PNG path; default beside the bundle (``NAME.confusion.png``);
-            '' for none.
+        drop: class names to leave out (see :func:`drop_classes`).
         train_kwargs: passed to :func:`train`.
 
     Returns:
         a :class:`TrainingRun`.
 
     Raises:
-        DatasetError, TrainingError, sk_tracking.bundle.BundleError.
+        DatasetError, TrainingError, sk_tracking.bundle.BundleError,
+        sk_tracking.paths.PathError.
     """
-    from sk_tracking.bundle import EXTENSION, Bundle
-    dataset = load_dataset(csv_path, parts)
+    from sk_tracking.bundle import Bundle
+    bundle_path, confusion_png, report_json = output_paths(csv_path, data_dir, out, report_json,
+                                                           confusion_png, allow_outside)
+    dataset = drop_classes(load_dataset(csv_path, parts), drop)
     result = train(dataset, **train_kwargs)
-    out = out or default_bundle_path(data_dir, csv_path)
-    bundle_path = Bundle.from_training(result, source=os.path.abspath(csv_path)).save(out)
-    if confusion_png is None:
-        confusion_png = bundle_path[:-len(EXTENSION)] + '.confusion.png'
+    extra = []
     if confusion_png:
-        save_confusion_png(result, confusion_png)
+        extra.append((confusion_png, confusion_png_bytes(result)))
     if report_json:
-        folder = os.path.dirname(os.path.abspath(report_json))
-        os.makedirs(folder, exist_ok=True)
-        with open(report_json, 'w') as f:
-            json.dump(result.report(), f, indent=2)
-            f.write('\n')
+        extra.append((report_json, (json.dumps(result.report(), indent=2) + '\n').encode('utf-8')))
+    bundle_existed = os.path.exists(bundle_path)
+    bundle_path = Bundle.from_training(result, source=os.path.abspath(csv_path)).save(bundle_path)
+    try:
+        write_outputs(extra)
+    except Exception:
+        if not bundle_existed and os.path.exists(bundle_path):
+            os.remove(bundle_path)  # every write completes, or the run leaves nothing new
+        raise
     return TrainingRun(result, bundle_path, confusion_png, report_json)
 
 
 TrainerConfig = collections.namedtuple('TrainerConfig', [
     'csv', 'data_dir', 'out', 'parts', 'report_json', 'algorithms', 'features', 'test_size',
-    'random_state', 'split', 'cv_folds'])
+    'random_state', 'split', 'cv_folds', 'confusion_png', 'allow_outside_data_dir'])
 
 
 def trainer_config(lookup):
@@ -693,20 +734,28 @@ def trainer_config(lookup):
 
     Parameters: ``csv`` (required; relative paths are taken in ``data_dir``), ``data_dir``
     (default ``~/.ros/sk_tracking``), ``out`` ('' for ``<data_dir>/models/<csv name>``),
-    ``parts`` ('' for the metadata's or the width's), ``report_json`` (''), ``algorithms``
-    ('lr,rc,rf,gb'), ``features`` ('normalised'), ``test_size`` (0.3), ``random_state``
-    (1234), ``split`` ('auto'), ``cv_folds`` (0).
+    ``parts`` ('' for the metadata's or the width's), ``report_json`` (''),
+    ``confusion_png`` ('' for beside the bundle, ``none`` for no PNG),
+    ``allow_outside_data_dir`` (false: ``out``, ``report_json`` and ``confusion_png``
+    must resolve inside ``data_dir``), ``algorithms`` ('lr,rc,rf,gb'), ``features``
+    ('normalised'), ``test_size`` (0.3), ``random_state`` (1234), ``split`` ('auto'),
+    ``cv_folds`` (0).
 
     Raises:
         sk_tracking.params.ParameterError: naming the first bad parameter.
     """
     from sk_tracking.dataset import DEFAULT_DATA_DIR, expand_data_dir
     from sk_tracking.layout import parse_parts
-    from sk_tracking.params import ParameterError, Params, parse_float
+    from sk_tracking.params import ParameterError, Params, parse_enable, parse_float
+    from sk_tracking.paths import PathError, check_data_dir
 
     get = Params(lookup).raw
 
     data_dir = expand_data_dir(str(get('data_dir', DEFAULT_DATA_DIR)))
+    try:
+        check_data_dir(data_dir)
+    except PathError as exc:
+        raise ParameterError('parameter data_dir: %s' % exc) from None
     csv_path = str(get('csv', '')).strip()
     if not csv_path:
         raise ParameterError('parameter csv is required: the dataset CSV to train on')
@@ -733,10 +782,26 @@ def trainer_config(lookup):
             raise ParameterError('parameter %s must be a whole number >= 0, got %r' % (name, value))
     if cv_folds == 1:
         raise ParameterError('parameter cv_folds must be 0 (none) or >= 2, got 1')
-    out = str(get('out', '')).strip()
-    report = str(get('report_json', '')).strip()
+    allow_outside = parse_enable(get('allow_outside_data_dir', False), 'allow_outside_data_dir')
+    out = str(get('out', '')).strip() or None
+    report = str(get('report_json', '')).strip() or None
+    png = str(get('confusion_png', '')).strip()
+    png = '' if png.lower() == 'none' else (png or None)
+    # Each output path is checked here, so a bad one is a bad parameter (exit 2) before
+    # any training, never a failure after the bundle is saved.
+    for name, given in (('out', {'out': out}), ('report_json', {'report_json': report}),
+                        ('confusion_png', {'confusion_png': png})):
+        try:
+            output_paths(csv_path, data_dir, allow_outside=allow_outside, **dict({'confusion_png': ''}, **given))
+        except PathError as exc:
+            raise ParameterError('parameter %s: %s' % (name, exc)) from None
+    try:
+        bundle_path, png_path, report_path = output_paths(csv_path, data_dir, out, report, png, allow_outside)
+    except PathError as exc:
+        raise ParameterError('parameters out, report_json, confusion_png: %s' % exc) from None
     return TrainerConfig(
-        csv=csv_path, data_dir=data_dir, out=os.path.join(data_dir, out) if out else None, parts=parts,
-        report_json=os.path.join(data_dir, report) if report else None, algorithms=algorithms,
-        features=features, test_size=parse_float(get('test_size', DEFAULT_TEST_SIZE), 'test_size', 0.01, 0.99),
-        random_state=random_state, split=split, cv_folds=cv_folds)
+        csv=csv_path, data_dir=data_dir, out=bundle_path, parts=parts, report_json=report_path,
+        algorithms=algorithms, features=features,
+        test_size=parse_float(get('test_size', DEFAULT_TEST_SIZE), 'test_size', 0.01, 0.99),
+        random_state=random_state, split=split, cv_folds=cv_folds, confusion_png=png_path,
+        allow_outside_data_dir=allow_outside)

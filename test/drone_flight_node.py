@@ -21,6 +21,7 @@ HERE = os.path.dirname(os.path.realpath(__file__))  # the repository, not the wo
 sys.path.insert(0, HERE)
 os.environ.setdefault('SK_TRACKING_SHARED_MEDIA', os.path.join(os.path.dirname(os.path.dirname(HERE)), 'shared', 'media'))
 import media  # noqa: E402  (test helpers beside this file)
+from ros_helpers import publish_taken, wait_for, wait_for_connections  # noqa: E402
 from sk_tracking.hand_rules import ExtensionRules  # noqa: E402
 from sk_tracking.layout import Layout  # noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
@@ -66,9 +67,7 @@ class DroneFlight(unittest.TestCase):
         rospy.Subscriber('drone_events', String, cls.on_event)
         rospy.Subscriber('drone_state', String, cls.on_state)
         rospy.Subscriber('odom', Odometry, cls.on_odom)
-        deadline = time.time() + 20
-        while cls.pub.get_num_connections() == 0 and time.time() < deadline:
-            time.sleep(0.1)
+        wait_for_connections(cls.pub)
 
     @classmethod
     def on_event(cls, msg):
@@ -85,26 +84,46 @@ class DroneFlight(unittest.TestCase):
         with cls.lock:
             cls.odom = msg
 
+    def frame(self, gesture):
+        msg = self.msgs[gesture]
+        msg.header.stamp = rospy.Time.now()
+        return msg
+
     def send(self, gesture, n, rate_hz=20.0):
+        """Sends ``n`` frames, each once drone_control has taken the previous one in.
+
+        drone_control keeps only the newest frame; without this a busy machine drops some
+        and a hold of N frames is not reached.
+        """
         for _ in range(n):
-            msg = self.msgs[gesture]
-            msg.header.stamp = rospy.Time.now()
-            self.pub.publish(msg)
+            publish_taken(self.pub, self.frame(gesture), '/drone_control')
             time.sleep(1.0 / rate_hz)
+
+    def send_until(self, gesture, predicate, what, rate_hz=20.0):
+        """Sends ``gesture`` frames until ``predicate()`` holds (checked under the lock)."""
+        def observe():
+            publish_taken(self.pub, self.frame(gesture), '/drone_control')
+            with self.lock:
+                return predicate(), list(self.events), self.state
+        wait_for(observe, lambda got: got[0], what='%s (holds, events, state)' % what, period_s=1.0 / rate_hz)
 
     def x_and_speed(self):
         with self.lock:
             o = self.odom
-        return o.pose.pose.position.x, o.twist.twist.linear.x
+        return (None, None) if o is None else (o.pose.pose.position.x, o.twist.twist.linear.x)
 
-    def wait_for(self, predicate, timeout_s=3.0):
-        deadline = time.time() + timeout_s
-        while time.time() < deadline:
+    def wait_for(self, predicate, what):
+        """Waits until ``predicate()`` holds (checked under the lock)."""
+        def observe():
             with self.lock:
-                if predicate():
-                    return True
-            time.sleep(0.05)
-        return False
+                return predicate(), list(self.events), self.state
+        wait_for(observe, lambda got: got[0], what='%s (holds, events, state)' % what)
+
+    def assert_stays_still(self, duration_s=1.0):
+        """A bounded wait: "does not move" cannot be polled for; the position must not change."""
+        x = self.x_and_speed()[0]
+        time.sleep(duration_s)
+        self.assertAlmostEqual(self.x_and_speed()[0], x, places=6)
 
     def setUp(self):
         if self.msgs is None:
@@ -112,41 +131,29 @@ class DroneFlight(unittest.TestCase):
         self.assertEqual(set(self.msgs), set(WANTED) | {'nobody'}, 'gestures missing from the ASL video')
 
     def test_a_takeoff_move_flip_land_and_hand_loss_stops_motion(self):
-        self.assertTrue(self.wait_for(lambda: self.state == 'landed'))
-        self.send('thumb', 8)
-        self.assertTrue(self.wait_for(lambda: self.state == 'flying'), 'no takeoff; events %s' % self.events)
+        self.wait_for(lambda: self.state == 'landed', 'the drone landed at start')
+        self.send_until('thumb', lambda: self.state == 'flying', 'takeoff')
+        self.wait_for(lambda: self.odom is not None, 'odometry')
         x0, _ = self.x_and_speed()
-        self.send('one', 20)  # 1 s forward
-        x1, v1 = self.x_and_speed()
-        self.assertGreater(v1, 0.2)
-        self.assertGreater(x1 - x0, 0.15)
-        self.send('nobody', 3)  # the hand leaves mid-flight
-        time.sleep(0.2)
-        x2, v2 = self.x_and_speed()
-        self.assertEqual(v2, 0.0)
-        time.sleep(0.5)
-        self.assertAlmostEqual(self.x_and_speed()[0], x2, places=6)
-        self.send('L', 10)
-        self.assertTrue(self.wait_for(lambda: 'flip l' in self.events))
-        self.send('fist', 5)  # five land detections are not enough
-        time.sleep(0.3)
+        self.send_until('one', lambda: self.odom.twist.twist.linear.x > 0.2 and self.odom.pose.pose.position.x - x0 > 0.15,
+                        'moving forward faster than 0.2 m/s, 0.15 m on')
+        self.send_until('nobody', lambda: self.odom.twist.twist.linear.x == 0.0, 'stopped once the hand left')
+        self.assert_stays_still()
+        self.send_until('L', lambda: 'flip l' in self.events, 'a left flip')
+        self.send('fist', 5)  # five land detections are not enough (hold_frames 6)...
+        time.sleep(0.5)       # ...so it stays flying: a bounded wait, nothing to poll for
         self.assertEqual(self.state, 'flying')
         self.send('fist', 3)
-        self.assertTrue(self.wait_for(lambda: self.state == 'landed'))
+        self.wait_for(lambda: self.state == 'landed', 'landing after eight fists')
         with self.lock:
             self.assertEqual(self.events, ['takeoff', 'flip l', 'land'])
 
     def test_b_silent_source_stops_motion(self):
-        self.send('thumb', 8)
-        self.assertTrue(self.wait_for(lambda: self.state == 'flying'))
-        self.send('one', 10)
-        self.assertGreater(self.x_and_speed()[1], 0.2)
-        time.sleep(1.0)  # no messages at all: the controller's timeout (0.5 s) zeroes cmd_vel
-        x, v = self.x_and_speed()
-        self.assertEqual(v, 0.0)
-        time.sleep(0.5)
-        self.assertAlmostEqual(self.x_and_speed()[0], x, places=6)
-
+        self.send_until('thumb', lambda: self.state == 'flying', 'takeoff')
+        self.send_until('one', lambda: self.odom.twist.twist.linear.x > 0.2, 'moving forward faster than 0.2 m/s')
+        # No messages at all: the controller's timeout (0.5 s) zeroes cmd_vel.
+        self.wait_for(lambda: self.odom.twist.twist.linear.x == 0.0, 'stopped once the frames stop')
+        self.assert_stays_still()
 
 if __name__ == '__main__':
     rostest.rosrun('sk_tracking', 'drone_flight', DroneFlight)

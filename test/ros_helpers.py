@@ -121,6 +121,20 @@ def messages_taken(node, topic):
     return sum(conn[2] for name, conns in subscriptions if name == topic for conn in conns)
 
 
+def publish_taken(pub, msg, node, timeout_s=DEADLINE_S):
+    """Publishes ``msg`` and waits until ``node`` has taken it in (see :func:`messages_taken`).
+
+    Nodes that keep only the newest frame (queue_size 1) drop frames sent faster than
+    they run; sending each frame only once the previous one is in makes "N frames" mean
+    N frames seen, on any machine.
+    """
+    topic = pub.resolved_name
+    before = messages_taken(node, topic)
+    pub.publish(msg)
+    return wait_for(lambda: messages_taken(node, topic), lambda n: n > before, timeout_s,
+                    '%s to take in the next message on %s (had %d)' % (node, topic, before))
+
+
 class RosoutLog:
     """Every node's log lines from /rosout, to wait for a line a node under test logs."""
 

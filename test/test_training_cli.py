@@ -78,7 +78,8 @@ def test_predict_csv_prints_rows_and_accuracy_json(project, capsys):
 def test_predict_refuses_a_bundle_outside_the_data_directory(project, tmp_path, capsys):
     data_dir, csv = project
     outside = str(tmp_path / 'outside.skbundle')
-    main(['train', '--csv', csv, '--data-dir', data_dir, '--out', outside, '--algorithms', 'lr'] + FAST)
+    assert main(['train', '--csv', csv, '--data-dir', data_dir, '--out', outside, '--algorithms', 'lr',
+                 '--allow-outside'] + FAST) == 0
     capsys.readouterr()
     assert main(['predict', '--model', outside, '--csv', csv, '--data-dir', data_dir]) == 2
     assert 'outside the data directory' in capsys.readouterr().err

@@ -20,7 +20,10 @@ def test_trainer_config_defaults_are_the_reports(tmp_path):
     assert config.csv == os.path.join(str(tmp_path), 'demo.csv')
     assert config.algorithms == ('lr', 'rc', 'rf', 'gb')
     assert (config.test_size, config.random_state, config.split, config.cv_folds) == (0.3, 1234, 'auto', 0)
-    assert config.out is None and config.report_json is None and config.features == 'normalised'
+    assert config.out == os.path.join(str(tmp_path), 'models', 'demo.skbundle')
+    assert config.confusion_png == os.path.join(str(tmp_path), 'models', 'demo.confusion.png')
+    assert config.report_json is None and config.features == 'normalised'
+    assert config.allow_outside_data_dir is False
 
 
 @pytest.mark.parametrize('values, text', [
@@ -32,10 +35,31 @@ def test_trainer_config_defaults_are_the_reports(tmp_path):
     ({'csv': 'a.csv', 'cv_folds': 1}, 'parameter cv_folds'),
     ({'csv': 'a.csv', 'random_state': -1}, 'parameter random_state'),
     ({'csv': 'a.csv', 'parts': 'tail'}, 'parameter parts'),
+    ({'csv': 'a.csv', 'out': '../outside/x'}, 'parameter out: .*outside the data directory'),
+    ({'csv': 'a.csv', 'out': '/etc/x'}, 'parameter out: .*outside the data directory'),
+    ({'csv': 'a.csv', 'report_json': '../r.json'}, 'parameter report_json: .*outside'),
+    ({'csv': 'a.csv', 'confusion_png': '/nonexistent/x.png'}, 'parameter confusion_png: .*outside'),
+    ({'csv': 'a.csv', 'allow_outside_data_dir': 'maybe'}, 'allow_outside_data_dir'),
 ])
-def test_trainer_config_names_bad_parameters(values, text):
+def test_trainer_config_names_bad_parameters(values, text, tmp_path):
+    values = dict(values, data_dir=str(tmp_path / 'data'))
     with pytest.raises(ParameterError, match=text):
         trainer_config(lookup(values))
+
+
+def test_trainer_config_refuses_a_report_path_that_is_a_folder_or_a_data_dir_that_is_a_file(tmp_path):
+    (tmp_path / 'reports').mkdir()
+    with pytest.raises(ParameterError, match='parameter report_json: .*is a folder'):
+        trainer_config(lookup({'csv': 'a.csv', 'data_dir': str(tmp_path), 'report_json': 'reports'}))
+    (tmp_path / 'file').write_text('')
+    with pytest.raises(ParameterError, match='parameter data_dir: .*is not a folder'):
+        trainer_config(lookup({'csv': 'a.csv', 'data_dir': str(tmp_path / 'file')}))
+
+
+def test_trainer_config_accepts_outside_paths_when_allowed(tmp_path):
+    config = trainer_config(lookup({'csv': 'a.csv', 'data_dir': str(tmp_path / 'data'), 'out': str(tmp_path / 'x'),
+                                    'allow_outside_data_dir': True, 'confusion_png': 'none'}))
+    assert config.out == str(tmp_path / 'x.skbundle') and config.confusion_png == ''
 
 
 def dump_params(launch, *args):

@@ -61,6 +61,26 @@ class TrainerTest(unittest.TestCase):
         self.assertEqual(code, 2, out)
         self.assertIn('parameter csv is required', out)
 
+    def test_outputs_outside_the_data_dir_or_unwritable_end_it_with_code_2_before_training(self):
+        outside = os.path.join(os.path.dirname(self.data_dir), os.path.basename(self.data_dir) + '_outside')
+        code, out = run_trainer('_csv:=demo.csv', '_data_dir:=' + self.data_dir, '_algorithms:=lr',
+                                '_out:=../%s/x' % os.path.basename(outside))
+        self.assertEqual(code, 2, out)
+        self.assertIn('parameter out', out)
+        self.assertIn('outside the data directory', out)
+        self.assertFalse(os.path.exists(outside), 'nothing may be written outside the data directory')
+        os.makedirs(os.path.join(self.data_dir, 'report_dir'))
+        code, out = run_trainer('_csv:=demo.csv', '_data_dir:=' + self.data_dir, '_algorithms:=lr',
+                                '_report_json:=report_dir')
+        self.assertEqual(code, 2, out)
+        self.assertIn('parameter report_json', out)
+        code, out = run_trainer('_csv:=demo.csv', '_data_dir:=' + self.data_dir, '_algorithms:=lr',
+                                '_confusion_png:=/nonexistent/x.png')
+        self.assertEqual(code, 2, out)
+        self.assertIn('parameter confusion_png', out)
+        self.assertFalse(os.path.exists(os.path.join(self.data_dir, 'models')), 'no bundle after a refused path')
+        self.assertNotIn('Traceback', out)
+
     def test_missing_csv_ends_it_with_code_1(self):
         code, out = run_trainer('_csv:=none.csv', '_data_dir:=' + self.data_dir)
         self.assertEqual(code, 1, out)

@@ -14,8 +14,8 @@ import numpy as np
 
 from sk_tracking import augment as generator
 from sk_tracking import dataset as dataset_files
-from sk_tracking import motion
-from sk_tracking.training import DatasetError, load_dataset
+from sk_tracking import motion, paths
+from sk_tracking.dataset import DatasetError, read_dataset
 
 
 def register(subparsers):
@@ -45,18 +45,21 @@ def run(args):
     if not args.fps > 0 or not args.window_s > 0 or args.n_frames < 4 or args.samples < 1:
         raise CommandError('--fps and --window-s must be > 0, --n-frames >= 4, --samples >= 1')
     try:
-        data = load_dataset(args.input, parse_parts(args.parts) if args.parts else None)
+        # The output is checked before anything is generated: a bad project costs nothing.
+        csv_path, _ = dataset_files.project_paths(args.data_dir, args.project)
+        data = read_dataset(args.input, parse_parts(args.parts) if args.parts else None)
         recordings = generator.recordings_from_dataset(data, args.hand, args.fps)
         rows, labels, groups = generator.generate_windows(
             recordings, args.samples, np.random.default_rng(args.seed), args.window_s, args.n_frames)
-        csv_path, _ = dataset_files.project_paths(args.data_dir, args.project)
         meta = motion.save_motion_dataset(csv_path, rows, labels, {
             'project': args.project, 'window_s': args.window_s,
             'generator': {'method': 'cubic bezier', 'input': args.input, 'samples_per_recording': args.samples,
                           'seed': args.seed, 'fps': args.fps, 'hand': args.hand,
                           'recordings': [{'name': r.name, 'class': r.label, 'n_frames': len(r.frames)}
                                          for r in recordings]}}, groups)
-    except (DatasetError, LayoutError, motion.MotionError, dataset_files.DatasetError) as exc:
+    except paths.WriteError as exc:
+        raise CommandError(str(exc), status=1) from None
+    except (DatasetError, LayoutError, motion.MotionError, paths.PathError) as exc:
         raise CommandError(str(exc)) from None
     print('%d recorded motions -> %d windows (%s)' % (
         len(recordings), len(rows), ', '.join('%s %d' % kv for kv in meta['classes'].items())))

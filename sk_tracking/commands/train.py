@@ -1,7 +1,7 @@
 """``train --csv FILE``: fit the four pipelines, keep the best as a model bundle."""
 
 from sk_tracking import dataset as dataset_files
-from sk_tracking import training
+from sk_tracking import paths, training
 from sk_tracking.bundle import BundleError
 from sk_tracking.layout import LayoutError, parse_parts
 
@@ -34,6 +34,11 @@ def register(subparsers):
                    help='also K-fold cross-validate on the training rows and choose by the mean')
     p.add_argument('--set', action='append', default=[], metavar='ALGO.PARAM=VALUE',
                    help='classifier parameter, e.g. gb.n_estimators=50 (repeatable)')
+    p.add_argument('--drop-class', action='append', default=[], metavar='NAME',
+                   help='leave the rows of this class out (repeatable); a class with fewer than %d rows '
+                        'is refused otherwise' % training.MIN_ROWS_PER_CLASS)
+    p.add_argument('--allow-outside', action='store_true',
+                   help='write the bundle, PNG and report outside the data directory')
     p.add_argument('--no-progress', action='store_true', help='no progress bar')
     p.set_defaults(func=run)
 
@@ -42,13 +47,18 @@ def run(args):
     from sk_tracking.cli import CommandError
     try:
         parts = parse_parts(args.parts) if args.parts else None
+        params = training.parse_param_settings(args.set)
+        algorithms = training.parse_algorithms(args.algorithms)
+        training.check_params(algorithms, params, args.random_state)
         run_ = training.train_to_bundle(
             args.csv, dataset_files.expand_data_dir(args.data_dir), out=args.out, parts=parts,
-            report_json=args.report_json, confusion_png=args.confusion_png,
-            algorithms=args.algorithms, features=args.features, test_size=args.test_size,
+            report_json=args.report_json, confusion_png=args.confusion_png, allow_outside=args.allow_outside,
+            drop=args.drop_class, algorithms=algorithms, features=args.features, test_size=args.test_size,
             random_state=args.random_state, split=args.split, cv_folds=args.cv,
-            params=training.parse_param_settings(args.set), progress=not args.no_progress)
-    except (LayoutError, training.DatasetError, training.TrainingError, BundleError) as exc:
+            params=params, progress=not args.no_progress)
+    except paths.WriteError as exc:
+        raise CommandError(str(exc), status=1) from None
+    except (LayoutError, training.DatasetError, training.TrainingError, BundleError, paths.PathError) as exc:
         raise CommandError(str(exc)) from None
     result = run_.result
     print(result.table())

@@ -9,8 +9,8 @@ per-class scores, the best algorithm kept) with the ``motion`` feature step
 import os
 
 from sk_tracking import dataset as dataset_files
-from sk_tracking import motion, training
-from sk_tracking.bundle import BundleError, models_dir
+from sk_tracking import motion, paths, training
+from sk_tracking.bundle import EXTENSION, BundleError, models_dir
 
 
 def register(subparsers):
@@ -21,6 +21,7 @@ def register(subparsers):
     p.add_argument('--csv', required=True, help='motion dataset CSV written by augment')
     p.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
     p.add_argument('--out', default=None, help='bundle path (default: DATA_DIR/models/<csv name>.skbundle)')
+    p.add_argument('--allow-outside', action='store_true', help='write the bundle outside the data directory')
     p.add_argument('--algorithms', default='lr,rf', help='comma list (lr, rc, rf, gb, mlp; default: %(default)s)')
     p.add_argument('--test-size', type=float, default=training.DEFAULT_TEST_SIZE, help='default: %(default)s')
     p.add_argument('--random-state', type=int, default=training.DEFAULT_RANDOM_STATE, help='default: %(default)s')
@@ -35,6 +36,14 @@ def run(args):
     drone.register_mlp()
     out = args.out or os.path.join(models_dir(args.data_dir),
                                    os.path.splitext(os.path.basename(args.csv))[0])
+    if not out.endswith(EXTENSION):
+        out += EXTENSION
+    try:
+        # Checked before training: a bad --out costs no fit and leaves nothing.
+        out = paths.writable_path(out, dataset_files.expand_data_dir(args.data_dir), args.allow_outside,
+                                  what='bundle')
+    except paths.PathError as exc:
+        raise CommandError(str(exc)) from None
     try:
         result, path = motion.train_motion(args.csv, out, algorithms=args.algorithms, test_size=args.test_size,
                                            random_state=args.random_state, split=args.split)
