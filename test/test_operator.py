@@ -73,6 +73,9 @@ def test_bystander_cannot_take_over_while_an_operator_holds_control():
     assert arb.operator_id == 'a'
     events, _ = run(arb, [{'a': DOWN, 'b': UP}] * 50, t0=1.0)
     assert arb.operator_id == 'a' and not events
+    # Nor can they release the operator's control with the release gesture.
+    events, _ = run(arb, [{'b': WAVE}] * 50, t0=6.0)
+    assert arb.operator_id == 'a' and not events
 
 
 def test_release_gesture_releases():
@@ -81,6 +84,13 @@ def test_release_gesture_releases():
     events, _ = run(arb, [{'a': WAVE}] * 6, t0=1.0)
     assert arb.operator_id is None
     assert [(e.kind, e.track_id, e.reason) for e in events] == [('released', 'a', 'gesture')]
+
+
+def test_a_short_release_gesture_does_not_release():
+    arb = OperatorArbiter(claim_duration_s=0.5, release_duration_s=1.0)
+    run(arb, [{'a': UP}] * 6)
+    run(arb, [{'a': WAVE}] * 5 + [{'a': DOWN}] + [{'a': WAVE}] * 5, t0=1.0)
+    assert arb.operator_id == 'a'
 
 
 def test_operator_out_of_view_for_lost_timeout_releases():

@@ -148,3 +148,46 @@ def test_registry_photo_two_people_tracked_nobody_published():
     people = [sorted(p.id for p in s.people if p.visible) for _, s in results]
     assert people[-1] == ['b1', 'b2'] and all(p == people[-1] for p in people)
     assert all(all(v is None for v in d.landmarks.values()) for d, _ in results)
+
+
+@pytest.fixture(scope='module')
+def three_people():
+    """The three-person photo's tracks and a tracker whose crops can be searched."""
+    image = cv2.imread(shared('body/one_arm_up_wave__tfjs.jpg'))
+    clock = [0.0]
+    tracker = make_tracker(clock)
+    tracks = tracker.tracker.update(tracker.people_detector.detect(image), 0.0)
+    yield image, tracker, tracks
+    tracker.close()
+
+
+def test_each_persons_crop_gives_their_own_landmarks(three_people):
+    """The seated man's body region holds both others; without their faces painted over,
+    MediaPipe takes the man behind him for him."""
+    image, tracker, tracks = three_people
+    assert len(tracks) == 3
+    h, w = image.shape[:2]
+    for track in tracks:
+        found = tracker._landmarks(tracker.candidate_detector, image, track, tracks)
+        assert found is not None, 'no landmarks of %s on their own crop' % track.id
+        nose = found['pose'][Pose.NOSE, :2] * (w, h)
+        f = track.face
+        assert f.x <= nose[0] <= f.x + f.w and f.y <= nose[1] <= f.y + f.h
+
+
+def test_a_neighbour_in_the_crop_is_not_taken_for_the_person(three_people):
+    """The seated man's face painted out (he left, his track coasts) and the others' faces
+    not masked (missed this frame): the pose found in his crop is someone else's, and is
+    dropped rather than published as his."""
+    image, tracker, tracks = three_people
+    seated = max(tracks, key=lambda t: t.face.w)
+    f = seated.face
+    gone = image.copy()
+    cv2.rectangle(gone, (int(f.x - f.w), int(f.y - 0.5 * f.h)), (int(f.x + 2 * f.w), image.shape[0]), (90, 90, 90), -1)
+    for t in tracks:
+        t.visible = t is seated  # nobody else's face is masked
+    try:
+        assert tracker._landmarks(tracker.candidate_detector, gone, seated, tracks) is None
+    finally:
+        for t in tracks:
+            t.visible = True
