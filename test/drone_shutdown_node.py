@@ -14,6 +14,9 @@ import rostest
 from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ros_helpers import wait_for  # noqa: E402
+
 SCRIPT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'scripts', 'drone_control.py')
 
 
@@ -27,21 +30,19 @@ class DroneShutdownTest(unittest.TestCase):
                 with lock:
                     events.append((kind, msg))
             return callback
-        rospy.Subscriber('shutdown_case/land', Empty, record('land'), queue_size=10)
+        land_sub = rospy.Subscriber('shutdown_case/land', Empty, record('land'), queue_size=10)
         rospy.Subscriber('shutdown_case/cmd_vel', Twist, record('cmd_vel'), queue_size=10)
         proc = subprocess.Popen([sys.executable, SCRIPT, '__name:=drone_control_shutdown',
                                  '__ns:=/shutdown_case'], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 text=True)
         try:
-            # Wait until the node is up: its watchdog publishes zero Twists while no landmarks come.
-            deadline = time.monotonic() + 40
-            while time.monotonic() < deadline:
+            # Wait until the node is up: its watchdog publishes zero Twists while no landmarks
+            # come, and its land publisher is connected to us (land goes out only at shutdown).
+            def came_up():
                 with lock:
-                    if any(kind == 'cmd_vel' for kind, _ in events):
-                        break
-                time.sleep(0.1)
+                    return any(kind == 'cmd_vel' for kind, _ in events), land_sub.get_num_connections() > 0
+            wait_for(came_up, all, timeout_s=40, what='drone_control up (a zero Twist, land connected)')
             with lock:
-                self.assertTrue(any(kind == 'cmd_vel' for kind, _ in events), 'drone_control never came up')
                 self.assertFalse(any(kind == 'land' for kind, _ in events), 'landed before shutdown')
                 events.clear()
             proc.send_signal(signal.SIGINT)
@@ -49,13 +50,13 @@ class DroneShutdownTest(unittest.TestCase):
         finally:
             if proc.poll() is None:
                 proc.kill()
-        time.sleep(0.5)
-        with lock:
-            kinds = [kind for kind, _ in events]
-            twists = [msg for kind, msg in events if kind == 'cmd_vel']
-        self.assertIn('land', kinds, 'no land on shutdown; node output:\n' + output)
-        self.assertTrue(twists and twists[-1].linear.x == 0 and twists[-1].angular.z == 0)
-
+        # Published before the node exited, still in flight: wait for them, not a fixed time.
+        def received():
+            with lock:
+                return [kind for kind, _ in events], [msg for kind, msg in events if kind == 'cmd_vel']
+        kinds, twists = wait_for(received, lambda got: 'land' in got[0] and got[1],
+                                 what='land and a Twist after SIGINT; node output:\n' + output)
+        self.assertTrue(twists[-1].linear.x == 0 and twists[-1].angular.z == 0, twists[-1])
 
 if __name__ == '__main__':
     rospy.init_node('drone_shutdown')

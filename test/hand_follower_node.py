@@ -16,6 +16,7 @@ HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 os.environ.setdefault('SK_TRACKING_SHARED_MEDIA', os.path.join(os.path.dirname(os.path.dirname(HERE)), 'shared', 'media'))
 import media  # noqa: E402
+from ros_helpers import wait_for, wait_for_connections  # noqa: E402
 from sk_tracking.layout import Layout  # noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
 from sk_tracking.pan_tilt import hand_centre_px  # noqa: E402
@@ -35,11 +36,10 @@ class HandFollower(unittest.TestCase):
         rospy.init_node('hand_follower_test')
         self.lock, self.joints, self.commands = threading.Lock(), None, []
         self.pub = rospy.Publisher('H_Topic', Holistic, queue_size=10)
-        rospy.Subscriber('joint_states', JointState, lambda m: self.store('joints', m))
-        rospy.Subscriber('pan_tilt/command', JointState, lambda m: self.store('commands', m))
-        deadline = time.time() + 20
-        while self.pub.get_num_connections() == 0 and time.time() < deadline:
-            time.sleep(0.1)
+        subs = [rospy.Subscriber('joint_states', JointState, lambda m: self.store('joints', m)),
+                rospy.Subscriber('pan_tilt/command', JointState, lambda m: self.store('commands', m))]
+        for endpoint in [self.pub] + subs:
+            wait_for_connections(endpoint)
 
     def store(self, what, msg):
         with self.lock:
@@ -51,28 +51,38 @@ class HandFollower(unittest.TestCase):
     def test_turns_towards_the_hand_within_limits_and_holds_when_it_goes(self):
         x, y = hand_centre_px(self.det.landmarks['right_hand'], self.det.width, self.det.height)
         msg = to_holistic(LAYOUT, self.det, rospy.Time(0))
-        for _ in range(40):  # 2 s of the hand, standing still in the image
+        sent = [0]
+
+        def last_command():
             msg.header.stamp = rospy.Time.now()
             self.pub.publish(msg)
-            time.sleep(0.05)
-        with self.lock:
-            pan, tilt = self.commands[-1]
-        # Right of centre -> pan down; above centre -> tilt up (and the reverse).
-        self.assertEqual(pan < 0, x > self.det.width / 2.0, (x, pan))
-        self.assertEqual(tilt > 0, y < self.det.height / 2.0, (y, tilt))
+            sent[0] += 1
+            with self.lock:
+                return self.commands[-1] if self.commands else None
+        # Right of centre -> pan down; above centre -> tilt up (and the reverse). At least
+        # 40 frames (2 s at 20 Hz) of the hand standing still, so the targets run into the limits.
+        wanted = (x > self.det.width / 2.0, y < self.det.height / 2.0)
+        wait_for(last_command, lambda c: sent[0] >= 40 and c is not None and (c[0] < 0, c[1] > 0) == wanted,
+                 what='a pan-tilt command towards the hand (pan < 0, tilt > 0) == %s' % (wanted,), period_s=0.05)
         with self.lock:
             every = list(self.commands)
         self.assertTrue(all(-0.3 <= p <= 0.3 and -0.2 <= t <= 0.2 for p, t in every), every[-1])
         nobody = to_holistic(LAYOUT, Detection({}, self.det.width, self.det.height, 0.0), rospy.Time.now())
         self.pub.publish(nobody)
-        time.sleep(0.3)
-        with self.lock:
-            held = self.commands[-1]
-        time.sleep(0.5)
+
+        def settled():
+            with self.lock:
+                last = self.commands[-5:]
+                return last, self.joints
+        # The hand is gone: the targets stop changing and the pan-tilt gets there.
+        last, _ = wait_for(settled, lambda got: got[1] is not None and all(c == got[0][-1] for c in got[0])
+                           and abs(got[1][0] - got[0][-1][0]) < 1e-3,
+                           what='the targets holding still and the pan reaching them (last 5 commands, joints)')
+        held = last[-1]
+        time.sleep(1.0)  # a bounded wait: "holds still" cannot be polled for
         with self.lock:
             self.assertEqual(self.commands[-1], held)
             self.assertAlmostEqual(self.joints[0], held[0], places=3)
-
 
 if __name__ == '__main__':
     rostest.rosrun('sk_tracking', 'hand_follower_loop', HandFollower)
