@@ -15,6 +15,7 @@ import threading
 import rospy
 from sensor_msgs.msg import Image
 
+from sk_tracking.actions import check_mapped_classes
 from sk_tracking.bundle import LayoutMismatchError, version_warnings
 from sk_tracking.detection import build_detector, detector_config, draw_overlay
 from sk_tracking.msg import Gesture, Holistic
@@ -93,6 +94,8 @@ def main():
     rospy.init_node('detector')
     config = build_or_exit(lambda: detector_config(lookup))
     detector = build_or_exit(lambda: build_detector(config))
+    # A map key the model cannot output is a typo that would silently map nothing.
+    build_or_exit(lambda: check_mapped_classes(detector.action_map, detector.bundle.classes))
     DetectorNode(config, detector)
     rospy.spin()
 

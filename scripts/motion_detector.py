@@ -15,6 +15,7 @@ import threading
 
 import rospy
 
+from sk_tracking.actions import check_mapped_classes
 from sk_tracking.bundle import version_warnings
 from sk_tracking.motion import build_recogniser, motion_config, pick_hand
 from sk_tracking.msg import Gesture, Holistic
@@ -71,6 +72,7 @@ def main():
     try:
         config = motion_config(lookup)
         bundle, recogniser = build_recogniser(config)
+        check_mapped_classes(recogniser.action_map, bundle.classes)  # a typo would map nothing
     except ParameterError as exc:
         rospy.logfatal('%s: %s', rospy.get_name(), exc)
         sys.exit(2)

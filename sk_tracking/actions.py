@@ -13,6 +13,7 @@ Every action any node understands is listed once, in :data:`KNOWN_ACTIONS`.
 
 import math
 
+from sk_tracking.config_files import brief, cut
 
 #: Every action a gesture can map to. Mobile base: GO, BACK, LEFT, RIGHT, STOP. Drone:
 #: TAKEOFF, LAND, EMERGENCY, FLIP_L/R/F/B, UP, DOWN, FORWARD, BACKWARD. Body demos: SWAY.
@@ -63,7 +64,7 @@ class ActionMap:
         mapping = data['mapping']
         if not isinstance(mapping, dict) or not mapping:
             raise ActionMapError('%s: "mapping" must be a non-empty dict of class -> '
-                                 '{action, min_probability}, got %r' % (origin, mapping))
+                                 '{action, min_probability}, got %s' % (origin, brief(mapping)))
         entries = {}
         for name, entry in mapping.items():
             entries[str(name)] = _parse_entry(origin, str(name), entry)
@@ -112,29 +113,34 @@ class ActionMap:
             return ''
         return action
 
+    def unknown_classes(self, classes):
+        """The mapped class names that are not in ``classes`` (a model's), in file order."""
+        known = set(classes)
+        return tuple(name for name in self._entries if name not in known)
+
     def __repr__(self):
-        return 'ActionMap(%r)' % self._entries
+        return 'ActionMap(%s)' % brief(self._entries)
 
 
 def _parse_entry(origin, name, entry):
-    where = '%s: entry %s' % (origin, name)
+    where = '%s: entry %s' % (origin, cut(name, 60))
     if not isinstance(entry, dict):
-        raise ActionMapError('%s must be a dict {action: ..., min_probability: ...}, got %r'
-                             % (where, entry))
+        raise ActionMapError('%s must be a dict {action: ..., min_probability: ...}, got %s'
+                             % (where, brief(entry)))
     unknown = sorted(str(k) for k in entry if k not in _ENTRY_KEYS)
     if unknown:
         raise ActionMapError('%s has unknown key(s) %s; allowed: %s'
-                             % (where, ', '.join(unknown), ', '.join(_ENTRY_KEYS)))
+                             % (where, cut(', '.join(unknown)), ', '.join(_ENTRY_KEYS)))
     if 'action' not in entry:
         raise ActionMapError('%s has no "action"' % where)
     action = entry['action']
     if not isinstance(action, str) or action not in KNOWN_ACTIONS:
-        raise ActionMapError('%s: unknown action %r; known actions: %s'
-                             % (where, action, ', '.join(KNOWN_ACTIONS)))
+        raise ActionMapError('%s: unknown action %s; known actions: %s'
+                             % (where, brief(action), ', '.join(KNOWN_ACTIONS)))
     min_probability = entry.get('min_probability', DEFAULT_MIN_PROBABILITY)
     if isinstance(min_probability, bool) or not isinstance(min_probability, (int, float)):
-        raise ActionMapError('%s: min_probability must be a number in [0, 1], got %r'
-                             % (where, min_probability))
+        raise ActionMapError('%s: min_probability must be a number in [0, 1], got %s'
+                             % (where, brief(min_probability)))
     if not 0.0 <= min_probability <= 1.0:  # also refuses NaN
         raise ActionMapError('%s: min_probability must be in [0, 1], got %g' % (where, min_probability))
     return action, float(min_probability)
@@ -153,3 +159,27 @@ def action_map_parameter(path, name='actions'):
         return ActionMap.from_yaml(path)
     except ActionMapError as exc:
         raise ParameterError('parameter %s: %s' % (name, exc)) from None
+
+
+def check_mapped_classes(action_map, classes, name='actions'):
+    """Refuses an action map with keys the model cannot output (a typo maps nothing).
+
+    Classes the model has but the map lacks are fine: they map to no action.
+
+    Args:
+        action_map: an :class:`ActionMap`, or None (no map: nothing to check).
+        classes: the model's class names.
+        name: the parameter that named the map file, for the message.
+
+    Raises:
+        sk_tracking.params.ParameterError: naming the parameter, the unknown keys and the
+            model's classes.
+    """
+    if action_map is None:
+        return
+    unknown = action_map.unknown_classes(classes)
+    if unknown:
+        from sk_tracking.params import ParameterError
+        raise ParameterError('parameter %s: the map has class(es) %s that the model does not have; '
+                             'the model\'s classes: %s'
+                             % (name, cut(', '.join(unknown), 200), cut(', '.join(map(str, classes)), 200)))

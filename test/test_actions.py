@@ -163,3 +163,54 @@ def test_config_files_name_the_file_when_unreadable_or_not_yaml(tmp_path):
     good = tmp_path / 'good.yaml'
     good.write_text('a: 1\n')
     assert load_yaml(str(good), Oops) == {'a': 1}
+
+
+# --- issue #17: maps that silently say something else -------------------------------------
+
+def test_class_given_twice_is_refused_not_last_one_wins(tmp_path):
+    path = tmp_path / 'map.yaml'
+    path.write_text('mapping:\n  GO: {action: GO}\n  STOP: {action: STOP}\n  GO: {action: BACK}\n')
+    with pytest.raises(ActionMapError, match=r"map\.yaml: line 4: key 'GO' appears twice"):
+        ActionMap.from_yaml(str(path))
+
+
+@pytest.mark.parametrize('key', ['ON', 'OFF', 'NO'])
+def test_class_named_like_a_boolean_must_be_quoted(tmp_path, key):
+    path = tmp_path / 'map.yaml'
+    path.write_text('mapping:\n  %s: {action: STOP}\n' % key)
+    with pytest.raises(ActionMapError, match='key %s reads as a boolean' % key):
+        ActionMap.from_yaml(str(path))
+    path.write_text('mapping:\n  "%s": {action: STOP}\n' % key)
+    assert ActionMap.from_yaml(str(path)).lookup(key, 1.0) == 'STOP'
+
+
+def test_aliases_in_a_map_are_refused(tmp_path):
+    path = tmp_path / 'map.yaml'
+    path.write_text('go: &go {action: GO}\nmapping:\n  GO: *go\n')
+    with pytest.raises(ActionMapError, match='anchors and aliases are not allowed'):
+        ActionMap.from_yaml(str(path))
+
+
+def test_error_messages_never_format_a_huge_value():
+    huge = {'action': 'GO', 'min_probability': 0.5, 'x' * 10 ** 6: 1}
+    with pytest.raises(ActionMapError) as info:
+        make(GO=huge)
+    assert len(str(info.value)) < 400
+    with pytest.raises(ActionMapError) as info:
+        ActionMap.from_dict({'mapping': list(range(10 ** 6))})
+    assert len(str(info.value)) < 400
+    with pytest.raises(ActionMapError) as info:
+        make(GO={'action': 'GO' * 10 ** 5})
+    assert len(str(info.value)) < 600
+
+
+def test_map_keys_are_checked_against_the_model_classes():
+    from sk_tracking.actions import check_mapped_classes
+    from sk_tracking.params import ParameterError
+    amap = make(GO={'action': 'GO'}, STOP={'action': 'STOP'}, LEFT={'action': 'LEFT'})
+    check_mapped_classes(amap, ('GO', 'STOP', 'LEFT', 'RIGHT'))  # unmapped RIGHT is fine
+    check_mapped_classes(None, ('GO',))
+    with pytest.raises(ParameterError, match=r"parameter actions: the map has class\(es\) STOP, LEFT that the model "
+                                             r"does not have; the model's classes: GO, go_fast"):
+        check_mapped_classes(amap, ('GO', 'go_fast'))
+    assert amap.unknown_classes(['GO']) == ('STOP', 'LEFT')
