@@ -314,27 +314,9 @@ class RulesInterpreter:
         return result.gesture, result.confidence
 
 
+#: The trainer algorithm (``sk_tracking.training.ALGORITHMS``) of the learned interpreter:
+#: scikit-learn's MLPClassifier, standing in for the drone report's 1-D CNN.
 MLP_ALGORITHM = 'mlp'
-
-
-def register_mlp():
-    """Adds the ``mlp`` algorithm (scikit-learn MLPClassifier) to the trainer and the bundle allow-list.
-
-    It stands in for the drone report's 1-D CNN over the 21 hand landmarks: a small
-    dense network on the trainer's normalised hand features.
-    """
-    from sk_tracking import bundle, training
-
-    def factory(random_state, **params):
-        from sklearn.neural_network import MLPClassifier
-        params.setdefault('hidden_layer_sizes', (64, 32))
-        params.setdefault('max_iter', 800)
-        return MLPClassifier(random_state=random_state, **params)
-
-    training.register_algorithm(MLP_ALGORITHM, factory, 'MLPClassifier')
-    bundle.trust_type('sklearn.neural_network._multilayer_perceptron.MLPClassifier')
-    bundle.trust_type('sklearn.preprocessing._label.LabelBinarizer')
-    bundle.trust_type('sklearn.neural_network._stochastic_optimizers.AdamOptimizer')
 
 
 def as_right_hand(hand, side):
@@ -376,7 +358,6 @@ class LearnedInterpreter:
         import os
 
         from sk_tracking import bundle as bundles
-        register_mlp()
         if not model:
             raise DroneConfigError('parameter model must name a trained bundle when interpreter is learned')
         try:

@@ -21,6 +21,8 @@ from sklearn.utils.validation import check_array, check_is_fitted
 
 from sk_tracking.landmarks import Hand, Pose
 from sk_tracking.layout import VALUES_PER_LANDMARK, Layout, LayoutError
+# The motion transformer stays in sk_tracking.motion: saved bundles name it there.
+from sk_tracking.motion import MotionFeatures
 
 #: Below this scale (in normalised image units) a part is treated as degenerate.
 MIN_SCALE = 1e-6
@@ -169,10 +171,14 @@ def _normalise_face(block):
     return _rescale(block, origin, extent)
 
 
-#: Feature kinds by name (the ``--features`` choice and the bundle's record).
+#: Feature kinds by name (the ``--features`` choice and the bundle's record). Complete
+#: here, at import: every kind a trainer of the package can produce (``motion`` is
+#: ``sk_tracking.motion.train_motion``'s), so what a bundle may hold never depends on what
+#: else happened to be imported. ``sk_tracking.bundle.TRUSTED_TYPES`` lists them all.
 FEATURES = {
     'raw': RawFeatures,
     'normalised': NormalisedFeatures,
+    'motion': MotionFeatures,
 }
 
 

@@ -22,8 +22,8 @@ Pieces, all ROS-free:
   scale (the hand's palm length) and speed (resampled to ``n_points`` points equally
   spaced along the path, so how fast and with what pauses the path was drawn does not
   matter), plus a few whole-path numbers (net displacement, extent, path length, signed
-  area for the turning direction). Registered with the trainer as feature kind
-  ``motion`` (:func:`register_motion`), so motions are trained by
+  area for the turning direction). Feature kind ``motion`` of
+  ``sk_tracking.features.FEATURES``, so motions are trained by
   :func:`sk_tracking.training.train` and saved as ordinary skops bundles.
 - :class:`MotionTrigger`: the firing rule, documented there.
 - :class:`MotionRecogniser`: window + bundle + trigger + action map, one call per frame.
@@ -265,13 +265,6 @@ class MotionFeatures(TransformerMixin, BaseEstimator):
         return np.asarray(out, dtype=np.float64).reshape(len(X), -1)
 
 
-def register_motion():
-    """Adds feature kind ``motion`` to the trainer and the transformer to the bundle allow-list."""
-    from sk_tracking import bundle, features
-    features.FEATURES[FEATURE_KIND] = MotionFeatures
-    bundle.trust_type('sk_tracking.motion.MotionFeatures')
-
-
 # --- motion datasets --------------------------------------------------------------------
 
 def motion_header(n_frames):
@@ -388,10 +381,8 @@ def train_motion(csv_path, out, algorithms=('lr', 'rf'), test_size=0.3, random_s
         (TrainingResult, bundle path). The bundle's ``metrics.settings.motion`` holds
         ``window_s`` and ``n_frames``, which the live window must use.
     """
-    from sk_tracking import drone, training
+    from sk_tracking import training
     from sk_tracking.bundle import Bundle
-    register_motion()
-    drone.register_mlp()
     dataset = load_motion_dataset(csv_path)
     result = training.train(dataset, algorithms=algorithms, features=FEATURE_KIND, test_size=test_size,
                             random_state=random_state, split=split, params=params)
@@ -410,9 +401,7 @@ def load_motion_bundle(model, data_dir, allow_outside=False):
     Raises:
         MotionError: when the bundle is not a motion model; BundleError from loading.
     """
-    from sk_tracking import bundle as bundles, drone
-    register_motion()
-    drone.register_mlp()
+    from sk_tracking import bundle as bundles
     loaded = bundles.load(model, data_dir, allow_outside)
     settings = (loaded.metrics.get('settings') or {}).get('motion')
     if loaded.features != FEATURE_KIND or not settings:

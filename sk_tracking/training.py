@@ -128,8 +128,18 @@ def _gb(random_state, **params):
     return GradientBoostingClassifier(random_state=random_state, **params)
 
 
-#: name -> factory(random_state, **params) returning an unfitted classifier.
-ALGORITHMS = collections.OrderedDict([('lr', _lr), ('rc', _rc), ('rf', _rf), ('gb', _gb)])
+def _mlp(random_state, **params):
+    # Stands in for the drone report's 1-D CNN over the 21 hand landmarks: a small dense
+    # network on the normalised features (also offered to motion training).
+    from sklearn.neural_network import MLPClassifier
+    params.setdefault('hidden_layer_sizes', (64, 32))
+    params.setdefault('max_iter', 800)
+    return MLPClassifier(random_state=random_state, **params)
+
+
+#: name -> factory(random_state, **params) returning an unfitted classifier. Complete at
+#: import (``sk_tracking.bundle.TRUSTED_TYPES`` trusts what each of them produces).
+ALGORITHMS = collections.OrderedDict([('lr', _lr), ('rc', _rc), ('rf', _rf), ('gb', _gb), ('mlp', _mlp)])
 
 #: name -> description, for ``--help`` and reports.
 ALGORITHM_NAMES = {
@@ -137,6 +147,7 @@ ALGORITHM_NAMES = {
     'rc': 'RidgeClassifier',
     'rf': 'RandomForestClassifier',
     'gb': 'GradientBoostingClassifier',
+    'mlp': 'MLPClassifier',
 }
 
 
@@ -148,8 +159,10 @@ def register_algorithm(name, factory, description=''):
         factory: callable(random_state, **params) -> unfitted scikit-learn classifier.
         description: a human-readable name.
 
-    The bundle loader only trusts the types in ``sk_tracking.bundle.TRUSTED_TYPES``;
-    add the classifier's type there with ``sk_tracking.bundle.trust_type``.
+    For experiments and tests: the package's own algorithms are all listed in
+    :data:`ALGORITHMS` above. The bundle loader trusts only the types in
+    ``sk_tracking.bundle.TRUSTED_TYPES`` (fixed at import), so a bundle of a classifier
+    whose types are not there is refused when loaded.
     """
     ALGORITHMS[name] = factory
     ALGORITHM_NAMES[name] = description or name

@@ -33,7 +33,6 @@ def seed_recordings(hand, fps=FPS, rng=None, tremor_frames=None):
 
 def train_on(recordings, samples=40, algorithms=('lr',), seed=3):
     """(TrainingResult, generated rows, labels): a model trained on generated windows only."""
-    motion.register_motion()
     rows, labels, groups = augment.generate_windows(recordings, samples, np.random.default_rng(seed),
                                                     motion.DEFAULT_WINDOW_S, motion.DEFAULT_N_FRAMES)
     dataset = training.Dataset(rows, np.asarray(labels), motion.FRAME_LAYOUT,

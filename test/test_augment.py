@@ -124,10 +124,9 @@ def test_train_motion_refuses_a_per_frame_dataset(tmp_path, capsys):
 
 
 def test_a_pose_bundle_is_not_a_motion_model(tmp_path):
+    import synthetic
     from sk_tracking.bundle import Bundle
-    result, _, _ = mm.train_on(mm.seed_recordings(ms.synthetic_hand()), samples=5)
-    bundle = Bundle.from_training(result)
-    bundle.features = 'normalised'
-    bundle.save(str(tmp_path / 'models' / 'pose'))
+    from sk_tracking.training import train
+    Bundle.from_training(train(synthetic.dataset(), algorithms='lr')).save(str(tmp_path / 'models' / 'pose'))
     with pytest.raises(motion.MotionError, match='not a motion model'):
         motion.load_motion_bundle('pose', str(tmp_path))

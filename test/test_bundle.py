@@ -1,5 +1,6 @@
 """Model bundles: round trip, checksum, allow-list, data-directory rule, layout check."""
 
+import hashlib
 import json
 import os
 import zipfile
@@ -9,7 +10,7 @@ import pytest
 
 import synthetic
 from sk_tracking.bundle import (Bundle, BundleError, LayoutMismatchError, list_bundles, load,
-                                models_dir, read_meta, resolve)
+                                models_dir, read_meta, resolve, version_warnings)
 from sk_tracking.layout import Layout, LayoutError
 from sk_tracking.training import train
 
@@ -38,6 +39,20 @@ def rewrite(path, **members):
             z.writestr(n, data)
 
 
+def members_of(path):
+    with zipfile.ZipFile(path) as z:
+        return {n: z.read(n) for n in z.namelist()}
+
+
+def forge(path, **members):
+    """Replaces members and recomputes SHA256SUMS: a consistent bundle with other contents."""
+    contents = members_of(path)
+    contents.update(members)
+    contents['SHA256SUMS'] = ''.join('%s  %s\n' % (hashlib.sha256(contents[n]).hexdigest(), n)
+                                     for n in ('meta.json', 'model.skops')).encode()
+    rewrite(path, **contents)
+
+
 def test_round_trip_keeps_predictions_classes_layout_and_metrics(result, data_dir):
     path = saved(result, data_dir)
     assert path.endswith('demo.skbundle')
@@ -54,6 +69,11 @@ def test_round_trip_keeps_predictions_classes_layout_and_metrics(result, data_di
     for lib in ('scikit-learn', 'numpy', 'skops', 'python'):
         assert bundle.versions[lib]
     assert len(bundle.sha256) == 64
+    assert bundle.format == 2 and bundle.notes == []
+    # the checksum the user compares against covers metadata and model
+    sums = members_of(path)['SHA256SUMS']
+    assert bundle.sha256 == hashlib.sha256(sums).hexdigest()
+    assert set(sums.decode().split()) >= {'meta.json', 'model.skops'}
     # the transform is inside the saved pipeline
     assert type(bundle.model.named_steps['features']).__name__ == 'NormalisedFeatures'
 
@@ -91,10 +111,44 @@ def test_tampered_model_is_refused_by_its_checksum(result, data_dir):
 
 def test_expected_checksum_catches_a_bundle_edited_with_its_metadata(result, data_dir):
     path = saved(result, data_dir)
-    good = read_meta(path)['sha256']
+    good = load('demo', data_dir).sha256
     assert load('demo', data_dir, expected_sha256=good).sha256 == good
     with pytest.raises(BundleError, match='does not match the expected checksum'):
         load('demo', data_dir, expected_sha256='0' * 64)
+    # metadata edited and every checksum inside the file recomputed: the recorded one differs
+    meta = read_meta(path)
+    meta['source'] = 'somewhere else'
+    forge(path, **{'meta.json': json.dumps(meta).encode()})
+    assert load('demo', data_dir).source == 'somewhere else'
+    with pytest.raises(BundleError, match='does not match the expected checksum'):
+        load('demo', data_dir, expected_sha256=good)
+
+
+def test_edited_metadata_is_refused_by_the_checksum(result, data_dir):
+    path = saved(result, data_dir)
+    meta = read_meta(path)
+    meta['parts'] = ['right_hand']
+    meta['n_values'] = 84
+    rewrite(path, **{'meta.json': json.dumps(meta).encode()})
+    with pytest.raises(BundleError, match='meta.json checksum .* does not match its metadata checksums'):
+        load('demo', data_dir)
+    with pytest.raises(BundleError, match='meta.json checksum'):
+        read_meta(path)
+
+
+def test_metadata_at_odds_with_the_model_is_refused_even_with_consistent_checksums(result, data_dir):
+    path = saved(result, data_dir)
+    meta = read_meta(path)
+    meta['parts'], meta['n_values'], meta['required_parts'] = ['right_hand'], 84, []
+    forge(path, **{'meta.json': json.dumps(meta).encode()})
+    with pytest.raises(BundleError, match='metadata says parts right_hand but the model was fitted on pose'):
+        load('demo', data_dir)
+    meta = read_meta(saved(result, data_dir))
+    meta['features'] = 'raw'
+    forge(path, **{'meta.json': json.dumps(meta).encode()})
+    with pytest.raises(BundleError, match="metadata says features 'raw' but the model's feature step is "
+                                          "NormalisedFeatures"):
+        load('demo', data_dir)
 
 
 def test_types_off_the_allow_list_are_refused(data_dir):
@@ -108,10 +162,7 @@ def test_types_off_the_allow_list_are_refused(data_dir):
     evil.named_steps['f'].fit(ds.X)
     payload = sio.dumps(evil)
     path = saved(train(ds, algorithms='lr'), data_dir, 'evil')
-    meta = read_meta(path)
-    import hashlib
-    meta['sha256'] = hashlib.sha256(payload).hexdigest()  # a consistent, forged bundle
-    rewrite(path, **{'model.skops': payload, 'meta.json': json.dumps(meta)})
+    forge(path, **{'model.skops': payload})  # a consistent, forged bundle
     with pytest.raises(BundleError, match='types outside the allow-list: .*getcwd'):
         load('evil', data_dir)
 
@@ -168,7 +219,211 @@ def test_list_bundles_reads_metadata_only_newest_first(result, data_dir):
     b = Bundle.from_training(result)
     b.created = '2999-01-01T00:00:00Z'
     b.save(os.path.join(models_dir(data_dir), 'second'))
+    with open(os.path.join(models_dir(data_dir), 'junk.skbundle'), 'w') as f:
+        f.write('not a zip')
     listing = list_bundles(data_dir)
-    assert [os.path.basename(p) for p, _ in listing] == ['second.skbundle', 'first.skbundle']
-    assert listing[0][1]['classes'] == ['GO', 'LEFT', 'STOP']
+    assert [os.path.basename(e.path) for e in listing] == ['second.skbundle', 'first.skbundle', 'junk.skbundle']
+    assert listing[0].meta['classes'] == ['GO', 'LEFT', 'STOP']
+    assert listing[0].sha256 == load('second', data_dir).sha256 and not listing[0].error
+    assert listing[2].meta is None and listing[2].error.startswith('not a model bundle')
     assert list_bundles(str(os.path.join(data_dir, 'none'))) == []
+
+
+# --- the metadata schema ---
+
+def _set(**changes):
+    def mutate(meta):
+        meta.update(changes)
+        return meta
+    return mutate
+
+
+def _drop(key):
+    def mutate(meta):
+        del meta[key]
+        return meta
+    return mutate
+
+
+SCHEMA_CASES = [
+    ('a list', lambda meta: [meta], 'meta.json must be a JSON object, got list'),
+    ('parts 5', _set(parts=5), 'parts must be a list of non-empty strings, got 5'),
+    ('parts unknown', _set(parts=['elbow']), "parts unknown part 'elbow'"),
+    ('parts twice', _set(parts=['pose', 'pose']), 'parts lists a name twice'),
+    ('classes null', _set(classes=None), 'classes must be a list of non-empty strings, got None'),
+    ('classes empty', _set(classes=[]), 'classes must not be empty'),
+    ('classes numbers', _set(classes=[1, 2, 3]), 'classes must be a list of non-empty strings'),
+    ('no classes', _drop('classes'), 'classes must be a list'),
+    ('n_values', _set(n_values=84), 'n_values must be 132 for parts pose, got 84'),
+    ('n_values text', _set(n_values='132'), 'n_values must be 132'),
+    ('features', _set(features=5), 'features must be a feature kind name, got 5'),
+    ('required_parts', _set(required_parts=['right_hand']), 'required_parts names right_hand, which parts pose lacks'),
+    ('required_parts text', _set(required_parts='pose'), 'required_parts must be a list'),
+    ('metrics', _set(metrics=[1]), 'metrics must be an object'),
+    ('accuracy', _set(metrics={'accuracy': 'high'}), 'metrics.accuracy must be a number'),
+    ('algorithm', _set(metrics={'algorithm': ['lr']}), 'metrics.algorithm must be a string'),
+    ('settings', _set(metrics={'settings': 3}), 'metrics.settings must be an object'),
+    ('motion window', _set(metrics={'settings': {'motion': {'window_s': 'x', 'n_frames': 30}}}),
+     'metrics.settings.motion.window_s must be a number > 0'),
+    ('motion frames', _set(metrics={'settings': {'motion': {'window_s': 1.5, 'n_frames': 2}}}),
+     'metrics.settings.motion.n_frames must be a whole number >= 4'),
+    ('versions', _set(versions=['1.0']), 'versions must be an object of version strings'),
+    ('created', _set(created=2026), 'created must be a string'),
+    ('format 3', _set(format=3), 'bundle format 3, this version reads 1 and 2'),
+    ('format text', _set(format='2'), "bundle format '2', this version reads"),
+]
+
+
+@pytest.mark.parametrize('mutate,message', [c[1:] for c in SCHEMA_CASES], ids=[c[0] for c in SCHEMA_CASES])
+def test_metadata_off_the_schema_is_refused_naming_the_field(result, data_dir, mutate, message):
+    path = saved(result, data_dir)
+    forge(path, **{'meta.json': json.dumps(mutate(read_meta(path))).encode()})
+    with pytest.raises(BundleError) as info:
+        load('demo', data_dir)
+    assert message in str(info.value)
+    assert '\n' not in str(info.value)
+    listing = list_bundles(data_dir)
+    assert listing[0].meta is None and message in listing[0].error
+
+
+def test_metadata_that_is_not_json_is_refused(result, data_dir):
+    path = saved(result, data_dir)
+    for payload in (b'{"format": 2,', b'\xff\xfe', b'[' * 100000):
+        forge(path, **{'meta.json': payload})
+        with pytest.raises(BundleError, match='meta.json is not valid JSON'):
+            load('demo', data_dir)
+
+
+# --- sizes ---
+
+def test_a_member_over_its_size_limit_is_refused_before_it_is_read(result, data_dir, monkeypatch):
+    from sk_tracking import bundle as bundles
+    path = saved(result, data_dir)
+    meta = read_meta(path)
+    meta['source'] = ' ' * (bundles.MAX_META_BYTES + 10)
+    forge(path, **{'meta.json': json.dumps(meta).encode()})
+    read = []
+    real_read = zipfile.ZipFile.read
+    monkeypatch.setattr(zipfile.ZipFile, 'read', lambda self, name, *a: read.append(name) or real_read(self, name, *a))
+    with pytest.raises(BundleError, match=r'meta.json declares \d+ bytes, more than the 1048576'):
+        load('demo', data_dir)
+    assert read == []  # refused on the declared size, nothing inflated
+    listing = list_bundles(data_dir)
+    assert 'more than the 1048576' in listing[0].error
+
+
+def test_a_member_lying_about_its_size_is_refused(result, data_dir):
+    import struct
+    path = saved(result, data_dir)
+    contents = members_of(path)
+    with zipfile.ZipFile(path, 'w', zipfile.ZIP_DEFLATED) as z:
+        z.writestr('meta.json', b' ' * 5000000)  # first member; inflates to 5 MB
+        z.writestr('model.skops', contents['model.skops'])
+    with zipfile.ZipFile(path) as z:
+        central = z.start_dir
+    data = bytearray(open(path, 'rb').read())
+    # Declare 100 bytes for meta.json in its local header and its central directory entry.
+    assert data[30:39] == b'meta.json' and data[central + 46:central + 55] == b'meta.json'
+    struct.pack_into('<I', data, 22, 100)
+    struct.pack_into('<I', data, central + 24, 100)
+    open(path, 'wb').write(bytes(data))
+    with pytest.raises(BundleError, match='not a model bundle .*CRC'):
+        load('demo', data_dir)
+
+
+def test_a_model_that_would_unpack_beyond_the_limit_is_refused(result, data_dir, monkeypatch):
+    from sk_tracking import bundle as bundles
+    saved(result, data_dir)
+    monkeypatch.setattr(bundles, 'MAX_MODEL_BYTES', 1000)
+    with pytest.raises(BundleError, match='the model would unpack to \\d+ bytes, more than the 1000 allowed'):
+        load('demo', data_dir)
+
+
+def test_unexpected_or_repeated_members_are_refused(result, data_dir):
+    path = saved(result, data_dir)
+    rewrite(path, **{'run_me.py': b'print(1)'})
+    with pytest.raises(BundleError, match='unexpected member run_me.py'):
+        load('demo', data_dir)
+    path = saved(result, data_dir)
+    with zipfile.ZipFile(path, 'a') as z, pytest.warns(UserWarning, match='Duplicate name'):
+        z.writestr('meta.json', b'{}')
+    with pytest.raises(BundleError, match='a member appears twice'):
+        load('demo', data_dir)
+
+
+# --- bundles of format 1 (before the checksum covered the metadata) ---
+
+def legacy(result, data_dir, name='old', **meta_changes):
+    """A format-1 bundle as the previous version wrote it: meta.json holds the model's SHA-256."""
+    import skops.io as sio
+    b = Bundle.from_training(result, source='demo.csv')
+    model = sio.dumps(b.model)
+    meta = dict(b.meta(), format=1, sha256=hashlib.sha256(model).hexdigest())
+    meta.update(meta_changes)
+    meta = {k: v for k, v in meta.items() if v is not None}
+    path = os.path.join(models_dir(data_dir), name + '.skbundle')
+    os.makedirs(models_dir(data_dir), exist_ok=True)
+    with zipfile.ZipFile(path, 'w', zipfile.ZIP_DEFLATED) as z:
+        z.writestr('meta.json', json.dumps(meta))
+        z.writestr('model.skops', model)
+    return path
+
+
+def test_a_format_1_bundle_loads_with_a_note_to_retrain(result, data_dir):
+    path = legacy(result, data_dir)
+    bundle = load('old', data_dir)
+    assert bundle.format == 1 and bundle.classes == ['GO', 'LEFT', 'STOP']
+    X = synthetic.dataset(seed=0).X[:10]
+    np.testing.assert_array_equal(bundle.model.predict(X), result.model.predict(X))
+    assert bundle.sha256 == read_meta(path)['sha256']  # what a user recorded for it before
+    assert load('old', data_dir, expected_sha256=bundle.sha256).format == 1
+    notes = version_warnings(bundle)
+    assert any('bundle format 1' in n and 'retrain' in n for n in notes)
+    assert list_bundles(data_dir)[0].notes == bundle.notes
+
+
+def test_a_format_1_bundle_without_a_model_checksum_is_refused(result, data_dir):
+    legacy(result, data_dir, sha256=None)
+    with pytest.raises(BundleError, match='format 1 bundle without a model checksum .* retrain it'):
+        load('old', data_dir)
+    legacy(result, data_dir, sha256='')
+    with pytest.raises(BundleError, match='format 1 bundle without a model checksum'):
+        load('old', data_dir)
+
+
+def test_a_format_1_bundle_with_a_swapped_model_or_edited_parts_is_refused(result, data_dir):
+    import skops.io as sio
+    other = train(synthetic.dataset(seed=5), algorithms='lr').model
+    path = legacy(result, data_dir)
+    rewrite(path, **{'model.skops': sio.dumps(other)})
+    with pytest.raises(BundleError, match='model checksum .* does not match its metadata'):
+        load('old', data_dir)
+    legacy(result, data_dir, parts=['right_hand'], n_values=84, required_parts=[])
+    with pytest.raises(BundleError, match='metadata says parts right_hand but the model was fitted on pose'):
+        load('old', data_dir)
+
+
+def test_a_bundle_without_sha256sums_claiming_format_2_is_refused(result, data_dir):
+    path = saved(result, data_dir)
+    contents = members_of(path)
+    del contents['SHA256SUMS']
+    os.unlink(path)
+    rewrite_path = path
+    with zipfile.ZipFile(rewrite_path, 'w') as z:
+        for n, data in contents.items():
+            z.writestr(n, data)
+    with pytest.raises(BundleError, match='format 2 bundle without SHA256SUMS'):
+        load('demo', data_dir)
+
+
+# --- where bundles are written ---
+
+def test_saving_outside_the_data_directory_is_refused_unless_allowed(result, tmp_path, data_dir):
+    b = Bundle.from_training(result)
+    with pytest.raises(BundleError, match='outside the data directory'):
+        b.save(str(tmp_path / 'elsewhere' / 'm'), data_dir)
+    assert not os.path.exists(str(tmp_path / 'elsewhere'))
+    with pytest.raises(BundleError, match='outside the data directory'):
+        b.save('../escape', data_dir)
+    assert b.save('models/inside', data_dir) == os.path.join(models_dir(data_dir), 'inside.skbundle')
+    assert b.save(str(tmp_path / 'elsewhere' / 'm'), data_dir, allow_outside=True).endswith('m.skbundle')

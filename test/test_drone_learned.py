@@ -8,8 +8,7 @@ import pytest
 import hand_media
 import media
 from sk_tracking import bundle, training
-from sk_tracking.drone import (DroneCommander, DroneConfig, DroneConfigError, LearnedInterpreter, as_right_hand,
-                               register_mlp)
+from sk_tracking.drone import DroneCommander, DroneConfig, DroneConfigError, LearnedInterpreter, as_right_hand
 from sk_tracking.hand_rules import ExtensionRules
 from sk_tracking.layout import Layout
 
@@ -40,7 +39,6 @@ def recorded():
 
 @pytest.fixture(scope='module')
 def trained(recorded, tmp_path_factory):
-    register_mlp()
     X, y, groups = recorded
     keep = np.isin(y, [c for c in set(y) if (y == c).sum() >= 5])
     dataset = training.Dataset(X[keep], y[keep], LAYOUT, groups[keep], {}, '')
@@ -63,10 +61,16 @@ def test_loaded_bundle_names_the_photos_and_steers(trained):
     interp = LearnedInterpreter.load('drone_hands', data_dir)
     det = hand_media.detect(hand_media.FIST)
     gesture, probability = interp.interpret(det.landmarks['right_hand'], det.width, det.height)
-    assert gesture == 'fist' and 0.0 <= probability <= 1.0
+    print('fist photo: %s %.3f' % (gesture, probability))
+    # Fixed expectations: the photo is a clear fist, so the model is sure of it (above the
+    # YAML's 0.95), and LAND (hold_frames 6) fires exactly once in 8 frames.
+    assert gesture == 'fist' and 0.95 <= probability <= 1.0
     commander = DroneCommander(DroneConfig.from_yaml(os.path.join(ROOT, 'config', 'drone_gestures.yaml')))
     fired = [c.topic for _ in range(8) for c in commander.update(gesture, probability).fire]
-    assert fired == (['land'] if probability >= 0.95 else [])
+    assert fired == ['land']
+    # The same gesture below the YAML's min_probability never fires.
+    commander.reset()
+    assert [c for _ in range(8) for c in commander.update(gesture, 0.94).fire] == []
 
 
 def test_learned_interpreter_refuses_a_missing_model_naming_the_parameter(tmp_path):

@@ -120,10 +120,9 @@ def test_absent_part_stays_all_zero():
     assert out[LAYOUT.slice_of('right_hand')].any()
 
 
-def test_make_features_knows_both_kinds_and_refuses_others():
-    # Other modules may register more kinds at run time (motion.register_motion adds
-    # 'motion'), so the built-in two must be there, not necessarily alone.
-    assert {'raw', 'normalised'} <= set(FEATURES)
+def test_make_features_knows_every_kind_and_refuses_others():
+    # The registry is complete at import: nothing adds kinds at run time.
+    assert set(FEATURES) == {'raw', 'normalised', 'motion'}
     assert isinstance(make_features('raw', ('pose',)), RawFeatures)
     with pytest.raises(ValueError, match='unknown features'):
         make_features('polar', ('pose',))
@@ -131,7 +130,7 @@ def test_make_features_knows_both_kinds_and_refuses_others():
 
 def test_training_lists_the_same_feature_kinds():
     from sk_tracking.training import FEATURE_KINDS
-    # The trainer's options are the built-in kinds (registered extensions such as
-    # 'motion' are used by their own commands).
+    # The trainer's options are the landmark kinds ('motion' reads windows of frames and
+    # is trained by train-motion).
     assert set(FEATURE_KINDS) <= set(FEATURES)
     assert set(FEATURE_KINDS) == {'raw', 'normalised'}

@@ -9,8 +9,10 @@ from sk_tracking import dataset as dataset_files
 
 def register(subparsers):
     p = subparsers.add_parser('models', help='list the model bundles in the data directory',
-                              description='Reads only the metadata of each bundle in DATA_DIR/models '
-                                          '(no model is loaded): classes, parts, algorithm, accuracy.')
+                              description='Checks the size, checksums and metadata of each bundle in '
+                                          'DATA_DIR/models without loading its model, and lists classes, '
+                                          'parts, algorithm and accuracy (--json adds the sha256 that '
+                                          'model_sha256 / predict --sha256 compare against).')
     sub = p.add_subparsers(dest='action', metavar='ACTION')
     sub.required = True
     q = sub.add_parser('list', help='the bundles, newest first')
@@ -19,20 +21,22 @@ def register(subparsers):
     q.set_defaults(func=run_list)
 
 
-def summary(path, meta):
-    """One bundle's listing entry."""
+def summary(entry):
+    """One bundle's listing entry (a ``bundle.BundleEntry``) as a dict."""
+    path, meta = entry.path, entry.meta
     name = os.path.basename(path)[:-len(bundles.EXTENSION)]
     if meta is None:
-        return {'name': name, 'path': path, 'error': 'not a readable bundle'}
+        return {'name': name, 'path': path, 'error': entry.error}
     metrics = meta.get('metrics') or {}
-    return {'name': name, 'path': path, 'created': meta.get('created'), 'classes': meta.get('classes'),
-            'parts': meta.get('parts'), 'features': meta.get('features'),
+    return {'name': name, 'path': path, 'created': meta.get('created'), 'classes': meta['classes'],
+            'parts': meta['parts'], 'features': meta['features'],
             'algorithm': metrics.get('algorithm'), 'accuracy': metrics.get('accuracy'),
-            'split': metrics.get('split'), 'source': meta.get('source')}
+            'split': metrics.get('split'), 'source': meta.get('source'), 'format': meta['format'],
+            'sha256': entry.sha256, 'notes': entry.notes}
 
 
 def run_list(args):
-    entries = [summary(p, m) for p, m in bundles.list_bundles(args.data_dir)]
+    entries = [summary(e) for e in bundles.list_bundles(args.data_dir)]
     if args.json:
         print(json.dumps(entries, indent=1))
         return 0
@@ -41,10 +45,10 @@ def run_list(args):
         return 0
     for e in entries:
         if 'error' in e:
-            print('%-20s  (%s)' % (e['name'], e['error']))
+            print('%-20s  (unusable: %s)' % (e['name'], e['error']))
             continue
-        accuracy = '%.3f' % e['accuracy'] if isinstance(e['accuracy'], float) else '-'
-        print('%-20s  %s  %-3s %s  %s  classes: %s' % (
-            e['name'], e['created'], e['algorithm'], accuracy, ','.join(e['parts'] or []),
-            ', '.join(e['classes'] or [])))
+        accuracy = '%.3f' % e['accuracy'] if isinstance(e['accuracy'], (int, float)) else '-'
+        print('%-20s  %s  %-3s %s  %s  classes: %s%s' % (
+            e['name'], e['created'] or '-', e['algorithm'] or '-', accuracy, ','.join(e['parts']),
+            ', '.join(e['classes']), '  (format 1: retrain)' if e['format'] == 1 else ''))
     return 0

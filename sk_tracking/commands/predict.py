@@ -1,5 +1,6 @@
 """``predict --model M (--csv FILE | PATH)``: classify dataset rows or images offline."""
 
+import csv
 import json
 import os
 import sys
@@ -21,11 +22,13 @@ def register(subparsers):
     p.add_argument('path', nargs='?', help='an image, a folder of images, or a video file')
     p.add_argument('--model', required=True, help='bundle name in DATA_DIR/models, or a path')
     p.add_argument('--csv', default=None, help='a dataset CSV instead of PATH')
-    p.add_argument('--parts', default=None, help='parts of a CSV without metadata')
+    p.add_argument('--parts', default=None,
+                   help='parts of a CSV without metadata (default: the model\'s, when the width fits)')
     p.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
     p.add_argument('--allow-outside', action='store_true',
                    help='load a bundle outside the data directory (it can run code when loaded)')
-    p.add_argument('--sha256', default=None, help='refuse the bundle unless its model has this checksum')
+    p.add_argument('--sha256', default=None,
+                   help='refuse the bundle unless its checksum (models list --json) is this one')
     p.add_argument('--solution', choices=SOLUTIONS, default=None,
                    help='MediaPipe solution for PATH (default: the smallest that gives the model\'s parts)')
     p.add_argument('--max-frames', type=int, default=None, help='stop after this many frames of PATH')
@@ -41,9 +44,23 @@ def smallest_solution(parts):
     return 'holistic'
 
 
+def csv_parts(bundle, csv_path, parts):
+    """The parts to read a CSV with: ``parts`` if given; for a CSV without metadata whose
+    width is the bundle's, the bundle's own (84 columns fit either hand, and the bundle
+    knows which); else None (the metadata's, or inferred from the width)."""
+    if parts is not None or os.path.isfile(dataset_files.metadata_path(csv_path)):
+        return parts
+    try:
+        with open(csv_path, newline='') as f:
+            header = next(csv.reader([f.readline(1 << 20)]), [])
+    except (OSError, UnicodeDecodeError, csv.Error):
+        return None  # load_dataset reports the file's problem
+    return bundle.layout.parts if len(header) - 1 == bundle.layout.n_values else None
+
+
 def predict_csv(bundle, csv_path, parts):
     """Rows of predictions and the accuracy against the CSV's class column."""
-    ds = load_dataset(csv_path, parts)
+    ds = load_dataset(csv_path, csv_parts(bundle, csv_path, parts))
     X = ds.X[:, bundle.column_index(ds.layout)]
     names, probs = top_classes(bundle.model, X)
     rows = [{'row': i, 'name': str(n), 'probability': round(float(p), 4), 'class': str(c)}

@@ -32,8 +32,6 @@ def register(subparsers):
 
 def run(args):
     from sk_tracking.cli import CommandError
-    from sk_tracking import drone
-    drone.register_mlp()
     out = args.out or os.path.join(models_dir(args.data_dir),
                                    os.path.splitext(os.path.basename(args.csv))[0])
     if not out.endswith(EXTENSION):
