@@ -3,24 +3,27 @@
 
 One row per message with a non-empty ``Name``; unlabelled frames, frames missing a
 ``required_parts`` part and frames of another layout than the file's are skipped and
-counted. The file is created (or checked, when it exists) with the first message's
+counted. The project files are checked before subscribing: a project name too long for
+a file, a folder or a symlink out of the data directory in their place, or a data
+directory that is a file ends the node with exit code 2 and one line naming the
+parameter. The file is created (or checked, when it exists) with the first message's
 layout; an existing file of another layout is refused, untouched, and the node ends
-with exit code 1. Rows are buffered and flushed every ``flush_period_s`` and on
-shutdown: SIGINT and SIGTERM both end the node after every received row is written.
-When rows cannot be written (disk full), the file is cut back to its last whole row,
-the error is logged once and the node ends with exit code 1. A bad parameter ends the
-node with exit code 2.
+with exit code 1 (so does a file that cannot be created). Rows are buffered and flushed
+every ``flush_period_s`` and on shutdown: SIGINT and SIGTERM both end the node after
+every received row is written. When rows cannot be written (disk full), the file is cut
+back to its last whole row, the error is logged once and the node ends with exit code 1.
+A bad parameter ends the node with exit code 2.
 """
 
-import os
 import signal
 import sys
 import threading
 
 import rospy
 
-from sk_tracking.dataset import DatasetError, DatasetWriter, WriteFailedError, logger_config, project_paths
+from sk_tracking.dataset import DatasetError, DatasetWriter, WriteFailedError, logger_config
 from sk_tracking.layout import LayoutError
+from sk_tracking.paths import PathError, make_parent
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import build_or_exit, lookup
@@ -33,13 +36,13 @@ class ListenerNode:
 
     def __init__(self, config):
         self.config = config
-        self.csv_path, _ = project_paths(config.data_dir, config.project)
+        self.csv_path = config.csv_path
         self.source_name = config.source_name or rospy.resolve_name(TOPIC)
         self.reader = HolisticReader(config.required_parts)
         self.lock = threading.Lock()
         self.writer = None
         self.failed = False
-        os.makedirs(config.data_dir, exist_ok=True)
+        make_parent(self.csv_path)  # PathError (exit 1) before subscribing when it cannot be made
         # No queue limit: a burst of messages is written, not dropped (a row takes ~20 us).
         self.sub = rospy.Subscriber(TOPIC, Holistic, self._on_message, queue_size=None)
         self.timer = rospy.Timer(rospy.Duration(min(config.flush_period_s, 1.0)), self._on_timer)
@@ -61,7 +64,8 @@ class ListenerNode:
                 try:
                     self.writer = DatasetWriter(self.csv_path, layout, self.source_name,
                                                 self.config.required_parts, self.config.flush_period_s)
-                except (DatasetError, LayoutError) as exc:
+                except (DatasetError, LayoutError, PathError, OSError) as exc:
+                    # One fatal line and the end, never a traceback per message.
                     self.failed = True
                     rospy.logfatal('%s: %s', rospy.get_name(), exc)
                     rospy.signal_shutdown('refused project file')
@@ -122,7 +126,11 @@ def main():
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda signum, _frame: rospy.signal_shutdown(signal.Signals(signum).name))
     config = build_or_exit(lambda: logger_config(lookup))
-    node = ListenerNode(config)
+    try:
+        node = ListenerNode(config)
+    except PathError as exc:
+        rospy.logfatal('%s: %s', rospy.get_name(), exc)
+        return 1
     rospy.spin()
     node.close()
     return 1 if node.failed else 0

@@ -925,7 +925,7 @@ def info(csv_path):
 
 
 LoggerConfig = collections.namedtuple('LoggerConfig', [
-    'data_dir', 'project', 'required_parts', 'flush_period_s', 'source_name'])
+    'data_dir', 'project', 'required_parts', 'flush_period_s', 'source_name', 'csv_path'])
 
 
 def logger_config(lookup):
@@ -934,7 +934,8 @@ def logger_config(lookup):
     Parameters: ``data_dir`` (default :data:`DEFAULT_DATA_DIR`, expanded here, at run
     time), ``project`` (default ``demo``), ``required_parts`` (comma list, default none),
     ``flush_period_s`` (default 1.0), ``source_name`` (default: the topic, as the node
-    passes it).
+    passes it). The project files are checked for writing here (see
+    :func:`project_paths`), so the node refuses a bad one before it subscribes.
 
     Args:
         lookup: callable name -> value or :data:`sk_tracking.params.MISSING`.
@@ -951,7 +952,12 @@ def logger_config(lookup):
     if not isinstance(data_dir, str) or not data_dir.strip():
         raise ParameterError('parameter data_dir must be a folder path, got %r' % (data_dir,))
     try:
+        paths.check_data_dir(expand_data_dir(data_dir))
+    except paths.PathError as exc:
+        raise ParameterError('parameter data_dir: %s' % exc) from None
+    try:
         project = check_project_name(get('project', 'demo'))
+        csv_path, _ = project_paths(data_dir, project)
     except DatasetError as exc:
         raise ParameterError('parameter project: %s' % exc) from None
     required = get('required_parts', '')
@@ -962,4 +968,4 @@ def logger_config(lookup):
     return LoggerConfig(
         data_dir=expand_data_dir(data_dir), project=project, required_parts=required_parts,
         flush_period_s=parse_float(get('flush_period_s', 1.0), 'flush_period_s', minimum=0.001),
-        source_name=str(get('source_name', '')))
+        source_name=str(get('source_name', '')), csv_path=csv_path)

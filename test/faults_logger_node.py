@@ -70,6 +70,38 @@ class LoggerFaultsTest(unittest.TestCase):
         self.assertTrue(self.node.alive(), self.node.output())
         time.sleep(0.3)  # the connection is made; let it settle before the first frame
 
+    def run_refused_listener(self, data_dir, project):
+        """Starts the logger with a project it must refuse; returns (exit code, output)."""
+        self.node = Node('listener.py', 'listener_refused', ['_data_dir:=' + data_dir, '_project:=' + project],
+                         self.dir).start()
+        self.assertTrue(wait_until(lambda: not self.node.alive(), 30.0), 'the logger did not refuse its project')
+        # It ended before subscribing: nobody ever took our frames.
+        self.assertEqual(self.pub.get_num_connections(), 0)
+        return self.node.proc.returncode, self.node.output()
+
+    def test_unwritable_project_files_end_the_logger_at_start_with_one_error(self):
+        data = os.path.join(self.dir, 'data')
+        os.makedirs(os.path.join(data, 'folder.csv'))
+        victim = os.path.join(self.dir, 'victim.csv')
+        with open(victim, 'w') as f:
+            f.write('keep\n')
+        os.symlink(victim, os.path.join(data, 'link.csv'))
+        not_a_dir = os.path.join(self.dir, 'a_file')
+        open(not_a_dir, 'w').close()
+        cases = [(data, 'p' * 300, 'parameter project: project name of 300 characters'),
+                 (data, 'folder', 'parameter project: .*folder.csv is a folder'),
+                 (data, 'link', 'parameter project: .*outside the data directory'),
+                 (not_a_dir, 'take', 'parameter data_dir: .*is not a folder')]
+        for data_dir, project, pattern in cases:
+            code, output = self.run_refused_listener(data_dir, project)
+            self.assertEqual(code, 2, output)
+            self.assertRegex(output, pattern)
+            self.assertNotIn('Traceback', output)
+            self.assertEqual(output.count('[FATAL]'), 1, output)
+            os.remove(self.node.log_path)
+        with open(victim) as f:
+            self.assertEqual(f.read(), 'keep\n')
+
     def test_sigkill_mid_recording_loses_at_most_the_last_second(self):
         self.start_listener(self.dir)
         sent = []

@@ -1,0 +1,224 @@
+"""Hostile dataset files and project names: one reader, one error type, nothing lost or mixed.
+
+Each test fails when the protection it names is taken out (issue #14's dataset defects
+and issue #17's hostile input).
+"""
+
+import builtins
+import json
+import os
+
+import numpy as np
+import pytest
+
+from sk_tracking import dataset, training
+from sk_tracking.layout import Layout
+from sk_tracking.params import MISSING, ParameterError
+
+POSE = Layout(('pose',))
+RH = Layout(('right_hand', 'left_hand', 'pose'))
+
+
+def write_pose_project(tmp_path, n=3, name='p', classes=('A', 'B')):
+    path = str(tmp_path / (name + '.csv'))
+    with dataset.DatasetWriter(path, POSE, 'take') as w:
+        for i in range(n):
+            w.write(classes[i % len(classes)], list(np.full(POSE.n_values, 0.25 + i / 100.0)))
+    return path
+
+
+def test_training_and_dataset_share_one_error_type_and_one_dataset_type():
+    assert training.DatasetError is dataset.DatasetError
+    assert training.Dataset is dataset.Dataset
+    assert training.DatasetWarning is dataset.DatasetWarning
+
+
+def test_refusing_another_layout_leaves_the_file_exactly_as_it_was(tmp_path):
+    # A complete last row without its newline (an editor, an older writer) used to be
+    # taken for a torn line of the *new* layout's width and cut before the refusal.
+    path = write_pose_project(tmp_path, n=3)
+    with open(path, 'rb') as f:
+        data = f.read()
+    with open(path, 'wb') as f:
+        f.write(data.rstrip(b'\n'))
+    before = open(path, 'rb').read()
+    with pytest.raises(dataset.HeaderMismatchError):
+        dataset.DatasetWriter(path, RH, 'other')
+    assert open(path, 'rb').read() == before
+    assert dataset.validate(path)[1] == 3
+
+
+def test_a_torn_last_line_is_cut_with_its_line_and_byte_count(tmp_path):
+    path = write_pose_project(tmp_path, n=2)
+    with open(path, 'a') as f:
+        f.write('A,0.5,0.')
+    w = dataset.DatasetWriter(path, POSE, 'again')
+    w.close()
+    assert 'cut the partial last line 4 (8 bytes)' in w.repaired
+    assert dataset.validate(path) == ([], 2)
+
+
+def test_a_byte_order_mark_is_read_the_same_everywhere(tmp_path):
+    path = write_pose_project(tmp_path, n=4)
+    with open(path, 'rb') as f:
+        data = f.read()
+    with open(path, 'wb') as f:
+        f.write(b'\xef\xbb\xbf' + data)  # as a spreadsheet exports it
+    assert dataset.validate(path) == ([], 4)
+    assert dataset.info(path)['n_rows'] == 4
+    assert len(dataset.read_dataset(path).y) == 4
+    with dataset.DatasetWriter(path, POSE, 'more') as w:  # appending keeps the file one layout
+        w.write('A', [0.5] * POSE.n_values)
+    assert dataset.validate(path) == ([], 5)
+
+
+def test_bytes_that_are_not_utf8_are_named_by_line_everywhere(tmp_path):
+    path = write_pose_project(tmp_path, n=4)
+    lines = open(path, 'rb').read().split(b'\n')
+    lines[3] = b'caf\xe9' + lines[3][1:]  # Latin-1, line 4
+    open(path, 'wb').write(b'\n'.join(lines))
+    problems, _ = dataset.validate(path)
+    assert problems[0].line == 4 and 'byte 0xe9 is not UTF-8' in problems[0].message
+    with pytest.raises(dataset.DatasetError, match='line 4: byte 0xe9 is not UTF-8'):
+        dataset.read_dataset(path)
+    with pytest.raises(dataset.DatasetError, match='not UTF-8'):
+        dataset.info(path)
+
+
+@pytest.mark.parametrize('value', ['1e308', '-5000', '1001'])
+def test_values_out_of_range_are_refused_with_line_and_column(tmp_path, value):
+    path = write_pose_project(tmp_path, n=4)
+    lines = open(path).read().splitlines()
+    cells = lines[2].split(',')
+    cells[6] = value  # y2
+    lines[2] = ','.join(cells)
+    open(path, 'w').write('\n'.join(lines) + '\n')
+    problems, _ = dataset.validate(path)
+    assert [(p.line, p.message) for p in problems if p.line] == [
+        (3, "column y2 is %r, out of range (landmark values lie within +-1000)" % value)]
+    with pytest.raises(dataset.DatasetError, match='line 3: column y2 .* out of range'):
+        dataset.read_dataset(path)
+
+
+def test_a_value_at_the_bound_is_accepted(tmp_path):
+    path = write_pose_project(tmp_path, n=2)
+    lines = open(path).read().splitlines()
+    lines[1] = lines[1].rsplit(',', 1)[0] + ',-1000'
+    open(path, 'w').write('\n'.join(lines) + '\n')
+    assert dataset.validate(path) == ([], 2)
+
+
+def test_control_characters_in_classes_are_refused_by_reader_and_writer(tmp_path):
+    path = write_pose_project(tmp_path, n=3)
+    lines = open(path).read().splitlines()
+    lines[2] = 'A\x00x' + lines[2][1:]
+    open(path, 'w').write('\n'.join(lines) + '\n')
+    problems, _ = dataset.validate(path)
+    assert any(p.line == 3 and 'control character' in p.message for p in problems)
+    with pytest.raises(dataset.DatasetError, match='line 3: class .* control character'):
+        dataset.read_dataset(path)
+    other = str(tmp_path / 'w.csv')
+    with dataset.DatasetWriter(other, POSE, 't') as w:
+        assert not w.write('A\x00x', [0.5] * POSE.n_values)
+        assert not w.write('B\nC', [0.5] * POSE.n_values)
+        assert w.write('A', [0.5] * POSE.n_values)
+    assert w.summary()['skipped'] == {dataset.SKIP_BAD_CLASS: 2}
+    assert dataset.validate(other) == ([], 1)
+
+
+def test_the_dataset_is_opened_once_for_training(tmp_path, monkeypatch):
+    path = write_pose_project(tmp_path, n=6)
+    opened = []
+    real_open = builtins.open
+
+    def counting_open(file, *args, **kwargs):
+        if os.path.abspath(str(file)) == os.path.abspath(path):
+            opened.append(file)
+        return real_open(file, *args, **kwargs)
+    monkeypatch.setattr(builtins, 'open', counting_open)
+    data = training.load_dataset(path)
+    assert len(data.y) == 6 and data.X.shape == (6, POSE.n_values)
+    assert len(opened) == 1
+
+
+def test_groups_from_sources_is_public_and_checks_the_rows():
+    groups = dataset.groups_from_sources([{'name': 'a', 'first_row': 0, 'n_rows': 2},
+                                          {'name': 'b', 'first_row': 2, 'n_rows': 1}], 3)
+    assert list(groups) == ['a', 'a', 'b']
+    with pytest.raises(dataset.DatasetError, match='covers rows 2..3 but the CSV has 3 rows'):
+        dataset.groups_from_sources([{'name': 'b', 'first_row': 2, 'n_rows': 2}], 3)
+
+
+def test_garbage_metadata_is_a_dataset_error_not_a_crash(tmp_path):
+    path = write_pose_project(tmp_path, n=2)
+    meta_path = dataset.metadata_path(path)
+    for meta in ({'format': 1, 'parts': 7}, {'format': 1, 'parts': ['pose'], 'sources': 'x'}, [1, 2],
+                 {'format': 1, 'kind': 'motion', 'n_frames': 'many'}):
+        json.dump(meta, open(meta_path, 'w'))
+        with pytest.raises(dataset.DatasetError):
+            dataset.read_dataset(path)
+        dataset.validate(path)  # reports, never raises for a readable CSV
+
+
+def test_discard_if_empty_removes_only_files_it_created(tmp_path):
+    path = str(tmp_path / 'new.csv')
+    w = dataset.DatasetWriter(path, POSE, 't')
+    assert os.path.exists(path)
+    assert w.discard_if_empty()
+    assert not os.path.exists(path) and not os.path.exists(dataset.metadata_path(path))
+    kept = write_pose_project(tmp_path, n=2, name='kept')
+    before = open(kept, 'rb').read()
+    w = dataset.DatasetWriter(kept, POSE, 't')
+    assert not w.discard_if_empty()
+    assert open(kept, 'rb').read() == before
+
+
+def test_project_names_too_long_or_with_control_characters_are_refused(tmp_path):
+    with pytest.raises(dataset.DatasetError, match='project name of 300 characters is too long'):
+        dataset.project_paths(str(tmp_path), 'p' * 300)
+    with pytest.raises(dataset.DatasetError, match='control character'):
+        dataset.project_paths(str(tmp_path), 'a\x00b')
+    assert dataset.project_paths(str(tmp_path), 'p' * 250)[0].endswith('p' * 250 + '.csv')
+
+
+def test_project_files_must_be_writable_inside_the_data_dir(tmp_path):
+    data = tmp_path / 'data'
+    data.mkdir()
+    victim = tmp_path / 'victim.csv'
+    victim.write_text('keep\n')
+    (data / 'proj.csv').symlink_to(victim)
+    with pytest.raises(dataset.DatasetError, match='outside the data directory'):
+        dataset.project_paths(str(data), 'proj')
+    (data / 'dir.csv').mkdir()
+    with pytest.raises(dataset.DatasetError, match='is a folder'):
+        dataset.project_paths(str(data), 'dir')
+    (tmp_path / 'afile').write_text('')
+    with pytest.raises(dataset.DatasetError, match='is not a folder'):
+        dataset.project_paths(str(tmp_path / 'afile'), 'p')
+    assert victim.read_text() == 'keep\n'
+
+
+@pytest.mark.parametrize('setup, params, match', [
+    (None, {'project': 'p' * 300}, 'parameter project: project name of 300 characters'),
+    ('dir', {'project': 'proj'}, 'parameter project: .*is a folder'),
+    ('link', {'project': 'proj'}, 'parameter project: .*outside the data directory'),
+    ('file', {'project': 'proj'}, 'parameter data_dir: .*is not a folder'),
+])
+def test_logger_config_refuses_unwritable_project_files_before_subscribing(tmp_path, setup, params, match):
+    data = tmp_path / 'data'
+    data.mkdir()
+    if setup == 'dir':
+        (data / 'proj.csv').mkdir()
+    elif setup == 'link':
+        (data / 'proj.csv').symlink_to(tmp_path / 'elsewhere.csv')
+    elif setup == 'file':
+        data.rmdir()
+        data.write_text('')
+    values = dict(params, data_dir=str(data))
+    with pytest.raises(ParameterError, match=match):
+        dataset.logger_config(lambda name: values.get(name, MISSING))
+
+
+def test_logger_config_gives_the_checked_csv_path(tmp_path):
+    config = dataset.logger_config(lambda name: {'data_dir': str(tmp_path), 'project': 'x'}.get(name, MISSING))
+    assert config.csv_path == str(tmp_path / 'x.csv')
