@@ -16,8 +16,11 @@ This module never imports rospy.
 import bisect
 import collections
 import csv
+import io
+import math
 import time
 
+from sk_tracking.dataset import class_name_problem
 from sk_tracking.params import MISSING, ParameterError, parse_float
 
 COUNTDOWN = 'countdown'
@@ -44,7 +47,8 @@ def parse_classes(value, name='classes'):
 
     Raises:
         ParameterError: naming ``name`` for an empty list, an empty or repeated name, or
-            a name with a comma, quote or line break (it must fit one CSV field plainly).
+            a name with a comma, quote, line break or other control character (it must
+            fit one CSV field plainly; a NUL would merge two classes in CSV readers).
     """
     if isinstance(value, str):
         names = [c.strip() for c in value.split(',')]
@@ -57,9 +61,9 @@ def parse_classes(value, name='classes'):
     if not names:
         raise ParameterError('parameter %s is empty: give at least one class name' % name)
     for c in names:
-        if not c or any(ch in c for ch in ',"\r\n'):
+        if not c or any(ch in c for ch in ',"') or class_name_problem(c):
             raise ParameterError('parameter %s: class name %r must be non-empty, without commas, '
-                                 'quotes or line breaks' % (name, c))
+                                 'quotes, line breaks or other control characters' % (name, c))
     if len(set(names)) != len(names):
         raise ParameterError('parameter %s lists a class twice: %s' % (name, ','.join(names)))
     return tuple(names)
@@ -234,12 +238,23 @@ class SpanLabels:
     def from_csv(cls, path):
         """Reads ``start_s,end_s,class`` rows; a first row naming those columns is a header.
 
+        The file is UTF-8 (a byte-order mark is dropped); class names follow the rules
+        of :func:`parse_classes`.
+
         Raises:
-            LabelsError: naming the file and line of a bad row; OSError if unreadable.
+            LabelsError: naming the file and line of a bad row, or of the first byte
+                that is not UTF-8; OSError if unreadable.
         """
         spans = []
-        with open(path, newline='') as f:
-            reader = csv.reader(f)
+        with open(path, 'rb') as f:
+            data = f.read()
+        try:
+            text = data.decode('utf-8-sig')
+        except UnicodeDecodeError as exc:
+            raise LabelsError('%s line %d: byte 0x%02x is not UTF-8 text (the file must be UTF-8)'
+                              % (path, data.count(b'\n', 0, exc.start) + 1, data[exc.start])) from None
+        reader = csv.reader(io.StringIO(text, newline=''))
+        try:
             for row in reader:
                 line = reader.line_num
                 cells = [c.strip() for c in row]
@@ -255,9 +270,17 @@ class SpanLabels:
                 except ValueError:
                     raise LabelsError('%s line %d: start_s and end_s must be seconds, got %r, %r'
                                       % (path, line, cells[0], cells[1])) from None
+                if not (math.isfinite(start_s) and math.isfinite(end_s)):
+                    raise LabelsError('%s line %d: start_s and end_s must be finite seconds, got %r, %r'
+                                      % (path, line, cells[0], cells[1]))
                 if any(ch in cells[2] for ch in ',"'):
                     raise LabelsError('%s line %d: class %r has a comma or quote' % (path, line, cells[2]))
+                problem = class_name_problem(cells[2])
+                if problem and cells[2]:
+                    raise LabelsError('%s line %d: %s' % (path, line, problem))
                 spans.append(Span(start_s, end_s, cells[2]))
+        except csv.Error as exc:
+            raise LabelsError('%s line %d: not readable as CSV: %s' % (path, reader.line_num, exc)) from None
         if not spans:
             raise LabelsError('%s holds no start_s,end_s,class rows' % path)
         return cls(spans, origin=path)

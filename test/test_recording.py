@@ -110,6 +110,30 @@ def test_bad_labels_files_are_refused_with_file_and_line(tmp_path, text, match):
         SpanLabels.from_csv(str(path))
 
 
+@pytest.mark.parametrize('data, match', [
+    (b'0,1,caf\xe9\n', 'line 1: byte 0xe9 is not UTF-8'),
+    (b'0,1,A\n1,2,B\x00C\n', "line 2: class .* has a control character"),
+    (b'0,inf,A\n', 'line 1: start_s and end_s must be finite seconds'),
+    (b'0,1,"A\nB"\n', "line 2: class .* has a control character")])
+def test_labels_that_are_not_utf8_or_have_control_characters_are_refused_by_line(tmp_path, data, match):
+    path = tmp_path / 'labels.csv'
+    path.write_bytes(data)
+    with pytest.raises(LabelsError, match=match):
+        SpanLabels.from_csv(str(path))
+
+
+def test_labels_with_a_byte_order_mark_read_like_without(tmp_path):
+    path = tmp_path / 'labels.csv'
+    path.write_bytes(b'\xef\xbb\xbfstart_s,end_s,class\n0,1,A\n')
+    assert SpanLabels.from_csv(str(path)).spans == [Span(0.0, 1.0, 'A')]
+
+
+@pytest.mark.parametrize('name', ['A\x00B', 'A\tB', 'A\x7f'])
+def test_class_names_with_control_characters_are_refused(name):
+    with pytest.raises(ParameterError, match='control characters'):
+        parse_classes(['GO', name])
+
+
 def test_span_objects_validate_too():
     with pytest.raises(LabelsError):
         SpanLabels([Span(2.0, 1.0, 'A')])
