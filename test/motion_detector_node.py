@@ -29,6 +29,7 @@ HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 import motion_models as mm  # noqa: E402  (test helpers beside this file)
 import motion_synthetic as ms  # noqa: E402
+from ros_helpers import publish_taken, wait_for  # noqa: E402
 
 from sk_tracking import motion  # noqa: E402
 from sk_tracking.bundle import Bundle, models_dir  # noqa: E402
@@ -78,27 +79,42 @@ class MotionSequenceTest(unittest.TestCase):
         def on_gesture(msg):
             with lock:
                 got.append((msg.header.stamp.to_sec() - 1000.0, msg.name, msg.action, msg.probability, msg.source))
-        rospy.Subscriber('gesture', Gesture, on_gesture, queue_size=100)
+        gesture_sub = rospy.Subscriber('gesture', Gesture, on_gesture, queue_size=100)
         pub = rospy.Publisher('H_Topic', Holistic, queue_size=100)
-        deadline = rospy.Time.now() + rospy.Duration(60)
-        while pub.get_num_connections() == 0 and rospy.Time.now() < deadline and self.proc.poll() is None:
-            rospy.sleep(0.1)
-        self.assertIsNone(self.proc.poll(), 'the node ended: %s' % (self.proc.stdout.read() if self.proc.poll()
-                                                                      is not None else ''))
+
+        def connected():
+            if self.proc.poll() is not None:
+                self.fail('the node ended: %s' % self.proc.stdout.read())
+            return pub.get_num_connections(), gesture_sub.get_num_connections()
+        wait_for(connected, lambda got: min(got) > 0, timeout_s=60,
+                 what='the motion detector connected (H_Topic, gesture)')
         kinds = ['swipe_left', 'circle_cw', 'swipe_up']
         frames, stamps, spans = ms.sequence(kinds, ms.synthetic_hand(0.07), rest_s=2.0, lead_s=2.0,
                                             rng=np.random.default_rng(17))
         rate = rospy.Rate(30)
         bad = holistic(0.0, frames[0])
         bad.H_Key = bad.H_Key[:-3]  # malformed: the wrong length for its parts
+        # Each frame goes once the node has taken the previous one in: a busy machine then
+        # slows the take down but drops none of it (the windows follow the frames' stamps).
         for i, (stamp, hand) in enumerate(zip(stamps, frames)):
-            pub.publish(holistic(stamp, hand))
+            publish_taken(pub, holistic(stamp, hand), '/motion_detector')
             if i == 10:
-                pub.publish(bad)
+                publish_taken(pub, bad, '/motion_detector')
             rate.sleep()
-        rospy.sleep(1.0)
-        with lock:
-            during = list(got)
+
+        # The hand leaves: an empty Gesture per frame, so robot control stops. The node
+        # answers in order, so once those are in, every gesture of the take is in too.
+        t_end = stamps[-1]
+        for k in range(3):
+            publish_taken(pub, holistic(t_end + (k + 1) / 30.0, None), '/motion_detector')
+            rate.sleep()
+
+        def received():
+            with lock:
+                return [g for g in got if g[0] <= t_end + 1e-6], [g for g in got if g[0] > t_end + 1e-6]
+        during, after = wait_for(received, lambda got: len(got[1]) >= 3,
+                                 what='an empty gesture for each of the 3 frames without a hand (take, after)')
+        self.assertEqual({(g[1], g[2]) for g in after}, {('', '')})
         self.assertEqual([g[1] for g in during], kinds, during)
         self.assertEqual([g[2] for g in during], ['LEFT', 'STOP', 'GO'])
         self.assertTrue(all(g[3] >= 0.8 and g[4] == 'moves' for g in during), during)
@@ -107,17 +123,6 @@ class MotionSequenceTest(unittest.TestCase):
             self.assertLess(g[0], stamps[last] + 1.0)
         # Still at the start: nothing before the first motion began.
         self.assertGreater(during[0][0], stamps[spans[0][1]])
-
-        # The hand leaves: an empty Gesture, so robot control stops.
-        t_end = stamps[-1]
-        for k in range(3):
-            pub.publish(holistic(t_end + (k + 1) / 30.0, None))
-            rate.sleep()
-        rospy.sleep(0.5)
-        with lock:
-            after = got[len(during):]
-        self.assertGreaterEqual(len(after), 3)
-        self.assertEqual({(g[1], g[2]) for g in after}, {('', '')})
         self.assertIsNone(self.proc.poll(), 'the node died on the malformed message')
 
 
