@@ -29,6 +29,28 @@ VALUES_PER_LANDMARK = 4
 #: Parts a message carries when nothing else is said (the original launch defaults).
 DEFAULT_PARTS = ('right_hand', 'left_hand', 'pose')
 
+# Value ranges a real detection stays inside, per part (checked by check_ranges).
+#
+# MediaPipe normalises x and y to [0, 1] by the image size, but it also places landmarks
+# it predicts outside the image. Measured with mediapipe 0.10.21 (holistic, hands and
+# pose; every still and every video frame of ../shared/media and .cache/media, plus
+# crops of the full-body photos down to head and shoulders):
+#   hands  x, y in [-0.03, 0.95], |z| <= 0.21
+#   face   x, y in [0.05, 1.07],  |z| <= 0.17  (a face half out of the frame)
+#   pose   x in [-0.66, 1.48], y in [0.01, 4.43], |z| <= 2.1  (the ankles of a
+#          head-and-shoulders view are predicted far below the frame)
+#   visibility in [0.0004, 1.0] (pose); hands and face carry none (0)
+# The bounds leave room beyond that (hands and face: half an image; pose: about twice
+# the largest excursion), since a dropped frame stops the robot; what they catch is
+# garbage: pixel units, uninitialised or overflowing values (1e308), wrong fields.
+
+#: (lowest, highest) x and y per part, in image widths and heights.
+XY_RANGE = {'right_hand': (-0.5, 1.5), 'left_hand': (-0.5, 1.5), 'face': (-0.5, 1.5), 'pose': (-7.0, 8.0)}
+#: Largest |z| per part (relative depth, on roughly the scale of x).
+Z_ABS_MAX = {'right_hand': 1.0, 'left_hand': 1.0, 'face': 1.0, 'pose': 5.0}
+#: Visibility is a probability.
+VISIBILITY_RANGE = (0.0, 1.0)
+
 
 class LayoutError(ValueError):
     """Raised when parts or values do not fit a layout."""
@@ -180,6 +202,37 @@ class Layout:
             bad = int(np.argmin(finite))
             raise LayoutError('H_Key value %d is %r (not finite)' % (bad, float(arr[bad])))
         return arr
+
+    def check_ranges(self, landmarks):
+        """Refuses parts whose values no real detection has (see :data:`XY_RANGE`).
+
+        A part that is present but has every x and y exactly 0 is refused too: that is a
+        zero-filled absent part with a wrong flag, not a person in the image corner.
+
+        Args:
+            landmarks: dict part -> (n, 4) array or None, as :meth:`unpack` returns.
+
+        Raises:
+            LayoutError: naming the part, the value, the landmark and the allowed range.
+        """
+        for part in self.parts:
+            arr = landmarks.get(part)
+            if arr is None:
+                continue
+            arr = np.asarray(arr, dtype=np.float64)
+            if not arr[:, :2].any():
+                raise LayoutError('part %s is flagged present but every x and y is 0 (a zero-filled part '
+                                  'is not a detection)' % part)
+            lo, hi = XY_RANGE[part]
+            for column, name, low, high in ((0, 'x', lo, hi), (1, 'y', lo, hi),
+                                            (2, 'z', -Z_ABS_MAX[part], Z_ABS_MAX[part]),
+                                            (3, 'visibility',) + VISIBILITY_RANGE):
+                values = arr[:, column]
+                outside = (values < low) | (values > high)
+                if outside.any():
+                    i = int(np.argmax(outside))
+                    raise LayoutError('part %s: %s of landmark %d is %.6g, outside [%g, %g]'
+                                      % (part, name, i, values[i], low, high))
 
     @classmethod
     def from_width(cls, n_values, parts=None):

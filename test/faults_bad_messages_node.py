@@ -5,8 +5,8 @@ throttle period, no node ends, and the robot stops for want of valid gestures.
 Consumers on ``H_Topic``, each its own process: the detector (-> robot control), the
 CSV logger and the posture demo (in namespace ``demo``). The robot first drives on good
 frames; then only malformed frames arrive (wrong H_Key length, NaN, infinity, an unknown
-part, a part flagged absent with values, presence flags of the wrong length); then good
-frames again.
+part, a part flagged absent with values, presence flags of the wrong length, every value
+1e308, 1000, -5 or 0 with every part flagged present); then good frames again.
 """
 
 import math
@@ -53,10 +53,16 @@ def malformed(kind):
         msg.present = [False, False, False]
     elif kind == 'short present':
         msg.present = [False, True]
+    elif kind.startswith('every value '):
+        # Issue #17: finite but out of range (or a zero-filled part flagged present); without
+        # the range check the detector classified these with p >= 0.9 and the robot drove.
+        msg.H_Key = [float(kind[len('every value '):])] * len(msg.H_Key)
+        msg.present = [True] * len(msg.parts)
     return msg
 
 
-KINDS = ('short H_Key', 'NaN', 'inf', 'unknown part', 'absent with values', 'short present')
+KINDS = ('short H_Key', 'NaN', 'inf', 'unknown part', 'absent with values', 'short present',
+         'every value 1e308', 'every value 1000', 'every value -5', 'every value 0')
 
 
 class BadMessagesTest(unittest.TestCase):

@@ -48,7 +48,9 @@ class HolisticReader:
         """Returns (layout, landmarks dict part -> array or None).
 
         Raises:
-            LayoutError: naming what is wrong (unknown part, wrong length, NaN, flags).
+            LayoutError: naming what is wrong (unknown part, wrong length, NaN, flags,
+                a value outside the range a real detection has, a zero-filled part
+                flagged present; see ``Layout.check_ranges``).
         """
         parts = tuple(msg.parts)
         layout = self._layouts.get(parts)
@@ -60,6 +62,7 @@ class HolisticReader:
             raise LayoutError('message carries %s, but %s is required'
                               % (','.join(parts), ','.join(missing)))
         landmarks = layout.unpack(msg.H_Key, list(msg.present))
+        layout.check_ranges(landmarks)
         return layout, landmarks
 
     def read_or_warn(self, msg, topic=''):
