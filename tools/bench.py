@@ -11,7 +11,9 @@ numbers move with the load) and reported as a ratio or a distribution (median, p
 3. frames at 60 frames/s, above inference: latency over time and frames dropped;
 4. CSV logger against open-append-close per message (tools/bench_logger.py);
 5. detector cost per frame for the four algorithms (tools/bench_detector.py);
-6. training time of the four pipelines against rows and feature sets (capped).
+6. training time of the four pipelines against rows and feature sets (capped);
+7. operator (multi-person) tracking per frame against the single-person publisher's
+   Holistic on the same frames, with 1, 2 and 3 people (sk_tracking/bench/people.py).
 
     python tools/bench.py [--quick] [--out results/bench] [--only throughput,latency,...]
 
@@ -36,7 +38,7 @@ from sk_tracking.bench.media import load_frames  # noqa: E402
 from sk_tracking.bench.stats import summarize  # noqa: E402
 from sk_tracking.bench.training_grid import run_grid  # noqa: E402
 
-SECTIONS = ('throughput', 'latency', 'overload', 'logger', 'detector', 'training')
+SECTIONS = ('throughput', 'latency', 'overload', 'logger', 'detector', 'training', 'people')
 DEFAULT_VIDEO = os.path.join(os.environ.get('SK_TRACKING_MEDIA', os.path.join(ROOT, '.cache', 'media')),
                              'sports2d_demo.mp4')
 # sports2d_demo.mp4: the person walks in at about frame 60, and from frame 100 on for 25
@@ -48,10 +50,10 @@ THROUGHPUT_GOAL = 0.9
 
 FULL = dict(frames=120, solutions=('holistic', 'hands', 'pose'), rounds=4, consumers=(0, 1, 2, 4), latency_fps=15.0, latency_s=20.0, overload_fps=60.0,
             overload_s=20.0, warmup_s=4.0, logger_messages=20000, detector_rows=2000, detector_frames=300,
-            grid_rows=(1000, 5000, 20000), grid_cap_s=150.0)
+            grid_rows=(1000, 5000, 20000), grid_cap_s=150.0, people_repeats=30)
 QUICK = dict(frames=14, solutions=('holistic',), rounds=1, consumers=(1,), latency_fps=10.0, latency_s=3.0, overload_fps=30.0,
              overload_s=2.0, warmup_s=3.0, logger_messages=50, detector_rows=60, detector_frames=5,
-             grid_rows=(40,), grid_cap_s=60.0)
+             grid_rows=(40,), grid_cap_s=60.0, people_repeats=3)
 
 
 def run_tool(argv):
@@ -207,6 +209,11 @@ def write_reports(results, out_dir):
             results['training']['cap_s'], (' (' + ', '.join('%s %s %d rows' % (c['algorithm'], c['features'], c['rows'])
                                                           for c in skipped) + ')') if skipped else ''))
         report.plot_training(os.path.join(out_dir, 'training.png'), cells)
+    if 'people' in results:
+        from sk_tracking.bench import people as bench_people
+        people_md, people_txt = bench_people.report_lines(results['people'], fmt)
+        md += people_md
+        txt.append(people_txt)
     md.append('Total benchmark time: %.0f s' % results['elapsed_s'])
     with open(os.path.join(out_dir, 'summary.md'), 'w') as f:
         f.write('\n'.join(md) + '\n')
@@ -256,6 +263,12 @@ def main(argv=None):
         results['training'] = {'cap_s': sizes['grid_cap_s'],
                                'cells': run_grid(rows=sizes['grid_rows'], cap_s=sizes['grid_cap_s'],
                                                  params=params, progress=progress)}
+    if 'people' in sections:
+        import cv2
+        from sk_tracking.bench import people as bench_people
+        photo = os.path.join(os.path.dirname(DEFAULT_VIDEO), 'astronaut.png')
+        results['people'] = bench_people.measure(cv2.imread(photo), repeats=sizes['people_repeats'])
+        progress('people: ' + ', '.join('%d: %.2fx' % (r['people'], r['nobody_ratio']) for r in results['people']['rows']))
     results['elapsed_s'] = time.monotonic() - t0
     with open(os.path.join(args.out, 'results.json'), 'w') as f:
         json.dump(results, f, indent=1)
