@@ -9,6 +9,10 @@ from geometry_msgs.msg import Twist
 from sk_tracking.msg import Gesture
 
 TOPICS = ('cmd_vel', '/summit_xl_control/cmd_vel')
+#: Upper bound on how late a stop may come after its cause (timeout, nobody, shutdown) in
+#: a test: generous, for a busy 2-core machine; proves a stop, not a speed. How fast stops
+#: really are is measured by make bench (tools/bench_stops.py).
+STOP_BOUND_S = 5.0
 
 
 def is_zero(twist):
@@ -37,6 +41,29 @@ class TwistProbe:
     def messages(self, topic):
         with self.lock:
             return list(self.received[topic])
+
+    def last(self, topic):
+        """The last (time, Twist) received on ``topic``, or None."""
+        with self.lock:
+            values = self.received[topic]
+            return values[-1] if values else None
+
+    def wait_stopped(self, topics=TOPICS, timeout_s=30.0):
+        """Waits until the last Twist on every topic (if any came) is zero."""
+        from ros_helpers import wait_for
+        wait_for(lambda: [self.last(topic) for topic in topics],
+                 lambda got: all(hit is None or is_zero(hit[1]) for hit in got), timeout_s,
+                 'a stopped base (last Twist zero) on %s' % ', '.join(topics))
+
+    def wait_quiet(self, topic, quiet_s=1.0, timeout_s=30.0):
+        """Waits until ``topic`` has had no message for ``quiet_s``: a node that keeps
+        publishing never gets there, a silent one does as soon as ``quiet_s`` has passed."""
+        from ros_helpers import wait_for
+
+        def silence_s():
+            hit = self.last(topic)
+            return time.monotonic() - hit[0] if hit else float('inf')
+        wait_for(silence_s, lambda s: s >= quiet_s, timeout_s, '%.1f s without a message on %s' % (quiet_s, topic))
 
     def wait_for(self, predicate, topic, timeout_s, after_s=0.0):
         """First (time, Twist) on ``topic`` received after ``after_s`` with predicate true, or None."""

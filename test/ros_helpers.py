@@ -163,7 +163,12 @@ class RosoutLog:
         wait_for(state, lambda got: got[0] and got[1] >= got[2], timeout_s,
                  '/rosout connected to %s (listed, connections, publishers)' % node)
 
-    def wait_for_line(self, node, text, timeout_s=DEADLINE_S):
-        """Waits until ``node`` logs a line containing ``text``; returns its lines so far."""
-        return wait_for(lambda: self.lines(node), lambda lines: any(text in line for line in lines),
+    def mark(self, node):
+        """How many lines ``node`` has logged so far: pass it as ``after`` to wait for a new one."""
+        return len(self.lines(node))
+
+    def wait_for_line(self, node, text, timeout_s=DEADLINE_S, after=0):
+        """Waits until ``node`` logs a line containing ``text`` (among its lines from index
+        ``after`` on, see :meth:`mark`); returns those lines."""
+        return wait_for(lambda: self.lines(node)[after:], lambda lines: any(text in line for line in lines),
                         timeout_s, '%s to log "%s"' % (node, text))
