@@ -264,7 +264,11 @@ class DatasetWriter:
         if meta is not None and tuple(meta.get('parts', ())) != layout.parts:
             raise DatasetError('%s records parts %s, the rows have parts %s'
                                % (self.json_path, ','.join(meta.get('parts', ())), ','.join(layout.parts)))
+        before = json.dumps(meta, sort_keys=True) if meta is not None else None
         self._meta = self._reconcile(meta, exists, labels)
+        # The metadata is rewritten only when it changes: a session that writes nothing
+        # leaves an existing project byte for byte as it was.
+        self._meta_dirty = before is None or json.dumps(self._meta, sort_keys=True) != before
         self.first_row = sum(self._meta['classes'].values())
 
         os.makedirs(os.path.dirname(self.csv_path), exist_ok=True)
@@ -393,7 +397,9 @@ class DatasetWriter:
             view = memoryview(data)
             while view:
                 view = view[os.write(fd, view):]
-            write_metadata(self.json_path, self.metadata())
+            if data or self._meta_dirty:
+                write_metadata(self.json_path, self.metadata())
+                self._meta_dirty = False
             os.fsync(fd)
         except OSError as exc:
             self._undo_flush(exc)

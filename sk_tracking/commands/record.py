@@ -94,6 +94,47 @@ def record_frames(source, detector, writer, labeller, live=False, max_frames=Non
     return frames
 
 
+def announced_frames(path):
+    """The frame count a video file's container announces, or None (cameras, folders, unknown)."""
+    import cv2
+    if not os.path.isfile(str(path)):
+        return None
+    cap = cv2.VideoCapture(str(path))
+    try:
+        count = cap.get(cv2.CAP_PROP_FRAME_COUNT) if cap.isOpened() else 0
+    finally:
+        cap.release()
+    return int(count) if count and count > 0 else None
+
+
+def end_warnings(spans, frames_read, fps, announced=None):
+    """Warnings for a video that ended before its labels did.
+
+    Args:
+        spans: the SpanLabels the frames were labelled with.
+        frames_read: frames the source delivered before it ended.
+        fps: its frame rate.
+        announced: the frame count its container announces, when known.
+
+    Returns:
+        list of warning lines: one per span reaching past the last frame, and one when
+        the file delivered fewer frames than it announces (truncated or damaged).
+    """
+    end_s = frames_read / fps
+    out = []
+    if announced is not None and frames_read < announced - 1:  # containers round by one frame
+        out.append('the video announces %d frames (%.2f s) but ended after %d (%.2f s): the file is '
+                   'truncated or damaged' % (announced, announced / fps, frames_read, end_s))
+    for span in spans.spans:
+        if span.start_s >= end_s:
+            out.append('span %g-%g s (%s) starts after the video ends at %.2f s: no frame labelled'
+                       % (span.start_s, span.end_s, span.label, end_s))
+        elif span.end_s > end_s:
+            out.append('span %g-%g s (%s) runs past the video\'s end at %.2f s: only %g-%.2f s labelled'
+                       % (span.start_s, span.end_s, span.label, end_s, span.start_s, end_s))
+    return out
+
+
 def bag_messages(path, topic=None):
     """Yields (t_s, msg) of the Holistic messages in a bag, t_s from the header stamp
     (the bag's receive time when the stamp is zero).
@@ -156,8 +197,27 @@ def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frame
             if not label:
                 continue
             writer = dataset.DatasetWriter(csv_path, layout, os.path.basename(path), required_parts)
-        writer.write(label, msg.H_Key, msg.present, layout)
+        try:
+            writer.write(label, msg.H_Key, msg.present, layout)
+        except BaseException:
+            writer.discard_if_empty()  # a failed recording leaves no header-only project
+            raise
     return writer, messages, malformed
+
+
+def nothing_written(writer, n_read, unit):
+    """Why a session wrote no row, from the writer's skip counts."""
+    skipped = dict(writer.skipped)
+    if set(skipped) <= {dataset.SKIP_UNLABELLED}:
+        return 'none of the %d %s read lies inside a labelled span' % (n_read, unit)
+    return 'every labelled one of the %d %s read was skipped (%s)' % (
+        n_read, unit, ', '.join('%s %d' % kv for kv in sorted(skipped.items())))
+
+
+def warn_repaired(writer):
+    """Says on stderr what the writer cut from a torn project file, if anything."""
+    if writer.repaired:
+        print('warning: %s' % writer.repaired, file=sys.stderr)
 
 
 def print_summary(summary, as_json):
@@ -199,6 +259,7 @@ def run(args):
         raise CommandError(str(exc)) from None
     except OSError as exc:
         raise CommandError('%s: %s' % (exc.filename, exc.strerror)) from None
+    writer = None
     try:
         if is_bag(args.source):
             if schedule is not None:
@@ -206,8 +267,9 @@ def run(args):
             writer, n_read, malformed = record_bag(args.source, csv_path, required, spans, args.topic,
                                                    args.max_frames)
             if writer is None:
-                raise CommandError('%s: no labelled message among %d (give --labels to label them)'
-                                   % (args.source, n_read))
+                raise CommandError('%s: no labelled message among %d (give --labels to label them); '
+                                   'nothing written' % (args.source, n_read))
+            warn_repaired(writer)
             unit = 'messages'
             if malformed:
                 writer.skipped['malformed'] += malformed
@@ -221,11 +283,25 @@ def run(args):
             with source, LandmarkDetector(args.solution, parts, mirrored=args.mirrored) as detector:
                 writer = dataset.DatasetWriter(csv_path, detector.layout, os.path.basename(str(args.source)),
                                                required)
+                warn_repaired(writer)
                 n_read = record_frames(source, detector, writer, spans or schedule, live, args.max_frames)
+            fps = getattr(source, 'fps', None)
+            if spans is not None and fps and not live and n_read / fps < spans.end_s and \
+                    (args.max_frames is None or n_read < args.max_frames):
+                for line in end_warnings(spans, n_read, fps, announced_frames(args.source)):
+                    print('warning: %s' % line, file=sys.stderr)
             unit = 'frames'
+        if writer.rows_written == 0:
+            raise CommandError('%s: %s; nothing written' % (args.source, nothing_written(writer, n_read, unit)))
         writer.close()
-    except (dataset.DatasetError, LayoutError, SourceError, PerceptionError) as exc:
-        raise CommandError(str(exc)) from None
+    except BaseException as exc:
+        if writer is not None:
+            writer.discard_if_empty()  # a failed recording leaves no header-only project behind
+        if isinstance(exc, dataset.WriteFailedError):
+            raise CommandError(str(exc), status=1) from None
+        if isinstance(exc, (dataset.DatasetError, LayoutError, SourceError, PerceptionError)):
+            raise CommandError(str(exc)) from None
+        raise
     summary = writer.summary()
     summary.update(frames_read=n_read, unit=unit, project_classes=writer.metadata()['classes'])
     print_summary(summary, args.json)
