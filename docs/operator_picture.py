@@ -1,0 +1,27 @@
+"""Generates docs/operator.png from ../shared/media (Apache-2.0 tfjs-models and BSD-3 Sports2D photos)."""
+import cv2, numpy as np, sys
+sys.path.insert(0, 'test')
+import test_operator_media as t
+from sk_tracking.drawing import draw_landmarks, draw_text_box
+from sk_tracking.operator_tracking import draw_people
+B = '/work/shared/media/body/'
+up, down = t.load(B + 'arms_up__tfjs_pose1_f60.jpg'), t.load(B + 'arms_down__tfjs_pose1_f10.jpg')
+up2, down2 = t.load(B + 'arms_up__sports2d_f54.jpg'), t.load(B + 'arms_down__sports2d_f0.jpg')
+frames = [np.hstack([up, down2])] * 45 + [np.hstack([down, up2])] * 20
+clock = [0.0]
+tr = t.make_tracker(clock)
+for f in frames:
+    det = tr.process(f); clock[0] += 1 / 30.
+a = frames[-1].copy()
+draw_landmarks(a, det.landmarks)
+draw_people(a, tr.state)
+draw_text_box(a, ['operator: %s (claimed with both arms up)' % tr.state.operator_id,
+                  'bystander raising both arms: ignored'])
+three = cv2.imread(B + 'one_arm_up_wave__tfjs.jpg')
+tr2 = t.make_tracker([0.0]); tr2.process(three)
+b = three.copy(); draw_people(b, tr2.state); draw_text_box(b, ['nobody in control: 3 people tracked', 'H_Topic carries "nobody"'])
+b = cv2.resize(b, (int(b.shape[1] * a.shape[0] / b.shape[0]), a.shape[0]))
+out = np.hstack([a, np.full((a.shape[0], 8, 3), 255, np.uint8), b])
+out = cv2.resize(out, (1000, int(out.shape[0] * 1000 / out.shape[1])), interpolation=cv2.INTER_AREA)
+cv2.imwrite('docs/operator.png', out, [cv2.IMWRITE_PNG_COMPRESSION, 9])
+print(out.shape, tr.state.operator_id, [(p.id, p.is_operator) for p in tr.state.people])
