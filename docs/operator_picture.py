@@ -1,10 +1,20 @@
-"""Generates docs/operator.png from ../shared/media (Apache-2.0 tfjs-models and BSD-3 Sports2D photos)."""
-import cv2, numpy as np, sys
-sys.path.insert(0, 'test')
-import test_operator_media as t
+"""Generates docs/operator.png from ../shared/media (Apache-2.0 tfjs-models and BSD-3 Sports2D photos).
+
+Run from the project root after ``source env.sh``: ``python docs/operator_picture.py``.
+"""
+import os
+import sys
+
+import cv2
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, 'test'))
+import test_operator_media as t  # noqa: E402  (the test's tracker settings and photo loader)
+from media import SHARED_MEDIA  # noqa: E402
 from sk_tracking.drawing import draw_landmarks, draw_text_box
 from sk_tracking.operator_tracking import draw_people
-B = '/work/shared/media/body/'
+B = os.path.join(SHARED_MEDIA, 'body') + os.sep
 up, down = t.load(B + 'arms_up__tfjs_pose1_f60.jpg'), t.load(B + 'arms_down__tfjs_pose1_f10.jpg')
 up2, down2 = t.load(B + 'arms_up__sports2d_f54.jpg'), t.load(B + 'arms_down__sports2d_f0.jpg')
 frames = [np.hstack([up, down2])] * 45 + [np.hstack([down, up2])] * 20
@@ -23,5 +33,5 @@ b = three.copy(); draw_people(b, tr2.state); draw_text_box(b, ['nobody in contro
 b = cv2.resize(b, (int(b.shape[1] * a.shape[0] / b.shape[0]), a.shape[0]))
 out = np.hstack([a, np.full((a.shape[0], 8, 3), 255, np.uint8), b])
 out = cv2.resize(out, (1000, int(out.shape[0] * 1000 / out.shape[1])), interpolation=cv2.INTER_AREA)
-cv2.imwrite('docs/operator.png', out, [cv2.IMWRITE_PNG_COMPRESSION, 9])
+cv2.imwrite(os.path.join(ROOT, 'docs', 'operator.png'), out, [cv2.IMWRITE_PNG_COMPRESSION, 9])
 print(out.shape, tr.state.operator_id, [(p.id, p.is_operator) for p in tr.state.people])
