@@ -1,0 +1,49 @@
+"""launch/operator.launch: every operator parameter is an arg with a doc, passed to the node,
+and what the launch file sets is what operator_config accepts (or refuses, naming it)."""
+
+import os
+import subprocess
+import xml.etree.ElementTree as ET
+
+import pytest
+import yaml
+
+from sk_tracking.operator import operator_config
+from sk_tracking.params import MISSING, ParameterError
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+LAUNCH = os.path.join(ROOT, 'launch', 'operator.launch')
+OPERATOR_PARAMS = ('claim_gesture', 'release_gesture', 'claim_duration_s', 'release_duration_s',
+                   'lost_timeout_s', 'max_people', 'min_face_confidence', 'people_topic', 'operator_topic')
+
+
+def dumped(*args):
+    out = subprocess.run(['roslaunch', '--dump-params', LAUNCH] + list(args), capture_output=True, text=True,
+                         timeout=60, env=dict(os.environ, ROS_HOME=os.environ.get('ROS_HOME', '/tmp')))
+    assert out.returncode == 0, out.stderr
+    params = yaml.safe_load(out.stdout)
+    prefix = '/mediapipe/'
+    return {k[len(prefix):]: v for k, v in params.items() if k.startswith(prefix)}
+
+
+def test_every_arg_has_a_doc_and_every_operator_parameter_is_an_arg():
+    args = {a.get('name'): a for a in ET.parse(LAUNCH).getroot().iter('arg')}
+    for name in OPERATOR_PARAMS + ('source', 'loop'):
+        assert name in args, name
+    undocumented = [n for n, a in args.items() if not a.get('doc') and n not in ('node_name', 'webcam')]
+    assert not undocumented
+
+
+def test_launch_values_reach_the_node_and_parse():
+    params = dumped('max_people:=2', 'claim_duration_s:=1.5', 'lost_timeout_s:=4')
+    config = operator_config(lambda name: params.get(name, MISSING))
+    assert (config.max_people, config.claim_duration_s, config.lost_timeout_s) == (2, 1.5, 4.0)
+    assert set(OPERATOR_PARAMS) <= set(params)
+
+
+@pytest.mark.parametrize('arg, name', [('max_people:=0', 'max_people'), ('max_people:=-1', 'max_people'),
+                                       ('claim_duration_s:=nan', 'claim_duration_s')])
+def test_bad_launch_values_are_refused_naming_the_parameter(arg, name):
+    params = dumped(arg)
+    with pytest.raises(ParameterError, match=name):
+        operator_config(lambda n: params.get(n, MISSING))
