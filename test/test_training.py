@@ -88,11 +88,16 @@ def test_grouped_split_falls_back_to_stratified_without_sources_and_refuses_when
 
 
 def test_cross_validation_gives_per_fold_scores_and_drives_the_choice():
-    result = train(synthetic.dataset(), algorithms='lr,rc', cv_folds=3)
+    # The algorithms must really differ, or any choice passes: a one-stump forest cannot
+    # tell three classes apart, the linear model can; the forest is listed first, so
+    # "always the first" fails here.
+    result = train(synthetic.dataset(per_class=20), algorithms='rf,lr', cv_folds=3,
+                   params={'rf': {'n_estimators': 1, 'max_depth': 1}})
     for r in result.results.values():
         assert len(r.cv_accuracy) == 3
-    chosen = max(result.results, key=lambda n: np.mean(result.results[n].cv_accuracy))
-    assert result.chosen == chosen
+    means = {n: np.mean(r.cv_accuracy) for n, r in result.results.items()}
+    assert means['lr'] > means['rf'] + 0.2
+    assert result.chosen == 'lr'
     assert 'cv_accuracy' in result.report()['algorithms']['lr']
     with pytest.raises(TrainingError, match='at least 2 folds'):
         train(synthetic.dataset(), algorithms='lr', cv_folds=1)

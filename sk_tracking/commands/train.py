@@ -49,7 +49,6 @@ def run(args):
         parts = parse_parts(args.parts) if args.parts else None
         params = training.parse_param_settings(args.set)
         algorithms = training.parse_algorithms(args.algorithms)
-        training.check_params(algorithms, params, args.random_state)
         run_ = training.train_to_bundle(
             args.csv, dataset_files.expand_data_dir(args.data_dir), out=args.out, parts=parts,
             report_json=args.report_json, confusion_png=args.confusion_png, allow_outside=args.allow_outside,
