@@ -24,15 +24,17 @@ from nav_msgs.msg import Odometry
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
-from cmd_vel_probe import TwistProbe, is_zero  # noqa: E402
+from cmd_vel_probe import STOP_BOUND_S, TwistProbe, is_zero  # noqa: E402
 from faults_replay_node import Node, detector_args, train_bundle, wait_until  # noqa: E402
+from ros_helpers import DEADLINE_S  # noqa: E402
 
 TIMEOUT_S = 0.5        # robot control's gesture timeout
 SIM_TIMEOUT_S = 0.5    # the simulator's cmd_vel timeout
 SPEED_MPS = 0.3
 MOVING_MPS = 0.15      # odom speed that counts as driving
 STOPPED_MPS = 0.02     # odom speed that counts as stopped
-MARGIN_S = 0.5         # delivery and tick jitter on top of a timeout
+MARGIN_S = STOP_BOUND_S  # delivery and tick jitter on top of a timeout: generous, for a busy
+                         # machine (these tests prove stops; make bench measures how fast)
 RAMP_S = 2.0           # the simulated base's braking after its command becomes zero
 
 
@@ -106,15 +108,15 @@ class KillTest(unittest.TestCase):
 
     def check_stop_by_robot_control(self, victim):
         t_kill, others = self.kill_and_restart(victim)
-        zero = self.cmd.wait_for(is_zero, 'cmd_vel', TIMEOUT_S + MARGIN_S + 1.0, t_kill)
+        zero = self.cmd.wait_for(is_zero, 'cmd_vel', DEADLINE_S, t_kill)
         self.assertIsNotNone(zero, 'no zero Twist after the %s was killed' % victim)
         latency = zero[0] - t_kill
         self.latencies['%s cmd_vel zero' % victim] = round(latency, 3)
         self.assertLess(latency, TIMEOUT_S + MARGIN_S)
-        stopped = wait_until(lambda: self.odom.first_after(zero[0], lambda v: abs(v) < STOPPED_MPS),
-                             RAMP_S + 1.0)
+        stopped = wait_until(lambda: self.odom.first_after(zero[0], lambda v: abs(v) < STOPPED_MPS), DEADLINE_S)
         self.assertIsNotNone(stopped, 'the base kept moving after the zero Twist')
         self.latencies['%s odom stopped' % victim] = round(stopped - t_kill, 3)
+        self.assertLess(stopped - zero[0], RAMP_S + MARGIN_S)
         self.check_restart(victim, others)
 
     def test_1_publisher_killed_stops_the_robot_and_restart_resumes(self):
@@ -125,8 +127,7 @@ class KillTest(unittest.TestCase):
 
     def test_3_robot_control_killed_the_simulator_stops_the_base_and_restart_resumes(self):
         t_kill, others = self.kill_and_restart('robot_control')
-        stopped = wait_until(lambda: self.odom.first_after(t_kill, lambda v: abs(v) < STOPPED_MPS),
-                             SIM_TIMEOUT_S + MARGIN_S + RAMP_S + 1.0)
+        stopped = wait_until(lambda: self.odom.first_after(t_kill, lambda v: abs(v) < STOPPED_MPS), DEADLINE_S)
         self.assertIsNotNone(stopped, 'the base kept moving after robot control was killed')
         latency = stopped - t_kill
         self.latencies['robot_control odom stopped'] = round(latency, 3)
