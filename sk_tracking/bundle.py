@@ -38,6 +38,7 @@ import os
 import platform
 import re
 import zipfile
+import zlib
 
 import numpy as np
 
@@ -336,7 +337,7 @@ def _read_members(path):
         raise BundleError('%s: no such bundle' % path) from None
     except IsADirectoryError:
         raise BundleError('%s: a folder, not a bundle file' % path) from None
-    except (OSError, EOFError, ValueError, NotImplementedError, RuntimeError, zipfile.BadZipFile,
+    except (OSError, EOFError, ValueError, NotImplementedError, RuntimeError, zlib.error, zipfile.BadZipFile,
             zipfile.LargeZipFile) as exc:
         if isinstance(exc, BundleError):
             raise
@@ -530,7 +531,8 @@ def _check_model_size(model_bytes, path):
     try:
         with zipfile.ZipFile(io.BytesIO(model_bytes)) as z:
             total = sum(i.file_size for i in z.infolist())
-    except (zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, ValueError, NotImplementedError, OSError) as exc:
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, ValueError, NotImplementedError, OSError,
+            RuntimeError, zlib.error) as exc:
         raise BundleError('%s: unreadable model (%s)' % (path, _short(exc))) from None
     if total > MAX_MODEL_BYTES:
         raise BundleError('%s: the model would unpack to %d bytes, more than the %d allowed; refusing it'
