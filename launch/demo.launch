@@ -1,11 +1,24 @@
 <launch>
   <!-- The main job end to end on a simulated robot: publisher -> detector -> robot control
        -> PyBullet Husky, with a monitor that writes what happened (summary, path plot,
-       annotated frames) to out_dir and ends the launch when the video is over.
-       `make demo` records and trains the model first (tools/demo.sh); by hand:
-         roslaunch sk_tracking demo.launch model:=/path/demo.skbundle data_dir:=/path/data source:=clip.mp4 -->
-  <arg name="source" default="$(find sk_tracking)/.cache/media/sports2d_demo.mp4"/>
-  <arg name="roi" default="350,0,650,500" doc="the demo video's jumping person"/>
+       annotated frames) to out_dir and ends the launch when the input is over.
+       `make demo` records and trains the model first (tools/demo.sh), then plays the
+       performance (config/demo_performance.yaml: spans of the video's real frames) here.
+
+       Video time (video_time:=true, make demo's default): every frame is processed and
+       ROS time is the video's time. The publisher publishes /clock from the frames and
+       waits, frame by frame, for the simulator to reach each time (odom), for the
+       simulator to take robot control's command for the frame (robot control's ~acted,
+       TwistStamped, acknowledged on /simulator/commanded) and for the monitor to record
+       it; every node runs with use_sim_time and the simulator steps its physics to
+       /clock. A slow machine takes longer but drives the same path. Cameras (source:=0) run in wall-clock time:
+       video_time:=false.
+         roslaunch sk_tracking demo.launch model:=/path/demo.skbundle data_dir:=/path/data
+         roslaunch sk_tracking demo.launch model:=demo source:=0 roi:= video_time:=false -->
+  <arg name="performance" default="$(find sk_tracking)/config/demo_performance.yaml"/>
+  <arg name="source" default="performance:$(arg performance)"/>
+  <arg name="roi" default="" doc="crop after the source's own (the performance crops to the person itself)"/>
+  <arg name="video_time" default="true" doc="false for a camera (wall-clock time)"/>
   <arg name="solution" default="pose"/>
   <arg name="model"/>
   <arg name="data_dir" default="~/.ros/sk_tracking"/>
@@ -15,6 +28,7 @@
   <arg name="smoothing_frames" default="2"/>
   <arg name="out_dir" default="demo_results"/>
   <arg name="max_duration_s" default="300"/>
+  <arg name="sync_timeout_s" default="10.0" doc="video time: longest wait for one node's acknowledgement"/>
 
   <include file="$(find sk_tracking)/launch/detect.launch">
     <arg name="source" value="$(arg source)"/>
@@ -26,14 +40,28 @@
     <arg name="actions" value="$(arg actions)"/>
     <arg name="robot" value="$(arg robot)"/>
     <arg name="smoothing_frames" value="$(arg smoothing_frames)"/>
+    <arg name="video_time" value="$(arg video_time)"/>
+    <arg name="clock_sync_topics" value="odom"/>
+    <arg name="sync_topics" value="/simulator/commanded,/demo_monitor/seen"/>
+    <arg name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
   </include>
 
   <include file="$(find sk_tracking)/launch/sim.launch">
     <arg name="arm" value="false"/>
+    <arg name="follow_clock" value="$(arg video_time)"/>
+    <arg name="wait_for_command" value="$(arg video_time)"/>
+    <arg name="stamped_cmd_topic" value="/robot_control/acted" if="$(arg video_time)"/>
   </include>
 
   <node pkg="sk_tracking" type="demo_monitor.py" name="demo_monitor" output="screen" required="true">
     <param name="out_dir" value="$(arg out_dir)"/>
     <param name="max_duration_s" value="$(arg max_duration_s)"/>
+    <!-- the publisher's start-up probes are stamped before its first frame (1.0 s) -->
+    <param name="ignore_before_s" value="1.0" if="$(arg video_time)"/>
+    <!-- the run ends when the publisher has gone; a longer silence (a stalled node) ends it too -->
+    <param name="idle_end_s" value="$(eval 3 * float(sync_timeout_s))" if="$(arg video_time)"/>
+    <param name="performance" value="$(arg performance)" if="$(eval str(source).startswith('performance:'))"/>
+    <param name="actions" value="$(arg actions)"/>
+    <rosparam command="load" file="$(arg robot)" ns="robot"/>
   </node>
 </launch>

@@ -11,6 +11,10 @@
          image folder:  roslaunch sk_tracking mediapipe.launch source:=/path/photos/ static_image_mode:=true
          image topic:   roslaunch sk_tracking mediapipe.launch source:=topic:/camera/image_raw
          hands close-up: add solution:=hands  (Holistic finds hands only through the body)
+         video time:    roslaunch sk_tracking mediapipe.launch source:=/path/clip.mp4 video_time:=true
+                        (every frame processed, /clock from the frames; set /use_sim_time for
+                        the other nodes, and sync_topics so the publisher waits for them)
+         performance:   source:=performance:$(find sk_tracking)/config/demo_performance.yaml
   -->
   <arg name="webcam" default="0" doc="camera index or /dev/videoN, used when source is empty"/>
   <arg name="enable_right_hand" default="enable"/>
@@ -30,6 +34,10 @@
   <arg name="mirrored" default="false" doc="true when the input is a mirrored selfie image"/>
   <arg name="display" default="false" doc="show an OpenCV window"/>
   <arg name="name" default="" doc="class label put in every message (recording)"/>
+  <arg name="video_time" default="false" doc="replay a recorded source in video time: publish /clock, process every frame"/>
+  <arg name="sync_topics" default="" doc="video time: comma list of topics (any message with a Header) that must acknowledge each frame's stamp before the next"/>
+  <arg name="clock_sync_topics" default="" doc="video time: topics that must reach each /clock before the frame's landmarks go out (the simulator's odom)"/>
+  <arg name="sync_timeout_s" default="10.0" doc="video time: longest wall-clock wait for one acknowledgement"/>
   <arg name="node_name" default="mediapipe"/>
   <arg name="required" default="false" doc="end the whole launch when the publisher ends"/>
 
@@ -53,5 +61,9 @@
     <param name="mirrored" value="$(arg mirrored)"/>
     <param name="display" value="$(arg display)"/>
     <param name="name" value="$(arg name)" type="str"/>
+    <param name="video_time" value="$(arg video_time)"/>
+    <param name="sync_topics" value="$(arg sync_topics)" type="str"/>
+    <param name="clock_sync_topics" value="$(arg clock_sync_topics)" type="str"/>
+    <param name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
   </node>
 </launch>

@@ -1,24 +1,37 @@
 #!/usr/bin/env python3
 """Watches a run of the main job and writes what happened when it is over.
 
-Records frames on ``H_Topic``, gestures on ``gesture`` and the base's ``odom``; saves a
-few annotated frames from ``gesture_image`` (one whenever the action changes). The run
-is over when landmarks have stopped arriving for ``idle_end_s`` (the publisher ended)
-or after ``max_duration_s``; then summary.txt/.json and path.png go to ``out_dir``, the
-summary is printed, and the node exits (the demo launch file ends with it).
+Records frames on ``H_Topic``, gestures on ``gesture`` and the base's ``odom``, each at
+its header stamp (video time in a replay); saves a few annotated frames from
+``gesture_image`` (one whenever the action changes). The run is over when the
+landmark publisher has gone, when landmarks have stopped arriving for ``idle_end_s``
+wall seconds (/clock stands still then), or after ``max_duration_s`` wall seconds; then summary.txt/.json and
+path.png go to ``out_dir``, the summary is printed, and the node exits (the demo launch
+file ends with it).
+
+With ``performance`` (a performance file), ``actions`` (the action map) and
+``robot/linear_speed_mps``, ``robot/angular_speed_radps``, the summary and the plot set
+the planned path beside the driven one, segment by segment. Messages stamped before
+``ignore_before_s`` (the video-time publisher's start-up probes) are not counted. Each
+landmark message is acknowledged on ``~seen`` (std_msgs/Header) once all its
+subscriptions are connected, so a video-time publisher can wait for the monitor too.
 """
 
 import os
 import sys
 import threading
+import time
 
 import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
+from std_msgs.msg import Header
 
+from sk_tracking.actions import ActionMap, ActionMapError
 from sk_tracking.demo_report import RunLog, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.params import ParameterError, parse_float
+from sk_tracking.performance import PerformanceError, load_performance, plan_path
 from sk_tracking.ros.params import private_lookup, MISSING
 
 
@@ -27,12 +40,21 @@ def param(name, default):
     return default if value is MISSING else value
 
 
+PUBLISHER_GONE_S = 0.5  # the publisher's last messages are in once it has disconnected
+
+
+def stamp_or_now(header):
+    stamp = header.stamp.to_sec()
+    return stamp if stamp > 0 else rospy.get_time()
+
+
 class DemoMonitor:
-    def __init__(self, out_dir, idle_end_s, max_frames_saved):
+    def __init__(self, out_dir, idle_end_s, max_frames_saved, plan=None, ignore_before_s=0.0):
         self.out_dir = out_dir
         self.idle_end_s = idle_end_s
         self.max_frames_saved = max_frames_saved
-        self.log = RunLog()
+        self.ignore_before_s = ignore_before_s
+        self.log = RunLog(plan)
         self.lock = threading.Lock()
         self.last_frame_t = None
         self.last_action = None
@@ -40,19 +62,27 @@ class DemoMonitor:
         self.saved = []
         self.bridge = None
         os.makedirs(os.path.join(out_dir, 'frames'), exist_ok=True)
-        rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=50)
-        rospy.Subscriber('gesture', Gesture, self.on_gesture, queue_size=50)
-        rospy.Subscriber('odom', Odometry, self.on_odom, queue_size=50)
+        self.seen_pub = rospy.Publisher('~seen', Header, queue_size=100)
+        self.subs = [rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=50),
+                     rospy.Subscriber('gesture', Gesture, self.on_gesture, queue_size=50),
+                     rospy.Subscriber('odom', Odometry, self.on_odom, queue_size=50)]
         rospy.Subscriber('gesture_image', Image, self.on_image, queue_size=1, buff_size=2 ** 24)
 
     def on_holistic(self, msg):
+        t = stamp_or_now(msg.header)
         with self.lock:
-            self.last_frame_t = rospy.get_time()
-            self.log.add_frame(msg.header.stamp.to_sec(), any(msg.present))
+            self.last_frame_t = time.monotonic()
+            if t >= self.ignore_before_s:
+                self.log.add_frame(t, any(msg.present))
+        if all(sub.get_num_connections() > 0 for sub in self.subs):
+            self.seen_pub.publish(msg.header)
 
     def on_gesture(self, msg):
+        t = stamp_or_now(msg.header)
+        if t < self.ignore_before_s:
+            return
         with self.lock:
-            self.log.add_gesture(rospy.get_time(), msg.name, msg.action, msg.probability)
+            self.log.add_gesture(t, msg.name, msg.action, msg.probability)
             if msg.action != self.last_action:
                 self.want_snapshot = True
             self.last_action = msg.action
@@ -60,7 +90,7 @@ class DemoMonitor:
     def on_odom(self, msg):
         q = msg.pose.pose.orientation
         with self.lock:
-            self.log.add_pose(rospy.get_time(), msg.pose.pose.position.x, msg.pose.pose.position.y,
+            self.log.add_pose(stamp_or_now(msg.header), msg.pose.pose.position.x, msg.pose.pose.position.y,
                               yaw_from_quaternion(q.x, q.y, q.z, q.w))
 
     def on_image(self, msg):
@@ -78,14 +108,42 @@ class DemoMonitor:
         self.saved.append(path)
 
     def finished(self):
+        """True once landmarks stopped: idle_end_s without any, or the publisher has gone."""
         with self.lock:
-            return self.last_frame_t is not None and rospy.get_time() - self.last_frame_t > self.idle_end_s
+            if self.last_frame_t is None:
+                return False
+            idle_s = time.monotonic() - self.last_frame_t
+        publisher_gone = self.subs[0].get_num_connections() == 0
+        return idle_s > self.idle_end_s or (publisher_gone and idle_s > PUBLISHER_GONE_S)
 
     def write(self, extra_lines):
         with self.lock:
             text = self.log.write(self.out_dir, extra_lines)
         print('\n=== sk_tracking demo: what happened ===\n%s\nwritten to %s (summary.txt, path.png, '
               '%d annotated frames in frames/)\n' % (text, self.out_dir, len(self.saved)), flush=True)
+
+
+def read_plan():
+    """The planned path of the ``performance`` parameter's file, or None when it is not set."""
+    path = param('performance', '')
+    if not path:
+        return None
+    try:
+        performance = load_performance(path)
+        actions = ActionMap.from_yaml(str(param('actions', '')))
+    except PerformanceError as exc:
+        raise ParameterError('parameter performance: %s' % exc) from None
+    except ActionMapError as exc:
+        raise ParameterError('parameter actions: %s' % exc) from None
+    linear = parse_float(param('robot/linear_speed_mps', 0.1), 'robot/linear_speed_mps', minimum=0.0)
+    angular = parse_float(param('robot/angular_speed_radps', 0.1), 'robot/angular_speed_radps', minimum=0.0)
+
+    def action_of(label):
+        try:
+            return actions.entry(label)[0]
+        except KeyError:
+            return ''
+    return plan_path(performance, action_of, linear, angular)
 
 
 def main():
@@ -95,18 +153,20 @@ def main():
         idle_end_s = parse_float(param('idle_end_s', 2.5), 'idle_end_s', minimum=0.1)
         max_duration_s = parse_float(param('max_duration_s', 300.0), 'max_duration_s', minimum=1.0)
         max_frames_saved = int(parse_float(param('max_frames_saved', 6), 'max_frames_saved', minimum=0))
+        ignore_before_s = parse_float(param('ignore_before_s', 0.0), 'ignore_before_s', minimum=0.0)
+        plan = read_plan()
     except ParameterError as exc:
         rospy.logfatal('demo_monitor: %s', exc)
         return 2
     extra = [str(line) for line in param('intro_lines', [])]
-    monitor = DemoMonitor(out_dir, idle_end_s, max_frames_saved)
-    start = rospy.get_time()
-    rate = rospy.Rate(10)
+    monitor = DemoMonitor(out_dir, idle_end_s, max_frames_saved, plan, ignore_before_s)
+    # Wall clock: in a replay /clock stands still once the publisher has ended.
+    start = time.monotonic()
     while not rospy.is_shutdown() and not monitor.finished():
-        if rospy.get_time() - start > max_duration_s:
+        if time.monotonic() - start > max_duration_s:
             rospy.logwarn('demo_monitor: %.0f s passed; ending the run', max_duration_s)
             break
-        rate.sleep()
+        time.sleep(0.1)
     monitor.write(extra)
     return 0
 

@@ -9,10 +9,17 @@ recording schedule (parameters ``classes``, ``samples_per_class``, ``countdown``
 sk_tracking.recording) has labelled every class; a source that does not open
 ends the node with exit code 1 and a message naming it; a bad parameter, exit 2.
 
+MediaPipe is warmed up (one inference on a blank frame of the source's size) before
+the first frame is read, so a real-time video does not drop its first frames while the
+models load. With ``video_time: true`` a recorded source (video, performance, folder)
+is replayed in video time: every frame is processed, /clock follows the frames, and
+each frame waits for the downstream nodes' acknowledgements (sk_tracking.video_time).
+
 (Not named mediapipe.py: run from scripts/, that name would shadow the mediapipe package.)
 """
 
 import sys
+import time
 
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -25,7 +32,8 @@ from sk_tracking.pipeline import LandmarkPipeline
 from sk_tracking.recording import schedule_from_params
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.params import lookup
-from sk_tracking.sources import SourceError, open_source
+from sk_tracking.sources import ImageFolderSource, SourceError, open_source
+from sk_tracking.video_time import VideoClock, video_time_config
 from sk_tracking.msg import Holistic
 
 TOPIC_PREFIX = 'topic:'
@@ -34,16 +42,26 @@ TOPIC_PREFIX = 'topic:'
 class HolisticPublisherNode:
     """Wires the perception pipeline to the Holistic and annotated-image topics."""
 
-    def __init__(self, config, source, label_fn=None, schedule=None):
+    def __init__(self, config, source, label_fn=None, schedule=None, video_time=None):
         self.config = config
         self.source = source
+        self.video_time = video_time if video_time is not None and video_time.enabled else None
         self.schedule = schedule
         self.label_fn = label_fn or (schedule.label_frame if schedule else (lambda frame: config.name))
         self.detector = LandmarkDetector(
             config.solution, config.parts, static_image_mode=config.static_image_mode,
             min_detection_confidence=config.min_detection_confidence,
             min_tracking_confidence=config.min_tracking_confidence, mirrored=config.mirrored)
-        self.pipeline = LandmarkPipeline(source, self.detector, config.rate_hz, config.frame_timeout_s)
+        # In video time nothing is paced by the wall clock: the lockstep sets the pace.
+        self.pipeline = LandmarkPipeline(source, self.detector, 0.0 if self.video_time else config.rate_hz,
+                                         config.frame_timeout_s)
+        self.lockstep = self.clock = None
+        if self.video_time:
+            from sk_tracking.ros.lockstep import Lockstep
+            # A folder plays at rate_hz when given; a video or a performance at its own rate.
+            fps = config.rate_hz if config.rate_hz > 0 and isinstance(source, ImageFolderSource) else source.fps
+            self.clock = VideoClock(fps, self.video_time.clock_start_s)
+            self.lockstep = Lockstep(self.video_time, rospy.is_shutdown)
         self.pub = rospy.Publisher(config.topic, Holistic, queue_size=10)
         self.image_pub = rospy.Publisher(config.image_topic, Image, queue_size=1)
         self.diag_pub = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=1)
@@ -56,26 +74,54 @@ class HolisticPublisherNode:
         rospy.loginfo('publishing %s landmarks (%s) from %s on %s', self.config.solution,
                       ','.join(self.config.parts), self.source.description,
                       rospy.resolve_name(self.config.topic))
-        outcome = self.pipeline.run(self._on_result, self._should_stop, self._on_idle)
+        size = getattr(self.source, 'frame_size', None) or (640, 480)
+        rospy.loginfo('MediaPipe warmed up in %.2f s on a blank %dx%d frame',
+                      self.pipeline.warm_up(size), size[0], size[1])
+        before = None
+        if self.lockstep is not None:
+            before = self._advance_clock
+            rospy.loginfo('video time: every frame at %.3g frames/s of ROS time; waiting on %s',
+                          self.clock.fps, ', '.join(self.video_time.clock_sync_topics
+                                                    + self.video_time.sync_topics) or 'nothing')
+            self.lockstep.prime(self.clock.stamp_s(-1), self._publish_nobody, 6 * self.video_time.sync_timeout_s)
+        outcome = self.pipeline.run(self._on_result, self._should_stop, self._on_idle,
+                                    before_process=before)
         done = self.schedule is not None and self.schedule.done
         if done or outcome == 'ended':
             rospy.loginfo('%s; publishing "nobody" and exiting', 'recording schedule done' if done else
                           '%s ended after %d frames' % (self.source.description, self.pipeline.stats.frames))
-            self._publish_nobody()
-            rospy.sleep(0.3)  # let the last message leave before the node goes
+            if self.lockstep is not None:
+                end_s = self.clock.stamp_s(self.pipeline.stats.frames)
+                self.lockstep.advance(end_s)
+                self._publish_nobody(end_s)
+                self.lockstep.wait_sync(end_s)
+                rospy.loginfo('video time: %d frames in lockstep; acknowledgement timeouts: %s',
+                              self.pipeline.stats.frames, self.lockstep.stats() or 'none')
+            else:
+                self._publish_nobody()
+            time.sleep(0.3)  # let the last message leave (wall time: /clock no longer moves)
         self._diag_timer.shutdown()
         self.detector.close()
         if self._display is not None:
             self._display.close()
 
+    def _advance_clock(self, frame):
+        self.lockstep.advance(self.clock.stamp_s(frame.index))
+
     def _on_result(self, result):
-        stamp = rospy.Time.from_sec(result.frame.stamp_s)
-        msg = to_holistic(self.detector.layout, result.detection, stamp, self.config.frame_id,
-                          self.label_fn(result.frame))
+        if self.lockstep is not None:
+            stamp_s = self.clock.stamp_s(result.frame.index)
+            self.lockstep.wait_clock_sync(stamp_s)
+        else:
+            stamp_s = result.frame.stamp_s
+        msg = to_holistic(self.detector.layout, result.detection, rospy.Time.from_sec(stamp_s),
+                          self.config.frame_id, self.label_fn(result.frame))
         self.pub.publish(msg)
         self._last_size = (result.detection.width, result.detection.height)
         if self.image_pub.get_num_connections() > 0 or self._display is not None or self.config.display:
             self._publish_annotated(result, msg)
+        if self.lockstep is not None:
+            self.lockstep.wait_sync(stamp_s)
 
     def _should_stop(self):
         return rospy.is_shutdown() or (self.schedule is not None and self.schedule.done)
@@ -85,8 +131,9 @@ class HolisticPublisherNode:
                                % (self.source.description, silent_s))
         self._publish_nobody()
 
-    def _publish_nobody(self):
-        msg = to_holistic(self.detector.layout, None, rospy.Time.now(), self.config.frame_id)
+    def _publish_nobody(self, stamp_s=None):
+        stamp = rospy.Time.now() if stamp_s is None else rospy.Time.from_sec(stamp_s)
+        msg = to_holistic(self.detector.layout, None, stamp, self.config.frame_id)
         msg.width, msg.height = self._last_size
         self.pub.publish(msg)
 
@@ -129,13 +176,29 @@ class HolisticPublisherNode:
         self.diag_pub.publish(array)
 
 
-def open_configured_source(config):
-    """The frame source the configuration names (an image topic or sources.open_source)."""
+def open_configured_source(config, video_time=False):
+    """The frame source the configuration names (an image topic or sources.open_source).
+
+    In video time a recorded source is read as fast as the lockstep asks (never paced);
+    a camera or an image topic runs on its own clock and is refused.
+
+    Raises:
+        SourceError: the source does not open.
+        ParameterError: video time was asked for a live source.
+    """
     if isinstance(config.source, str) and config.source.startswith(TOPIC_PREFIX):
+        if video_time:
+            raise ParameterError('parameter video_time: an image topic runs on its own clock; replay a bag '
+                                 'with rosbag play --clock instead')
         from sk_tracking.ros.image_source import ImageTopicSource
         return ImageTopicSource(config.source[len(TOPIC_PREFIX):], roi=config.roi)
-    return open_source(config.source, realtime=config.realtime, loop=config.loop,
-                       roi=config.roi, rate_hz=config.rate_hz)
+    source = open_source(config.source, realtime=config.realtime and not video_time, loop=config.loop,
+                         roi=config.roi, rate_hz=0.0 if video_time else config.rate_hz)
+    if video_time and getattr(source, 'is_camera', False):
+        source.close()
+        raise ParameterError('parameter video_time: %s runs in wall-clock time; video time needs a video, '
+                             'a performance or an image folder' % source.description)
+    return source
 
 
 def main():
@@ -143,15 +206,15 @@ def main():
     try:
         config = publisher_config(lookup)
         schedule = schedule_from_params(lookup, log=rospy.loginfo)
+        video_time = video_time_config(lookup)
+        source = open_configured_source(config, video_time.enabled)
     except ParameterError as exc:
         rospy.logfatal('%s: %s', rospy.get_name(), exc)
         return 2
-    try:
-        source = open_configured_source(config)
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1
-    HolisticPublisherNode(config, source, schedule=schedule).spin()
+    HolisticPublisherNode(config, source, schedule=schedule, video_time=video_time).spin()
     return 0
 
 

@@ -10,8 +10,10 @@ A bad parameter ends the node with exit code 2.
 
 With use_sim_time (video-time replays, sk_tracking.video_time) time is ROS time: each
 gesture is applied and ticked at its own header stamp, then acknowledged on ``~acted``
-(std_msgs/Header, the gesture's header), and the free-running tick only enforces the
-watchdog, so the commands depend on the frames alone and not on the machine's speed.
+(geometry_msgs/TwistStamped: the gesture's header and the command in force after it,
+zero when silent), and the free-running tick only enforces the watchdog, so the
+commands depend on the frames alone and not on the machine's speed. A simulator that
+follows /clock takes its command from ``~acted``: stamp and value on one connection.
 """
 
 import sys
@@ -19,8 +21,7 @@ import threading
 import time
 
 import rospy
-from geometry_msgs.msg import Twist
-from std_msgs.msg import Header
+from geometry_msgs.msg import Twist, TwistStamped
 
 from sk_tracking.msg import Gesture
 from sk_tracking.robot_control import RobotControl, robot_control_config
@@ -43,7 +44,7 @@ class RobotControlNode:
         self.config = config
         self.publishers = [rospy.Publisher(topic, Twist, queue_size=1) for topic in config.cmd_vel_topics]
         self.sim_time = bool(rospy.get_param('/use_sim_time', False))
-        self.ack_pub = rospy.Publisher('~acted', Header, queue_size=100) if self.sim_time else None
+        self.ack_pub = rospy.Publisher('~acted', TwistStamped, queue_size=100) if self.sim_time else None
         self.control = RobotControl(
             self._publish, linear_speed_mps=config.linear_speed_mps,
             angular_speed_radps=config.angular_speed_radps, max_linear_mps=config.max_linear_mps,
@@ -70,8 +71,11 @@ class RobotControlNode:
         # Video time: act and tick at the frame's own time, then tell the publisher.
         now_s = msg.header.stamp.to_sec() or rospy.get_time()
         self.control.apply_gesture(msg.name, msg.action, now=now_s)
-        self.control.publish_once_in_cmd_vel(now_s)
-        self.ack_pub.publish(msg.header)
+        velocity = self.control.publish_once_in_cmd_vel(now_s)  # None: silent, i.e. stopped
+        ack = TwistStamped(header=msg.header)
+        if velocity is not None:
+            ack.twist = to_twist(velocity)
+        self.ack_pub.publish(ack)
 
     def spin(self):
         """Ticks at rate_hz on the wall clock, so a stalled /clock cannot freeze the watchdog."""

@@ -4,8 +4,18 @@
 Publishes nav_msgs/Odometry on ``odom`` and sensor_msgs/JointState on ``joint_states`` at
 ``rate_hz``; with ``publish_clock`` it also publishes the simulated time on /clock (for
 nodes run with use_sim_time). Runs at ``real_time_factor`` times real time (0: as fast as
-possible). The base stops when cmd_vel is silent for ``cmd_timeout_s`` (wall time);
-malformed commands are logged and dropped. A bad parameter ends the node with exit code 2.
+possible). The base stops when cmd_vel is silent for ``cmd_timeout_s`` (wall time, at
+most 5 s); malformed commands are logged and dropped. A bad parameter ends the node with
+exit code 2.
+
+With ``follow_clock`` (video-time replays) the simulator has no clock of its own: each
+/clock message steps the physics up to that time with the command it holds, then
+odometry and joint states go out stamped with it (which tells the video-time publisher
+the simulator has reached it); the command timeout counts in that time. With
+``stamped_cmd_topic`` as well (robot control's ``~acted``, geometry_msgs/TwistStamped)
+the base follows that topic instead of cmd_vel, and acknowledges each command on
+``~commanded`` (std_msgs/Header): the command and the frame time it belongs to travel on
+one connection, so no race between a command and the next /clock can change the path.
 """
 
 import sys
@@ -13,10 +23,11 @@ import threading
 import time
 
 import rospy
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
 from trajectory_msgs.msg import JointTrajectory
 
 from sk_tracking.ros.params import build_or_exit, private_lookup
@@ -33,12 +44,20 @@ class SimulatorNode:
         self.world = SimWorld(config.time_step_s)
         self.base = self.arm = None
         self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=1) if config.publish_clock else None
+        self._origin_s = None
         if config.base:
+            # Following /clock, the timeout counts in simulated time (the base's default).
             self.base = DiffDriveBase(self.world, cmd_timeout_s=config.cmd_timeout_s,
                                       max_linear_mps=config.max_linear_mps,
-                                      max_angular_radps=config.max_angular_radps, clock=time.monotonic)
+                                      max_angular_radps=config.max_angular_radps,
+                                      clock=None if config.follow_clock else time.monotonic)
             self.odom_pub = rospy.Publisher('odom', Odometry, queue_size=10)
-            rospy.Subscriber('cmd_vel', Twist, self._on_twist, queue_size=1)
+            if config.stamped_cmd_topic:
+                self.commanded_pub = rospy.Publisher('~commanded', Header, queue_size=100)
+                self.cmd_sub = rospy.Subscriber(config.stamped_cmd_topic, TwistStamped, self._on_stamped_twist,
+                                                queue_size=100)
+            else:
+                self.cmd_sub = rospy.Subscriber('cmd_vel', Twist, self._on_twist, queue_size=1)
         if config.arm:
             self.arm = Arm(self.world)
             self.joint_pub = rospy.Publisher('joint_states', JointState, queue_size=10)
@@ -48,6 +67,11 @@ class SimulatorNode:
         with self.lock:
             self.base.set_twist(msg.linear.x, msg.angular.z)
 
+    def _on_stamped_twist(self, msg):
+        with self.lock:
+            self.base.set_twist(msg.twist.linear.x, msg.twist.angular.z)
+        self.commanded_pub.publish(msg.header)
+
     def _on_trajectory(self, msg):
         points = [(tuple(p.positions), p.time_from_start.to_sec()) for p in msg.points]
         try:
@@ -56,7 +80,30 @@ class SimulatorNode:
         except (ArmError, TrajectoryError) as exc:
             rospy.logwarn_throttle(2.0, 'arm/command dropped: %s' % exc)
 
+    def _on_clock(self, msg):
+        now_s = msg.clock.to_sec()
+        with self.lock:
+            if self._origin_s is None:
+                self._origin_s = now_s  # the first clock is the world's time 0
+            if now_s < self._origin_s + self.world.time_s - self.world.time_step_s:
+                rospy.logwarn_throttle(5.0, '/clock went back to %.3f s; the simulator does not step back' % now_s)
+                return
+            self.world.run_until(now_s - self._origin_s)
+            if (self.config.wait_for_command and self.base is not None
+                    and self.cmd_sub.get_num_connections() == 0):
+                rospy.logwarn_throttle(5.0, 'simulator: waiting for a publisher on %s before acknowledging /clock'
+                                       % self.cmd_sub.resolved_name)
+                return
+            self._publish_states(msg.clock)
+
     def spin(self):
+        if self.config.follow_clock:
+            rospy.Subscriber('/clock', Clock, self._on_clock, queue_size=1000)
+            rospy.loginfo('simulator: %s%s, following /clock', 'husky ' if self.base else '',
+                          'xarm6' if self.arm else '')
+            rospy.spin()
+            self.world.close()
+            return
         period_s = 1.0 / self.config.rate_hz
         rospy.loginfo('simulator: %s%s, %.0f Hz, real-time factor %s', 'husky ' if self.base else '',
                       'xarm6 (%s)' % ', '.join(self.arm.joint_names) if self.arm else '',
@@ -74,8 +121,10 @@ class SimulatorNode:
                     rospy.logwarn_throttle(10.0, 'simulator is %.1f s behind real time' % -delay_s)
         self.world.close()
 
-    def _publish_states(self):
-        if self.clock_pub is not None:
+    def _publish_states(self, stamp=None):
+        if stamp is not None:
+            pass  # following /clock: the time it was told
+        elif self.clock_pub is not None:
             stamp = rospy.Time.from_sec(self.world.time_s)
             self.clock_pub.publish(Clock(clock=stamp))
         else:

@@ -36,10 +36,12 @@ def yaw_from_quaternion(x, y, z, w):
 class RunLog:
     """Accumulates one run's events. Times are seconds on any common clock."""
 
-    def __init__(self):
+    def __init__(self, plan=None):
         self.frames = []          # (t, person_seen)
         self.gestures = []        # (t, name, action, probability)
         self.poses = []           # (t, x, y, yaw)
+        #: performance.PlannedSegment list, times from the first frame; None without one.
+        self.plan = plan
 
     def add_frame(self, t, person_seen):
         self.frames.append((float(t), bool(person_seen)))
@@ -58,6 +60,41 @@ class RunLog:
                 break
             action = a
         return action
+
+    def _pose_at(self, t):
+        """The newest pose at or before ``t`` (the first pose before any)."""
+        best = self.poses[0]
+        for pose in self.poses:
+            if pose[0] > t:
+                break
+            best = pose
+        return best
+
+    def driven_segments(self):
+        """Per planned segment: what the base really did over the segment's time span.
+
+        Returns:
+            A list of dicts (name, action, planned and driven distance_m and heading_deg),
+            [] without a plan, frames or poses.
+        """
+        if not self.plan or not self.frames or not self.poses:
+            return []
+        t0 = self.frames[0][0]
+        yaws = unwrap_angles([p[3] for p in self.poses])
+        unwrapped = {id(p): y for p, y in zip(self.poses, yaws)}
+        out = []
+        for seg in self.plan:
+            ta, tb = t0 + seg.start_s, t0 + seg.end_s
+            inside = [p for p in self.poses if ta < p[0] < tb]
+            path = [self._pose_at(ta)] + inside + [self._pose_at(tb)]
+            distance = sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(path, path[1:]))
+            heading = math.degrees(unwrapped[id(path[-1])] - unwrapped[id(path[0])])
+            out.append({'name': seg.name, 'class': seg.label, 'action': seg.action,
+                        'start_s': round(seg.start_s, 3), 'end_s': round(seg.end_s, 3),
+                        'planned_distance_m': round(seg.distance_m, 3),
+                        'planned_heading_deg': round(seg.heading_deg, 1),
+                        'distance_m': round(distance, 3), 'heading_deg': round(heading, 1)})
+        return out
 
     def summary(self):
         """A dict of the run's figures (see the keys); safe to dump as JSON."""
@@ -92,6 +129,8 @@ class RunLog:
             'distance_m': round(distance, 3),
             'displacement_m': [round(xe - xs, 3), round(ye - ys, 3)],
             'heading_change_deg': round(heading_deg, 1),
+            'end_pose': [round(xe, 3), round(ye, 3)],
+            'segments': self.driven_segments(),
         }
 
     def summary_text(self, extra_lines=()):
@@ -108,7 +147,26 @@ class RunLog:
             'heading changed %+.0f deg (positive = counter-clockwise)'
             % (s['distance_m'], s['displacement_m'][0], s['displacement_m'][1], s['heading_change_deg']),
         ]
+        if s['segments']:
+            lines.append('planned (every segment drives its action for its whole length) vs driven:')
+            lines.append('  %-16s %-6s %8s %8s   %9s %9s' % ('segment', 'action', 'plan m', 'drove m',
+                                                          'plan deg', 'drove deg'))
+            for seg in s['segments']:
+                lines.append('  %-16s %-6s %8.2f %8.2f   %+9.0f %+9.0f'
+                             % (seg['name'][:16], seg['action'] or '-', seg['planned_distance_m'],
+                                seg['distance_m'], seg['planned_heading_deg'], seg['heading_deg']))
+            planned_m = sum(seg['planned_distance_m'] for seg in s['segments'])
+            planned_deg = sum(seg['planned_heading_deg'] for seg in s['segments'])
+            lines.append('  %-16s %-6s %8.2f %8.2f   %+9.0f %+9.0f' % ('total', '', planned_m, s['distance_m'],
+                                                                   planned_deg, s['heading_change_deg']))
         return '\n'.join(list(extra_lines) + lines)
+
+    def planned_polyline(self):
+        """[(x, y)] of the planned path (from the plan's segment end poses), starting at (0, 0)."""
+        points = [(0.0, 0.0)]
+        for seg in self.plan or ():
+            points.append(seg.end_pose[:2])
+        return points
 
     def plot_path(self, path_png, title='Base path'):
         """Writes the base's x-y path, coloured by the action in force, to ``path_png``."""
@@ -121,6 +179,10 @@ class RunLog:
         fig = Figure(figsize=(6.4, 7.2), dpi=100)
         FigureCanvasAgg(fig)
         ax = fig.add_subplot(2, 1, 1)
+        if self.plan:
+            xs, ys = zip(*self.planned_polyline())
+            ax.plot(xs, ys, '--', color='black', lw=1.5, alpha=0.6, label='planned')
+            ax.plot(xs[1:], ys[1:], 'k.', ms=5)
         if self.poses:
             segments = []
             for (t0, x0, y0, _), (t1, x1, y1, _) in zip(self.poses, self.poses[1:]):
@@ -175,11 +237,21 @@ class RunLog:
         ax.set_ylabel('speed (m/s)')
         ax.grid(True, alpha=0.3)
 
+    def events(self):
+        """Every recorded event (frames, gestures, poses) as a JSON-able dict, to compare runs."""
+        return {'frames': self.frames, 'gestures': self.gestures, 'poses': self.poses}
+
     def write(self, out_dir, extra_lines=()):
-        """Writes summary.json, summary.txt and path.png into ``out_dir``; returns the text."""
+        """Writes summary.json, summary.txt, run_log.json (events) and path.png into ``out_dir``.
+
+        Returns:
+            The summary text.
+        """
         import os
         os.makedirs(out_dir, exist_ok=True)
         text = self.summary_text(extra_lines)
+        with open(os.path.join(out_dir, 'run_log.json'), 'w') as f:
+            json.dump(self.events(), f)
         with open(os.path.join(out_dir, 'summary.json'), 'w') as f:
             json.dump(self.summary(), f, indent=2, sort_keys=True)
         with open(os.path.join(out_dir, 'summary.txt'), 'w') as f:

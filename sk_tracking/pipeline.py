@@ -96,8 +96,8 @@ class LandmarkPipeline:
         self.frame_timeout_s = frame_timeout_s
         self.stats = RunningStats()
         self._grabber = None
-        if getattr(source, 'live', False) and not hasattr(source, 'get'):
-            self._grabber = LatestFrameGrabber(source)
+        # The grabber (and with it a paced video's clock) starts in run(), after warm_up().
+        self._needs_grabber = getattr(source, 'live', False) and not hasattr(source, 'get')
 
     @property
     def dropped(self):
@@ -116,7 +116,28 @@ class LandmarkPipeline:
         frame = self.source.read()
         return frame, frame is None
 
-    def run(self, on_result, should_stop=lambda: False, on_idle=None, max_frames=None):
+    def warm_up(self, frame_size):
+        """Runs the detector once on a blank frame, so that the first real frame is not slow.
+
+        MediaPipe loads its models at the first inference (about a second here). A live
+        source's clock starts when the pipeline starts reading it; warming up before that
+        keeps a real-time video from dropping its first frames while the models load. A
+        blank frame finds nobody, so it leaves no tracking state behind.
+
+        Args:
+            frame_size: (width, height) in pixels of the source's frames.
+
+        Returns:
+            The seconds the warm-up inference took.
+        """
+        import numpy as np
+        width, height = frame_size
+        t0 = time.monotonic()
+        self.detector.process(np.zeros((int(height), int(width), 3), np.uint8))
+        return time.monotonic() - t0
+
+    def run(self, on_result, should_stop=lambda: False, on_idle=None, max_frames=None,
+            before_process=None):
         """Processes frames until the source ends, ``should_stop()`` or ``max_frames``.
 
         Args:
@@ -125,10 +146,15 @@ class LandmarkPipeline:
             on_idle: called with the seconds since the last frame whenever a live source
                 has been silent for ``frame_timeout_s`` (then again each timeout).
             max_frames: stop after this many frames.
+            before_process: called with each frame before the detector runs on it (the
+                video-time publisher advances /clock there, so the simulator steps while
+                MediaPipe works).
 
         Returns:
             'ended' when the source ran out, 'stopped' otherwise.
         """
+        if self._needs_grabber and self._grabber is None:
+            self._grabber = LatestFrameGrabber(self.source)
         last_frame_t = time.monotonic()
         poll_s = min(0.1, self.frame_timeout_s)
         try:
@@ -146,6 +172,8 @@ class LandmarkPipeline:
                         last_frame_t = time.monotonic()
                     continue
                 last_frame_t = time.monotonic()
+                if before_process is not None:
+                    before_process(frame)
                 detection = self.detector.process(frame.image)
                 latency_s = max(0.0, time.time() - frame.stamp_s)
                 self.stats.add(time.monotonic(), latency_s, detection.inference_s)

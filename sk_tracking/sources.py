@@ -2,14 +2,21 @@
 
 A source is opened with :func:`open_source` from the ``source`` parameter's value:
 
-- an integer, or a string of digits: a camera index (``0``);
+- an integer, or a string of digits: a camera index (``0``), unless a file of that
+  name exists (a video called ``7`` is the video, not camera 7);
+- ``camera:N``: camera index N, always;
 - ``/dev/videoN``: a camera device;
+- ``performance:PATH``: spans of a video's frames played in order
+  (:mod:`sk_tracking.performance`);
 - a folder: its images in name order;
 - an image file: that one image;
 - any other file: a video.
 
 (A sensor_msgs/Image topic is the fourth kind; it needs rospy and lives in
 ``sk_tracking.ros.image_source``.)
+
+Every source has ``fps`` (its frame rate, the rate a paced folder plays at, 30 when
+unknown) and ``frame_size`` ((width, height) of the frames it delivers, after the crop).
 
 A source that does not open raises :class:`SourceError` naming it, at once: the node
 turns that into a non-zero exit within seconds instead of waiting for frames.
@@ -20,6 +27,8 @@ import os
 import threading
 import time
 
+CAMERA_PREFIX = 'camera:'
+PERFORMANCE_PREFIX = 'performance:'
 IMAGE_EXTENSIONS = ('.jpg', '.jpeg', '.png', '.bmp', '.tif', '.tiff', '.webp')
 
 Frame = collections.namedtuple('Frame', ['image', 'index', 'stamp_s', 'source_time_s'])
@@ -146,12 +155,18 @@ class VideoCaptureSource(FrameSource):
         while True:
             ok, image = self._cap.read()
             if ok and image is not None:
-                self._pending = image
+                self._pending = self._first_image = image
                 break
             if not self.is_camera or time.monotonic() > deadline:
                 self._cap.release()
                 raise SourceError('%s delivered no frame' % self.description)
             time.sleep(0.05)
+
+    @property
+    def frame_size(self):
+        """(width, height) of the frames it delivers, after the crop."""
+        image = crop(self._first_image, self.roi)
+        return image.shape[1], image.shape[0]
 
     def read(self):
         if self._pending is not None:
@@ -229,8 +244,20 @@ class ImageFolderSource(FrameSource):
             if self._t_next is not None and self._t_next > now:
                 time.sleep(self._t_next - now)
             self._t_next = max(now, self._t_next or now) + 1.0 / self.rate_hz
-        rate = self.rate_hz if self.rate_hz > 0 else 30.0
-        return self._frame(image, self.frames_read / rate)
+        return self._frame(image, self.frames_read / self.fps)
+
+    @property
+    def fps(self):
+        return self.rate_hz if self.rate_hz > 0 else 30.0
+
+    @property
+    def frame_size(self):
+        """(width, height) of the first image, after the crop."""
+        image = self._cv2.imread(self.paths[0], self._cv2.IMREAD_COLOR)
+        if image is None:
+            raise SourceError('%s: %s is not a readable image' % (self.description, self.paths[0]))
+        image = crop(image, self.roi)
+        return image.shape[1], image.shape[0]
 
 
 def open_source(spec, realtime=False, loop=False, roi=None, rate_hz=0.0):
@@ -241,16 +268,29 @@ def open_source(spec, realtime=False, loop=False, roi=None, rate_hz=0.0):
     """
     if isinstance(spec, bool):
         raise SourceError('source must be a camera index, a device or a path, got %r' % (spec,))
-    if isinstance(spec, int) or (isinstance(spec, str) and spec.strip().isdigit()):
-        return VideoCaptureSource(int(spec), roi=roi)
-    spec = os.path.expanduser(str(spec).strip())
+    text = str(spec).strip()
+    if text.startswith(CAMERA_PREFIX):
+        index = text[len(CAMERA_PREFIX):].strip()
+        if not index.isdigit():
+            raise SourceError('source %r: camera: must be followed by a camera index' % text)
+        return VideoCaptureSource(int(index), roi=roi)
+    if text.startswith(PERFORMANCE_PREFIX):
+        from sk_tracking.performance import PerformanceSource
+        return PerformanceSource(text[len(PERFORMANCE_PREFIX):].strip(), realtime=realtime, loop=loop, roi=roi)
+    # A file wins over a camera index of the same name: `7` is camera 7 only when no
+    # file called 7 exists (camera:7 always means the camera).
+    if text.isdigit() and not os.path.isfile(text):
+        return VideoCaptureSource(int(text), roi=roi)
+    spec = os.path.expanduser(text)
     if not spec:
         raise SourceError('source is empty: give a camera index, a device, a video, an image or a folder')
     if spec.startswith('/dev/video'):
         return VideoCaptureSource(spec, roi=roi)
     if os.path.isdir(spec) or spec.lower().endswith(IMAGE_EXTENSIONS):
         return ImageFolderSource(spec, loop=loop, rate_hz=rate_hz, roi=roi)
-    return VideoCaptureSource(spec, realtime=realtime, loop=loop, roi=roi)
+    # An absolute path: OpenCV must not read a file called "7" as a camera index.
+    return VideoCaptureSource(os.path.abspath(spec) if os.path.isfile(spec) else spec,
+                              realtime=realtime, loop=loop, roi=roi)
 
 
 class LatestFrameGrabber:

@@ -3,9 +3,13 @@
 #   1. record labelled landmark rows from the demo video (Sports2D's, fetched by set-up),
 #      jumping-jack spans labelled in config/demo_labels.csv (UP, OUT, DOWN);
 #   2. train the four classifiers, keep the best;
-#   3. run publisher -> detector -> robot control -> simulated Husky on the whole video;
-#   4. print what happened; pictures in results/demo/.
-# SOURCE=0 (a camera) records class by class instead (UP, OUT, DOWN; follow the log).
+#   3. play the performance (config/demo_performance.yaml: spans of the same video's real
+#      frames, arms up 3 s, arms out 1.1 s, arms up 3 s, arms down, person leaves) through
+#      publisher -> detector -> robot control -> simulated Husky, in video time: every
+#      frame processed, ROS time = the video's time, so every machine drives the same path;
+#   4. print what happened, planned path beside the driven one; pictures in results/demo/.
+# SOURCE=0 (a camera) records class by class instead (UP, OUT, DOWN; follow the log) and
+# drives from the camera in wall-clock time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck disable=SC1091
@@ -31,12 +35,19 @@ fi
 
 echo "== 2/3 train: four classifiers, the best kept"
 python -m sk_tracking train --csv "$DATA/demo.csv" --data-dir "$DATA" --no-progress \
-  --report-json "$OUT/train_report.json"
+  --report-json "$DATA/train_report.json"
+cp "$DATA/train_report.json" "$OUT/train_report.json"  # (train writes only inside its data directory)
 
-echo "== 3/3 detect and drive the simulated base (runs as long as the video)"
 PORT="${ROS_PORT:-11311}"
 export ROS_MASTER_URI="http://localhost:$PORT"
-roslaunch -p "$PORT" --screen sk_tracking demo.launch source:="$SOURCE" roi:="$ROI" \
+if [ "$SOURCE" = "$VIDEO" ]; then
+  echo "== 3/3 detect and drive the simulated base: the performance, in video time"
+  DRIVE=(performance:="$(pwd)/config/demo_performance.yaml" roi:= video_time:=true)
+else
+  echo "== 3/3 detect and drive the simulated base from $SOURCE (wall-clock time; Ctrl-C ends)"
+  DRIVE=(source:="$SOURCE" roi:= video_time:=false)
+fi
+roslaunch -p "$PORT" --screen sk_tracking demo.launch "${DRIVE[@]}" \
   model:=demo data_dir:="$DATA" out_dir:="$OUT" 2>&1 \
   | grep -vE 'b3Warning|inertial|^W0000|^I0000|XNNPACK|absl::InitializeLog|REQUIRED process \[demo_monitor|Initiating shutdown!|={20,}' || true
 # (The monitor is the launch's required node: its normal exit is what ends the run.)

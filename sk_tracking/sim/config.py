@@ -7,7 +7,12 @@ from sk_tracking.sim.world import DEFAULT_TIME_STEP_S
 
 SimulatorConfig = collections.namedtuple('SimulatorConfig', [
     'rate_hz', 'real_time_factor', 'publish_clock', 'time_step_s', 'cmd_timeout_s',
-    'max_linear_mps', 'max_angular_radps', 'base', 'arm', 'odom_frame', 'base_frame'])
+    'max_linear_mps', 'max_angular_radps', 'base', 'arm', 'odom_frame', 'base_frame',
+    'follow_clock', 'wait_for_command', 'stamped_cmd_topic'])
+
+#: The base's command timeout is a safety limit: a longer silence must stop it. 5 s is
+#: already far past any gesture pipeline's frame gap (robot control's own is 0.5 s).
+MAX_CMD_TIMEOUT_S = 5.0
 
 
 def simulator_config(lookup):
@@ -29,14 +34,27 @@ def simulator_config(lookup):
         real_time_factor=parse_float(get('real_time_factor', 1.0), 'real_time_factor', minimum=0.0),
         publish_clock=parse_enable(get('publish_clock', False), 'publish_clock'),
         time_step_s=positive('time_step_s', DEFAULT_TIME_STEP_S, maximum=0.1),
-        cmd_timeout_s=positive('cmd_timeout_s', 0.5),
+        cmd_timeout_s=positive('cmd_timeout_s', 0.5, maximum=MAX_CMD_TIMEOUT_S),
         max_linear_mps=positive('max_linear_mps', 1.0),
         max_angular_radps=positive('max_angular_radps', 2.0),
         base=parse_enable(get('base', True), 'base'),
         arm=parse_enable(get('arm', True), 'arm'),
         odom_frame=str(get('odom_frame', 'odom')),
         base_frame=str(get('base_frame', 'base_link')),
+        # Step the physics to each /clock another node publishes (video-time replays).
+        follow_clock=parse_enable(get('follow_clock', False), 'follow_clock'),
+        # With follow_clock: publish no odometry (so acknowledge no clock) until a node
+        # publishes on cmd_vel, so a replay cannot start before its commands can arrive.
+        wait_for_command=parse_enable(get('wait_for_command', False), 'wait_for_command'),
+        # With follow_clock: take commands, stamped with their frame's time, from here
+        # (robot control's ~acted) instead of cmd_vel.
+        stamped_cmd_topic=Params(lookup).text('stamped_cmd_topic', ''),
     )
+    if config.stamped_cmd_topic and not config.follow_clock:
+        raise ParameterError('parameter stamped_cmd_topic needs follow_clock: true')
+    if config.follow_clock and config.publish_clock:
+        raise ParameterError('parameters follow_clock and publish_clock: the simulator either follows '
+                             '/clock or publishes it, not both')
     if not (config.base or config.arm):
         raise ParameterError('parameters base and arm: at least one robot must be enabled')
     if 1.0 / config.rate_hz < config.time_step_s:

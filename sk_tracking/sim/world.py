@@ -27,6 +27,7 @@ class SimWorld:
         pybullet.setTimeStep(self.time_step_s, physicsClientId=self.client)
         self.plane = pybullet.loadURDF('plane.urdf', physicsClientId=self.client)
         self.time_s = 0.0
+        self.steps = 0
         self._robots = []
 
     def add(self, robot):
@@ -40,11 +41,27 @@ class SimWorld:
             for robot in self._robots:
                 robot.update(self.time_s, self.time_step_s)
             pybullet.stepSimulation(physicsClientId=self.client)
-            self.time_s += self.time_step_s
+            self.steps += 1
+            self.time_s = self.steps * self.time_step_s  # from the count: no float drift
 
     def run_for(self, seconds):
         """Advances the physics by ``seconds`` of simulated time."""
         self.step(max(1, int(round(seconds / self.time_step_s))))
+
+    def run_until(self, time_s):
+        """Advances the physics to the step nearest ``time_s`` (simulated seconds since start).
+
+        Never steps backwards. A clock that follows another's (/clock) calls this with
+        each new time, so the same sequence of times gives the same physics whatever the
+        wall-clock spacing of the calls.
+
+        Returns:
+            The number of steps taken.
+        """
+        n = int(round(time_s / self.time_step_s)) - self.steps
+        if n > 0:
+            self.step(n)
+        return max(0, n)
 
     def close(self):
         if self.client is not None and pybullet.isConnected(self.client):
