@@ -130,3 +130,41 @@ def test_a_pose_bundle_is_not_a_motion_model(tmp_path):
     Bundle.from_training(train(synthetic.dataset(), algorithms='lr')).save(str(tmp_path / 'models' / 'pose'))
     with pytest.raises(motion.MotionError, match='not a motion model'):
         motion.load_motion_bundle('pose', str(tmp_path))
+
+
+def test_augment_and_train_motion_outputs_stay_in_the_data_dir(tmp_path, capsys):
+    data = tmp_path / 'data'
+    data.mkdir()
+    csv_path, _ = _write_recording(str(tmp_path))
+    (tmp_path / 'victim.csv').write_text('keep\n')
+    (data / 'moves.csv').symlink_to(tmp_path / 'victim.csv')
+    assert cli.main(['augment', '--input', csv_path, '--project', 'moves', '--data-dir', str(data),
+                     '--samples', '2']) == 2
+    assert 'outside the data directory' in capsys.readouterr().err
+    assert (tmp_path / 'victim.csv').read_text() == 'keep\n'
+    assert cli.main(['augment', '--input', csv_path, '--project', 'm' * 300, '--data-dir', str(data),
+                     '--samples', '2']) == 2
+    assert 'too long' in capsys.readouterr().err
+    assert cli.main(['augment', '--input', csv_path, '--project', 'ok', '--data-dir', str(data),
+                     '--samples', '3']) == 0
+    capsys.readouterr()
+    for out in ('/etc/sk_motion', '../outside/m'):
+        assert cli.main(['train-motion', '--csv', str(data / 'ok.csv'), '--data-dir', str(data),
+                         '--algorithms', 'lr', '--out', out]) == 2
+        assert 'bundle path' in capsys.readouterr().err
+    assert not (tmp_path / 'outside').exists() and not os.path.exists('/etc/sk_motion.skbundle')
+
+
+def test_a_motion_dataset_with_an_out_of_range_value_is_refused_by_line(tmp_path, capsys):
+    data = str(tmp_path)
+    csv_path, _ = _write_recording(data)
+    assert cli.main(['augment', '--input', csv_path, '--project', 'mv', '--data-dir', data, '--samples', '3']) == 0
+    path = os.path.join(data, 'mv.csv')
+    lines = open(path).read().splitlines()
+    cells = lines[4].split(',')
+    cells[10] = '1e308'
+    lines[4] = ','.join(cells)
+    open(path, 'w').write('\n'.join(lines) + '\n')
+    capsys.readouterr()
+    assert cli.main(['train-motion', '--csv', path, '--data-dir', data, '--algorithms', 'lr']) == 2
+    assert "line 5: column y3 is '1e308', out of range" in capsys.readouterr().err
