@@ -8,7 +8,7 @@ with the person shrunk and moved, so the model sees frames it was not trained on
 
 Private parameter ``mode``: ``sequence`` (names, smoothing, missing parts, actions,
 malformed and mismatched messages, overlay) or ``bad_param`` (exit code 2 with the
-parameter named).
+parameter named; a broken bundle the same way, in one line, never a traceback).
 """
 
 import os
@@ -203,6 +203,59 @@ class DetectorBadParamTest(unittest.TestCase):
             self.assertIn('parameter threshold must be <= 1', out)
         finally:
             shutil.rmtree(data_dir, ignore_errors=True)
+
+    def test_a_bad_bundle_ends_the_node_with_code_2_and_one_line(self):
+        data_dir = tempfile.mkdtemp(prefix='sk_tracking_detector_bundle_')
+        try:
+            for name, expected in write_bad_bundles(data_dir):
+                code, out = self.run_detector('_model:=' + name, '_data_dir:=' + data_dir)
+                self.assertEqual(code, 2, out)
+                self.assertNotIn('Traceback', out)
+                fatal = [line for line in out.splitlines() if 'bad parameter' in line]
+                self.assertEqual(len(fatal), 1, out)
+                self.assertIn('parameter model: ', fatal[0])
+                self.assertIn(expected, fatal[0], name)
+        finally:
+            shutil.rmtree(data_dir, ignore_errors=True)
+
+
+def write_bad_bundles(data_dir):
+    """Broken bundles in ``data_dir``/models; returns (name, expected message part) pairs."""
+    import hashlib
+    import json
+    import zipfile
+    import synthetic  # noqa: E402  (test helper beside this file)
+    good = Bundle.from_training(train(synthetic.dataset(), algorithms='lr')).save(
+        os.path.join(models_dir(data_dir), 'good'))
+    with zipfile.ZipFile(good) as z:
+        members = {n: z.read(n) for n in z.namelist()}
+    meta = json.loads(members['meta.json'])
+
+    def write(name, consistent=True, **changed):
+        contents = dict(members, **changed)
+        if consistent:
+            contents['SHA256SUMS'] = ''.join('%s  %s\n' % (hashlib.sha256(contents[n]).hexdigest(), n)
+                                             for n in ('meta.json', 'model.skops')).encode()
+        with zipfile.ZipFile(os.path.join(models_dir(data_dir), name + '.skbundle'), 'w',
+                             zipfile.ZIP_DEFLATED) as z:
+            for n, data in sorted(contents.items()):
+                z.writestr(n, data)
+
+    write('meta_list', **{'meta.json': b'[1, 2]'})
+    write('parts_5', **{'meta.json': json.dumps(dict(meta, parts=5)).encode()})
+    write('classes_null', **{'meta.json': json.dumps(dict(meta, classes=None)).encode()})
+    write('edited', consistent=False, **{'meta.json': json.dumps(dict(meta, parts=['right_hand'])).encode()})
+    write('huge_meta', **{'meta.json': b' ' * (2 << 20)})
+    with open(good, 'rb') as f:
+        data = f.read()
+    with open(os.path.join(models_dir(data_dir), 'truncated.skbundle'), 'wb') as f:
+        f.write(data[:len(data) // 2])
+    return [('meta_list', 'meta.json must be a JSON object, got list'),
+            ('parts_5', 'parts must be a list of non-empty strings, got 5'),
+            ('classes_null', 'classes must be a list of non-empty strings, got None'),
+            ('edited', 'meta.json checksum'),
+            ('huge_meta', 'more than the 1048576 a bundle member may hold'),
+            ('truncated', 'not a model bundle')]
 
 
 if __name__ == '__main__':
