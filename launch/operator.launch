@@ -18,9 +18,11 @@
   <arg name="image_topic" default="annotated_image" doc="frame with every tracked person and the operator drawn"/>
   <arg name="rate_hz" default="0" doc="upper bound on frames per second, 0 for none"/>
   <arg name="mirrored" default="false" doc="true when the input is a mirrored selfie image"/>
-  <arg name="claim_gesture" default="both_hands_up"
-       doc="gesture that claims control: both_hands_up, one_hand_up, left_hand_up, right_hand_up"/>
-  <arg name="release_gesture" default="one_hand_up" doc="gesture that releases control (none: only leaving does)"/>
+  <arg name="actions" default="$(find sk_tracking)/config/actions.yaml"
+       doc="action map (the detector's); its operator: block names the claim and release gestures"/>
+  <arg name="claim_gesture" default=""
+       doc="overrides the action map: both_hands_up (default), one_hand_up, left_hand_up, right_hand_up"/>
+  <arg name="release_gesture" default="" doc="overrides the action map: one_hand_up (default), ..., none (only leaving)"/>
   <arg name="claim_duration_s" default="1.0" doc="seconds the claim gesture must be held"/>
   <arg name="release_duration_s" default="1.0" doc="seconds the release gesture must be held"/>
   <arg name="lost_timeout_s" default="2.0" doc="the operator out of view this long loses control"/>
@@ -43,8 +45,9 @@
     <param name="image_topic" value="$(arg image_topic)"/>
     <param name="rate_hz" value="$(arg rate_hz)"/>
     <param name="mirrored" value="$(arg mirrored)"/>
-    <param name="claim_gesture" value="$(arg claim_gesture)"/>
-    <param name="release_gesture" value="$(arg release_gesture)"/>
+    <param name="actions" value="$(arg actions)"/>
+    <param name="claim_gesture" value="$(arg claim_gesture)" type="str"/>
+    <param name="release_gesture" value="$(arg release_gesture)" type="str"/>
     <param name="claim_duration_s" value="$(arg claim_duration_s)"/>
     <param name="release_duration_s" value="$(arg release_duration_s)"/>
     <param name="lost_timeout_s" value="$(arg lost_timeout_s)"/>

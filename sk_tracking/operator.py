@@ -12,7 +12,9 @@ is occluded or leaves. Here control belongs to one explicit *operator*, a track 
   or loses it after being out of view for ``lost_timeout_s``.
 
 Gestures are rules on a person's own pose landmarks (:data:`GESTURES`), chosen by name
-through the ``claim_gesture`` and ``release_gesture`` parameters. Times are seconds of
+in the action map the detector reads (an ``operator:`` block beside its ``mapping:``,
+see :func:`gestures_from_action_map`) or through the ``claim_gesture`` and
+``release_gesture`` parameters, which win over the file. Times are seconds of
 the caller's clock (ROS time in the node). Nothing here imports rospy.
 """
 
@@ -222,6 +224,52 @@ class OperatorArbiter:
         return Event('released', track_id, reason, now_s)
 
 
+#: Gestures used when neither a parameter nor the action map names one.
+DEFAULT_CLAIM_GESTURE = 'both_hands_up'
+DEFAULT_RELEASE_GESTURE = 'one_hand_up'
+_MAP_KEYS = {'claim': 'claim_gesture', 'release': 'release_gesture'}
+
+
+def gestures_from_action_map(path):
+    """The claim and release gestures an action map names in its ``operator:`` block.
+
+    The block sits beside the detector's ``mapping:`` (which ignores it)::
+
+        mapping:
+          GO: {action: GO, min_probability: 0.7}
+        operator:
+          claim: both_hands_up
+          release: one_hand_up
+
+    Args:
+        path: the action map YAML file.
+
+    Returns:
+        dict with 'claim_gesture' and/or 'release_gesture' (empty without a block).
+
+    Raises:
+        OperatorError: the file cannot be read, or the block is not a dict of known keys
+            naming known gestures; the message names the file and the key.
+    """
+    from sk_tracking.config_files import load_yaml
+    data = load_yaml(path, OperatorError, 'the action mapping')
+    block = data.get('operator') if isinstance(data, dict) else None
+    if block is None:
+        return {}
+    if not isinstance(block, dict):
+        raise OperatorError('%s: "operator" must be a dict with claim and release gestures, got %r' % (path, block))
+    unknown = sorted(str(k) for k in block if k not in _MAP_KEYS)
+    if unknown:
+        raise OperatorError('%s: operator: unknown key %s (use claim, release)' % (path, ', '.join(unknown)))
+    found = {}
+    for key, value in block.items():
+        if value not in GESTURES:
+            raise OperatorError('%s: operator.%s must be one of %s, got %r'
+                                % (path, key, ', '.join(sorted(GESTURES)), value))
+        found[_MAP_KEYS[key]] = value
+    return found
+
+
 OperatorConfig = collections.namedtuple('OperatorConfig', [
     'claim_gesture', 'release_gesture', 'claim_duration_s', 'release_duration_s', 'lost_timeout_s',
     'max_people', 'min_face_confidence', 'people_topic', 'operator_topic'])
@@ -230,13 +278,32 @@ OperatorConfig = collections.namedtuple('OperatorConfig', [
 def operator_config(lookup):
     """Reads the operator parameters (the publisher's own come from ``publisher_config``).
 
+    ``claim_gesture`` / ``release_gesture``: set and non-empty, they win; otherwise the
+    ``operator:`` block of the action map named by ``actions`` (the detector's file)
+    decides; otherwise both_hands_up / one_hand_up.
+
     Raises:
         ParameterError: naming the first bad parameter.
     """
     params = Params(lookup)
+    actions = params.text('actions', '')
+    from_map = {}
+    if actions:
+        import os
+        try:
+            from_map = gestures_from_action_map(os.path.expanduser(actions))
+        except OperatorError as exc:
+            raise ParameterError('parameter actions: %s' % exc) from None
+    gesture = {}
+    for name, default in (('claim_gesture', DEFAULT_CLAIM_GESTURE), ('release_gesture', DEFAULT_RELEASE_GESTURE)):
+        # An empty parameter (the launch file's default) leaves the choice to the action map.
+        gesture[name] = params.text(name, '') or from_map.get(name, default)
+        if gesture[name] not in GESTURES:
+            raise ParameterError('parameter %s must be one of %s, got %r'
+                                 % (name, ', '.join(sorted(GESTURES)), gesture[name]))
     config = OperatorConfig(
-        claim_gesture=params.text('claim_gesture', 'both_hands_up', choices=sorted(GESTURES)),
-        release_gesture=params.text('release_gesture', 'one_hand_up', choices=sorted(GESTURES)),
+        claim_gesture=gesture['claim_gesture'],
+        release_gesture=gesture['release_gesture'],
         claim_duration_s=params.positive('claim_duration_s', 1.0, maximum=60.0),
         release_duration_s=params.positive('release_duration_s', 1.0, maximum=60.0),
         lost_timeout_s=params.positive('lost_timeout_s', 2.0, maximum=600.0),

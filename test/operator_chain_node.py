@@ -97,7 +97,7 @@ class OperatorChainTest(unittest.TestCase):
                 '_source:=topic:camera/image_raw', '_solution:=pose', '_claim_duration_s:=%g' % CLAIM_S,
                 '_lost_timeout_s:=%g' % LOST_S, '_max_people:=3'], self.dir),
             Node('detector.py', 'detector', detector_args(self.dir, actions), self.dir),
-            Node('robot_control.py', 'robot_control', ['_timeout_s:=3.0', '_max_linear_accel_mps2:=5.0'], self.dir),
+            Node('robot_control.py', 'robot_control', ['_timeout_s:=1.0', '_max_linear_accel_mps2:=5.0'], self.dir),
         ]
         self.watcher = RosoutWatcher()
         self.cmd = TwistProbe(('cmd_vel',))
@@ -110,6 +110,10 @@ class OperatorChainTest(unittest.TestCase):
         self.camera = Camera()
         for node in self.nodes:
             node.start()
+        # Every node up before anything is judged: a dead robot control would also be "still".
+        connected = wait_until(lambda: self.cmd.subscribers[0].get_num_connections() > 0
+                               and self.camera.pub.get_num_connections() > 0, 60.0, 0.1)
+        self.assertTrue(connected and all(n.alive() for n in self.nodes), 'nodes did not come up:\n%s' % self.logs())
 
     def _keep(self, msg, store):
         with self.lock:

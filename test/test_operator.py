@@ -166,3 +166,44 @@ def test_operator_config_defaults():
 def test_bad_operator_parameters_name_themselves(values, name):
     with pytest.raises(ParameterError, match=name):
         operator_config(lookup_of(**values))
+
+
+def write(tmp_path, text):
+    path = tmp_path / 'actions.yaml'
+    path.write_text(text)
+    return str(path)
+
+
+MAP = 'mapping:\n  GO: {action: GO, min_probability: 0.7}\n'
+
+
+def test_the_action_map_names_the_gestures_and_the_detector_still_reads_it(tmp_path):
+    from sk_tracking.actions import ActionMap
+    path = write(tmp_path, MAP + 'operator:\n  claim: right_hand_up\n  release: left_hand_up\n')
+    config = operator_config(lookup_of(actions=path))
+    assert (config.claim_gesture, config.release_gesture) == ('right_hand_up', 'left_hand_up')
+    assert list(ActionMap.from_yaml(path).classes) == ['GO']
+
+
+def test_parameters_win_over_the_action_map_and_empty_ones_do_not(tmp_path):
+    path = write(tmp_path, MAP + 'operator:\n  claim: right_hand_up\n')
+    config = operator_config(lookup_of(actions=path, claim_gesture='left_hand_up', release_gesture=''))
+    assert (config.claim_gesture, config.release_gesture) == ('left_hand_up', 'one_hand_up')
+    assert operator_config(lookup_of(actions=write(tmp_path, MAP))).claim_gesture == 'both_hands_up'
+
+
+@pytest.mark.parametrize('block, text', [
+    ('operator:\n  claim: nod\n', 'operator.claim'),
+    ('operator:\n  grab: both_hands_up\n', 'unknown key grab'),
+    ('operator: both_hands_up\n', '"operator" must be a dict'),
+])
+def test_bad_operator_block_names_the_file_and_key(tmp_path, block, text):
+    path = write(tmp_path, MAP + block)
+    with pytest.raises(ParameterError, match='actions') as err:
+        operator_config(lookup_of(actions=path))
+    assert path in str(err.value) and text in str(err.value)
+
+
+def test_missing_action_map_is_a_parameter_error(tmp_path):
+    with pytest.raises(ParameterError, match='actions'):
+        operator_config(lookup_of(actions=str(tmp_path / 'nope.yaml')))
