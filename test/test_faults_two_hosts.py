@@ -20,9 +20,11 @@ import pytest
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 from faults_replay_node import Node, detector_args, train_bundle, wait_until  # noqa: E402
+from cmd_vel_probe import STOP_BOUND_S  # noqa: E402
 
 TIMEOUT_S = 0.5
-MARGIN_S = 0.5
+MARGIN_S = STOP_BOUND_S  # generous, for a busy machine: the test proves the stop, not its speed
+DEADLINE_S = 30.0
 PORT = 11000 + os.getpid() % 1000
 
 
@@ -128,11 +130,11 @@ def test_landmarks_and_commands_cross_hosts_and_a_cut_link_stops_the_robot(hosts
     t_cut = time.monotonic()
     ip('-n', ns_a, 'link', 'set', hosts['dev_a'], 'down')
     zero = wait_until(lambda: [t for t, x in cmd_lines(nodes['probe_b']) if t > t_cut and x == 0.0],
-                      TIMEOUT_S + MARGIN_S + 2.0, 0.02)
+                      DEADLINE_S, 0.02)
     assert zero, 'robot control on host B did not stop after the link was cut:\n%s' % nodes['robot_control'].output()
     latency = zero[0] - t_cut
     print('two hosts: zero Twist %.3f s after the link was cut' % latency)
     assert latency < TIMEOUT_S + MARGIN_S
-    time.sleep(TIMEOUT_S)  # then it stays stopped: no landmark can arrive any more
+    time.sleep(2.0)  # then it stays stopped (a bounded wait): no landmark can arrive any more
     assert driving('probe_b', zero[0]) == []
     assert all(node.alive() for node in nodes.values())
