@@ -191,3 +191,36 @@ def test_a_neighbour_in_the_crop_is_not_taken_for_the_person(three_people):
     finally:
         for t in tracks:
             t.visible = True
+
+
+def video_frames(path, height=576):
+    capture = cv2.VideoCapture(path)
+    frames = []
+    while True:
+        ok, image = capture.read()
+        if not ok:
+            break
+        scale = height / image.shape[0]
+        frames.append(cv2.resize(image, (int(round(image.shape[1] * scale)), height)))
+    capture.release()
+    return frames
+
+
+def test_bystander_doing_jumping_jacks_never_reaches_h_topic(photos):
+    """The operator (left) claims, then stands still; beside them a real video of a person
+    doing jumping jacks, arms up and down: every published frame is the operator's."""
+    jacks = video_frames(shared('video/jumping_jacks_3s__sports2d_crop.mp4'))
+    assert len(jacks) >= 60
+    claim = [np.hstack([photos['up'], jacks[0]])] * 45
+    watch = [np.hstack([photos['down'], frame]) for frame in jacks]
+    results = play(claim + watch)
+    split = photos['down'].shape[1] / float(claim[0].shape[1])
+    operator = results[44][1].operator_id
+    assert operator, 'the left person did not claim control'
+    during = results[45:]
+    assert all(s.operator_id == operator for _, s in during)
+    bystander_seen = [any(p.visible and not p.is_operator for p in s.people) for _, s in during]
+    assert sum(bystander_seen) >= len(during) // 2, 'the bystander was hardly tracked: the test proves little'
+    xs = [nose_x(d) for d, _ in during]
+    assert sum(x is not None for x in xs) >= 0.9 * len(xs)
+    assert all(x < split for x in xs if x is not None), 'a bystander frame reached H_Topic'
