@@ -6,7 +6,8 @@ gesture source can drive it. geometry_msgs/Twist goes out at ``rate_hz`` on ever
 of ``cmd_vel_topics`` while the base moves; a zero Twist goes out when gestures stop
 arriving for ``timeout_s`` (a dead source is the same as stop), when the gesture name is
 "" (nobody in view), and on shutdown. All decisions live in sk_tracking.robot_control.
-A bad parameter ends the node with exit code 2.
+It never publishes more than ``rate_hz`` Twists a second, however fast gestures arrive.
+A bad parameter (a value beyond its hard bound included) ends the node with exit code 2.
 
 With use_sim_time (video-time replays, sk_tracking.video_time) time is ROS time: each
 gesture is applied and ticked at its own header stamp, then acknowledged on ``~acted``
@@ -28,6 +29,7 @@ from sk_tracking.robot_control import RobotControl, robot_control_config
 from sk_tracking.ros.params import build_or_exit, private_lookup
 
 SHUTDOWN_FLUSH_S = 0.3  # rospy publishes asynchronously: let the last zero leave
+MIN_SLEEP_S = 0.001     # never spin without sleeping, even when a tick is due at once
 
 
 def to_twist(velocity):
@@ -53,7 +55,7 @@ class RobotControlNode:
             max_angular_accel_radps2=config.max_angular_accel_radps2, timeout_s=config.timeout_s,
             rate_hz=config.rate_hz, stop_repeats=config.stop_repeats,
             clock=rospy.get_time if self.sim_time else time.monotonic,
-            warn=lambda message: rospy.logwarn_throttle(2.0, message))
+            warn=self._warn)
         self._last_reason = None
         self._reason_lock = threading.Lock()
         rospy.on_shutdown(self._on_shutdown)
@@ -63,6 +65,15 @@ class RobotControlNode:
         twist = to_twist(velocity)
         for publisher in self.publishers:
             publisher.publish(twist)
+
+    @staticmethod
+    def _warn(message):
+        # Once shutdown is requested rospy logging is off limits: each rosout message asks
+        # the master for a parameter with the node's own address, so a node replaced by a
+        # newer one of the same name would register again and end the newer one ("new
+        # node registered with same name": both would exit).
+        if not rospy.core.is_shutdown_requested():
+            rospy.logwarn_throttle(2.0, message)
 
     def _on_gesture(self, msg):
         if self.ack_pub is None:
@@ -78,32 +89,34 @@ class RobotControlNode:
         self.ack_pub.publish(ack)
 
     def spin(self):
-        """Ticks at rate_hz on the wall clock, so a stalled /clock cannot freeze the watchdog."""
+        """Ticks on the wall clock, so a stalled /clock cannot freeze the watchdog.
+
+        Each tick sleeps until the library says the next repeat, deferred change or
+        watchdog expiry is due (at most one period; it never publishes past rate_hz).
+        """
         rospy.loginfo('robot control: gesture -> %s at %.1f Hz, timeout %.2f s, %.2f m/s, %.2f rad/s',
                       ', '.join(rospy.resolve_name(t) for t in self.config.cmd_vel_topics),
                       self.config.rate_hz, self.config.timeout_s, self.config.linear_speed_mps,
                       self.config.angular_speed_radps)
-        period_s = 1.0 / self.config.rate_hz
-        next_s = time.monotonic()
         while not rospy.is_shutdown():
             # In video time the gestures tick (above); here only the watchdog may act, so a
             # tick racing a /clock step cannot change the path.
             if not self.sim_time or self.control.watchdog.expired():
                 self.control.publish_once_in_cmd_vel()
             self._log_stop_reason()
-            next_s += period_s
-            delay_s = next_s - time.monotonic()
-            if delay_s > 0:
-                time.sleep(delay_s)
-            else:
-                next_s = time.monotonic()  # fell behind: do not burst to catch up
+            time.sleep(max(self.control.seconds_to_next_tick(), MIN_SLEEP_S))
 
     def _log_stop_reason(self):
         reason = self.control.stop_reason
         with self._reason_lock:
             if reason != self._last_reason:
                 self._last_reason = reason
-                if reason != 'not started':
+                if reason == 'not started':
+                    return
+                if rospy.core.is_shutdown_requested():
+                    # Not through rospy (see _warn); stdout still reaches the screen or log.
+                    print('robot control: stopped (%s)' % reason, flush=True)
+                else:
                     rospy.loginfo('robot control: stopped (%s)', reason)
 
     def _on_shutdown(self):
@@ -114,7 +127,7 @@ class RobotControlNode:
 
 def main():
     rospy.init_node('robot_control')
-    config = build_or_exit(lambda: robot_control_config(private_lookup))
+    config = build_or_exit(lambda: robot_control_config(private_lookup, rospy.resolve_name))
     RobotControlNode(config).spin()
     return 0
 

@@ -6,7 +6,9 @@ then plain Python and unit-tested.
 """
 
 import collections
+import math
 
+from sk_tracking.config_files import brief
 from sk_tracking.layout import LayoutError, parse_parts
 from sk_tracking.perception import SOLUTION_PARTS, SOLUTIONS
 from sk_tracking.sources import SourceError, parse_roi
@@ -47,8 +49,8 @@ def parse_float(value, name, minimum=None, maximum=None):
         raise ParameterError('parameter %s must be a number, got %r' % (name, value))
     try:
         number = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError('parameter %s must be a number, got %r' % (name, value)) from None
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError('parameter %s must be a number, got %s' % (name, brief(value))) from None
     if number != number:
         raise ParameterError('parameter %s must be a number, got NaN' % name)
     if minimum is not None and number < minimum:
@@ -88,13 +90,16 @@ class Params:
             raise ParameterError('parameter %s must be > 0, got %g' % (name, value))
         return value
 
-    def integer(self, name, default, minimum=None):
-        """A whole number (2 or 2.0, not 2.5 or true) >= ``minimum``."""
+    def integer(self, name, default, minimum=None, maximum=None):
+        """A whole number (2 or 2.0, not 2.5, true, NaN or infinity) in [minimum, maximum]."""
         value = self.raw(name, default)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or value != int(value):
-            raise ParameterError('parameter %s must be a whole number, got %r' % (name, value))
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+                or value != int(value):
+            raise ParameterError('parameter %s must be a whole number, got %s' % (name, brief(value)))
         if minimum is not None and value < minimum:
             raise ParameterError('parameter %s must be a whole number >= %d, got %r' % (name, minimum, value))
+        if maximum is not None and value > maximum:
+            raise ParameterError('parameter %s must be a whole number <= %d, got %r' % (name, maximum, value))
         return int(value)
 
     def flag(self, name, default):

@@ -9,15 +9,48 @@ a REP 103 robot right).
 
 The class does not know about ROS: it hands :class:`Velocity` values to an injected
 ``publish`` callable, and the node turns them into geometry_msgs/Twist on every topic.
+
+Every safety-relevant setting has a hard bound in :data:`LIMITS` that no configuration
+can exceed (issue #17: ``timeout_s: .inf`` switched the watchdog off).
 """
 
 import collections
 import math
+import re
 import threading
 import time
 
 from sk_tracking.actions import KNOWN_ACTIONS
-from sk_tracking.params import ParameterError, Params, parse_float
+from sk_tracking.config_files import brief
+from sk_tracking.params import ParameterError, Params
+
+#: Hard bounds (lowest, highest) of the settings, checked by the constructor and by
+#: :func:`robot_control_config`. A lowest bound of 0 is exclusive (the value must be > 0).
+LIMITS = {
+    # The longest a base may drive on after the last gesture. The design default is
+    # 0.5 s (the report's detector runs at camera rate, a frame every 33-100 ms); 2 s is
+    # already 20 frames at the slowest camera, and at the top speed below 6 m blind.
+    'timeout_s': (0.0, 2.0),
+    # Publishing rate. Below 1 Hz the repeats that keep a base driver's own command
+    # timeout fed are gone; base controllers run at 50-100 Hz, so more than 100 Twists/s
+    # only loads every cmd_vel topic.
+    'rate_hz': (1.0, 100.0),
+    # Speed limits: the Summit XL of the report tops out at 3 m/s; no base here turns
+    # faster than about 4 rad/s (the Husky: 2).
+    'max_linear_mps': (0.0, 3.0),
+    'max_angular_radps': (0.0, 4.0),
+    # Ramp limits: beyond these (about half a g) the ramp no longer limits anything a
+    # base can do, so a larger value is a way to switch it off.
+    'max_linear_accel_mps2': (0.0, 5.0),
+    'max_angular_accel_radps2': (0.0, 20.0),
+    # Zeros sent after a stop: 20 is a second at 20 Hz; more keeps the topic busy long
+    # after the stop, so a mux never hands it to another source.
+    'stop_repeats': (1, 20),
+}
+
+#: Spacing tolerance of the rate limit, as a fraction of one period: absorbs the float
+#: error of clock arithmetic without letting the rate exceed rate_hz by more than 1 %.
+PERIOD_TOLERANCE = 0.01
 
 #: A base command: forward speed in m/s (negative backwards) and yaw rate in rad/s
 #: (positive counter-clockwise, REP 103).
@@ -32,13 +65,18 @@ class Watchdog:
     """Says whether the last sign of life is older than a timeout.
 
     Args:
-        timeout_s: how long silence is tolerated, > 0.
+        timeout_s: how long silence is tolerated, a finite number > 0 (an infinite
+            timeout would never expire: a watchdog that is switched off).
         clock: callable returning seconds (monotonic).
+
+    Raises:
+        ValueError: ``timeout_s`` is not a finite number > 0.
     """
 
     def __init__(self, timeout_s, clock=time.monotonic):
-        if not timeout_s > 0:
-            raise ValueError('timeout_s must be > 0, got %r' % (timeout_s,))
+        if isinstance(timeout_s, bool) or not isinstance(timeout_s, (int, float)) \
+                or not (math.isfinite(timeout_s) and timeout_s > 0):
+            raise ValueError('timeout_s must be a finite number > 0, got %s' % brief(timeout_s))
         self.timeout_s = timeout_s
         self._clock = clock
         self._last = None
@@ -54,18 +92,26 @@ class Watchdog:
         now = self._clock() if now is None else now
         return now - self._last > self.timeout_s
 
+    def deadline(self):
+        """The clock time after which it is expired (None when never fed)."""
+        return None if self._last is None else self._last + self.timeout_s
+
 
 class RobotControl:
-    """Turns actions into base velocities, published at the caller's steady rate.
+    """Turns actions into base velocities, published at most ``rate_hz`` times a second.
 
-    The caller calls :meth:`apply_gesture` for every Gesture message and
-    :meth:`publish_once_in_cmd_vel` at ``rate_hz``. Each call publishes the current
-    command while the base moves. The command becomes zero, at once and without
-    deceleration ramp, when no gesture arrived for ``timeout_s``, when the gesture name
-    is "" (nobody in view), when the action is "" (unmapped or low confidence), STOP or
-    any action that is not a base motion, and after :meth:`shutdown`. A zero is
-    published ``stop_repeats`` times after motion ends, then the node stays silent so
-    another source may use the topic; it never publishes before the first motion.
+    The caller calls :meth:`apply_gesture` for every Gesture message, and
+    :meth:`publish_once_in_cmd_vel` whenever :meth:`seconds_to_next_tick` says (at least
+    ``rate_hz`` times a second). While the base moves the current command is repeated
+    once per period. A command that changes goes out at once when the last one is at
+    least a period old, else as soon as it is: never more than ``rate_hz`` commands per
+    second, however fast gestures arrive (issue #17: alternating gestures at 1 kHz gave
+    1,000 Twists/s). The command becomes zero, without deceleration ramp, when no
+    gesture arrived for ``timeout_s``, when the gesture name is "" (nobody in view), when
+    the action is "" (unmapped or low confidence), STOP or any action that is not a base
+    motion, and after :meth:`shutdown`. A zero is published ``stop_repeats`` times after
+    motion ends, then the node stays silent so another source may use the topic; it
+    never publishes before the first motion.
 
     Args:
         publish: callable taking a :class:`Velocity`.
@@ -76,37 +122,37 @@ class RobotControl:
         max_linear_accel_mps2: limit on the change of linear speed per second.
         max_angular_accel_radps2: limit on the change of yaw rate per second.
         timeout_s: silence after which the base stops (default 0.5 s).
-        rate_hz: the rate at which the caller calls publish_once_in_cmd_vel; bounds the
-            time step of the acceleration limit.
-        stop_repeats: how many zero commands follow the end of a motion (>= 1).
+        rate_hz: the highest publishing rate, and the rate of the repeats.
+        stop_repeats: how many zero commands follow the end of a motion.
         clock: callable returning monotonic seconds.
-        warn: callable taking a message, for dropped or clamped input (the node passes
-            a throttled logger).
+        warn: callable taking a message, for dropped input (the node passes a throttled
+            logger).
+
+    Every setting must lie within its bound in :data:`LIMITS`.
 
     Raises:
-        ValueError: a speed, limit or rate is not positive, or a speed exceeds its limit.
+        ValueError: a setting is not a finite number within its bound, or a speed
+            exceeds its limit.
     """
 
     def __init__(self, publish, linear_speed_mps=0.1, angular_speed_radps=0.1,
                  max_linear_mps=0.5, max_angular_radps=1.0, max_linear_accel_mps2=0.5,
                  max_angular_accel_radps2=1.0, timeout_s=0.5, rate_hz=20.0, stop_repeats=3,
                  clock=time.monotonic, warn=None):
-        for name, value in (('linear_speed_mps', linear_speed_mps),
-                            ('angular_speed_radps', angular_speed_radps),
-                            ('max_linear_mps', max_linear_mps),
-                            ('max_angular_radps', max_angular_radps),
-                            ('max_linear_accel_mps2', max_linear_accel_mps2),
-                            ('max_angular_accel_radps2', max_angular_accel_radps2),
-                            ('rate_hz', rate_hz)):
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError('%s must be a positive number, got %r' % (name, value))
+        settings = {'linear_speed_mps': linear_speed_mps, 'angular_speed_radps': angular_speed_radps,
+                    'max_linear_mps': max_linear_mps, 'max_angular_radps': max_angular_radps,
+                    'max_linear_accel_mps2': max_linear_accel_mps2,
+                    'max_angular_accel_radps2': max_angular_accel_radps2, 'timeout_s': timeout_s,
+                    'rate_hz': rate_hz, 'stop_repeats': stop_repeats}
+        for name, value in settings.items():
+            message = _out_of_bounds(name, value)
+            if message:
+                raise ValueError(message)
         if linear_speed_mps > max_linear_mps:
             raise ValueError('linear_speed_mps %g exceeds max_linear_mps %g' % (linear_speed_mps, max_linear_mps))
         if angular_speed_radps > max_angular_radps:
             raise ValueError('angular_speed_radps %g exceeds max_angular_radps %g'
                              % (angular_speed_radps, max_angular_radps))
-        if int(stop_repeats) < 1:
-            raise ValueError('stop_repeats must be >= 1, got %r' % (stop_repeats,))
         self._publish = publish
         self.linear_speed_mps = float(linear_speed_mps)
         self.angular_speed_radps = float(angular_speed_radps)
@@ -122,7 +168,7 @@ class RobotControl:
         self._lock = threading.Lock()
         self._target = ZERO
         self._output = ZERO
-        self._last_tick_s = None
+        self._last_publish_s = None
         self._zeros_left = 0
         self._halted = False
         self.stop_reason = 'not started'
@@ -130,11 +176,11 @@ class RobotControl:
     # --- the original project's API ------------------------------------------------------
 
     def move_straight(self):
-        """Forward at linear_speed_mps, published at once."""
+        """Forward at linear_speed_mps, published at once (or one period after the last)."""
         self._set_and_publish(Velocity(self.linear_speed_mps, 0.0), 'GO')
 
     def move_back(self):
-        """Backwards at linear_speed_mps, published at once."""
+        """Backwards at linear_speed_mps, published at once (or one period after the last)."""
         self._set_and_publish(Velocity(-self.linear_speed_mps, 0.0), 'BACK')
 
     def turn_left(self):
@@ -146,45 +192,71 @@ class RobotControl:
         self._set_and_publish(Velocity(0.0, -self.angular_speed_radps), 'RIGHT')
 
     def stop(self):
-        """Zero velocity, published at once."""
+        """Zero velocity, published at once (or one period after the last command)."""
         self._set_and_publish(ZERO, 'STOP')
 
     def publish_once_in_cmd_vel(self, now=None):
-        """Publishes the current command once: call it at rate_hz.
+        """Publishes the current command if one is due: call it at least at rate_hz.
 
-        Applies the watchdog, the acceleration and speed limits, and the stop rules (see
-        the class docstring).
+        Applies the watchdog, the rate limit (nothing when the last command is less than
+        a period old), the acceleration and speed limits, and the stop rules (see the
+        class docstring).
 
         Returns:
-            The Velocity published, or None when the node stays silent.
+            The command in force after the call: the Velocity just published, or the
+            last one when the rate limit holds a new one back; None when the node is
+            silent (stopped, its zeros sent).
         """
         with self._lock:
             now = self._clock() if now is None else now
             if self._target != ZERO and self.watchdog.expired(now):
                 self._set_target_locked(ZERO, 'no gesture for %.2f s' % self.watchdog.timeout_s)
+            if self._last_publish_s is not None and \
+                    now - self._last_publish_s < self.period_s * (1.0 - PERIOD_TOLERANCE):
+                # The rate limit: the next tick publishes whatever is current then.
+                return None if self._output == ZERO and self._zeros_left <= 0 else self._output
             if self._target == ZERO:
                 out = ZERO  # stopping is never ramped
             else:
-                if self._last_tick_s is None:
+                if self._last_publish_s is None:
                     dt_s = self.period_s
                 else:
-                    dt_s = min(max(now - self._last_tick_s, 0.0), self.period_s)
+                    dt_s = min(max(now - self._last_publish_s, 0.0), self.period_s)
                 out = Velocity(
                     _step(self._output.linear_mps, self._target.linear_mps, self.max_linear_accel_mps2 * dt_s),
                     _step(self._output.angular_radps, self._target.angular_radps,
                           self.max_angular_accel_radps2 * dt_s))
+            # The speeds are checked against the limits at construction; the clamp keeps
+            # the output inside them whatever changes the speeds later.
             out = Velocity(_clamp(out.linear_mps, self.max_linear_mps),
                            _clamp(out.angular_radps, self.max_angular_radps))
-            self._last_tick_s = now
-            self._output = out
             if out == ZERO:
                 if self._zeros_left <= 0:
+                    self._output = out
                     return None
                 self._zeros_left -= 1
             else:
                 self._zeros_left = self.stop_repeats
+            self._output = out
+            self._last_publish_s = now
             self._publish(out)
             return out
+
+    def seconds_to_next_tick(self, now=None):
+        """How long the caller may wait before the next :meth:`publish_once_in_cmd_vel`.
+
+        That is when the next repeat, a deferred change or the watchdog's expiry is due,
+        and never more than one period.
+        """
+        with self._lock:
+            now = self._clock() if now is None else now
+            wait_s = self.period_s
+            if self._last_publish_s is not None:
+                wait_s = min(wait_s, self._last_publish_s + self.period_s - now)
+            deadline = self.watchdog.deadline()
+            if self._target != ZERO and deadline is not None:
+                wait_s = min(wait_s, deadline - now)
+            return max(wait_s, 0.0)
 
     # --- gesture input ---------------------------------------------------------------------
 
@@ -192,8 +264,8 @@ class RobotControl:
         """Takes one Gesture message's ``name`` and ``action``; feeds the watchdog.
 
         A gesture that changes the command is published at once rather than at the next
-        tick, so a stop (or a start) does not wait up to one period (measured by make
-        bench: change -> Twist p95 fell by about the 50 ms tick).
+        tick (when the rate limit allows), so a stop (or a start) does not wait up to one
+        period (measured by make bench: change -> Twist p95 fell by about the 50 ms tick).
 
         Args:
             name: the recognised class, "" for nobody in view.
@@ -221,33 +293,8 @@ class RobotControl:
         elif action in KNOWN_ACTIONS:
             self._set_target_locked(ZERO, action)
         else:
-            self._warn('gesture %r has unknown action %r: stopping' % (name, action))
-            self._set_target_locked(ZERO, 'unknown action %s' % action)
-
-    def command(self, linear_mps, angular_radps, now=None):
-        """Sets an arbitrary velocity (for callers beyond the five actions); feeds the watchdog.
-
-        A value that is not a finite number is replaced by zero, a value beyond its
-        limit is clamped to it; both are reported through ``warn``.
-        """
-        values = []
-        for name, value, limit in (('linear', linear_mps, self.max_linear_mps),
-                                   ('angular', angular_radps, self.max_angular_radps)):
-            try:
-                value = float(value)
-            except (TypeError, ValueError):
-                value = float('nan')
-            if not math.isfinite(value):
-                self._warn('%s velocity %r is not a finite number: using 0' % (name, value))
-                value = 0.0
-            elif abs(value) > limit:
-                self._warn('%s velocity %g beyond limit %g: clamped' % (name, value, limit))
-                value = _clamp(value, limit)
-            values.append(value)
-        with self._lock:
-            self.watchdog.feed(now)
-            if not self._halted:
-                self._set_target_locked(Velocity(*values), 'command')
+            self._warn('gesture %s has unknown action %s: stopping' % (brief(name, 60), brief(action, 60)))
+            self._set_target_locked(ZERO, 'unknown action %s' % brief(action, 60))
 
     def shutdown(self):
         """Stops for good: the target becomes zero and one zero is published now."""
@@ -257,7 +304,7 @@ class RobotControl:
             self._output = ZERO
             self._zeros_left = 0
             self.stop_reason = 'shutdown'
-            self._publish(ZERO)
+            self._publish(ZERO)  # outside the rate limit: the last word must go out
 
     @property
     def target(self):
@@ -282,6 +329,22 @@ class RobotControl:
         self._target = velocity
 
 
+#: GO/BACK and LEFT/RIGHT speeds are bounded like the limits they must not exceed.
+_SPEED_BOUNDS = {'linear_speed_mps': LIMITS['max_linear_mps'], 'angular_speed_radps': LIMITS['max_angular_radps']}
+
+
+def _out_of_bounds(name, value):
+    """Why ``value`` is not a valid ``name`` (see :data:`LIMITS`), or None when it is."""
+    low, high = _SPEED_BOUNDS.get(name) or LIMITS[name]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        return '%s must be a finite number, got %s' % (name, brief(value))
+    if name == 'stop_repeats' and value != int(value):
+        return 'stop_repeats must be a whole number, got %s' % brief(value)
+    if value > high or (value <= low if low == 0 else value < low):
+        return '%s must be in %s%g, %g], got %g' % (name, '(' if low == 0 else '[', low, high, value)
+    return None
+
+
 def _step(current, target, max_delta):
     delta = target - current
     if delta > max_delta:
@@ -303,41 +366,67 @@ RobotControlConfig = collections.namedtuple('RobotControlConfig', [
 DEFAULT_CMD_VEL_TOPICS = ('cmd_vel', '/summit_xl_control/cmd_vel')
 
 
-def robot_control_config(lookup):
-    """Reads and validates the robot control node's parameters.
+#: A legal ROS graph name (as rosgraph.names.is_legal_name, without a trailing "/").
+_TOPIC_NAME = re.compile(r'^[~/A-Za-z][A-Za-z0-9_/]*$')
+
+#: Parameter defaults (the Summit XL of the report; see config/robots/summit_xl.yaml).
+DEFAULTS = {'linear_speed_mps': 0.1, 'angular_speed_radps': 0.1, 'max_linear_mps': 0.5,
+            'max_angular_radps': 1.0, 'max_linear_accel_mps2': 0.5, 'max_angular_accel_radps2': 1.0,
+            'timeout_s': 0.5, 'rate_hz': 20.0, 'stop_repeats': 3}
+
+
+def check_topic_name(name):
+    """Why ``name`` is not a legal ROS topic name, or None when it is."""
+    if not isinstance(name, str):
+        return 'a topic name must be a string, got %s' % brief(name)
+    if not _TOPIC_NAME.match(name) or '//' in name or name.endswith('/') or name.startswith('/~'):
+        return ('%s is not a legal ROS topic name (a letter, "/" or "~" first, then letters, digits, '
+                '"_" and single "/")' % brief(name))
+    return None
+
+
+def robot_control_config(lookup, resolve_name=None):
+    """Reads and validates the robot control node's parameters, bounds included.
 
     Args:
         lookup: callable name -> value or MISSING.
+        resolve_name: optional callable topic -> fully resolved name (the node passes
+            rospy.resolve_name), so that two spellings of one topic count as one.
 
     Raises:
-        ParameterError: naming the first bad parameter.
+        ParameterError: naming the first bad parameter; a value beyond its bound in
+            :data:`LIMITS` is one.
     """
-    get = Params(lookup).raw
-
-    topics = get('cmd_vel_topics', list(DEFAULT_CMD_VEL_TOPICS))
+    params = Params(lookup)
+    topics = params.raw('cmd_vel_topics', list(DEFAULT_CMD_VEL_TOPICS))
     if isinstance(topics, str):
         topics = [t.strip() for t in topics.split(',')]
     if not isinstance(topics, (list, tuple)) or not topics or \
             not all(isinstance(t, str) and t.strip() for t in topics):
-        raise ParameterError('parameter cmd_vel_topics must be a non-empty list of topic names, got %r'
-                             % (topics,))
+        raise ParameterError('parameter cmd_vel_topics must be a non-empty list of topic names, got %s'
+                             % brief(topics))
+    topics = tuple(t.strip() for t in topics)
+    for topic in topics:
+        problem = check_topic_name(topic)
+        if problem:
+            raise ParameterError('parameter cmd_vel_topics: %s' % problem)
+    resolved = [resolve_name(t) if resolve_name else t for t in topics]
+    for i, topic in enumerate(resolved):
+        if topic in resolved[:i]:
+            # Two publishers on one topic would double the Twist rate.
+            raise ParameterError('parameter cmd_vel_topics names %s twice' % topic)
+
     values = {}
-    for name, default, minimum in (('linear_speed_mps', 0.1, 0.0), ('angular_speed_radps', 0.1, 0.0),
-                                   ('max_linear_mps', 0.5, 0.0), ('max_angular_radps', 1.0, 0.0),
-                                   ('max_linear_accel_mps2', 0.5, 0.0),
-                                   ('max_angular_accel_radps2', 1.0, 0.0),
-                                   ('timeout_s', 0.5, 0.01), ('rate_hz', 20.0, 0.1)):
-        values[name] = parse_float(get(name, default), name, minimum=minimum)
-        if values[name] <= 0:
-            raise ParameterError('parameter %s must be > 0, got %g' % (name, values[name]))
+    for name in ('linear_speed_mps', 'angular_speed_radps', 'max_linear_mps', 'max_angular_radps',
+                 'max_linear_accel_mps2', 'max_angular_accel_radps2', 'timeout_s'):
+        high = (_SPEED_BOUNDS.get(name) or LIMITS[name])[1]
+        values[name] = params.positive(name, DEFAULTS[name], maximum=high)
+    values['rate_hz'] = params.number('rate_hz', DEFAULTS['rate_hz'], *LIMITS['rate_hz'])
+    values['stop_repeats'] = params.integer('stop_repeats', DEFAULTS['stop_repeats'], *LIMITS['stop_repeats'])
     if values['linear_speed_mps'] > values['max_linear_mps']:
         raise ParameterError('parameter linear_speed_mps (%g) exceeds max_linear_mps (%g)'
                              % (values['linear_speed_mps'], values['max_linear_mps']))
     if values['angular_speed_radps'] > values['max_angular_radps']:
         raise ParameterError('parameter angular_speed_radps (%g) exceeds max_angular_radps (%g)'
                              % (values['angular_speed_radps'], values['max_angular_radps']))
-    stop_repeats = parse_float(get('stop_repeats', 3), 'stop_repeats', minimum=1)
-    if stop_repeats != int(stop_repeats):
-        raise ParameterError('parameter stop_repeats must be a whole number, got %g' % stop_repeats)
-    return RobotControlConfig(cmd_vel_topics=tuple(t.strip() for t in topics),
-                              stop_repeats=int(stop_repeats), **values)
+    return RobotControlConfig(cmd_vel_topics=topics, **values)

@@ -1,30 +1,96 @@
 #!/usr/bin/env python3
-"""rostest node: a bad robot control parameter ends the node with exit code 2, naming it."""
+"""rostest node: a bad robot control parameter ends the node with exit code 2, naming it.
+
+Among them the issue #17 cases: a robot YAML (loaded as roslaunch's ``<rosparam
+command="load">`` does) with ``timeout_s: .inf``, or with a second ``timeout_s: 30`` later
+in the file (the loader keeps the last), and every other safety number beyond its bound;
+an illegal topic name, which used to log FATAL and leave the node running.
+"""
 
 import os
+import signal
 import subprocess
 import sys
+import tempfile
 import unittest
 
+import rosparam
 import rospkg
 import rospy
 import rostest
 
 SCRIPT = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts', 'robot_control.py')
+SUMMIT = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'config', 'robots', 'summit_xl.yaml')
+RUN_TIMEOUT_S = 60  # generous for a busy machine; a refused parameter ends the node in about a second
 
 BAD = [('timeout_s', '-1'), ('cmd_vel_topics', '[]'), ('linear_speed_mps', '2.0'),
-       ('rate_hz', 'fast'), ('max_linear_accel_mps2', '0')]
+       ('rate_hz', 'fast'), ('max_linear_accel_mps2', '0'),
+       # issue #17: values that switched a limit off or crashed the node with a traceback
+       ('timeout_s', '.inf'), ('timeout_s', '30'), ('rate_hz', '.inf'), ('rate_hz', '1000'),
+       ('max_linear_accel_mps2', '.inf'), ('max_angular_accel_radps2', '.inf'), ('stop_repeats', '.inf'),
+       ('stop_repeats', '.nan'), ('max_linear_mps', '.inf'), ('cmd_vel_topics', '["bad topic!"]')]
 
 
 class RobotControlParams(unittest.TestCase):
+    def run_node(self, name, *args):
+        try:
+            proc = subprocess.run([sys.executable, SCRIPT, '__name:=' + name] + list(args),
+                                  capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
+        except subprocess.TimeoutExpired as exc:
+            self.fail('robot control kept running with a bad parameter:\n%s' % (exc.stderr or '')[-2000:])
+        finally:
+            if rospy.has_param('/' + name):
+                rospy.delete_param('/' + name)
+        return proc
+
+    def assert_refused(self, proc, name):
+        self.assertEqual(proc.returncode, 2, proc.stderr[-2000:])
+        self.assertIn('parameter %s' % name, proc.stderr)
+        self.assertNotIn('Traceback', proc.stderr + proc.stdout)
+
     def test_bad_parameters_exit_2_naming_them(self):
         for i, (name, value) in enumerate(BAD):
-            with self.subTest(parameter=name):
-                proc = subprocess.run(
-                    [sys.executable, SCRIPT, '__name:=bad_robot_control_%d' % i, '_%s:=%s' % (name, value)],
-                    capture_output=True, text=True, timeout=30)
-                self.assertEqual(proc.returncode, 2, proc.stderr)
-                self.assertIn('parameter %s' % name, proc.stderr)
+            with self.subTest(parameter=name, value=value):
+                self.assert_refused(self.run_node('bad_robot_control_%d' % i, '_%s:=%s' % (name, value)), name)
+
+    def test_robot_yaml_that_switches_the_watchdog_off_is_refused(self):
+        with open(SUMMIT) as f:
+            summit = f.read()
+        for i, (text, name) in enumerate([
+                (summit.replace('timeout_s: 0.5', 'timeout_s: .inf'), 'timeout_s'),
+                (summit + 'timeout_s: 30\n', 'timeout_s'),  # a duplicate later in the file wins in rosparam
+                (summit.replace('rate_hz: 20.0', 'rate_hz: .inf'), 'rate_hz'),
+                (summit.replace('stop_repeats: 3', 'stop_repeats: .inf'), 'stop_repeats')]):
+            with self.subTest(case=i), tempfile.NamedTemporaryFile('w', suffix='.yaml') as robot:
+                robot.write(text)
+                robot.flush()
+                node = 'yaml_robot_control_%d' % i
+                for params, namespace in rosparam.load_file(robot.name, default_namespace='/' + node):
+                    rosparam.upload_params(namespace, params)
+                self.assert_refused(self.run_node(node), name)
+
+    def test_shipped_summit_yaml_is_accepted(self):
+        """The control case: the same loading path with the shipped file starts the node."""
+        node = 'summit_robot_control'
+        for params, namespace in rosparam.load_file(SUMMIT, default_namespace='/' + node):
+            rosparam.upload_params(namespace, params)
+        proc = subprocess.Popen([sys.executable, SCRIPT, '__name:=' + node], stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True)
+        try:
+            # The start-up line comes after every parameter was checked (EOF: it ended).
+            lines = iter(proc.stdout.readline, '')
+            started = any('robot control: gesture ->' in line for line in lines)
+            self.assertTrue(started, 'robot control ended with the shipped config')
+            self.assertIsNone(proc.poll())
+        finally:
+            proc.send_signal(signal.SIGINT)  # as roslaunch stops it
+            try:
+                proc.wait(timeout=RUN_TIMEOUT_S)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+                self.fail('robot control did not end on SIGINT:\n%s' % proc.stdout.read()[-2000:])
+            rospy.delete_param('/' + node)
 
 
 if __name__ == '__main__':

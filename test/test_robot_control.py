@@ -6,7 +6,7 @@ import threading
 import pytest
 
 from sk_tracking.params import MISSING, ParameterError
-from sk_tracking.robot_control import (ZERO, RobotControl, Velocity, Watchdog,
+from sk_tracking.robot_control import (LIMITS, ZERO, RobotControl, Velocity, Watchdog,
                                        robot_control_config)
 
 
@@ -21,8 +21,9 @@ class FakeClock:
 def make(**kwargs):
     clock = FakeClock()
     published, warnings = [], []
-    kwargs.setdefault('max_linear_accel_mps2', 100.0)   # no ramp unless a test wants one
-    kwargs.setdefault('max_angular_accel_radps2', 100.0)
+    # The highest ramp limits: no visible ramp at these speeds unless a test wants one.
+    kwargs.setdefault('max_linear_accel_mps2', LIMITS['max_linear_accel_mps2'][1])
+    kwargs.setdefault('max_angular_accel_radps2', LIMITS['max_angular_accel_radps2'][1])
     rc = RobotControl(published.append, clock=clock, warn=warnings.append, **kwargs)
     return rc, clock, published, warnings
 
@@ -91,18 +92,52 @@ def test_motion_actions(action, expected):
 def test_publishes_steadily_while_action_holds():
     rc, clock, published, _ = make()
     run(rc, clock, 1.0, feed=lambda: rc.apply_gesture('GO', 'GO'))
-    # One Twist at once when GO arrives, then one per tick.
-    assert len(published) == 21 and all(v == Velocity(0.1, 0.0) for v in published)
+    # One Twist at once when GO arrives (that tick has nothing more to send), then one per tick.
+    assert len(published) == 20 and all(v == Velocity(0.1, 0.0) for v in published)
 
 
 def test_a_changed_command_is_published_at_once_not_at_the_next_tick():
     rc, clock, published, _ = make()
     rc.apply_gesture('GO', 'GO')
     assert published == [Velocity(0.1, 0.0)]
+    clock.now += 0.05
     rc.apply_gesture('GO', 'GO')  # the same command: waits for the tick
     assert len(published) == 1
     rc.apply_gesture('', '')      # nobody: the stop goes out immediately
     assert published[-1] == ZERO and len(published) == 2
+
+
+def test_a_change_within_a_period_of_the_last_twist_goes_out_when_the_period_ends():
+    rc, clock, published, _ = make(rate_hz=20.0)
+    rc.apply_gesture('GO', 'GO')
+    clock.now += 0.02
+    rc.apply_gesture('', '')  # 20 ms after the last Twist: the rate limit holds it
+    assert published == [Velocity(0.1, 0.0)]
+    assert rc.publish_once_in_cmd_vel() == Velocity(0.1, 0.0)  # the command still in force
+    assert published == [Velocity(0.1, 0.0)]
+    assert rc.seconds_to_next_tick() == pytest.approx(0.03)
+    clock.now += 0.03
+    assert rc.publish_once_in_cmd_vel() == ZERO and published[-1] == ZERO
+
+
+def test_gestures_alternating_at_1khz_give_at_most_rate_hz_twists():
+    rc, clock, published, _ = make(rate_hz=20.0)
+    for i in range(2000):  # 2 s of GO / STOP alternating every millisecond, ticks as the node does
+        clock.now += 0.001
+        rc.apply_gesture('GO', 'GO' if i % 2 else 'STOP')
+        if rc.seconds_to_next_tick() == 0:
+            rc.publish_once_in_cmd_vel()
+    assert 38 <= len(published) <= 41, len(published)
+
+
+def test_next_tick_is_the_watchdog_expiry_when_that_comes_first():
+    rc, clock, _, _ = make(timeout_s=0.1, rate_hz=1.0)
+    rc.apply_gesture('GO', 'GO')
+    assert rc.seconds_to_next_tick() == pytest.approx(0.1)
+    clock.now += 0.1 + 1e-6
+    assert rc.seconds_to_next_tick() == 0.0
+    clock.now += 0.9
+    assert rc.publish_once_in_cmd_vel() == ZERO and rc.stop_reason == 'no gesture for 0.10 s'
 
 
 def test_silent_before_first_motion():
@@ -118,16 +153,18 @@ def test_stops_on_nobody_stop_no_action_and_non_base_actions(name, action, reaso
     rc, clock, published, _ = make()
     run(rc, clock, 0.5, feed=lambda: rc.apply_gesture('GO', 'GO'))
     assert published[-1] == Velocity(0.1, 0.0)
+    clock.now += 0.05
     rc.apply_gesture(name, action)
-    assert rc.publish_once_in_cmd_vel() == ZERO
+    assert published[-1] == ZERO
     assert rc.stop_reason == reason
 
 
 def test_unknown_action_stops_and_warns():
-    rc, clock, _, warnings = make()
+    rc, clock, published, warnings = make()
     run(rc, clock, 0.5, feed=lambda: rc.apply_gesture('GO', 'GO'))
+    clock.now += 0.05
     rc.apply_gesture('GO', 'WARP')
-    assert rc.publish_once_in_cmd_vel() == ZERO
+    assert published[-1] == ZERO
     assert any("unknown action 'WARP'" in w for w in warnings)
 
 
@@ -183,9 +220,9 @@ def test_explicit_api_call_is_also_watched():
 # --- limits ------------------------------------------------------------------------------------
 
 def test_acceleration_is_limited():
-    rc, clock, _, _ = make(linear_speed_mps=0.4, max_linear_accel_mps2=1.0)
-    out = run(rc, clock, 1.0, feed=lambda: rc.apply_gesture('GO', 'GO'))
-    speeds = [v.linear_mps for v in out]
+    rc, clock, published, _ = make(linear_speed_mps=0.4, max_linear_accel_mps2=1.0)
+    run(rc, clock, 1.0, feed=lambda: rc.apply_gesture('GO', 'GO'))
+    speeds = [v.linear_mps for v in published]
     steps = [b - a for a, b in zip([0.0] + speeds, speeds)]
     assert max(steps) <= 1.0 / 20.0 + 1e-9
     assert speeds[0] == pytest.approx(0.05)
@@ -202,32 +239,33 @@ def test_acceleration_limit_uses_at_most_one_period_after_a_gap():
 
 
 def test_angular_acceleration_is_limited():
-    rc, clock, _, _ = make(angular_speed_radps=0.5, max_angular_accel_radps2=2.0)
-    out = run(rc, clock, 0.1, feed=lambda: rc.apply_gesture('LEFT', 'LEFT'))
-    assert out[0].angular_radps == pytest.approx(0.1)
+    rc, clock, published, _ = make(angular_speed_radps=0.5, max_angular_accel_radps2=2.0)
+    run(rc, clock, 0.1, feed=lambda: rc.apply_gesture('LEFT', 'LEFT'))
+    assert published[0].angular_radps == pytest.approx(0.1)
 
 
 def test_stop_is_not_ramped():
-    rc, clock, _, _ = make(linear_speed_mps=0.4, max_linear_accel_mps2=0.5)
+    rc, clock, published, _ = make(linear_speed_mps=0.4, max_linear_accel_mps2=0.5)
     run(rc, clock, 2.0, feed=lambda: rc.apply_gesture('GO', 'GO'))
+    clock.now += 0.05
     rc.apply_gesture('STOP', 'STOP')
-    assert rc.publish_once_in_cmd_vel() == ZERO
+    assert published[-1] == ZERO
 
 
-def test_command_beyond_limit_is_clamped_and_warned():
-    rc, clock, _, warnings = make(max_linear_mps=0.5, max_angular_radps=1.0)
-    rc.command(3.0, -7.0)
-    out = run(rc, clock, 0.1, feed=lambda: rc.command(3.0, -7.0))
-    assert out[-1] == Velocity(0.5, -1.0)
-    assert any('beyond limit' in w for w in warnings)
+def test_linear_output_is_clamped_to_its_limit_even_if_the_speed_changes_later():
+    rc, clock, published, _ = make(max_linear_mps=0.5)
+    rc.linear_speed_mps = 3.0  # past the construction check
+    run(rc, clock, 0.5, feed=lambda: rc.apply_gesture('GO', 'GO'))
+    assert published[-1] == Velocity(0.5, 0.0)
+    assert max(abs(v.linear_mps) for v in published) == 0.5
 
 
-@pytest.mark.parametrize('bad', [float('nan'), float('inf'), 'fast', None])
-def test_command_not_a_number_is_replaced_by_zero(bad):
-    rc, clock, published, warnings = make()
-    run(rc, clock, 0.2, feed=lambda: rc.command(bad, 0.2))
-    assert published[-1] == Velocity(0.0, 0.2)
-    assert any('not a finite number' in w for w in warnings)
+def test_angular_output_is_clamped_to_its_limit_even_if_the_speed_changes_later():
+    rc, clock, published, _ = make(max_angular_radps=1.0)
+    rc.angular_speed_radps = 4.0
+    run(rc, clock, 0.5, feed=lambda: rc.apply_gesture('RIGHT', 'RIGHT'))
+    assert published[-1] == Velocity(0.0, -1.0)
+    assert max(abs(v.angular_radps) for v in published) == 1.0
 
 
 def test_shutdown_publishes_zero_and_ignores_later_gestures():
@@ -260,10 +298,20 @@ def test_concurrent_gestures_and_ticks_do_not_break():
 
 
 @pytest.mark.parametrize('kwargs, message', [
-    ({'linear_speed_mps': 0.0}, 'linear_speed_mps must be a positive'),
+    ({'linear_speed_mps': 0.0}, r'linear_speed_mps must be in \(0, 3\], got 0'),
     ({'linear_speed_mps': 1.0, 'max_linear_mps': 0.5}, 'exceeds max_linear_mps'),
-    ({'angular_speed_radps': math.nan}, 'angular_speed_radps must be a positive'),
-    ({'stop_repeats': 0}, 'stop_repeats must be >= 1')])
+    ({'angular_speed_radps': math.nan}, 'angular_speed_radps must be a finite number, got nan'),
+    ({'stop_repeats': 0}, r'stop_repeats must be in \[1, 20\], got 0'),
+    ({'stop_repeats': 2.5}, 'stop_repeats must be a whole number'),
+    ({'timeout_s': math.inf}, 'timeout_s must be a finite number, got inf'),
+    ({'timeout_s': 30}, r'timeout_s must be in \(0, 2\], got 30'),
+    ({'rate_hz': 1000}, r'rate_hz must be in \[1, 100\], got 1000'),
+    ({'rate_hz': 0.5}, r'rate_hz must be in \[1, 100\], got 0.5'),
+    ({'max_linear_mps': 3.5}, r'max_linear_mps must be in \(0, 3\]'),
+    ({'max_angular_radps': 5}, r'max_angular_radps must be in \(0, 4\]'),
+    ({'max_linear_accel_mps2': math.inf}, 'max_linear_accel_mps2 must be a finite number'),
+    ({'max_angular_accel_radps2': 25}, r'max_angular_accel_radps2 must be in \(0, 20\]'),
+    ({'timeout_s': True}, 'timeout_s must be a finite number, got True')])
 def test_constructor_refuses_bad_settings(kwargs, message):
     with pytest.raises(ValueError, match=message):
         RobotControl(lambda v: None, **kwargs)
@@ -295,3 +343,74 @@ def test_config_errors_name_the_parameter(params, name):
 def test_config_comma_string_topics():
     config = robot_control_config(lookup_from({'cmd_vel_topics': 'a, b'}))
     assert config.cmd_vel_topics == ('a', 'b')
+
+
+# --- issue #17: no configuration switches a safety limit off -------------------------------
+
+@pytest.mark.parametrize('name, value, text', [
+    ('timeout_s', math.inf, 'parameter timeout_s must be <= 2, got inf'),
+    ('timeout_s', 30, 'parameter timeout_s must be <= 2, got 30'),
+    ('timeout_s', math.nan, 'parameter timeout_s must be a number, got NaN'),
+    ('rate_hz', math.inf, 'parameter rate_hz must be <= 100, got inf'),
+    ('rate_hz', 1000, 'parameter rate_hz must be <= 100, got 1000'),
+    ('rate_hz', 0.5, 'parameter rate_hz must be >= 1, got 0.5'),
+    ('max_linear_accel_mps2', math.inf, 'parameter max_linear_accel_mps2 must be <= 5, got inf'),
+    ('max_angular_accel_radps2', 1e9, 'parameter max_angular_accel_radps2 must be <= 20'),
+    ('max_linear_mps', 10, 'parameter max_linear_mps must be <= 3, got 10'),
+    ('max_angular_radps', math.inf, 'parameter max_angular_radps must be <= 4, got inf'),
+    ('linear_speed_mps', 5, 'parameter linear_speed_mps must be <= 3, got 5'),
+    ('stop_repeats', math.inf, 'parameter stop_repeats must be a whole number, got inf'),
+    ('stop_repeats', math.nan, 'parameter stop_repeats must be a whole number, got nan'),
+    ('stop_repeats', 10 ** 6, 'parameter stop_repeats must be a whole number <= 20, got 1000000'),
+    ('stop_repeats', True, 'parameter stop_repeats must be a whole number, got True'),
+    ('rate_hz', 10 ** 400, 'parameter rate_hz must be a number, got 1000000000')])
+def test_config_beyond_a_hard_bound_is_refused_naming_it(name, value, text):
+    with pytest.raises(ParameterError) as info:
+        robot_control_config(lookup_from({name: value}))
+    assert str(info.value).startswith(text), str(info.value)
+    assert len(str(info.value)) < 200
+
+
+def test_config_at_every_hard_bound_is_accepted():
+    params = {name: high for name, (low, high) in LIMITS.items()}
+    params.update(linear_speed_mps=3.0, angular_speed_radps=4.0)
+    config = robot_control_config(lookup_from(params))
+    assert (config.timeout_s, config.rate_hz, config.stop_repeats) == (2.0, 100.0, 20)
+    RobotControl(lambda v: None, **{k: getattr(config, k) for k in config._fields if k != 'cmd_vel_topics'})
+
+
+@pytest.mark.parametrize('topics, text', [
+    (['bad topic!'], "parameter cmd_vel_topics: 'bad topic!' is not a legal ROS topic name"),
+    (['cmd_vel', '2fast'], "'2fast' is not a legal"), (['a//b'], "'a//b' is not a legal"),
+    (['cmd_vel/'], "'cmd_vel/' is not a legal"), (['cmd_vel', 'cmd_vel'], 'names cmd_vel twice'),
+    ([5], 'must be a non-empty list of topic names, got [5]')])
+def test_config_refuses_topic_names_ros_would_refuse(topics, text):
+    with pytest.raises(ParameterError, match='parameter cmd_vel_topics') as info:
+        robot_control_config(lookup_from({'cmd_vel_topics': topics}))
+    assert text in str(info.value)
+
+
+def test_config_refuses_two_spellings_of_one_topic():
+    resolve = {'cmd_vel': '/cmd_vel', '/cmd_vel': '/cmd_vel'}.get
+    with pytest.raises(ParameterError, match='names /cmd_vel twice'):
+        robot_control_config(lookup_from({'cmd_vel_topics': ['cmd_vel', '/cmd_vel']}), resolve)
+
+
+@pytest.mark.parametrize('topics', [['cmd_vel'], ['/summit_xl_control/cmd_vel', '~cmd_vel', 'ns/cmd_vel_2']])
+def test_config_accepts_legal_topic_names(topics):
+    assert robot_control_config(lookup_from({'cmd_vel_topics': topics})).cmd_vel_topics == tuple(topics)
+
+
+@pytest.mark.parametrize('timeout', [math.inf, -math.inf, math.nan, 0, -1, 'soon', None])
+def test_watchdog_refuses_a_timeout_that_never_expires_or_is_not_a_number(timeout):
+    with pytest.raises(ValueError, match='timeout_s must be a finite number > 0'):
+        Watchdog(timeout)
+
+
+def test_error_messages_do_not_format_huge_values():
+    with pytest.raises(ParameterError) as info:
+        robot_control_config(lookup_from({'cmd_vel_topics': ['x y'] * 10 ** 5}))
+    assert len(str(info.value)) < 300
+    with pytest.raises(ParameterError) as info:
+        robot_control_config(lookup_from({'timeout_s': 'x' * 10 ** 6}))
+    assert len(str(info.value)) < 300
