@@ -167,7 +167,34 @@ def read_metadata(json_path):
         raise DatasetError('%s: metadata format %r, expected %d'
                            % (json_path, meta.get('format') if isinstance(meta, dict) else None,
                               FORMAT_VERSION))
+    problem = _metadata_problem(meta)
+    if problem:
+        raise DatasetError('%s: metadata %s' % (json_path, problem))
     return meta
+
+
+def _is_count(value):
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 0
+
+
+def _metadata_problem(meta):
+    """What is wrong with the shape of a format-1 metadata dict, or None."""
+    parts = meta.get('parts')
+    if parts is not None and not (isinstance(parts, list) and all(isinstance(p, str) for p in parts)):
+        return 'parts must be a list of part names, got %r' % (parts,)
+    classes = meta.get('classes')
+    if classes is not None and not (isinstance(classes, dict) and all(_is_count(n) for n in classes.values())):
+        return 'classes must map class names to row counts, got %r' % (classes,)
+    sources = meta.get('sources')
+    if sources is None:
+        return None
+    if not isinstance(sources, list):
+        return 'sources must be a list, got %r' % (sources,)
+    for source in sources:
+        if not (isinstance(source, dict) and isinstance(source.get('name'), str)
+                and _is_count(source.get('first_row')) and _is_count(source.get('n_rows'))):
+            return 'source %r needs a name, first_row >= 0 and n_rows >= 0' % (source,)
+    return None
 
 
 def write_metadata(json_path, meta):

@@ -188,3 +188,13 @@ def test_a_csv_with_a_bom_trains_and_validates_alike(tmp_path, capsys):
     assert cli.main(['dataset', 'info', csv]) == 0
     assert train_cli('--csv', csv, '--data-dir', str(tmp_path), *FAST) == 0
     capsys.readouterr()
+
+
+def test_a_torn_last_line_is_one_warning_line_and_the_rest_trains(tmp_path, capsys):
+    csv = synthetic.write_project(str(tmp_path), n_sources=2)
+    with open(csv, 'a') as f:
+        f.write('GO,0.5,0.4,0.')
+    assert train_cli('--csv', csv, '--data-dir', str(tmp_path), *FAST) == 0
+    err = capsys.readouterr().err
+    assert 'warning: %s: line 92: partial last line' % csv in err
+    assert 'DatasetWarning' not in err

@@ -1,5 +1,8 @@
 """``train --csv FILE``: fit the four pipelines, keep the best as a model bundle."""
 
+import sys
+import warnings
+
 from sk_tracking import dataset as dataset_files
 from sk_tracking import paths, training
 from sk_tracking.bundle import BundleError
@@ -49,16 +52,23 @@ def run(args):
         parts = parse_parts(args.parts) if args.parts else None
         params = training.parse_param_settings(args.set)
         algorithms = training.parse_algorithms(args.algorithms)
-        run_ = training.train_to_bundle(
-            args.csv, dataset_files.expand_data_dir(args.data_dir), out=args.out, parts=parts,
-            report_json=args.report_json, confusion_png=args.confusion_png, allow_outside=args.allow_outside,
-            drop=args.drop_class, algorithms=algorithms, features=args.features, test_size=args.test_size,
-            random_state=args.random_state, split=args.split, cv_folds=args.cv,
-            params=params, progress=not args.no_progress)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter('always', training.DatasetWarning)
+            run_ = training.train_to_bundle(
+                args.csv, dataset_files.expand_data_dir(args.data_dir), out=args.out, parts=parts,
+                report_json=args.report_json, confusion_png=args.confusion_png, allow_outside=args.allow_outside,
+                drop=args.drop_class, algorithms=algorithms, features=args.features, test_size=args.test_size,
+                random_state=args.random_state, split=args.split, cv_folds=args.cv,
+                params=params, progress=not args.no_progress)
     except paths.WriteError as exc:
         raise CommandError(str(exc), status=1) from None
     except (LayoutError, training.DatasetError, training.TrainingError, BundleError, paths.PathError) as exc:
         raise CommandError(str(exc)) from None
+    for warning in caught:  # a repaired dataset (torn last line dropped): one line, not a Python warning
+        if issubclass(warning.category, training.DatasetWarning):
+            print('warning: %s' % warning.message, file=sys.stderr)
+        else:  # others (scikit-learn's) as Python shows them
+            warnings.showwarning(warning.message, warning.category, warning.filename, warning.lineno)
     result = run_.result
     print(result.table())
     print()
