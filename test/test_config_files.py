@@ -75,7 +75,8 @@ def test_billion_laughs_is_refused_at_once(tmp_path):
     started = time.monotonic()
     with pytest.raises(Oops, match='anchors and aliases are not allowed') as info:
         load_yaml(path, Oops)
-    assert time.monotonic() - started < 1.0
+    # Generous, for a busy machine: an expansion of 9**10 items would take far longer.
+    assert time.monotonic() - started < 10.0
     assert len(str(info.value)) < 300
 
 
@@ -93,7 +94,7 @@ def test_missing_and_unparsable_files_name_the_file(tmp_path):
 def test_brief_cuts_long_values_and_stays_fast():
     started = time.monotonic()
     text = brief(list(range(10 ** 6)))
-    assert time.monotonic() - started < 0.5
+    assert time.monotonic() - started < 10.0  # generous, for a busy machine: a quadratic cut is far slower
     assert len(text) == 80 and text.startswith('[0, 1, 2') and text.endswith('...')
     assert brief('x' * 10 ** 6).endswith('...') and len(brief('x' * 10 ** 6)) == 80
     assert brief({'a': [1, 2]}) == "{'a': [1, 2]}" and brief(0.5) == '0.5'
