@@ -427,3 +427,16 @@ def test_saving_outside_the_data_directory_is_refused_unless_allowed(result, tmp
         b.save('../escape', data_dir)
     assert b.save('models/inside', data_dir) == os.path.join(models_dir(data_dir), 'inside.skbundle')
     assert b.save(str(tmp_path / 'elsewhere' / 'm'), data_dir, allow_outside=True).endswith('m.skbundle')
+
+
+def test_save_refuses_what_load_would_refuse_and_writes_nothing(result, data_dir, monkeypatch):
+    from sk_tracking import bundle as bundles
+    b = Bundle.from_training(result)
+    b.features = None
+    with pytest.raises(BundleError, match='bad metadata: features must be a feature kind name'):
+        b.save('models/bad', data_dir)
+    b = Bundle.from_training(result)
+    monkeypatch.setitem(bundles._LIMITS, 'model.skops', 100)
+    with pytest.raises(BundleError, match=r'its model.skops would hold \d+ bytes, more than the 100'):
+        b.save('models/big', data_dir)
+    assert not os.path.exists(models_dir(data_dir)) or os.listdir(models_dir(data_dir)) == []
