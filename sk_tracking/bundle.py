@@ -333,15 +333,16 @@ def _read_members(path):
                 # inflates further fails its CRC check), so the check above bounds the read.
                 members[info.filename] = z.read(info)
             return members
+    except BundleError:
+        raise
     except FileNotFoundError:
         raise BundleError('%s: no such bundle' % path) from None
     except IsADirectoryError:
         raise BundleError('%s: a folder, not a bundle file' % path) from None
     except (OSError, EOFError, ValueError, NotImplementedError, RuntimeError, zlib.error, zipfile.BadZipFile,
             zipfile.LargeZipFile) as exc:
-        if isinstance(exc, BundleError):
-            raise
-        # zipfile raises all of these on damaged archives (truncated, bad CRC, odd methods).
+        # zipfile raises all of these on damaged archives (truncated, bad CRC, corrupt
+        # deflate stream, unknown compression method, encrypted member).
         raise BundleError('%s: not a model bundle (%s)' % (path, _short(exc))) from None
 
 

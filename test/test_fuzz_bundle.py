@@ -132,10 +132,13 @@ def cases(good, tmp_path_factory):
     members, _ = good
     data_dir = str(tmp_path_factory.mktemp('fuzz'))
     os.makedirs(bundle.models_dir(data_dir))
+    import warnings
     rng = random.Random(SEED)
     out = []
     for i in range(N_CASES):
-        description, data = make_case(rng, members)
+        with warnings.catch_warnings():
+            warnings.simplefilter('ignore')  # zipfile warns about the duplicate names asked for
+            description, data = make_case(rng, members)
         name = 'case_%03d' % i
         with open(os.path.join(bundle.models_dir(data_dir), name + bundle.EXTENSION), 'wb') as f:
             f.write(data)
