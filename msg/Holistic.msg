@@ -9,4 +9,4 @@ string[] parts      # e.g. right_hand, left_hand, pose (face when enabled)
 bool[] present      # per part: false means its values are zeros, not a detection
 uint32 width        # image size in pixels, for pixel-space rules
 uint32 height
-string operator_id  # track id of the person whose landmarks these are ("" = nobody in control; only the operator publisher sets it)
+string operator_id  # operator publisher: track id of the person in control, "" = nobody (parts all absent while the operator is not found)

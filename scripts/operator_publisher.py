@@ -71,8 +71,8 @@ class OperatorPublisherNode:
         outcome = self.pipeline.run(self._on_result, rospy.is_shutdown, self._on_idle)
         if outcome == 'ended':
             rospy.loginfo('%s ended: publishing "nobody" and exiting', self.source.description)
-        self._publish_nobody()
-        rospy.sleep(0.3)  # let the last "nobody" leave before the node goes
+            self._publish_nobody()
+            rospy.sleep(0.3)  # let the last "nobody" leave before the node goes
         self.tracker.close()
 
     def _on_result(self, result):
@@ -86,7 +86,7 @@ class OperatorPublisherNode:
             self.operator_pub.publish(String(state.operator_id))
         stamp = rospy.Time.from_sec(result.frame.stamp_s)
         msg = to_holistic(self.tracker.layout, result.detection, stamp, self.config.frame_id, self.config.name)
-        msg.operator_id = state.operator_id if any(msg.present) else ''
+        msg.operator_id = state.operator_id  # set while someone holds control, found this frame or not
         self.pub.publish(msg)
         self.people_pub.publish(people_message(state, msg.header))
         self._last_size = (result.detection.width, result.detection.height)

@@ -177,6 +177,10 @@ class OperatorChainTest(unittest.TestCase):
         with self.lock:
             claimed = [m for _, m in self.operator if m.data]
         self.assertTrue(claimed, 'no operator on the operator topic')
+        with self.lock:
+            carried = [m for t, m in self.holistic if t > t_claim and any(m.present)]
+        self.assertTrue(carried and all(m.operator_id == claimed[-1].data for m in carried),
+                        'H_Topic does not carry the operator id with their landmarks')
         # The operator leaves; the bystander stays with arms out.
         self.camera.show(np.hstack([out, np.full_like(up, 90)]))
         t_gone = time.monotonic()
