@@ -31,7 +31,7 @@ def quick_run(tmp_path_factory):
 
 def test_every_section_is_measured_and_written(quick_run):
     out, results = quick_run
-    for section in ('throughput', 'latency', 'overload', 'logger', 'detector', 'training'):
+    for section in ('throughput', 'latency', 'overload', 'logger', 'detector', 'training', 'stops'):
         assert section in results, section
     for png in ('throughput.png', 'latency.png', 'overload.png', 'training.png'):
         assert (out / png).stat().st_size > 1000, png
@@ -77,3 +77,15 @@ def test_logger_detector_and_training_reuse_the_existing_tools(quick_run):
     cells = results['training']['cells']
     assert {c['features'] for c in cells} == {'hands', 'hands+pose', 'hands+pose+face'}
     assert {c['algorithm'] for c in cells} == {'lr', 'rc', 'rf', 'gb'}
+
+
+def test_stops_are_timed_in_wall_time_by_the_bench_not_the_rostests(quick_run):
+    out, results = quick_run
+    stops = results['stops']
+    assert stops['missed'] == [], stops['missed']
+    for key in ('watchdog_s', 'nobody_s', 'shutdown_s', 'rate_hz'):
+        assert len(stops['samples'][key]) == stops['trials'], key
+    # Load only delays a stop: the watchdog's can never come before its timeout.
+    assert min(stops['samples']['watchdog_s']) >= stops['timeout_s'] - 0.06
+    assert all(v > 0 for v in stops['samples']['rate_hz'])
+    assert 'Robot control stops and rate' in (out / 'summary.md').read_text()

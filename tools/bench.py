@@ -14,6 +14,8 @@ numbers move with the load) and reported as a ratio or a distribution (median, p
 6. training time of the four pipelines against rows and feature sets (capped);
 7. operator (multi-person) tracking per frame against the single-person publisher's
    Holistic on the same frames, with 1, 2 and 3 people (sk_tracking/bench/people.py).
+8. robot control's stops (gesture timeout, nobody, shutdown) and cmd_vel rate in wall
+   time (tools/bench_stops.py): the rostests only bound them generously.
 
     python tools/bench.py [--quick] [--out results/bench] [--only throughput,latency,...]
 
@@ -38,7 +40,7 @@ from sk_tracking.bench.media import load_frames  # noqa: E402
 from sk_tracking.bench.stats import summarize  # noqa: E402
 from sk_tracking.bench.training_grid import run_grid  # noqa: E402
 
-SECTIONS = ('throughput', 'latency', 'overload', 'logger', 'detector', 'training', 'people')
+SECTIONS = ('throughput', 'latency', 'overload', 'logger', 'detector', 'training', 'people', 'stops')
 DEFAULT_VIDEO = os.path.join(os.environ.get('SK_TRACKING_MEDIA', os.path.join(ROOT, '.cache', 'media')),
                              'sports2d_demo.mp4')
 # sports2d_demo.mp4: the person walks in at about frame 60, and from frame 100 on for 25
@@ -50,10 +52,10 @@ THROUGHPUT_GOAL = 0.9
 
 FULL = dict(frames=120, solutions=('holistic', 'hands', 'pose'), rounds=4, consumers=(0, 1, 2, 4), latency_fps=15.0, latency_s=20.0, overload_fps=60.0,
             overload_s=20.0, warmup_s=4.0, logger_messages=20000, detector_rows=2000, detector_frames=300,
-            grid_rows=(1000, 5000, 20000), grid_cap_s=150.0, people_repeats=30)
+            grid_rows=(1000, 5000, 20000), grid_cap_s=150.0, people_repeats=30, stops_trials=10)
 QUICK = dict(frames=14, solutions=('holistic',), rounds=1, consumers=(1,), latency_fps=10.0, latency_s=3.0, overload_fps=30.0,
              overload_s=2.0, warmup_s=3.0, logger_messages=50, detector_rows=60, detector_frames=5,
-             grid_rows=(40,), grid_cap_s=60.0, people_repeats=3)
+             grid_rows=(40,), grid_cap_s=60.0, people_repeats=3, stops_trials=1)
 
 
 def run_tool(argv):
@@ -209,6 +211,22 @@ def write_reports(results, out_dir):
             results['training']['cap_s'], (' (' + ', '.join('%s %s %d rows' % (c['algorithm'], c['features'], c['rows'])
                                                           for c in skipped) + ')') if skipped else ''))
         report.plot_training(os.path.join(out_dir, 'training.png'), cells)
+    if 'stops' in results:
+        st = results['stops']
+        names = {'rate_hz': 'cmd_vel rate while GO holds (Hz)', 'gap_ms': 'gap between cmd_vel messages (ms)',
+                 'watchdog_s': 'last gesture -> zero Twist (s)', 'nobody_s': 'first empty gesture -> zero Twist (s)',
+                 'shutdown_s': 'SIGINT -> zero Twist (s)'}
+        rows = [[names[k], v['n'], fmt(v['median'], 3), fmt(v['p95'], 3), fmt(v['maximum'], 3)]
+                for k, v in st['summary'].items() if v]
+        md += ['## Robot control stops and rate (%d trials, timeout %.2f s, %.0f Hz, gestures at %.0f Hz)'
+               % (st['trials'], st['timeout_s'], st['rate_hz_set'], st['gesture_hz']), '',
+               report.markdown_table(['figure', 'n', 'median', 'p95', 'max'], rows), '',
+               'missed: %s' % ('; '.join(st['missed']) or 'none'), '']
+        figures = st['summary']
+        txt.append('robot control: %s Hz on cmd_vel; zero Twist after timeout %s s, nobody %s s, SIGINT %s s '
+                   '(medians; missed %d)' % tuple([fmt(figures[k]['median'] if figures[k] else None, 3) for k in
+                                                  ('rate_hz', 'watchdog_s', 'nobody_s', 'shutdown_s')]
+                                                 + [len(st['missed'])]))
     if 'people' in results:
         from sk_tracking.bench import people as bench_people
         people_md, people_txt = bench_people.report_lines(results['people'], fmt)
@@ -269,6 +287,11 @@ def main(argv=None):
         photo = os.path.join(os.path.dirname(DEFAULT_VIDEO), 'astronaut.png')
         results['people'] = bench_people.measure(cv2.imread(photo), repeats=sizes['people_repeats'])
         progress('people: ' + ', '.join('%d: %.2fx' % (r['people'], r['nobody_ratio']) for r in results['people']['rows']))
+    if 'stops' in sections:
+        results['stops'] = run_tool([os.path.join(ROOT, 'tools', 'bench_stops.py'), '--trials',
+                                     str(sizes['stops_trials'])])
+        progress('stops: ' + ', '.join('%s median %.3f' % (k, v['median'])
+                                       for k, v in results['stops']['summary'].items() if v))
     results['elapsed_s'] = time.monotonic() - t0
     with open(os.path.join(args.out, 'results.json'), 'w') as f:
         json.dump(results, f, indent=1)
