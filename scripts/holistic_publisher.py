@@ -32,7 +32,7 @@ from sk_tracking.pipeline import LandmarkPipeline
 from sk_tracking.recording import schedule_from_params
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.params import lookup
-from sk_tracking.sources import ImageFolderSource, SourceError, open_source
+from sk_tracking.sources import ImageFolderSource, SourceError, is_camera_spec, open_source
 from sk_tracking.video_time import VideoClock, video_time_config
 from sk_tracking.msg import Holistic
 
@@ -192,13 +192,11 @@ def open_configured_source(config, video_time=False):
                                  'with rosbag play --clock instead')
         from sk_tracking.ros.image_source import ImageTopicSource
         return ImageTopicSource(config.source[len(TOPIC_PREFIX):], roi=config.roi)
-    source = open_source(config.source, realtime=config.realtime and not video_time, loop=config.loop,
-                         roi=config.roi, rate_hz=0.0 if video_time else config.rate_hz)
-    if video_time and getattr(source, 'is_camera', False):
-        source.close()
-        raise ParameterError('parameter video_time: %s runs in wall-clock time; video time needs a video, '
-                             'a performance or an image folder' % source.description)
-    return source
+    if video_time and is_camera_spec(config.source):
+        raise ParameterError('parameter video_time: camera %s runs in wall-clock time; video time needs a '
+                             'video, a performance or an image folder' % config.source)
+    return open_source(config.source, realtime=config.realtime and not video_time, loop=config.loop,
+                       roi=config.roi, rate_hz=0.0 if video_time else config.rate_hz)
 
 
 def main():

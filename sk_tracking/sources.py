@@ -260,6 +260,15 @@ class ImageFolderSource(FrameSource):
         return image.shape[1], image.shape[0]
 
 
+def is_camera_spec(spec):
+    """True when ``spec`` names a camera (see :func:`open_source`), without opening anything."""
+    if isinstance(spec, bool):
+        return False
+    text = str(spec).strip()
+    return (text.startswith(CAMERA_PREFIX) or text.startswith('/dev/video')
+            or (text.isdigit() and not os.path.isfile(text)))
+
+
 def open_source(spec, realtime=False, loop=False, roi=None, rate_hz=0.0):
     """Opens the frame source that ``spec`` names (see the module docstring).
 
@@ -288,9 +297,7 @@ def open_source(spec, realtime=False, loop=False, roi=None, rate_hz=0.0):
         return VideoCaptureSource(spec, roi=roi)
     if os.path.isdir(spec) or spec.lower().endswith(IMAGE_EXTENSIONS):
         return ImageFolderSource(spec, loop=loop, rate_hz=rate_hz, roi=roi)
-    # An absolute path: OpenCV must not read a file called "7" as a camera index.
-    return VideoCaptureSource(os.path.abspath(spec) if os.path.isfile(spec) else spec,
-                              realtime=realtime, loop=loop, roi=roi)
+    return VideoCaptureSource(spec, realtime=realtime, loop=loop, roi=roi)
 
 
 class LatestFrameGrabber:

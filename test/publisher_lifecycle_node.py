@@ -1,5 +1,9 @@
 #!/usr/bin/env python3
-"""Starts the holistic publisher with bad and finite sources and checks how it ends."""
+"""Starts the holistic publisher with bad and finite sources and checks how it ends.
+
+Also: the warm-up keeps a real-time video from losing its first frames while MediaPipe
+loads, and video time delivers every frame stamped with the video's time, /clock first.
+"""
 
 import os
 import subprocess
@@ -13,6 +17,8 @@ import cv2
 import numpy as np
 import rospy
 import rostest
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Header
 
 from sk_tracking.msg import Holistic
 
@@ -26,6 +32,16 @@ def run_publisher(name, *params, timeout_s=60):
     proc = subprocess.run([sys.executable, SCRIPT, '__name:=' + name] + list(params),
                           capture_output=True, text=True, timeout=timeout_s)
     return proc.returncode, time.monotonic() - t0, proc.stdout + proc.stderr
+
+
+def write_short_video(n_frames=8, fps=10.0):
+    folder = tempfile.mkdtemp(prefix='sk_pub_')
+    path = os.path.join(folder, 'short.avi')
+    writer = cv2.VideoWriter(path, cv2.VideoWriter_fourcc(*'MJPG'), fps, (160, 120))
+    for _ in range(n_frames):
+        writer.write(np.full((120, 160, 3), 128, np.uint8))
+    writer.release()
+    return path
 
 
 class PublisherLifecycleTest(unittest.TestCase):
@@ -49,13 +65,54 @@ class PublisherLifecycleTest(unittest.TestCase):
         self.assertEqual(code, 2, output)
         self.assertIn('solution', output)
 
+    def test_video_time_refuses_a_camera_and_sync_topics_need_video_time(self):
+        code, _, output = run_publisher('vt_camera', '_source:=camera:7', '_video_time:=true')
+        self.assertEqual(code, 2, output)
+        self.assertIn('parameter video_time', output)
+        code, _, output = run_publisher('vt_sync', '_source:=/tmp/x.mp4', '_sync_topics:=/a')
+        self.assertEqual(code, 2, output)
+        self.assertIn('sync_topics', output)
+
+    def test_video_time_delivers_every_frame_stamped_with_the_videos_time(self):
+        path = write_short_video(n_frames=8, fps=10.0)
+        received, clocks = [], []
+        lock = threading.Lock()
+        ack = rospy.Publisher('vt/ack', Header, queue_size=100)
+
+        def on_msg(msg):
+            with lock:
+                received.append(msg)
+            ack.publish(msg.header)  # the publisher waits for this before its next frame
+
+        def on_clock(msg):
+            with lock:
+                clocks.append(msg.clock.to_sec())
+        sub = rospy.Subscriber('vt/H_Topic', Holistic, on_msg, queue_size=100)
+        clock_sub = rospy.Subscriber('/clock', Clock, on_clock, queue_size=100)
+        # A slow consumer: every frame must still come, none dropped.
+        code, _, output = run_publisher('vt', '_source:=' + path, '_video_time:=true', '_topic:=vt/H_Topic',
+                                        '_sync_topics:=/vt/ack', '_enable_face_mesh:=disable')
+        sub.unregister()
+        clock_sub.unregister()
+        self.assertEqual(code, 0, output)
+        self.assertIn('ended after 8 frames', output)
+        self.assertIn('acknowledgement timeouts: none', output)
+        with lock:
+            stamps = [m.header.stamp.to_sec() for m in received]
+            seen_clocks = list(clocks)
+        # Start-up probes (nobody, before 1.0 s), then frames 0..7 at 1.0 + k / 10, then nobody.
+        frames = [round(t, 6) for t in stamps if t >= 1.0 - 1e-9]
+        self.assertEqual(frames, [round(1.0 + k / 10.0, 6) for k in range(9)])
+        self.assertTrue(all(t < 1.0 for t in stamps[:len(stamps) - 9]))
+        self.assertFalse(any(received[-1].present))
+        self.assertEqual(seen_clocks, sorted(seen_clocks), 'ROS time must never go back')
+        self.assertAlmostEqual(seen_clocks[-1], 1.8, places=6)
+
     def test_video_that_ends_sends_nobody_and_exits_0(self):
-        folder = tempfile.mkdtemp(prefix='sk_pub_')
-        path = os.path.join(folder, 'short.avi')
-        writer = cv2.VideoWriter(path, cv2.VideoWriter_fourcc(*'MJPG'), 10.0, (160, 120))
-        for _ in range(8):
-            writer.write(np.full((120, 160, 3), 128, np.uint8))
-        writer.release()
+        # 10 frames/s, real time: MediaPipe's model loading (the first inference) takes
+        # longer than several frames; the warm-up before the video's clock starts keeps it
+        # from eating the first frames (without it: "ended after 4 frames").
+        path = write_short_video(n_frames=8, fps=10.0)
         received = []
         lock = threading.Lock()
 

@@ -83,3 +83,37 @@ def test_empty_log_summarises_to_zeros(tmp_path):
     assert s['frames'] == 0 and s['distance_m'] == 0.0 and s['gestures_seen'] == {}
     RunLog().write(str(tmp_path))
     assert (tmp_path / 'path.png').exists()
+
+
+def square_plan():
+    from sk_tracking.performance import PlannedSegment
+    return [PlannedSegment('go', 'UP', 'GO', 0.0, 1.1, 1.0, 0.0, (1.0, 0.0, 0.0)),
+            PlannedSegment('turn', 'OUT', 'LEFT', 1.1, 2.1, 0.0, 90.0, (1.0, 0.0, math.pi / 2)),
+            PlannedSegment('go', 'UP', 'GO', 2.1, 3.1, 1.0, 0.0, (1.0, 1.0, math.pi / 2))]
+
+
+def test_driven_segments_sit_beside_the_planned_ones():
+    log = drive_square_log()
+    log.plan = square_plan()
+    segments = log.summary()['segments']
+    assert [s['name'] for s in segments] == ['go', 'turn', 'go']
+    assert [s['planned_distance_m'] for s in segments] == [1.0, 0.0, 1.0]
+    assert [s['distance_m'] for s in segments] == pytest.approx([1.0, 0.0, 1.0], abs=0.11)
+    assert [s['heading_deg'] for s in segments] == pytest.approx([0.0, 90.0, 0.0], abs=10.0)
+    text = log.summary_text()
+    assert 'planned' in text and 'drove m' in text and 'turn' in text
+
+
+def test_without_a_plan_there_are_no_segments_and_the_old_keys_stay():
+    s = drive_square_log().summary()
+    assert s['segments'] == []
+    assert {'frames', 'distance_m', 'heading_change_deg', 'gestures_seen'} <= set(s)
+
+
+def test_write_keeps_every_event_to_compare_runs(tmp_path):
+    log = drive_square_log()
+    log.plan = square_plan()
+    log.write(str(tmp_path))
+    events = json.loads((tmp_path / 'run_log.json').read_text())
+    assert len(events['poses']) == 31 and len(events['frames']) == 30 and len(events['gestures']) == 32
+    assert log.planned_polyline() == [(0.0, 0.0), (1.0, 0.0), (1.0, 0.0), (1.0, 1.0)]

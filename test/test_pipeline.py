@@ -125,3 +125,43 @@ def test_silent_live_source_reports_idle():
                  on_idle=idles.append)
     assert len(idles) >= 2
     assert all(s >= 0.2 for s in idles)
+
+
+class SizeDetector(SlowDetector):
+    def __init__(self):
+        super().__init__(0)
+        self.shapes = []
+
+    def process(self, image):
+        self.shapes.append(image.shape)
+        return super().process(image)
+
+
+def test_warm_up_runs_the_detector_once_on_a_blank_frame_of_the_sources_size():
+    detector = SizeDetector()
+    pipeline = LandmarkPipeline(ListSource(3, live=False), detector)
+    assert pipeline.warm_up((64, 48)) >= 0.0
+    assert detector.shapes == [(48, 64, 3)] and detector.seen == [0]
+    assert pipeline.stats.frames == 0  # the warm-up is not a frame
+
+
+def test_a_live_source_is_not_read_before_run():
+    # A paced video's clock starts at its first read: warming up must come before it.
+    source = ListSource(5, live=True)
+    pipeline = LandmarkPipeline(source, SlowDetector(0))
+    pipeline.warm_up((4, 4))
+    time.sleep(0.2)
+    assert source.i == 0
+    assert pipeline.run(lambda r: None) == 'ended'
+    assert source.i == 5
+
+
+def test_before_process_sees_each_frame_before_the_detector():
+    order = []
+    detector = SlowDetector(0)
+    original = detector.process
+    detector.process = lambda image: order.append(('detect', int(image[0, 0, 0]))) or original(image)
+    LandmarkPipeline(ListSource(3, live=False), detector).run(
+        lambda r: order.append(('result', r.frame.index)),
+        before_process=lambda frame: order.append(('before', frame.index)))
+    assert order == [(step, i) for i in range(3) for step in ('before', 'detect', 'result')]

@@ -172,3 +172,70 @@ def test_trajectory_with_zero_time_jumps_to_point():
 def test_trajectory_validation(names, points, message):
     with pytest.raises(TrajectoryError, match=message):
         JointTrajectory(names, points, [0.0] * len(names), 0.0)
+
+
+# --- following another clock (video time) ----------------------------------------------------
+
+def follow(times_s, commands, pause_s=0.0):
+    """Steps a fresh world to each time of ``times_s`` (run_until), setting the command of that
+    time after reaching it, as the simulator node does in video time; returns the odometry."""
+    with SimWorld() as w:
+        base = DiffDriveBase(w)
+        for t, (linear, angular) in zip(times_s, commands):
+            w.run_until(t)
+            base.set_twist(linear, angular)
+            if pause_s:
+                time.sleep(pause_s)  # a slow machine: wall time between clock messages
+        return base.odometry(), w.steps
+
+
+def test_run_until_follows_a_clock_the_same_way_however_fast_it_comes():
+    times = [k / 30.0 for k in range(60)]
+    commands = [(0.5, 0.0)] * 20 + [(0.0, 1.5)] * 20 + [(0.5, 0.0)] * 20
+    fast, steps = follow(times, commands)
+    slow, _ = follow(times, commands, pause_s=0.005)
+    assert fast == slow  # bit for bit
+    assert steps == round(times[-1] * 240)
+    assert fast.x_m > 0.2 and fast.yaw_rad > 0.5
+
+
+def test_run_until_never_steps_back(world):
+    assert world.run_until(0.5) == 120
+    assert world.run_until(0.25) == 0
+    assert world.time_s == pytest.approx(0.5)
+
+
+def test_timeout_counts_in_simulated_time_by_default(world):
+    base = DiffDriveBase(world, cmd_timeout_s=0.5)
+    base.set_twist(0.5, 0.0)
+    time.sleep(0.6)  # wall time passes, simulated time does not
+    assert base.command == (0.5, 0.0)
+    world.run_until(0.6)
+    assert base.command == (0.0, 0.0)
+
+
+def sim_config(**params):
+    from sk_tracking.params import MISSING
+    from sk_tracking.sim.config import simulator_config
+    return simulator_config(lambda name: params.get(name, MISSING))
+
+
+@pytest.mark.parametrize('value', [float('inf'), float('nan'), 0, -1, 5.01, 30])
+def test_command_timeout_has_a_hard_upper_bound(value):
+    from sk_tracking.params import ParameterError
+    with pytest.raises(ParameterError, match='parameter cmd_timeout_s '):
+        sim_config(cmd_timeout_s=value)
+
+
+def test_command_timeout_up_to_5_s_is_accepted():
+    assert sim_config(cmd_timeout_s=5.0).cmd_timeout_s == 5.0
+
+
+def test_follow_clock_parameters():
+    from sk_tracking.params import ParameterError
+    c = sim_config(follow_clock=True, wait_for_command=True, stamped_cmd_topic='/robot_control/acted')
+    assert c.follow_clock and c.wait_for_command and c.stamped_cmd_topic == '/robot_control/acted'
+    with pytest.raises(ParameterError, match='follow_clock and publish_clock'):
+        sim_config(follow_clock=True, publish_clock=True)
+    with pytest.raises(ParameterError, match='stamped_cmd_topic needs follow_clock'):
+        sim_config(stamped_cmd_topic='/x')

@@ -158,3 +158,44 @@ def test_grabber_keeps_only_the_newest_frame():
     assert taken == sorted(taken)
     assert len(taken) < 100
     assert grabber.dropped == 200 - len(taken)
+
+
+def test_a_video_file_named_like_a_camera_index_is_the_video(tmp_path, monkeypatch):
+    # Issue #17: a video file named `7` opened camera 7.
+    monkeypatch.chdir(tmp_path)
+    write_video(tmp_path / 'clip.avi')
+    (tmp_path / 'clip.avi').rename(tmp_path / '7')
+    for spec in ('7', 7):
+        with open_source(spec) as source:
+            assert not source.is_camera, spec
+            assert len(list(source)) == 12
+
+
+def test_camera_prefix_always_means_the_camera(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    write_video(tmp_path / 'clip.avi')
+    (tmp_path / 'clip.avi').rename(tmp_path / '7')
+    with pytest.raises(SourceError, match='camera 7'):
+        open_source('camera:7')  # there is no camera 7 here, whatever files exist
+    with pytest.raises(SourceError, match='camera index'):
+        open_source('camera:front')
+
+
+def test_frame_size_is_after_the_crop(video, tmp_path):
+    with open_source(video, roi='10,20,50,40') as source:
+        assert source.frame_size == (50, 40)
+        assert source.read().image.shape[:2] == (40, 50)
+    folder = tmp_path / 'imgs'
+    folder.mkdir()
+    cv2.imwrite(str(folder / 'a.png'), np.zeros((30, 70, 3), np.uint8))
+    with open_source(str(folder)) as source:
+        assert source.frame_size == (70, 30)
+        assert source.fps == 30.0
+
+
+def test_camera_specs_are_recognised_without_opening(tmp_path, monkeypatch):
+    from sk_tracking.sources import is_camera_spec
+    monkeypatch.chdir(tmp_path)
+    assert is_camera_spec(0) and is_camera_spec('3') and is_camera_spec('camera:7') and is_camera_spec('/dev/video2')
+    (tmp_path / '7').write_bytes(b'')
+    assert not is_camera_spec('7') and not is_camera_spec('clip.mp4') and not is_camera_spec(True)
