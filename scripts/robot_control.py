@@ -89,6 +89,20 @@ class RobotControlNode:
         self.ack_pub.publish(ack)
 
     def spin(self):
+        """Runs the ticks on their own thread while the main thread only waits.
+
+        Signal handlers run on the main thread; rospy's SIGINT/SIGTERM handler calls the
+        master, and if the signal lands while the main thread is itself inside a master
+        call (every rospy log line makes one) the two deadlock: the node hung on SIGTERM
+        right after its start-up line and never sent its last zero. A main thread in
+        rospy.spin() holds no such call.
+        """
+        ticker = threading.Thread(target=self._tick, name='robot_control_tick', daemon=True)
+        ticker.start()
+        rospy.spin()
+        ticker.join(timeout=1.0)
+
+    def _tick(self):
         """Ticks on the wall clock, so a stalled /clock cannot freeze the watchdog.
 
         Each tick sleeps until the library says the next repeat, deferred change or

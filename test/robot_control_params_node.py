@@ -22,6 +22,8 @@ import rostest
 SCRIPT = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts', 'robot_control.py')
 SUMMIT = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'config', 'robots', 'summit_xl.yaml')
 RUN_TIMEOUT_S = 60  # generous for a busy machine; a refused parameter ends the node in about a second
+SIGTERM_ROUNDS = 6
+SIGTERM_EXIT_S = 20  # it exits in about a second; a hung node never does
 
 BAD = [('timeout_s', '-1'), ('cmd_vel_topics', '[]'), ('linear_speed_mps', '2.0'),
        ('rate_hz', 'fast'), ('max_linear_accel_mps2', '0'),
@@ -69,11 +71,24 @@ class RobotControlParams(unittest.TestCase):
                     rosparam.upload_params(namespace, params)
                 self.assert_refused(self.run_node(node), name)
 
-    def test_shipped_summit_yaml_is_accepted(self):
-        """The control case: the same loading path with the shipped file starts the node."""
+    def test_shipped_summit_yaml_is_accepted_and_sigterm_ends_the_node(self):
+        """The control case: the same loading path with the shipped file starts the node.
+
+        SIGTERM (kill, systemd, docker stop) right after the start-up line used to hang the
+        node for good: rospy's signal handler deadlocked with the master call of that log
+        line on the main thread. The race is timing-dependent, hence several rounds.
+        """
         node = 'summit_robot_control'
         for params, namespace in rosparam.load_file(SUMMIT, default_namespace='/' + node):
             rosparam.upload_params(namespace, params)
+        try:
+            for round_ in range(SIGTERM_ROUNDS):
+                with self.subTest(round=round_):
+                    self.start_and_sigterm(node)
+        finally:
+            rospy.delete_param('/' + node)
+
+    def start_and_sigterm(self, node):
         proc = subprocess.Popen([sys.executable, SCRIPT, '__name:=' + node], stdout=subprocess.PIPE,
                                 stderr=subprocess.STDOUT, text=True)
         try:
@@ -83,14 +98,13 @@ class RobotControlParams(unittest.TestCase):
             self.assertTrue(started, 'robot control ended with the shipped config')
             self.assertIsNone(proc.poll())
         finally:
-            proc.send_signal(signal.SIGINT)  # as roslaunch stops it
+            proc.send_signal(signal.SIGTERM)
             try:
-                proc.wait(timeout=RUN_TIMEOUT_S)
+                proc.wait(timeout=SIGTERM_EXIT_S)
             except subprocess.TimeoutExpired:
                 proc.kill()
                 proc.wait()
-                self.fail('robot control did not end on SIGINT:\n%s' % proc.stdout.read()[-2000:])
-            rospy.delete_param('/' + node)
+                self.fail('robot control did not end on SIGTERM:\n%s' % proc.stdout.read()[-2000:])
 
 
 if __name__ == '__main__':
