@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from sk_tracking import dataset as recorded
-from sk_tracking.layout import VALUES_PER_LANDMARK, Layout, LayoutError
+from sk_tracking.layout import VALUES_PER_LANDMARK, LayoutError
 
 #: The original project's split.
 DEFAULT_TEST_SIZE = 0.3
