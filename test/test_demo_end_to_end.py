@@ -1,8 +1,10 @@
 """`make demo`'s main job, end to end on the registry video: record, train, detect, drive.
 
 Runs tools/demo.sh (the script `make demo` runs) into a temporary folder with its own
-ROS master port, then checks what the run wrote: the classes were learned, the
-recognised gestures drove the simulated base forward, and the base stopped at the end.
+ROS master port, then checks what the run wrote: the classes were learned, and the
+performance (config/demo_performance.yaml) replayed in video time drove the path it
+plans: forward, a left turn, forward, stop. Video time makes the run the same on any
+machine, so the path is asserted, not a frame rate.
 """
 
 import json
@@ -11,6 +13,7 @@ import socket
 import subprocess
 
 import media
+from sk_tracking.performance import load_performance
 
 
 def free_port():
@@ -34,12 +37,21 @@ def test_demo_records_trains_detects_and_drives_the_simulated_base(tmp_path):
     assert report['algorithms'][report['chosen']]['accuracy'] >= 0.8
 
     summary = json.loads((out / 'summary.json').read_text())
-    assert summary['frames'] >= 100
-    assert summary['frames_with_person'] >= 0.5 * summary['frames']
-    assert {'UP', 'DOWN'} <= set(summary['gestures_seen'])
-    assert summary['action_episodes'].get('GO', 0) >= 1
-    # Arms up drove the base forward; it did not wander sideways.
-    assert summary['displacement_m'][0] > 0.05
-    assert abs(summary['displacement_m'][1]) < 0.2
+    performance = load_performance(os.path.join(media.ROOT, 'config', 'demo_performance.yaml'))
+    # Every frame of the performance, and the publisher's final "nobody".
+    assert summary['frames'] == performance.n_frames + 1
+    assert {'UP', 'OUT', 'DOWN'} <= set(summary['gestures_seen'])
+    assert summary['distance_m'] >= 1.0
+    assert summary['heading_change_deg'] >= 45.0
+    segments = {(s['name'], s['start_s']): s for s in summary['segments']}
+    assert len(segments) == len(performance.segments)
+    for seg in summary['segments']:
+        if seg['action'] == 'GO':  # arms up drove forward, most of the planned way
+            assert seg['distance_m'] >= 0.6 * seg['planned_distance_m'], seg
+        elif seg['action'] == 'LEFT':  # arms out turned left
+            assert seg['heading_deg'] >= 0.5 * seg['planned_heading_deg'], seg
+        else:  # arms down, person leaves: stopped (a few frames of braking at the start)
+            assert seg['distance_m'] < 0.1 and abs(seg['heading_deg']) < 5, seg
     assert (out / 'path.png').stat().st_size > 10000
     assert len(os.listdir(out / 'frames')) >= 2
+    assert 'planned' in proc.stdout and 'drove m' in proc.stdout
