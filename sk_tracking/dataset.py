@@ -317,6 +317,7 @@ class DatasetWriter:
         except WriteFailedError:
             self._file.close()
             self.closed = True
+            self._remove_created()  # not even the header fitted: leave no empty project behind
             raise
 
     def _ends_with_newline(self):
@@ -502,6 +503,10 @@ class DatasetWriter:
             pass  # nothing written either way; the files go below when this writer made them
         if self.rows_written:
             return False
+        return self._remove_created()
+
+    def _remove_created(self):
+        """Removes the project files this writer created; True if it removed any."""
         removed = False
         for path, created in zip((self.csv_path, self.json_path), self._created):
             if created and os.path.exists(path):

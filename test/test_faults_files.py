@@ -258,3 +258,16 @@ def test_disk_full_stops_with_a_clear_error_and_leaves_only_whole_rows(tiny_disk
     problems, n_rows = dataset.validate(path)
     assert problems == [] and n_rows == w.rows_written
     assert json.load(open(os.path.join(tiny_disk, 'p.json')))['classes'] == {'A': n_rows}
+
+
+def test_a_disk_too_full_for_the_header_leaves_no_project_file(tiny_disk):
+    with open(os.path.join(tiny_disk, 'filler'), 'wb', buffering=0) as f:
+        try:
+            while True:
+                f.write(b'x' * 512)
+        except OSError:
+            pass  # the disk is full now
+    path = os.path.join(tiny_disk, 'p.csv')
+    with pytest.raises(dataset.WriteFailedError, match='No space left on device'):
+        dataset.DatasetWriter(path, Layout(('pose',)), 'fill')
+    assert sorted(os.listdir(tiny_disk)) == ['filler']
