@@ -40,7 +40,7 @@ def parse_enable(value, name):
             return True
         if v in _FALSE:
             return False
-    raise ParameterError('parameter %s must be "enable", "disable", true or false; got %r' % (name, value))
+    raise ParameterError('parameter %s must be "enable", "disable", true or false; got %s' % (name, brief(value)))
 
 
 def parse_float(value, name, minimum=None, maximum=None):
@@ -110,10 +110,10 @@ class Params:
         """A string, stripped, optionally one of ``choices``."""
         value = self.raw(name, default)
         if not isinstance(value, str):
-            raise ParameterError('parameter %s must be a string, got %r' % (name, value))
+            raise ParameterError('parameter %s must be a string, got %s' % (name, brief(value)))
         value = value.strip()
         if choices is not None and value not in choices:
-            raise ParameterError('parameter %s must be one of %s, got %r' % (name, ', '.join(choices), value))
+            raise ParameterError('parameter %s must be one of %s, got %s' % (name, ', '.join(choices), brief(value)))
         return value
 
 
@@ -141,7 +141,7 @@ def publisher_config(lookup):
 
     solution = str(get('solution', 'holistic'))
     if solution not in SOLUTIONS:
-        raise ParameterError('parameter solution must be one of %s, got %r' % (', '.join(SOLUTIONS), solution))
+        raise ParameterError('parameter solution must be one of %s, got %s' % (', '.join(SOLUTIONS), brief(solution)))
 
     parts_value = get('parts', '')
     if parts_value not in ('', None, []):

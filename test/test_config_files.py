@@ -101,3 +101,14 @@ def test_brief_cuts_long_values_and_stays_fast():
     loop = []
     loop.append(loop)
     assert brief(loop) == '[...]'
+
+
+def test_parameter_errors_cut_huge_values():
+    from sk_tracking.params import MISSING, ParameterError, Params, parse_enable, parse_float
+    huge = 'x' * 10 ** 6
+    params = Params(lambda name: huge if name == 'p' else MISSING)
+    for call in (lambda: parse_enable(huge, 'p'), lambda: parse_float(huge, 'p'), lambda: params.text('q', 5),
+                 lambda: params.text('p', choices=('a', 'b')), lambda: params.integer('p', 0)):
+        with pytest.raises(ParameterError, match='parameter [pq] ') as info:
+            call()
+        assert len(str(info.value)) < 200
