@@ -3,7 +3,7 @@
 
 Records frames on ``H_Topic``, gestures on ``gesture`` and the base's ``odom``, each at
 its header stamp (video time in a replay); saves a few annotated frames from
-``gesture_image`` (one whenever the action changes). The run is over when the
+``gesture_image`` (one for each new action that holds 5 frames). The run is over when the
 landmark publisher has gone, when landmarks have stopped arriving for ``idle_end_s``
 wall seconds (/clock stands still then), or after ``max_duration_s`` wall seconds; then summary.txt/.json and
 path.png go to ``out_dir``, the summary is printed, and the node exits (the demo launch
@@ -40,6 +40,7 @@ def param(name, default):
     return default if value is MISSING else value
 
 
+SNAPSHOT_AFTER_FRAMES = 5  # an action held this many frames gets its annotated frame saved
 PUBLISHER_GONE_S = 0.5  # the publisher's last messages are in once it has disconnected
 
 
@@ -58,7 +59,9 @@ class DemoMonitor:
         self.lock = threading.Lock()
         self.last_frame_t = None
         self.last_action = None
-        self.want_snapshot = True
+        self.same_action_count = 0
+        self.saved_action = None
+        self.want_snapshot = False
         self.saved = []
         self.bridge = None
         os.makedirs(os.path.join(out_dir, 'frames'), exist_ok=True)
@@ -83,9 +86,11 @@ class DemoMonitor:
             return
         with self.lock:
             self.log.add_gesture(t, msg.name, msg.action, msg.probability)
-            if msg.action != self.last_action:
-                self.want_snapshot = True
+            self.same_action_count = self.same_action_count + 1 if msg.action == self.last_action else 1
             self.last_action = msg.action
+            # One picture per action that held a few frames, not one per flicker.
+            if self.same_action_count == SNAPSHOT_AFTER_FRAMES and msg.action != self.saved_action:
+                self.want_snapshot = True
 
     def on_odom(self, msg):
         q = msg.pose.pose.orientation
@@ -98,6 +103,7 @@ class DemoMonitor:
             if not self.want_snapshot or len(self.saved) >= self.max_frames_saved:
                 return
             self.want_snapshot = False
+            self.saved_action = self.last_action
             action = self.last_action or 'none'
         import cv2
         if self.bridge is None:
@@ -152,7 +158,7 @@ def main():
         out_dir = os.path.abspath(os.path.expanduser(str(param('out_dir', 'demo_results'))))
         idle_end_s = parse_float(param('idle_end_s', 2.5), 'idle_end_s', minimum=0.1)
         max_duration_s = parse_float(param('max_duration_s', 300.0), 'max_duration_s', minimum=1.0)
-        max_frames_saved = int(parse_float(param('max_frames_saved', 6), 'max_frames_saved', minimum=0))
+        max_frames_saved = int(parse_float(param('max_frames_saved', 8), 'max_frames_saved', minimum=0))
         ignore_before_s = parse_float(param('ignore_before_s', 0.0), 'ignore_before_s', minimum=0.0)
         plan = read_plan()
     except ParameterError as exc:
