@@ -25,7 +25,7 @@ import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ros_helpers import RosoutLog, wait_for, wait_for_connections  # noqa: E402
-from sk_tracking.layout import Layout  # noqa: E402
+from sk_tracking.layout import PART_SIZES, Layout  # noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
 
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
@@ -35,13 +35,26 @@ CLASSES = ('GO', 'STOP', 'LEFT')
 LOG_EVERY_ROWS = 500
 
 
+def value(index, k):
+    """Value k of row ``index``: distinct, exactly representable, and inside the ranges a
+    real detection has (the listener drops frames outside them), for index < 1024."""
+    return (1024 * index + k) / 2.0 ** 21
+
+
 def message(index, name, present=(True, True, True), n_values=None):
     msg = Holistic()
     msg.header.stamp = rospy.Time.now()
     msg.parts = list(LAYOUT.parts)
     msg.present = list(present)
-    # Distinct, exactly representable values: row i holds i + k / 1024.
-    msg.H_Key = [index + k / 1024.0 for k in range(n_values or LAYOUT.n_values)]
+    h_key = [value(index, k) for k in range(n_values or LAYOUT.n_values)]
+    if n_values is None:  # an absent part is zero-filled, as the publisher sends it
+        start = 0
+        for part, here in zip(LAYOUT.parts, present):
+            size = PART_SIZES[part] * 4
+            if not here:
+                h_key[start:start + size] = [0.0] * size
+            start += size
+    msg.H_Key = h_key
     msg.Name = name
     msg.width, msg.height = 640, 480
     return msg
@@ -120,6 +133,7 @@ class LoggerTest(unittest.TestCase):
 
     def publish_burst(self):
         """n_rows labelled rows among unlabelled, part-missing and malformed messages."""
+        self.assertLess(self.n_rows, 1024, 'value() encodes rows below 1024 only')
         expected = []
         for i in range(self.n_rows):
             name = CLASSES[i % len(CLASSES)]
@@ -137,7 +151,7 @@ class LoggerTest(unittest.TestCase):
         self.assertEqual(len(rows), len(expected))
         for row, (i, name) in zip(rows, expected):
             self.assertEqual(row[0], name)
-            self.assertEqual(float(row[1]), float(i))
+            self.assertEqual(float(row[1]), value(i, 0))
         self.assertEqual([float(v) for v in rows[-1][1:]], message(expected[-1][0], '').H_Key)
         with open(os.path.join(self.data_dir, self.project + '.json')) as f:
             meta = json.load(f)
