@@ -6,7 +6,8 @@ gesture source can drive it. geometry_msgs/Twist goes out at ``rate_hz`` on ever
 of ``cmd_vel_topics`` while the base moves; a zero Twist goes out when gestures stop
 arriving for ``timeout_s`` (a dead source is the same as stop), when the gesture name is
 "" (nobody in view), and on shutdown. All decisions live in sk_tracking.robot_control.
-It never publishes more than ``rate_hz`` Twists a second, however fast gestures arrive.
+It never publishes more than ``rate_hz`` Twists a second (plus one immediate stop a
+second), however fast gestures arrive.
 A bad parameter (a value beyond its hard bound included) ends the node with exit code 2.
 
 With use_sim_time (video-time replays, sk_tracking.video_time) time is ROS time: each
@@ -106,7 +107,7 @@ class RobotControlNode:
         """Ticks on the wall clock, so a stalled /clock cannot freeze the watchdog.
 
         Each tick sleeps until the library says the next repeat, deferred change or
-        watchdog expiry is due (at most one period; it never publishes past rate_hz).
+        watchdog expiry is due (at most one period; the library enforces the rate).
         """
         rospy.loginfo('robot control: gesture -> %s at %.1f Hz, timeout %.2f s, %.2f m/s, %.2f rad/s',
                       ', '.join(rospy.resolve_name(t) for t in self.config.cmd_vel_topics),

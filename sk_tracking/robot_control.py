@@ -52,6 +52,11 @@ LIMITS = {
 #: error of clock arithmetic without letting the rate exceed rate_hz by more than 1 %.
 PERIOD_TOLERANCE = 0.01
 
+#: A stop (moving -> zero) skips the rate limit, so it never waits for the period, but
+#: at most once per this interval: a flood of alternating gestures still gets no more
+#: than rate_hz + 1 Twists a second.
+URGENT_STOP_INTERVAL_S = 1.0
+
 #: A base command: forward speed in m/s (negative backwards) and yaw rate in rad/s
 #: (positive counter-clockwise, REP 103).
 Velocity = collections.namedtuple('Velocity', ['linear_mps', 'angular_radps'])
@@ -106,7 +111,8 @@ class RobotControl:
     once per period. A command that changes goes out at once when the last one is at
     least a period old, else as soon as it is: never more than ``rate_hz`` commands per
     second, however fast gestures arrive (issue #17: alternating gestures at 1 kHz gave
-    1,000 Twists/s). The command becomes zero, without deceleration ramp, when no
+    1,000 Twists/s). The one exception is a stop while moving: it goes out at once, but
+    only once per :data:`URGENT_STOP_INTERVAL_S` (so at most ``rate_hz`` + 1 a second). The command becomes zero, without deceleration ramp, when no
     gesture arrived for ``timeout_s``, when the gesture name is "" (nobody in view), when
     the action is "" (unmapped or low confidence), STOP or any action that is not a base
     motion, and after :meth:`shutdown`. A zero is published ``stop_repeats`` times after
@@ -169,6 +175,7 @@ class RobotControl:
         self._target = ZERO
         self._output = ZERO
         self._last_publish_s = None
+        self._last_urgent_stop_s = None
         self._zeros_left = 0
         self._halted = False
         self.stop_reason = 'not started'
@@ -212,7 +219,8 @@ class RobotControl:
             if self._target != ZERO and self.watchdog.expired(now):
                 self._set_target_locked(ZERO, 'no gesture for %.2f s' % self.watchdog.timeout_s)
             if self._last_publish_s is not None and \
-                    now - self._last_publish_s < self.period_s * (1.0 - PERIOD_TOLERANCE):
+                    now - self._last_publish_s < self.period_s * (1.0 - PERIOD_TOLERANCE) and \
+                    not self._urgent_stop_locked(now):
                 # The rate limit: the next tick publishes whatever is current then.
                 return None if self._output == ZERO and self._zeros_left <= 0 else self._output
             if self._target == ZERO:
@@ -241,6 +249,15 @@ class RobotControl:
             self._last_publish_s = now
             self._publish(out)
             return out
+
+    def _urgent_stop_locked(self, now):
+        """True (and counted) when a stop may skip the rate limit now (see URGENT_STOP_INTERVAL_S)."""
+        if self._target != ZERO or self._output == ZERO:
+            return False
+        if self._last_urgent_stop_s is not None and now - self._last_urgent_stop_s < URGENT_STOP_INTERVAL_S:
+            return False
+        self._last_urgent_stop_s = now
+        return True
 
     def seconds_to_next_tick(self, now=None):
         """How long the caller may wait before the next :meth:`publish_once_in_cmd_vel`.

@@ -2,8 +2,9 @@
 """rostest node: a gesture flood does not become a Twist flood.
 
 Gestures alternate GO / STOP as fast as this node can publish them (about 1 kHz); over
-the flood window robot control (rate_hz 20) must send no more than 20 Twists a second.
-The count is an upper bound over a long window, which a slow machine can only lower.
+the flood window robot control (rate_hz 20) must send no more than 20 Twists a second,
+plus the one stop a second that may skip the wait. The count is an upper bound over a
+long window, which a slow machine can only lower.
 """
 
 import os
@@ -22,7 +23,8 @@ from sk_tracking.msg import Gesture  # noqa: E402
 
 RATE_HZ = 20.0      # robot_control's rate_hz in robot_control_flood.test
 FLOOD_S = 5.0
-SLACK = 1.05        # 1 % spacing tolerance in the library, plus the window's edges
+URGENT_STOPS_HZ = 1.0  # robot_control.URGENT_STOP_INTERVAL_S: stops that skip the wait
+SLACK = 1.02           # 1 % spacing tolerance in the library
 
 
 class RobotControlFlood(unittest.TestCase):
@@ -45,7 +47,7 @@ class RobotControlFlood(unittest.TestCase):
                       len(twists), len(twists) / window_s, window_s)
         self.assertGreater(sent / window_s, 200, 'the flood was too slow to test anything')
         self.assertGreater(len(twists), 0, 'robot control sent nothing during the flood')
-        self.assertLessEqual(len(twists), RATE_HZ * window_s * SLACK + 2,
+        self.assertLessEqual(len(twists), (RATE_HZ + URGENT_STOPS_HZ) * window_s * SLACK + 2,
                              '%d Twists in %.2f s: past rate_hz %g' % (len(twists), window_s, RATE_HZ))
         probe.wait_stopped(('cmd_vel',), timeout_s=DEADLINE_S)  # and it stops when the flood ends
 

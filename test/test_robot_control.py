@@ -108,16 +108,44 @@ def test_a_changed_command_is_published_at_once_not_at_the_next_tick():
 
 
 def test_a_change_within_a_period_of_the_last_twist_goes_out_when_the_period_ends():
-    rc, clock, published, _ = make(rate_hz=20.0)
+    rc, clock, published, _ = make(rate_hz=20.0, angular_speed_radps=0.2)
     rc.apply_gesture('GO', 'GO')
     clock.now += 0.02
-    rc.apply_gesture('', '')  # 20 ms after the last Twist: the rate limit holds it
+    rc.apply_gesture('LEFT', 'LEFT')  # 20 ms after the last Twist: the rate limit holds it
     assert published == [Velocity(0.1, 0.0)]
     assert rc.publish_once_in_cmd_vel() == Velocity(0.1, 0.0)  # the command still in force
     assert published == [Velocity(0.1, 0.0)]
     assert rc.seconds_to_next_tick() == pytest.approx(0.03)
     clock.now += 0.03
-    assert rc.publish_once_in_cmd_vel() == ZERO and published[-1] == ZERO
+    assert rc.publish_once_in_cmd_vel() == Velocity(0.0, 0.2) and published[-1] == Velocity(0.0, 0.2)
+
+
+def test_a_stop_while_moving_goes_out_at_once_even_within_a_period():
+    rc, clock, published, _ = make(rate_hz=20.0)
+    rc.apply_gesture('GO', 'GO')
+    clock.now += 0.01
+    rc.apply_gesture('', '')  # nobody: 10 ms after the last Twist, and still at once
+    assert published == [Velocity(0.1, 0.0), ZERO]
+    assert rc.seconds_to_next_tick() == pytest.approx(0.05)  # the zero repeats follow a period later
+
+
+def test_a_second_stop_within_a_second_waits_for_the_period():
+    rc, clock, published, _ = make(rate_hz=20.0)
+    rc.apply_gesture('GO', 'GO')
+    clock.now += 0.01
+    rc.apply_gesture('STOP', 'STOP')
+    clock.now += 0.05
+    rc.apply_gesture('GO', 'GO')
+    clock.now += 0.01
+    rc.apply_gesture('STOP', 'STOP')  # 0.06 s after the first urgent stop: rate-limited
+    assert published == [Velocity(0.1, 0.0), ZERO, Velocity(0.1, 0.0)]
+    clock.now += 0.04
+    assert rc.publish_once_in_cmd_vel() == ZERO
+    clock.now += 1.0
+    rc.apply_gesture('GO', 'GO')
+    clock.now += 0.01
+    rc.apply_gesture('STOP', 'STOP')  # a second later: at once again
+    assert published[-2:] == [Velocity(0.1, 0.0), ZERO]
 
 
 def test_gestures_alternating_at_1khz_give_at_most_rate_hz_twists():
@@ -127,7 +155,8 @@ def test_gestures_alternating_at_1khz_give_at_most_rate_hz_twists():
         rc.apply_gesture('GO', 'GO' if i % 2 else 'STOP')
         if rc.seconds_to_next_tick() == 0:
             rc.publish_once_in_cmd_vel()
-    assert 38 <= len(published) <= 41, len(published)
+    # rate_hz a second, plus at most one stop a second that skipped the wait.
+    assert 38 <= len(published) <= 2 * (20 + 1) + 1, len(published)
 
 
 def test_next_tick_is_the_watchdog_expiry_when_that_comes_first():
