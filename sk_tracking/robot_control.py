@@ -29,7 +29,7 @@ from sk_tracking.params import ParameterError, Params
 LIMITS = {
     # The longest a base may drive on after the last gesture. The design default is
     # 0.5 s (the report's detector runs at camera rate, a frame every 33-100 ms); 2 s is
-    # already 20 frames at the slowest camera, and at the top speed below 6 m blind.
+    # already 20 frames at the slowest camera, and 6 m driven blind at the top speed below.
     'timeout_s': (0.0, 2.0),
     # Publishing rate. Below 1 Hz the repeats that keep a base driver's own command
     # timeout fed are gone; base controllers run at 50-100 Hz, so more than 100 Twists/s
