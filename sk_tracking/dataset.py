@@ -572,6 +572,9 @@ def _read_bytes(csv_path):
     Raises:
         DatasetError: when the file cannot be opened or read (missing, a folder).
     """
+    if os.path.exists(csv_path) and not os.path.isdir(csv_path) and not os.path.isfile(csv_path):
+        # A FIFO or a device (/dev/zero) would be read forever.
+        raise DatasetError('%s: not a regular file' % csv_path)
     try:
         with open(csv_path, 'rb') as f:
             return f.read()

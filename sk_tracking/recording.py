@@ -18,6 +18,7 @@ import collections
 import csv
 import io
 import math
+import os
 import time
 
 from sk_tracking.dataset import class_name_problem
@@ -246,6 +247,8 @@ class SpanLabels:
                 that is not UTF-8; OSError if unreadable.
         """
         spans = []
+        if os.path.exists(path) and not os.path.isdir(path) and not os.path.isfile(path):
+            raise LabelsError('%s: not a regular file' % path)  # a FIFO or /dev/zero never ends
         with open(path, 'rb') as f:
             data = f.read()
         try:

@@ -222,3 +222,16 @@ def test_logger_config_refuses_unwritable_project_files_before_subscribing(tmp_p
 def test_logger_config_gives_the_checked_csv_path(tmp_path):
     config = dataset.logger_config(lambda name: {'data_dir': str(tmp_path), 'project': 'x'}.get(name, MISSING))
     assert config.csv_path == str(tmp_path / 'x.csv')
+
+
+def test_a_device_or_fifo_is_refused_not_read_forever(tmp_path):
+    from sk_tracking.recording import LabelsError, SpanLabels
+    fifo = str(tmp_path / 'fifo.csv')
+    os.mkfifo(fifo)
+    for path in ('/dev/zero', fifo):
+        with pytest.raises(dataset.DatasetError, match='not a regular file'):
+            dataset.validate(path)
+        with pytest.raises(dataset.DatasetError, match='not a regular file'):
+            dataset.info(path)
+        with pytest.raises(LabelsError, match='not a regular file'):
+            SpanLabels.from_csv(path)
