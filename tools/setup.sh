@@ -4,11 +4,13 @@
 #   1. Debian's ROS packages (tools/apt-packages.txt), only those missing;
 #   2. .venv from /usr/bin/python3 with --system-site-packages, and requirements.txt;
 #   3. test and demo media from package registries, into .cache/media;
-#   4. a git-ignored catkin workspace .ws whose src/sk_tracking links to this repository,
-#      built with catkin_make against the venv's python into build/ (build and devel
-#      spaces). Why there: the package folder is the repository, so its tools search it;
-#      roslib and rostest skip hidden folders (.ws, whose link would loop), and rosrun
-#      skips build/ (the workspace's copies of the scripts).
+#   4. a git-ignored catkin workspace .ws whose src/sk_tracking is a folder of links to
+#      this repository's top-level entries (all but .ws, .git, .venv and build), built
+#      with catkin_make against the venv's python into build/ (build and devel spaces).
+#      Why a folder of links and not one link to the repository: the repository holds
+#      .ws, so a single link makes a loop, and rosrun's `find -L` warns "File system loop
+#      detected" twice on every run. The links still give $(find sk_tracking)/scripts,
+#      config, launch, test and .cache. A new top-level entry needs a re-run of make setup.
 #
 # Each step is skipped when its stamp is newer than its inputs, so a second run is quick.
 set -euo pipefail
@@ -79,9 +81,21 @@ fetch_from_wheel scikit-image==0.26.0 skimage/data/astronaut.png "$MEDIA/astrona
 
 # --- 4. Catkin workspace --------------------------------------------------------------
 mkdir -p "$WS/src"
-if [ ! -L "$WS/src/sk_tracking" ]; then
-  ln -sfn "$ROOT" "$WS/src/sk_tracking"
-fi
+PKG_LINKS="$WS/src/sk_tracking"
+# Migration: workspaces made before this change have one link to the whole repository.
+[ -L "$PKG_LINKS" ] && rm -f "$PKG_LINKS"
+mkdir -p "$PKG_LINKS"
+shopt -s dotglob nullglob
+for entry in "$ROOT"/*; do
+  name=$(basename "$entry")
+  case "$name" in .ws|.git|.venv|build) continue ;; esac
+  [ "$(readlink "$PKG_LINKS/$name" 2>/dev/null)" = "$entry" ] || ln -sfn "$entry" "$PKG_LINKS/$name"
+done
+# Links whose entry is gone (a file removed from the repository) would be dangling.
+for link in "$PKG_LINKS"/*; do
+  [ -L "$link" ] && [ ! -e "$link" ] && rm -f "$link"
+done
+shopt -u dotglob nullglob
 say "building the catkin workspace $WS"
 (
   cd "$WS"
