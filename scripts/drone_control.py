@@ -2,7 +2,8 @@
 """Steers a drone by hand gestures read from ``H_Topic``.
 
 Publishes ``takeoff``, ``land``, ``emergency`` (std_msgs/Empty), ``flip``
-(std_msgs/String l/r/f/b), ``cmd_vel`` (geometry_msgs/Twist) and ``gesture``
+(std_msgs/String l/r/f/b), ``drone/cmd_vel`` (geometry_msgs/Twist; the drone's own,
+not the global ``cmd_vel`` a ground robot may follow) and ``gesture``
 (sk_tracking/Gesture). The interpreter is ``rules`` (the drone rule set) or ``learned``
 (a trained bundle, parameter ``model``). Zero Twist when no hand is seen, when no
 message arrived for ``timeout_s``, and on shutdown, which also lands the drone.
@@ -22,6 +23,7 @@ from sk_tracking.params import ParameterError
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.demo import NodeParams, build_or_exit
 
+CMD_VEL_TOPIC = 'drone/cmd_vel'
 MESSAGE_TYPES = {'empty': Empty, 'string': String}
 DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'config', 'drone_gestures.yaml')
 
@@ -45,7 +47,7 @@ class DroneControlNode:
         self.reader = HolisticReader()
         self.lock = threading.Lock()
         self.last_msg_s = None
-        self.cmd_pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)
+        self.cmd_pub = rospy.Publisher(CMD_VEL_TOPIC, Twist, queue_size=1)
         self.gesture_pub = rospy.Publisher('gesture', Gesture, queue_size=10)
         self.pubs = {topic: rospy.Publisher(topic, MESSAGE_TYPES[kind], queue_size=5)
                      for topic, kind in self.config.topics().items()}

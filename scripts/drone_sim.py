@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
-"""A simulated drone: takes ``takeoff``, ``land``, ``emergency``, ``flip`` and ``cmd_vel``.
+"""A simulated drone: takes ``takeoff``, ``land``, ``emergency``, ``flip`` and ``drone/cmd_vel``.
 
 Publishes ``drone_state`` (std_msgs/String: landed or flying, latched), ``drone_events``
-(std_msgs/String per executed command: takeoff, land, emergency, "flip l") and ``odom``
-(nav_msgs/Odometry, frame ``odom``) at ``rate_hz``.
+(std_msgs/String per executed command: takeoff, land, emergency, "flip l") and
+``drone/odom`` (nav_msgs/Odometry, frames ``odom_frame`` -> ``base_frame``, default
+``drone/odom`` -> ``drone/base_link``) at ``rate_hz``. The drone's topics and frames are
+its own so that the ground simulator's ``odom`` / ``base_link`` stay the Husky's.
 """
 
 import math
@@ -18,22 +20,30 @@ from sk_tracking.drone import DroneConfigError, SimulatedDrone
 from sk_tracking.params import ParameterError
 from sk_tracking.ros.demo import NodeParams, build_or_exit
 
+CMD_VEL_TOPIC = 'drone/cmd_vel'
+ODOM_TOPIC = 'drone/odom'
+
 
 class DroneSimNode:
     def __init__(self, p):
         self.drone = SimulatedDrone(p.number('takeoff_height_m', 1.0), p.number('max_linear_mps', 1.0),
                                     p.number('max_angular_rps', 1.5), p.number('cmd_timeout_s', 0.5))
         self.rate_hz = p.number('rate_hz', 30.0, 1.0, 1000.0)
+        self.odom_frame = p.text('odom_frame', 'drone/odom')
+        self.base_frame = p.text('base_frame', 'drone/base_link')
+        for name, frame in (('odom_frame', self.odom_frame), ('base_frame', self.base_frame)):
+            if not frame or frame.startswith('/'):
+                raise ParameterError('parameter %s must be a frame id without a leading /, got %r' % (name, frame))
         self.lock = threading.Lock()
         self.n_events = 0
         self.state_pub = rospy.Publisher('drone_state', String, queue_size=1, latch=True)
         self.event_pub = rospy.Publisher('drone_events', String, queue_size=20)
-        self.odom_pub = rospy.Publisher('odom', Odometry, queue_size=5)
+        self.odom_pub = rospy.Publisher(ODOM_TOPIC, Odometry, queue_size=5)
         rospy.Subscriber('takeoff', Empty, lambda _m: self.act(self.drone.takeoff))
         rospy.Subscriber('land', Empty, lambda _m: self.act(self.drone.land))
         rospy.Subscriber('emergency', Empty, lambda _m: self.act(self.drone.emergency))
         rospy.Subscriber('flip', String, self.on_flip)
-        rospy.Subscriber('cmd_vel', Twist, self.on_cmd_vel, queue_size=1)
+        rospy.Subscriber(CMD_VEL_TOPIC, Twist, self.on_cmd_vel, queue_size=1)
         self.state_pub.publish(String(data=self.drone.state))
 
     def act(self, fn, *args):
@@ -68,7 +78,7 @@ class DroneSimNode:
                 self.drone.step(dt_s)
                 position, yaw, (lin, ang) = list(self.drone.position), self.drone.yaw, self.drone.velocity
             odom = Odometry()
-            odom.header.stamp, odom.header.frame_id, odom.child_frame_id = rospy.Time.now(), 'odom', 'base_link'
+            odom.header.stamp, odom.header.frame_id, odom.child_frame_id = rospy.Time.now(), self.odom_frame, self.base_frame
             p = odom.pose.pose
             p.position.x, p.position.y, p.position.z = position
             p.orientation.z, p.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)

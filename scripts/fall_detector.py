@@ -1,10 +1,15 @@
 #!/usr/bin/env python3
-"""Fall detection (the manual's 9.5): sk_tracking/Alarm on ``alarm`` and the sway on ``cmd_vel``.
+"""Fall detection (the manual's 9.5): sk_tracking/Alarm on ``alarm`` and the sway on ``fall/cmd_vel``.
 
 While the person is fallen the alarm sounds (active, the manual's 1000 Hz pattern) and
 the robot sways forward and back at ``sway_speed_mps``; when they are up again one
 clear beep (inactive alarm with the 1900 Hz pattern) and a zero Twist. The sway also
 stops when landmarks stop arriving for ``timeout_s`` and on shutdown.
+
+``alarm`` is latched and starts with an inactive, silent Alarm (frequency 0), so a
+late subscriber (``rostopic echo -n1 alarm``) learns the state at once. The sway's
+topic is the node's own (``fall/cmd_vel``), not the global ``cmd_vel``: two demos
+started together do not fight over one base; remap it to drive a base.
 """
 
 import threading
@@ -18,6 +23,9 @@ from sk_tracking.msg import Alarm, Holistic
 from sk_tracking.params import MISSING, ParameterError, parse_float
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import build_or_exit, private_lookup
+
+CMD_VEL_TOPIC = 'fall/cmd_vel'
+SILENT = (0.0, 0.0, 0.0, 0)  # no tone: the state before the first fall
 
 
 def param(name, default, minimum=None, maximum=None):
@@ -46,7 +54,8 @@ class FallDetectorNode:
         self.fallen = False
         self.last_msg_s = None
         self.alarm_pub = rospy.Publisher('alarm', Alarm, queue_size=10, latch=True)
-        self.cmd_pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)
+        self.cmd_pub = rospy.Publisher(CMD_VEL_TOPIC, Twist, queue_size=1)
+        self.alarm_pub.publish(alarm_msg(SILENT, False))
         rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
         self.timer = rospy.Timer(rospy.Duration(0.05), self._on_timer)
 

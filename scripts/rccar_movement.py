@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""The Robomaster report's movement node: ``/cmd_command`` averaged every ``period_s`` -> Twist on ``cmd_vel``.
+"""The Robomaster report's movement node: ``/cmd_command`` averaged every ``period_s`` -> Twist on ``rccar/cmd_vel``.
 
 linear.x = mean movement * velocity_speed, angular.z = mean direction * direction_speed
-(positive turns left, REP 103). An empty window sends zero; so does shutdown.
+(positive turns left, REP 103). An empty window sends zero; so does shutdown. The
+Twist topic is the car's own (``rccar/cmd_vel``), not the global ``cmd_vel`` another
+demo may drive: remap it to the base's topic.
 """
 
 import sys
@@ -16,6 +18,8 @@ from sk_tracking.body_rules import BodyRuleError
 from sk_tracking.params import MISSING, ParameterError, parse_float
 from sk_tracking.rccar import CommandAverager, CommandError, parse_command
 from sk_tracking.ros.params import private_lookup
+
+CMD_VEL_TOPIC = 'rccar/cmd_vel'
 
 
 def param(name, default, minimum=None, maximum=None):
@@ -34,7 +38,7 @@ def main():
         rospy.logfatal(str(exc))
         sys.exit(2)
     lock = threading.Lock()
-    pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)
+    pub = rospy.Publisher(CMD_VEL_TOPIC, Twist, queue_size=1)
 
     def on_command(msg):
         try:

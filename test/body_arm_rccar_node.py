@@ -30,7 +30,7 @@ class ArmRccarTest(unittest.TestCase):
         cls.pub = rospy.Publisher('H_Topic', Holistic, queue_size=10)
         cls.arm = Collector('arm/command', JointTrajectory)
         cls.commands = Collector('/cmd_command', String)
-        cls.twists = Collector('cmd_vel', Twist)
+        cls.twists = Collector('rccar/cmd_vel', Twist)
         wait_for_connections(cls.pub, 2)  # arm_poses and rccar_command
         for collector in (cls.arm, cls.commands, cls.twists):
             wait_for_connections(collector.sub)

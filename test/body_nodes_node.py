@@ -42,7 +42,7 @@ class BodyNodesTest(unittest.TestCase):
         cls.pub = rospy.Publisher('H_Topic', Holistic, queue_size=10)
         cls.gestures = Collector('gesture', Gesture)
         cls.alarms = Collector('alarm', Alarm)
-        cls.twists = Collector('cmd_vel', Twist)
+        cls.twists = Collector('fall/cmd_vel', Twist)
         cls.standing = detect()
         cls.lying = detect(cv2.ROTATE_90_CLOCKWISE)
         cls.log = RosoutLog()

@@ -66,7 +66,7 @@ class DroneFlight(unittest.TestCase):
         cls.pub = rospy.Publisher('H_Topic', Holistic, queue_size=10)
         rospy.Subscriber('drone_events', String, cls.on_event)
         rospy.Subscriber('drone_state', String, cls.on_state)
-        rospy.Subscriber('odom', Odometry, cls.on_odom)
+        rospy.Subscriber('drone/odom', Odometry, cls.on_odom)
         wait_for_connections(cls.pub)
 
     @classmethod

@@ -31,7 +31,7 @@ class DroneShutdownTest(unittest.TestCase):
                     events.append((kind, msg))
             return callback
         land_sub = rospy.Subscriber('shutdown_case/land', Empty, record('land'), queue_size=10)
-        rospy.Subscriber('shutdown_case/cmd_vel', Twist, record('cmd_vel'), queue_size=10)
+        rospy.Subscriber('shutdown_case/drone/cmd_vel', Twist, record('cmd_vel'), queue_size=10)
         proc = subprocess.Popen([sys.executable, SCRIPT, '__name:=drone_control_shutdown',
                                  '__ns:=/shutdown_case'], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 text=True)
