@@ -3,7 +3,9 @@
 
 Subscribes ``H_Topic`` (sk_tracking/Holistic) and, for drawing on, ``image``
 (sensor_msgs/Image, newest frame only; a black canvas of the message's size without it).
-Publishes ``trajectory`` (nav_msgs/Path, x/y in image pixels, frame ``frame_id``),
+Publishes ``trajectory`` (nav_msgs/Path in normalised image coordinates: x = pixel x /
+width, y = pixel y / height, both 0..1, z = 0, frame ``frame_id``, default
+``camera_image``; MediaPipe gives no depth, so there are no metres to give),
 ``trajectory_image`` (sensor_msgs/Image) and ``trajectory_state`` (std_msgs/String).
 """
 
@@ -19,6 +21,7 @@ from std_msgs.msg import String
 
 from sk_tracking.drawing import draw_text_box
 from sk_tracking.hand_rules import HAND_CHOICES, AngleRules, HandRuleError, select_hand, to_pixels
+from sk_tracking.image_geometry import normalised_points
 from sk_tracking.landmarks import Hand
 from sk_tracking.msg import Holistic
 from sk_tracking.params import ParameterError
@@ -30,7 +33,7 @@ from sk_tracking.trajectory import FingertipTrajectory, TrajectoryError, draw_tr
 class TrajectoryNode:
     def __init__(self, p):
         self.hand = p.text('hand', 'any', HAND_CHOICES)
-        self.frame_id = p.text('frame_id', 'camera')
+        self.frame_id = p.text('frame_id', 'camera_image')
         self.rules = AngleRules(p.number('bent_deg', 65.0), p.number('thumb_bent_deg', 53.0),
                                 p.number('straight_deg', 49.0))
         self.tracker = FingertipTrajectory(p.integer('start_frames', 5), p.number('min_step_px', 5.0),
@@ -63,7 +66,8 @@ class TrajectoryNode:
             points = list(self.tracker.points)
             state = self.tracker.state
             image_msg = self.image
-        self.path_pub.publish(self.to_path(points, msg.header.stamp))
+        if msg.width and msg.height:
+            self.path_pub.publish(self.to_path(normalised_points(points, msg.width, msg.height), msg.header.stamp))
         self.state_pub.publish(String(data=state))
         if self.image_pub.get_num_connections() > 0:
             self.publish_image(image_msg, msg, points, state, gesture)

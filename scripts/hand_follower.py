@@ -2,7 +2,8 @@
 """Follows the hand with a pan-tilt: hand centre from ``H_Topic`` -> PID -> joint targets.
 
 Publishes ``hand_centre`` (geometry_msgs/PointStamped, pixels; nothing when no hand),
-``hand_centre/camera_info`` (sensor_msgs/CameraInfo carrying the image width and height)
+``hand_centre/camera_info`` (sensor_msgs/CameraInfo: the image size and an ideal pinhole K
+and P from it and ``horizontal_fov_deg``, default 60; not a calibration, no distortion)
 and ``pan_tilt/command`` (sensor_msgs/JointState: joints ``pan_joint``/``tilt_joint``
 names as parameters, positions in rad, inside the limits). When the hand is lost or no
 message arrives for ``timeout_s`` the targets hold still.
@@ -15,6 +16,7 @@ from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import CameraInfo, JointState
 
 from sk_tracking.hand_rules import HAND_CHOICES, select_hand
+from sk_tracking.image_geometry import ImageGeometryError, pinhole_matrices
 from sk_tracking.msg import Holistic
 from sk_tracking.pan_tilt import JointLimits, PanTiltError, PanTiltFollower, hand_centre_px
 from sk_tracking.params import ParameterError
@@ -35,6 +37,8 @@ class HandFollowerNode:
         self.names = [p.text('pan_joint', 'pan_joint'), p.text('tilt_joint', 'tilt_joint')]
         self.hand = p.text('hand', 'any', HAND_CHOICES)
         self.timeout_s = p.number('timeout_s', 0.5, 0.05)
+        self.horizontal_fov_deg = p.number('horizontal_fov_deg', 60.0)
+        pinhole_matrices(640, 480, self.horizontal_fov_deg)  # refuses a bad field of view now, not per frame
         self.reader = HolisticReader()
         self.lock = threading.Lock()
         self.last = None  # (time s, centre px or None, width, height)
@@ -56,7 +60,9 @@ class HandFollowerNode:
             point.header = msg.header
             point.point.x, point.point.y = centre
             self.centre_pub.publish(point)
-            info = CameraInfo(header=msg.header, width=msg.width, height=msg.height)
+            k, p = pinhole_matrices(msg.width, msg.height, self.horizontal_fov_deg)
+            info = CameraInfo(header=msg.header, width=msg.width, height=msg.height, distortion_model='plumb_bob',
+                              D=[0.0] * 5, K=k, R=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0], P=p)
             self.info_pub.publish(info)
         with self.lock:
             self.last = (rospy.get_time(), centre, msg.width, msg.height)
@@ -75,7 +81,7 @@ class HandFollowerNode:
 
 def main():
     rospy.init_node('hand_follower')
-    build_or_exit(lambda: HandFollowerNode(NodeParams()), (ParameterError, PIDError, PanTiltError))
+    build_or_exit(lambda: HandFollowerNode(NodeParams()), (ParameterError, PIDError, PanTiltError, ImageGeometryError))
     rospy.spin()
 
 

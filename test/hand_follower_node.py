@@ -2,6 +2,7 @@
 """rostest: a real hand off-centre turns the simulated pan-tilt towards it, within the
 limits; when the hand goes the targets hold still. Skips without ../shared/media."""
 
+import math
 import os
 import sys
 import threading
@@ -83,6 +84,25 @@ class HandFollower(unittest.TestCase):
         with self.lock:
             self.assertEqual(self.commands[-1], held)
             self.assertAlmostEqual(self.joints[0], held[0], places=3)
+
+    def test_camera_info_carries_a_pinhole_k_from_the_image_size_and_field_of_view(self):
+        from sensor_msgs.msg import CameraInfo
+        infos = []
+        rospy.Subscriber('hand_centre/camera_info', CameraInfo, infos.append)
+        msg = to_holistic(LAYOUT, self.det, rospy.Time(0))
+
+        def latest():
+            msg.header.stamp = rospy.Time.now()
+            self.pub.publish(msg)
+            return infos[-1] if infos else None
+        info = wait_for(latest, lambda i: i is not None, what='a CameraInfo on hand_centre/camera_info')
+        w, h = self.det.width, self.det.height
+        f = (w / 2.0) / math.tan(math.radians(60.0) / 2.0)  # the node's default horizontal_fov_deg
+        self.assertEqual((info.width, info.height), (w, h))
+        for got, want in zip(info.K, [f, 0, w / 2.0, 0, f, h / 2.0, 0, 0, 1]):
+            self.assertAlmostEqual(got, want, places=6)
+        self.assertAlmostEqual(info.P[0], f, places=6)
+
 
 if __name__ == '__main__':
     rostest.rosrun('sk_tracking', 'hand_follower_loop', HandFollower)
