@@ -6,6 +6,9 @@
   <arg name="out" default="" doc="bundle path; '' for data_dir/models/CSV_NAME.skbundle"/>
   <arg name="parts" default="" doc="parts of a CSV without metadata, e.g. right_hand"/>
   <arg name="report_json" default="" doc="also write the accuracies as JSON here"/>
+  <arg name="confusion_png" default="" doc="confusion-matrix PNG; '' for beside the bundle, none for no PNG"/>
+  <arg name="allow_outside_data_dir" default="false"
+       doc="write out, report_json and confusion_png outside data_dir (otherwise refused, exit 2)"/>
   <arg name="algorithms" default="lr,rc,rf,gb"/>
   <arg name="features" default="normalised" doc="normalised or raw"/>
   <arg name="test_size" default="0.3"/>
@@ -19,6 +22,8 @@
     <param name="out" value="$(arg out)"/>
     <param name="parts" value="$(arg parts)"/>
     <param name="report_json" value="$(arg report_json)"/>
+    <param name="confusion_png" value="$(arg confusion_png)"/>
+    <param name="allow_outside_data_dir" value="$(arg allow_outside_data_dir)"/>
     <param name="algorithms" value="$(arg algorithms)"/>
     <param name="features" value="$(arg features)"/>
     <param name="test_size" value="$(arg test_size)"/>

@@ -77,7 +77,8 @@ def test_detector_launch_passes_every_parameter():
 
 
 def test_train_launch_passes_every_parameter():
-    text = dump_params('train.launch', 'csv:=demo.csv', 'cv_folds:=3')
+    text = dump_params('train.launch', 'csv:=demo.csv', 'cv_folds:=3', 'confusion_png:=none')
     for line in ('/trainer/csv: demo.csv', '/trainer/cv_folds: 3', '/trainer/random_state: 1234',
-                 '/trainer/algorithms: lr,rc,rf,gb', '/trainer/test_size: 0.3'):
+                 '/trainer/algorithms: lr,rc,rf,gb', '/trainer/test_size: 0.3',
+                 '/trainer/confusion_png: none', '/trainer/allow_outside_data_dir: false'):
         assert line in text, text
