@@ -93,9 +93,12 @@ class DemoMonitor:
                 self.want_snapshot = True
 
     def on_odom(self, msg):
+        t = stamp_or_now(msg.header)
+        if t < self.ignore_before_s:
+            return  # the base at rest while the publisher's probes connect the chain
         q = msg.pose.pose.orientation
         with self.lock:
-            self.log.add_pose(stamp_or_now(msg.header), msg.pose.pose.position.x, msg.pose.pose.position.y,
+            self.log.add_pose(t, msg.pose.pose.position.x, msg.pose.pose.position.y,
                               yaw_from_quaternion(q.x, q.y, q.z, q.w))
 
     def on_image(self, msg):
