@@ -87,6 +87,8 @@ class FrameSource:
     description = 'source'
     #: True for sources whose frames arrive on their own clock (cameras, paced video).
     live = False
+    #: True for unrelated still images (MediaPipe's static image mode, no tracking).
+    still_images = False
 
     def __init__(self, roi=None):
         self.roi = parse_roi(roi)
@@ -207,6 +209,8 @@ class ImageFolderSource(FrameSource):
         rate_hz: images per second when paced (0 reads as fast as asked).
         roi: optional (x, y, w, h) crop.
     """
+
+    still_images = True
 
     def __init__(self, path, loop=False, rate_hz=0.0, roi=None):
         super().__init__(roi)

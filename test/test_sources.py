@@ -199,3 +199,12 @@ def test_camera_specs_are_recognised_without_opening(tmp_path, monkeypatch):
     assert is_camera_spec(0) and is_camera_spec('3') and is_camera_spec('camera:7') and is_camera_spec('/dev/video2')
     (tmp_path / '7').write_bytes(b'')
     assert not is_camera_spec('7') and not is_camera_spec('clip.mp4') and not is_camera_spec(True)
+
+
+def test_only_image_folders_are_still_images(video, tmp_path):
+    # The offline commands run MediaPipe in static image mode (no tracking from one
+    # photo to the next) exactly when this is true; a folder of unrelated photos that
+    # were tracked as a video gave another photo's pose.
+    cv2.imwrite(str(tmp_path / 'a.png'), np.zeros((8, 8, 3), np.uint8))
+    assert ImageFolderSource(str(tmp_path)).still_images
+    assert not VideoCaptureSource(video).still_images

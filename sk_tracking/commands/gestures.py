@@ -96,7 +96,7 @@ def run(args):
         source = open_source(args.path)
     except SourceError as exc:
         raise CommandError(str(exc)) from None
-    still_images = not hasattr(source, 'fps')
+    still_images = source.still_images
     try:
         with source, LandmarkDetector(solution, rule_set.parts, static_image_mode=still_images,
                                       mirrored=args.mirrored) as detector:

@@ -48,7 +48,7 @@ def run(args):
         source = open_source(args.path)
     except (LayoutError, SourceError) as exc:
         raise CommandError(str(exc)) from None
-    still_images = not hasattr(source, 'fps')
+    still_images = source.still_images
     try:
         with source, LandmarkDetector(args.solution, parts, static_image_mode=still_images,
                                       mirrored=args.mirrored) as detector:

@@ -75,7 +75,7 @@ def predict_media(bundle, path, solution, max_frames):
     from sk_tracking.sources import open_source
     detector = Detector(bundle, default_threshold=0.0)
     source = open_source(path)
-    still_images = not hasattr(source, 'fps')
+    still_images = source.still_images
     rows = []
     with source, LandmarkDetector(solution, bundle.layout.parts, static_image_mode=still_images) as mp:
         for frame in source:
