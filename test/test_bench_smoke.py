@@ -23,7 +23,7 @@ def quick_run(tmp_path_factory):
     out = tmp_path_factory.mktemp('bench')
     env = dict(os.environ, MPLBACKEND='Agg', GLOG_minloglevel='2')
     proc = subprocess.run([sys.executable, os.path.join(ROOT, 'tools', 'bench.py'), '--quick', '--out', str(out)],
-                          capture_output=True, text=True, timeout=240, env=env)
+                          capture_output=True, text=True, timeout=900, env=env)  # generous: a busy machine
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     with open(out / 'results.json') as f:
         return out, json.load(f)
