@@ -1,25 +1,32 @@
 <launch>
-  <!-- Pan-tilt hand following: the hand centre drives PID joint targets.
+  <!-- Pan-tilt hand following: the hand centre drives PID joint targets on pan_tilt/command.
          with the simulated pan-tilt (default): roslaunch sk_tracking hand_follower.launch
+         video file, looped:  roslaunch sk_tracking hand_follower.launch source:=/path/clip.mp4 loop:=true
          a real pan-tilt listening on pan_tilt/command: sim:=false -->
-  <arg name="perception" default="true" doc="start the holistic publisher (hands solution)"/>
-  <arg name="source" default=""/>
-  <arg name="landmarks_topic" default="H_Topic"/>
+  <arg name="perception" default="true" doc="start the holistic publisher (mediapipe.launch, hands solution)"/>
+  <arg name="source" default="0" doc="camera index, /dev/videoN, video file, image folder or topic:NAME"/>
+  <arg name="loop" default="false" doc="video files and folders: start again at the end"/>
+  <arg name="landmarks_topic" default="H_Topic" doc="landmarks in (sk_tracking/Holistic)"/>
+  <arg name="command_topic" default="pan_tilt/command" doc="sensor_msgs/JointState targets out"/>
   <arg name="sim" default="true" doc="start the simulated pan-tilt"/>
-  <arg name="pan_min" default="-1.57"/>
-  <arg name="pan_max" default="1.57"/>
-  <arg name="tilt_min" default="-0.5"/>
-  <arg name="tilt_max" default="0.8"/>
-  <arg name="kp" default="1.5"/>
-  <arg name="ki" default="0.2"/>
-  <arg name="kd" default="0.02"/>
+  <arg name="horizontal_fov_deg" default="60.0" doc="camera's horizontal field of view, for hand_centre/camera_info's K"/>
+  <arg name="pan_min" default="-1.57" doc="pan joint lower limit (rad)"/>
+  <arg name="pan_max" default="1.57" doc="pan joint upper limit (rad)"/>
+  <arg name="tilt_min" default="-0.5" doc="tilt joint lower limit (rad)"/>
+  <arg name="tilt_max" default="0.8" doc="tilt joint upper limit (rad)"/>
+  <arg name="kp" default="1.5" doc="PID proportional gain (pan and tilt)"/>
+  <arg name="ki" default="0.2" doc="PID integral gain (pan and tilt)"/>
+  <arg name="kd" default="0.02" doc="PID derivative gain (pan and tilt)"/>
   <include if="$(arg perception)" file="$(find sk_tracking)/launch/mediapipe.launch">
     <arg name="source" value="$(arg source)"/>
+    <arg name="loop" value="$(arg loop)"/>
     <arg name="solution" value="hands"/>
     <arg name="topic" value="$(arg landmarks_topic)"/>
   </include>
-  <node pkg="sk_tracking" type="hand_follower.py" name="hand_follower" output="screen">
+  <node pkg="sk_tracking" type="hand_follower.py" name="hand_follower" output="screen" clear_params="true">
     <remap from="H_Topic" to="$(arg landmarks_topic)"/>
+    <remap from="pan_tilt/command" to="$(arg command_topic)"/>
+    <param name="horizontal_fov_deg" value="$(arg horizontal_fov_deg)"/>
     <param name="pan_min" value="$(arg pan_min)"/>
     <param name="pan_max" value="$(arg pan_max)"/>
     <param name="tilt_min" value="$(arg tilt_min)"/>
@@ -31,7 +38,8 @@
     <param name="tilt_ki" value="$(arg ki)"/>
     <param name="tilt_kd" value="$(arg kd)"/>
   </node>
-  <node if="$(arg sim)" pkg="sk_tracking" type="pan_tilt_sim.py" name="pan_tilt_sim" output="screen">
+  <node if="$(arg sim)" pkg="sk_tracking" type="pan_tilt_sim.py" name="pan_tilt_sim" output="screen" clear_params="true">
+    <remap from="pan_tilt/command" to="$(arg command_topic)"/>
     <param name="pan_min" value="$(arg pan_min)"/>
     <param name="pan_max" value="$(arg pan_max)"/>
     <param name="tilt_min" value="$(arg tilt_min)"/>

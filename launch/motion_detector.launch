@@ -5,7 +5,7 @@
        robot control (robot_control.launch) or the drone to act on the gestures.
        Train the model with: python -m sk_tracking augment ... ; python -m sk_tracking train-motion ... -->
   <arg name="model" doc="motion bundle name in data_dir/models, or a path"/>
-  <arg name="data_dir" default="~/.ros/sk_tracking"/>
+  <arg name="data_dir" default="~/.ros/sk_tracking" doc="where models are looked up"/>
   <arg name="allow_outside_data_dir" default="false" doc="load a model from outside data_dir (it can run code)"/>
   <arg name="actions" default="$(find sk_tracking)/config/motion_actions.yaml" doc="motion -> action YAML; '' for none"/>
   <arg name="hand" default="any" doc="any (right first), right_hand or left_hand"/>
@@ -15,10 +15,11 @@
   <arg name="settle_s" default="0.3" doc="seconds the hand must rest before the next motion can fire"/>
   <arg name="settle_speed_palms_per_s" default="1.5" doc="resting speed, palm lengths per second"/>
   <arg name="peak_speed_palms_per_s" default="4.0" doc="speed under which a stroke is ending"/>
-  <arg name="holistic_topic" default="H_Topic"/>
-  <arg name="gesture_topic" default="gesture"/>
+  <arg name="holistic_topic" default="H_Topic" doc="landmarks in (sk_tracking/Holistic)"/>
+  <arg name="gesture_topic" default="gesture" doc="sk_tracking/Gesture out, one per performed motion"/>
 
-  <node pkg="sk_tracking" type="motion_detector.py" name="motion_detector" output="screen" required="true">
+  <node pkg="sk_tracking" type="motion_detector.py" name="motion_detector" output="screen" required="true"
+        clear_params="true">
     <param name="model" value="$(arg model)"/>
     <param name="data_dir" value="$(arg data_dir)"/>
     <param name="allow_outside_data_dir" value="$(arg allow_outside_data_dir)"/>

@@ -10,7 +10,7 @@
        Feed the detector and robot control as with mediapipe.launch (they read H_Topic).
   -->
   <arg name="webcam" default="0" doc="camera index or /dev/videoN, used when source is empty"/>
-  <arg name="source" default="" doc="camera index, /dev/videoN, video file, image or folder, or topic:NAME"/>
+  <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video file, image or folder, or topic:NAME"/>
   <arg name="loop" default="false" doc="video files and folders: start again at the end"/>
   <arg name="realtime" default="true" doc="video files: pace at the video's frame rate"/>
   <arg name="solution" default="holistic" doc="holistic or pose (the gestures need pose landmarks)"/>
@@ -20,9 +20,9 @@
   <arg name="mirrored" default="false" doc="true when the input is a mirrored selfie image"/>
   <arg name="actions" default="$(find sk_tracking)/config/actions.yaml"
        doc="action map (the detector's); its operator: block names the claim and release gestures"/>
-  <arg name="claim_gesture" default=""
-       doc="overrides the action map: both_hands_up (default), one_hand_up, left_hand_up, right_hand_up"/>
-  <arg name="release_gesture" default="" doc="overrides the action map: one_hand_up (default), ..., none (only leaving)"/>
+  <arg name="claim_gesture" default="from_actions"
+       doc="from_actions: the action map's (both_hands_up without one); or one_hand_up, left_hand_up, right_hand_up, both_hands_up"/>
+  <arg name="release_gesture" default="from_actions" doc="from_actions: the action map's (one_hand_up without one); or a gesture, or none (only leaving)"/>
   <arg name="claim_duration_s" default="1.0" doc="seconds the claim gesture must be held"/>
   <arg name="release_duration_s" default="1.0" doc="seconds the release gesture must be held"/>
   <arg name="lost_timeout_s" default="2.0" doc="the operator out of view this long loses control"/>
@@ -30,13 +30,13 @@
   <arg name="min_face_confidence" default="0.5" doc="lowest face detector score that counts as a person"/>
   <arg name="people_topic" default="humans/bodies/tracked" doc="TrackedPeople: every tracked person"/>
   <arg name="operator_topic" default="operator" doc="std_msgs/String, latched: operator's id, empty for nobody"/>
-  <arg name="node_name" default="mediapipe"/>
+  <arg name="node_name" default="mediapipe" doc="node name (the report's tools expect mediapipe)"/>
   <arg name="required" default="false" doc="end the whole launch when the publisher ends"/>
 
   <param name="webcam" value="$(arg webcam)"/>
 
   <node pkg="sk_tracking" type="operator_publisher.py" name="$(arg node_name)" output="screen"
-        required="$(arg required)">
+        required="$(arg required)" clear_params="true">
     <param name="source" value="$(arg source)" type="str"/>
     <param name="loop" value="$(arg loop)"/>
     <param name="realtime" value="$(arg realtime)"/>
@@ -46,8 +46,8 @@
     <param name="rate_hz" value="$(arg rate_hz)"/>
     <param name="mirrored" value="$(arg mirrored)"/>
     <param name="actions" value="$(arg actions)"/>
-    <param name="claim_gesture" value="$(arg claim_gesture)" type="str"/>
-    <param name="release_gesture" value="$(arg release_gesture)" type="str"/>
+    <param name="claim_gesture" value="$(eval '' if claim_gesture == 'from_actions' else claim_gesture)" type="str"/>
+    <param name="release_gesture" value="$(eval '' if release_gesture == 'from_actions' else release_gesture)" type="str"/>
     <param name="claim_duration_s" value="$(arg claim_duration_s)"/>
     <param name="release_duration_s" value="$(arg release_duration_s)"/>
     <param name="lost_timeout_s" value="$(arg lost_timeout_s)"/>

@@ -3,8 +3,9 @@
 
        The publisher labels frames class by class: a countdown, samples_per_class
        labelled frames, the next class's countdown, ... and ends when every class is
-       done, which ends this launch (required="true"); the listener then writes out every
-       row it received. Progress is in the log and on the annotated_image topic.
+       done. Its exit ends this launch as Ctrl-C would (the listener watches for it,
+       end_launch_after), so a normal end is no "REQUIRED process has died" banner and
+       roslaunch exits 0; the listener then writes out every row it received. Progress is in the log and on the annotated_image topic.
 
          camera:      roslaunch sk_tracking record.launch project:=demo classes:=GO,STOP
          video file:  roslaunch sk_tracking record.launch source:=/path/clip.mp4 classes:=UP,DOWN
@@ -25,14 +26,13 @@
   <arg name="bag" default="false" doc="true: also record H_Topic to a rosbag in DATA_DIR"/>
   <arg name="solution" default="holistic" doc="holistic, hands or pose"/>
   <arg name="parts" default="right_hand,left_hand,pose" doc="parts in every row (the CSV layout)"/>
-  <arg name="required_parts" default="" doc="frames missing one of these parts are not written"/>
+  <arg name="required_parts" default="none" doc="comma list: frames missing one of these parts are not written; none: keep every frame"/>
   <arg name="realtime" default="true" doc="video files: pace at the video's frame rate"/>
   <arg name="mirrored" default="false" doc="true when the input is a mirrored selfie image"/>
   <arg name="display" default="false" doc="show an OpenCV window with the progress"/>
-  <arg name="required" default="true" doc="end the launch when the schedule is done"/>
+  <arg name="required" default="true" doc="end the launch when the publisher ends (schedule done or failed)"/>
 
-  <node pkg="sk_tracking" type="holistic_publisher.py" name="mediapipe" output="screen"
-        required="$(arg required)">
+  <node pkg="sk_tracking" type="holistic_publisher.py" name="mediapipe" output="screen" clear_params="true">
     <param name="source" value="$(arg source)" type="str"/>
     <param name="solution" value="$(arg solution)"/>
     <param name="parts" value="$(arg parts)"/>
@@ -44,16 +44,18 @@
     <param name="countdown" value="$(arg countdown)"/>
   </node>
 
-  <node pkg="sk_tracking" type="listener.py" name="listener" output="screen">
+  <node pkg="sk_tracking" type="listener.py" name="listener" output="screen" clear_params="true">
+    <param name="end_launch_after" value="mediapipe" if="$(arg required)"/>
     <param name="data_dir" value="$(arg data_dir)"/>
     <param name="project" value="$(arg project)" type="str"/>
-    <param name="required_parts" value="$(arg required_parts)" type="str"/>
+    <param name="required_parts" value="$(arg required_parts)" type="str"
+           unless="$(eval required_parts in ('', 'none'))"/>
     <param name="source_name" value="$(arg source)" type="str"/>
   </node>
 
   <!-- Debian's rosbag recorder; -o adds the date to the name so sessions never overwrite.
        It opens the bag at once and does not create folders: the prefix makes DATA_DIR first. -->
-  <node if="$(arg bag)" pkg="rosbag" type="record" name="bag_recorder" output="screen"
+  <node if="$(arg bag)" pkg="rosbag" type="record" name="bag_recorder" output="screen" clear_params="true"
         launch-prefix="bash -c 'mkdir -p &quot;$1&quot; &amp;&amp; shift &amp;&amp; exec &quot;$@&quot;' make_data_dir $(arg data_dir)"
         args="-o $(arg data_dir)/$(arg project) H_Topic"/>
 </launch>

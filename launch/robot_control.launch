@@ -5,10 +5,10 @@
          roslaunch sk_tracking robot_control.launch robot:=$(rospack find sk_tracking)/config/robots/summit_xl_slow.yaml -->
   <arg name="robot" default="$(find sk_tracking)/config/robots/summit_xl.yaml" doc="robot control parameters (speeds, limits, topics)"/>
   <arg name="gesture_topic" default="gesture" doc="Gesture messages to act on"/>
-  <arg name="node_name" default="robot_control"/>
-  <arg name="output" default="screen"/>
+  <arg name="node_name" default="robot_control" doc="node name (two robot controls side by side need two)"/>
+  <arg name="output" default="screen" doc="screen or log"/>
 
-  <node pkg="sk_tracking" type="robot_control.py" name="$(arg node_name)" output="$(arg output)">
+  <node pkg="sk_tracking" type="robot_control.py" name="$(arg node_name)" output="$(arg output)" clear_params="true">
     <rosparam command="load" file="$(arg robot)"/>
     <remap from="gesture" to="$(arg gesture_topic)"/>
   </node>

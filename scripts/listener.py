@@ -26,6 +26,7 @@ from sk_tracking.layout import LayoutError
 from sk_tracking.paths import PathError, make_parent
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
+from sk_tracking.ros.launch_end import EndAfterProcess
 from sk_tracking.ros.params import build_or_exit, lookup
 
 TOPIC = 'H_Topic'
@@ -131,6 +132,11 @@ def main():
     except PathError as exc:
         rospy.logfatal('%s: %s', rospy.get_name(), exc)
         return 1
+    # record.launch: the publisher's exit (its schedule done) ends the launch, without
+    # roslaunch's REQUIRED-process banner; this node's shutdown then writes every row.
+    end_after = rospy.get_param('~end_launch_after', '')
+    if end_after:
+        EndAfterProcess(str(end_after))
     rospy.spin()
     node.close()
     return 1 if node.failed else 0

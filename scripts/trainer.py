@@ -14,12 +14,23 @@ import rospy
 
 from sk_tracking.bundle import BundleError
 from sk_tracking.paths import PathError
+from sk_tracking.ros.launch_end import end_launch
 from sk_tracking.ros.params import build_or_exit, lookup
 from sk_tracking.training import DatasetError, TrainingError, train_to_bundle, trainer_config
 
 
 def main():
     rospy.init_node('trainer')
+    try:
+        train()
+    finally:
+        # train.launch: training over (done, failed or refused) ends the launch as Ctrl-C
+        # would, instead of a required node whose exit roslaunch reports as a death.
+        if rospy.get_param('~end_launch', False) is True:
+            end_launch('training over')
+
+
+def train():
     config = build_or_exit(lambda: trainer_config(lookup))
     rospy.loginfo('training on %s', config.csv)
     try:

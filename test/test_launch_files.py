@@ -1,0 +1,175 @@
+"""Launch files that don't surprise (issue #15): every node clears its stale parameters,
+every arg is documented with a real default, every demo can start perception, the
+movers' default topics differ, record/train end without a death banner, rosrun is quiet."""
+
+import glob
+import os
+import re
+import signal
+import socket
+import subprocess
+import time
+import xml.etree.ElementTree as ET
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+LAUNCH = os.path.join(ROOT, 'launch')
+ALL = sorted(os.path.basename(p) for p in glob.glob(os.path.join(LAUNCH, '*.launch')))
+#: Being reworked for video-time replay by another engineer; the lead adds clear_params and
+#: doc= there next. strict: once they comply, these marks fail and must be removed.
+PENDING = {'demo.launch', 'sim.launch', 'mediapipe.launch', 'detect.launch'}
+#: args that have no sensible default: the launch cannot run without them.
+REQUIRED_ARGS = {'csv', 'model'}
+#: demo launch files: each can start perception itself.
+DEMOS = ['arm_poses.launch', 'drone_control.launch', 'fall_detection.launch', 'fingertip_trajectory.launch',
+         'hand_follower.launch', 'posture_control.launch', 'rccar.launch']
+#: demos that move a base, and their Twist topic arg.
+MOVERS = ['fall_detection.launch', 'rccar.launch', 'drone_control.launch']
+DEADLINE_S = 300
+
+
+def cases(names, pending=PENDING):
+    return [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason='pending the lead (video-time rework)'))
+            if n in pending else n for n in names]
+
+
+def tree(name):
+    return ET.parse(os.path.join(LAUNCH, name)).getroot()
+
+
+def args_of(name):
+    return {a.get('name'): a for a in tree(name).iter('arg') if a.get('value') is None}
+
+
+def test_there_are_launch_files():
+    assert len(ALL) >= 15 and set(DEMOS) <= set(ALL)
+
+
+@pytest.mark.parametrize('name', cases(ALL, PENDING - {'detect.launch'}))  # detect.launch has only includes
+def test_every_node_clears_its_parameters(name):
+    nodes = list(tree(name).iter('node'))
+    bad = [n.get('name') for n in nodes if n.get('clear_params') != 'true']
+    assert not bad, '%s: nodes without clear_params="true": %s' % (name, bad)
+
+
+@pytest.mark.parametrize('name', cases(ALL))
+def test_every_arg_is_documented_and_has_a_real_default(name):
+    args = args_of(name)
+    assert not [n for n, a in args.items() if not a.get('doc')], 'undocumented args in %s' % name
+    # roslaunch --ros-args lists an arg whose default is "" as "Required".
+    assert not [n for n, a in args.items() if a.get('default') == ''], 'default="" in %s' % name
+    assert not [n for n, a in args.items() if a.get('default') is None and n not in REQUIRED_ARGS]
+
+
+@pytest.mark.parametrize('name', cases(ALL))
+def test_ros_args_lists_only_truly_required_args_and_no_undocumented_one(name):
+    out = subprocess.run(['roslaunch', '--ros-args', os.path.join(LAUNCH, name)],
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert 'undocumented' not in out.stdout, out.stdout
+    required = re.search(r'Required Arguments:\n((?:  .*\n)*)', out.stdout)
+    names = set(re.findall(r'^  (\w+):', required.group(1), re.M)) if required else set()
+    assert names <= REQUIRED_ARGS, out.stdout
+
+
+@pytest.mark.parametrize('name', DEMOS)
+def test_every_demo_can_start_perception_from_a_source_with_loop(name):
+    args = args_of(name)
+    assert {'perception', 'source', 'loop'} <= set(args), name
+    assert args['perception'].get('default') == 'true'
+    include = [i for i in tree(name).iter('include') if i.get('file', '').endswith('/mediapipe.launch')]
+    assert include and include[0].get('if') == '$(arg perception)'
+    passed = {a.get('name'): a.get('value') for a in include[0].iter('arg')}
+    assert passed.get('source') == '$(arg source)' and passed.get('loop') == '$(arg loop)'
+
+
+def test_no_launch_file_mentions_an_arg_it_does_not_have():
+    text = open(os.path.join(LAUNCH, 'posture_control.launch')).read()
+    assert 'with_publisher' not in text
+
+
+def test_movers_default_to_distinct_own_cmd_vel_topics():
+    topics = [args_of(name)['cmd_vel_topic'].get('default') for name in MOVERS]
+    assert len(set(topics)) == len(topics), topics
+    assert not {'cmd_vel', '/cmd_vel'} & set(topics)
+    assert all(not t.startswith('/') for t in topics), 'relative, so a <group ns> moves them'
+
+
+def run(cmd, env, timeout_s=60):
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s, env=env)
+
+
+def test_rospack_and_rosrun_print_no_file_system_loop_warning():
+    for cmd in (['rospack', 'find', 'sk_tracking'], ['rosrun', '--prefix', 'echo', 'sk_tracking', 'listener.py'],
+                ['rosrun', 'sk_tracking', 'no_such_script_xyz']):
+        out = run(cmd, dict(os.environ))
+        assert 'File system loop' not in out.stderr + out.stdout, (cmd, out.stderr)
+    found = run(['rosrun', '--prefix', 'echo', 'sk_tracking', 'listener.py'], dict(os.environ))
+    assert found.returncode == 0 and found.stdout.strip().endswith('listener.py'), found
+
+
+@pytest.fixture(scope='module')
+def master():
+    """A roscore of our own on a free port (other engineers run theirs beside it)."""
+    with socket.socket() as s:
+        s.bind(('localhost', 0))
+        port = s.getsockname()[1]
+    env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port)
+    core = subprocess.Popen(['roscore', '-p', str(port)], env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 60
+    while run(['rosparam', 'get', '/rosdistro'], env, 30).returncode != 0:
+        assert time.monotonic() < deadline, 'roscore did not come up'
+        time.sleep(0.2)
+    yield env
+    os.killpg(core.pid, signal.SIGINT)
+    core.wait(30)
+
+
+@pytest.fixture(scope='module')
+def recorded(master, tmp_path_factory):
+    video = os.path.join(os.environ.get('SK_TRACKING_MEDIA', os.path.join(ROOT, '.cache', 'media')), 'sports2d_demo.mp4')
+    if not os.path.exists(video):
+        pytest.skip('registry media absent (make setup fetches sports2d_demo.mp4)')
+    data = tmp_path_factory.mktemp('data')
+    out = run(['roslaunch', 'sk_tracking', 'record.launch', 'source:=' + video, 'classes:=A,B',
+               'samples_per_class:=8', 'countdown:=0.3', 'project:=t', 'data_dir:=%s' % data], master, DEADLINE_S)
+    return out, data, video
+
+
+def test_record_launch_ends_by_itself_with_no_death_banner_and_every_row(recorded):
+    out, data, _ = recorded
+    text = out.stdout + out.stderr
+    assert out.returncode == 0, text[-3000:]
+    assert 'REQUIRED process' not in text and 'has died' not in text, text[-3000:]
+    rows = open(os.path.join(str(data), 't.csv')).read().splitlines()[1:]
+    assert [r.split(',')[0] for r in rows].count('A') == 8 and len(rows) == 16
+
+
+def test_train_launch_ends_with_no_death_banner(recorded, master):
+    _, data, _ = recorded
+    out = run(['roslaunch', 'sk_tracking', 'train.launch', 'csv:=t.csv', 'data_dir:=%s' % data], master, DEADLINE_S)
+    text = out.stdout + out.stderr
+    assert out.returncode == 0 and 'REQUIRED process' not in text, text[-3000:]
+    assert os.path.exists(os.path.join(str(data), 'models', 't.skbundle'))
+    # A refused dataset ends the launch too (one fatal line), instead of hanging.
+    out = run(['roslaunch', 'sk_tracking', 'train.launch', 'csv:=missing.csv', 'data_dir:=%s' % data], master, 120)
+    assert 'no such file' in out.stdout + out.stderr and 'REQUIRED process' not in out.stdout + out.stderr
+
+
+@pytest.mark.xfail(strict=True, reason='mediapipe.launch lacks clear_params (pending the lead, video-time rework)')
+def test_a_plain_publisher_launch_after_a_recording_does_not_record(recorded, master):
+    _, _, video = recorded
+    assert run(['rosparam', 'get', '/mediapipe/classes'], master).returncode == 0, 'record leaves its classes'
+    launch = subprocess.Popen(['roslaunch', 'sk_tracking', 'mediapipe.launch', 'source:=' + video, 'loop:=true'],
+                              env=master, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60
+        while run(['rosnode', 'list'], master).stdout.find('/mediapipe') < 0:
+            assert time.monotonic() < deadline, 'the publisher never started'
+            time.sleep(0.2)
+        assert run(['rosparam', 'get', '/mediapipe/classes'], master).returncode != 0, 'stale classes kept'
+    finally:
+        os.killpg(launch.pid, signal.SIGINT)
+        launch.wait(60)
