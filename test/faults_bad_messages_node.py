@@ -24,6 +24,7 @@ import rostest
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 from cmd_vel_probe import TwistProbe, is_zero  # noqa: E402
+from ros_helpers import messages_taken, wait_for  # noqa: E402
 from faults_replay_node import Node, RosoutWatcher, detector_args, go_frame, train_bundle, wait_until  # noqa: E402
 
 from sk_tracking import dataset  # noqa: E402
@@ -146,7 +147,11 @@ class BadMessagesTest(unittest.TestCase):
 
         # The logger wrote the good frames only, as whole rows.
         listener = self.nodes['listener']
-        time.sleep(0.5)  # let the last good frames reach the logger before it stops
+        # Every frame sent (good and malformed) must be in the logger before it stops; on
+        # a busy machine a fixed pause was not always enough.
+        n_sent = n_good + n_bad
+        wait_for(lambda: messages_taken('/listener', self.pub.resolved_name), lambda n: n >= n_sent,
+                 what='the logger to take in all %d frames' % n_sent)
         listener.proc.send_signal(signal.SIGINT)
         self.assertEqual(listener.proc.wait(20), 0, listener.output()[-2000:])
         csv_path, _ = dataset.project_paths(self.data_dir, 'bad')

@@ -45,7 +45,8 @@ class RobotControlFlood(unittest.TestCase):
         twists = [t for t, _ in probe.messages('cmd_vel') if start_s <= t <= end_s]
         rospy.loginfo('flood: %d gestures (%.0f/s) gave %d Twists (%.1f/s) in %.2f s', sent, sent / window_s,
                       len(twists), len(twists) / window_s, window_s)
-        self.assertGreater(sent / window_s, 200, 'the flood was too slow to test anything')
+        # Far above rate_hz even on a slow, busy machine (the point is input past the rate).
+        self.assertGreater(sent / window_s, 5 * RATE_HZ, 'the flood was too slow to test anything')
         self.assertGreater(len(twists), 0, 'robot control sent nothing during the flood')
         self.assertLessEqual(len(twists), (RATE_HZ + URGENT_STOPS_HZ) * window_s * SLACK + 2,
                              '%d Twists in %.2f s: past rate_hz %g' % (len(twists), window_s, RATE_HZ))
