@@ -25,10 +25,13 @@
   <arg name="robot" default="$(find sk_tracking)/config/robots/summit_xl.yaml" doc="robot control parameters"/>
   <arg name="overlay" default="true" doc="draw CLASS/PROB on the annotated frames (gesture_image)"/>
   <arg name="publisher_required" default="false" doc="end everything when the publisher ends"/>
-  <arg name="video_time" default="false" doc="replay a recorded source in video time (see mediapipe.launch); set /use_sim_time beside it"/>
+  <arg name="video_time" default="false" doc="replay a recorded source in video time (see mediapipe.launch); sets /use_sim_time"/>
   <arg name="sync_topics" default="/robot_control/acted" doc="video time: topics acknowledging each frame"/>
   <arg name="clock_sync_topics" default="" doc="video time: topics that must reach each /clock first"/>
   <arg name="sync_timeout_s" default="10.0"/>
+
+  <!-- video time: every node of this launch follows the publisher's /clock -->
+  <param name="/use_sim_time" value="true" if="$(arg video_time)"/>
 
   <include file="$(find sk_tracking)/launch/mediapipe.launch">
     <arg name="source" value="$(arg source)"/>
