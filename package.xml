@@ -26,7 +26,26 @@
   <exec_depend>cv_bridge</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+
+  <!-- Python libraries with a rosdep key (ros/rosdistro rosdep/python.yaml; Debian packages).
+       In the project's own set-up the venv's pinned versions (requirements.txt) shadow them.
+       mediapipe, pybullet, skops, simple-pid and bezier have no rosdep key: pip only,
+       listed in requirements.txt and the README. -->
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-sklearn</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-pandas</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rostopic</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rosparam</test_depend>
+  <test_depend>python3-rospkg</test_depend>
+  <test_depend>python3-pytest</test_depend>
 </package>
