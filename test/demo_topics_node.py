@@ -54,6 +54,14 @@ class DemoTopics(unittest.TestCase):
         self.assertIn('active: False', out.stdout)
         self.assertIn('frequency_hz: 0.0', out.stdout)
 
+    def test_drone_sim_refuses_an_absolute_frame_naming_it(self):
+        for arg, name in (('_odom_frame:=/odom', 'odom_frame'), ('_base_frame:=/base_link', 'base_frame')):
+            out = subprocess.run(['rosrun', 'sk_tracking', 'drone_sim.py', '__name:=bad_drone_sim_' + name, arg],
+                                 capture_output=True, text=True, timeout=DEADLINE_S)
+            self.assertEqual(out.returncode, 2, out.stdout + out.stderr)
+            self.assertIn('parameter %s' % name, out.stdout + out.stderr)
+            self.assertNotIn('Traceback', out.stdout + out.stderr)
+
 
 if __name__ == '__main__':
     rospy.init_node('demo_topics')
