@@ -4,14 +4,15 @@
 One row per message with a non-empty ``Name``; unlabelled frames, frames missing a
 ``required_parts`` part and frames of another layout than the file's are skipped and
 counted. The project files are checked before subscribing: a project name too long for
-a file, a folder or a symlink out of the data directory in their place, or a data
-directory that is a file ends the node with exit code 2 and one line naming the
-parameter. The file is created (or checked, when it exists) with the first message's
-layout; an existing file of another layout is refused, untouched, and the node ends
-with exit code 1 (so does a file that cannot be created). Rows are buffered and flushed
-every ``flush_period_s`` and on shutdown: SIGINT and SIGTERM both end the node after
-every received row is written. When rows cannot be written (disk full), the file is cut
-back to its last whole row, the error is logged once and the node ends with exit code 1.
+a file, a folder or a symlink out of the data directory in their place (unless
+``allow_outside_data_dir`` is true), or a data directory that is a file ends the node
+with exit code 2 and one line naming the parameter. The file is created (or checked,
+when it exists) with the first message's layout; an existing file of another layout is
+refused, untouched, and the node ends with exit code 1 (so does a file that cannot be
+created). Rows are buffered and flushed every ``flush_period_s`` and on shutdown:
+SIGINT and SIGTERM both end the node after every received row is written. When rows
+cannot be written (disk full), the file is cut back to its last whole row, the error is
+logged once and the node ends with exit code 1.
 A bad parameter ends the node with exit code 2.
 """
 
@@ -64,7 +65,8 @@ class ListenerNode:
                     return  # no file for a session that never labels a frame
                 try:
                     self.writer = DatasetWriter(self.csv_path, layout, self.source_name,
-                                                self.config.required_parts, self.config.flush_period_s)
+                                                self.config.required_parts, self.config.flush_period_s,
+                                                json_path=self.config.json_path)
                 except (DatasetError, LayoutError, PathError, OSError) as exc:
                     # One fatal line and the end, never a traceback per message.
                     self.failed = True

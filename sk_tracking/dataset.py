@@ -86,12 +86,22 @@ def check_project_name(project):
     return name
 
 
-def project_paths(data_dir, project):
+def project_paths(data_dir, project, allow_outside=False):
     """The (csv_path, json_path) of ``project`` in ``data_dir`` (expanded), checked for writing.
 
     Both paths go through :func:`sk_tracking.paths.writable_path`: a symlink out of the
-    data directory, a folder in the file's place or a data directory that is a file is
-    refused here, before anything is recorded.
+    data directory (unless ``allow_outside``), a folder in the file's place or a data
+    directory that is a file is refused here, before anything is recorded. Both come
+    back with symlinks resolved, each on its own: pass both to :class:`DatasetWriter`,
+    since a symlinked ``<project>.csv`` has its metadata at ``<project>.json`` in the data
+    directory (where readers of ``<data_dir>/<project>.csv`` look), not beside the link's
+    target.
+
+    Args:
+        data_dir: the data directory (``~`` and variables are expanded).
+        project: the project name (a plain file name, see :func:`check_project_name`).
+        allow_outside: accept project files that resolve outside ``data_dir`` (the
+            user's explicit ``--allow-outside`` / ``allow_outside_data_dir``).
 
     Raises:
         DatasetError: for a bad project name or a path that cannot be written.
@@ -99,7 +109,8 @@ def project_paths(data_dir, project):
     name = check_project_name(project)
     root = expand_data_dir(data_dir)
     try:
-        return tuple(paths.writable_path(name + ext, root, what='project file') for ext in ('.csv', '.json'))
+        return tuple(paths.writable_path(name + ext, root, allow_outside, what='project file')
+                     for ext in ('.csv', '.json'))
     except paths.PathError as exc:
         raise DatasetError(str(exc)) from None
 
@@ -233,6 +244,8 @@ class DatasetWriter:
             frames missing one are skipped and counted under ``missing PART``.
         flush_period_s: longest time rows stay in the buffer (> 0).
         clock: monotonic time source in seconds (injectable for tests).
+        json_path: the metadata file; default: ``csv_path`` with ``.json``. Give the
+            second path of :func:`project_paths` (both checked there).
 
     Raises:
         HeaderMismatchError: the existing CSV has another header.
@@ -242,11 +255,11 @@ class DatasetWriter:
     """
 
     def __init__(self, csv_path, layout, source_name, required_parts=(), flush_period_s=1.0,
-                 clock=time.monotonic):
+                 clock=time.monotonic, json_path=None):
         if not flush_period_s > 0:
             raise DatasetError('flush_period_s must be > 0, got %r' % (flush_period_s,))
         self.csv_path = os.path.abspath(csv_path)
-        self.json_path = metadata_path(self.csv_path)
+        self.json_path = os.path.abspath(json_path) if json_path else metadata_path(self.csv_path)
         self.layout = layout
         self.source_name = str(source_name)
         self.required_parts = tuple(required_parts)
@@ -966,7 +979,8 @@ def info(csv_path):
 
 
 LoggerConfig = collections.namedtuple('LoggerConfig', [
-    'data_dir', 'project', 'required_parts', 'flush_period_s', 'source_name', 'csv_path'])
+    'data_dir', 'project', 'required_parts', 'flush_period_s', 'source_name', 'csv_path', 'json_path',
+    'allow_outside_data_dir'])
 
 
 def logger_config(lookup):
@@ -975,8 +989,10 @@ def logger_config(lookup):
     Parameters: ``data_dir`` (default :data:`DEFAULT_DATA_DIR`, expanded here, at run
     time), ``project`` (default ``demo``), ``required_parts`` (comma list, default none),
     ``flush_period_s`` (default 1.0), ``source_name`` (default: the topic, as the node
-    passes it). The project files are checked for writing here (see
-    :func:`project_paths`), so the node refuses a bad one before it subscribes.
+    passes it), ``allow_outside_data_dir`` (default false: project files that resolve,
+    through a symlink, outside ``data_dir`` are refused). The project files are checked
+    for writing here (see :func:`project_paths`), so the node refuses a bad one before
+    it subscribes.
 
     Args:
         lookup: callable name -> value or :data:`sk_tracking.params.MISSING`.
@@ -985,7 +1001,7 @@ def logger_config(lookup):
         ParameterError: naming the first bad parameter.
     """
     from sk_tracking.layout import parse_parts
-    from sk_tracking.params import ParameterError, Params, parse_float
+    from sk_tracking.params import ParameterError, Params, parse_enable, parse_float
 
     get = Params(lookup).raw
 
@@ -996,9 +1012,10 @@ def logger_config(lookup):
         paths.check_data_dir(expand_data_dir(data_dir))
     except paths.PathError as exc:
         raise ParameterError('parameter data_dir: %s' % exc) from None
+    allow_outside = parse_enable(get('allow_outside_data_dir', False), 'allow_outside_data_dir')
     try:
         project = check_project_name(get('project', 'demo'))
-        csv_path, _ = project_paths(data_dir, project)
+        csv_path, json_path = project_paths(data_dir, project, allow_outside)
     except DatasetError as exc:
         raise ParameterError('parameter project: %s' % exc) from None
     required = get('required_parts', '')
@@ -1009,4 +1026,5 @@ def logger_config(lookup):
     return LoggerConfig(
         data_dir=expand_data_dir(data_dir), project=project, required_parts=required_parts,
         flush_period_s=parse_float(get('flush_period_s', 1.0), 'flush_period_s', minimum=0.001),
-        source_name=str(get('source_name', '')), csv_path=csv_path)
+        source_name=str(get('source_name', '')), csv_path=csv_path, json_path=json_path,
+        allow_outside_data_dir=allow_outside)

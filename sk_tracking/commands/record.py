@@ -12,6 +12,9 @@ Labels come from one of:
 ``--interactive`` asks the original project's questions (project name, positions)
 instead; it is never the default. Several runs append to one project; the metadata
 records which rows came from which source.
+
+The project files must resolve (symlinks followed) inside ``--data-dir``;
+``--allow-outside`` accepts a ``PROJECT.csv`` or ``.json`` that is a symlink to elsewhere.
 """
 
 import json
@@ -37,6 +40,8 @@ def register(subparsers):
                    help='a video file, a camera index or device, an image folder, or a .bag of Holistic messages')
     p.add_argument('--project', help='project name: writes DATA_DIR/PROJECT.csv and .json')
     p.add_argument('--data-dir', default=dataset.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--allow-outside', action='store_true',
+                   help='write project files that resolve (through a symlink) outside the data directory')
     p.add_argument('--labels', help='LABELS.csv of start_s,end_s,class rows')
     p.add_argument('--classes', help='comma list of classes to record in turn (schedule mode)')
     p.add_argument('--samples-per-class', type=int, default=100, help='schedule mode (default %(default)s)')
@@ -170,8 +175,10 @@ def bag_messages(path, topic=None):
             yield (stamp.to_sec() if not stamp.is_zero() else t.to_sec()), msg
 
 
-def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frames=None):
+def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frames=None, json_path=None):
     """Writes the labelled messages of a bag (relabelled by ``spans`` when given).
+
+    ``csv_path`` and ``json_path`` are the checked project files (``dataset.project_paths``).
 
     Returns:
         (writer or None when nothing was labelled, messages read, malformed messages).
@@ -196,7 +203,8 @@ def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frame
         if writer is None:
             if not label:
                 continue
-            writer = dataset.DatasetWriter(csv_path, layout, os.path.basename(path), required_parts)
+            writer = dataset.DatasetWriter(csv_path, layout, os.path.basename(path), required_parts,
+                                           json_path=json_path)
         try:
             writer.write(label, msg.H_Key, msg.present, layout)
         except BaseException:
@@ -248,7 +256,7 @@ def run(args):
     if args.labels and classes:
         raise CommandError('give --labels or --classes, not both')
     try:
-        csv_path, _ = dataset.project_paths(args.data_dir, project)
+        csv_path, json_path = dataset.project_paths(args.data_dir, project, args.allow_outside)
         required = parse_parts(args.required_parts) if args.required_parts else ()
         spans = SpanLabels.from_csv(args.labels) if args.labels else None
         schedule = None
@@ -265,7 +273,7 @@ def run(args):
             if schedule is not None:
                 raise CommandError('a bag is labelled by its messages or by --labels, not --classes')
             writer, n_read, malformed = record_bag(args.source, csv_path, required, spans, args.topic,
-                                                   args.max_frames)
+                                                   args.max_frames, json_path)
             if writer is None:
                 raise CommandError('%s: no labelled message among %d (give --labels to label them); '
                                    'nothing written' % (args.source, n_read))
@@ -282,7 +290,7 @@ def run(args):
             live = bool(getattr(source, 'is_camera', False))
             with source, LandmarkDetector(args.solution, parts, mirrored=args.mirrored) as detector:
                 writer = dataset.DatasetWriter(csv_path, detector.layout, os.path.basename(str(args.source)),
-                                               required)
+                                               required, json_path=json_path)
                 warn_repaired(writer)
                 n_read = record_frames(source, detector, writer, spans or schedule, live, args.max_frames)
             fps = getattr(source, 'fps', None)
