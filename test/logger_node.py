@@ -2,7 +2,9 @@
 """rostest node for the CSV logger (``listener``): publishes labelled Holistic messages fast
 and checks the rows in the project file.
 
-Private parameters: ``mode`` (``signal``, ``flush``, ``mismatch``, ``bad_param``),
+Private parameters: ``mode`` (``signal``, ``flush``, ``mismatch``, ``bad_param``,
+``allow_outside``: this node starts the listener itself, after making the project file a
+symlink out of the data directory),
 ``signal`` (SIGINT or SIGTERM, for mode ``signal``), ``n_rows``, ``data_dir``, ``project``.
 The listener under test runs with ``required_parts: right_hand``.
 """
@@ -127,6 +129,7 @@ class LoggerTest(unittest.TestCase):
         except Exception:  # already gone: nothing to stop
             pass
         shutil.rmtree(cls.data_dir, ignore_errors=True)
+        shutil.rmtree(cls.data_dir + '_elsewhere', ignore_errors=True)
 
     def wait_for_listener(self):
         wait_for_connections(self.pub)
@@ -205,6 +208,45 @@ class LoggerTest(unittest.TestCase):
         with open(self.csv_path) as f:
             self.assertEqual(f.read(), content)
         self.assertFalse(os.path.exists(os.path.join(self.data_dir, self.project + '.json')))
+
+    def listener_command(self, *params):
+        # The script itself, not rosrun: rosrun's search trips over the workspace symlink.
+        script = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts', 'listener.py')
+        return [sys.executable, script, '__name:=outside_listener', '_data_dir:=' + self.data_dir,
+                '_project:=' + self.project, '_required_parts:=right_hand', '_flush_period_s:=1.0'] + list(params)
+
+    def run_allow_outside(self):
+        """<project>.csv a symlink out of data_dir: refused (exit 2, naming the parameter to
+        allow it) by default; with allow_outside_data_dir the rows go through the link and
+        the metadata stays in data_dir."""
+        elsewhere = self.data_dir + '_elsewhere'
+        os.makedirs(self.data_dir, exist_ok=True)
+        os.makedirs(elsewhere, exist_ok=True)
+        target = os.path.join(elsewhere, 'take.csv')
+        os.symlink(target, self.csv_path)
+        proc = subprocess.run(self.listener_command(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              timeout=60, universal_newlines=True)
+        self.assertEqual(proc.returncode, 2, proc.stdout)
+        self.assertIn('outside the data directory', proc.stdout)
+        self.assertIn('allow_outside_data_dir', proc.stdout)
+        self.assertEqual(os.listdir(elsewhere), [])
+        listener = subprocess.Popen(self.listener_command('_allow_outside_data_dir:=true'))
+        try:
+            self.wait_for_listener()
+            expected = self.publish_burst()
+            wait_for(lambda: flushed_state(self.csv_path, self.json_path),
+                     lambda got: got == (len(expected), len(expected)),
+                     what='%d rows through the link and in the metadata (csv rows, metadata rows)'
+                          % len(expected))
+            listener.send_signal(signal.SIGINT)
+            self.assertEqual(listener.wait(timeout=30), 0)
+        finally:
+            if listener.poll() is None:
+                listener.kill()
+                listener.wait()
+        self.check_rows(expected)
+        self.assertTrue(os.path.islink(self.csv_path))
+        self.assertEqual(os.listdir(elsewhere), ['take.csv'])  # no metadata beside the target
 
     def run_bad_param(self):
         """A bad parameter ends the node with exit code 2 and a message naming it."""
