@@ -279,7 +279,7 @@ def _column_names(n_landmarks):
     return names
 
 
-def save_motion_dataset(csv_path, rows, labels, meta, groups=None):
+def save_motion_dataset(csv_path, rows, labels, meta, groups=None, json_path=None):
     """Writes a motion dataset: the CSV and its metadata JSON beside it.
 
     The CSV is the project's format, one row per window: ``class`` then the window's
@@ -295,6 +295,9 @@ def save_motion_dataset(csv_path, rows, labels, meta, groups=None):
         labels: class name per row.
         meta: extra metadata (``window_s``, ``project``, ``generator`` ...).
         groups: source name per row (rows of one source must be contiguous), or None.
+        json_path: the metadata file (default: beside ``csv_path``); the second path of
+            ``sk_tracking.dataset.project_paths``, which puts it in the data directory
+            when the CSV is a symlink to elsewhere.
 
     Returns:
         the metadata dict written.
@@ -330,7 +333,7 @@ def save_motion_dataset(csv_path, rows, labels, meta, groups=None):
            'created': now, 'updated': now}
     doc.update(meta)
     try:
-        atomic_write_text(os.path.splitext(csv_path)[0] + '.json', json.dumps(doc, indent=2) + '\n')
+        atomic_write_text(json_path or os.path.splitext(csv_path)[0] + '.json', json.dumps(doc, indent=2) + '\n')
     except Exception:
         if not csv_existed:
             os.remove(csv_path)  # a CSV without its metadata is not a motion dataset

@@ -1,5 +1,6 @@
 """sk_tracking.paths: every write is checked against the data directory and is whole or absent."""
 
+import json
 import os
 
 import pytest
@@ -135,3 +136,47 @@ def test_atomic_write_gives_umask_mode(tmp_path):
     umask = os.umask(0)
     os.umask(umask)
     assert (target.stat().st_mode & 0o777) == (0o666 & ~umask)
+
+
+# --- commands that write project files: augment's --allow-outside ----------------------
+
+def _recorded_takes(folder):
+    """A per-frame right-hand dataset with one source per take (synthetic motions)."""
+    import numpy as np
+
+    import motion_models as mm
+    import motion_synthetic as ms
+    from sk_tracking.layout import Layout
+    from sk_tracking.training import save_dataset
+    recordings = mm.seed_recordings(ms.synthetic_hand())
+    X, y, sources = [], [], []
+    for rec in recordings:
+        sources.append({'name': rec.name, 'first_row': len(y), 'n_rows': len(rec.frames)})
+        X.extend(f.ravel() for f in rec.frames)
+        y.extend([rec.label] * len(rec.frames))
+    csv_path = os.path.join(str(folder), 'takes.csv')
+    save_dataset(csv_path, np.asarray(X), y, Layout(('right_hand',)))
+    with open(os.path.join(str(folder), 'takes.json'), 'w') as f:
+        json.dump({'format': 1, 'project': 'takes', 'parts': ['right_hand'], 'sources': sources}, f)
+    return csv_path
+
+
+def test_augment_allow_outside_writes_through_a_link_and_keeps_metadata_in_the_data_dir(tmp_path, capsys):
+    from sk_tracking import cli, motion
+    data, elsewhere = tmp_path / 'data', tmp_path / 'elsewhere'
+    data.mkdir()
+    elsewhere.mkdir()
+    (data / 'm.csv').symlink_to(elsewhere / 'gen.csv')
+    takes = _recorded_takes(tmp_path)
+    argv = ['augment', '--input', takes, '--project', 'm', '--data-dir', str(data), '--samples', '2']
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and '--allow-outside' in err and str(elsewhere / 'gen.csv') in err
+    assert os.listdir(elsewhere) == []
+    assert cli.main(argv + ['--allow-outside']) == 0
+    capsys.readouterr()
+    assert os.listdir(elsewhere) == ['gen.csv']  # no temporary file, no metadata beside the target
+    loaded = motion.load_motion_dataset(str(data / 'm.csv'))  # metadata found beside the link
+    with open(str(data / 'm.json')) as f:
+        classes = json.load(f)['classes']
+    assert len(loaded.y) > 0 and sum(classes.values()) == len(loaded.y)

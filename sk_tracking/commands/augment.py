@@ -29,6 +29,8 @@ def register(subparsers):
     p.add_argument('--input', required=True, help='recorded per-frame dataset CSV (with its .json when present)')
     p.add_argument('--project', required=True, help='output motion dataset name (DATA_DIR/PROJECT.csv)')
     p.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--allow-outside', action='store_true',
+                   help='write project files that resolve (through a symlink) outside the data directory')
     p.add_argument('--parts', default=None, help='parts of an input CSV without metadata')
     p.add_argument('--hand', choices=motion.HAND_CHOICES, default='any', help='tracked hand (default: any)')
     p.add_argument('--fps', type=float, default=30.0, help='frame rate of the recording (default: %(default)s)')
@@ -46,7 +48,7 @@ def run(args):
         raise CommandError('--fps and --window-s must be > 0, --n-frames >= 4, --samples >= 1')
     try:
         # The output is checked before anything is generated: a bad project costs nothing.
-        csv_path, _ = dataset_files.project_paths(args.data_dir, args.project)
+        csv_path, json_path = dataset_files.project_paths(args.data_dir, args.project, args.allow_outside)
         data = read_dataset(args.input, parse_parts(args.parts) if args.parts else None)
         recordings = generator.recordings_from_dataset(data, args.hand, args.fps)
         rows, labels, groups = generator.generate_windows(
@@ -56,7 +58,7 @@ def run(args):
             'generator': {'method': 'cubic bezier', 'input': args.input, 'samples_per_recording': args.samples,
                           'seed': args.seed, 'fps': args.fps, 'hand': args.hand,
                           'recordings': [{'name': r.name, 'class': r.label, 'n_frames': len(r.frames)}
-                                         for r in recordings]}}, groups)
+                                         for r in recordings]}}, groups, json_path)
     except paths.WriteError as exc:
         raise CommandError(str(exc), status=1) from None
     except (DatasetError, LayoutError, motion.MotionError, paths.PathError) as exc:
