@@ -151,7 +151,7 @@ class DroneFlight(unittest.TestCase):
     def test_b_silent_source_stops_motion(self):
         self.send_until('thumb', lambda: self.state == 'flying', 'takeoff')
         self.send_until('one', lambda: self.odom.twist.twist.linear.x > 0.2, 'moving forward faster than 0.2 m/s')
-        # No messages at all: the controller's timeout (0.5 s) zeroes cmd_vel.
+        # No messages at all: the controller's timeout (timeout_s in drone_flight.test) zeroes cmd_vel.
         self.wait_for(lambda: self.odom.twist.twist.linear.x == 0.0, 'stopped once the frames stop')
         self.assert_stays_still()
 
