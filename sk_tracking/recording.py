@@ -7,6 +7,7 @@
   tests drive it alike.
 - :class:`SpanLabels` reads a LABELS.csv of ``start_s,end_s,class`` rows and tells the
   class of a video or bag time.
+- :func:`bag_prefix` checks where a session's rosbag goes (``record.launch bag:=true``).
 - :func:`ask_interactively` keeps the original project's prompts (project name, number
   of positions, their names) for people who like them; nothing calls it by default.
 
@@ -21,7 +22,8 @@ import math
 import os
 import time
 
-from sk_tracking.dataset import class_name_problem
+from sk_tracking import paths
+from sk_tracking.dataset import DatasetError, check_project_name, class_name_problem, expand_data_dir
 from sk_tracking.params import MISSING, ParameterError, parse_float
 
 COUNTDOWN = 'countdown'
@@ -304,6 +306,39 @@ class SpanLabels:
         if i >= 0 and t_s < self.spans[i].end_s:
             return self.spans[i].label
         return ''
+
+
+#: What ``rosbag record -o PREFIX`` adds to the prefix: ``_YYYY-MM-DD-HH-MM-SS.bag``
+#: (and ``.active`` while recording); the checked name has the same length.
+BAG_SUFFIX_EXAMPLE = '_2000-01-01-00-00-00.bag.active'
+
+
+def bag_prefix(data_dir, project, allow_outside=False):
+    """The checked ``rosbag record -o`` prefix of a session's bag: ``<data_dir>/<project>``.
+
+    The bag is user data like the CSV, so its name goes through the same checks before
+    the recorder starts: a plain project name (no ``/``: ``../x`` would put the bag
+    beside the data directory), a data directory that is (or can become) a folder, a
+    bag name the file system can hold, write permission.
+
+    Args:
+        data_dir: the data directory (``~`` and variables are expanded).
+        project: the project name.
+        allow_outside: passed to :func:`sk_tracking.paths.writable_path`.
+
+    Returns:
+        str: the prefix, in the symlink-resolved data directory.
+
+    Raises:
+        DatasetError: naming the project or the path.
+    """
+    name = check_project_name(project)
+    try:
+        path = paths.writable_path(name + BAG_SUFFIX_EXAMPLE, expand_data_dir(data_dir), allow_outside,
+                                   what='bag')
+    except paths.PathError as exc:
+        raise DatasetError(str(exc)) from None
+    return os.path.join(os.path.dirname(path), name)
 
 
 def ask_interactively(ask=input, say=print):

@@ -4,7 +4,7 @@ and checks the rows in the project file.
 
 Private parameters: ``mode`` (``signal``, ``flush``, ``mismatch``, ``bad_param``,
 ``allow_outside``: this node starts the listener itself, after making the project file a
-symlink out of the data directory),
+symlink out of the data directory; ``bag``: ``bag_recorder.py`` records H_Topic),
 ``signal`` (SIGINT or SIGTERM, for mode ``signal``), ``n_rows``, ``data_dir``, ``project``.
 The listener under test runs with ``required_parts: right_hand``.
 """
@@ -247,6 +247,17 @@ class LoggerTest(unittest.TestCase):
         self.check_rows(expected)
         self.assertTrue(os.path.islink(self.csv_path))
         self.assertEqual(os.listdir(elsewhere), ['take.csv'])  # no metadata beside the target
+
+    def run_bag(self):
+        """bag_recorder.py (rosbag record behind the name check) records into data_dir."""
+        import glob
+        wait_for_connections(self.pub)
+        for i in range(5):
+            self.pub.publish(message(i, 'GO'))
+        pattern = os.path.join(self.data_dir, self.project + '_*.bag*')
+        found = wait_for(lambda: glob.glob(pattern), bool, what='a bag matching %s' % pattern)
+        self.assertRegex(os.path.basename(found[0]), r'^%s_\d{4}-\d\d-\d\d-\d\d-\d\d-\d\d\.bag(\.active)?$'
+                         % self.project)
 
     def run_bad_param(self):
         """A bad parameter ends the node with exit code 2 and a message naming it."""

@@ -161,3 +161,31 @@ def test_record_from_a_bag_allow_outside_writes_through_the_link(tmp_path, linke
     assert sorted(os.listdir(elsewhere)) == ['take.csv']
     with open(data / 'p.json') as f:
         assert json.load(f)['classes'] == {'GO': 5, 'STOP': 5}
+
+
+# --- the session's bag (record.launch bag:=true) ----------------------------------------
+
+def test_bag_prefix_is_checked_like_the_project_files(tmp_path):
+    from sk_tracking.recording import bag_prefix
+    data = tmp_path / 'data'
+    assert bag_prefix(str(data), 'p') == str(data / 'p')
+    with pytest.raises(dataset.DatasetError, match='plain file name'):
+        bag_prefix(str(data), '../leak')
+    with pytest.raises(dataset.DatasetError, match='bag file name .* bytes long'):
+        bag_prefix(str(data), 'p' * 230)  # fits a .json, not with the bag's date suffix
+    (tmp_path / 'afile').write_text('')
+    with pytest.raises(dataset.DatasetError, match='not a folder'):
+        bag_prefix(str(tmp_path / 'afile'), 'p')
+
+
+@pytest.mark.parametrize('data_dir, project, name', [('data', '../leak', 'project'), ('afile', 'p', 'data_dir')])
+def test_bag_recorder_refuses_a_bag_outside_before_recording(tmp_path, data_dir, project, name):
+    import subprocess
+    import sys
+    (tmp_path / 'afile').write_text('')
+    script = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'scripts', 'bag_recorder.py')
+    proc = subprocess.run([sys.executable, script, str(tmp_path / data_dir), project, 'H_Topic'],
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and 'parameter %s' % name in proc.stderr, proc.stderr
+    assert sorted(os.listdir(tmp_path)) == ['afile']  # no data folder made, no bag anywhere

@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""Records topics to ``DATA_DIR/PROJECT_<date>.bag`` with Debian's ``rosbag record``, after
+checking that name like every other file the package writes.
+
+Usage (``record.launch bag:=true``)::
+
+    bag_recorder.py DATA_DIR PROJECT TOPIC [TOPIC ...]
+
+The project must be a plain file name (``../x`` would put the bag outside the data
+directory) and the data directory usable; otherwise one line naming ``project`` or
+``data_dir`` and exit code 2, before anything is written. Then the data directory is
+created and this process becomes ``rosbag record -o DATA_DIR/PROJECT TOPIC...`` (with
+roslaunch's name and remapping arguments), which writes ``.bag.active`` while
+recording and renames it to ``.bag`` when it stops.
+"""
+
+import os
+import sys
+
+import rospy
+
+from sk_tracking.dataset import DatasetError
+from sk_tracking.paths import PathError, check_data_dir, make_parent
+from sk_tracking.recording import bag_prefix
+
+
+def fail(text):
+    print('bag_recorder: %s' % text, file=sys.stderr)
+    return 2
+
+
+def main(argv):
+    args = rospy.myargv(argv)[1:]
+    ros_args = [a for a in argv[1:] if a not in args]  # __name:=, __log:=, remappings
+    if len(args) < 3:
+        return fail('usage: bag_recorder.py DATA_DIR PROJECT TOPIC [TOPIC ...]')
+    data_dir, project, topics = args[0], args[1], args[2:]
+    try:
+        check_data_dir(os.path.expanduser(data_dir))
+    except PathError as exc:
+        return fail('parameter data_dir: %s' % exc)
+    try:
+        prefix = bag_prefix(data_dir, project)
+        make_parent(prefix)  # rosbag record does not create folders
+    except (DatasetError, PathError) as exc:
+        return fail('parameter project: %s' % exc)
+    command = ['rosbag', 'record', '-o', prefix] + topics + ros_args
+    os.execvp(command[0], command)
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv))
