@@ -10,6 +10,11 @@ It never publishes more than ``rate_hz`` Twists a second (plus one immediate sto
 second), however fast gestures arrive.
 A bad parameter (a value beyond its hard bound included) ends the node with exit code 2.
 
+``robot_config`` names a robot YAML (config/robots/*.yaml), read strictly by
+sk_tracking.robot_config (a duplicate key, an anchor or an unknown key ends the node
+with exit code 2, naming the file and line); parameters set on the node itself override
+the file's values.
+
 With use_sim_time (video-time replays, sk_tracking.video_time) time is ROS time: each
 gesture is applied and ticked at its own header stamp, then acknowledged on ``~acted``
 (geometry_msgs/TwistStamped: the gesture's header and the command in force after it,
@@ -26,6 +31,7 @@ import rospy
 from geometry_msgs.msg import Twist, TwistStamped
 
 from sk_tracking.msg import Gesture
+from sk_tracking.robot_config import robot_config_lookup
 from sk_tracking.robot_control import RobotControl, robot_control_config
 from sk_tracking.ros.params import build_or_exit, private_lookup
 
@@ -142,7 +148,7 @@ class RobotControlNode:
 
 def main():
     rospy.init_node('robot_control')
-    config = build_or_exit(lambda: robot_control_config(private_lookup, rospy.resolve_name))
+    config = build_or_exit(lambda: robot_control_config(robot_config_lookup(private_lookup), rospy.resolve_name))
     RobotControlNode(config).spin()
     return 0
 

@@ -4,7 +4,9 @@
 Among them the issue #17 cases: a robot YAML (loaded as roslaunch's ``<rosparam
 command="load">`` does) with ``timeout_s: .inf``, or with a second ``timeout_s: 30`` later
 in the file (the loader keeps the last), and every other safety number beyond its bound;
-an illegal topic name, which used to log FATAL and leave the node running.
+an illegal topic name, which used to log FATAL and leave the node running. The launch
+files pass the YAML's path instead (``robot_config``), which robot control reads strictly:
+a duplicate key within bounds, an unknown key or an anchor is refused naming file and line.
 """
 
 import os
@@ -21,6 +23,7 @@ import rostest
 
 SCRIPT = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts', 'robot_control.py')
 SUMMIT = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'config', 'robots', 'summit_xl.yaml')
+SUMMIT_SLOW = os.path.join(os.path.dirname(SUMMIT), 'summit_xl_slow.yaml')
 RUN_TIMEOUT_S = 60  # generous for a busy machine; a refused parameter ends the node in about a second
 SIGTERM_ROUNDS = 6
 SIGTERM_EXIT_S = 20  # it exits in about a second; a hung node never does
@@ -71,6 +74,44 @@ class RobotControlParams(unittest.TestCase):
                     rosparam.upload_params(namespace, params)
                 self.assert_refused(self.run_node(node), name)
 
+    def test_robot_config_file_with_a_duplicate_key_exits_2_naming_file_and_line(self):
+        """The launch files pass the YAML's path (robot_config); robot control reads it strictly.
+
+        A second ``timeout_s: 1.5`` is within the bound, so only the strict reading stops it
+        (roslaunch's <rosparam file> would have let it win over the 0.5 above it).
+        """
+        with open(SUMMIT) as f:
+            summit = f.read()
+        lines = summit.splitlines()
+        added_line = len(lines) + 1
+        first_line = 1 + next(i for i, line in enumerate(lines) if line.startswith('timeout_s:'))
+        rate_line = 1 + next(i for i, line in enumerate(lines) if line.startswith('rate_hz:'))
+        for i, (text, expected) in enumerate([
+                (summit + 'timeout_s: 1.5\n', "line %d: key 'timeout_s' appears twice in one mapping (first on line %d)"
+                 % (added_line, first_line)),
+                (summit + 'timout_s: 1.5\n', "line %d: unknown key 'timout_s'" % added_line),
+                (summit.replace('rate_hz: 20.0', 'rate_hz: &r 20.0'), 'line %d: anchor &r' % rate_line)]):
+            with self.subTest(case=i), tempfile.NamedTemporaryFile('w', suffix='.yaml') as robot:
+                robot.write(text)
+                robot.flush()
+                proc = self.run_node('file_robot_control_%d' % i, '_robot_config:=' + robot.name)
+                self.assert_refused(proc, 'robot_config')
+                self.assertIn('%s: %s' % (robot.name, expected), proc.stderr)
+        proc = self.run_node('missing_robot_control', '_robot_config:=/nonexistent/robot.yaml')
+        self.assert_refused(proc, 'robot_config')
+        self.assertIn('/nonexistent/robot.yaml', proc.stderr)
+
+    def test_robot_config_values_apply_and_explicit_parameters_override_them(self):
+        # summit_xl_slow.yaml: 0.05 m/s, timeout 0.5 s; an explicit _timeout_s wins over the file.
+        for node, extra, expected in [('slow_robot_control_explicit', ['_timeout_s:=1.25'], 'timeout 1.25 s, 0.05 m/s'),
+                                      ('slow_robot_control_file', [], 'timeout 0.50 s, 0.05 m/s')]:
+            try:
+                line = self.start_and_sigterm(node, '_robot_config:=' + SUMMIT_SLOW, *extra)
+            finally:
+                if rospy.has_param('/' + node):  # rosrun's _name:= parameters outlive the node
+                    rospy.delete_param('/' + node)
+            self.assertIn(expected, line)
+
     def test_shipped_summit_yaml_is_accepted_and_sigterm_ends_the_node(self):
         """The control case: the same loading path with the shipped file starts the node.
 
@@ -88,13 +129,14 @@ class RobotControlParams(unittest.TestCase):
         finally:
             rospy.delete_param('/' + node)
 
-    def start_and_sigterm(self, node):
-        proc = subprocess.Popen([sys.executable, SCRIPT, '__name:=' + node], stdout=subprocess.PIPE,
+    def start_and_sigterm(self, node, *args):
+        """Starts robot control, waits for its start-up line, SIGTERMs it; returns the line."""
+        proc = subprocess.Popen([sys.executable, SCRIPT, '__name:=' + node] + list(args), stdout=subprocess.PIPE,
                                 stderr=subprocess.STDOUT, text=True)
         try:
             # The start-up line comes after every parameter was checked (EOF: it ended).
             lines = iter(proc.stdout.readline, '')
-            started = any('robot control: gesture ->' in line for line in lines)
+            started = next((line for line in lines if 'robot control: gesture ->' in line), None)
             self.assertTrue(started, 'robot control ended with the shipped config')
             self.assertIsNone(proc.poll())
         finally:
@@ -105,6 +147,7 @@ class RobotControlParams(unittest.TestCase):
                 proc.kill()
                 proc.wait()
                 self.fail('robot control did not end on SIGTERM:\n%s' % proc.stdout.read()[-2000:])
+        return started
 
 
 if __name__ == '__main__':
