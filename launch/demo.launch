@@ -1,7 +1,8 @@
 <launch>
   <!-- The main job end to end on a simulated robot: publisher -> detector -> robot control
        -> PyBullet Husky, with a monitor that writes what happened (summary, path plot,
-       annotated frames) to out_dir and ends the launch when the input is over.
+       annotated frames) to out_dir and ends the launch when the input is over (as Ctrl-C
+       would: no death banner, exit 0).
        `make demo` records and trains the model first (tools/demo.sh), then plays the
        performance (config/demo_performance.yaml: spans of the video's real frames) here.
 
@@ -14,25 +15,25 @@
        /clock. A slow machine takes longer but drives the same path. Cameras (source:=0) run in wall-clock time:
        video_time:=false.
          roslaunch sk_tracking demo.launch model:=/path/demo.skbundle data_dir:=/path/data
-         roslaunch sk_tracking demo.launch model:=demo source:=0 roi:= video_time:=false -->
-  <arg name="performance" default="$(find sk_tracking)/config/demo_performance.yaml"/>
-  <arg name="source" default="performance:$(arg performance)"/>
-  <arg name="roi" default="" doc="crop after the source's own (the performance crops to the person itself)"/>
+         roslaunch sk_tracking demo.launch model:=demo source:=0 video_time:=false -->
+  <arg name="performance" default="$(find sk_tracking)/config/demo_performance.yaml" doc="performance file: spans of a video's real frames, played as the input"/>
+  <arg name="source" default="performance:$(arg performance)" doc="the input: performance:FILE, or a camera index, video, folder or topic:NAME"/>
+  <arg name="roi" default="none" doc="crop x,y,w,h after the source's own (the performance crops to the person itself); none: no further crop"/>
   <arg name="video_time" default="true" doc="false for a camera (wall-clock time)"/>
-  <arg name="solution" default="pose"/>
-  <arg name="model"/>
-  <arg name="data_dir" default="~/.ros/sk_tracking"/>
-  <arg name="allow_outside_data_dir" default="false"/>
-  <arg name="actions" default="$(find sk_tracking)/config/demo_actions.yaml"/>
-  <arg name="robot" default="$(find sk_tracking)/config/robots/demo_husky.yaml"/>
-  <arg name="smoothing_frames" default="2"/>
-  <arg name="out_dir" default="demo_results"/>
-  <arg name="max_duration_s" default="300"/>
+  <arg name="solution" default="pose" doc="holistic, hands or pose (as the model was trained)"/>
+  <arg name="model" doc="bundle name in data_dir/models, or a path"/>
+  <arg name="data_dir" default="~/.ros/sk_tracking" doc="where models (data_dir/models) live"/>
+  <arg name="allow_outside_data_dir" default="false" doc="load a model from outside data_dir (it can run code)"/>
+  <arg name="actions" default="$(find sk_tracking)/config/demo_actions.yaml" doc="class -> action map"/>
+  <arg name="robot" default="$(find sk_tracking)/config/robots/demo_husky.yaml" doc="robot config (speeds, limits, topics), read strictly by robot control and the monitor"/>
+  <arg name="smoothing_frames" default="2" doc="consecutive frames a class must hold before it is published"/>
+  <arg name="out_dir" default="demo_results" doc="where the summary, path plot and annotated frames go (relative: to ROS_HOME)"/>
+  <arg name="max_duration_s" default="300" doc="the run ends after this many wall-clock seconds at the latest"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wait for one node's acknowledgement"/>
 
   <include file="$(find sk_tracking)/launch/detect.launch">
     <arg name="source" value="$(arg source)"/>
-    <arg name="roi" value="$(arg roi)"/>
+    <arg name="roi" value="$(arg roi)" unless="$(eval roi in ('', 'none'))"/>
     <arg name="solution" value="$(arg solution)"/>
     <arg name="model" value="$(arg model)"/>
     <arg name="data_dir" value="$(arg data_dir)"/>
@@ -53,7 +54,10 @@
     <arg name="stamped_cmd_topic" value="/robot_control/acted" if="$(arg video_time)"/>
   </include>
 
-  <node pkg="sk_tracking" type="demo_monitor.py" name="demo_monitor" output="screen" required="true">
+  <node pkg="sk_tracking" type="demo_monitor.py" name="demo_monitor" output="screen" clear_params="true">
+    <!-- its end is the run's normal end: it ends the launch as Ctrl-C would (no REQUIRED-process
+         death banner, roslaunch exits 0) -->
+    <param name="end_launch" value="true"/>
     <param name="out_dir" value="$(arg out_dir)"/>
     <param name="max_duration_s" value="$(arg max_duration_s)"/>
     <!-- the publisher's start-up probes are stamped before its first frame (1.0 s) -->
@@ -62,6 +66,6 @@
     <param name="idle_end_s" value="$(eval 3 * float(sync_timeout_s))" if="$(arg video_time)"/>
     <param name="performance" value="$(arg performance)" if="$(eval str(source).startswith('performance:'))"/>
     <param name="actions" value="$(arg actions)"/>
-    <rosparam command="load" file="$(arg robot)" ns="robot"/>
+    <param name="robot_config" value="$(arg robot)" type="str"/>
   </node>
 </launch>

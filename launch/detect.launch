@@ -5,30 +5,30 @@
        Gestures map to actions through `actions` (config/actions.yaml: GO, BACK, LEFT, RIGHT,
        STOP); robot control publishes Twist on cmd_vel and /summit_xl_control/cmd_vel (robot
        config) and stops on timeout, when nobody is seen and on shutdown. -->
-  <arg name="source" default="" doc="camera index, /dev/videoN, video, folder or topic:NAME; '' uses webcam"/>
-  <arg name="webcam" default="0"/>
-  <arg name="roi" default="" doc="crop x,y,w,h before MediaPipe"/>
-  <arg name="solution" default="holistic"/>
-  <arg name="enable_right_hand" default="enable"/>
-  <arg name="enable_left_hand" default="enable"/>
-  <arg name="enable_pose" default="enable"/>
-  <arg name="realtime" default="true"/>
-  <arg name="loop" default="false"/>
-  <arg name="mirrored" default="false"/>
-  <arg name="display" default="false"/>
+  <arg name="webcam" default="0" doc="camera index or /dev/videoN: the default source"/>
+  <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video, folder, topic:NAME or performance:FILE"/>
+  <arg name="roi" default="none" doc="crop x,y,w,h in pixels before MediaPipe; none: the whole frame"/>
+  <arg name="solution" default="holistic" doc="holistic, hands or pose (as the model was trained)"/>
+  <arg name="enable_right_hand" default="enable" doc="enable or disable: the right hand in every message"/>
+  <arg name="enable_left_hand" default="enable" doc="enable or disable: the left hand in every message"/>
+  <arg name="enable_pose" default="enable" doc="enable or disable: the body pose in every message"/>
+  <arg name="realtime" default="true" doc="video files: pace at the video's frame rate (false: as fast as possible)"/>
+  <arg name="loop" default="false" doc="video files and folders: start again at the end"/>
+  <arg name="mirrored" default="false" doc="true when the input is a mirrored selfie image"/>
+  <arg name="display" default="false" doc="show the publisher's OpenCV window"/>
   <arg name="model" doc="bundle name in data_dir/models, or a path"/>
-  <arg name="data_dir" default="~/.ros/sk_tracking"/>
-  <arg name="allow_outside_data_dir" default="false"/>
+  <arg name="data_dir" default="~/.ros/sk_tracking" doc="where models (data_dir/models) live"/>
+  <arg name="allow_outside_data_dir" default="false" doc="load a model from outside data_dir (it can run code)"/>
   <arg name="actions" default="$(find sk_tracking)/config/actions.yaml" doc="class -> action map"/>
-  <arg name="threshold" default="0.7"/>
-  <arg name="smoothing_frames" default="2"/>
+  <arg name="threshold" default="0.7" doc="minimum class probability (the detector's threshold)"/>
+  <arg name="smoothing_frames" default="2" doc="consecutive frames a class must hold before it is published"/>
   <arg name="robot" default="$(find sk_tracking)/config/robots/summit_xl.yaml" doc="robot control parameters"/>
   <arg name="overlay" default="true" doc="draw CLASS/PROB on the annotated frames (gesture_image)"/>
   <arg name="publisher_required" default="false" doc="end everything when the publisher ends"/>
   <arg name="video_time" default="false" doc="replay a recorded source in video time (see mediapipe.launch); sets /use_sim_time"/>
   <arg name="sync_topics" default="/robot_control/acted" doc="video time: topics acknowledging each frame"/>
-  <arg name="clock_sync_topics" default="" doc="video time: topics that must reach each /clock first"/>
-  <arg name="sync_timeout_s" default="10.0"/>
+  <arg name="clock_sync_topics" default="none" doc="video time: topics that must reach each /clock first; none: wait for nothing"/>
+  <arg name="sync_timeout_s" default="10.0" doc="video time: longest wall-clock wait for one acknowledgement"/>
 
   <!-- video time: every node of this launch follows the publisher's /clock -->
   <param name="/use_sim_time" value="true" if="$(arg video_time)"/>

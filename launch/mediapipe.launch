@@ -16,29 +16,29 @@
                         the other nodes, and sync_topics so the publisher waits for them)
          performance:   source:=performance:$(find sk_tracking)/config/demo_performance.yaml
   -->
-  <arg name="webcam" default="0" doc="camera index or /dev/videoN, used when source is empty"/>
-  <arg name="enable_right_hand" default="enable"/>
-  <arg name="enable_left_hand" default="enable"/>
-  <arg name="enable_pose" default="enable"/>
-  <arg name="enable_face_mesh" default="disable"/>
+  <arg name="webcam" default="0" doc="camera index or /dev/videoN: the default source"/>
+  <arg name="enable_right_hand" default="enable" doc="enable or disable: the right hand in every message"/>
+  <arg name="enable_left_hand" default="enable" doc="enable or disable: the left hand in every message"/>
+  <arg name="enable_pose" default="enable" doc="enable or disable: the body pose in every message"/>
+  <arg name="enable_face_mesh" default="disable" doc="enable or disable: the 468-point face mesh (holistic only)"/>
 
-  <arg name="source" default="" doc="camera index, /dev/videoN, video file, image or folder, or topic:NAME"/>
+  <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video file, image or folder, topic:NAME or performance:FILE"/>
   <arg name="solution" default="holistic" doc="holistic, hands or pose"/>
-  <arg name="topic" default="H_Topic"/>
+  <arg name="topic" default="H_Topic" doc="Holistic landmark topic"/>
   <arg name="image_topic" default="annotated_image" doc="landmarks drawn on the frame (published when subscribed)"/>
   <arg name="rate_hz" default="0" doc="upper bound on frames per second, 0 for none"/>
   <arg name="realtime" default="true" doc="video files: pace at the video's frame rate (false: as fast as possible)"/>
   <arg name="loop" default="false" doc="video files and folders: start again at the end"/>
-  <arg name="roi" default="" doc="crop x,y,w,h in pixels before MediaPipe"/>
+  <arg name="roi" default="none" doc="crop x,y,w,h in pixels before MediaPipe; none: the whole frame"/>
   <arg name="static_image_mode" default="false" doc="true for unrelated photos"/>
   <arg name="mirrored" default="false" doc="true when the input is a mirrored selfie image"/>
   <arg name="display" default="false" doc="show an OpenCV window"/>
-  <arg name="name" default="" doc="class label put in every message (recording)"/>
+  <arg name="name" default="none" doc="class label put in every message (recording); none: no label"/>
   <arg name="video_time" default="false" doc="replay a recorded source in video time: publish /clock, process every frame"/>
-  <arg name="sync_topics" default="" doc="video time: comma list of topics (any message with a Header) that must acknowledge each frame's stamp before the next"/>
-  <arg name="clock_sync_topics" default="" doc="video time: topics that must reach each /clock before the frame's landmarks go out (the simulator's odom)"/>
+  <arg name="sync_topics" default="none" doc="video time: comma list of topics (any message with a Header) that must acknowledge each frame's stamp before the next; none: wait for nothing"/>
+  <arg name="clock_sync_topics" default="none" doc="video time: topics that must reach each /clock before the frame's landmarks go out (the simulator's odom); none: wait for nothing"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wall-clock wait for one acknowledgement"/>
-  <arg name="node_name" default="mediapipe"/>
+  <arg name="node_name" default="mediapipe" doc="node name (the original project's: mediapipe)"/>
   <arg name="required" default="false" doc="end the whole launch when the publisher ends"/>
 
   <param name="webcam" value="$(arg webcam)"/>
@@ -48,7 +48,7 @@
   <param name="enable_face_mesh" value="$(arg enable_face_mesh)"/>
 
   <node pkg="sk_tracking" type="holistic_publisher.py" name="$(arg node_name)" output="screen"
-        required="$(arg required)">
+        required="$(arg required)" clear_params="true">
     <param name="source" value="$(arg source)" type="str"/>
     <param name="solution" value="$(arg solution)"/>
     <param name="topic" value="$(arg topic)"/>
@@ -56,14 +56,16 @@
     <param name="rate_hz" value="$(arg rate_hz)"/>
     <param name="realtime" value="$(arg realtime)"/>
     <param name="loop" value="$(arg loop)"/>
-    <param name="roi" value="$(arg roi)" type="str"/>
+    <param name="roi" value="$(arg roi)" type="str" unless="$(eval roi in ('', 'none'))"/>
     <param name="static_image_mode" value="$(arg static_image_mode)"/>
     <param name="mirrored" value="$(arg mirrored)"/>
     <param name="display" value="$(arg display)"/>
-    <param name="name" value="$(arg name)" type="str"/>
+    <param name="name" value="$(arg name)" type="str" unless="$(eval name in ('', 'none'))"/>
     <param name="video_time" value="$(arg video_time)"/>
-    <param name="sync_topics" value="$(arg sync_topics)" type="str"/>
-    <param name="clock_sync_topics" value="$(arg clock_sync_topics)" type="str"/>
+    <param name="sync_topics" value="$(arg sync_topics)" type="str"
+           unless="$(eval sync_topics in ('', 'none'))"/>
+    <param name="clock_sync_topics" value="$(arg clock_sync_topics)" type="str"
+           unless="$(eval clock_sync_topics in ('', 'none'))"/>
     <param name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
   </node>
 </launch>

@@ -8,25 +8,26 @@
        publishes /clock and the simulator steps its physics to each one. -->
   <arg name="cmd_vel_topic" default="cmd_vel" doc="Twist the base follows"/>
   <arg name="arm_command_topic" default="arm/command" doc="JointTrajectory the arm follows"/>
-  <arg name="odom_topic" default="odom"/>
-  <arg name="joint_states_topic" default="joint_states"/>
+  <arg name="odom_topic" default="odom" doc="nav_msgs/Odometry of the base"/>
+  <arg name="joint_states_topic" default="joint_states" doc="sensor_msgs/JointState of the arm"/>
   <arg name="use_sim_time" default="false" doc="publish /clock and let every node use simulated time"/>
   <arg name="real_time_factor" default="1.0" doc="1 real time, 4 four times faster, 0 as fast as possible"/>
   <arg name="rate_hz" default="50.0" doc="odom and joint_states rate (simulated time)"/>
   <arg name="follow_clock" default="false" doc="step the physics to the /clock another node publishes (sets /use_sim_time)"/>
   <arg name="wait_for_command" default="false" doc="with follow_clock: acknowledge no /clock (publish no odom) until the command topic has a publisher"/>
-  <arg name="stamped_cmd_topic" default="" doc="with follow_clock: follow this TwistStamped topic (robot control's ~acted) instead of cmd_vel"/>
+  <arg name="stamped_cmd_topic" default="none" doc="with follow_clock: follow this TwistStamped topic (robot control's ~acted) instead of cmd_vel; none: cmd_vel"/>
   <arg name="cmd_timeout_s" default="0.5" doc="the base stops when cmd_vel is silent this long (at most 5 s)"/>
-  <arg name="base" default="true"/>
-  <arg name="arm" default="true"/>
-  <arg name="output" default="log"/>
+  <arg name="base" default="true" doc="simulate the Husky base"/>
+  <arg name="arm" default="true" doc="simulate the xarm6 arm"/>
+  <arg name="output" default="log" doc="the simulator's output: log or screen"/>
 
   <param name="/use_sim_time" value="$(eval use_sim_time or follow_clock)"/>
-  <node pkg="sk_tracking" type="simulator.py" name="simulator" output="$(arg output)">
+  <node pkg="sk_tracking" type="simulator.py" name="simulator" output="$(arg output)" clear_params="true">
     <param name="publish_clock" value="$(eval use_sim_time and not follow_clock)"/>
     <param name="follow_clock" value="$(arg follow_clock)"/>
     <param name="wait_for_command" value="$(arg wait_for_command)"/>
-    <param name="stamped_cmd_topic" value="$(arg stamped_cmd_topic)"/>
+    <param name="stamped_cmd_topic" value="$(arg stamped_cmd_topic)" type="str"
+           unless="$(eval stamped_cmd_topic in ('', 'none'))"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="rate_hz" value="$(arg rate_hz)"/>
     <param name="cmd_timeout_s" value="$(arg cmd_timeout_s)"/>

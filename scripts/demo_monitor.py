@@ -6,11 +6,14 @@ its header stamp (video time in a replay); saves a few annotated frames from
 ``gesture_image`` (one for each new action that holds 5 frames). The run is over when the
 landmark publisher has gone, when landmarks have stopped arriving for ``idle_end_s``
 wall seconds (/clock stands still then), or after ``max_duration_s`` wall seconds; then summary.txt/.json and
-path.png go to ``out_dir``, the summary is printed, and the node exits (the demo launch
-file ends with it).
+path.png go to ``out_dir``, the summary is printed, and the node exits; with ``end_launch``
+true (demo.launch) it then ends its roslaunch as Ctrl-C would, also when it refuses its
+parameters, so a normal end is no "REQUIRED process has died" banner and exit 0.
 
-With ``performance`` (a performance file), ``actions`` (the action map) and
-``robot/linear_speed_mps``, ``robot/angular_speed_radps``, the summary and the plot set
+With ``performance`` (a performance file), ``actions`` (the action map) and the robot's
+speeds (``linear_speed_mps``, ``angular_speed_radps`` of the ``robot_config`` file, read
+strictly as robot control reads it; ``robot/linear_speed_mps`` and
+``robot/angular_speed_radps`` override it), the summary and the plot set
 the planned path beside the driven one, segment by segment. Messages stamped before
 ``ignore_before_s`` (the video-time publisher's start-up probes) are not counted. Each
 landmark message is acknowledged on ``~seen`` (std_msgs/Header) once all its
@@ -32,6 +35,8 @@ from sk_tracking.demo_report import RunLog, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.params import ParameterError, parse_float
 from sk_tracking.performance import PerformanceError, load_performance, plan_path
+from sk_tracking.robot_config import robot_config_lookup
+from sk_tracking.ros.launch_end import end_launch
 from sk_tracking.ros.params import private_lookup, MISSING
 
 
@@ -144,8 +149,12 @@ def read_plan():
         raise ParameterError('parameter performance: %s' % exc) from None
     except ActionMapError as exc:
         raise ParameterError('parameter actions: %s' % exc) from None
-    linear = parse_float(param('robot/linear_speed_mps', 0.1), 'robot/linear_speed_mps', minimum=0.0)
-    angular = parse_float(param('robot/angular_speed_radps', 0.1), 'robot/angular_speed_radps', minimum=0.0)
+    robot = robot_config_lookup(lambda name: private_lookup(name if name == 'robot_config' else 'robot/' + name))
+
+    def speed(name):
+        value = robot(name)
+        return parse_float(0.1 if value is MISSING else value, 'robot/' + name, minimum=0.0)
+    linear, angular = speed('linear_speed_mps'), speed('angular_speed_radps')
 
     def action_of(label):
         try:
@@ -157,6 +166,17 @@ def read_plan():
 
 def main():
     rospy.init_node('demo_monitor')
+    try:
+        return run()
+    finally:
+        # demo.launch: the run's end (written, or refused at start) ends the launch as Ctrl-C
+        # would; a required node's normal exit is reported by roslaunch as a death. Once
+        # shutdown is under way (Ctrl-C, rosnode kill) the launch is ending already.
+        if rospy.get_param('~end_launch', False) is True and not rospy.core.is_shutdown_requested():
+            end_launch('demo run over')
+
+
+def run():
     try:
         out_dir = os.path.abspath(os.path.expanduser(str(param('out_dir', 'demo_results'))))
         idle_end_s = parse_float(param('idle_end_s', 2.5), 'idle_end_s', minimum=0.1)

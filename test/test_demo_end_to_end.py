@@ -31,6 +31,8 @@ def test_demo_records_trains_detects_and_drives_the_simulated_base(tmp_path):
                           capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     assert 'what happened' in proc.stdout
+    # The monitor ends the launch as Ctrl-C would (demo.sh no longer filters the banner).
+    assert 'REQUIRED process' not in proc.stdout + proc.stderr, proc.stdout[-3000:]
 
     report = json.loads((out / 'train_report.json').read_text())
     assert sorted(report['classes']) == ['DOWN', 'OUT', 'UP']

@@ -12,13 +12,11 @@ import time
 import xml.etree.ElementTree as ET
 
 import pytest
+import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCH = os.path.join(ROOT, 'launch')
 ALL = sorted(os.path.basename(p) for p in glob.glob(os.path.join(LAUNCH, '*.launch')))
-#: Being reworked for video-time replay by another engineer; the lead adds clear_params and
-#: doc= there next. strict: once they comply, these marks fail and must be removed.
-PENDING = {'demo.launch', 'sim.launch', 'mediapipe.launch', 'detect.launch'}
 #: args that have no sensible default: the launch cannot run without them.
 REQUIRED_ARGS = {'csv', 'model'}
 #: demo launch files: each can start perception itself.
@@ -27,11 +25,6 @@ DEMOS = ['arm_poses.launch', 'drone_control.launch', 'fall_detection.launch', 'f
 #: demos that move a base, and their Twist topic arg.
 MOVERS = ['fall_detection.launch', 'rccar.launch', 'drone_control.launch']
 DEADLINE_S = 300
-
-
-def cases(names, pending=PENDING):
-    return [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason='pending the lead (video-time rework)'))
-            if n in pending else n for n in names]
 
 
 def tree(name):
@@ -46,14 +39,14 @@ def test_there_are_launch_files():
     assert len(ALL) >= 15 and set(DEMOS) <= set(ALL)
 
 
-@pytest.mark.parametrize('name', cases(ALL, PENDING - {'detect.launch'}))  # detect.launch has only includes
+@pytest.mark.parametrize('name', ALL)
 def test_every_node_clears_its_parameters(name):
     nodes = list(tree(name).iter('node'))
     bad = [n.get('name') for n in nodes if n.get('clear_params') != 'true']
     assert not bad, '%s: nodes without clear_params="true": %s' % (name, bad)
 
 
-@pytest.mark.parametrize('name', cases(ALL))
+@pytest.mark.parametrize('name', ALL)
 def test_every_arg_is_documented_and_has_a_real_default(name):
     args = args_of(name)
     assert not [n for n, a in args.items() if not a.get('doc')], 'undocumented args in %s' % name
@@ -62,7 +55,7 @@ def test_every_arg_is_documented_and_has_a_real_default(name):
     assert not [n for n, a in args.items() if a.get('default') is None and n not in REQUIRED_ARGS]
 
 
-@pytest.mark.parametrize('name', cases(ALL))
+@pytest.mark.parametrize('name', ALL)
 def test_ros_args_lists_only_truly_required_args_and_no_undocumented_one(name):
     out = subprocess.run(['roslaunch', '--ros-args', os.path.join(LAUNCH, name)],
                          capture_output=True, text=True, timeout=60)
@@ -94,6 +87,57 @@ def test_movers_default_to_distinct_own_cmd_vel_topics():
     assert len(set(topics)) == len(topics), topics
     assert not {'cmd_vel', '/cmd_vel'} & set(topics)
     assert all(not t.startswith('/') for t in topics), 'relative, so a <group ns> moves them'
+
+
+def dumped_params(name, *args):
+    """The parameters ``roslaunch --dump-params`` says the launch file sets (no master needed)."""
+    out = subprocess.run(['roslaunch', '--dump-params', os.path.join(LAUNCH, name)] + list(args),
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    return yaml.safe_load(out.stdout)
+
+
+@pytest.mark.parametrize('name, arg, param', [
+    ('mediapipe.launch', 'roi', '/mediapipe/roi'), ('mediapipe.launch', 'name', '/mediapipe/name'),
+    ('mediapipe.launch', 'sync_topics', '/mediapipe/sync_topics'),
+    ('mediapipe.launch', 'clock_sync_topics', '/mediapipe/clock_sync_topics'),
+    ('sim.launch', 'stamped_cmd_topic', '/simulator/stamped_cmd_topic'),
+    ('detect.launch', 'roi', '/mediapipe/roi'),
+    ('detect.launch', 'clock_sync_topics', '/mediapipe/clock_sync_topics'),
+    ('demo.launch', 'roi', '/mediapipe/roi')])
+def test_a_none_arg_sets_no_parameter_and_a_value_is_passed_on(name, arg, param):
+    """The node's own default applies for none (as for the old ""), a value reaches it."""
+    extra = ['model:=m', 'video_time:=true'] if name in ('detect.launch', 'demo.launch') else []
+    if name == 'sim.launch':
+        extra = ['follow_clock:=true']
+    assert param not in dumped_params(name, *extra)
+    assert param not in dumped_params(name, arg + ':=', *extra), 'an empty value is none too'
+    value = '10,20,30,40' if arg == 'roi' else 'a_topic'
+    assert dumped_params(name, '%s:=%s' % (arg, value), *extra)[param] == value
+
+
+def test_source_defaults_to_the_webcam_arg():
+    for name in ('mediapipe.launch', 'detect.launch'):
+        extra = ['model:=m'] if name == 'detect.launch' else []
+        assert dumped_params(name, 'webcam:=/dev/video2', *extra)['/mediapipe/source'] == '/dev/video2'
+        assert dumped_params(name, *extra)['/mediapipe/source'] == '0'
+
+
+def test_robot_yaml_is_read_by_the_nodes_not_loaded_by_roslaunch():
+    """roslaunch's <rosparam file> keeps the last of two equal keys; the nodes read it strictly."""
+    texts = {n: open(os.path.join(LAUNCH, n)).read() for n in ALL}
+    assert not [n for n, t in texts.items() if re.search(r'<rosparam[^>]*file="\$\(arg robot\)"', t)]
+    for name, node in [('robot_control.launch', 'robot_control'), ('detect.launch', 'robot_control'),
+                       ('demo.launch', 'robot_control'), ('demo.launch', 'demo_monitor')]:
+        params = dumped_params(name, 'model:=m') if name != 'robot_control.launch' else dumped_params(name)
+        assert params['/%s/robot_config' % node].endswith('.yaml'), (name, node)
+        assert '/%s/timeout_s' % node not in params and '/%s/robot/timeout_s' % node not in params
+
+
+def test_demo_monitor_ends_the_demo_launch_without_being_required():
+    monitor = [n for n in tree('demo.launch').iter('node') if n.get('name') == 'demo_monitor'][0]
+    assert monitor.get('required') in (None, 'false')
+    assert {p.get('name'): p.get('value') for p in monitor.iter('param')}.get('end_launch') == 'true'
 
 
 def run(cmd, env, timeout_s=60):
@@ -158,7 +202,6 @@ def test_train_launch_ends_with_no_death_banner(recorded, master):
     assert 'no such file' in out.stdout + out.stderr and 'REQUIRED process' not in out.stdout + out.stderr
 
 
-@pytest.mark.xfail(strict=True, reason='mediapipe.launch lacks clear_params (pending the lead, video-time rework)')
 def test_a_plain_publisher_launch_after_a_recording_does_not_record(recorded, master):
     _, _, video = recorded
     assert run(['rosparam', 'get', '/mediapipe/classes'], master).returncode == 0, 'record leaves its classes'

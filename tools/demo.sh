@@ -42,14 +42,19 @@ PORT="${ROS_PORT:-11311}"
 export ROS_MASTER_URI="http://localhost:$PORT"
 if [ "$SOURCE" = "$VIDEO" ]; then
   echo "== 3/3 detect and drive the simulated base: the performance, in video time"
-  DRIVE=(performance:="$(pwd)/config/demo_performance.yaml" roi:= video_time:=true)
+  DRIVE=(performance:="$(pwd)/config/demo_performance.yaml" video_time:=true)
 else
   echo "== 3/3 detect and drive the simulated base from $SOURCE (wall-clock time; Ctrl-C ends)"
-  DRIVE=(source:="$SOURCE" roi:= video_time:=false)
+  DRIVE=(source:="$SOURCE" video_time:=false)
 fi
+# The monitor ends the launch as Ctrl-C would once it has written the summary: exit 0.
+# (The filter only drops PyBullet's and MediaPipe's start-up chatter.)
+set +e
 roslaunch -p "$PORT" --screen sk_tracking demo.launch "${DRIVE[@]}" \
   model:=demo data_dir:="$DATA" out_dir:="$OUT" 2>&1 \
-  | grep -vE 'b3Warning|inertial|^W0000|^I0000|XNNPACK|absl::InitializeLog|REQUIRED process \[demo_monitor|Initiating shutdown!|={20,}' || true
-# (The monitor is the launch's required node: its normal exit is what ends the run.)
+  | grep -vE 'b3Warning|inertial|^W0000|^I0000|XNNPACK|absl::InitializeLog'
+launch_status=${PIPESTATUS[0]}
+set -e
+[ "$launch_status" -eq 0 ] || { echo "demo: roslaunch exited with $launch_status" >&2; exit 1; }
 test -f "$OUT/summary.txt" || { echo "demo: no summary was written" >&2; exit 1; }
 echo "pictures: $OUT/path.png and $OUT/frames/"
