@@ -30,6 +30,7 @@
   <arg name="realtime" default="true" doc="video files: pace at the video's frame rate"/>
   <arg name="mirrored" default="false" doc="true when the input is a mirrored selfie image"/>
   <arg name="display" default="false" doc="show an OpenCV window with the progress"/>
+  <arg name="allow_outside_data_dir" default="false" doc="true: the listener may follow a project CSV symlinked out of DATA_DIR"/>
   <arg name="required" default="true" doc="end the launch when the publisher ends (schedule done or failed)"/>
 
   <node pkg="sk_tracking" type="holistic_publisher.py" name="mediapipe" output="screen" clear_params="true">
@@ -47,15 +48,16 @@
   <node pkg="sk_tracking" type="listener.py" name="listener" output="screen" clear_params="true">
     <param name="end_launch_after" value="mediapipe" if="$(arg required)"/>
     <param name="data_dir" value="$(arg data_dir)"/>
+    <param name="allow_outside_data_dir" value="$(arg allow_outside_data_dir)"/>
     <param name="project" value="$(arg project)" type="str"/>
     <param name="required_parts" value="$(arg required_parts)" type="str"
            unless="$(eval required_parts in ('', 'none'))"/>
     <param name="source_name" value="$(arg source)" type="str"/>
   </node>
 
-  <!-- Debian's rosbag recorder; -o adds the date to the name so sessions never overwrite.
-       It opens the bag at once and does not create folders: the prefix makes DATA_DIR first. -->
-  <node if="$(arg bag)" pkg="rosbag" type="record" name="bag_recorder" output="screen" clear_params="true"
-        launch-prefix="bash -c 'mkdir -p &quot;$1&quot; &amp;&amp; shift &amp;&amp; exec &quot;$@&quot;' make_data_dir $(arg data_dir)"
-        args="-o $(arg data_dir)/$(arg project) H_Topic"/>
+  <!-- Debian's rosbag recorder behind the package's path check (scripts/bag_recorder.py):
+       a project name that would put the bag outside DATA_DIR is refused with exit 2
+       before anything is written; -o adds the date so sessions never overwrite. -->
+  <node if="$(arg bag)" pkg="sk_tracking" type="bag_recorder.py" name="bag_recorder" output="screen"
+        clear_params="true" args="$(arg data_dir) $(arg project) H_Topic"/>
 </launch>
