@@ -1,18 +1,82 @@
 """Unit tests of sk_tracking.hand_rules on real landmarks (rotated numerically) and on parameters."""
 
+import math
+
 import numpy as np
 import pytest
 
 import hand_media
-from sk_tracking.landmarks import Hand
-from sk_tracking.hand_rules import (ANGLE_GESTURES, NO_GESTURE, AngleRules, ExtensionRules, HandRuleError,
-                                    finger_angles, hand_frame, in_hand_frame, to_pixels, vector_angle_deg)
+from sk_tracking.landmarks import FINGERS, Hand
+from sk_tracking.hand_rules import (ANGLE_GESTURES, FINGER_NAMES, NO_GESTURE, AngleRules, ExtensionRules,
+                                    HandRuleError, finger_angles, hand_frame, in_hand_frame, to_pixels,
+                                    vector_angle_deg)
+
+# A non-square image, so the synthetic hands also check that angles are taken in pixels.
+SYNTH_W, SYNTH_H = 640, 480
 
 
 def real_hand(rel):
     detection = hand_media.detect(rel)
     hand = next(iter(hand_media.found_hands(detection).values()))
     return hand, detection.width, detection.height
+
+
+def _turned(vector, angle_deg):
+    theta = math.radians(angle_deg)
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([c * vector[0] - s * vector[1], s * vector[0] + c * vector[1]])
+
+
+def synthetic_hand(bends_deg, width=SYNTH_W, height=SYNTH_H):
+    """(21, 4) normalised landmarks of an upright hand whose fingers bend by exactly ``bends_deg``.
+
+    Each finger leaves the wrist along its own direction; its distal part (the thumb
+    from the MCP on, a long finger half at the PIP and half at the DIP) is turned by
+    the finger's bend, so the manual's angle (:func:`finger_angles`) is that bend.
+
+    Args:
+        bends_deg: five bends in degrees, thumb..pinky, each in [0, 180].
+    """
+    wrist = np.array([320.0, 420.0])
+    # Directions in the image (y down), degrees from "up"; segment lengths in pixels.
+    spread_deg = {'thumb': -55.0, 'index': -15.0, 'middle': -5.0, 'ring': 5.0, 'pinky': 15.0}
+    lengths_px = {'thumb': (35.0, 70.0, 35.0, 30.0)}
+    px = np.zeros((len(Hand), 2))
+    px[Hand.WRIST] = wrist
+    for name, bend_deg in zip(FINGER_NAMES, bends_deg):
+        base, second, third, tip = FINGERS[name]
+        l0, l1, l2, l3 = lengths_px.get(name, (110.0, 45.0, 28.0, 22.0))
+        u = _turned(np.array([0.0, -1.0]), spread_deg[name])
+        px[base] = wrist + l0 * u
+        if name == 'thumb':  # CMC, MCP on the base line; IP and tip turned by the bend
+            px[second] = wrist + l1 * u
+            px[third] = px[second] + l2 * _turned(u, bend_deg)
+        else:  # MCP, PIP on the base line; DIP turned by half, tip by the whole bend
+            px[second] = px[base] + l1 * u
+            px[third] = px[second] + l2 * _turned(u, bend_deg / 2.0)
+        px[tip] = px[third] + l3 * _turned(u, bend_deg)
+    hand = np.zeros((len(Hand), 4))
+    hand[:, :2] = px / [width, height]
+    hand[:, 3] = 1.0
+    return hand
+
+
+def with_finger_bent(hand, width, height, finger, bend_deg):
+    """A real hand with one long finger's tip moved (about its DIP) to give exactly ``bend_deg``.
+
+    The tip keeps its distance from the DIP and stays on the side the finger already
+    bends to, so the hand is the photo's except for that one joint.
+    """
+    _, pip, dip, tip = FINGERS[finger]
+    out = np.array(hand, dtype=np.float64, copy=True)
+    p = to_pixels(out, width, height)
+    back = p[Hand.WRIST] - p[pip]
+    back = back / np.linalg.norm(back)
+    distal = p[dip] - p[tip]
+    side = 1.0 if back[0] * distal[1] - back[1] * distal[0] >= 0 else -1.0
+    new_tip = p[dip] - np.linalg.norm(distal) * _turned(back, side * bend_deg)
+    out[tip, :2] = new_tip / [width, height]
+    return out
 
 
 def test_vector_angle_is_unsigned_degrees():
@@ -105,3 +169,47 @@ def test_extension_margin_decides_a_half_curled_finger():
     hand, w, h = real_hand(hand_media.INDEX_UP)
     assert ExtensionRules().classify(hand, w, h).gesture == 'one'
     assert ExtensionRules(finger_margin=0.0).extended(hand, w, h)[4]
+
+
+def test_synthetic_hand_has_the_built_angles():
+    bends = [12.0, 40.0, 55.0, 90.0, 170.0]
+    np.testing.assert_allclose(finger_angles(synthetic_hand(bends), SYNTH_W, SYNTH_H), bends, atol=1e-9)
+
+
+# The manual's straight threshold is 49 degrees (its thr_angle_s, "tested to ensure stable
+# recognition"): a finger bent by 30-49 degrees, as a relaxed open finger often is, still
+# counts as straight. A lower default (30) loses those gestures, a higher one (52) calls
+# a half-bent finger straight.
+@pytest.mark.parametrize('bend_deg', [31.0, 40.0, 48.5])
+def test_a_finger_bent_up_to_49_deg_counts_as_straight(bend_deg):
+    rules = AngleRules()
+    bent_hand = synthetic_hand([bend_deg] * 5)
+    assert rules.classify(bent_hand, SYNTH_W, SYNTH_H).gesture == 'five'
+    pointing = synthetic_hand([70.0, bend_deg, 120.0, 120.0, 120.0])
+    assert rules.classify(pointing, SYNTH_W, SYNTH_H).gesture == 'one'
+    two = synthetic_hand([70.0, bend_deg, bend_deg, 120.0, 120.0])
+    assert rules.classify(two, SYNTH_W, SYNTH_H).gesture == 'two'
+
+
+@pytest.mark.parametrize('bend_deg', [49.5, 52.0])
+def test_a_finger_bent_past_49_deg_is_not_straight(bend_deg):
+    """Between the straight (49) and bent (53 thumb, 65 fingers) thresholds: no gesture."""
+    rules = AngleRules()
+    assert rules.classify(synthetic_hand([bend_deg] * 5), SYNTH_W, SYNTH_H).gesture == NO_GESTURE
+    pointing = synthetic_hand([70.0, bend_deg, 120.0, 120.0, 120.0])
+    assert rules.classify(pointing, SYNTH_W, SYNTH_H).gesture == NO_GESTURE
+
+
+@pytest.mark.parametrize('bend_deg, gesture', [(40.0, 'one'), (52.0, NO_GESTURE)])
+def test_real_index_bent_to_a_known_angle(bend_deg, gesture):
+    """The index-up photo (index at about 15 degrees) with its index tip bent to ``bend_deg``.
+
+    None of the shared photos has a finger between 30 and 49 degrees (open palms 1-19,
+    index up 15, curled fingers above 160), so the real hand's one joint is set.
+    """
+    hand, w, h = real_hand(hand_media.INDEX_UP)
+    bent = with_finger_bent(hand, w, h, 'index', bend_deg)
+    angles = finger_angles(bent, w, h)
+    assert angles[1] == pytest.approx(bend_deg, abs=1e-6)
+    np.testing.assert_allclose(np.delete(angles, 1), np.delete(finger_angles(hand, w, h), 1))
+    assert AngleRules().classify(bent, w, h).gesture == gesture
