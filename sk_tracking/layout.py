@@ -8,8 +8,6 @@ skipped and never left over from an earlier frame.
 This module is plain numpy; it never imports rospy or mediapipe.
 """
 
-import math
-
 import numpy as np
 
 #: Landmarks per part, as MediaPipe's legacy solutions return them.
@@ -269,11 +267,3 @@ def candidate_layouts():
         parts = [p for i, p in enumerate(PART_ORDER) if mask & (1 << i)]
         out.append(Layout(parts))
     return out
-
-
-def is_finite_number(value):
-    """True for a real number that is neither NaN nor infinite."""
-    try:
-        return math.isfinite(float(value))
-    except (TypeError, ValueError):
-        return False

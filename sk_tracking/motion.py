@@ -136,10 +136,6 @@ class MotionWindow:
         """True when the frames span the whole window."""
         return bool(self._stamps) and self._stamps[-1] - self._stamps[0] >= self.window_s - 1e-9
 
-    def newest(self):
-        """The newest hand (21, 4), or None."""
-        return self._hands[-1] if self._hands else None
-
     def speed_palms_per_s(self, span_s):
         """Mean speed of the wrist over the last ``span_s`` seconds, in palm lengths per second.
 
