@@ -34,8 +34,10 @@ class TrajectoryNode:
     def __init__(self, p):
         self.hand = p.text('hand', 'any', HAND_CHOICES)
         self.frame_id = p.text('frame_id', 'camera_image')
-        self.rules = AngleRules(p.number('bent_deg', 65.0), p.number('thumb_bent_deg', 53.0),
-                                p.number('straight_deg', 49.0))
+        manual = AngleRules()  # the manual's thresholds, kept in one place
+        self.rules = AngleRules(p.number('bent_deg', manual.bent_deg),
+                                p.number('thumb_bent_deg', manual.thumb_bent_deg),
+                                p.number('straight_deg', manual.straight_deg))
         self.tracker = FingertipTrajectory(p.integer('start_frames', 5), p.number('min_step_px', 5.0),
                                            pause_gesture=p.text('pause_gesture', 'two'))
         self.reader = HolisticReader(('right_hand', 'left_hand') if self.hand == 'any' else (self.hand,))
