@@ -110,7 +110,12 @@ class RobotControlNode:
         ticker.join(timeout=1.0)
 
     def _tick(self):
-        """Ticks on the wall clock, so a stalled /clock cannot freeze the watchdog.
+        """Ticks on the wall clock (sleeping in wall time, not on /clock).
+
+        In wall-clock mode the watchdog counts wall time. In video time it counts ROS time,
+        so if /clock stops (the publisher is gone) the watchdog stops with it; the
+        simulator follows the same clock and stands still too. Video time is for replays
+        into the simulator, not for real bases (README, "What happens when").
 
         Each tick sleeps until the library says the next repeat, deferred change or
         watchdog expiry is due (at most one period; the library enforces the rate).
