@@ -18,7 +18,7 @@ hold_s: 3.0
 move_s: 1.5
 # Consecutive frames a pose must be seen before the arm moves.
 hold_frames: 3
-# Pose names as sk_tracking.body_rules.ArmPoseRules gives them; NORMAL is the rest pose.
+# Pose names as sk_tracking.rules.body.ArmPoseRules gives them; NORMAL is the rest pose.
 poses:
   RIGHT_UP: [90.0, 80.0, 0.0, -90.0, -90.0, -45.0]
   LEFT_UP: [-90.0, 80.0, 0.0, -90.0, 90.0, -45.0]

@@ -4,7 +4,7 @@
 # video, cropped to the person (roi); "person leaves" is the same video cropped to a
 # region beside the person (trees and buildings, nobody in it). Spans come from the
 # labelled spans of config/demo_labels.csv (which the model is trained on).
-# Keys: sk_tracking/performance.py. The planned path assumes config/demo_actions.yaml
+# Keys: sk_tracking/perception/performance.py. The planned path assumes config/demo_actions.yaml
 # (UP -> GO, OUT -> LEFT, DOWN -> STOP) and config/robots/demo_husky.yaml (0.5 m/s,
 # 1.5 rad/s): 1.5 m forward, a turn of about 120 deg left (the base starts turning a few frames late), 1.5 m forward, stop.
 video: ../.cache/media/sports2d_demo.mp4

@@ -1,7 +1,7 @@
 # Hand gesture -> drone command (scripts/drone_control.py).
 #
-# mapping: gesture -> action (sk_tracking.actions.ActionMap). The gesture names are
-# the drone rule set's (sk_tracking.hand_rules.ExtensionRules: which fingers are
+# mapping: gesture -> action (sk_tracking.core.actions.ActionMap). The gesture names are
+# the drone rule set's (sk_tracking.rules.hand.ExtensionRules: which fingers are
 # extended) or, with interpreter:=learned, the classes of the trained model.
 # min_probability is the drone report's confidence threshold, 0.95; rules answer 1.0.
 mapping:

@@ -12,8 +12,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'test'))
 import test_operator_media as t  # noqa: E402  (the test's tracker settings and photo loader)
 from media import SHARED_MEDIA  # noqa: E402
-from sk_tracking.drawing import draw_landmarks, draw_text_box
-from sk_tracking.operator_tracking import draw_people
+from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
+from sk_tracking.people.operator_tracking import draw_people
 B = os.path.join(SHARED_MEDIA, 'body') + os.sep
 up, down = t.load(B + 'arms_up__tfjs_pose1_f60.jpg'), t.load(B + 'arms_down__tfjs_pose1_f10.jpg')
 up2, down2 = t.load(B + 'arms_up__sports2d_f54.jpg'), t.load(B + 'arms_down__sports2d_f0.jpg')

@@ -19,9 +19,9 @@ import sys
 
 import rospy
 
-from sk_tracking.dataset import DatasetError
-from sk_tracking.paths import PathError, check_data_dir, make_parent
-from sk_tracking.recording import bag_prefix
+from sk_tracking.data.dataset import DatasetError
+from sk_tracking.core.paths import PathError, check_data_dir, make_parent
+from sk_tracking.data.recording import bag_prefix
 
 
 def fail(text):

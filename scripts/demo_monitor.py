@@ -30,12 +30,12 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
 from std_msgs.msg import Header
 
-from sk_tracking.actions import ActionMap, ActionMapError
-from sk_tracking.demo_report import RunLog, yaw_from_quaternion
+from sk_tracking.core.actions import ActionMap, ActionMapError
+from sk_tracking.demo.report import RunLog, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
-from sk_tracking.params import ParameterError, parse_float
-from sk_tracking.performance import PerformanceError, load_performance, plan_path
-from sk_tracking.robot_config import robot_config_lookup
+from sk_tracking.core.params import ParameterError, parse_float
+from sk_tracking.perception.performance import PerformanceError, load_performance, plan_path
+from sk_tracking.control.robot_config import robot_config_lookup
 from sk_tracking.ros.launch_end import end_launch
 from sk_tracking.ros.params import private_lookup, MISSING
 

@@ -16,10 +16,10 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
-from sk_tracking.drone import ZERO_TWIST, DroneCommander, DroneConfig, DroneConfigError, RulesInterpreter
-from sk_tracking.hand_rules import HAND_CHOICES, ExtensionRules, HandRuleError, select_hand
+from sk_tracking.control.drone import ZERO_TWIST, DroneCommander, DroneConfig, DroneConfigError, RulesInterpreter
+from sk_tracking.rules.hand import HAND_CHOICES, ExtensionRules, HandRuleError, select_hand
 from sk_tracking.msg import Gesture, Holistic
-from sk_tracking.params import ParameterError
+from sk_tracking.core.params import ParameterError
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.demo import NodeParams, build_or_exit
 
@@ -32,7 +32,7 @@ def make_interpreter(p):
     kind = p.text('interpreter', 'rules', ('rules', 'learned'))
     if kind == 'rules':
         return RulesInterpreter(ExtensionRules(p.number('finger_margin', 0.2), p.number('thumb_margin', 0.1)))
-    from sk_tracking.drone import LearnedInterpreter
+    from sk_tracking.control.drone import LearnedInterpreter
     return LearnedInterpreter.load(p.text('model', ''), p.text('data_dir', '~/.ros/sk_tracking'))
 
 

@@ -16,8 +16,8 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Empty, String
 
-from sk_tracking.drone import DroneConfigError, SimulatedDrone
-from sk_tracking.params import ParameterError
+from sk_tracking.control.drone import DroneConfigError, SimulatedDrone
+from sk_tracking.core.params import ParameterError
 from sk_tracking.ros.demo import NodeParams, build_or_exit
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'

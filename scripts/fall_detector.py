@@ -17,10 +17,10 @@ import threading
 import rospy
 from geometry_msgs.msg import Twist
 
-from sk_tracking.body_rules import BodyRuleError
-from sk_tracking.fall import CLEAR_BEEP, FALL_ALARM, FallDetector, Sway
+from sk_tracking.rules.body import BodyRuleError
+from sk_tracking.rules.fall import CLEAR_BEEP, FALL_ALARM, FallDetector, Sway
 from sk_tracking.msg import Alarm, Holistic
-from sk_tracking.params import MISSING, ParameterError, parse_float
+from sk_tracking.core.params import MISSING, ParameterError, parse_float
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import build_or_exit, private_lookup
 

@@ -6,14 +6,14 @@ Frames come from a camera, a video file, an image folder or a sensor_msgs/Image 
 absent, so consumers can tell "no person" from "no frames". When the source ends the
 node publishes one more all-absent message and exits 0, and so it does when the
 recording schedule (parameters ``classes``, ``samples_per_class``, ``countdown``; see
-sk_tracking.recording) has labelled every class; a source that does not open
+sk_tracking.data.recording) has labelled every class; a source that does not open
 ends the node with exit code 1 and a message naming it; a bad parameter, exit 2.
 
 MediaPipe is warmed up (one inference on a blank frame of the source's size) before
 the first frame is read, so a real-time video does not drop its first frames while the
 models load. With ``video_time: true`` a recorded source (video, performance, folder)
 is replayed in video time: every frame is processed, /clock follows the frames, and
-each frame waits for the downstream nodes' acknowledgements (sk_tracking.video_time).
+each frame waits for the downstream nodes' acknowledgements (sk_tracking.perception.video_time).
 
 (Not named mediapipe.py: run from scripts/, that name would shadow the mediapipe package.)
 """
@@ -25,15 +25,16 @@ import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import Image
 
-from sk_tracking.drawing import DisplayWindow, draw_landmarks, draw_text_box
-from sk_tracking.params import ParameterError, publisher_config
-from sk_tracking.perception import LandmarkDetector
-from sk_tracking.pipeline import LandmarkPipeline
-from sk_tracking.recording import schedule_from_params
+from sk_tracking.perception.drawing import DisplayWindow, draw_landmarks, draw_text_box
+from sk_tracking.core.params import ParameterError
+from sk_tracking.perception.publisher_config import publisher_config
+from sk_tracking.perception.landmark_detector import LandmarkDetector
+from sk_tracking.perception.pipeline import LandmarkPipeline
+from sk_tracking.data.recording import schedule_from_params
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.params import lookup
-from sk_tracking.sources import ImageFolderSource, SourceError, is_camera_spec, open_source
-from sk_tracking.video_time import VideoClock, video_time_config
+from sk_tracking.perception.sources import ImageFolderSource, SourceError, is_camera_spec, open_source
+from sk_tracking.perception.video_time import VideoClock, video_time_config
 from sk_tracking.msg import Holistic
 
 TOPIC_PREFIX = 'topic:'

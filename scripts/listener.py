@@ -22,9 +22,9 @@ import threading
 
 import rospy
 
-from sk_tracking.dataset import DatasetError, DatasetWriter, WriteFailedError, logger_config
-from sk_tracking.layout import LayoutError
-from sk_tracking.paths import PathError, make_parent
+from sk_tracking.data.dataset import DatasetError, DatasetWriter, WriteFailedError, logger_config
+from sk_tracking.perception.layout import LayoutError
+from sk_tracking.core.paths import PathError, make_parent
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.launch_end import EndAfterProcess

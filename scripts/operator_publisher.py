@@ -2,8 +2,8 @@
 """Publishes the *operator's* landmarks on ``H_Topic``; every tracked person on ``humans/bodies/tracked``.
 
 Like holistic_publisher.py (same source, solution and part parameters, same Holistic
-messages), but it tracks every person in view (sk_tracking.people) and only the person
-who claimed control with the claim gesture (sk_tracking.operator) reaches ``H_Topic``;
+messages), but it tracks every person in view (sk_tracking.people.finder) and only the person
+who claimed control with the claim gesture (sk_tracking.people.arbiter) reaches ``H_Topic``;
 ``operator_id`` says who. While nobody holds control every message is "nobody" (all
 parts absent), so the detector sends no gesture and robot control keeps the robot
 stopped. Control changes are logged and published, latched, on ``operator``
@@ -17,14 +17,15 @@ import rospy
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
 
-from sk_tracking.drawing import draw_landmarks, draw_text_box
-from sk_tracking.operator import operator_config
-from sk_tracking.operator_tracking import build_operator_tracker, draw_people
-from sk_tracking.params import ParameterError, publisher_config
-from sk_tracking.pipeline import LandmarkPipeline
+from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
+from sk_tracking.people.arbiter import operator_config
+from sk_tracking.people.operator_tracking import build_operator_tracker, draw_people
+from sk_tracking.core.params import ParameterError
+from sk_tracking.perception.publisher_config import publisher_config
+from sk_tracking.perception.pipeline import LandmarkPipeline
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.params import build_or_exit, lookup
-from sk_tracking.sources import SourceError, open_source
+from sk_tracking.perception.sources import SourceError, open_source
 from sk_tracking.msg import Holistic, TrackedPeople, TrackedPerson
 
 TOPIC_PREFIX = 'topic:'

@@ -10,8 +10,8 @@ import threading
 import rospy
 from sensor_msgs.msg import JointState
 
-from sk_tracking.pan_tilt import JointLimits, PanTiltError, SimulatedPanTilt
-from sk_tracking.params import ParameterError
+from sk_tracking.control.pan_tilt import JointLimits, PanTiltError, SimulatedPanTilt
+from sk_tracking.core.params import ParameterError
 from sk_tracking.ros.demo import NodeParams, build_or_exit
 
 

@@ -10,9 +10,9 @@ import sys
 
 import rospy
 
-from sk_tracking.body_rules import BodyRuleError, HeldGesture, PostureRules
+from sk_tracking.rules.body import BodyRuleError, HeldGesture, PostureRules
 from sk_tracking.msg import Gesture, Holistic
-from sk_tracking.params import MISSING, ParameterError, parse_float
+from sk_tracking.core.params import MISSING, ParameterError, parse_float
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import private_lookup
 

@@ -11,10 +11,10 @@ import sys
 import rospy
 from std_msgs.msg import String
 
-from sk_tracking.body_rules import BodyRuleError
+from sk_tracking.rules.body import BodyRuleError
 from sk_tracking.msg import Holistic
-from sk_tracking.params import MISSING, ParameterError, parse_float
-from sk_tracking.rccar import WristStates, rc_command
+from sk_tracking.core.params import MISSING, ParameterError, parse_float
+from sk_tracking.control.rccar import WristStates, rc_command
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import private_lookup
 

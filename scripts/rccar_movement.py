@@ -14,9 +14,9 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
-from sk_tracking.body_rules import BodyRuleError
-from sk_tracking.params import MISSING, ParameterError, parse_float
-from sk_tracking.rccar import CommandAverager, CommandError, parse_command
+from sk_tracking.rules.body import BodyRuleError
+from sk_tracking.core.params import MISSING, ParameterError, parse_float
+from sk_tracking.control.rccar import CommandAverager, CommandError, parse_command
 from sk_tracking.ros.params import private_lookup
 
 CMD_VEL_TOPIC = 'rccar/cmd_vel'

@@ -5,17 +5,17 @@ Acts on each message's ``action`` (GO, BACK, LEFT, RIGHT; anything else stops), 
 gesture source can drive it. geometry_msgs/Twist goes out at ``rate_hz`` on every topic
 of ``cmd_vel_topics`` while the base moves; a zero Twist goes out when gestures stop
 arriving for ``timeout_s`` (a dead source is the same as stop), when the gesture name is
-"" (nobody in view), and on shutdown. All decisions live in sk_tracking.robot_control.
+"" (nobody in view), and on shutdown. All decisions live in sk_tracking.control.robot_control.
 It never publishes more than ``rate_hz`` Twists a second (plus one immediate stop a
 second), however fast gestures arrive.
 A bad parameter (a value beyond its hard bound included) ends the node with exit code 2.
 
 ``robot_config`` names a robot YAML (config/robots/*.yaml), read strictly by
-sk_tracking.robot_config (a duplicate key, an anchor or an unknown key ends the node
+sk_tracking.control.robot_config (a duplicate key, an anchor or an unknown key ends the node
 with exit code 2, naming the file and line); parameters set on the node itself override
 the file's values.
 
-With use_sim_time (video-time replays, sk_tracking.video_time) time is ROS time: each
+With use_sim_time (video-time replays, sk_tracking.perception.video_time) time is ROS time: each
 gesture is applied and ticked at its own header stamp, then acknowledged on ``~acted``
 (geometry_msgs/TwistStamped: the gesture's header and the command in force after it,
 zero when silent), and the free-running tick only enforces the watchdog, so the
@@ -31,8 +31,8 @@ import rospy
 from geometry_msgs.msg import Twist, TwistStamped
 
 from sk_tracking.msg import Gesture
-from sk_tracking.robot_config import robot_config_lookup
-from sk_tracking.robot_control import RobotControl, robot_control_config
+from sk_tracking.control.robot_config import robot_config_lookup
+from sk_tracking.control.robot_control import RobotControl, robot_control_config
 from sk_tracking.ros.params import build_or_exit, private_lookup
 
 SHUTDOWN_FLUSH_S = 0.3  # rospy publishes asynchronously: let the last zero leave

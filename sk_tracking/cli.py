@@ -2,13 +2,15 @@
 
 Each subcommand lives in its own module under ``sk_tracking.commands`` and exposes
 ``register(subparsers)``, which adds its parser and sets ``func``; ``func(args)``
-returns the exit status. Errors the user can fix are raised as :class:`CommandError`
+returns the exit status. Errors the user can fix are raised as :class:`sk_tracking.commands.CommandError`
 and printed without a traceback.
 """
 
 import argparse
 import importlib
 import sys
+
+from sk_tracking.commands import CommandError
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMAND_MODULES = (
@@ -19,20 +21,6 @@ COMMAND_MODULES = (
     'sk_tracking.commands.train', 'sk_tracking.commands.predict', 'sk_tracking.commands.models',
     'sk_tracking.commands.augment', 'sk_tracking.commands.train_motion',
 )
-
-
-class CommandError(Exception):
-    """A user-facing error: printed as ``sk_tracking <cmd>: message``, no traceback.
-
-    Args:
-        message: the one line to print.
-        status: the exit status: 2 (the default) for a usage error the user can fix in
-            the command line or the input files, 1 for a failure to write.
-    """
-
-    def __init__(self, message, status=2):
-        super().__init__(message)
-        self.status = status
 
 
 def build_parser():

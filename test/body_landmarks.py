@@ -8,8 +8,8 @@ import functools
 
 import cv2
 
-from sk_tracking.perception import LandmarkDetector
-from sk_tracking.sources import open_source
+from sk_tracking.perception.landmark_detector import LandmarkDetector
+from sk_tracking.perception.sources import open_source
 
 
 @functools.lru_cache(maxsize=None)

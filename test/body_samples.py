@@ -13,8 +13,8 @@ import os
 import cv2
 import numpy as np
 
-from sk_tracking.landmarks import Pose
-from sk_tracking.layout import Layout
+from sk_tracking.perception.landmarks import Pose
+from sk_tracking.perception.layout import Layout
 
 LAYOUT = Layout(('pose',))
 CLASSES = ('arms_down', 'arms_out', 'arms_up')
@@ -22,7 +22,7 @@ CLASSES = ('arms_down', 'arms_out', 'arms_up')
 
 @functools.lru_cache(maxsize=1)
 def _detector():
-    from sk_tracking.perception import LandmarkDetector
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
     return LandmarkDetector('pose', LAYOUT.parts, static_image_mode=True)
 
 
@@ -109,7 +109,7 @@ def dataset_rows(media_dir, video_path, n_copies, seed=0):
     Returns:
         (X, y, groups): groups name the photo or video each row came from.
     """
-    from sk_tracking.training import augment
+    from sk_tracking.learning.training import augment
     rng = np.random.default_rng(seed)
     labels, rows, names = photo_rows(media_dir)
     video = video_rows(video_path)

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from sk_tracking.landmarks import Pose
+from sk_tracking.perception.landmarks import Pose
 
 W, H = 640, 480
 

@@ -22,10 +22,10 @@ sys.path.insert(0, HERE)
 os.environ.setdefault('SK_TRACKING_SHARED_MEDIA', os.path.join(os.path.dirname(os.path.dirname(HERE)), 'shared', 'media'))
 import media  # noqa: E402  (test helpers beside this file)
 from ros_helpers import publish_taken, wait_for, wait_for_connections  # noqa: E402
-from sk_tracking.hand_rules import ExtensionRules  # noqa: E402
-from sk_tracking.layout import Layout  # noqa: E402
+from sk_tracking.rules.hand import ExtensionRules  # noqa: E402
+from sk_tracking.perception.layout import Layout  # noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
-from sk_tracking.perception import Detection  # noqa: E402
+from sk_tracking.perception.landmark_detector import Detection  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
 
 VIDEO = 'video/asl_hand_13s__tfjs.mp4'
@@ -37,8 +37,8 @@ def real_hand_messages():
     """gesture -> Holistic message with that real hand; 'nobody' -> all-absent message."""
     if not os.path.isdir(media.SHARED_MEDIA):
         return None
-    from sk_tracking.perception import LandmarkDetector
-    from sk_tracking.sources import open_source
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
+    from sk_tracking.perception.sources import open_source
     rules, found = ExtensionRules(), {}
     with open_source(os.path.join(media.SHARED_MEDIA, VIDEO)) as source, \
             LandmarkDetector('hands', LAYOUT.parts) as detector:

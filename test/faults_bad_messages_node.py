@@ -27,7 +27,7 @@ from cmd_vel_probe import TwistProbe, is_zero  # noqa: E402
 from ros_helpers import messages_taken, wait_for  # noqa: E402
 from faults_replay_node import Node, RosoutWatcher, detector_args, go_frame, train_bundle, wait_until  # noqa: E402
 
-from sk_tracking import dataset  # noqa: E402
+from sk_tracking.data import dataset# noqa: E402
 from sk_tracking.msg import Gesture, Holistic  # noqa: E402
 
 TIMEOUT_S = 0.5

@@ -27,9 +27,9 @@ sys.path.insert(0, HERE)
 from faults_replay_node import Node, go_frame, wait_until  # noqa: E402
 from ros_helpers import DEADLINE_S, wait_for  # noqa: E402
 
-from sk_tracking import dataset  # noqa: E402
+from sk_tracking.data import dataset# noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
-from sk_tracking.training import load_dataset  # noqa: E402
+from sk_tracking.learning.training import load_dataset  # noqa: E402
 
 RATE_HZ = 30.0
 FLUSH_S = 1.0

@@ -26,7 +26,7 @@ SCRIPTS = os.path.join(ROOT, 'scripts')
 
 import synthetic  # noqa: E402  (test helper beside this file)
 
-from sk_tracking.layout import Layout  # noqa: E402
+from sk_tracking.perception.layout import Layout  # noqa: E402
 
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
 CLASSES = ('GO', 'STOP')
@@ -56,8 +56,8 @@ def go_frame(seq, name='', stamp=None):
 
 def train_bundle(data_dir):
     """Trains the GO/STOP bundle on synthetic poses into ``data_dir``; returns the actions YAML path."""
-    from sk_tracking.bundle import Bundle, models_dir
-    from sk_tracking.training import train
+    from sk_tracking.learning.bundle import Bundle, models_dir
+    from sk_tracking.learning.training import train
     result = train(synthetic.dataset(classes=CLASSES, per_class=30), algorithms='lr', cv_folds=0)
     Bundle.from_training(result).save(os.path.join(models_dir(data_dir), MODEL))
     path = os.path.join(data_dir, 'actions.yaml')

@@ -34,7 +34,7 @@ def rotate_padded(image, angle_deg):
 
 @functools.lru_cache(maxsize=None)
 def _detector():
-    from sk_tracking.perception import LandmarkDetector
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
     return LandmarkDetector('hands', ('right_hand', 'left_hand'), static_image_mode=True)
 
 

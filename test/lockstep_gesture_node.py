@@ -12,7 +12,7 @@ import time
 
 import rospy
 
-from sk_tracking.landmarks import Pose
+from sk_tracking.perception.landmarks import Pose
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
 

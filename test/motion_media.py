@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 
 import media
-from sk_tracking.landmarks import Hand
+from sk_tracking.perception.landmarks import Hand
 from sk_tracking.motion import palm_length
 
 ASL_VIDEO = 'video/asl_hand_13s__tfjs.mp4'
@@ -23,7 +23,7 @@ ASL_FPS = 25.0
 
 
 def _video_hands(path, solution, max_frames):
-    from sk_tracking.perception import LandmarkDetector
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
     capture = cv2.VideoCapture(path)
     hands = []
     with LandmarkDetector(solution, ('right_hand', 'left_hand')) as detector:

@@ -2,7 +2,7 @@
 
 ``seed_recordings(hand)`` performs two takes per class with ``hand`` (synthetic paths,
 see ``motion_synthetic``); ``train_generated(hand)`` turns them into generated windows
-with ``sk_tracking.augment`` and trains with the trainer's machinery. Kept small (40
+with ``sk_tracking.motion.augmentation`` and trains with the trainer's machinery. Kept small (40
 windows per take, logistic regression) so a test session trains in about a second.
 """
 
@@ -11,7 +11,9 @@ import functools
 import numpy as np
 
 import motion_synthetic as ms
-from sk_tracking import augment, motion, training
+from sk_tracking import motion
+from sk_tracking.motion import augmentation as augment
+from sk_tracking.learning import training
 
 FPS = 30.0
 

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from sk_tracking.landmarks import Hand
+from sk_tracking.perception.landmarks import Hand
 from sk_tracking.motion import MOTION_CLASSES, palm_length
 
 MOVING = tuple(c for c in MOTION_CLASSES if c != 'still')

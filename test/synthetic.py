@@ -9,8 +9,8 @@ import os
 
 import numpy as np
 
-from sk_tracking.layout import Layout
-from sk_tracking.training import Dataset, augment, save_dataset
+from sk_tracking.perception.layout import Layout
+from sk_tracking.learning.training import Dataset, augment, save_dataset
 
 POSE = Layout(('pose',))
 

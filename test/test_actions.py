@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from sk_tracking.actions import KNOWN_ACTIONS, ActionMap, ActionMapError
+from sk_tracking.core.actions import KNOWN_ACTIONS, ActionMap, ActionMapError
 
 CONFIG = os.path.join(os.path.dirname(__file__), '..', 'config', 'actions.yaml')
 
@@ -137,8 +137,8 @@ def test_file_error_names_file_and_entry(tmp_path):
 
 
 def test_action_map_parameter_names_the_parameter(tmp_path):
-    from sk_tracking.actions import action_map_parameter
-    from sk_tracking.params import ParameterError
+    from sk_tracking.core.actions import action_map_parameter
+    from sk_tracking.core.params import ParameterError
     assert action_map_parameter('') is None
     bad = tmp_path / 'bad.yaml'
     bad.write_text('mapping:\n  GO: {action: FLY}\n')
@@ -150,7 +150,7 @@ def test_action_map_parameter_names_the_parameter(tmp_path):
 
 
 def test_config_files_name_the_file_when_unreadable_or_not_yaml(tmp_path):
-    from sk_tracking.config_files import load_yaml
+    from sk_tracking.core.config_files import load_yaml
 
     class Oops(ValueError):
         pass
@@ -205,8 +205,8 @@ def test_error_messages_never_format_a_huge_value():
 
 
 def test_map_keys_are_checked_against_the_model_classes():
-    from sk_tracking.actions import check_mapped_classes
-    from sk_tracking.params import ParameterError
+    from sk_tracking.core.actions import check_mapped_classes
+    from sk_tracking.core.params import ParameterError
     amap = make(GO={'action': 'GO'}, STOP={'action': 'STOP'}, LEFT={'action': 'LEFT'})
     check_mapped_classes(amap, ('GO', 'STOP', 'LEFT', 'RIGHT'))  # unmapped RIGHT is fine
     check_mapped_classes(None, ('GO',))

@@ -5,7 +5,7 @@ import os
 
 import pytest
 
-from sk_tracking.arm_poses import ArmConfigError, ArmPoseCommander, load_arm_config, parse_arm_config
+from sk_tracking.rules.arm_poses import ArmConfigError, ArmPoseCommander, load_arm_config, parse_arm_config
 
 CONFIG = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'config', 'arm_poses.yaml')
 

@@ -12,10 +12,11 @@ import pytest
 
 import motion_models as mm
 import motion_synthetic as ms
-from sk_tracking import augment, cli, motion
-from sk_tracking.landmarks import Hand
-from sk_tracking.layout import Layout
-from sk_tracking.training import save_dataset
+from sk_tracking import cli, motion
+from sk_tracking.motion import augmentation as augment
+from sk_tracking.perception.landmarks import Hand
+from sk_tracking.perception.layout import Layout
+from sk_tracking.learning.training import save_dataset
 
 
 def _recording(kind='swipe_left', n_s=0.7):
@@ -125,8 +126,8 @@ def test_train_motion_refuses_a_per_frame_dataset(tmp_path, capsys):
 
 def test_a_pose_bundle_is_not_a_motion_model(tmp_path):
     import synthetic
-    from sk_tracking.bundle import Bundle
-    from sk_tracking.training import train
+    from sk_tracking.learning.bundle import Bundle
+    from sk_tracking.learning.training import train
     Bundle.from_training(train(synthetic.dataset(), algorithms='lr')).save(str(tmp_path / 'models' / 'pose'))
     with pytest.raises(motion.MotionError, match='not a motion model'):
         motion.load_motion_bundle('pose', str(tmp_path))

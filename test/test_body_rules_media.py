@@ -25,9 +25,9 @@ import pytest
 
 from body_landmarks import photo, video
 from media import registry, shared
-from sk_tracking.body_rules import ArmPoseRules, HeldGesture, PostureRules, pixel_points
-from sk_tracking.landmarks import Pose
-from sk_tracking.rccar import WristStates, rc_command
+from sk_tracking.rules.body import ArmPoseRules, HeldGesture, PostureRules, pixel_points
+from sk_tracking.perception.landmarks import Pose
+from sk_tracking.control.rccar import WristStates, rc_command
 
 ARMS = ArmPoseRules()
 POSTURE = PostureRules()

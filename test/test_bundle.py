@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 import synthetic
-from sk_tracking.bundle import (Bundle, BundleError, LayoutMismatchError, list_bundles, load,
+from sk_tracking.learning.bundle import (Bundle, BundleError, LayoutMismatchError, list_bundles, load,
                                 models_dir, read_meta, resolve, version_warnings)
-from sk_tracking.layout import Layout, LayoutError
-from sk_tracking.training import train
+from sk_tracking.perception.layout import Layout, LayoutError
+from sk_tracking.learning.training import train
 
 
 @pytest.fixture(scope='module')
@@ -297,7 +297,7 @@ def test_metadata_that_is_not_json_is_refused(result, data_dir):
 # --- sizes ---
 
 def test_a_member_over_its_size_limit_is_refused_before_it_is_read(result, data_dir, monkeypatch):
-    from sk_tracking import bundle as bundles
+    from sk_tracking.learning import bundle as bundles
     path = saved(result, data_dir)
     meta = read_meta(path)
     meta['source'] = ' ' * (bundles.MAX_META_BYTES + 10)
@@ -332,7 +332,7 @@ def test_a_member_lying_about_its_size_is_refused(result, data_dir):
 
 
 def test_a_model_that_would_unpack_beyond_the_limit_is_refused(result, data_dir, monkeypatch):
-    from sk_tracking import bundle as bundles
+    from sk_tracking.learning import bundle as bundles
     saved(result, data_dir)
     monkeypatch.setattr(bundles, 'MAX_MODEL_BYTES', 1000)
     with pytest.raises(BundleError, match='the model would unpack to \\d+ bytes, more than the 1000 allowed'):
@@ -430,7 +430,7 @@ def test_saving_outside_the_data_directory_is_refused_unless_allowed(result, tmp
 
 
 def test_save_refuses_what_load_would_refuse_and_writes_nothing(result, data_dir, monkeypatch):
-    from sk_tracking import bundle as bundles
+    from sk_tracking.learning import bundle as bundles
     b = Bundle.from_training(result)
     b.features = None
     with pytest.raises(BundleError, match='bad metadata: features must be a feature kind name'):

@@ -11,9 +11,9 @@ import pytest
 
 import synthetic
 from sk_tracking import cli
-from sk_tracking.bundle import Bundle, models_dir
-from sk_tracking.layout import Layout
-from sk_tracking.training import Dataset, save_dataset, train
+from sk_tracking.learning.bundle import Bundle, models_dir
+from sk_tracking.perception.layout import Layout
+from sk_tracking.learning.training import Dataset, save_dataset, train
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

@@ -1,7 +1,7 @@
 """The bundle allow-list and the trainer's registries are complete at import.
 
 What a bundle may hold must not depend on which modules happened to be imported
-before it is loaded: a fresh interpreter that imports only ``sk_tracking.bundle`` loads
+before it is loaded: a fresh interpreter that imports only ``sk_tracking.learning.bundle`` loads
 every kind of bundle the package's trainers write (each algorithm, each feature kind,
 the drone's MLP, motion models), and importing the drone or motion modules changes none
 of the registries.
@@ -18,8 +18,11 @@ import pytest
 import motion_models as mm
 import motion_synthetic as ms
 import synthetic
-from sk_tracking import bundle, features, motion, training
-from sk_tracking.layout import Layout
+from sk_tracking import motion
+from sk_tracking.learning import bundle
+from sk_tracking.learning import features
+from sk_tracking.learning import training
+from sk_tracking.perception.layout import Layout
 
 FAST = {'rf': {'n_estimators': 3}, 'gb': {'n_estimators': 3}, 'mlp': {'max_iter': 50}}
 
@@ -75,9 +78,9 @@ def test_a_fresh_interpreter_importing_only_the_bundle_module_loads_every_bundle
     data_dir, saved = every_bundle
     code = '''
 import json, sys
-from sk_tracking import bundle
-before = sorted(m for m in sys.modules if m in ('sk_tracking.drone', 'sk_tracking.motion',
-                                                'sk_tracking.training', 'sk_tracking.features'))
+from sk_tracking.learning import bundle
+before = sorted(m for m in sys.modules if m in ('sk_tracking.control.drone', 'sk_tracking.motion',
+                                                'sk_tracking.learning.training', 'sk_tracking.learning.features'))
 loaded = {}
 for name in json.loads(sys.argv[2]):
     b = bundle.load(name, sys.argv[1])
@@ -97,10 +100,13 @@ print(json.dumps({'before': before, 'loaded': loaded}))
 def test_importing_drone_and_motion_changes_no_registry():
     code = '''
 import json, sys
-from sk_tracking import bundle, features, training
+from sk_tracking.learning import bundle
+from sk_tracking.learning import features
+from sk_tracking.learning import training
 snap = lambda: [list(bundle.TRUSTED_TYPES), sorted(features.FEATURES), list(training.ALGORITHMS)]
 before = snap()
-from sk_tracking import drone, motion
+from sk_tracking import motion
+from sk_tracking.control import drone
 from sk_tracking.commands import train_motion
 try:
     drone.LearnedInterpreter.load('missing', '/nonexistent')
@@ -115,13 +121,13 @@ print(json.dumps({'same': snap() == before, 'before': before,
     doc = json.loads(out.stdout.strip().splitlines()[-1])
     assert doc['same'] and doc['hooks'] == []
     types, kinds, algorithms = doc['before']
-    assert 'sk_tracking.motion.MotionFeatures' in types
+    assert 'sk_tracking.learning.motion_features.MotionFeatures' in types
     assert kinds == ['motion', 'normalised', 'raw']
     assert algorithms == ['lr', 'rc', 'rf', 'gb', 'mlp']
 
 
 def test_the_drone_interpreter_and_the_motion_loader_take_their_bundles_directly(every_bundle):
-    from sk_tracking.drone import LearnedInterpreter
+    from sk_tracking.control.drone import LearnedInterpreter
     data_dir, _ = every_bundle
     interp = LearnedInterpreter.load('drone-adam', data_dir)
     gesture, probability = interp.interpret(np.full((21, 4), 0.5), 640, 480)

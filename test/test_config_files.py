@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from sk_tracking.config_files import brief, load_yaml, loads
+from sk_tracking.core.config_files import brief, load_yaml, loads
 
 CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'config')
 SHIPPED = sorted(glob.glob(os.path.join(CONFIG, '*.yaml')) + glob.glob(os.path.join(CONFIG, 'robots', '*.yaml')))
@@ -104,7 +104,7 @@ def test_brief_cuts_long_values_and_stays_fast():
 
 
 def test_parameter_errors_cut_huge_values():
-    from sk_tracking.params import MISSING, ParameterError, Params, parse_enable, parse_float
+    from sk_tracking.core.params import MISSING, ParameterError, Params, parse_enable, parse_float
     huge = 'x' * 10 ** 6
     params = Params(lambda name: huge if name == 'p' else MISSING)
     for call in (lambda: parse_enable(huge, 'p'), lambda: parse_float(huge, 'p'), lambda: params.text('q', 5),

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from media import SHARED_MEDIA, registry, shared
-from sk_tracking.layout import XY_RANGE, Z_ABS_MAX, Layout, LayoutError
+from sk_tracking.perception.layout import XY_RANGE, Z_ABS_MAX, Layout, LayoutError
 
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
 
@@ -123,7 +123,7 @@ def _check_every_part(detection, solution):
     ('holistic', ('right_hand', 'left_hand', 'pose', 'face'), 15), ('hands', ('right_hand', 'left_hand'), 4)])
 def test_mediapipe_on_every_shared_still_is_in_range(solution, parts, minimum):
     import cv2
-    from sk_tracking.perception import LandmarkDetector
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
     stills = _shared_stills()
     if not stills:
         shared('body')  # skips with the reason
@@ -137,7 +137,7 @@ def test_mediapipe_on_every_shared_still_is_in_range(solution, parts, minimum):
 def test_mediapipe_on_close_crops_is_in_range():
     """Head-and-shoulders crops: pose predicts the legs far outside the image (y up to 4.4)."""
     import cv2
-    from sk_tracking.perception import LandmarkDetector
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
     images = [registry('astronaut.png')]
     if os.path.isdir(SHARED_MEDIA):
         images.append(shared('body/arms_down__sports2d_f0.jpg'))
@@ -158,7 +158,7 @@ def test_mediapipe_on_close_crops_is_in_range():
 
 def test_mediapipe_on_registry_video_frames_is_in_range():
     import cv2
-    from sk_tracking.perception import LandmarkDetector
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
     capture = cv2.VideoCapture(registry('sports2d_demo.mp4'))
     n_pose = 0
     with LandmarkDetector('holistic', ('right_hand', 'left_hand', 'pose', 'face')) as det:

@@ -7,8 +7,8 @@ import os
 import numpy as np
 import pytest
 
-from sk_tracking import dataset
-from sk_tracking.layout import PART_SIZES, Layout, LayoutError, candidate_layouts
+from sk_tracking.data import dataset
+from sk_tracking.perception.layout import PART_SIZES, Layout, LayoutError, candidate_layouts
 
 RH = ('right_hand', 'left_hand', 'pose')
 
@@ -275,7 +275,7 @@ def test_info_refuses_a_file_that_is_not_a_dataset(tmp_path):
 
 
 def test_logger_config_defaults_and_expands_data_dir(monkeypatch, tmp_path):
-    from sk_tracking.params import MISSING
+    from sk_tracking.core.params import MISSING
     monkeypatch.setenv('HOME', str(tmp_path))
     config = dataset.logger_config(lambda name: MISSING)
     assert config.data_dir == str(tmp_path / '.ros' / 'sk_tracking')
@@ -289,6 +289,6 @@ def test_logger_config_defaults_and_expands_data_dir(monkeypatch, tmp_path):
     ('data_dir', ''), ('project', 'a/b'), ('required_parts', 'tail'), ('flush_period_s', 0),
     ('flush_period_s', 'often')])
 def test_logger_config_names_the_bad_parameter(name, value):
-    from sk_tracking.params import MISSING, ParameterError
+    from sk_tracking.core.params import MISSING, ParameterError
     with pytest.raises(ParameterError, match='parameter %s' % name):
         dataset.logger_config(lambda n: value if n == name else MISSING)

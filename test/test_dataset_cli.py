@@ -2,8 +2,9 @@
 
 import json
 
-from sk_tracking import cli, dataset
-from sk_tracking.layout import Layout
+from sk_tracking import cli
+from sk_tracking.data import dataset
+from sk_tracking.perception.layout import Layout
 
 
 def make_project(tmp_path, n=6):

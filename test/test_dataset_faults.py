@@ -11,9 +11,10 @@ import os
 import numpy as np
 import pytest
 
-from sk_tracking import dataset, training
-from sk_tracking.layout import Layout
-from sk_tracking.params import MISSING, ParameterError
+from sk_tracking.data import dataset
+from sk_tracking.learning import training
+from sk_tracking.perception.layout import Layout
+from sk_tracking.core.params import MISSING, ParameterError
 
 POSE = Layout(('pose',))
 RH = Layout(('right_hand', 'left_hand', 'pose'))
@@ -225,7 +226,7 @@ def test_logger_config_gives_the_checked_csv_path(tmp_path):
 
 
 def test_a_device_or_fifo_is_refused_not_read_forever(tmp_path):
-    from sk_tracking.recording import LabelsError, SpanLabels
+    from sk_tracking.data.recording import LabelsError, SpanLabels
     fifo = str(tmp_path / 'fifo.csv')
     os.mkfifo(fifo)
     for path in ('/dev/zero', fifo):

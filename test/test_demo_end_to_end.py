@@ -13,7 +13,7 @@ import socket
 import subprocess
 
 import media
-from sk_tracking.performance import load_performance
+from sk_tracking.perception.performance import load_performance
 
 
 def free_port():

@@ -4,14 +4,14 @@ import numpy as np
 import pytest
 
 import synthetic
-from sk_tracking.actions import ActionMap
-from sk_tracking.bundle import Bundle, LayoutMismatchError
-from sk_tracking.detection import (Detector, Smoother, class_probabilities, draw_overlay,
+from sk_tracking.core.actions import ActionMap
+from sk_tracking.learning.bundle import Bundle, LayoutMismatchError
+from sk_tracking.learning.detection import (Detector, Smoother, class_probabilities, draw_overlay,
                                    overlay_anchor, overlay_lines, parse_thresholds, softmax, top_classes)
-from sk_tracking.landmarks import Pose
-from sk_tracking.layout import Layout
-from sk_tracking.params import ParameterError
-from sk_tracking.training import train
+from sk_tracking.perception.landmarks import Pose
+from sk_tracking.perception.layout import Layout
+from sk_tracking.core.params import ParameterError
+from sk_tracking.learning.training import train
 
 POSE = synthetic.POSE
 
@@ -169,7 +169,7 @@ def test_overlay_box_sits_beside_the_left_ear():
     assert overlay_anchor(landmarks, 640, 480) == (160, 240)
     assert overlay_anchor({'pose': None}, 640, 480) == (10, 10)
     image = np.zeros((480, 640, 3), np.uint8)
-    from sk_tracking.detection import FrameResult
+    from sk_tracking.learning.detection import FrameResult
     result = FrameResult('GO', 0.91, 'GO', 'GO', 0.91, '')
     assert overlay_lines(result) == ['CLASS GO', 'PROB 0.91']
     draw_overlay(image, result, landmarks)
@@ -179,12 +179,12 @@ def test_overlay_box_sits_beside_the_left_ear():
 
 
 def config_lookup(values):
-    from sk_tracking.params import MISSING
+    from sk_tracking.core.params import MISSING
     return lambda name: values.get(name, MISSING)
 
 
 def test_detector_config_reads_defaults_and_names_bad_parameters(tmp_path):
-    from sk_tracking.detection import detector_config
+    from sk_tracking.learning.detection import detector_config
     config = detector_config(config_lookup({'model': 'arms', 'data_dir': str(tmp_path)}))
     assert (config.threshold, config.smoothing_frames, config.actions, config.image_topic) == (0.7, 1, '', '')
     assert config.data_dir == str(tmp_path) and config.required_parts is None
@@ -203,8 +203,8 @@ def test_detector_config_reads_defaults_and_names_bad_parameters(tmp_path):
 
 def test_build_detector_loads_bundle_thresholds_and_actions(bundles, tmp_path):
     import os
-    from sk_tracking.bundle import models_dir
-    from sk_tracking.detection import build_detector, detector_config
+    from sk_tracking.learning.bundle import models_dir
+    from sk_tracking.learning.detection import build_detector, detector_config
     bundles['lr'].save(os.path.join(models_dir(str(tmp_path)), 'demo'))
     actions = tmp_path / 'actions.yaml'
     actions.write_text('mapping:\n  GO: {action: GO, min_probability: 0.5}\n')

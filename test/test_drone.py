@@ -6,7 +6,7 @@ import os
 import pytest
 import yaml
 
-from sk_tracking.drone import (FLYING, LANDED, ZERO_TWIST, DroneCommander, DroneConfig, DroneConfigError,
+from sk_tracking.control.drone import (FLYING, LANDED, ZERO_TWIST, DroneCommander, DroneConfig, DroneConfigError,
                                SimulatedDrone)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

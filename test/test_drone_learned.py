@@ -7,10 +7,11 @@ import pytest
 
 import hand_media
 import media
-from sk_tracking import bundle, training
-from sk_tracking.drone import DroneCommander, DroneConfig, DroneConfigError, LearnedInterpreter, as_right_hand
-from sk_tracking.hand_rules import ExtensionRules
-from sk_tracking.layout import Layout
+from sk_tracking.learning import bundle
+from sk_tracking.learning import training
+from sk_tracking.control.drone import DroneCommander, DroneConfig, DroneConfigError, LearnedInterpreter, as_right_hand
+from sk_tracking.rules.hand import ExtensionRules
+from sk_tracking.perception.layout import Layout
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAYOUT = Layout(('right_hand',))
@@ -20,8 +21,8 @@ VIDEO = 'video/asl_hand_13s__tfjs.mp4'
 @pytest.fixture(scope='module')
 def recorded():
     """Real hands of the ASL video and the photos, labelled by the drone rule set (the teacher)."""
-    from sk_tracking.perception import LandmarkDetector
-    from sk_tracking.sources import open_source
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
+    from sk_tracking.perception.sources import open_source
     rules, rows, labels, groups = ExtensionRules(), [], [], []
     with open_source(media.shared(VIDEO)) as source, \
             LandmarkDetector('hands', ('right_hand', 'left_hand')) as detector:

@@ -12,7 +12,7 @@ import pytest
 
 from body_landmarks import photo, video
 from media import registry, shared
-from sk_tracking.fall import FallDetector
+from sk_tracking.rules.fall import FallDetector
 
 # The standing people of ../shared/media/body (its README): arms down, out and up.
 STANDING_PHOTOS = (

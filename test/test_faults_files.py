@@ -18,10 +18,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import synthetic  # noqa: E402
 
-from sk_tracking import bundle as bundles  # noqa: E402
-from sk_tracking import dataset  # noqa: E402
-from sk_tracking.layout import Layout, LayoutError  # noqa: E402
-from sk_tracking.training import DatasetError, DatasetWarning, TrainingError, load_dataset, train  # noqa: E402
+from sk_tracking.learning import bundle as bundles# noqa: E402
+from sk_tracking.data import dataset# noqa: E402
+from sk_tracking.perception.layout import Layout, LayoutError  # noqa: E402
+from sk_tracking.learning.training import DatasetError, DatasetWarning, TrainingError, load_dataset, train  # noqa: E402
 
 ROOT = os.path.dirname(HERE)
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))

@@ -5,9 +5,9 @@ import pytest
 from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 
-from sk_tracking.features import FEATURES, NormalisedFeatures, RawFeatures, make_features
-from sk_tracking.landmarks import Hand, Pose
-from sk_tracking.layout import Layout, LayoutError
+from sk_tracking.learning.features import FEATURES, NormalisedFeatures, RawFeatures, make_features
+from sk_tracking.perception.landmarks import Hand, Pose
+from sk_tracking.perception.layout import Layout, LayoutError
 
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
 
@@ -129,7 +129,7 @@ def test_make_features_knows_every_kind_and_refuses_others():
 
 
 def test_training_lists_the_same_feature_kinds():
-    from sk_tracking.training import FEATURE_KINDS
+    from sk_tracking.learning.training import FEATURE_KINDS
     # The trainer's options are the landmark kinds ('motion' reads windows of frames and
     # is trained by train-motion).
     assert set(FEATURE_KINDS) <= set(FEATURES)

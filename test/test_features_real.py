@@ -10,7 +10,7 @@ import pytest
 
 import body_samples
 from media import SHARED_MEDIA, shared
-from sk_tracking.features import NormalisedFeatures, RawFeatures
+from sk_tracking.learning.features import NormalisedFeatures, RawFeatures
 
 #: Face, shoulders, elbows, wrists and hips: the landmarks MediaPipe places steadily.
 #: The finger points (17-22) on a small person move by more than the pose does.

@@ -23,9 +23,10 @@ import zipfile
 import pytest
 
 import synthetic
-from sk_tracking import bundle, cli
-from sk_tracking.layout import Layout
-from sk_tracking.training import save_dataset, train
+from sk_tracking import cli
+from sk_tracking.learning import bundle
+from sk_tracking.perception.layout import Layout
+from sk_tracking.learning.training import save_dataset, train
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SEED = 20261216

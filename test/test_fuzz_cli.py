@@ -15,7 +15,7 @@ import pytest
 
 import synthetic
 from sk_tracking import cli
-from sk_tracking.layout import Layout
+from sk_tracking.perception.layout import Layout
 
 #: Another seed or a longer budget explores further: SK_FUZZ_SEED=1 SK_FUZZ_BUDGET_S=60.
 SEED = int(os.environ.get('SK_FUZZ_SEED', 20261216))

@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from sk_tracking.layout import PART_ORDER, PART_SIZES, VISIBILITY_RANGE, XY_RANGE, Z_ABS_MAX, LayoutError
+from sk_tracking.perception.layout import PART_ORDER, PART_SIZES, VISIBILITY_RANGE, XY_RANGE, Z_ABS_MAX, LayoutError
 
 SEED = 17
 CASES = 3000

@@ -10,7 +10,7 @@ import hand_media
 import media
 from sk_tracking import cli
 from sk_tracking.commands import gestures
-from sk_tracking.hand_rules import ANGLE_GESTURES, EXTENSION_GESTURES, NO_GESTURE
+from sk_tracking.rules.hand import ANGLE_GESTURES, EXTENSION_GESTURES, NO_GESTURE
 
 
 def run_cli(capsys, *argv):

@@ -1,4 +1,4 @@
-"""Unit tests of sk_tracking.hand_rules on real landmarks (rotated numerically) and on parameters."""
+"""Unit tests of sk_tracking.rules.hand on real landmarks (rotated numerically) and on parameters."""
 
 import math
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import hand_media
-from sk_tracking.landmarks import FINGERS, Hand
-from sk_tracking.hand_rules import (ANGLE_GESTURES, FINGER_NAMES, NO_GESTURE, AngleRules, ExtensionRules,
+from sk_tracking.perception.landmarks import FINGERS, Hand
+from sk_tracking.rules.hand import (ANGLE_GESTURES, FINGER_NAMES, NO_GESTURE, AngleRules, ExtensionRules,
                                     HandRuleError, finger_angles, hand_frame, in_hand_frame, to_pixels,
                                     vector_angle_deg)
 

@@ -3,7 +3,7 @@
 import pytest
 
 import hand_media
-from sk_tracking.hand_rules import AngleRules, ExtensionRules
+from sk_tracking.rules.hand import AngleRules, ExtensionRules
 
 RULES = {'hand': AngleRules(), 'drone': ExtensionRules()}
 

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from sk_tracking.image_geometry import ImageGeometryError, normalised_points, pinhole_matrices
+from sk_tracking.perception.image_geometry import ImageGeometryError, normalised_points, pinhole_matrices
 
 
 def test_normalised_points_are_fractions_of_the_image():

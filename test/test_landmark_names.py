@@ -2,7 +2,7 @@
 
 import mediapipe as mp
 
-from sk_tracking.landmarks import FINGERS, Hand, Pose
+from sk_tracking.perception.landmarks import FINGERS, Hand, Pose
 
 
 def test_hand_names_match_mediapipe():

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sk_tracking.layout import Layout, LayoutError, candidate_layouts, parse_parts
+from sk_tracking.perception.layout import Layout, LayoutError, candidate_layouts, parse_parts
 
 
 def test_default_layout_is_the_reports_right_left_pose():

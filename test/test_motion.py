@@ -2,7 +2,7 @@
 
 Everything here is synthetic: a made-up hand shape (``motion_synthetic.synthetic_hand``)
 moved along made-up paths. The model is trained only on windows generated (cubic
-Bézier, ``sk_tracking.augment``) from two synthetic takes per class, and tested on
+Bézier, ``sk_tracking.motion.augmentation``) from two synthetic takes per class, and tested on
 takes with other hand sizes, swipe lengths, speeds and positions.
 """
 
@@ -12,8 +12,8 @@ import pytest
 import motion_models as mm
 import motion_synthetic as ms
 from sk_tracking import motion
-from sk_tracking.detection import class_probabilities
-from sk_tracking.params import MISSING, ParameterError
+from sk_tracking.learning.detection import class_probabilities
+from sk_tracking.core.params import MISSING, ParameterError
 
 HELD_BACK = [  # (palm length, amplitude in palms, duration s, start)
     (0.06, 2.6, 0.5, (0.40, 0.45)),

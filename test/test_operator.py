@@ -1,14 +1,14 @@
-"""The claim/release state machine (sk_tracking.operator) on synthetic pose arrays."""
+"""The claim/release state machine (sk_tracking.people.arbiter) on synthetic pose arrays."""
 
 import math
 
 import numpy as np
 import pytest
 
-from sk_tracking.landmarks import Pose
-from sk_tracking.operator import (GESTURES, OperatorArbiter, OperatorError, both_hands_up, one_hand_up,
+from sk_tracking.perception.landmarks import Pose
+from sk_tracking.people.arbiter import (GESTURES, OperatorArbiter, OperatorError, both_hands_up, one_hand_up,
                                   operator_config)
-from sk_tracking.params import MISSING, ParameterError
+from sk_tracking.core.params import MISSING, ParameterError
 
 
 def pose(left_up=False, right_up=False, visibility=1.0):
@@ -178,7 +178,7 @@ MAP = 'mapping:\n  GO: {action: GO, min_probability: 0.7}\n'
 
 
 def test_the_action_map_names_the_gestures_and_the_detector_still_reads_it(tmp_path):
-    from sk_tracking.actions import ActionMap
+    from sk_tracking.core.actions import ActionMap
     path = write(tmp_path, MAP + 'operator:\n  claim: right_hand_up\n  release: left_hand_up\n')
     config = operator_config(lookup_of(actions=path))
     assert (config.claim_gesture, config.release_gesture) == ('right_hand_up', 'left_hand_up')

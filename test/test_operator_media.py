@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 
 from media import registry, shared
-from sk_tracking.landmarks import Pose
-from sk_tracking.operator import OperatorArbiter
-from sk_tracking.operator_tracking import OperatorTracker
-from sk_tracking.people import FacePeopleDetector, PeopleTracker
-from sk_tracking.perception import LandmarkDetector
+from sk_tracking.perception.landmarks import Pose
+from sk_tracking.people.arbiter import OperatorArbiter
+from sk_tracking.people.operator_tracking import OperatorTracker
+from sk_tracking.people.finder import FacePeopleDetector, PeopleTracker
+from sk_tracking.perception.landmark_detector import LandmarkDetector
 
 FPS = 30.0
 CLAIM_S = 1.0

@@ -2,7 +2,8 @@
 
 import pytest
 
-from sk_tracking.params import MISSING, ParameterError, parse_enable, parse_float, publisher_config
+from sk_tracking.core.params import MISSING, ParameterError, parse_enable, parse_float
+from sk_tracking.perception.publisher_config import publisher_config
 
 
 def lookup_from(private=None, global_=None):

@@ -1,12 +1,12 @@
-"""sk_tracking.paths: every write is checked against the data directory and is whole or absent."""
+"""sk_tracking.core.paths: every write is checked against the data directory and is whole or absent."""
 
 import json
 import os
 
 import pytest
 
-from sk_tracking import paths
-from sk_tracking.paths import OutsideDataDirError, PathError
+from sk_tracking.core import paths
+from sk_tracking.core.paths import OutsideDataDirError, PathError
 
 
 def test_relative_path_resolves_under_data_dir(tmp_path):
@@ -146,8 +146,8 @@ def _recorded_takes(folder):
 
     import motion_models as mm
     import motion_synthetic as ms
-    from sk_tracking.layout import Layout
-    from sk_tracking.training import save_dataset
+    from sk_tracking.perception.layout import Layout
+    from sk_tracking.learning.training import save_dataset
     recordings = mm.seed_recordings(ms.synthetic_hand())
     X, y, sources = [], [], []
     for rec in recordings:

@@ -1,8 +1,8 @@
-"""People tracking (sk_tracking.people): stable ids, timeouts, the body region."""
+"""People tracking (sk_tracking.people.finder): stable ids, timeouts, the body region."""
 
 import pytest
 
-from sk_tracking.people import Box, PeopleError, PeopleTracker, PersonDetection, body_region, iou, square_tiles
+from sk_tracking.people.finder import Box, PeopleError, PeopleTracker, PersonDetection, body_region, iou, square_tiles
 
 
 def det(x, y, size=40, score=0.9):

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import media
-from sk_tracking.landmarks import Hand, Pose
-from sk_tracking.perception import LandmarkDetector, PerceptionError, assign_hand_sides, hands_side
+from sk_tracking.perception.landmarks import Hand, Pose
+from sk_tracking.perception.landmark_detector import LandmarkDetector, PerceptionError, assign_hand_sides, hands_side
 
 BODY_PARTS = ('right_hand', 'left_hand', 'pose')
 

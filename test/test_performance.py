@@ -8,8 +8,8 @@ import pytest
 import yaml
 
 import media
-from sk_tracking.performance import PerformanceError, PerformanceSource, load_performance, plan_path
-from sk_tracking.sources import open_source
+from sk_tracking.perception.performance import PerformanceError, PerformanceSource, load_performance, plan_path
+from sk_tracking.perception.sources import open_source
 
 FPS = 10.0
 

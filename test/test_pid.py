@@ -5,9 +5,9 @@ import math
 import pytest
 
 import hand_media
-from sk_tracking.pan_tilt import (JointLimits, PanTiltError, PanTiltFollower, PinholeView, SimulatedPanTilt,
+from sk_tracking.control.pan_tilt import (JointLimits, PanTiltError, PanTiltFollower, PinholeView, SimulatedPanTilt,
                                   hand_centre_px)
-from sk_tracking.pid import PID, PIDError
+from sk_tracking.control.pid import PID, PIDError
 
 LIMITS = JointLimits(-1.0, 1.0, -0.5, 0.6)
 

@@ -4,9 +4,9 @@ import time
 
 import numpy as np
 
-from sk_tracking.perception import Detection
-from sk_tracking.pipeline import LandmarkPipeline, RateLimiter, RunningStats
-from sk_tracking.sources import Frame
+from sk_tracking.perception.landmark_detector import Detection
+from sk_tracking.perception.pipeline import LandmarkPipeline, RateLimiter, RunningStats
+from sk_tracking.perception.sources import Frame
 
 
 class FakeClock:

@@ -4,8 +4,8 @@ and the user-tracking gimbal's sweep."""
 import pytest
 
 from body_synthetic import H, W, figure
-from sk_tracking.landmarks import Pose
-from sk_tracking.rccar import (COMMAND_TABLE, CommandAverager, CommandError, UserTracker, WristStates,
+from sk_tracking.perception.landmarks import Pose
+from sk_tracking.control.rccar import (COMMAND_TABLE, CommandAverager, CommandError, UserTracker, WristStates,
                                parse_command, rc_command)
 
 STATES = WristStates()

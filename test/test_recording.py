@@ -2,8 +2,8 @@
 
 import pytest
 
-from sk_tracking.params import MISSING, ParameterError
-from sk_tracking.recording import (DONE, RECORDING, LabelsError, RecordingSchedule, Span, SpanLabels,
+from sk_tracking.core.params import MISSING, ParameterError
+from sk_tracking.data.recording import (DONE, RECORDING, LabelsError, RecordingSchedule, Span, SpanLabels,
                                    ask_interactively, parse_classes, schedule_from_params)
 
 

@@ -10,7 +10,8 @@ import cv2
 import pytest
 
 from media import registry
-from sk_tracking import cli, dataset
+from sk_tracking import cli
+from sk_tracking.data import dataset
 
 DEMO = 'sports2d_demo.mp4'
 

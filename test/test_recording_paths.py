@@ -15,9 +15,10 @@ import os
 import pytest
 
 from media import registry
-from sk_tracking import cli, dataset
-from sk_tracking.layout import Layout
-from sk_tracking.params import MISSING, ParameterError
+from sk_tracking import cli
+from sk_tracking.data import dataset
+from sk_tracking.perception.layout import Layout
+from sk_tracking.core.params import MISSING, ParameterError
 
 DEMO = 'sports2d_demo.mp4'
 LAYOUT = Layout(['right_hand', 'pose'])
@@ -166,7 +167,7 @@ def test_record_from_a_bag_allow_outside_writes_through_the_link(tmp_path, linke
 # --- the session's bag (record.launch bag:=true) ----------------------------------------
 
 def test_bag_prefix_is_checked_like_the_project_files(tmp_path):
-    from sk_tracking.recording import bag_prefix
+    from sk_tracking.data.recording import bag_prefix
     data = tmp_path / 'data'
     assert bag_prefix(str(data), 'p') == str(data / 'p')
     with pytest.raises(dataset.DatasetError, match='plain file name'):

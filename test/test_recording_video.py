@@ -8,10 +8,10 @@ import pytest
 
 from media import registry, shared
 from sk_tracking import cli
-from sk_tracking.landmarks import Pose
-from sk_tracking.layout import Layout
-from sk_tracking.recording import SpanLabels
-from sk_tracking.sources import open_source
+from sk_tracking.perception.landmarks import Pose
+from sk_tracking.perception.layout import Layout
+from sk_tracking.data.recording import SpanLabels
+from sk_tracking.perception.sources import open_source
 
 ARMS = 'video/arms_up_down_4s__tfjs_pose_1.mp4'
 

@@ -5,8 +5,8 @@ import threading
 
 import pytest
 
-from sk_tracking.params import MISSING, ParameterError
-from sk_tracking.robot_control import (LIMITS, ZERO, RobotControl, Velocity, Watchdog,
+from sk_tracking.core.params import MISSING, ParameterError
+from sk_tracking.control.robot_control import (LIMITS, ZERO, RobotControl, Velocity, Watchdog,
                                        robot_control_config)
 
 

@@ -215,14 +215,14 @@ def test_timeout_counts_in_simulated_time_by_default(world):
 
 
 def sim_config(**params):
-    from sk_tracking.params import MISSING
+    from sk_tracking.core.params import MISSING
     from sk_tracking.sim.config import simulator_config
     return simulator_config(lambda name: params.get(name, MISSING))
 
 
 @pytest.mark.parametrize('value', [float('inf'), float('nan'), 0, -1, 5.01, 30])
 def test_command_timeout_has_a_hard_upper_bound(value):
-    from sk_tracking.params import ParameterError
+    from sk_tracking.core.params import ParameterError
     with pytest.raises(ParameterError, match='parameter cmd_timeout_s '):
         sim_config(cmd_timeout_s=value)
 
@@ -232,7 +232,7 @@ def test_command_timeout_up_to_5_s_is_accepted():
 
 
 def test_follow_clock_parameters():
-    from sk_tracking.params import ParameterError
+    from sk_tracking.core.params import ParameterError
     c = sim_config(follow_clock=True, wait_for_command=True, stamped_cmd_topic='/robot_control/acted')
     assert c.follow_clock and c.wait_for_command and c.stamped_cmd_topic == '/robot_control/acted'
     with pytest.raises(ParameterError, match='follow_clock and publish_clock'):

@@ -2,7 +2,7 @@
 
 import pytest
 
-from sk_tracking.params import MISSING, ParameterError
+from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.sim.config import simulator_config
 
 

@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 import pytest
 
-from sk_tracking.sources import (ImageFolderSource, LatestFrameGrabber, SourceError, VideoCaptureSource,
+from sk_tracking.perception.sources import (ImageFolderSource, LatestFrameGrabber, SourceError, VideoCaptureSource,
                                  crop, open_source, parse_roi)
 
 
@@ -139,7 +139,7 @@ class FastSource:
             return None
         time.sleep(0.002)
         self.i += 1
-        from sk_tracking.sources import Frame
+        from sk_tracking.perception.sources import Frame
         return Frame(np.zeros((2, 2, 3), np.uint8), self.i - 1, time.time(), 0.0)
 
     def close(self):
@@ -194,7 +194,7 @@ def test_frame_size_is_after_the_crop(video, tmp_path):
 
 
 def test_camera_specs_are_recognised_without_opening(tmp_path, monkeypatch):
-    from sk_tracking.sources import is_camera_spec
+    from sk_tracking.perception.sources import is_camera_spec
     monkeypatch.chdir(tmp_path)
     assert is_camera_spec(0) and is_camera_spec('3') and is_camera_spec('camera:7') and is_camera_spec('/dev/video2')
     (tmp_path / '7').write_bytes(b'')

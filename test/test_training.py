@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import synthetic
-from sk_tracking.layout import Layout
-from sk_tracking.training import (ALGORITHMS, DatasetError, TrainingError, augment, load_dataset,
+from sk_tracking.perception.layout import Layout
+from sk_tracking.learning.training import (ALGORITHMS, DatasetError, TrainingError, augment, load_dataset,
                                   make_pipeline, parse_algorithms, register_algorithm,
                                   save_confusion_png, split_dataset, train)
 

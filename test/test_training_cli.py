@@ -9,7 +9,7 @@ import pytest
 
 import synthetic
 from media import SHARED_MEDIA, shared
-from sk_tracking.bundle import load, models_dir
+from sk_tracking.learning.bundle import load, models_dir
 from sk_tracking.cli import main
 
 FAST = ['--set', 'rf.n_estimators=5', '--set', 'gb.n_estimators=5', '--no-progress']
@@ -115,8 +115,8 @@ def test_predict_on_real_photos_runs_mediapipe_and_names_each(tmp_path, capsys):
     """Trains on landmarks of the body photos, then predicts those photos from their pixels."""
     shared('body')
     import body_samples
-    from sk_tracking.layout import Layout
-    from sk_tracking.training import save_dataset
+    from sk_tracking.perception.layout import Layout
+    from sk_tracking.learning.training import save_dataset
     from media import registry
     X, y, _ = body_samples.dataset_rows(SHARED_MEDIA, registry('sports2d_demo.mp4'), 10)
     data_dir = str(tmp_path)

@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 
 import synthetic
-from sk_tracking import cli, paths, training
+from sk_tracking import cli
+from sk_tracking.core import paths
+from sk_tracking.learning import training
 
 FAST = ['--algorithms', 'lr', '--no-progress']
 
@@ -48,7 +50,7 @@ def test_a_class_with_one_row_is_refused_by_name_not_dropped(tmp_path, capsys):
 def test_drop_class_leaves_it_out_explicitly(tmp_path, capsys):
     csv = write_counts(str(tmp_path), {'A': 20, 'B': 20, 'C': 1})
     assert train_cli('--csv', csv, '--data-dir', str(tmp_path), '--drop-class', 'C', *FAST) == 0
-    from sk_tracking.bundle import load
+    from sk_tracking.learning.bundle import load
     assert load('abc', str(tmp_path)).classes == ['A', 'B']
     capsys.readouterr()
     assert train_cli('--csv', csv, '--data-dir', str(tmp_path), '--drop-class', 'Z', *FAST) == 2

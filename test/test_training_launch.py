@@ -5,8 +5,8 @@ import subprocess
 
 import pytest
 
-from sk_tracking.params import MISSING, ParameterError
-from sk_tracking.training import trainer_config
+from sk_tracking.core.params import MISSING, ParameterError
+from sk_tracking.learning.training import trainer_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

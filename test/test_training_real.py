@@ -7,8 +7,8 @@ import numpy as np
 
 import body_samples
 from media import SHARED_MEDIA, registry, shared
-from sk_tracking.bundle import Bundle, load, models_dir
-from sk_tracking.training import Dataset, train
+from sk_tracking.learning.bundle import Bundle, load, models_dir
+from sk_tracking.learning.training import Dataset, train
 
 
 def real_dataset(n_copies=25):

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 import hand_media
-from sk_tracking.hand_rules import AngleRules
-from sk_tracking.landmarks import Hand
-from sk_tracking.trajectory import IDLE, TRACKING, FingertipTrajectory, TrajectoryError, draw_trajectory
+from sk_tracking.rules.hand import AngleRules
+from sk_tracking.perception.landmarks import Hand
+from sk_tracking.rules.fingertip import IDLE, TRACKING, FingertipTrajectory, TrajectoryError, draw_trajectory
 
 
 def started(**kwargs):

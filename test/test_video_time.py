@@ -11,8 +11,8 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Header
 
 from sk_tracking.msg import Gesture
-from sk_tracking.params import MISSING, ParameterError
-from sk_tracking.video_time import AckTracker, VideoClock, header_stamp_s, video_time_config
+from sk_tracking.core.params import MISSING, ParameterError
+from sk_tracking.perception.video_time import AckTracker, VideoClock, header_stamp_s, video_time_config
 
 
 def serialized(msg):

@@ -18,7 +18,7 @@ HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 import synthetic  # noqa: E402  (test helper beside this file)
 
-from sk_tracking.bundle import load  # noqa: E402
+from sk_tracking.learning.bundle import load  # noqa: E402
 
 
 def run_trainer(*params):

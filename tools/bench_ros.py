@@ -230,7 +230,7 @@ def init_probe_node():
 def raw_pass(solution, rgb_frames, warmup):
     """Frames/s and per-frame ms of raw mp.solutions X.process() on RGB frames."""
     import mediapipe as mp
-    from sk_tracking.perception import BUNDLED_MODEL_COMPLEXITY
+    from sk_tracking.perception.landmark_detector import BUNDLED_MODEL_COMPLEXITY
     if solution == 'holistic':
         model = mp.solutions.holistic.Holistic(model_complexity=BUNDLED_MODEL_COMPLEXITY)
     elif solution == 'hands':
@@ -312,10 +312,10 @@ def _latency_bundle(data_dir, frames, progress):
     (pose) is absent on a blank frame, so robot control moves and stops with the frames.
     """
     import numpy as np
-    from sk_tracking.bundle import Bundle, models_dir
-    from sk_tracking.layout import Layout
-    from sk_tracking.perception import LandmarkDetector
-    from sk_tracking.training import Dataset, train
+    from sk_tracking.learning.bundle import Bundle, models_dir
+    from sk_tracking.perception.layout import Layout
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
+    from sk_tracking.learning.training import Dataset, train
     layout = Layout(('pose',))
     rows = []
     with LandmarkDetector('holistic', ('pose',)) as detector:

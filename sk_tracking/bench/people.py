@@ -1,7 +1,7 @@
 """``make bench`` section ``people``: what multi-person operator tracking costs per frame.
 
 On the same frames, the single-person publisher's work (one Holistic ``process()`` on the
-whole frame) is timed against :class:`sk_tracking.operator_tracking.OperatorTracker`
+whole frame) is timed against :class:`sk_tracking.people.operator_tracking.OperatorTracker`
 (face detection on square tiles, then MediaPipe on one crop), with one, two and three
 people in view, both while nobody holds control (a candidate's crop is checked for the
 claim gesture, static image mode) and once an operator holds it (the operator's crop,
@@ -42,10 +42,10 @@ def _time_calls(fn, repeats):
 
 def measure(photo_bgr, repeats=30, counts=(1, 2, 3), warmup=3):
     """Runs the comparison; returns a JSON-able dict (medians and p95 in ms, ratios)."""
-    from sk_tracking.operator import OperatorArbiter
-    from sk_tracking.operator_tracking import OperatorTracker
-    from sk_tracking.people import FacePeopleDetector, PeopleTracker
-    from sk_tracking.perception import LandmarkDetector
+    from sk_tracking.people.arbiter import OperatorArbiter
+    from sk_tracking.people.operator_tracking import OperatorTracker
+    from sk_tracking.people.finder import FacePeopleDetector, PeopleTracker
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
     parts = ('right_hand', 'left_hand', 'pose')
     rows = []
     frames = people_frames(photo_bgr, counts)

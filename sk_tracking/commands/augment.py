@@ -12,10 +12,11 @@ motion, the rows made from it (``sources``), so training splits by recording.
 
 import numpy as np
 
-from sk_tracking import augment as generator
-from sk_tracking import dataset as dataset_files
-from sk_tracking import motion, paths
-from sk_tracking.dataset import DatasetError, read_dataset
+from sk_tracking.motion import augmentation as generator
+from sk_tracking.data import dataset as dataset_files
+from sk_tracking import motion
+from sk_tracking.core import paths
+from sk_tracking.data.dataset import DatasetError, read_dataset
 
 
 def register(subparsers):
@@ -42,8 +43,8 @@ def register(subparsers):
 
 
 def run(args):
-    from sk_tracking.cli import CommandError
-    from sk_tracking.layout import LayoutError, parse_parts
+    from sk_tracking.commands import CommandError
+    from sk_tracking.perception.layout import LayoutError, parse_parts
     if not args.fps > 0 or not args.window_s > 0 or args.n_frames < 4 or args.samples < 1:
         raise CommandError('--fps and --window-s must be > 0, --n-frames >= 4, --samples >= 1')
     try:

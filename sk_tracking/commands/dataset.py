@@ -2,7 +2,7 @@
 
 import json
 
-from sk_tracking import dataset
+from sk_tracking.data import dataset
 
 
 def register(subparsers):
@@ -21,7 +21,7 @@ def register(subparsers):
 
 
 def run_info(args):
-    from sk_tracking.cli import CommandError
+    from sk_tracking.commands import CommandError
     try:
         summary = dataset.info(args.path)
     except dataset.DatasetError as exc:
@@ -45,7 +45,7 @@ def run_info(args):
 
 
 def run_validate(args):
-    from sk_tracking.cli import CommandError
+    from sk_tracking.commands import CommandError
     try:
         problems, n_rows = dataset.validate(args.path)
     except dataset.DatasetError as exc:

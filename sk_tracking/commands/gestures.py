@@ -11,9 +11,9 @@ import json
 import os
 import sys
 
-from sk_tracking.hand_rules import AngleRules, ExtensionRules
-from sk_tracking.perception import LandmarkDetector, PerceptionError
-from sk_tracking.sources import SourceError, open_source
+from sk_tracking.rules.hand import AngleRules, ExtensionRules
+from sk_tracking.perception.landmark_detector import LandmarkDetector, PerceptionError
+from sk_tracking.perception.sources import SourceError, open_source
 
 HAND_SIDES = ('right_hand', 'left_hand')
 
@@ -47,9 +47,9 @@ def _body_rule_set(key, frame_rule, text):
 
 
 def _body_rule_sets():
-    from sk_tracking.body_rules import ArmPoseRules, PostureRules
-    from sk_tracking.fall import FallDetector
-    from sk_tracking.rccar import WristStates, rc_command
+    from sk_tracking.rules.body import ArmPoseRules, PostureRules
+    from sk_tracking.rules.fall import FallDetector
+    from sk_tracking.control.rccar import WristStates, rc_command
     posture, arms, fall, wrists = PostureRules(), ArmPoseRules(), FallDetector(), WristStates()
     return {
         'posture': _body_rule_set('posture', posture.action,
@@ -87,7 +87,7 @@ def register(subparsers):
 
 
 def run(args):
-    from sk_tracking.cli import CommandError
+    from sk_tracking.commands import CommandError
     if not os.path.exists(args.path):
         raise CommandError('%s: no such file or folder' % args.path)
     rule_set = RULE_SETS[args.rules]

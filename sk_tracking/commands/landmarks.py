@@ -4,9 +4,9 @@ import json
 import os
 import sys
 
-from sk_tracking.layout import LayoutError, parse_parts
-from sk_tracking.perception import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
-from sk_tracking.sources import SourceError, open_source
+from sk_tracking.perception.layout import LayoutError, parse_parts
+from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
+from sk_tracking.perception.sources import SourceError, open_source
 
 
 def register(subparsers):
@@ -40,7 +40,7 @@ def frame_record(index, detection, layout):
 
 
 def run(args):
-    from sk_tracking.cli import CommandError
+    from sk_tracking.commands import CommandError
     if not os.path.exists(args.path):
         raise CommandError('%s: no such file or folder' % args.path)
     try:

@@ -3,8 +3,8 @@
 import json
 import os
 
-from sk_tracking import bundle as bundles
-from sk_tracking import dataset as dataset_files
+from sk_tracking.learning import bundle as bundles
+from sk_tracking.data import dataset as dataset_files
 
 
 def register(subparsers):

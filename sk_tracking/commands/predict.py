@@ -5,12 +5,12 @@ import json
 import os
 import sys
 
-from sk_tracking import bundle as bundles
-from sk_tracking import dataset as dataset_files
-from sk_tracking.detection import Detector, top_classes
-from sk_tracking.layout import LayoutError, parse_parts
-from sk_tracking.perception import SOLUTION_PARTS, SOLUTIONS
-from sk_tracking.training import DatasetError, load_dataset
+from sk_tracking.learning import bundle as bundles
+from sk_tracking.data import dataset as dataset_files
+from sk_tracking.learning.detection import Detector, top_classes
+from sk_tracking.perception.layout import LayoutError, parse_parts
+from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS
+from sk_tracking.learning.training import DatasetError, load_dataset
 
 
 def register(subparsers):
@@ -71,8 +71,8 @@ def predict_csv(bundle, csv_path, parts):
 
 def predict_media(bundle, path, solution, max_frames):
     """Rows of predictions, one per image or video frame."""
-    from sk_tracking.perception import LandmarkDetector
-    from sk_tracking.sources import open_source
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
+    from sk_tracking.perception.sources import open_source
     detector = Detector(bundle, default_threshold=0.0)
     source = open_source(path)
     still_images = source.still_images
@@ -89,9 +89,9 @@ def predict_media(bundle, path, solution, max_frames):
 
 
 def run(args):
-    from sk_tracking.cli import CommandError
-    from sk_tracking.perception import PerceptionError
-    from sk_tracking.sources import SourceError
+    from sk_tracking.commands import CommandError
+    from sk_tracking.perception.landmark_detector import PerceptionError
+    from sk_tracking.perception.sources import SourceError
     if bool(args.csv) == bool(args.path):
         raise CommandError('give either --csv FILE or PATH')
     try:

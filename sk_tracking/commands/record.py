@@ -6,7 +6,7 @@ Labels come from one of:
   class, the others are not written; video time for videos, message time since the
   bag's first message for bags;
 - ``--classes A,B --samples-per-class N --countdown S``: the class-by-class schedule of
-  ``sk_tracking.recording`` (for a camera: a person takes each position in turn);
+  ``sk_tracking.data.recording`` (for a camera: a person takes each position in turn);
 - for a bag without either: the class each message already carries (``Name``).
 
 ``--interactive`` asks the original project's questions (project name, positions)
@@ -21,13 +21,13 @@ import json
 import os
 import sys
 
-from sk_tracking import dataset
-from sk_tracking.layout import Layout, LayoutError, parse_parts
-from sk_tracking.params import ParameterError
-from sk_tracking.perception import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
-from sk_tracking.recording import (LabelsError, RecordingSchedule, SpanLabels, ask_interactively,
+from sk_tracking.data import dataset
+from sk_tracking.perception.layout import Layout, LayoutError, parse_parts
+from sk_tracking.core.params import ParameterError
+from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
+from sk_tracking.data.recording import (LabelsError, RecordingSchedule, SpanLabels, ask_interactively,
                                    parse_classes)
-from sk_tracking.sources import SourceError, open_source
+from sk_tracking.perception.sources import SourceError, open_source
 
 HOLISTIC_TYPE = 'sk_tracking/Holistic'
 
@@ -148,7 +148,7 @@ def bag_messages(path, topic=None):
         CommandError: when the bag cannot be read, or the topic is absent or ambiguous.
     """
     import rosbag
-    from sk_tracking.cli import CommandError
+    from sk_tracking.commands import CommandError
     try:
         bag = rosbag.Bag(path)
     except Exception as exc:  # rosbag raises ROSBagException, ValueError, OSError alike
@@ -244,7 +244,7 @@ def print_summary(summary, as_json):
 
 
 def run(args):
-    from sk_tracking.cli import CommandError
+    from sk_tracking.commands import CommandError
     project, classes = args.project, args.classes
     if args.interactive:
         if not sys.stdin.isatty():

@@ -3,10 +3,11 @@
 import sys
 import warnings
 
-from sk_tracking import dataset as dataset_files
-from sk_tracking import paths, training
-from sk_tracking.bundle import BundleError
-from sk_tracking.layout import LayoutError, parse_parts
+from sk_tracking.data import dataset as dataset_files
+from sk_tracking.core import paths
+from sk_tracking.learning import training
+from sk_tracking.learning.bundle import BundleError
+from sk_tracking.perception.layout import LayoutError, parse_parts
 
 
 def register(subparsers):
@@ -47,7 +48,7 @@ def register(subparsers):
 
 
 def run(args):
-    from sk_tracking.cli import CommandError
+    from sk_tracking.commands import CommandError
     try:
         parts = parse_parts(args.parts) if args.parts else None
         params = training.parse_param_settings(args.set)

@@ -1,6 +1,6 @@
 """``train-motion --csv NAME.csv``: a motion classifier from a motion dataset, saved as a bundle.
 
-The trainer's machinery (``sk_tracking.training.train``: split by recording source,
+The trainer's machinery (``sk_tracking.learning.training.train``: split by recording source,
 per-class scores, the best algorithm kept) with the ``motion`` feature step
 (``sk_tracking.motion.MotionFeatures``); the bundle records the window (``window_s``,
 ``n_frames``) the live recogniser must use.
@@ -8,9 +8,11 @@ per-class scores, the best algorithm kept) with the ``motion`` feature step
 
 import os
 
-from sk_tracking import dataset as dataset_files
-from sk_tracking import motion, paths, training
-from sk_tracking.bundle import EXTENSION, BundleError, models_dir
+from sk_tracking.data import dataset as dataset_files
+from sk_tracking import motion
+from sk_tracking.core import paths
+from sk_tracking.learning import training
+from sk_tracking.learning.bundle import EXTENSION, BundleError, models_dir
 
 
 def register(subparsers):
@@ -31,7 +33,7 @@ def register(subparsers):
 
 
 def run(args):
-    from sk_tracking.cli import CommandError
+    from sk_tracking.commands import CommandError
     out = args.out or os.path.join(models_dir(args.data_dir),
                                    os.path.splitext(os.path.basename(args.csv))[0])
     if not out.endswith(EXTENSION):

@@ -2,7 +2,7 @@
 
 import rospy
 
-from sk_tracking.layout import Layout, LayoutError
+from sk_tracking.perception.layout import Layout, LayoutError
 from sk_tracking.msg import Holistic
 
 

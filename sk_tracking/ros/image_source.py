@@ -6,7 +6,7 @@ import time
 import rospy
 from sensor_msgs.msg import Image
 
-from sk_tracking.sources import Frame, crop, parse_roi
+from sk_tracking.perception.sources import Frame, crop, parse_roi
 
 
 class ImageTopicSource:

@@ -1,11 +1,11 @@
-"""The video-time publisher's ROS side: /clock out, acknowledgements in (see sk_tracking.video_time)."""
+"""The video-time publisher's ROS side: /clock out, acknowledgements in (see sk_tracking.perception.video_time)."""
 
 import time
 
 import rospy
 from rosgraph_msgs.msg import Clock
 
-from sk_tracking.video_time import AckTracker, header_stamp_s
+from sk_tracking.perception.video_time import AckTracker, header_stamp_s
 
 PRIME_RESEND_S = 0.5  # wall seconds between "nobody" probes while the chain connects
 

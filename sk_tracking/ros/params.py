@@ -4,7 +4,7 @@ import sys
 
 import rospy
 
-from sk_tracking.params import MISSING, ParameterError
+from sk_tracking.core.params import MISSING, ParameterError
 
 
 def lookup(name):

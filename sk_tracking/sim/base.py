@@ -6,7 +6,7 @@ import math
 import pybullet
 from simple_pid import PID
 
-from sk_tracking.robot_control import Watchdog
+from sk_tracking.control.robot_control import Watchdog
 
 #: Pose and velocity of the base in the odometry frame (its start pose): x, y in m,
 #: yaw in rad (counter-clockwise), linear_mps forward speed and angular_radps yaw rate

@@ -2,7 +2,7 @@
 
 import collections
 
-from sk_tracking.params import ParameterError, Params, parse_enable, parse_float
+from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float
 from sk_tracking.sim.world import DEFAULT_TIME_STEP_S
 
 SimulatorConfig = collections.namedtuple('SimulatorConfig', [

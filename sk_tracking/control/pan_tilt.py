@@ -1,0 +1,149 @@
+"""Hand following with a pan-tilt camera: hand centre -> joint targets, and a simulated pan-tilt.
+
+Conventions: pan is positive to the left (counter-clockwise seen from above, REP 103),
+tilt positive upwards, both in radians. A hand right of the image centre therefore
+needs a smaller pan, a hand above the centre a larger tilt.
+
+The follower turns the hand's offset from the image centre (in half-image units, -1..1)
+into joint *speeds* with one :class:`sk_tracking.control.pid.PID` per axis (output limited to
+``max_speed_rps``) and integrates them into targets clamped to the joint limits, so the
+targets never leave the limits whatever the gains.
+"""
+
+import collections
+import math
+
+import numpy as np
+
+from sk_tracking.perception.landmarks import Hand
+from sk_tracking.control.pid import PID
+
+PAN, TILT = 'pan', 'tilt'
+
+#: Landmarks averaged for the hand centre: the wrist and the four finger MCPs (the palm).
+PALM = (Hand.WRIST, Hand.INDEX_FINGER_MCP, Hand.MIDDLE_FINGER_MCP, Hand.RING_FINGER_MCP, Hand.PINKY_MCP)
+
+JointLimits = collections.namedtuple('JointLimits', ['pan_min', 'pan_max', 'tilt_min', 'tilt_max'])
+
+
+class PanTiltError(ValueError):
+    """Raised on bad limits or follower settings."""
+
+
+def hand_centre_px(hand, width, height):
+    """The palm centre of a (21, >=2) normalised hand, in pixels (x, y)."""
+    pts = np.asarray(hand, dtype=np.float64)[list(PALM), :2]
+    return float(pts[:, 0].mean() * width), float(pts[:, 1].mean() * height)
+
+
+def check_limits(limits):
+    """Returns ``limits`` as JointLimits after checking min < max (raises PanTiltError)."""
+    limits = JointLimits(*[float(v) for v in limits])
+    if not (limits.pan_min < limits.pan_max and limits.tilt_min < limits.tilt_max):
+        raise PanTiltError('joint limits need pan_min < pan_max and tilt_min < tilt_max, got %s' % (limits,))
+    return limits
+
+
+def clamp(value, low, high):
+    return max(low, min(high, value))
+
+
+class PanTiltFollower:
+    """Keeps the hand in the image centre.
+
+    Args:
+        pan_pid, tilt_pid: :class:`PID` per axis, error in half-image units -> rad/s.
+        limits: JointLimits (rad).
+        home: (pan, tilt) start targets (rad), inside the limits.
+        deadband: offsets below this (half-image units) count as centred.
+
+    Raises:
+        PanTiltError: on bad limits or a home outside them.
+    """
+
+    def __init__(self, pan_pid, tilt_pid, limits, home=(0.0, 0.0), deadband=0.02):
+        self.limits = check_limits(limits)
+        if not (self.limits.pan_min <= home[0] <= self.limits.pan_max
+                and self.limits.tilt_min <= home[1] <= self.limits.tilt_max):
+            raise PanTiltError('home %s is outside the joint limits %s' % (tuple(home), self.limits))
+        if not 0.0 <= deadband < 1.0:
+            raise PanTiltError('deadband must be within [0, 1), got %r' % (deadband,))
+        self.pan_pid, self.tilt_pid = pan_pid, tilt_pid
+        self.deadband = float(deadband)
+        self.target = [float(home[0]), float(home[1])]
+
+    def update(self, centre_px, width, height, dt_s):
+        """New (pan, tilt) targets after seeing the hand at ``centre_px`` for ``dt_s`` seconds.
+
+        Args:
+            centre_px: (x, y) hand centre in pixels, or None when no hand: the targets
+                hold (the pan-tilt stops) and the PID memories are cleared.
+            width, height: image size in pixels.
+        """
+        if centre_px is None:
+            self.pan_pid.reset()
+            self.tilt_pid.reset()
+            return tuple(self.target)
+        # Offsets in half-image units: +x is the hand right of centre, +y above it.
+        dx = (centre_px[0] - width / 2.0) / (width / 2.0)
+        dy = (height / 2.0 - centre_px[1]) / (height / 2.0)
+        dx = 0.0 if abs(dx) < self.deadband else dx
+        dy = 0.0 if abs(dy) < self.deadband else dy
+        pan_speed = self.pan_pid.update(-dx, dt_s)  # hand to the right: turn right (pan down)
+        tilt_speed = self.tilt_pid.update(dy, dt_s)
+        lim = self.limits
+        self.target[0] = clamp(self.target[0] + pan_speed * dt_s, lim.pan_min, lim.pan_max)
+        self.target[1] = clamp(self.target[1] + tilt_speed * dt_s, lim.tilt_min, lim.tilt_max)
+        return tuple(self.target)
+
+
+class SimulatedPanTilt:
+    """Two joints that move towards their targets at a bounded speed, inside their limits.
+
+    Args:
+        limits: JointLimits (rad).
+        max_speed_rps: joint speed limit, rad/s (> 0).
+    """
+
+    def __init__(self, limits, max_speed_rps=2.0):
+        self.limits = check_limits(limits)
+        if not max_speed_rps > 0.0:
+            raise PanTiltError('max_speed_rps must be > 0, got %r' % (max_speed_rps,))
+        self.max_speed_rps = float(max_speed_rps)
+        self.position = [0.0, 0.0]
+        self.target = [0.0, 0.0]
+
+    def command(self, pan, tilt):
+        """Sets targets, clamped to the limits."""
+        lim = self.limits
+        self.target = [clamp(pan, lim.pan_min, lim.pan_max), clamp(tilt, lim.tilt_min, lim.tilt_max)]
+
+    def step(self, dt_s):
+        step = self.max_speed_rps * dt_s
+        for i in (0, 1):
+            self.position[i] += clamp(self.target[i] - self.position[i], -step, step)
+        return tuple(self.position)
+
+
+class PinholeView:
+    """Where a hand at given world angles appears for a camera at given pan/tilt (for tests/sims).
+
+    Args:
+        width, height: image size, pixels.
+        hfov_rad: horizontal field of view (the vertical one follows from the aspect).
+    """
+
+    def __init__(self, width=640, height=480, hfov_rad=math.radians(60.0)):
+        self.width, self.height = width, height
+        self.f_px = (width / 2.0) / math.tan(hfov_rad / 2.0)
+
+    def project(self, hand_azimuth_rad, hand_elevation_rad, pan, tilt):
+        """(x, y) pixels of the hand, or None when it is behind or outside the image."""
+        a, e = hand_azimuth_rad - pan, hand_elevation_rad - tilt
+        if abs(a) >= math.pi / 2 or abs(e) >= math.pi / 2:
+            return None
+        x = self.width / 2.0 - self.f_px * math.tan(a)  # a hand to the left is at small x
+        y = self.height / 2.0 - self.f_px * math.tan(e)
+        if not (0 <= x < self.width and 0 <= y < self.height):
+            return None
+        return x, y

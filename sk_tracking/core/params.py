@@ -1,0 +1,113 @@
+"""Parameter parsing for the nodes, without rospy.
+
+A node hands in a ``lookup(name)`` callable that returns the value of ``~name`` if set,
+else the original project's global ``/name``, else :data:`MISSING`; everything here is
+then plain Python and unit-tested.
+"""
+
+import math
+
+from sk_tracking.core.config_files import brief
+
+MISSING = object()
+
+
+class ParameterError(ValueError):
+    """A parameter has a value it cannot take. The message names the parameter."""
+
+
+_TRUE = ('enable', 'enabled', 'true', 'yes', 'on', '1')
+_FALSE = ('disable', 'disabled', 'false', 'no', 'off', '0')
+
+
+def parse_enable(value, name):
+    """Reads an on/off parameter: "enable"/"disable" as in the original launch file, or a bool.
+
+    Raises:
+        ParameterError: naming ``name`` for anything else.
+    """
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, int) and value in (0, 1):
+        return bool(value)
+    if isinstance(value, str):
+        v = value.strip().lower()
+        if v in _TRUE:
+            return True
+        if v in _FALSE:
+            return False
+    raise ParameterError('parameter %s must be "enable", "disable", true or false; got %s' % (name, brief(value)))
+
+
+def parse_float(value, name, minimum=None, maximum=None):
+    """Reads a number within optional bounds, naming ``name`` when it is not one."""
+    if isinstance(value, bool):
+        raise ParameterError('parameter %s must be a number, got %r' % (name, value))
+    try:
+        number = float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError('parameter %s must be a number, got %s' % (name, brief(value))) from None
+    if number != number:
+        raise ParameterError('parameter %s must be a number, got NaN' % name)
+    if minimum is not None and number < minimum:
+        raise ParameterError('parameter %s must be >= %g, got %g' % (name, minimum, number))
+    if maximum is not None and number > maximum:
+        raise ParameterError('parameter %s must be <= %g, got %g' % (name, maximum, number))
+    return number
+
+
+class Params:
+    """Typed, validated reads of a node's parameters through a ``lookup`` callable.
+
+    Every read takes the parameter's default and raises :class:`ParameterError` naming
+    the parameter when the value does not fit. Config builders of every node use it, so
+    the checks and their messages are the same everywhere.
+
+    Args:
+        lookup: callable name -> value or :data:`MISSING`.
+    """
+
+    def __init__(self, lookup):
+        self._lookup = lookup
+
+    def raw(self, name, default):
+        """The value as given, or ``default`` when the parameter is not set."""
+        value = self._lookup(name)
+        return default if value is MISSING else value
+
+    def number(self, name, default, minimum=None, maximum=None):
+        """A float within the optional bounds."""
+        return parse_float(self.raw(name, default), name, minimum, maximum)
+
+    def positive(self, name, default, maximum=None):
+        """A float > 0 (and <= ``maximum``)."""
+        value = self.number(name, default, 0.0, maximum)
+        if value <= 0:
+            raise ParameterError('parameter %s must be > 0, got %g' % (name, value))
+        return value
+
+    def integer(self, name, default, minimum=None, maximum=None):
+        """A whole number (2 or 2.0, not 2.5, true, NaN or infinity) in [minimum, maximum]."""
+        value = self.raw(name, default)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+                or value != int(value):
+            raise ParameterError('parameter %s must be a whole number, got %s' % (name, brief(value)))
+        if minimum is not None and value < minimum:
+            raise ParameterError('parameter %s must be a whole number >= %d, got %r' % (name, minimum, value))
+        if maximum is not None and value > maximum:
+            raise ParameterError('parameter %s must be a whole number <= %d, got %r' % (name, maximum, value))
+        return int(value)
+
+    def flag(self, name, default):
+        """An on/off value (see :func:`parse_enable`)."""
+        return parse_enable(self.raw(name, default), name)
+
+    def text(self, name, default='', choices=None):
+        """A string, stripped, optionally one of ``choices``."""
+        value = self.raw(name, default)
+        if not isinstance(value, str):
+            raise ParameterError('parameter %s must be a string, got %s' % (name, brief(value)))
+        value = value.strip()
+        if choices is not None and value not in choices:
+            raise ParameterError('parameter %s must be one of %s, got %s' % (name, ', '.join(choices), brief(value)))
+        return value

@@ -1,0 +1,1 @@
+"""The main-job demo's report: the summary and path plot of a run."""

@@ -1,0 +1,277 @@
+"""One frame in, the operator's landmarks out: people tracking, claims and crops together.
+
+:class:`OperatorTracker` has the ``process(image) -> Detection`` shape of
+:class:`sk_tracking.perception.landmark_detector.LandmarkDetector`, so the ordinary
+:class:`sk_tracking.perception.pipeline.LandmarkPipeline` drives it unchanged. Per frame it
+
+1. finds every face (:class:`sk_tracking.people.finder.FacePeopleDetector`) and updates the
+   tracks (:class:`sk_tracking.people.finder.PeopleTracker`);
+2. runs MediaPipe on *one* crop only, so the cost stays bounded whatever the number of
+   people: the operator's body region while someone holds control (their landmarks,
+   mapped back to full-frame coordinates, are the returned Detection), otherwise one
+   candidate's region per frame in turn, to look for the claim gesture;
+3. feeds the arbiter (:class:`sk_tracking.people.arbiter.OperatorArbiter`).
+
+Inside a crop the other people's faces are painted over first, and landmarks whose
+nose does not lie on the person's own face are discarded: MediaPipe's pose detector
+starts from a face, so a neighbour reaching into the crop is never taken for the person.
+While nobody holds control the returned Detection has every part absent ("nobody").
+"""
+
+import collections
+import time
+
+import numpy as np
+
+from sk_tracking.perception.landmarks import Pose
+from sk_tracking.people.finder import Box, body_region
+from sk_tracking.perception.landmark_detector import Detection
+
+#: Other people's faces are painted over with this margin (in face sizes) and colour.
+FACE_MASK_MARGIN = 0.25
+FACE_MASK_BGR = (127, 127, 127)
+#: The nose of a person's landmarks must lie in their face box widened by this much.
+NOSE_MARGIN_FACES = 0.5
+
+PersonState = collections.namedtuple('PersonState', [
+    'id', 'face', 'body', 'visible', 'is_operator', 'seen_s', 'score', 'claim_progress'])
+PersonState.__doc__ = """One tracked person in one frame (what the people topic carries).
+
+Attributes:
+    id: track id. face, body: :class:`sk_tracking.people.finder.Box` in pixels.
+    visible: detected in this frame (False: coasting within the track timeout).
+    is_operator: holds control. seen_s: seconds since first seen. score: face score.
+    claim_progress: 0..1 of the claim gesture's hold.
+"""
+
+FrameState = collections.namedtuple('FrameState', ['people', 'operator_id', 'events', 'checked_id',
+                                                   'people_s', 'landmarks_s'])
+FrameState.__doc__ = """What :meth:`OperatorTracker.process` decided for the latest frame.
+
+Attributes:
+    people: list of :class:`PersonState`. operator_id: track id or "" for nobody.
+    events: :class:`sk_tracking.people.arbiter.Event` list of this frame.
+    checked_id: whose crop MediaPipe ran on ("" for none).
+    people_s, landmarks_s: seconds spent finding faces and landmarks.
+"""
+
+
+def map_to_frame(landmarks, region, width, height):
+    """Maps crop-normalised landmarks back to full-frame normalised coordinates.
+
+    Args:
+        landmarks: dict part -> (n, 4) array normalised to the crop, or None.
+        region: the crop :class:`Box` in pixels.
+        width, height: full image size in pixels.
+
+    Returns:
+        A new dict of the same parts; z is rescaled with x (MediaPipe scales z like x).
+    """
+    out = {}
+    for part, arr in landmarks.items():
+        if arr is None:
+            out[part] = None
+            continue
+        mapped = np.array(arr, dtype=np.float64, copy=True)
+        mapped[:, 0] = (arr[:, 0] * region.w + region.x) / width
+        mapped[:, 1] = (arr[:, 1] * region.h + region.y) / height
+        mapped[:, 2] = arr[:, 2] * region.w / width
+        out[part] = mapped
+    return out
+
+
+def nose_on_face(pose, face, width, height):
+    """True when a full-frame pose's nose lies on ``face`` (widened by NOSE_MARGIN_FACES)."""
+    if pose is None:
+        return False
+    nx, ny = pose[Pose.NOSE, 0] * width, pose[Pose.NOSE, 1] * height
+    mx, my = NOSE_MARGIN_FACES * face.w, NOSE_MARGIN_FACES * face.h
+    return face.x - mx <= nx <= face.x + face.w + mx and face.y - my <= ny <= face.y + face.h + my
+
+
+def masked_crop(image, region, other_faces):
+    """The region of ``image`` with ``other_faces`` painted over (a copy)."""
+    import cv2
+    crop = image[region.y:region.y + region.h, region.x:region.x + region.w].copy()
+    for face in other_faces:
+        mx, my = FACE_MASK_MARGIN * face.w, FACE_MASK_MARGIN * face.h
+        p0 = (int(face.x - mx - region.x), int(face.y - my - region.y))
+        p1 = (int(face.x + face.w + mx - region.x), int(face.y + face.h + my - region.y))
+        cv2.rectangle(crop, p0, p1, FACE_MASK_BGR, -1)
+    return crop
+
+
+class OperatorTracker:
+    """Tracks people, arbitrates control and returns the operator's landmarks.
+
+    Args:
+        people_detector: a :class:`sk_tracking.people.finder.FacePeopleDetector` (``detect``).
+        tracker: a :class:`sk_tracking.people.finder.PeopleTracker`.
+        arbiter: a :class:`sk_tracking.people.arbiter.OperatorArbiter`.
+        operator_detector_factory: callable () -> LandmarkDetector for the operator's
+            crop (tracking mode); called again whenever the operator changes, so no
+            tracking state carries over from one person to the next.
+        candidate_detector: a LandmarkDetector with pose, in static image mode, for the
+            crops checked for the claim gesture.
+        clock: callable -> seconds (ROS time in the node).
+    """
+
+    def __init__(self, people_detector, tracker, arbiter, operator_detector_factory, candidate_detector,
+                 clock=time.monotonic):
+        self.people_detector = people_detector
+        self.tracker = tracker
+        self.arbiter = arbiter
+        self._factory = operator_detector_factory
+        self._operator_detector = operator_detector_factory()
+        self._operator_detector_for = None
+        self.candidate_detector = candidate_detector
+        self.layout = self._operator_detector.layout
+        self.clock = clock
+        self._turn = 0
+        self.state = FrameState([], '', [], '', 0.0, 0.0)
+
+    def close(self):
+        """Releases every MediaPipe graph."""
+        for model in (self.people_detector, self._operator_detector, self.candidate_detector):
+            model.close()
+
+    def process(self, image_bgr):
+        """Processes one BGR frame; returns the operator's full-frame Detection.
+
+        Every part is absent when nobody holds control or the operator is not found.
+        """
+        now_s = self.clock()
+        height, width = image_bgr.shape[:2]
+        t0 = time.perf_counter()
+        detections = self.people_detector.detect(image_bgr)
+        tracks = self.tracker.update(detections, now_s)
+        people_s = time.perf_counter() - t0
+        events = []
+        landmarks = {part: None for part in self.layout.parts}
+        checked = ''
+        t1 = time.perf_counter()
+        operator = self.tracker.get(self.arbiter.operator_id) if self.arbiter.operator_id else None
+        if operator is not None:
+            # The operator's crop is searched even when their face was missed in this frame
+            # (motion blur, a turned head): a pose found there keeps the track alive.
+            checked = operator.id
+            found = self._landmarks(self._detector_for(operator.id), image_bgr, operator, tracks)
+            if found is not None:
+                landmarks = found
+            self._record(events, self.arbiter.observe(operator.id, found.get('pose') if found else None, now_s))
+        elif tracks:
+            candidate = tracks[self._turn % len(tracks)]
+            self._turn += 1
+            checked = candidate.id
+            found = self._landmarks(self.candidate_detector, image_bgr, candidate, tracks)
+            self._record(events, self.arbiter.observe(candidate.id, found.get('pose') if found else None, now_s))
+        tracks = self.tracker.tracks
+        self._record(events, self.arbiter.update([t.id for t in tracks if t.visible], now_s,
+                                                 [t.id for t in tracks]))
+        if not self.arbiter.operator_id:
+            landmarks = {part: None for part in self.layout.parts}  # nobody in control: nobody's landmarks
+        landmarks_s = time.perf_counter() - t1
+        operator_id = self.arbiter.operator_id or ''
+        people = [PersonState(t.id, t.face, body_region(t.face, width, height), t.visible,
+                              t.id == operator_id, t.seen_s(now_s), t.score,
+                              self.arbiter.claim_progress(t.id, now_s)) for t in tracks]
+        self.state = FrameState(people, operator_id, events, checked, people_s, landmarks_s)
+        return Detection(landmarks, width, height, people_s + landmarks_s)
+
+    @staticmethod
+    def _record(events, event):
+        if event is not None:
+            events.append(event)
+
+    def _detector_for(self, operator_id):
+        if self._operator_detector_for not in (None, operator_id):
+            self._operator_detector.close()
+            self._operator_detector = self._factory()
+        self._operator_detector_for = operator_id
+        return self._operator_detector
+
+    def _landmarks(self, detector, image, person, tracks):
+        """The person's landmarks in full-frame coordinates, or None when not theirs.
+
+        A person whose face was not detected in this frame but whose pose is found on
+        their last face position is confirmed to the tracker, the face moved to the nose.
+        """
+        height, width = image.shape[:2]
+        region = body_region(person.face, width, height)
+        others = [t.face for t in tracks if t.id != person.id and t.visible]
+        crop = masked_crop(image, region, others)
+        detection = detector.process(crop)
+        found = map_to_frame(detection.landmarks, region, width, height)
+        pose = found.get('pose')
+        if not nose_on_face(pose, person.face, width, height):
+            return None
+        if not person.visible:
+            f = person.face
+            nx, ny = pose[Pose.NOSE, 0] * width, pose[Pose.NOSE, 1] * height
+            self.tracker.confirm(person.id, Box(nx - f.w / 2.0, ny - f.h / 2.0, f.w, f.h), self.clock())
+        return found
+
+
+def draw_people(image, state):
+    """Draws every tracked person's body box and id, the operator's in green.
+
+    Args:
+        image: BGR image, drawn on in place.
+        state: a :class:`FrameState`.
+    """
+    import cv2
+    for person in state.people:
+        if person.is_operator:
+            colour, label = (60, 200, 60), '%s OPERATOR' % person.id
+        else:
+            colour, label = (0, 165, 255), '%s bystander' % person.id
+            if not state.operator_id:
+                label = '%s no control' % person.id
+        if not person.visible:
+            colour, label = (160, 160, 160), '%s (out of view)' % person.id
+        b = person.body
+        thick = 3 if person.is_operator else 2
+        cv2.rectangle(image, (int(b.x), int(b.y)), (int(b.x + b.w - 1), int(b.y + b.h - 1)), colour, thick)
+        f = person.face
+        cv2.rectangle(image, (int(f.x), int(f.y)), (int(f.x + f.w), int(f.y + f.h)), colour, 1)
+        scale = max(0.5, min(1.2, image.shape[1] / 1000.0))
+        (tw, th), _ = cv2.getTextSize(label, cv2.FONT_HERSHEY_SIMPLEX, scale, 2)
+        ty = int(max(th + 4, f.y - 6))
+        tx = int(min(max(0, f.x), image.shape[1] - tw - 2))
+        cv2.rectangle(image, (tx - 2, ty - th - 4), (tx + tw + 2, ty + 4), colour, -1)
+        cv2.putText(image, label, (tx, ty), cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0), 2, cv2.LINE_AA)
+        if person.claim_progress > 0:
+            y = int(f.y + f.h + 6)
+            cv2.rectangle(image, (int(f.x), y), (int(f.x + f.w * person.claim_progress), y + 6), (60, 200, 60), -1)
+
+
+def build_operator_tracker(operator_config, publisher_config, clock):
+    """An :class:`OperatorTracker` with real MediaPipe models from the two configs.
+
+    Args:
+        operator_config: :class:`sk_tracking.people.arbiter.OperatorConfig`.
+        publisher_config: :class:`sk_tracking.perception.publisher_config.PublisherConfig` (solution, parts,
+            confidences, mirrored).
+        clock: callable -> seconds.
+    """
+    from sk_tracking.people.arbiter import config_arbiter
+    from sk_tracking.people.finder import FacePeopleDetector, PeopleTracker
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
+    pc = publisher_config
+
+    def operator_detector():
+        return LandmarkDetector(pc.solution, pc.parts, static_image_mode=pc.static_image_mode,
+                                min_detection_confidence=pc.min_detection_confidence,
+                                min_tracking_confidence=pc.min_tracking_confidence, mirrored=pc.mirrored)
+
+    candidate = LandmarkDetector('pose', ('pose',), static_image_mode=True,
+                                 min_detection_confidence=pc.min_detection_confidence, mirrored=pc.mirrored)
+    # A coasting track lives as long as the operator may be away and still keep control.
+    tracker = PeopleTracker(operator_config.max_people, track_timeout_s=operator_config.lost_timeout_s)
+    return OperatorTracker(FacePeopleDetector(operator_config.min_face_confidence), tracker,
+                           config_arbiter(operator_config), operator_detector, candidate, clock)
+
+
+def region_of(person):
+    """The body :class:`Box` of a :class:`PersonState` as integers (x, y, w, h)."""
+    return Box(*(int(round(v)) for v in person.body))

@@ -1,0 +1,184 @@
+"""The perception loop: frames in, detections out, no ROS.
+
+:class:`LandmarkPipeline` pulls frames from a source, runs the detector, and hands each
+result to a callback. Live sources (cameras, paced videos, image topics) are read on
+their own thread and only the newest frame is kept, so that when frames arrive faster
+than MediaPipe runs, stale frames are dropped rather than queued and latency stays flat.
+Files read as fast as possible are processed frame by frame, none dropped.
+
+The publisher node wraps this loop; the ``landmarks`` CLI uses it directly.
+"""
+
+import collections
+import time
+
+from sk_tracking.perception.sources import LatestFrameGrabber
+
+Result = collections.namedtuple('Result', ['frame', 'detection', 'latency_s'])
+Result.__doc__ = """One processed frame.
+
+Attributes:
+    frame: the sources.Frame.
+    detection: the perception.Detection.
+    latency_s: seconds from the frame's capture stamp to the end of inference.
+"""
+
+
+class RateLimiter:
+    """Keeps a loop at or below ``rate_hz`` (0 means no limit) without drifting."""
+
+    def __init__(self, rate_hz, clock=time.monotonic, sleep=time.sleep):
+        self.period_s = 1.0 / rate_hz if rate_hz and rate_hz > 0 else 0.0
+        self._clock = clock
+        self._sleep = sleep
+        self._next = None
+
+    def wait(self):
+        """Sleeps until the next slot; returns the seconds slept."""
+        if not self.period_s:
+            return 0.0
+        now = self._clock()
+        if self._next is None or now - self._next > self.period_s:
+            # First call, or we fell more than a period behind: restart the schedule.
+            self._next = now
+        slept = max(0.0, self._next - now)
+        if slept:
+            self._sleep(slept)
+        self._next += self.period_s
+        return slept
+
+
+class RunningStats:
+    """Frame rate and mean latency over the last ``window`` frames."""
+
+    def __init__(self, window=60):
+        self._times = collections.deque(maxlen=window)
+        self._latencies = collections.deque(maxlen=window)
+        self._inference = collections.deque(maxlen=window)
+        self.frames = 0
+
+    def add(self, t_s, latency_s, inference_s):
+        self._times.append(t_s)
+        self._latencies.append(latency_s)
+        self._inference.append(inference_s)
+        self.frames += 1
+
+    @property
+    def fps(self):
+        if len(self._times) < 2 or self._times[-1] <= self._times[0]:
+            return 0.0
+        return (len(self._times) - 1) / (self._times[-1] - self._times[0])
+
+    @property
+    def mean_latency_s(self):
+        return sum(self._latencies) / len(self._latencies) if self._latencies else 0.0
+
+    @property
+    def mean_inference_s(self):
+        return sum(self._inference) / len(self._inference) if self._inference else 0.0
+
+
+class LandmarkPipeline:
+    """Runs a detector over a frame source.
+
+    Args:
+        source: a sources.FrameSource, or any object with ``live = True`` and a
+            ``get(timeout_s)`` method returning the newest frame (an image topic).
+        detector: a perception.LandmarkDetector (anything with ``process(image)``).
+        rate_hz: upper bound on processed frames per second (0: as fast as possible).
+        frame_timeout_s: a live source silent this long is reported through ``on_idle``.
+    """
+
+    def __init__(self, source, detector, rate_hz=0.0, frame_timeout_s=2.0):
+        self.source = source
+        self.detector = detector
+        self.rate = RateLimiter(rate_hz)
+        self.frame_timeout_s = frame_timeout_s
+        self.stats = RunningStats()
+        self._grabber = None
+        # The grabber (and with it a paced video's clock) starts in run(), after warm_up().
+        self._needs_grabber = getattr(source, 'live', False) and not hasattr(source, 'get')
+
+    @property
+    def dropped(self):
+        """Frames a live source delivered that were replaced by newer ones unprocessed."""
+        holder = self._grabber if self._grabber is not None else self.source
+        return getattr(holder, 'dropped', 0)
+
+    def _next_frame(self, timeout_s):
+        if self._grabber is not None:
+            frame = self._grabber.get(timeout_s)
+            if frame is None and self._grabber.error is not None:
+                raise self._grabber.error
+            return frame, self._grabber.ended
+        if hasattr(self.source, 'get'):
+            return self.source.get(timeout_s), getattr(self.source, 'ended', False)
+        frame = self.source.read()
+        return frame, frame is None
+
+    def warm_up(self, frame_size):
+        """Runs the detector once on a blank frame, so that the first real frame is not slow.
+
+        MediaPipe loads its models at the first inference (about a second here). A live
+        source's clock starts when the pipeline starts reading it; warming up before that
+        keeps a real-time video from dropping its first frames while the models load. A
+        blank frame finds nobody, so it leaves no tracking state behind.
+
+        Args:
+            frame_size: (width, height) in pixels of the source's frames.
+
+        Returns:
+            The seconds the warm-up inference took.
+        """
+        import numpy as np
+        width, height = frame_size
+        t0 = time.monotonic()
+        self.detector.process(np.zeros((int(height), int(width), 3), np.uint8))
+        return time.monotonic() - t0
+
+    def run(self, on_result, should_stop=lambda: False, on_idle=None, max_frames=None,
+            before_process=None):
+        """Processes frames until the source ends, ``should_stop()`` or ``max_frames``.
+
+        Args:
+            on_result: called with a :class:`Result` for every processed frame.
+            should_stop: polled between frames.
+            on_idle: called with the seconds since the last frame whenever a live source
+                has been silent for ``frame_timeout_s`` (then again each timeout).
+            max_frames: stop after this many frames.
+            before_process: called with each frame before the detector runs on it (the
+                video-time publisher advances /clock there, so the simulator steps while
+                MediaPipe works).
+
+        Returns:
+            'ended' when the source ran out, 'stopped' otherwise.
+        """
+        if self._needs_grabber and self._grabber is None:
+            self._grabber = LatestFrameGrabber(self.source)
+        last_frame_t = time.monotonic()
+        poll_s = min(0.1, self.frame_timeout_s)
+        try:
+            while not should_stop():
+                if max_frames is not None and self.stats.frames >= max_frames:
+                    return 'stopped'
+                self.rate.wait()
+                frame, ended = self._next_frame(poll_s)
+                if frame is None:
+                    if ended:
+                        return 'ended'
+                    silent_s = time.monotonic() - last_frame_t
+                    if on_idle is not None and silent_s >= self.frame_timeout_s:
+                        on_idle(silent_s)
+                        last_frame_t = time.monotonic()
+                    continue
+                last_frame_t = time.monotonic()
+                if before_process is not None:
+                    before_process(frame)
+                detection = self.detector.process(frame.image)
+                latency_s = max(0.0, time.time() - frame.stamp_s)
+                self.stats.add(time.monotonic(), latency_s, detection.inference_s)
+                on_result(Result(frame, detection, latency_s))
+            return 'stopped'
+        finally:
+            if self._grabber is not None:
+                self._grabber.close()

@@ -1,0 +1,94 @@
+"""The perception node's parameters: source, solution, parts and MediaPipe settings."""
+
+import collections
+
+from sk_tracking.core.config_files import brief
+from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float
+from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS
+from sk_tracking.perception.layout import LayoutError, parse_parts
+from sk_tracking.perception.sources import SourceError, parse_roi
+
+PublisherConfig = collections.namedtuple('PublisherConfig', [
+    'source', 'solution', 'parts', 'topic', 'image_topic', 'rate_hz', 'realtime', 'loop',
+    'roi', 'display', 'mirrored', 'static_image_mode', 'min_detection_confidence',
+    'min_tracking_confidence', 'frame_timeout_s', 'name', 'frame_id'])
+
+
+def publisher_config(lookup):
+    """Builds the holistic publisher's configuration from its parameters.
+
+    The original project's parameters keep their names and values: ``webcam`` (camera
+    index, used when ``source`` is not set), ``enable_right_hand``, ``enable_left_hand``,
+    ``enable_pose``, ``enable_face_mesh``. ``parts`` (a comma list) overrides the four
+    enables when given.
+
+    Args:
+        lookup: callable name -> value or MISSING (private first, then global).
+
+    Raises:
+        ParameterError: naming the first parameter with a bad value.
+    """
+    get = Params(lookup).raw
+
+    solution = str(get('solution', 'holistic'))
+    if solution not in SOLUTIONS:
+        raise ParameterError('parameter solution must be one of %s, got %s' % (', '.join(SOLUTIONS), brief(solution)))
+
+    parts_value = get('parts', '')
+    if parts_value not in ('', None, []):
+        try:
+            parts = parse_parts(parts_value)
+        except LayoutError as exc:
+            raise ParameterError('parameter parts: %s' % exc) from None
+    else:
+        enables = (('right_hand', 'enable_right_hand', 'enable'),
+                   ('left_hand', 'enable_left_hand', 'enable'),
+                   ('pose', 'enable_pose', 'enable'),
+                   ('face', 'enable_face_mesh', 'disable'))
+        parts = tuple(part for part, param, default in enables
+                      if parse_enable(get(param, default), param))
+        # With the hands or pose solution, parts it cannot give are simply not asked for.
+        parts = tuple(p for p in parts if p in SOLUTION_PARTS[solution])
+        if not parts:
+            raise ParameterError('parameters enable_*: every part the %s solution gives is disabled' % solution)
+    unsupported = [p for p in parts if p not in SOLUTION_PARTS[solution]]
+    if unsupported:
+        raise ParameterError('parameter parts: solution %s cannot provide %s'
+                             % (solution, ', '.join(unsupported)))
+
+    source = get('source', '')
+    if source in ('', None):
+        webcam = get('webcam', 0)
+        try:
+            source = int(webcam)
+        except (TypeError, ValueError):
+            source = str(webcam)  # a device path such as /dev/video2
+    try:
+        roi = parse_roi(get('roi', ''))
+    except SourceError as exc:
+        raise ParameterError('parameter roi: %s' % exc) from None
+
+    topic = str(get('topic', 'H_Topic'))
+    if not topic:
+        raise ParameterError('parameter topic must not be empty')
+    return PublisherConfig(
+        source=source,
+        solution=solution,
+        parts=parts,
+        topic=topic,
+        image_topic=str(get('image_topic', 'annotated_image')),
+        rate_hz=parse_float(get('rate_hz', 0.0), 'rate_hz', minimum=0.0),
+        realtime=parse_enable(get('realtime', True), 'realtime'),
+        loop=parse_enable(get('loop', False), 'loop'),
+        roi=roi,
+        display=parse_enable(get('display', False), 'display'),
+        mirrored=parse_enable(get('mirrored', False), 'mirrored'),
+        static_image_mode=parse_enable(get('static_image_mode', False), 'static_image_mode'),
+        min_detection_confidence=parse_float(get('min_detection_confidence', 0.5),
+                                             'min_detection_confidence', 0.0, 1.0),
+        min_tracking_confidence=parse_float(get('min_tracking_confidence', 0.5),
+                                            'min_tracking_confidence', 0.0, 1.0),
+        frame_timeout_s=parse_float(get('frame_timeout_s', 2.0), 'frame_timeout_s', minimum=0.1),
+        name=str(get('name', '')),
+        frame_id=str(get('frame_id', 'camera')),
+    )

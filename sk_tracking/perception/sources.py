@@ -1,0 +1,364 @@
+"""Frame sources: a camera, a video file or a folder of images, behind one interface.
+
+A source is opened with :func:`open_source` from the ``source`` parameter's value:
+
+- an integer, or a string of digits: a camera index (``0``), unless a file of that
+  name exists (a video called ``7`` is the video, not camera 7);
+- ``camera:N``: camera index N, always;
+- ``/dev/videoN``: a camera device;
+- ``performance:PATH``: spans of a video's frames played in order
+  (:mod:`sk_tracking.perception.performance`);
+- a folder: its images in name order;
+- an image file: that one image;
+- any other file: a video.
+
+(A sensor_msgs/Image topic is the fourth kind; it needs rospy and lives in
+``sk_tracking.ros.image_source``.)
+
+Every source has ``fps`` (its frame rate, the rate a paced folder plays at, 30 when
+unknown) and ``frame_size`` ((width, height) of the frames it delivers, after the crop).
+
+A source that does not open raises :class:`SourceError` naming it, at once: the node
+turns that into a non-zero exit within seconds instead of waiting for frames.
+"""
+
+import collections
+import os
+import threading
+import time
+
+CAMERA_PREFIX = 'camera:'
+PERFORMANCE_PREFIX = 'performance:'
+IMAGE_EXTENSIONS = ('.jpg', '.jpeg', '.png', '.bmp', '.tif', '.tiff', '.webp')
+
+Frame = collections.namedtuple('Frame', ['image', 'index', 'stamp_s', 'source_time_s'])
+Frame.__doc__ = """One frame from a source.
+
+Attributes:
+    image: BGR uint8 array (h, w, 3), cropped to the region of interest if one is set.
+    index: 0-based frame number within the source.
+    stamp_s: wall-clock time (time.time()) at which the frame was captured or read.
+    source_time_s: position in the source in seconds (video time; index / fps otherwise).
+"""
+
+
+class SourceError(RuntimeError):
+    """Raised when a source cannot be opened or fails while reading."""
+
+
+def parse_roi(value):
+    """Parses a region of interest "x,y,w,h" (pixels) into a tuple, or None for "".
+
+    Raises:
+        SourceError: if it is not four non-negative integers with w, h > 0.
+    """
+    if value is None or value == '' or value == []:
+        return None
+    try:
+        if isinstance(value, str):
+            parts = [int(v) for v in value.replace(' ', '').split(',')]
+        else:
+            parts = [int(v) for v in value]
+    except (TypeError, ValueError):
+        raise SourceError('roi must be "x,y,w,h" in pixels, got %r' % (value,)) from None
+    if len(parts) != 4 or min(parts) < 0 or parts[2] == 0 or parts[3] == 0:
+        raise SourceError('roi must be "x,y,w,h" with w, h > 0, got %r' % (value,))
+    return tuple(parts)
+
+
+def crop(image, roi):
+    """Crops ``image`` to ``roi`` (x, y, w, h), clipped to the image.
+
+    Raises:
+        SourceError: if the region lies entirely outside the image.
+    """
+    if roi is None:
+        return image
+    x, y, w, h = roi
+    height, width = image.shape[:2]
+    if x >= width or y >= height:
+        raise SourceError('roi %s lies outside the %dx%d image' % (roi, width, height))
+    return image[y:min(y + h, height), x:min(x + w, width)]
+
+
+class FrameSource:
+    """Base class: ``read()`` returns the next :class:`Frame`, or None at the end."""
+
+    description = 'source'
+    #: True for sources whose frames arrive on their own clock (cameras, paced video).
+    live = False
+    #: True for unrelated still images (MediaPipe's static image mode, no tracking).
+    still_images = False
+
+    def __init__(self, roi=None):
+        self.roi = parse_roi(roi)
+        self.frames_read = 0
+
+    def read(self):
+        raise NotImplementedError
+
+    def close(self):
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __iter__(self):
+        while True:
+            frame = self.read()
+            if frame is None:
+                return
+            yield frame
+
+    def _frame(self, image, source_time_s):
+        frame = Frame(crop(image, self.roi), self.frames_read, time.time(), source_time_s)
+        self.frames_read += 1
+        return frame
+
+
+class VideoCaptureSource(FrameSource):
+    """A camera (index or device path) or a video file, read with OpenCV.
+
+    Args:
+        spec: camera index (int) or path.
+        realtime: for files, pace frames at the video's own frame rate; cameras are
+            always real time.
+        loop: for files, start again at the end instead of ending.
+        roi: optional (x, y, w, h) crop.
+        open_timeout_s: how long a camera may take to deliver its first frame.
+    """
+
+    def __init__(self, spec, realtime=False, loop=False, roi=None, open_timeout_s=3.0):
+        super().__init__(roi)
+        import cv2
+        self._cv2 = cv2
+        self.is_camera = isinstance(spec, int) or str(spec).startswith('/dev/video')
+        self.spec = spec
+        self.description = ('camera %s' % spec) if self.is_camera else ('video %s' % spec)
+        self.live = self.is_camera or bool(realtime)
+        self.loop = bool(loop) and not self.is_camera
+        if not self.is_camera and not os.path.isfile(str(spec)):
+            raise SourceError('%s: no such file' % self.description)
+        self._cap = cv2.VideoCapture(spec)
+        if not self._cap.isOpened():
+            raise SourceError('%s could not be opened' % self.description)
+        fps = self._cap.get(cv2.CAP_PROP_FPS)
+        self.fps = fps if fps and fps > 0 and fps < 1000 else 30.0
+        self._realtime = bool(realtime) and not self.is_camera
+        self._t_start = None
+        self._loop_start = 0
+        self._pending = None
+        # Read the first frame now so that a camera that opens but delivers nothing,
+        # or a file that is not a video, fails here with its name.
+        deadline = time.monotonic() + open_timeout_s
+        while True:
+            ok, image = self._cap.read()
+            if ok and image is not None:
+                self._pending = self._first_image = image
+                break
+            if not self.is_camera or time.monotonic() > deadline:
+                self._cap.release()
+                raise SourceError('%s delivered no frame' % self.description)
+            time.sleep(0.05)
+
+    @property
+    def frame_size(self):
+        """(width, height) of the frames it delivers, after the crop."""
+        image = crop(self._first_image, self.roi)
+        return image.shape[1], image.shape[0]
+
+    def read(self):
+        if self._pending is not None:
+            image, self._pending = self._pending, None
+        else:
+            ok, image = self._cap.read()
+            if (not ok or image is None) and self.loop:
+                self._cap.set(self._cv2.CAP_PROP_POS_FRAMES, 0)
+                self._t_start = None
+                self._loop_start = self.frames_read
+                ok, image = self._cap.read()
+            if not ok or image is None:
+                return None
+        # Position in the source from the frame count: container timestamps differ
+        # between OpenCV back-ends, the count does not.
+        source_time = (self.frames_read - self._loop_start) / self.fps
+        if self._realtime:
+            now = time.monotonic()
+            if self._t_start is None:
+                self._t_start = now - source_time
+            delay = self._t_start + source_time - now
+            if delay > 0:
+                time.sleep(delay)
+        return self._frame(image, source_time)
+
+    def close(self):
+        if self._cap is not None:
+            self._cap.release()
+            self._cap = None
+
+
+class ImageFolderSource(FrameSource):
+    """The images of a folder in name order, or one image file.
+
+    Args:
+        path: folder or image file.
+        loop: start again after the last image.
+        rate_hz: images per second when paced (0 reads as fast as asked).
+        roi: optional (x, y, w, h) crop.
+    """
+
+    still_images = True
+
+    def __init__(self, path, loop=False, rate_hz=0.0, roi=None):
+        super().__init__(roi)
+        import cv2
+        self._cv2 = cv2
+        self.description = 'images %s' % path
+        if os.path.isdir(path):
+            self.paths = sorted(os.path.join(path, f) for f in os.listdir(path)
+                                if f.lower().endswith(IMAGE_EXTENSIONS))
+            if not self.paths:
+                raise SourceError('%s: the folder holds no images (%s)'
+                                  % (self.description, ' '.join(IMAGE_EXTENSIONS)))
+        elif os.path.isfile(path):
+            self.paths = [path]
+        else:
+            raise SourceError('%s: no such file or folder' % self.description)
+        self.loop = bool(loop)
+        self.rate_hz = float(rate_hz)
+        self.live = self.rate_hz > 0
+        self._next = 0
+        self._t_next = None
+
+    def read(self):
+        if self._next >= len(self.paths):
+            if not self.loop:
+                return None
+            self._next = 0
+        path = self.paths[self._next]
+        self._next += 1
+        image = self._cv2.imread(path, self._cv2.IMREAD_COLOR)
+        if image is None:
+            raise SourceError('%s: %s is not a readable image' % (self.description, path))
+        if self.rate_hz > 0:
+            now = time.monotonic()
+            if self._t_next is not None and self._t_next > now:
+                time.sleep(self._t_next - now)
+            self._t_next = max(now, self._t_next or now) + 1.0 / self.rate_hz
+        return self._frame(image, self.frames_read / self.fps)
+
+    @property
+    def fps(self):
+        return self.rate_hz if self.rate_hz > 0 else 30.0
+
+    @property
+    def frame_size(self):
+        """(width, height) of the first image, after the crop."""
+        image = self._cv2.imread(self.paths[0], self._cv2.IMREAD_COLOR)
+        if image is None:
+            raise SourceError('%s: %s is not a readable image' % (self.description, self.paths[0]))
+        image = crop(image, self.roi)
+        return image.shape[1], image.shape[0]
+
+
+def is_camera_spec(spec):
+    """True when ``spec`` names a camera (see :func:`open_source`), without opening anything."""
+    if isinstance(spec, bool):
+        return False
+    text = str(spec).strip()
+    return (text.startswith(CAMERA_PREFIX) or text.startswith('/dev/video')
+            or (text.isdigit() and not os.path.isfile(text)))
+
+
+def open_source(spec, realtime=False, loop=False, roi=None, rate_hz=0.0):
+    """Opens the frame source that ``spec`` names (see the module docstring).
+
+    Raises:
+        SourceError: naming the source, if it does not exist or does not open.
+    """
+    if isinstance(spec, bool):
+        raise SourceError('source must be a camera index, a device or a path, got %r' % (spec,))
+    text = str(spec).strip()
+    if text.startswith(CAMERA_PREFIX):
+        index = text[len(CAMERA_PREFIX):].strip()
+        if not index.isdigit():
+            raise SourceError('source %r: camera: must be followed by a camera index' % text)
+        return VideoCaptureSource(int(index), roi=roi)
+    if text.startswith(PERFORMANCE_PREFIX):
+        from sk_tracking.perception.performance import PerformanceSource
+        return PerformanceSource(text[len(PERFORMANCE_PREFIX):].strip(), realtime=realtime, loop=loop, roi=roi)
+    # A file wins over a camera index of the same name: `7` is camera 7 only when no
+    # file called 7 exists (camera:7 always means the camera).
+    if text.isdigit() and not os.path.isfile(text):
+        return VideoCaptureSource(int(text), roi=roi)
+    spec = os.path.expanduser(text)
+    if not spec:
+        raise SourceError('source is empty: give a camera index, a device, a video, an image or a folder')
+    if spec.startswith('/dev/video'):
+        return VideoCaptureSource(spec, roi=roi)
+    if os.path.isdir(spec) or spec.lower().endswith(IMAGE_EXTENSIONS):
+        return ImageFolderSource(spec, loop=loop, rate_hz=rate_hz, roi=roi)
+    return VideoCaptureSource(spec, realtime=realtime, loop=loop, roi=roi)
+
+
+class LatestFrameGrabber:
+    """Reads a live source on its own thread and keeps only the newest frame.
+
+    A consumer slower than the camera then always gets the freshest frame and never a
+    backlog: latency stays flat however fast frames arrive. ``dropped`` counts frames
+    replaced before anyone took them.
+
+    Args:
+        source: a :class:`FrameSource`.
+    """
+
+    def __init__(self, source):
+        self.source = source
+        self.dropped = 0
+        self.error = None
+        self._cond = threading.Condition()
+        self._frame = None
+        self._ended = False
+        self._stop = False
+        self._thread = threading.Thread(target=self._run, name='frame-grabber', daemon=True)
+        self._thread.start()
+
+    def _run(self):
+        try:
+            while not self._stop:
+                frame = self.source.read()
+                with self._cond:
+                    if frame is None:
+                        self._ended = True
+                        self._cond.notify_all()
+                        return
+                    if self._frame is not None:
+                        self.dropped += 1
+                    self._frame = frame
+                    self._cond.notify_all()
+        except Exception as exc:  # handed to the consumer, which reports it with the source's name
+            with self._cond:
+                self.error = exc
+                self._ended = True
+                self._cond.notify_all()
+
+    def get(self, timeout_s=1.0):
+        """The newest frame not yet taken; None on timeout or at the end (see ``ended``)."""
+        with self._cond:
+            if self._frame is None and not self._ended:
+                self._cond.wait(timeout_s)
+            frame, self._frame = self._frame, None
+            return frame
+
+    @property
+    def ended(self):
+        with self._cond:
+            return self._ended and self._frame is None
+
+    def close(self):
+        self._stop = True
+        self._thread.join(timeout=2.0)
+        self.source.close()

@@ -1,0 +1,198 @@
+"""Replay in video time: ROS time follows the frames, and nothing runs ahead of them.
+
+In video time the publisher processes every frame of a recorded source and publishes
+``/clock`` from the frames' timestamps (as ``rosbag play --clock`` does); every node of
+the launch runs with ``use_sim_time``. The outcome of a replay then cannot depend on how
+fast the machine is, provided no node is still working on frame k when the clock moves
+to frame k+1. The publisher therefore runs a lockstep per frame k, stamped t_k:
+
+1. read frame k and publish ``/clock`` = t_k; the simulator steps its physics up to t_k
+   with the command it holds (and stamps its odometry t_k);
+2. run MediaPipe on frame k;
+3. wait until every ``clock_sync_topics`` has published a message stamped >= t_k (the
+   simulator has reached t_k; normally long before MediaPipe is done);
+4. publish the landmarks stamped t_k;
+5. wait until every ``sync_topics`` has published a message stamped >= t_k (robot
+   control has acted on the gesture of frame k and published its command).
+
+Only then is frame k+1 read. A topic that does not answer within ``sync_timeout_s``
+(wall clock) is logged and no longer waited for, so a dead consumer stalls the replay
+once, not at every frame (the replay is then no longer in lockstep with it).
+
+This module holds the ROS-free parts: the parameters, the frame -> stamp mapping, the
+per-topic acknowledgement tracker, and reading the stamp of any message that starts
+with a std_msgs/Header from its serialized bytes (so a sync topic may be of any type).
+"""
+
+import collections
+import math
+import struct
+import threading
+import time
+
+from sk_tracking.core.params import ParameterError, Params
+
+#: ROS time of a replay's first frame. Not 0: rospy treats time 0 as "no clock yet".
+DEFAULT_CLOCK_START_S = 1.0
+MAX_SYNC_TIMEOUT_S = 600.0
+
+VideoTimeConfig = collections.namedtuple('VideoTimeConfig', [
+    'enabled', 'sync_topics', 'clock_sync_topics', 'sync_timeout_s', 'clock_start_s'])
+VideoTimeConfig.__doc__ = """The publisher's video-time parameters.
+
+Attributes:
+    enabled: ``video_time`` parameter: replay in video time (see the module docstring).
+    sync_topics: topics waited on after the landmarks of a frame are published.
+    clock_sync_topics: topics waited on after /clock moved, before the landmarks go out.
+    sync_timeout_s: the longest wall-clock wait for one topic's acknowledgement.
+    clock_start_s: ROS time of the first frame.
+"""
+
+
+def _topics(value, name):
+    if value in (None, ''):
+        return ()
+    if isinstance(value, str):
+        value = [t.strip() for t in value.split(',')]
+    if not isinstance(value, (list, tuple)) or not all(isinstance(t, str) and t.strip() for t in value):
+        raise ParameterError('parameter %s must be a list of topic names, got %r' % (name, value))
+    return tuple(t.strip() for t in value)
+
+
+def video_time_config(lookup):
+    """Reads and validates the video-time parameters.
+
+    Args:
+        lookup: callable name -> value or MISSING.
+
+    Raises:
+        ParameterError: naming the bad parameter (sync topics given without video_time,
+            a timeout that is not a number in (0, 600] s, ...).
+    """
+    params = Params(lookup)
+    enabled = params.flag('video_time', False)
+    sync_topics = _topics(params.raw('sync_topics', ''), 'sync_topics')
+    clock_sync_topics = _topics(params.raw('clock_sync_topics', ''), 'clock_sync_topics')
+    sync_timeout_s = params.positive('sync_timeout_s', 10.0, maximum=MAX_SYNC_TIMEOUT_S)
+    clock_start_s = params.positive('clock_start_s', DEFAULT_CLOCK_START_S, maximum=1e9)
+    if (sync_topics or clock_sync_topics) and not enabled:
+        raise ParameterError('parameters sync_topics/clock_sync_topics need video_time: true')
+    return VideoTimeConfig(enabled, sync_topics, clock_sync_topics, sync_timeout_s, clock_start_s)
+
+
+class VideoClock:
+    """Maps frames to stamps: frame k of a source at ``fps`` is ``start_s + k / fps``.
+
+    The frame index, not the source's own position, so that a looping source keeps
+    counting forward (ROS time never jumps back).
+
+    Args:
+        fps: the source's frame rate, > 0.
+        start_s: the stamp of frame 0.
+    """
+
+    def __init__(self, fps, start_s=DEFAULT_CLOCK_START_S):
+        if not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
+            raise ValueError('fps must be a positive number, got %r' % (fps,))
+        self.fps = float(fps)
+        self.start_s = float(start_s)
+
+    def stamp_s(self, frame_index):
+        """The ROS time (s) of frame ``frame_index``."""
+        return self.start_s + frame_index / self.fps
+
+    @property
+    def period_s(self):
+        return 1.0 / self.fps
+
+
+_HEADER_STAMP = struct.Struct('<III')  # seq, stamp.secs, stamp.nsecs
+
+
+def header_stamp_s(buffer):
+    """The header stamp (s) of a serialized message whose first field is a std_msgs/Header.
+
+    Gesture, Odometry, JointState, Image, std_msgs/Header itself and every *Stamped
+    message start with one, so one subscriber (rospy.AnyMsg) can acknowledge any of them.
+
+    Raises:
+        ValueError: the buffer is shorter than a header.
+    """
+    if len(buffer) < _HEADER_STAMP.size:
+        raise ValueError('message of %d bytes is too short for a std_msgs/Header' % len(buffer))
+    _, secs, nsecs = _HEADER_STAMP.unpack_from(buffer, 0)
+    return secs + nsecs * 1e-9
+
+
+class AckTracker:
+    """The newest stamp each topic has acknowledged, and waiting for one to reach a time.
+
+    Thread-safe: subscriber callbacks call :meth:`ack`, the publisher's loop :meth:`wait`.
+
+    Args:
+        topics: the topic names acknowledgements come from.
+        clock: wall-clock seconds for the timeouts (monotonic).
+    """
+
+    #: Stamps are compared with this slack: a stamp goes through a float and back.
+    TOLERANCE_S = 1e-6
+
+    def __init__(self, topics, clock=time.monotonic):
+        self.topics = tuple(topics)
+        self._clock = clock
+        self._cond = threading.Condition()
+        self._latest = {t: None for t in self.topics}
+        self.timeouts = collections.Counter()
+        #: Topics that timed out and are no longer waited for.
+        self.dropped = set()
+
+    def ack(self, topic, stamp_s):
+        """Records that ``topic`` published a message stamped ``stamp_s``."""
+        with self._cond:
+            latest = self._latest.get(topic)
+            if latest is None or stamp_s > latest:
+                self._latest[topic] = stamp_s
+            self._cond.notify_all()
+
+    def latest(self, topic):
+        with self._cond:
+            return self._latest.get(topic)
+
+    def lagging(self, stamp_s):
+        """The topics whose newest acknowledgement is older than ``stamp_s``."""
+        with self._cond:
+            return self._lagging_locked(stamp_s)
+
+    def _lagging_locked(self, stamp_s):
+        return [t for t, s in self._latest.items()
+                if t not in self.dropped and (s is None or s < stamp_s - self.TOLERANCE_S)]
+
+    def drop(self, topics):
+        """Stops waiting for ``topics``."""
+        with self._cond:
+            self.dropped.update(topics)
+
+    def wait(self, stamp_s, timeout_s, should_stop=lambda: False, drop_on_timeout=True):
+        """Blocks until every topic acknowledged ``stamp_s``, ``timeout_s`` passed, or should_stop().
+
+        Args:
+            drop_on_timeout: when the timeout runs out, stop waiting for the topics
+                that had not answered (see :meth:`drop`).
+
+        Returns:
+            The topics that had not acknowledged when it returned ([] when all did);
+            each of them is counted in ``timeouts`` when the timeout ran out.
+        """
+        deadline = self._clock() + timeout_s
+        with self._cond:
+            while True:
+                lagging = self._lagging_locked(stamp_s)
+                if not lagging or should_stop():
+                    return lagging
+                left = deadline - self._clock()
+                if left <= 0:
+                    self.timeouts.update(lagging)
+                    if drop_on_timeout:
+                        self.dropped.update(lagging)
+                    return lagging
+                self._cond.wait(min(left, 0.1))
