@@ -5,8 +5,8 @@ install space (``catkin_make install``) must hold all of them, or the nodes and
 ``python -m sk_tracking`` that import them break there while the devel space, which
 points at the source tree, hides it (test/test_install_space.py).
 """
-from setuptools import find_packages, setup
 from catkin_pkg.python_setup import generate_distutils_setup
+from setuptools import find_packages, setup
 
 setup(**generate_distutils_setup(
     packages=find_packages(include=['sk_tracking', 'sk_tracking.*']),

@@ -11,12 +11,12 @@ import threading
 import rospy
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from sk_tracking.rules.arm_poses import ArmConfigError, ArmPoseCommander, load_arm_config
-from sk_tracking.rules.body import ArmPoseRules, BodyRuleError
-from sk_tracking.msg import Holistic
 from sk_tracking.core.params import MISSING, ParameterError, parse_float
+from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.rules.arm_poses import ArmConfigError, ArmPoseCommander, load_arm_config
+from sk_tracking.rules.body import ArmPoseRules, BodyRuleError
 
 
 class ArmPosesNode:

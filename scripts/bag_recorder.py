@@ -19,8 +19,8 @@ import sys
 
 import rospy
 
-from sk_tracking.data.dataset import DatasetError
 from sk_tracking.core.paths import PathError, check_data_dir, make_parent
+from sk_tracking.data.project import DatasetError
 from sk_tracking.data.recording import bag_prefix
 
 

@@ -17,11 +17,11 @@ from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
 from sk_tracking.control.drone import ZERO_TWIST, DroneCommander, DroneConfig, DroneConfigError, RulesInterpreter
-from sk_tracking.rules.hand import HAND_CHOICES, ExtensionRules, HandRuleError, select_hand
-from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.core.params import ParameterError
+from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.demo import NodeParams, build_or_exit
+from sk_tracking.rules.hand import HAND_CHOICES, ExtensionRules, HandRuleError, select_hand
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'
 MESSAGE_TYPES = {'empty': Empty, 'string': String}

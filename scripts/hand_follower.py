@@ -15,14 +15,14 @@ import rospy
 from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import CameraInfo, JointState
 
-from sk_tracking.rules.hand import HAND_CHOICES, select_hand
-from sk_tracking.perception.image_geometry import ImageGeometryError, pinhole_matrices
-from sk_tracking.msg import Holistic
 from sk_tracking.control.pan_tilt import JointLimits, PanTiltError, PanTiltFollower, hand_centre_px
-from sk_tracking.core.params import ParameterError
 from sk_tracking.control.pid import PID, PIDError
+from sk_tracking.core.params import ParameterError
+from sk_tracking.msg import Holistic
+from sk_tracking.perception.image_geometry import ImageGeometryError, pinhole_matrices
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.demo import NodeParams, build_or_exit
+from sk_tracking.rules.hand import HAND_CHOICES, select_hand
 
 
 class HandFollowerNode:

@@ -25,17 +25,17 @@ import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import Image
 
-from sk_tracking.perception.drawing import DisplayWindow, draw_landmarks, draw_text_box
 from sk_tracking.core.params import ParameterError
-from sk_tracking.perception.publisher_config import publisher_config
+from sk_tracking.data.recording import schedule_from_params
+from sk_tracking.msg import Holistic
+from sk_tracking.perception.drawing import DisplayWindow, draw_landmarks, draw_text_box
 from sk_tracking.perception.landmark_detector import LandmarkDetector
 from sk_tracking.perception.pipeline import LandmarkPipeline
-from sk_tracking.data.recording import schedule_from_params
-from sk_tracking.ros.convert import to_holistic
-from sk_tracking.ros.params import lookup
+from sk_tracking.perception.publisher_config import publisher_config
 from sk_tracking.perception.sources import ImageFolderSource, SourceError, is_camera_spec, open_source
 from sk_tracking.perception.video_time import VideoClock, video_time_config
-from sk_tracking.msg import Holistic
+from sk_tracking.ros.convert import to_holistic
+from sk_tracking.ros.params import lookup
 
 TOPIC_PREFIX = 'topic:'
 

@@ -22,10 +22,11 @@ import threading
 
 import rospy
 
-from sk_tracking.data.dataset import DatasetError, DatasetWriter, WriteFailedError, logger_config
-from sk_tracking.perception.layout import LayoutError
 from sk_tracking.core.paths import PathError, make_parent
+from sk_tracking.data.dataset_writer import DatasetWriter, logger_config
+from sk_tracking.data.project import DatasetError, WriteFailedError
 from sk_tracking.msg import Holistic
+from sk_tracking.perception.layout import LayoutError
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.launch_end import EndAfterProcess
 from sk_tracking.ros.params import build_or_exit, lookup

@@ -16,10 +16,10 @@ import threading
 import rospy
 
 from sk_tracking.core.actions import check_mapped_classes
+from sk_tracking.core.params import ParameterError
 from sk_tracking.learning.bundle import version_warnings
 from sk_tracking.motion import build_recogniser, motion_config, pick_hand
 from sk_tracking.msg import Gesture, Holistic
-from sk_tracking.core.params import ParameterError
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import lookup
 

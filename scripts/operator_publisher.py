@@ -17,16 +17,16 @@ import rospy
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
 
-from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
+from sk_tracking.core.params import ParameterError
+from sk_tracking.msg import Holistic, TrackedPeople, TrackedPerson
 from sk_tracking.people.arbiter import operator_config
 from sk_tracking.people.operator_tracking import build_operator_tracker, draw_people
-from sk_tracking.core.params import ParameterError
-from sk_tracking.perception.publisher_config import publisher_config
+from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
 from sk_tracking.perception.pipeline import LandmarkPipeline
+from sk_tracking.perception.publisher_config import publisher_config
+from sk_tracking.perception.sources import SourceError, open_source
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.params import build_or_exit, lookup
-from sk_tracking.perception.sources import SourceError, open_source
-from sk_tracking.msg import Holistic, TrackedPeople, TrackedPerson
 
 TOPIC_PREFIX = 'topic:'
 

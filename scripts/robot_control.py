@@ -30,9 +30,9 @@ import time
 import rospy
 from geometry_msgs.msg import Twist, TwistStamped
 
-from sk_tracking.msg import Gesture
 from sk_tracking.control.robot_config import robot_config_lookup
 from sk_tracking.control.robot_control import RobotControl, robot_control_config
+from sk_tracking.msg import Gesture
 from sk_tracking.ros.params import build_or_exit, private_lookup
 
 SHUTDOWN_FLUSH_S = 0.3  # rospy publishes asynchronously: let the last zero leave

@@ -14,12 +14,12 @@ import rospy
 from geometry_msgs.msg import Vector3
 from sensor_msgs.msg import JointState
 
-from sk_tracking.rules.body import BodyRuleError
-from sk_tracking.msg import Holistic
-from sk_tracking.core.params import MISSING, ParameterError, parse_float
 from sk_tracking.control.rccar import UserTracker
+from sk_tracking.core.params import MISSING, ParameterError, parse_float
+from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import private_lookup
+from sk_tracking.rules.body import BodyRuleError
 
 
 def get(name, default):

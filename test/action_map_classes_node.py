@@ -23,7 +23,7 @@ import motion_models as mm  # noqa: E402  (test helpers beside this file)
 import motion_synthetic as ms  # noqa: E402
 from faults_replay_node import MODEL, SCRIPTS, train_bundle  # noqa: E402
 
-from sk_tracking import motion# noqa: E402
+from sk_tracking import motion  # noqa: E402
 from sk_tracking.learning.bundle import Bundle, models_dir  # noqa: E402
 
 START_TIMEOUT_S = 90  # generous: the machine is shared; a good map never ends the node

@@ -14,11 +14,12 @@ from trajectory_msgs.msg import JointTrajectory
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from body_synthetic import H, W, figure  # noqa: E402
-from sk_tracking.perception.layout import Layout  # noqa: E402
+from ros_helpers import Collector, wait_for, wait_for_connections  # noqa: E402
+
 from sk_tracking.msg import Holistic  # noqa: E402
 from sk_tracking.perception.landmark_detector import Detection  # noqa: E402
+from sk_tracking.perception.layout import Layout  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
-from ros_helpers import Collector, wait_for, wait_for_connections  # noqa: E402
 
 LAYOUT = Layout(('pose',))
 UP = Detection({'pose': figure(left_wrist=(500, 40), right_wrist=(140, 40))}, W, H, 0.0)

@@ -14,11 +14,12 @@ from geometry_msgs.msg import Twist
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from body_synthetic import H, W, figure  # noqa: E402
 from media import SHARED_MEDIA, REGISTRY_MEDIA  # noqa: E402
-from sk_tracking.perception.layout import Layout  # noqa: E402
+from ros_helpers import Collector, RosoutLog, wait_for, wait_for_connections  # noqa: E402
+
 from sk_tracking.msg import Alarm, Gesture, Holistic  # noqa: E402
 from sk_tracking.perception.landmark_detector import Detection, LandmarkDetector  # noqa: E402
+from sk_tracking.perception.layout import Layout  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
-from ros_helpers import Collector, RosoutLog, wait_for, wait_for_connections  # noqa: E402
 
 LAYOUT = Layout(('pose',))
 

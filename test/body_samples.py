@@ -109,7 +109,7 @@ def dataset_rows(media_dir, video_path, n_copies, seed=0):
     Returns:
         (X, y, groups): groups name the photo or video each row came from.
     """
-    from sk_tracking.learning.training import augment
+    from sk_tracking.learning.pose_augmentation import augment
     rng = np.random.default_rng(seed)
     labels, rows, names = photo_rows(media_dir)
     video = video_rows(video_path)

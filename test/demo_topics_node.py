@@ -8,7 +8,6 @@ import unittest
 import rosgraph
 import rospy
 import rostest
-
 from ros_helpers import DEADLINE_S, wait_for
 
 #: node -> the Twist topic it drives by default (its own, never the global /cmd_vel).

@@ -30,14 +30,15 @@ from sensor_msgs.msg import Image
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 import body_samples  # noqa: E402  (test helper beside this file)
-from ros_helpers import messages_taken, wait_for  # noqa: E402
 from media import SHARED_MEDIA, REGISTRY_MEDIA  # noqa: E402
+from ros_helpers import messages_taken, wait_for  # noqa: E402
 
+from sk_tracking.data.dataset import Dataset  # noqa: E402
 from sk_tracking.learning.bundle import Bundle, models_dir  # noqa: E402
+from sk_tracking.learning.training import train
+from sk_tracking.msg import Gesture, Holistic  # noqa: E402
 from sk_tracking.perception.landmarks import Pose  # noqa: E402
 from sk_tracking.perception.layout import Layout  # noqa: E402
-from sk_tracking.msg import Gesture, Holistic  # noqa: E402
-from sk_tracking.learning.training import Dataset, train  # noqa: E402
 
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
 ACTIONS_YAML = ('mapping:\n  arms_up: {action: GO, min_probability: 0.5}\n'

@@ -22,11 +22,12 @@ sys.path.insert(0, HERE)
 os.environ.setdefault('SK_TRACKING_SHARED_MEDIA', os.path.join(os.path.dirname(os.path.dirname(HERE)), 'shared', 'media'))
 import media  # noqa: E402  (test helpers beside this file)
 from ros_helpers import publish_taken, wait_for, wait_for_connections  # noqa: E402
-from sk_tracking.rules.hand import ExtensionRules  # noqa: E402
-from sk_tracking.perception.layout import Layout  # noqa: E402
+
 from sk_tracking.msg import Holistic  # noqa: E402
 from sk_tracking.perception.landmark_detector import Detection  # noqa: E402
+from sk_tracking.perception.layout import Layout  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
+from sk_tracking.rules.hand import ExtensionRules  # noqa: E402
 
 VIDEO = 'video/asl_hand_13s__tfjs.mp4'
 WANTED = ('thumb', 'one', 'L', 'fist')

@@ -24,10 +24,11 @@ import rostest
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 from cmd_vel_probe import TwistProbe, is_zero  # noqa: E402
-from ros_helpers import messages_taken, wait_for  # noqa: E402
 from faults_replay_node import Node, RosoutWatcher, detector_args, go_frame, train_bundle, wait_until  # noqa: E402
+from ros_helpers import messages_taken, wait_for  # noqa: E402
 
-from sk_tracking.data import dataset# noqa: E402
+from sk_tracking.data import project
+from sk_tracking.data import validation
 from sk_tracking.msg import Gesture, Holistic  # noqa: E402
 
 TIMEOUT_S = 0.5
@@ -154,8 +155,8 @@ class BadMessagesTest(unittest.TestCase):
                  what='the logger to take in all %d frames' % n_sent)
         listener.proc.send_signal(signal.SIGINT)
         self.assertEqual(listener.proc.wait(20), 0, listener.output()[-2000:])
-        csv_path, _ = dataset.project_paths(self.data_dir, 'bad')
-        problems, n_rows = dataset.validate(csv_path)
+        csv_path, _ = project.project_paths(self.data_dir, 'bad')
+        problems, n_rows = validation.validate(csv_path)
         self.assertEqual(problems, [])
         self.assertEqual(n_rows, n_good, 'rows written from malformed frames, or good ones lost')
 

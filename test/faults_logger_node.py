@@ -27,9 +27,11 @@ sys.path.insert(0, HERE)
 from faults_replay_node import Node, go_frame, wait_until  # noqa: E402
 from ros_helpers import DEADLINE_S, wait_for  # noqa: E402
 
-from sk_tracking.data import dataset# noqa: E402
+from sk_tracking.data import dataset  # noqa: E402
+from sk_tracking.data import project as projects
+from sk_tracking.data import validation
+from sk_tracking.data.dataset import read_dataset  # noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
-from sk_tracking.learning.training import load_dataset  # noqa: E402
 
 RATE_HZ = 30.0
 FLUSH_S = 1.0
@@ -104,7 +106,7 @@ class LoggerFaultsTest(unittest.TestCase):
 
     def test_sigkill_mid_recording_loses_at_most_the_last_second(self):
         self.start_listener(self.dir)
-        csv_path, _ = dataset.project_paths(self.dir, 'take')
+        csv_path, _ = projects.project_paths(self.dir, 'take')
         sent = []
         flushes = []  # the CSV's size each time it grew while the logger ran
 
@@ -126,7 +128,7 @@ class LoggerFaultsTest(unittest.TestCase):
         t_kill = time.monotonic()
         self.node.kill(signal.SIGKILL)
         self.assertEqual(self.node.proc.returncode, -signal.SIGKILL)
-        problems, n_rows = dataset.validate(csv_path)
+        problems, n_rows = validation.validate(csv_path)
         self.assertTrue(all(p.message == dataset.PARTIAL_LINE for p in problems), problems)
         import csv
         with open(csv_path, newline='') as f:
@@ -140,7 +142,7 @@ class LoggerFaultsTest(unittest.TestCase):
         if lost:
             self.assertLess(t_kill - lost[0], FLUSH_S + SLACK_S,
                             '%d rows lost, sent from %.2f s before the kill' % (len(lost), t_kill - lost[0]))
-        data = load_dataset(csv_path)  # the trainer reads what is left
+        data = read_dataset(csv_path)  # the trainer reads what is left
         self.assertEqual(len(data.y), n_rows)
 
     def test_disk_full_ends_the_logger_with_one_clear_error_and_whole_rows(self):
@@ -164,8 +166,8 @@ class LoggerFaultsTest(unittest.TestCase):
         output = self.node.output()
         self.assertIn('No space left on device', output)
         self.assertEqual(output.count('cannot write rows'), 1, output[-3000:])
-        csv_path, _ = dataset.project_paths(mount_point, 'take')
-        problems, n_rows = dataset.validate(csv_path)
+        csv_path, _ = projects.project_paths(mount_point, 'take')
+        problems, n_rows = validation.validate(csv_path)
         self.assertEqual(problems, [], 'corrupt rows or metadata after disk full')
         self.assertGreater(n_rows, 0)
         print('disk full: %d frames sent, %d whole rows kept, exit after %.1f s'

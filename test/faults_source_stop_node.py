@@ -10,9 +10,9 @@ gesture, and robot control a zero Twist, giving "nobody in view" as its first re
 """
 
 import os
+import shutil
 import sys
 import tempfile
-import shutil
 import time
 import unittest
 

@@ -18,10 +18,11 @@ sys.path.insert(0, HERE)
 os.environ.setdefault('SK_TRACKING_SHARED_MEDIA', os.path.join(os.path.dirname(os.path.dirname(HERE)), 'shared', 'media'))
 import media  # noqa: E402
 from ros_helpers import wait_for, wait_for_connections  # noqa: E402
-from sk_tracking.perception.layout import Layout  # noqa: E402
-from sk_tracking.msg import Holistic  # noqa: E402
+
 from sk_tracking.control.pan_tilt import hand_centre_px  # noqa: E402
+from sk_tracking.msg import Holistic  # noqa: E402
 from sk_tracking.perception.landmark_detector import Detection  # noqa: E402
+from sk_tracking.perception.layout import Layout  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
 
 LAYOUT = Layout(('right_hand', 'left_hand'))

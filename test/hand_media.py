@@ -10,9 +10,8 @@ import math
 import os
 
 import cv2
-import numpy as np
-
 import media
+import numpy as np
 
 FIST = 'hands/fist__tfjs_asl_f250.jpg'
 INDEX_UP = 'hands/index_up__tfjs_asl_f150.jpg'

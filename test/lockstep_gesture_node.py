@@ -12,8 +12,8 @@ import time
 
 import rospy
 
-from sk_tracking.perception.landmarks import Pose
 from sk_tracking.msg import Gesture, Holistic
+from sk_tracking.perception.landmarks import Pose
 from sk_tracking.ros.convert import HolisticReader
 
 ACTIONS = {'UP': 'GO', 'OUT': 'LEFT', 'DOWN': 'STOP'}

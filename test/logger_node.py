@@ -27,8 +27,9 @@ import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ros_helpers import RosoutLog, wait_for, wait_for_connections  # noqa: E402
-from sk_tracking.perception.layout import PART_SIZES, Layout  # noqa: E402
+
 from sk_tracking.msg import Holistic  # noqa: E402
+from sk_tracking.perception.layout import PART_SIZES, Layout  # noqa: E402
 
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
 CLASSES = ('GO', 'STOP', 'LEFT')

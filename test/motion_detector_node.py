@@ -31,10 +31,10 @@ import motion_models as mm  # noqa: E402  (test helpers beside this file)
 import motion_synthetic as ms  # noqa: E402
 from ros_helpers import publish_taken, wait_for  # noqa: E402
 
-from sk_tracking import motion# noqa: E402
+from sk_tracking import motion  # noqa: E402
 from sk_tracking.learning.bundle import Bundle, models_dir  # noqa: E402
-from sk_tracking.perception.layout import Layout  # noqa: E402
 from sk_tracking.msg import Gesture, Holistic  # noqa: E402
+from sk_tracking.perception.layout import Layout  # noqa: E402
 
 LAYOUT = Layout(('right_hand', 'left_hand'))
 PKG = rospkg.RosPack().get_path('sk_tracking')

@@ -12,11 +12,11 @@
 import functools
 
 import cv2
+import media
 import numpy as np
 
-import media
-from sk_tracking.perception.landmarks import Hand
 from sk_tracking.motion import palm_length
+from sk_tracking.perception.landmarks import Hand
 
 ASL_VIDEO = 'video/asl_hand_13s__tfjs.mp4'
 ASL_FPS = 25.0

@@ -8,12 +8,13 @@ windows per take, logistic regression) so a test session trains in about a secon
 
 import functools
 
+import motion_synthetic as ms
 import numpy as np
 
-import motion_synthetic as ms
 from sk_tracking import motion
-from sk_tracking.motion import augmentation as augment
+from sk_tracking.data import dataset as datasets
 from sk_tracking.learning import training
+from sk_tracking.motion import augmentation as augment
 
 FPS = 30.0
 
@@ -37,7 +38,7 @@ def train_on(recordings, samples=40, algorithms=('lr',), seed=3):
     """(TrainingResult, generated rows, labels): a model trained on generated windows only."""
     rows, labels, groups = augment.generate_windows(recordings, samples, np.random.default_rng(seed),
                                                     motion.DEFAULT_WINDOW_S, motion.DEFAULT_N_FRAMES)
-    dataset = training.Dataset(rows, np.asarray(labels), motion.FRAME_LAYOUT,
+    dataset = datasets.Dataset(rows, np.asarray(labels), motion.FRAME_LAYOUT,
                                np.asarray(groups, dtype=object), {}, '')
     return training.train(dataset, algorithms=algorithms, features=motion.FEATURE_KIND), rows, labels
 

@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from sk_tracking.perception.landmarks import Hand
 from sk_tracking.motion import MOTION_CLASSES, palm_length
+from sk_tracking.perception.landmarks import Hand
 
 MOVING = tuple(c for c in MOTION_CLASSES if c != 'still')
 

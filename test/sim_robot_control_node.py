@@ -7,9 +7,8 @@ import unittest
 
 import rospy
 import rostest
-from nav_msgs.msg import Odometry
-
 from cmd_vel_probe import GestureSender
+from nav_msgs.msg import Odometry
 
 
 class SimRobotControl(unittest.TestCase):

@@ -9,8 +9,10 @@ import os
 
 import numpy as np
 
+from sk_tracking.data.dataset import Dataset
+from sk_tracking.data.dataset_writer import save_dataset
+from sk_tracking.learning.pose_augmentation import augment
 from sk_tracking.perception.layout import Layout
-from sk_tracking.learning.training import Dataset, augment, save_dataset
 
 POSE = Layout(('pose',))
 

@@ -7,16 +7,16 @@ along made-up paths); the generator and the commands see them as a recording.
 import json
 import os
 
+import motion_models as mm
+import motion_synthetic as ms
 import numpy as np
 import pytest
 
-import motion_models as mm
-import motion_synthetic as ms
 from sk_tracking import cli, motion
+from sk_tracking.data.dataset_writer import save_dataset
 from sk_tracking.motion import augmentation as augment
 from sk_tracking.perception.landmarks import Hand
 from sk_tracking.perception.layout import Layout
-from sk_tracking.learning.training import save_dataset
 
 
 def _recording(kind='swipe_left', n_s=0.7):

@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
-
 from body_synthetic import H, W, figure
+
+from sk_tracking.perception.landmarks import Pose
 from sk_tracking.rules.body import (ArmPoseRules, BodyRuleError, HeldGesture, PostureRules, arm_angles,
                                     joint_distance_ratios, parse_arm_pose_ranges, pixel_points,
                                     signed_angle_deg)
-from sk_tracking.perception.landmarks import Pose
 
 RULES = PostureRules()
 ARMS = ArmPoseRules()

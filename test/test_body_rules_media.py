@@ -22,12 +22,12 @@ import os
 
 import numpy as np
 import pytest
-
 from body_landmarks import photo, video
 from media import registry, shared
-from sk_tracking.rules.body import ArmPoseRules, HeldGesture, PostureRules, pixel_points
-from sk_tracking.perception.landmarks import Pose
+
 from sk_tracking.control.rccar import WristStates, rc_command
+from sk_tracking.perception.landmarks import Pose
+from sk_tracking.rules.body import ArmPoseRules, HeldGesture, PostureRules, pixel_points
 
 ARMS = ArmPoseRules()
 POSTURE = PostureRules()

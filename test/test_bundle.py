@@ -7,12 +7,14 @@ import zipfile
 
 import numpy as np
 import pytest
-
 import synthetic
+
+from sk_tracking.learning import bundle_format
 from sk_tracking.learning.bundle import (Bundle, BundleError, LayoutMismatchError, list_bundles, load,
-                                models_dir, read_meta, resolve, version_warnings)
-from sk_tracking.perception.layout import Layout, LayoutError
+                                         models_dir, resolve, version_warnings)
+from sk_tracking.learning.bundle_format import read_meta
 from sk_tracking.learning.training import train
+from sk_tracking.perception.layout import Layout, LayoutError
 
 
 @pytest.fixture(scope='module')
@@ -297,10 +299,9 @@ def test_metadata_that_is_not_json_is_refused(result, data_dir):
 # --- sizes ---
 
 def test_a_member_over_its_size_limit_is_refused_before_it_is_read(result, data_dir, monkeypatch):
-    from sk_tracking.learning import bundle as bundles
     path = saved(result, data_dir)
     meta = read_meta(path)
-    meta['source'] = ' ' * (bundles.MAX_META_BYTES + 10)
+    meta['source'] = ' ' * (bundle_format.MAX_META_BYTES + 10)
     forge(path, **{'meta.json': json.dumps(meta).encode()})
     read = []
     real_read = zipfile.ZipFile.read
@@ -430,13 +431,12 @@ def test_saving_outside_the_data_directory_is_refused_unless_allowed(result, tmp
 
 
 def test_save_refuses_what_load_would_refuse_and_writes_nothing(result, data_dir, monkeypatch):
-    from sk_tracking.learning import bundle as bundles
     b = Bundle.from_training(result)
     b.features = None
     with pytest.raises(BundleError, match='bad metadata: features must be a feature kind name'):
         b.save('models/bad', data_dir)
     b = Bundle.from_training(result)
-    monkeypatch.setitem(bundles._LIMITS, 'model.skops', 100)
+    monkeypatch.setitem(bundle_format.MEMBER_LIMITS, 'model.skops', 100)
     with pytest.raises(BundleError, match=r'its model.skops would hold \d+ bytes, more than the 100'):
         b.save('models/big', data_dir)
     assert not os.path.exists(models_dir(data_dir)) or os.listdir(models_dir(data_dir)) == []

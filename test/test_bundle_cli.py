@@ -8,12 +8,14 @@ import sys
 import zipfile
 
 import pytest
-
 import synthetic
+
 from sk_tracking import cli
+from sk_tracking.data.dataset import Dataset
+from sk_tracking.data.dataset_writer import save_dataset
 from sk_tracking.learning.bundle import Bundle, models_dir
+from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import Layout
-from sk_tracking.learning.training import Dataset, save_dataset, train
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

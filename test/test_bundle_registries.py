@@ -12,13 +12,15 @@ import os
 import subprocess
 import sys
 
-import numpy as np
-import pytest
-
 import motion_models as mm
 import motion_synthetic as ms
+import numpy as np
+import pytest
 import synthetic
+
 from sk_tracking import motion
+from sk_tracking.data import dataset
+from sk_tracking.learning import algorithms
 from sk_tracking.learning import bundle
 from sk_tracking.learning import features
 from sk_tracking.learning import training
@@ -41,10 +43,10 @@ def every_bundle(tmp_path_factory):
     """One saved bundle per (algorithm, feature kind) the trainers can produce."""
     data_dir = str(tmp_path_factory.mktemp('data'))
     pose = synthetic.dataset()
-    hand = training.Dataset(pose.X[:, :84], pose.y, Layout(('right_hand',)), None, {}, '')
+    hand = dataset.Dataset(pose.X[:, :84], pose.y, Layout(('right_hand',)), None, {}, '')
     saved = {}
-    for algorithm in training.ALGORITHMS:
-        for kind in training.FEATURE_KINDS:
+    for algorithm in algorithms.ALGORITHMS:
+        for kind in algorithms.FEATURE_KINDS:
             result = _quiet_train(pose, algorithm, kind)
             saved['%s-%s' % (algorithm, kind)] = bundle.Bundle.from_training(result).save(
                 os.path.join(bundle.models_dir(data_dir), '%s-%s' % (algorithm, kind)))
@@ -102,8 +104,8 @@ def test_importing_drone_and_motion_changes_no_registry():
 import json, sys
 from sk_tracking.learning import bundle
 from sk_tracking.learning import features
-from sk_tracking.learning import training
-snap = lambda: [list(bundle.TRUSTED_TYPES), sorted(features.FEATURES), list(training.ALGORITHMS)]
+from sk_tracking.learning import algorithms
+snap = lambda: [list(bundle.TRUSTED_TYPES), sorted(features.FEATURES), list(algorithms.ALGORITHMS)]
 before = snap()
 from sk_tracking import motion
 from sk_tracking.control import drone

@@ -5,9 +5,8 @@ import subprocess
 import sys
 
 import cv2
-import numpy as np
-
 import media
+import numpy as np
 
 ROOT = media.ROOT
 

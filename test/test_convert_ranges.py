@@ -6,8 +6,8 @@ import os
 
 import numpy as np
 import pytest
-
 from media import SHARED_MEDIA, registry, shared
+
 from sk_tracking.perception.layout import XY_RANGE, Z_ABS_MAX, Layout, LayoutError
 
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))

@@ -7,7 +7,9 @@ import os
 import numpy as np
 import pytest
 
-from sk_tracking.data import dataset
+from sk_tracking.data import dataset_writer
+from sk_tracking.data import project
+from sk_tracking.data import validation
 from sk_tracking.perception.layout import PART_SIZES, Layout, LayoutError, candidate_layouts
 
 RH = ('right_hand', 'left_hand', 'pose')
@@ -35,7 +37,7 @@ def test_header_is_exact_for_every_combination_of_parts(tmp_path, parts):
     layout = Layout(parts)
     n = sum(PART_SIZES[p] for p in parts)
     expected = 'class,' + ','.join('x%d,y%d,z%d,v%d' % (i, i, i, i) for i in range(1, n + 1))
-    with dataset.DatasetWriter(str(tmp_path / 'p.csv'), layout, 'test'):
+    with dataset_writer.DatasetWriter(str(tmp_path / 'p.csv'), layout, 'test'):
         pass
     with open(tmp_path / 'p.csv') as f:
         assert f.read() == expected + '\n'
@@ -45,7 +47,7 @@ def test_rows_round_trip_exactly_with_their_class(tmp_path):
     layout = Layout(RH)
     frames = [frame_values(layout, i) for i in range(5)]
     path = str(tmp_path / 'p.csv')
-    with dataset.DatasetWriter(path, layout, 'test') as w:
+    with dataset_writer.DatasetWriter(path, layout, 'test') as w:
         for i, values in enumerate(frames):
             assert w.write('GO' if i < 3 else 'STOP', values, [True] * 3)
     rows = read_rows(path)
@@ -58,7 +60,7 @@ def test_rows_round_trip_exactly_with_their_class(tmp_path):
 def test_metadata_has_the_documented_keys_and_counts(tmp_path):
     layout = Layout(RH)
     path = str(tmp_path / 'demo.csv')
-    with dataset.DatasetWriter(path, layout, 'video.mp4') as w:
+    with dataset_writer.DatasetWriter(path, layout, 'video.mp4') as w:
         for i in range(7):
             w.write('GO' if i % 2 else 'STOP', frame_values(layout, i), [True] * 3)
     with open(tmp_path / 'demo.json') as f:
@@ -76,10 +78,10 @@ def test_metadata_has_the_documented_keys_and_counts(tmp_path):
 def test_second_source_appends_with_its_first_row(tmp_path):
     layout = Layout(['pose'])
     path = str(tmp_path / 'demo.csv')
-    with dataset.DatasetWriter(path, layout, 'a.mp4') as w:
+    with dataset_writer.DatasetWriter(path, layout, 'a.mp4') as w:
         for i in range(4):
             w.write('UP', frame_values(layout, i))
-    with dataset.DatasetWriter(path, layout, 'b.mp4') as w:
+    with dataset_writer.DatasetWriter(path, layout, 'b.mp4') as w:
         assert w.first_row == 4
         for i in range(3):
             w.write('DOWN', frame_values(layout, i))
@@ -93,13 +95,13 @@ def test_second_source_appends_with_its_first_row(tmp_path):
 
 def test_header_mismatch_refuses_naming_both_layouts_and_leaves_file_untouched(tmp_path):
     path = str(tmp_path / 'demo.csv')
-    with dataset.DatasetWriter(path, Layout(['right_hand', 'pose']), 'a') as w:
+    with dataset_writer.DatasetWriter(path, Layout(['right_hand', 'pose']), 'a') as w:
         w.write('GO', frame_values(Layout(['right_hand', 'pose']), 0))
     before_csv = open(path, 'rb').read()
     before_json = open(tmp_path / 'demo.json', 'rb').read()
     mtime = os.stat(path).st_mtime_ns
-    with pytest.raises(dataset.HeaderMismatchError) as err:
-        dataset.DatasetWriter(path, Layout(RH), 'b')
+    with pytest.raises(project.HeaderMismatchError) as err:
+        dataset_writer.DatasetWriter(path, Layout(RH), 'b')
     text = str(err.value)
     assert 'right_hand,pose (54 landmarks, 216 values)' in text
     assert 'right_hand,left_hand,pose (75 landmarks, 300 values)' in text
@@ -111,8 +113,8 @@ def test_header_mismatch_refuses_naming_both_layouts_and_leaves_file_untouched(t
 def test_header_mismatch_with_a_foreign_csv_is_refused_untouched(tmp_path):
     path = tmp_path / 'demo.csv'
     path.write_text('name,a,b\nx,1,2\n')
-    with pytest.raises(dataset.HeaderMismatchError, match='header of 3 columns starting name,a,b'):
-        dataset.DatasetWriter(str(path), Layout(['pose']), 'b')
+    with pytest.raises(project.HeaderMismatchError, match='header of 3 columns starting name,a,b'):
+        dataset_writer.DatasetWriter(str(path), Layout(['pose']), 'b')
     assert path.read_text() == 'name,a,b\nx,1,2\n'
     assert not (tmp_path / 'demo.json').exists()
 
@@ -120,7 +122,7 @@ def test_header_mismatch_with_a_foreign_csv_is_refused_untouched(tmp_path):
 def test_frames_missing_a_required_part_are_skipped_and_counted(tmp_path):
     layout = Layout(RH)
     path = str(tmp_path / 'p.csv')
-    with dataset.DatasetWriter(path, layout, 't', required_parts=('right_hand', 'pose')) as w:
+    with dataset_writer.DatasetWriter(path, layout, 't', required_parts=('right_hand', 'pose')) as w:
         assert w.write('GO', frame_values(layout, 0), [True, False, True])
         assert not w.write('GO', frame_values(layout, 1), [False, True, True])
         assert not w.write('GO', frame_values(layout, 2), [False, False, True])
@@ -134,12 +136,12 @@ def test_frames_missing_a_required_part_are_skipped_and_counted(tmp_path):
 
 def test_required_part_outside_layout_is_refused(tmp_path):
     with pytest.raises(LayoutError, match='face'):
-        dataset.DatasetWriter(str(tmp_path / 'p.csv'), Layout(RH), 't', required_parts=('face',))
+        dataset_writer.DatasetWriter(str(tmp_path / 'p.csv'), Layout(RH), 't', required_parts=('face',))
 
 
 def test_wrong_width_row_is_refused_not_written(tmp_path):
     path = str(tmp_path / 'p.csv')
-    with dataset.DatasetWriter(path, Layout(['pose']), 't') as w:
+    with dataset_writer.DatasetWriter(path, Layout(['pose']), 't') as w:
         with pytest.raises(LayoutError, match='131 values'):
             w.write('GO', [0.0] * 131)
     assert len(read_rows(path)) == 1
@@ -149,7 +151,7 @@ def test_rows_reach_the_file_once_the_flush_period_passes(tmp_path):
     clock = FakeClock()
     layout = Layout(['pose'])
     path = str(tmp_path / 'p.csv')
-    w = dataset.DatasetWriter(path, layout, 't', flush_period_s=1.0, clock=clock)
+    w = dataset_writer.DatasetWriter(path, layout, 't', flush_period_s=1.0, clock=clock)
     w.write('GO', frame_values(layout, 0))
     clock.t = 0.5
     w.write('GO', frame_values(layout, 1))
@@ -166,7 +168,7 @@ def test_rows_reach_the_file_once_the_flush_period_passes(tmp_path):
     w.close()
     assert len(read_rows(path)) == 6
     assert json.load(open(tmp_path / 'p.json'))['classes'] == {'GO': 4, 'STOP': 1}
-    with pytest.raises(dataset.DatasetError, match='after close'):
+    with pytest.raises(project.DatasetError, match='after close'):
         w.write('GO', frame_values(layout, 5))
 
 
@@ -175,43 +177,43 @@ def test_csv_without_metadata_is_adopted_with_its_rows_counted(tmp_path):
     path = tmp_path / 'old.csv'
     lines = [','.join(layout.csv_header())] + ['A,' + ','.join(['0.5'] * 132)] * 2
     path.write_text('\n'.join(lines))  # no final newline, as a crash can leave it
-    with dataset.DatasetWriter(str(path), layout, 'new') as w:
+    with dataset_writer.DatasetWriter(str(path), layout, 'new') as w:
         w.write('B', frame_values(layout, 0))
     meta = json.load(open(tmp_path / 'old.json'))
     assert meta['classes'] == {'A': 2, 'B': 1}
     assert [(s['first_row'], s['n_rows']) for s in meta['sources']] == [(0, 2), (2, 1)]
-    problems, n_rows = dataset.validate(str(path))
+    problems, n_rows = validation.validate(str(path))
     assert problems == [] and n_rows == 3
 
 
 def test_metadata_claiming_more_rows_than_the_csv_is_refused(tmp_path):
     layout = Layout(['pose'])
     path = str(tmp_path / 'p.csv')
-    with dataset.DatasetWriter(path, layout, 't') as w:
+    with dataset_writer.DatasetWriter(path, layout, 't') as w:
         w.write('A', frame_values(layout, 0))
         w.write('A', frame_values(layout, 1))
     lines = open(path).read().splitlines()
     open(path, 'w').write('\n'.join(lines[:2]) + '\n')
-    with pytest.raises(dataset.DatasetError, match='1 rows but its metadata accounts for 2'):
-        dataset.DatasetWriter(path, layout, 't')
+    with pytest.raises(project.DatasetError, match='1 rows but its metadata accounts for 2'):
+        dataset_writer.DatasetWriter(path, layout, 't')
 
 
 def test_project_names_must_be_plain_file_names(tmp_path):
-    assert dataset.project_paths(str(tmp_path), 'demo') == (str(tmp_path / 'demo.csv'), str(tmp_path / 'demo.json'))
+    assert project.project_paths(str(tmp_path), 'demo') == (str(tmp_path / 'demo.csv'), str(tmp_path / 'demo.json'))
     for bad in ('', '../x', 'a/b', '.hidden'):
-        with pytest.raises(dataset.DatasetError):
-            dataset.project_paths(str(tmp_path), bad)
+        with pytest.raises(project.DatasetError):
+            project.project_paths(str(tmp_path), bad)
 
 
 def test_data_dir_is_expanded_at_run_time(monkeypatch, tmp_path):
     monkeypatch.setenv('HOME', str(tmp_path))
-    assert dataset.expand_data_dir(dataset.DEFAULT_DATA_DIR) == str(tmp_path / '.ros' / 'sk_tracking')
+    assert project.expand_data_dir(project.DEFAULT_DATA_DIR) == str(tmp_path / '.ros' / 'sk_tracking')
 
 
 def write_valid(tmp_path, n=4):
     layout = Layout(['right_hand'])
     path = str(tmp_path / 'v.csv')
-    with dataset.DatasetWriter(path, layout, 't') as w:
+    with dataset_writer.DatasetWriter(path, layout, 't') as w:
         for i in range(n):
             w.write('GO' if i % 2 else 'STOP', frame_values(layout, i))
     return path
@@ -219,7 +221,7 @@ def write_valid(tmp_path, n=4):
 
 def test_validate_accepts_a_written_file(tmp_path):
     path = write_valid(tmp_path)
-    assert dataset.validate(path) == ([], 4)
+    assert validation.validate(path) == ([], 4)
 
 
 def test_validate_reports_truncated_row_and_non_numeric_value_by_line(tmp_path):
@@ -230,7 +232,7 @@ def test_validate_reports_truncated_row_and_non_numeric_value_by_line(tmp_path):
     cells[7] = 'abc'                                       # line 5: column z2
     lines[4] = ','.join(cells)
     open(path, 'w').write('\n'.join(lines) + '\n')
-    problems, n_rows = dataset.validate(path)
+    problems, n_rows = validation.validate(path)
     by_line = {p.line: p.message for p in problems}
     assert sorted(by_line) == [3, 5]
     assert 'row has 39 values, the header has 84 (truncated)' in by_line[3]
@@ -242,7 +244,7 @@ def test_validate_reports_nan_and_metadata_disagreement(tmp_path):
     path = write_valid(tmp_path)
     with open(path, 'a') as f:
         f.write('GO,' + ','.join(['nan'] + ['0.1'] * 83) + '\n')
-    problems, _ = dataset.validate(path)
+    problems, _ = validation.validate(path)
     assert Problem_lines(problems) == [0, 0, 6]
     assert "column x1 is 'nan'" in [p.message for p in problems if p.line == 6][0]
     assert any('metadata classes' in p.message for p in problems)
@@ -255,13 +257,13 @@ def Problem_lines(problems):
 def test_validate_reports_a_bad_header(tmp_path):
     path = tmp_path / 'h.csv'
     path.write_text('class,x1,y1,z1,w1\n')
-    problems, _ = dataset.validate(str(path))
+    problems, _ = validation.validate(str(path))
     assert problems[0].line == 1
 
 
 def test_info_counts_classes_and_names_the_layout(tmp_path):
     path = write_valid(tmp_path, n=5)
-    summary = dataset.info(path)
+    summary = validation.info(path)
     assert summary['parts'] == ['right_hand'] and summary['n_values'] == 84
     assert summary['n_rows'] == 5 and summary['classes'] == {'GO': 2, 'STOP': 3}
     assert summary['sources'][0]['n_rows'] == 5
@@ -270,18 +272,18 @@ def test_info_counts_classes_and_names_the_layout(tmp_path):
 def test_info_refuses_a_file_that_is_not_a_dataset(tmp_path):
     path = tmp_path / 'x.csv'
     path.write_text('a,b\n')
-    with pytest.raises(dataset.DatasetError, match='not a dataset CSV'):
-        dataset.info(str(path))
+    with pytest.raises(project.DatasetError, match='not a dataset CSV'):
+        validation.info(str(path))
 
 
 def test_logger_config_defaults_and_expands_data_dir(monkeypatch, tmp_path):
     from sk_tracking.core.params import MISSING
     monkeypatch.setenv('HOME', str(tmp_path))
-    config = dataset.logger_config(lambda name: MISSING)
+    config = dataset_writer.logger_config(lambda name: MISSING)
     assert config.data_dir == str(tmp_path / '.ros' / 'sk_tracking')
     assert (config.project, config.required_parts, config.flush_period_s) == ('demo', (), 1.0)
     params = {'data_dir': '~/x', 'project': 'p', 'required_parts': 'pose,right_hand', 'flush_period_s': 0.2}
-    config = dataset.logger_config(lambda name: params.get(name, MISSING))
+    config = dataset_writer.logger_config(lambda name: params.get(name, MISSING))
     assert config.data_dir == str(tmp_path / 'x') and config.required_parts == ('pose', 'right_hand')
 
 
@@ -291,4 +293,4 @@ def test_logger_config_defaults_and_expands_data_dir(monkeypatch, tmp_path):
 def test_logger_config_names_the_bad_parameter(name, value):
     from sk_tracking.core.params import MISSING, ParameterError
     with pytest.raises(ParameterError, match='parameter %s' % name):
-        dataset.logger_config(lambda n: value if n == name else MISSING)
+        dataset_writer.logger_config(lambda n: value if n == name else MISSING)

@@ -3,14 +3,14 @@
 import json
 
 from sk_tracking import cli
-from sk_tracking.data import dataset
+from sk_tracking.data import dataset_writer
 from sk_tracking.perception.layout import Layout
 
 
 def make_project(tmp_path, n=6):
     layout = Layout(['left_hand'])
     path = str(tmp_path / 'p.csv')
-    with dataset.DatasetWriter(path, layout, 'cam') as w:
+    with dataset_writer.DatasetWriter(path, layout, 'cam') as w:
         for i in range(n):
             w.write(('OPEN', 'FIST')[i % 2], [i + k / 100.0 for k in range(layout.n_values)])
     return path

@@ -13,6 +13,7 @@ import socket
 import subprocess
 
 import media
+
 from sk_tracking.perception.performance import load_performance
 
 

@@ -2,16 +2,16 @@
 
 import numpy as np
 import pytest
-
 import synthetic
+
 from sk_tracking.core.actions import ActionMap
+from sk_tracking.core.params import ParameterError
 from sk_tracking.learning.bundle import Bundle, LayoutMismatchError
 from sk_tracking.learning.detection import (Detector, Smoother, class_probabilities, draw_overlay,
                                    overlay_anchor, overlay_lines, parse_thresholds, softmax, top_classes)
+from sk_tracking.learning.training import train
 from sk_tracking.perception.landmarks import Pose
 from sk_tracking.perception.layout import Layout
-from sk_tracking.core.params import ParameterError
-from sk_tracking.learning.training import train
 
 POSE = synthetic.POSE
 

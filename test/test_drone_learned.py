@@ -2,16 +2,17 @@
 
 import os
 
+import hand_media
+import media
 import numpy as np
 import pytest
 
-import hand_media
-import media
+from sk_tracking.control.drone import DroneCommander, DroneConfig, DroneConfigError, LearnedInterpreter, as_right_hand
+from sk_tracking.data import dataset as datasets
 from sk_tracking.learning import bundle
 from sk_tracking.learning import training
-from sk_tracking.control.drone import DroneCommander, DroneConfig, DroneConfigError, LearnedInterpreter, as_right_hand
-from sk_tracking.rules.hand import ExtensionRules
 from sk_tracking.perception.layout import Layout
+from sk_tracking.rules.hand import ExtensionRules
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAYOUT = Layout(('right_hand',))
@@ -42,7 +43,7 @@ def recorded():
 def trained(recorded, tmp_path_factory):
     X, y, groups = recorded
     keep = np.isin(y, [c for c in set(y) if (y == c).sum() >= 5])
-    dataset = training.Dataset(X[keep], y[keep], LAYOUT, groups[keep], {}, '')
+    dataset = datasets.Dataset(X[keep], y[keep], LAYOUT, groups[keep], {}, '')
     result = training.train(dataset, algorithms=('mlp',), split='stratified')
     data_dir = tmp_path_factory.mktemp('data')
     path = os.path.join(bundle.models_dir(str(data_dir)), 'drone_hands' + bundle.EXTENSION)

@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
-
 from body_synthetic import H, W, figure
+
+from sk_tracking.perception.landmarks import Pose
 from sk_tracking.rules.body import BodyRuleError, pixel_points
 from sk_tracking.rules.fall import CLEAR_BEEP, FALL_ALARM, FallDetector, Sway, parse_alarm_pattern, torso_tilt_deg
-from sk_tracking.perception.landmarks import Pose
 
 
 def lying(y_px=420):

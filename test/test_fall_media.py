@@ -9,9 +9,9 @@ video of nobody cannot pass.
 
 import cv2
 import pytest
-
 from body_landmarks import photo, video
 from media import registry, shared
+
 from sk_tracking.rules.fall import FallDetector
 
 # The standing people of ../shared/media/body (its README): arms down, out and up.

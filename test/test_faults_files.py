@@ -18,10 +18,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import synthetic  # noqa: E402
 
-from sk_tracking.learning import bundle as bundles# noqa: E402
-from sk_tracking.data import dataset# noqa: E402
+from sk_tracking.data import dataset  # noqa: E402
+from sk_tracking.data import dataset_writer
+from sk_tracking.data import project
+from sk_tracking.data import validation
+from sk_tracking.data.dataset import DatasetWarning, read_dataset  # noqa: E402
+from sk_tracking.data.project import DatasetError
+from sk_tracking.learning import bundle as bundles  # noqa: E402
+from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import Layout, LayoutError  # noqa: E402
-from sk_tracking.learning.training import DatasetError, DatasetWarning, TrainingError, load_dataset, train  # noqa: E402
 
 ROOT = os.path.dirname(HERE)
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
@@ -98,7 +103,7 @@ def test_truncated_rows_are_refused_with_their_line_numbers(good_csv):
     write_lines(good_csv, lines)
     with pytest.raises(DatasetError, match='2 bad rows.*line 4: row has 49 values, the header has 132 '
                                            r'\(truncated\); line 10: row has 1 values'):
-        load_dataset(good_csv)
+        read_dataset(good_csv)
 
 
 def test_non_numeric_cells_are_refused_with_line_and_column(good_csv):
@@ -108,7 +113,7 @@ def test_non_numeric_cells_are_refused_with_line_and_column(good_csv):
     lines[5] = ','.join(cells)
     write_lines(good_csv, lines)
     with pytest.raises(DatasetError, match="line 6: column v2 is 'oops', not a finite number"):
-        load_dataset(good_csv)
+        read_dataset(good_csv)
 
 
 def test_empty_class_is_refused_not_trained_as_nan(good_csv):
@@ -116,25 +121,25 @@ def test_empty_class_is_refused_not_trained_as_nan(good_csv):
     lines[2] = ',' + lines[2].split(',', 1)[1]
     write_lines(good_csv, lines)
     with pytest.raises(DatasetError, match='line 3: empty class'):
-        load_dataset(good_csv)
+        read_dataset(good_csv)
 
 
 def test_a_foreign_header_is_refused(tmp_path):
     path = str(tmp_path / 'sales.csv')
     write_lines(path, ['date,amount,region', '2026-01-01,3,north'])
     with pytest.raises(DatasetError, match='the first column must be "class"'):
-        load_dataset(path)
+        read_dataset(path)
     path = str(tmp_path / 'wide.csv')
     write_lines(path, ['class,' + ','.join('c%d' % i for i in range(132)), 'A,' + ','.join(['0.5'] * 132)])
     with pytest.raises(DatasetError, match="column 2 is 'c0', expected 'x1'"):
-        load_dataset(path)
+        read_dataset(path)
 
 
 def test_an_empty_file_is_refused(tmp_path):
     path = str(tmp_path / 'empty.csv')
     open(path, 'w').close()
     with pytest.raises(DatasetError, match='the file is empty'):
-        load_dataset(path)
+        read_dataset(path)
 
 
 def test_one_class_only_is_refused_by_the_train_command(tmp_path):
@@ -152,11 +157,11 @@ def test_a_torn_last_line_is_dropped_with_a_warning_naming_it(good_csv):
         f.write('GO,0.5,0.4,0.')  # the recorder was killed in the middle of a row
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')
-        data = load_dataset(good_csv)
+        data = read_dataset(good_csv)
     assert len(data.y) == n_rows
     assert [str(w.message) for w in caught if issubclass(w.category, DatasetWarning)] == [
         '%s: line %d: %s' % (good_csv, n_rows + 2, dataset.PARTIAL_LINE)]
-    problems, rows = dataset.validate(good_csv)
+    problems, rows = validation.validate(good_csv)
     assert problems == [dataset.Problem(n_rows + 2, dataset.PARTIAL_LINE)] and rows == n_rows
 
 
@@ -165,21 +170,21 @@ def test_a_torn_line_in_the_middle_is_not_forgiven(good_csv):
     lines.insert(4, 'GO,0.5,0.4,0.')
     write_lines(good_csv, lines)
     with pytest.raises(DatasetError, match='line 5: row has 3 values'):
-        load_dataset(good_csv)
+        read_dataset(good_csv)
 
 
 def test_the_writer_cuts_a_torn_last_line_before_appending(tmp_path):
     layout = Layout(('pose',))
     path = str(tmp_path / 'p.csv')
-    with dataset.DatasetWriter(path, layout, 'a') as w:
+    with dataset_writer.DatasetWriter(path, layout, 'a') as w:
         w.write('A', [0.5] * 132)
     with open(path, 'a') as f:
         f.write('A,0.5,0.')
-    w = dataset.DatasetWriter(path, layout, 'b')
+    w = dataset_writer.DatasetWriter(path, layout, 'b')
     assert 'cut the partial last line 3' in w.repaired
     w.write('B', [0.25] * 132)
     w.close()
-    assert dataset.validate(path) == ([], 2)
+    assert validation.validate(path) == ([], 2)
 
 
 # --- model bundles ---
@@ -241,21 +246,21 @@ def tiny_disk(tmp_path):
 def test_disk_full_stops_with_a_clear_error_and_leaves_only_whole_rows(tiny_disk):
     layout = Layout(('pose',))
     path = os.path.join(tiny_disk, 'p.csv')
-    w = dataset.DatasetWriter(path, layout, 'fill', flush_period_s=1000)
+    w = dataset_writer.DatasetWriter(path, layout, 'fill', flush_period_s=1000)
     written = 0
-    with pytest.raises(dataset.WriteFailedError, match='No space left on device.*recording stops'):
+    with pytest.raises(project.WriteFailedError, match='No space left on device.*recording stops'):
         for i in range(10000):
             w.write('A', [0.123456789 + i] * 132)
             written += 1
             if written % 10 == 0:
                 w.flush()
     # Every later call fails the same way at once: nothing retries in a loop.
-    with pytest.raises(dataset.WriteFailedError):
+    with pytest.raises(project.WriteFailedError):
         w.write('A', [0.5] * 132)
     w.close()
     assert 0 < w.rows_written < written
     assert w.lost_rows >= 1 and w.rows_written + w.lost_rows == written
-    problems, n_rows = dataset.validate(path)
+    problems, n_rows = validation.validate(path)
     assert problems == [] and n_rows == w.rows_written
     assert json.load(open(os.path.join(tiny_disk, 'p.json')))['classes'] == {'A': n_rows}
 
@@ -268,6 +273,6 @@ def test_a_disk_too_full_for_the_header_leaves_no_project_file(tiny_disk):
         except OSError:
             pass  # the disk is full now
     path = os.path.join(tiny_disk, 'p.csv')
-    with pytest.raises(dataset.WriteFailedError, match='No space left on device'):
-        dataset.DatasetWriter(path, Layout(('pose',)), 'fill')
+    with pytest.raises(project.WriteFailedError, match='No space left on device'):
+        dataset_writer.DatasetWriter(path, Layout(('pose',)), 'fill')
     assert sorted(os.listdir(tiny_disk)) == ['filler']

@@ -19,8 +19,8 @@ import pytest
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
-from faults_replay_node import Node, detector_args, train_bundle, wait_until  # noqa: E402
 from cmd_vel_probe import STOP_BOUND_S  # noqa: E402
+from faults_replay_node import Node, detector_args, train_bundle, wait_until  # noqa: E402
 
 TIMEOUT_S = 0.5
 MARGIN_S = STOP_BOUND_S  # generous, for a busy machine: the test proves the stop, not its speed

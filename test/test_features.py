@@ -129,7 +129,7 @@ def test_make_features_knows_every_kind_and_refuses_others():
 
 
 def test_training_lists_the_same_feature_kinds():
-    from sk_tracking.learning.training import FEATURE_KINDS
+    from sk_tracking.learning.algorithms import FEATURE_KINDS
     # The trainer's options are the landmark kinds ('motion' reads windows of frames and
     # is trained by train-motion).
     assert set(FEATURE_KINDS) <= set(FEATURES)

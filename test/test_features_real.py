@@ -4,12 +4,12 @@ Each labelled photo is shrunk to 75% and moved by a fifth of the frame (the pers
 away and elsewhere), and MediaPipe runs on both versions.
 """
 
+import body_samples
 import cv2
 import numpy as np
 import pytest
-
-import body_samples
 from media import SHARED_MEDIA, shared
+
 from sk_tracking.learning.features import NormalisedFeatures, RawFeatures
 
 #: Face, shoulders, elbows, wrists and hips: the landmarks MediaPipe places steadily.

@@ -21,12 +21,14 @@ import time
 import zipfile
 
 import pytest
-
 import synthetic
+
 from sk_tracking import cli
+from sk_tracking.data.dataset_writer import save_dataset
 from sk_tracking.learning import bundle
+from sk_tracking.learning import bundle_format
+from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import Layout
-from sk_tracking.learning.training import save_dataset, train
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SEED = 20261216
@@ -107,7 +109,7 @@ def make_case(rng, members):
     if kind == 4:
         name = rng.choice(['meta.json', 'model.skops', 'SHA256SUMS'])
         if name not in _HUGE:  # built once: deflating 256 MB of spaces takes a while
-            big = dict(members, **{name: b' ' * (bundle._LIMITS[name] + 1)})
+            big = dict(members, **{name: b' ' * (bundle_format.MEMBER_LIMITS[name] + 1)})
             _HUGE[name] = pack(sorted(big.items()))
         return 'huge %s' % name, _HUGE[name]
     if kind == 5:

@@ -12,8 +12,8 @@ import random
 import time
 
 import pytest
-
 import synthetic
+
 from sk_tracking import cli
 from sk_tracking.perception.layout import Layout
 

@@ -4,10 +4,10 @@ import json
 import math
 import os
 
-import pytest
-
 import hand_media
 import media
+import pytest
+
 from sk_tracking import cli
 from sk_tracking.commands import gestures
 from sk_tracking.rules.hand import ANGLE_GESTURES, EXTENSION_GESTURES, NO_GESTURE

@@ -2,10 +2,10 @@
 
 import math
 
+import hand_media
 import numpy as np
 import pytest
 
-import hand_media
 from sk_tracking.perception.landmarks import FINGERS, Hand
 from sk_tracking.rules.hand import (ANGLE_GESTURES, FINGER_NAMES, NO_GESTURE, AngleRules, ExtensionRules,
                                     HandRuleError, finger_angles, hand_frame, in_hand_frame, to_pixels,

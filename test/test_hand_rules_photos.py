@@ -1,8 +1,8 @@
 """The rule sets on real photos (../shared/media), upright and rotated by +-30 degrees."""
 
+import hand_media
 import pytest
 
-import hand_media
 from sk_tracking.rules.hand import AngleRules, ExtensionRules
 
 RULES = {'hand': AngleRules(), 'drone': ExtensionRules()}

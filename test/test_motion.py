@@ -6,14 +6,14 @@ Bézier, ``sk_tracking.motion.augmentation``) from two synthetic takes per class
 takes with other hand sizes, swipe lengths, speeds and positions.
 """
 
+import motion_models as mm
+import motion_synthetic as ms
 import numpy as np
 import pytest
 
-import motion_models as mm
-import motion_synthetic as ms
 from sk_tracking import motion
-from sk_tracking.learning.detection import class_probabilities
 from sk_tracking.core.params import MISSING, ParameterError
+from sk_tracking.learning.detection import class_probabilities
 
 HELD_BACK = [  # (palm length, amplitude in palms, duration s, start)
     (0.06, 2.6, 0.5, (0.40, 0.45)),

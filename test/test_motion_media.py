@@ -14,13 +14,12 @@ Honest list of what is real and what is synthetic:
   with synthetic jitter.
 """
 
-import numpy as np
-import pytest
-
 import hand_media
 import motion_media
 import motion_models as mm
 import motion_synthetic as ms
+import numpy as np
+import pytest
 
 
 @pytest.fixture(scope='module')

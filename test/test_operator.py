@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from sk_tracking.perception.landmarks import Pose
+from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.people.arbiter import (GESTURES, OperatorArbiter, OperatorError, both_hands_up, one_hand_up,
                                   operator_config)
-from sk_tracking.core.params import MISSING, ParameterError
+from sk_tracking.perception.landmarks import Pose
 
 
 def pose(left_up=False, right_up=False, visibility=1.0):

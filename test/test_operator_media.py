@@ -9,13 +9,13 @@ the claim and lost timeouts are counted as a replay in video time counts them.
 import cv2
 import numpy as np
 import pytest
-
 from media import registry, shared
-from sk_tracking.perception.landmarks import Pose
+
 from sk_tracking.people.arbiter import OperatorArbiter
-from sk_tracking.people.operator_tracking import OperatorTracker
 from sk_tracking.people.finder import FacePeopleDetector, PeopleTracker
+from sk_tracking.people.operator_tracking import OperatorTracker
 from sk_tracking.perception.landmark_detector import LandmarkDetector
+from sk_tracking.perception.landmarks import Pose
 
 FPS = 30.0
 CLAIM_S = 1.0

@@ -147,7 +147,7 @@ def _recorded_takes(folder):
     import motion_models as mm
     import motion_synthetic as ms
     from sk_tracking.perception.layout import Layout
-    from sk_tracking.learning.training import save_dataset
+    from sk_tracking.data.dataset_writer import save_dataset
     recordings = mm.seed_recordings(ms.synthetic_hand())
     X, y, sources = [], [], []
     for rec in recordings:

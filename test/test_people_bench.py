@@ -2,8 +2,8 @@
 
 import cv2
 import pytest
-
 from media import registry
+
 from sk_tracking.bench.people import measure, people_frames, report_lines
 
 

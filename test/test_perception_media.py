@@ -1,12 +1,12 @@
 """MediaPipe on real pixels: hands, bodies, nothing, and the handedness convention."""
 
 import cv2
+import media
 import numpy as np
 import pytest
 
-import media
-from sk_tracking.perception.landmarks import Hand, Pose
 from sk_tracking.perception.landmark_detector import LandmarkDetector, PerceptionError, assign_hand_sides, hands_side
+from sk_tracking.perception.landmarks import Hand, Pose
 
 BODY_PARTS = ('right_hand', 'left_hand', 'pose')
 

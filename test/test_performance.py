@@ -3,11 +3,11 @@
 import math
 
 import cv2
+import media
 import numpy as np
 import pytest
 import yaml
 
-import media
 from sk_tracking.perception.performance import PerformanceError, PerformanceSource, load_performance, plan_path
 from sk_tracking.perception.sources import open_source
 

@@ -2,9 +2,9 @@
 
 import math
 
+import hand_media
 import pytest
 
-import hand_media
 from sk_tracking.control.pan_tilt import (JointLimits, PanTiltError, PanTiltFollower, PinholeView, SimulatedPanTilt,
                                   hand_centre_px)
 from sk_tracking.control.pid import PID, PIDError

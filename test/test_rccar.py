@@ -2,11 +2,11 @@
 and the user-tracking gimbal's sweep."""
 
 import pytest
-
 from body_synthetic import H, W, figure
-from sk_tracking.perception.landmarks import Pose
+
 from sk_tracking.control.rccar import (COMMAND_TABLE, CommandAverager, CommandError, UserTracker, WristStates,
                                parse_command, rc_command)
+from sk_tracking.perception.landmarks import Pose
 
 STATES = WristStates()
 # Shoulders at x 360 (left) and 280 (right), y 140: shoulder width 80 px.

@@ -5,7 +5,6 @@ import glob
 import os
 
 import pytest
-
 from test_launch_files import DEADLINE_S, ROOT, master, run  # noqa: F401  (master is a fixture)
 
 

@@ -8,10 +8,10 @@ import os
 
 import cv2
 import pytest
-
 from media import registry
+
 from sk_tracking import cli
-from sk_tracking.data import dataset
+from sk_tracking.data import validation
 
 DEMO = 'sports2d_demo.mp4'
 
@@ -123,7 +123,7 @@ def test_a_torn_last_line_is_cut_with_a_warning_naming_the_bytes(tmp_path, capsy
     capsys.readouterr()
     assert record(*args) == 0
     assert 'warning: cut the partial last line' in capsys.readouterr().err
-    assert dataset.validate(str(tmp_path / 'p.csv'))[0] == []
+    assert validation.validate(str(tmp_path / 'p.csv'))[0] == []
 
 
 @pytest.mark.parametrize('case', ['long_project', 'csv_is_a_folder', 'symlink_outside', 'data_dir_is_a_file',

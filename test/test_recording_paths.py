@@ -13,12 +13,15 @@ import json
 import os
 
 import pytest
-
 from media import registry
+
 from sk_tracking import cli
-from sk_tracking.data import dataset
-from sk_tracking.perception.layout import Layout
 from sk_tracking.core.params import MISSING, ParameterError
+from sk_tracking.data import dataset
+from sk_tracking.data import dataset_writer
+from sk_tracking.data import project as projects
+from sk_tracking.data import validation
+from sk_tracking.perception.layout import Layout
 
 DEMO = 'sports2d_demo.mp4'
 LAYOUT = Layout(['right_hand', 'pose'])
@@ -56,16 +59,16 @@ def linked(tmp_path):
 
 def test_project_paths_pass_allow_outside_to_the_path_check(linked):
     data, elsewhere = linked
-    with pytest.raises(dataset.DatasetError, match='outside the data directory.*--allow-outside'):
-        dataset.project_paths(str(data), 'p')
-    assert dataset.project_paths(str(data), 'p', allow_outside=True) == (
+    with pytest.raises(projects.DatasetError, match='outside the data directory.*--allow-outside'):
+        projects.project_paths(str(data), 'p')
+    assert projects.project_paths(str(data), 'p', allow_outside=True) == (
         str(elsewhere / 'take.csv'), str(data / 'p.json'))
 
 
 def test_the_writer_keeps_metadata_where_it_is_told_not_beside_the_link_target(linked):
     data, elsewhere = linked
-    csv_path, json_path = dataset.project_paths(str(data), 'p', allow_outside=True)
-    with dataset.DatasetWriter(csv_path, LAYOUT, 't', json_path=json_path) as w:
+    csv_path, json_path = projects.project_paths(str(data), 'p', allow_outside=True)
+    with dataset_writer.DatasetWriter(csv_path, LAYOUT, 't', json_path=json_path) as w:
         w.write('GO', [0.5] * LAYOUT.n_values)
     assert sorted(os.listdir(elsewhere)) == ['take.csv']
     loaded = dataset.read_dataset(str(data / 'p.csv'))  # through the link, metadata beside it
@@ -82,17 +85,17 @@ def test_logger_config_refuses_a_link_out_naming_the_parameter_to_allow_it(linke
     data, _ = linked
     with pytest.raises(ParameterError, match='parameter project: .*outside the data directory.*'
                                              'allow_outside_data_dir'):
-        dataset.logger_config(logger_values(data))
+        dataset_writer.logger_config(logger_values(data))
     with pytest.raises(ParameterError, match='outside the data directory'):
-        dataset.logger_config(logger_values(data, allow_outside_data_dir=False))
-    config = dataset.logger_config(logger_values(data, project='q'))  # no link: the default is off
+        dataset_writer.logger_config(logger_values(data, allow_outside_data_dir=False))
+    config = dataset_writer.logger_config(logger_values(data, project='q'))  # no link: the default is off
     assert config.allow_outside_data_dir is False and config.json_path == str(data / 'q.json')
 
 
 def test_logger_config_allow_outside_data_dir_passes_through(linked):
     data, elsewhere = linked
     for on in (True, 'enable'):
-        config = dataset.logger_config(logger_values(data, allow_outside_data_dir=on))
+        config = dataset_writer.logger_config(logger_values(data, allow_outside_data_dir=on))
         assert config.allow_outside_data_dir is True
         assert (config.csv_path, config.json_path) == (str(elsewhere / 'take.csv'), str(data / 'p.json'))
 
@@ -100,7 +103,7 @@ def test_logger_config_allow_outside_data_dir_passes_through(linked):
 def test_logger_config_bad_allow_outside_data_dir_names_itself(linked):
     data, _ = linked
     with pytest.raises(ParameterError, match='allow_outside_data_dir'):
-        dataset.logger_config(logger_values(data, allow_outside_data_dir='maybe'))
+        dataset_writer.logger_config(logger_values(data, allow_outside_data_dir='maybe'))
 
 
 # --- record on a real video -----------------------------------------------------------
@@ -129,7 +132,7 @@ def test_record_allow_outside_writes_through_the_link(tmp_path, linked, capsys):
     assert sorted(os.listdir(elsewhere)) == ['take.csv']  # no temp file, no metadata beside the target
     with open(data / 'p.json') as f:
         assert json.load(f)['classes'] == {'A': len(rows)}
-    assert dataset.validate(str(data / 'p.csv'))[0] == []
+    assert validation.validate(str(data / 'p.csv'))[0] == []
 
 
 # --- record on a bag ------------------------------------------------------------------
@@ -170,12 +173,12 @@ def test_bag_prefix_is_checked_like_the_project_files(tmp_path):
     from sk_tracking.data.recording import bag_prefix
     data = tmp_path / 'data'
     assert bag_prefix(str(data), 'p') == str(data / 'p')
-    with pytest.raises(dataset.DatasetError, match='plain file name'):
+    with pytest.raises(projects.DatasetError, match='plain file name'):
         bag_prefix(str(data), '../leak')
-    with pytest.raises(dataset.DatasetError, match='bag file name .* bytes long'):
+    with pytest.raises(projects.DatasetError, match='bag file name .* bytes long'):
         bag_prefix(str(data), 'p' * 230)  # fits a .json, not with the bag's date suffix
     (tmp_path / 'afile').write_text('')
-    with pytest.raises(dataset.DatasetError, match='not a folder'):
+    with pytest.raises(projects.DatasetError, match='not a folder'):
         bag_prefix(str(tmp_path / 'afile'), 'p')
 
 

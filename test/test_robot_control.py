@@ -5,9 +5,9 @@ import threading
 
 import pytest
 
-from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.control.robot_control import (LIMITS, ZERO, RobotControl, Velocity, Watchdog,
                                        robot_control_config)
+from sk_tracking.core.params import MISSING, ParameterError
 
 
 class FakeClock:

@@ -7,12 +7,17 @@ import os
 import matplotlib
 import numpy as np
 import pytest
-
 import synthetic
+
+from sk_tracking.data.dataset import read_dataset
+from sk_tracking.data.project import DatasetError
+from sk_tracking.learning.algorithms import (ALGORITHMS, make_pipeline, parse_algorithms, register_algorithm,
+                                             TrainingError)
+from sk_tracking.learning.pose_augmentation import augment
+from sk_tracking.learning.splits import split_dataset
+from sk_tracking.learning.trainer import save_confusion_png
+from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import Layout
-from sk_tracking.learning.training import (ALGORITHMS, DatasetError, TrainingError, augment, load_dataset,
-                                  make_pipeline, parse_algorithms, register_algorithm,
-                                  save_confusion_png, split_dataset, train)
 
 FAST = {'rf': {'n_estimators': 10}, 'gb': {'n_estimators': 10}}
 
@@ -71,7 +76,7 @@ def test_split_is_stratified_and_seeded_by_1234():
 
 
 def test_grouped_split_keeps_every_source_on_one_side(tmp_path):
-    ds = load_dataset(synthetic.write_project(str(tmp_path), n_sources=5))
+    ds = read_dataset(synthetic.write_project(str(tmp_path), n_sources=5))
     split = split_dataset(ds)
     assert split.kind == 'grouped'
     assert not set(ds.groups[split.train]) & set(ds.groups[split.test])
@@ -81,7 +86,7 @@ def test_grouped_split_keeps_every_source_on_one_side(tmp_path):
 
 
 def test_grouped_split_falls_back_to_stratified_without_sources_and_refuses_when_forced(tmp_path):
-    ds = load_dataset(synthetic.write_project(str(tmp_path)))
+    ds = read_dataset(synthetic.write_project(str(tmp_path)))
     assert split_dataset(ds).kind == 'stratified'
     with pytest.raises(TrainingError, match='cannot split by source'):
         split_dataset(ds, mode='grouped')
@@ -105,7 +110,7 @@ def test_cross_validation_gives_per_fold_scores_and_drives_the_choice():
 
 def test_load_dataset_with_metadata_takes_parts_and_sources(tmp_path):
     path = synthetic.write_project(str(tmp_path), n_sources=3)
-    ds = load_dataset(path)
+    ds = read_dataset(path)
     assert ds.layout == Layout(('pose',))
     assert ds.X.shape == (90, 132)
     assert sorted(set(ds.groups)) == ['take0.mp4', 'take1.mp4', 'take2.mp4']
@@ -116,10 +121,10 @@ def test_bare_csv_infers_parts_from_width_or_takes_them_given(tmp_path):
     hand = Layout(('right_hand',))
     path = synthetic.write_project(str(tmp_path), layout=hand, with_metadata=False)
     with pytest.raises(DatasetError, match='84 values fit several layouts'):
-        load_dataset(path)
-    assert load_dataset(path, parts=('left_hand',)).layout == Layout(('left_hand',))
+        read_dataset(path)
+    assert read_dataset(path, parts=('left_hand',)).layout == Layout(('left_hand',))
     pose_path = synthetic.write_project(str(tmp_path), name='bare', with_metadata=False)
-    ds = load_dataset(pose_path)
+    ds = read_dataset(pose_path)
     assert ds.layout == Layout(('pose',)) and ds.groups is None and ds.metadata == {}
 
 
@@ -128,12 +133,12 @@ def test_bad_csv_files_are_refused_with_a_reason(tmp_path):
     with open(path, 'w') as f:
         f.write('label,x1\nGO,0.1\n')
     with pytest.raises(DatasetError, match='first column must be "class"'):
-        load_dataset(path)
+        read_dataset(path)
     with pytest.raises(DatasetError, match='no such file'):
-        load_dataset(str(tmp_path / 'missing.csv'))
+        read_dataset(str(tmp_path / 'missing.csv'))
     good = synthetic.write_project(str(tmp_path), name='meta')
     with pytest.raises(DatasetError, match='disagree with the metadata'):
-        load_dataset(good, parts=('right_hand', 'left_hand', 'pose'))
+        read_dataset(good, parts=('right_hand', 'left_hand', 'pose'))
 
 
 def test_sources_beyond_the_rows_are_refused(tmp_path):
@@ -145,7 +150,7 @@ def test_sources_beyond_the_rows_are_refused(tmp_path):
     with open(meta_path, 'w') as f:
         json.dump(meta, f)
     with pytest.raises(DatasetError, match='CSV has 90 rows'):
-        load_dataset(path)
+        read_dataset(path)
 
 
 def test_one_class_cannot_train():

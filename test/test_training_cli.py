@@ -6,11 +6,11 @@ import subprocess
 import sys
 
 import pytest
-
 import synthetic
 from media import SHARED_MEDIA, shared
-from sk_tracking.learning.bundle import load, models_dir
+
 from sk_tracking.cli import main
+from sk_tracking.learning.bundle import load, models_dir
 
 FAST = ['--set', 'rf.n_estimators=5', '--set', 'gb.n_estimators=5', '--no-progress']
 
@@ -116,7 +116,7 @@ def test_predict_on_real_photos_runs_mediapipe_and_names_each(tmp_path, capsys):
     shared('body')
     import body_samples
     from sk_tracking.perception.layout import Layout
-    from sk_tracking.learning.training import save_dataset
+    from sk_tracking.data.dataset_writer import save_dataset
     from media import registry
     X, y, _ = body_samples.dataset_rows(SHARED_MEDIA, registry('sports2d_demo.mp4'), 10)
     data_dir = str(tmp_path)

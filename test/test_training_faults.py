@@ -9,10 +9,14 @@ import os
 
 import numpy as np
 import pytest
-
 import synthetic
+
 from sk_tracking import cli
 from sk_tracking.core import paths
+from sk_tracking.data import dataset_writer
+from sk_tracking.learning import algorithms
+from sk_tracking.learning import splits
+from sk_tracking.learning import trainer
 from sk_tracking.learning import training
 
 FAST = ['--algorithms', 'lr', '--no-progress']
@@ -30,7 +34,7 @@ def write_counts(folder, counts, name='abc'):
         X.append(rows)
         y.extend([c] * n)
     path = os.path.join(folder, name + '.csv')
-    training.save_dataset(path, np.vstack(X), y, synthetic.POSE)
+    dataset_writer.save_dataset(path, np.vstack(X), y, synthetic.POSE)
     return path
 
 
@@ -64,12 +68,12 @@ def test_a_class_missing_from_the_training_rows_is_refused():
     y = np.concatenate([ds.y, ['C', 'C']])
     data = ds._replace(X=X, y=y)
     for seed in range(200):
-        split = training.split_dataset(data, random_state=seed, mode='random')
+        split = splits.split_dataset(data, random_state=seed, mode='random')
         if not set(y[split.train]) >= {'C'}:
             break
     else:
         pytest.skip('no seed puts both C rows in the test set')
-    with pytest.raises(training.TrainingError, match='no row of class C in the training rows'):
+    with pytest.raises(algorithms.TrainingError, match='no row of class C in the training rows'):
         training.train(data, algorithms='lr', random_state=seed, split='random')
 
 
@@ -150,7 +154,7 @@ def test_a_failed_report_write_after_the_bundle_leaves_nothing_new(tmp_path, mon
         return real(path, data)
     monkeypatch.setattr(paths, 'atomic_write_bytes', fail_on_report)
     with pytest.raises(paths.WriteError):
-        training.train_to_bundle(csv, str(tmp_path), report_json='r.json', algorithms='lr')
+        trainer.train_to_bundle(csv, str(tmp_path), report_json='r.json', algorithms='lr')
     assert models(str(tmp_path)) == []  # neither the bundle nor the PNG stays
     assert cli.main(['train', '--csv', csv, '--data-dir', str(tmp_path), '--report-json', 'r.json'] + FAST) == 1
 

@@ -2,13 +2,14 @@
 
 import os
 
+import body_samples
 import cv2
 import numpy as np
-
-import body_samples
 from media import SHARED_MEDIA, registry, shared
+
+from sk_tracking.data.dataset import Dataset
 from sk_tracking.learning.bundle import Bundle, load, models_dir
-from sk_tracking.learning.training import Dataset, train
+from sk_tracking.learning.training import train
 
 
 def real_dataset(n_copies=25):

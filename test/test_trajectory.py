@@ -1,12 +1,12 @@
 """The fingertip trajectory state machine: start, add, de-duplicate, pause, clear."""
 
+import hand_media
 import numpy as np
 import pytest
 
-import hand_media
-from sk_tracking.rules.hand import AngleRules
 from sk_tracking.perception.landmarks import Hand
 from sk_tracking.rules.fingertip import IDLE, TRACKING, FingertipTrajectory, TrajectoryError, draw_trajectory
+from sk_tracking.rules.hand import AngleRules
 
 
 def started(**kwargs):

@@ -10,8 +10,8 @@ from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Header
 
-from sk_tracking.msg import Gesture
 from sk_tracking.core.params import MISSING, ParameterError
+from sk_tracking.msg import Gesture
 from sk_tracking.perception.video_time import AckTracker, VideoClock, header_stamp_s, video_time_config
 
 

@@ -17,18 +17,18 @@ import unittest
 
 import rospy
 import rostest
-from nav_msgs.msg import Odometry
-
 from lockstep_gesture_node import rule
+from nav_msgs.msg import Odometry
 from ros_helpers import wait_for
+
+from sk_tracking.control.robot_control import ZERO, RobotControl
 from sk_tracking.demo.report import yaw_from_quaternion
-from sk_tracking.perception.layout import Layout
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.perception.landmark_detector import LandmarkDetector
+from sk_tracking.perception.layout import Layout
 from sk_tracking.perception.performance import PerformanceSource
-from sk_tracking.control.robot_control import ZERO, RobotControl
-from sk_tracking.sim import DiffDriveBase, SimWorld
 from sk_tracking.perception.video_time import DEFAULT_CLOCK_START_S, VideoClock
+from sk_tracking.sim import DiffDriveBase, SimWorld
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PERFORMANCE = os.path.join(HERE, 'video_time_performance.yaml')

@@ -21,11 +21,13 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+from sk_tracking.bench.training_grid import synthetic_rows  # noqa: E402
+from sk_tracking.data.dataset import Dataset  # noqa: E402
+from sk_tracking.learning.algorithms import DEFAULT_ALGORITHMS, parse_param_settings
 from sk_tracking.learning.bundle import Bundle  # noqa: E402
 from sk_tracking.learning.detection import Detector  # noqa: E402
+from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import DEFAULT_PARTS, Layout  # noqa: E402
-from sk_tracking.bench.training_grid import synthetic_rows  # noqa: E402
-from sk_tracking.learning.training import DEFAULT_ALGORITHMS, Dataset, parse_param_settings, train  # noqa: E402
 
 HOLISTIC_FRAME_S = 0.026  # DESIGN.md: Holistic(model_complexity=1) on 640x480, 2 cores
 BUDGET = 0.05             # the issue: at most 5% of that frame

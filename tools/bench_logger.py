@@ -2,7 +2,7 @@
 """Benchmark of the CSV logger's writer against the original per-message open-append-close.
 
 Writes the same N labelled rows of 300 values (right hand, left hand, pose) twice, into
-a temporary folder: once with sk_tracking.data.dataset.DatasetWriter (file kept open,
+a temporary folder: once with sk_tracking.data.dataset_writer.DatasetWriter (file kept open,
 buffered, flushed every second and on close) and once the original project's way (open
 the file in append mode, write one row with csv.writer, close, for every message).
 Both files are then read back: zero loss means every row is there with its values.
@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from sk_tracking.data.dataset import DatasetWriter  # noqa: E402
+from sk_tracking.data.dataset_writer import DatasetWriter  # noqa: E402
 from sk_tracking.perception.layout import Layout  # noqa: E402
 
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))

@@ -315,7 +315,8 @@ def _latency_bundle(data_dir, frames, progress):
     from sk_tracking.learning.bundle import Bundle, models_dir
     from sk_tracking.perception.layout import Layout
     from sk_tracking.perception.landmark_detector import LandmarkDetector
-    from sk_tracking.learning.training import Dataset, train
+    from sk_tracking.data.dataset import Dataset
+    from sk_tracking.learning.training import train
     layout = Layout(('pose',))
     rows = []
     with LandmarkDetector('holistic', ('pose',)) as detector:

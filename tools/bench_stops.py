@@ -33,6 +33,7 @@ sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, 'tools'))
 
 from bench_ros import Master, script, stop_process  # noqa: E402
+
 from sk_tracking.bench.stats import summarize  # noqa: E402
 
 TIMEOUT_S = 0.5

@@ -2,7 +2,7 @@
 
 Rows are synthetic landmark frames (augmented copies of one random template person per
 class, as tools/bench_detector.py makes them); the pipelines are
-``sk_tracking.learning.training.make_pipeline``'s, default settings. Cells run from small to
+``sk_tracking.learning.algorithms.make_pipeline``'s, default settings. Cells run from small to
 large per algorithm; a cell whose cost, extrapolated linearly in rows x values from the
 largest cell measured so far for that algorithm, exceeds ``cap_s`` is skipped and
 reported with its estimate instead of being run.
@@ -13,8 +13,9 @@ import time
 import numpy as np
 
 from sk_tracking.bench.stats import estimate_cost_s
+from sk_tracking.learning.algorithms import DEFAULT_ALGORITHMS, make_pipeline
+from sk_tracking.learning.pose_augmentation import augment
 from sk_tracking.perception.layout import Layout
-from sk_tracking.learning.training import DEFAULT_ALGORITHMS, augment, make_pipeline
 
 #: Feature sets of the grid: name -> parts.
 FEATURE_SETS = (('hands', ('right_hand', 'left_hand')),
@@ -43,7 +44,7 @@ def run_grid(rows=(1000, 5000, 20000), feature_sets=FEATURE_SETS, algorithms=DEF
     Args:
         rows: row counts.
         feature_sets: (name, parts) pairs.
-        algorithms: algorithm names of sk_tracking.learning.training.
+        algorithms: algorithm names of sk_tracking.learning.algorithms.
         cap_s: a cell estimated slower than this is skipped.
         params: dict algorithm -> classifier settings (for tiny smoke runs).
         progress: callable(str) for one line per cell.

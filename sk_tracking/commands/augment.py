@@ -12,11 +12,12 @@ motion, the rows made from it (``sources``), so training splits by recording.
 
 import numpy as np
 
-from sk_tracking.motion import augmentation as generator
-from sk_tracking.data import dataset as dataset_files
 from sk_tracking import motion
 from sk_tracking.core import paths
-from sk_tracking.data.dataset import DatasetError, read_dataset
+from sk_tracking.data import project
+from sk_tracking.data.dataset import read_dataset
+from sk_tracking.data.project import DatasetError
+from sk_tracking.motion import augmentation as generator
 
 
 def register(subparsers):
@@ -29,7 +30,7 @@ def register(subparsers):
                     'sees it and written as one row of DATA_DIR/PROJECT.csv (+ .json).')
     p.add_argument('--input', required=True, help='recorded per-frame dataset CSV (with its .json when present)')
     p.add_argument('--project', required=True, help='output motion dataset name (DATA_DIR/PROJECT.csv)')
-    p.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--data-dir', default=project.DEFAULT_DATA_DIR, help='default: %(default)s')
     p.add_argument('--allow-outside', action='store_true',
                    help='write project files that resolve (through a symlink) outside the data directory')
     p.add_argument('--parts', default=None, help='parts of an input CSV without metadata')
@@ -49,7 +50,7 @@ def run(args):
         raise CommandError('--fps and --window-s must be > 0, --n-frames >= 4, --samples >= 1')
     try:
         # The output is checked before anything is generated: a bad project costs nothing.
-        csv_path, json_path = dataset_files.project_paths(args.data_dir, args.project, args.allow_outside)
+        csv_path, json_path = project.project_paths(args.data_dir, args.project, args.allow_outside)
         data = read_dataset(args.input, parse_parts(args.parts) if args.parts else None)
         recordings = generator.recordings_from_dataset(data, args.hand, args.fps)
         rows, labels, groups = generator.generate_windows(

@@ -2,7 +2,8 @@
 
 import json
 
-from sk_tracking.data import dataset
+from sk_tracking.data import project
+from sk_tracking.data import validation
 
 
 def register(subparsers):
@@ -23,8 +24,8 @@ def register(subparsers):
 def run_info(args):
     from sk_tracking.commands import CommandError
     try:
-        summary = dataset.info(args.path)
-    except dataset.DatasetError as exc:
+        summary = validation.info(args.path)
+    except project.DatasetError as exc:
         raise CommandError(str(exc)) from None
     if args.json:
         print(json.dumps(summary, indent=1))
@@ -47,8 +48,8 @@ def run_info(args):
 def run_validate(args):
     from sk_tracking.commands import CommandError
     try:
-        problems, n_rows = dataset.validate(args.path)
-    except dataset.DatasetError as exc:
+        problems, n_rows = validation.validate(args.path)
+    except project.DatasetError as exc:
         raise CommandError(str(exc)) from None
     if args.json:
         print(json.dumps({'csv': args.path, 'n_rows': n_rows, 'valid': not problems,

@@ -11,9 +11,9 @@ import json
 import os
 import sys
 
-from sk_tracking.rules.hand import AngleRules, ExtensionRules
 from sk_tracking.perception.landmark_detector import LandmarkDetector, PerceptionError
 from sk_tracking.perception.sources import SourceError, open_source
+from sk_tracking.rules.hand import AngleRules, ExtensionRules
 
 HAND_SIDES = ('right_hand', 'left_hand')
 

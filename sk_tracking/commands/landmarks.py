@@ -4,8 +4,8 @@ import json
 import os
 import sys
 
-from sk_tracking.perception.layout import LayoutError, parse_parts
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
+from sk_tracking.perception.layout import LayoutError, parse_parts
 from sk_tracking.perception.sources import SourceError, open_source
 
 

@@ -3,8 +3,8 @@
 import json
 import os
 
+from sk_tracking.data import project
 from sk_tracking.learning import bundle as bundles
-from sk_tracking.data import dataset as dataset_files
 
 
 def register(subparsers):
@@ -16,7 +16,7 @@ def register(subparsers):
     sub = p.add_subparsers(dest='action', metavar='ACTION')
     sub.required = True
     q = sub.add_parser('list', help='the bundles, newest first')
-    q.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
+    q.add_argument('--data-dir', default=project.DEFAULT_DATA_DIR, help='default: %(default)s')
     q.add_argument('--json', action='store_true', help='print the list as JSON')
     q.set_defaults(func=run_list)
 

@@ -1,16 +1,17 @@
 """``predict --model M (--csv FILE | PATH)``: classify dataset rows or images offline."""
 
-import csv
 import json
 import os
 import sys
 
+from sk_tracking.data import metadata
+from sk_tracking.data import project
+from sk_tracking.data.dataset import read_dataset, scan
+from sk_tracking.data.project import DatasetError
 from sk_tracking.learning import bundle as bundles
-from sk_tracking.data import dataset as dataset_files
 from sk_tracking.learning.detection import Detector, top_classes
-from sk_tracking.perception.layout import LayoutError, parse_parts
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS
-from sk_tracking.learning.training import DatasetError, load_dataset
+from sk_tracking.perception.layout import LayoutError, parse_parts
 
 
 def register(subparsers):
@@ -24,7 +25,7 @@ def register(subparsers):
     p.add_argument('--csv', default=None, help='a dataset CSV instead of PATH')
     p.add_argument('--parts', default=None,
                    help='parts of a CSV without metadata (default: the model\'s, when the width fits)')
-    p.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--data-dir', default=project.DEFAULT_DATA_DIR, help='default: %(default)s')
     p.add_argument('--allow-outside', action='store_true',
                    help='load a bundle outside the data directory (it can run code when loaded)')
     p.add_argument('--sha256', default=None,
@@ -48,19 +49,18 @@ def csv_parts(bundle, csv_path, parts):
     """The parts to read a CSV with: ``parts`` if given; for a CSV without metadata whose
     width is the bundle's, the bundle's own (84 columns fit either hand, and the bundle
     knows which); else None (the metadata's, or inferred from the width)."""
-    if parts is not None or os.path.isfile(dataset_files.metadata_path(csv_path)):
+    if parts is not None or os.path.isfile(metadata.metadata_path(csv_path)):
         return parts
     try:
-        with open(csv_path, newline='') as f:
-            header = next(csv.reader([f.readline(1 << 20)]), [])
-    except (OSError, UnicodeDecodeError, csv.Error):
-        return None  # load_dataset reports the file's problem
+        header = scan(csv_path, values=False).header  # the one reader, header only
+    except DatasetError:
+        return None  # read_dataset reports the file's problem
     return bundle.layout.parts if len(header) - 1 == bundle.layout.n_values else None
 
 
 def predict_csv(bundle, csv_path, parts):
     """Rows of predictions and the accuracy against the CSV's class column."""
-    ds = load_dataset(csv_path, csv_parts(bundle, csv_path, parts))
+    ds = read_dataset(csv_path, csv_parts(bundle, csv_path, parts))
     X = ds.X[:, bundle.column_index(ds.layout)]
     names, probs = top_classes(bundle.model, X)
     rows = [{'row': i, 'name': str(n), 'probability': round(float(p), 4), 'class': str(c)}

@@ -21,12 +21,13 @@ import json
 import os
 import sys
 
-from sk_tracking.data import dataset
-from sk_tracking.perception.layout import Layout, LayoutError, parse_parts
 from sk_tracking.core.params import ParameterError
-from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
+from sk_tracking.data import dataset_writer
+from sk_tracking.data import project as projects
 from sk_tracking.data.recording import (LabelsError, RecordingSchedule, SpanLabels, ask_interactively,
                                    parse_classes)
+from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
+from sk_tracking.perception.layout import Layout, LayoutError, parse_parts
 from sk_tracking.perception.sources import SourceError, open_source
 
 HOLISTIC_TYPE = 'sk_tracking/Holistic'
@@ -39,7 +40,7 @@ def register(subparsers):
     p.add_argument('--source', required=True,
                    help='a video file, a camera index or device, an image folder, or a .bag of Holistic messages')
     p.add_argument('--project', help='project name: writes DATA_DIR/PROJECT.csv and .json')
-    p.add_argument('--data-dir', default=dataset.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--data-dir', default=projects.DEFAULT_DATA_DIR, help='default: %(default)s')
     p.add_argument('--allow-outside', action='store_true',
                    help='write project files that resolve (through a symlink) outside the data directory')
     p.add_argument('--labels', help='LABELS.csv of start_s,end_s,class rows')
@@ -69,7 +70,7 @@ def record_frames(source, detector, writer, labeller, live=False, max_frames=Non
     Args:
         source: a sources.FrameSource.
         detector: a perception.LandmarkDetector (anything with ``process`` and ``layout``).
-        writer: a dataset.DatasetWriter of ``detector.layout``.
+        writer: a dataset_writer.DatasetWriter of ``detector.layout``.
         labeller: a SpanLabels (video time) or a RecordingSchedule (frame time).
         live: take a frame's wall-clock stamp as its time (cameras), not its video time.
         max_frames: stop after this many frames.
@@ -178,7 +179,7 @@ def bag_messages(path, topic=None):
 def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frames=None, json_path=None):
     """Writes the labelled messages of a bag (relabelled by ``spans`` when given).
 
-    ``csv_path`` and ``json_path`` are the checked project files (``dataset.project_paths``).
+    ``csv_path`` and ``json_path`` are the checked project files (``projects.project_paths``).
 
     Returns:
         (writer or None when nothing was labelled, messages read, malformed messages).
@@ -203,7 +204,7 @@ def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frame
         if writer is None:
             if not label:
                 continue
-            writer = dataset.DatasetWriter(csv_path, layout, os.path.basename(path), required_parts,
+            writer = dataset_writer.DatasetWriter(csv_path, layout, os.path.basename(path), required_parts,
                                            json_path=json_path)
         try:
             writer.write(label, msg.H_Key, msg.present, layout)
@@ -216,7 +217,7 @@ def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frame
 def nothing_written(writer, n_read, unit):
     """Why a session wrote no row, from the writer's skip counts."""
     skipped = dict(writer.skipped)
-    if set(skipped) <= {dataset.SKIP_UNLABELLED}:
+    if set(skipped) <= {dataset_writer.SKIP_UNLABELLED}:
         return 'none of the %d %s read lies inside a labelled span' % (n_read, unit)
     return 'every labelled one of the %d %s read was skipped (%s)' % (
         n_read, unit, ', '.join('%s %d' % kv for kv in sorted(skipped.items())))
@@ -256,14 +257,14 @@ def run(args):
     if args.labels and classes:
         raise CommandError('give --labels or --classes, not both')
     try:
-        csv_path, json_path = dataset.project_paths(args.data_dir, project, args.allow_outside)
+        csv_path, json_path = projects.project_paths(args.data_dir, project, args.allow_outside)
         required = parse_parts(args.required_parts) if args.required_parts else ()
         spans = SpanLabels.from_csv(args.labels) if args.labels else None
         schedule = None
         if classes:
             schedule = RecordingSchedule(parse_classes(classes), args.samples_per_class, args.countdown,
                                          log=lambda text: print(text, file=sys.stderr))
-    except (dataset.DatasetError, LayoutError, LabelsError, ParameterError) as exc:
+    except (projects.DatasetError, LayoutError, LabelsError, ParameterError) as exc:
         raise CommandError(str(exc)) from None
     except OSError as exc:
         raise CommandError('%s: %s' % (exc.filename, exc.strerror)) from None
@@ -289,7 +290,7 @@ def run(args):
             source = open_source(args.source, realtime=False, roi=args.roi)
             live = bool(getattr(source, 'is_camera', False))
             with source, LandmarkDetector(args.solution, parts, mirrored=args.mirrored) as detector:
-                writer = dataset.DatasetWriter(csv_path, detector.layout, os.path.basename(str(args.source)),
+                writer = dataset_writer.DatasetWriter(csv_path, detector.layout, os.path.basename(str(args.source)),
                                                required, json_path=json_path)
                 warn_repaired(writer)
                 n_read = record_frames(source, detector, writer, spans or schedule, live, args.max_frames)
@@ -305,9 +306,9 @@ def run(args):
     except BaseException as exc:
         if writer is not None:
             writer.discard_if_empty()  # a failed recording leaves no header-only project behind
-        if isinstance(exc, dataset.WriteFailedError):
+        if isinstance(exc, projects.WriteFailedError):
             raise CommandError(str(exc), status=1) from None
-        if isinstance(exc, (dataset.DatasetError, LayoutError, SourceError, PerceptionError)):
+        if isinstance(exc, (projects.DatasetError, LayoutError, SourceError, PerceptionError)):
             raise CommandError(str(exc)) from None
         raise
     summary = writer.summary()

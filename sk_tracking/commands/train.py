@@ -3,8 +3,12 @@
 import sys
 import warnings
 
-from sk_tracking.data import dataset as dataset_files
 from sk_tracking.core import paths
+from sk_tracking.data import dataset
+from sk_tracking.data import project
+from sk_tracking.learning import algorithms as registry
+from sk_tracking.learning import splits
+from sk_tracking.learning import trainer
 from sk_tracking.learning import training
 from sk_tracking.learning.bundle import BundleError
 from sk_tracking.perception.layout import LayoutError, parse_parts
@@ -20,19 +24,19 @@ def register(subparsers):
     p.add_argument('--csv', required=True, help='dataset CSV (its .json metadata is read when present)')
     p.add_argument('--parts', default=None,
                    help='comma list of parts of a CSV without metadata (84 columns could be either hand)')
-    p.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--data-dir', default=project.DEFAULT_DATA_DIR, help='default: %(default)s')
     p.add_argument('--out', default=None, help='bundle path (default: DATA_DIR/models/<csv name>.skbundle)')
     p.add_argument('--report-json', default=None, help='write accuracies, choice and sizes as JSON here')
     p.add_argument('--confusion-png', default=None,
                    help="confusion matrix PNG (default: beside the bundle; '' for none)")
-    p.add_argument('--algorithms', default=','.join(training.DEFAULT_ALGORITHMS),
-                   help='comma list from %s (default: %%(default)s)' % ', '.join(training.ALGORITHMS))
-    p.add_argument('--features', choices=training.FEATURE_KINDS, default='normalised',
+    p.add_argument('--algorithms', default=','.join(registry.DEFAULT_ALGORITHMS),
+                   help='comma list from %s (default: %%(default)s)' % ', '.join(registry.ALGORITHMS))
+    p.add_argument('--features', choices=registry.FEATURE_KINDS, default='normalised',
                    help='normalised: hands relative to the wrist, pose to the torso, scaled (default); '
                         'raw: the values as recorded')
-    p.add_argument('--test-size', type=float, default=training.DEFAULT_TEST_SIZE, help='default: %(default)s')
-    p.add_argument('--random-state', type=int, default=training.DEFAULT_RANDOM_STATE, help='default: %(default)s')
-    p.add_argument('--split', choices=training.SPLIT_MODES, default='auto',
+    p.add_argument('--test-size', type=float, default=registry.DEFAULT_TEST_SIZE, help='default: %(default)s')
+    p.add_argument('--random-state', type=int, default=registry.DEFAULT_RANDOM_STATE, help='default: %(default)s')
+    p.add_argument('--split', choices=splits.SPLIT_MODES, default='auto',
                    help='auto: by recording source when the metadata lists several, else stratified')
     p.add_argument('--cv', type=int, default=0, metavar='K',
                    help='also K-fold cross-validate on the training rows and choose by the mean')
@@ -51,22 +55,22 @@ def run(args):
     from sk_tracking.commands import CommandError
     try:
         parts = parse_parts(args.parts) if args.parts else None
-        params = training.parse_param_settings(args.set)
-        algorithms = training.parse_algorithms(args.algorithms)
+        params = registry.parse_param_settings(args.set)
+        algorithms = registry.parse_algorithms(args.algorithms)
         with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter('always', training.DatasetWarning)
-            run_ = training.train_to_bundle(
-                args.csv, dataset_files.expand_data_dir(args.data_dir), out=args.out, parts=parts,
+            warnings.simplefilter('always', dataset.DatasetWarning)
+            run_ = trainer.train_to_bundle(
+                args.csv, project.expand_data_dir(args.data_dir), out=args.out, parts=parts,
                 report_json=args.report_json, confusion_png=args.confusion_png, allow_outside=args.allow_outside,
                 drop=args.drop_class, algorithms=algorithms, features=args.features, test_size=args.test_size,
                 random_state=args.random_state, split=args.split, cv_folds=args.cv,
                 params=params, progress=not args.no_progress)
     except paths.WriteError as exc:
         raise CommandError(str(exc), status=1) from None
-    except (LayoutError, training.DatasetError, training.TrainingError, BundleError, paths.PathError) as exc:
+    except (LayoutError, project.DatasetError, registry.TrainingError, BundleError, paths.PathError) as exc:
         raise CommandError(str(exc)) from None
     for warning in caught:  # a repaired dataset (torn last line dropped): one line, not a Python warning
-        if issubclass(warning.category, training.DatasetWarning):
+        if issubclass(warning.category, dataset.DatasetWarning):
             print('warning: %s' % warning.message, file=sys.stderr)
         else:  # others (scikit-learn's) as Python shows them
             warnings.showwarning(warning.message, warning.category, warning.filename, warning.lineno)

@@ -8,11 +8,12 @@ per-class scores, the best algorithm kept) with the ``motion`` feature step
 
 import os
 
-from sk_tracking.data import dataset as dataset_files
 from sk_tracking import motion
 from sk_tracking.core import paths
-from sk_tracking.learning import training
-from sk_tracking.learning.bundle import EXTENSION, BundleError, models_dir
+from sk_tracking.data import project
+from sk_tracking.learning import algorithms
+from sk_tracking.learning import splits
+from sk_tracking.learning.bundle import BundleError, EXTENSION, models_dir
 
 
 def register(subparsers):
@@ -21,13 +22,13 @@ def register(subparsers):
         description='Fits the given algorithms on MotionFeatures of the windows, keeps the best by '
                     'its test accuracy and saves it as DATA_DIR/models/NAME.skbundle.')
     p.add_argument('--csv', required=True, help='motion dataset CSV written by augment')
-    p.add_argument('--data-dir', default=dataset_files.DEFAULT_DATA_DIR, help='default: %(default)s')
+    p.add_argument('--data-dir', default=project.DEFAULT_DATA_DIR, help='default: %(default)s')
     p.add_argument('--out', default=None, help='bundle path (default: DATA_DIR/models/<csv name>.skbundle)')
     p.add_argument('--allow-outside', action='store_true', help='write the bundle outside the data directory')
     p.add_argument('--algorithms', default='lr,rf', help='comma list (lr, rc, rf, gb, mlp; default: %(default)s)')
-    p.add_argument('--test-size', type=float, default=training.DEFAULT_TEST_SIZE, help='default: %(default)s')
-    p.add_argument('--random-state', type=int, default=training.DEFAULT_RANDOM_STATE, help='default: %(default)s')
-    p.add_argument('--split', choices=training.SPLIT_MODES, default='auto',
+    p.add_argument('--test-size', type=float, default=algorithms.DEFAULT_TEST_SIZE, help='default: %(default)s')
+    p.add_argument('--random-state', type=int, default=algorithms.DEFAULT_RANDOM_STATE, help='default: %(default)s')
+    p.add_argument('--split', choices=splits.SPLIT_MODES, default='auto',
                    help='auto: by recorded motion when every class has two, else stratified')
     p.set_defaults(func=run)
 
@@ -40,14 +41,14 @@ def run(args):
         out += EXTENSION
     try:
         # Checked before training: a bad --out costs no fit and leaves nothing.
-        out = paths.writable_path(out, dataset_files.expand_data_dir(args.data_dir), args.allow_outside,
+        out = paths.writable_path(out, project.expand_data_dir(args.data_dir), args.allow_outside,
                                   what='bundle')
     except paths.PathError as exc:
         raise CommandError(str(exc)) from None
     try:
         result, path = motion.train_motion(args.csv, out, algorithms=args.algorithms, test_size=args.test_size,
                                            random_state=args.random_state, split=args.split)
-    except (motion.MotionError, training.TrainingError, BundleError) as exc:
+    except (motion.MotionError, algorithms.TrainingError, BundleError) as exc:
         raise CommandError(str(exc)) from None
     print(result.table())
     print()

@@ -22,7 +22,6 @@ Nothing here imports rospy.
 import collections
 import math
 
-
 from sk_tracking.core.actions import ActionMap, ActionMapError
 from sk_tracking.core.config_files import load_yaml
 
@@ -314,7 +313,7 @@ class RulesInterpreter:
         return result.gesture, result.confidence
 
 
-#: The trainer algorithm (``sk_tracking.learning.training.ALGORITHMS``) of the learned interpreter:
+#: The trainer algorithm (``sk_tracking.learning.algorithms.ALGORITHMS``) of the learned interpreter:
 #: scikit-learn's MLPClassifier, standing in for the drone report's 1-D CNN.
 MLP_ALGORITHM = 'mlp'
 

@@ -16,7 +16,6 @@ import math
 import numpy as np
 
 from sk_tracking.perception.landmarks import Hand
-from sk_tracking.control.pid import PID
 
 PAN, TILT = 'pan', 'tilt'
 

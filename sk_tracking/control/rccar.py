@@ -18,8 +18,8 @@ import collections
 
 import numpy as np
 
-from sk_tracking.rules.body import BodyRuleError, facing_camera
 from sk_tracking.perception.landmarks import Pose
+from sk_tracking.rules.body import BodyRuleError, facing_camera
 
 ArmState = collections.namedtuple('ArmState', ['side', 'horizontal', 'vertical'])
 ArmState.__doc__ = """One arm: horizontal 'In'/'Out', vertical 'Up'/'Down'/'' (level, within the dead band)."""

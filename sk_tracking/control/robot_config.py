@@ -17,9 +17,9 @@ replaced one of its values.
 
 import yaml
 
+from sk_tracking.control.robot_control import RobotControlConfig
 from sk_tracking.core.config_files import StrictLoader, brief, load_yaml
 from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.control.robot_control import RobotControlConfig
 
 __all__ = ['ROBOT_CONFIG_KEYS', 'RobotConfigError', 'load_robot_config', 'layered_lookup', 'robot_config_lookup']
 

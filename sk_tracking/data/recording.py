@@ -23,8 +23,9 @@ import os
 import time
 
 from sk_tracking.core import paths
-from sk_tracking.data.dataset import DatasetError, check_project_name, class_name_problem, expand_data_dir
 from sk_tracking.core.params import MISSING, ParameterError, parse_float
+from sk_tracking.data.dataset import class_name_problem
+from sk_tracking.data.project import check_project_name, DatasetError, expand_data_dir
 
 COUNTDOWN = 'countdown'
 RECORDING = 'recording'

@@ -275,7 +275,7 @@ def detector_config(lookup):
     Raises:
         ParameterError: naming the first bad parameter.
     """
-    from sk_tracking.data.dataset import DEFAULT_DATA_DIR, expand_data_dir
+    from sk_tracking.data.project import DEFAULT_DATA_DIR, expand_data_dir
     from sk_tracking.perception.layout import LayoutError, parse_parts
     from sk_tracking.core.params import Params, parse_enable
 

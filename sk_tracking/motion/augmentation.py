@@ -63,7 +63,7 @@ def recordings_from_dataset(dataset, hand='any', fps=30.0, min_frames=8):
     tracked hand is absent are left out.
 
     Args:
-        dataset: a ``sk_tracking.learning.training.Dataset`` (``load_dataset`` of a recorded CSV).
+        dataset: a ``sk_tracking.data.dataset.Dataset`` (``read_dataset`` of a recorded CSV).
         hand: 'right_hand', 'left_hand' or 'any' (per row, the right hand if present).
         fps: the recording's frame rate (the CSV holds no times).
         min_frames: shorter runs are skipped.

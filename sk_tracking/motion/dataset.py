@@ -30,7 +30,7 @@ def save_motion_dataset(csv_path, rows, labels, meta, groups=None, json_path=Non
         meta: extra metadata (``window_s``, ``project``, ``generator`` ...).
         groups: source name per row (rows of one source must be contiguous), or None.
         json_path: the metadata file (default: beside ``csv_path``); the second path of
-            ``sk_tracking.data.dataset.project_paths``, which puts it in the data directory
+            ``sk_tracking.data.project.project_paths``, which puts it in the data directory
             when the CSV is a symlink to elsewhere.
 
     Returns:
@@ -88,17 +88,19 @@ def load_motion_dataset(csv_path):
             dataset's, a width that disagrees with ``n_frames``, or any bad row.
     """
     from sk_tracking.data import dataset as recorded
-    meta_path = recorded.metadata_path(csv_path)
+    from sk_tracking.data import project
+    from sk_tracking.data import metadata
+    meta_path = metadata.metadata_path(csv_path)
     if not os.path.isfile(csv_path):
         raise MotionError('%s: no such file' % csv_path)
     if not os.path.isfile(meta_path):
         raise MotionError('%s: a motion dataset needs its metadata %s' % (csv_path, meta_path))
     try:
-        meta = recorded.read_metadata(meta_path)
+        meta = metadata.read_metadata(meta_path)
         if meta.get('kind') != 'motion':
             raise MotionError('%s: not a motion dataset (metadata kind %r; write one with '
                               '"python -m sk_tracking augment")' % (csv_path, meta.get('kind')))
         dataset = recorded.read_dataset(csv_path)
-    except recorded.DatasetError as exc:
+    except project.DatasetError as exc:
         raise MotionError(str(exc)) from None
     return dataset._replace(layout=FRAME_LAYOUT)

@@ -86,7 +86,7 @@ def motion_config(lookup):
     Raises:
         sk_tracking.core.params.ParameterError: naming the first bad parameter.
     """
-    from sk_tracking.data.dataset import DEFAULT_DATA_DIR, expand_data_dir
+    from sk_tracking.data.project import DEFAULT_DATA_DIR, expand_data_dir
     from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float
 
     params = Params(lookup)

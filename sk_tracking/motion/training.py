@@ -14,7 +14,7 @@ def train_motion(csv_path, out, algorithms=('lr', 'rf'), test_size=0.3, random_s
     Args:
         csv_path: a motion dataset (see :func:`save_motion_dataset`).
         out: the bundle path.
-        algorithms: trainer algorithm names (``sk_tracking.learning.training.ALGORITHMS``).
+        algorithms: trainer algorithm names (``sk_tracking.learning.algorithms.ALGORITHMS``).
         test_size, random_state, split, params: see ``sk_tracking.learning.training.train``.
 
     Returns:

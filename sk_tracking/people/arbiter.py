@@ -23,8 +23,8 @@ import math
 
 import numpy as np
 
-from sk_tracking.perception.landmarks import Pose
 from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.perception.landmarks import Pose
 
 #: Lowest pose visibility at which a wrist or the nose counts as seen.
 MIN_VISIBILITY = 0.5

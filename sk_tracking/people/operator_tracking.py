@@ -23,9 +23,9 @@ import time
 
 import numpy as np
 
-from sk_tracking.perception.landmarks import Pose
 from sk_tracking.people.finder import Box, body_region
 from sk_tracking.perception.landmark_detector import Detection
+from sk_tracking.perception.landmarks import Pose
 
 #: Other people's faces are painted over with this margin (in face sizes) and colour.
 FACE_MASK_MARGIN = 0.25

@@ -2,8 +2,8 @@
 
 import rospy
 
-from sk_tracking.perception.layout import Layout, LayoutError
 from sk_tracking.msg import Holistic
+from sk_tracking.perception.layout import Layout, LayoutError
 
 
 def to_holistic(layout, detection, stamp, frame_id='camera', name=''):

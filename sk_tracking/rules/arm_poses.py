@@ -11,9 +11,8 @@ arm went back to reset, the person must leave the pose before it fires again.
 import collections
 import math
 
-
-from sk_tracking.rules.body import ARM_POSES, BodyRuleError, HeldGesture
 from sk_tracking.core.config_files import load_yaml
+from sk_tracking.rules.body import ARM_POSES, BodyRuleError, HeldGesture
 
 
 class ArmConfigError(ValueError):

@@ -15,8 +15,8 @@ import collections
 
 import numpy as np
 
-from sk_tracking.rules.body import BodyRuleError, pixel_points
 from sk_tracking.perception.landmarks import Pose
+from sk_tracking.rules.body import BodyRuleError, pixel_points
 
 
 def torso_tilt_deg(points):
