@@ -30,19 +30,18 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
 from std_msgs.msg import Header
 
+from sk_tracking.control.robot_config import robot_config_lookup
 from sk_tracking.core.actions import ActionMap, ActionMapError
+from sk_tracking.core.params import ParameterError, Params, parse_float
 from sk_tracking.demo.report import RunLog, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
-from sk_tracking.core.params import ParameterError, parse_float
 from sk_tracking.perception.performance import PerformanceError, load_performance, plan_path
-from sk_tracking.control.robot_config import robot_config_lookup
 from sk_tracking.ros.launch_end import end_launch
 from sk_tracking.ros.params import private_lookup, MISSING
 
 
-def param(name, default):
-    value = private_lookup(name)
-    return default if value is MISSING else value
+#: This node's private parameters (typed reads that name the parameter on a bad value).
+PARAMS = Params(private_lookup)
 
 
 SNAPSHOT_AFTER_FRAMES = 5  # an action held this many frames gets its annotated frame saved
@@ -139,12 +138,12 @@ class DemoMonitor:
 
 def read_plan():
     """The planned path of the ``performance`` parameter's file, or None when it is not set."""
-    path = param('performance', '')
+    path = PARAMS.text('performance', '')
     if not path:
         return None
     try:
         performance = load_performance(path)
-        actions = ActionMap.from_yaml(str(param('actions', '')))
+        actions = ActionMap.from_yaml(PARAMS.text('actions', ''))
     except PerformanceError as exc:
         raise ParameterError('parameter performance: %s' % exc) from None
     except ActionMapError as exc:
@@ -178,16 +177,16 @@ def main():
 
 def run():
     try:
-        out_dir = os.path.abspath(os.path.expanduser(str(param('out_dir', 'demo_results'))))
-        idle_end_s = parse_float(param('idle_end_s', 2.5), 'idle_end_s', minimum=0.1)
-        max_duration_s = parse_float(param('max_duration_s', 300.0), 'max_duration_s', minimum=1.0)
-        max_frames_saved = int(parse_float(param('max_frames_saved', 8), 'max_frames_saved', minimum=0))
-        ignore_before_s = parse_float(param('ignore_before_s', 0.0), 'ignore_before_s', minimum=0.0)
+        out_dir = os.path.abspath(os.path.expanduser(PARAMS.text('out_dir', 'demo_results')))
+        idle_end_s = PARAMS.number('idle_end_s', 2.5, minimum=0.1)
+        max_duration_s = PARAMS.number('max_duration_s', 300.0, minimum=1.0)
+        max_frames_saved = PARAMS.integer('max_frames_saved', 8, minimum=0)
+        ignore_before_s = PARAMS.number('ignore_before_s', 0.0, minimum=0.0)
         plan = read_plan()
     except ParameterError as exc:
         rospy.logfatal('demo_monitor: %s', exc)
         return 2
-    extra = [str(line) for line in param('intro_lines', [])]
+    extra = [str(line) for line in PARAMS.raw('intro_lines', [])]
     monitor = DemoMonitor(out_dir, idle_end_s, max_frames_saved, plan, ignore_before_s)
     # Wall clock: in a replay /clock stands still once the publisher has ended.
     start = time.monotonic()

@@ -17,20 +17,19 @@ import threading
 import rospy
 from geometry_msgs.msg import Twist
 
-from sk_tracking.rules.body import BodyRuleError
-from sk_tracking.rules.fall import CLEAR_BEEP, FALL_ALARM, FallDetector, Sway
+from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.msg import Alarm, Holistic
-from sk_tracking.core.params import MISSING, ParameterError, parse_float
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.rules.body import BodyRuleError
+from sk_tracking.rules.fall import CLEAR_BEEP, FALL_ALARM, FallDetector, Sway
 
 CMD_VEL_TOPIC = 'fall/cmd_vel'
 SILENT = (0.0, 0.0, 0.0, 0)  # no tone: the state before the first fall
 
 
-def param(name, default, minimum=None, maximum=None):
-    value = private_lookup(name)
-    return parse_float(default if value is MISSING else value, name, minimum, maximum)
+#: This node's private parameters (typed reads that name the parameter on a bad value).
+PARAMS = Params(private_lookup)
 
 
 def alarm_msg(pattern, active):
@@ -43,12 +42,12 @@ def alarm_msg(pattern, active):
 
 class FallDetectorNode:
     def __init__(self):
-        self.detector = FallDetector(margin_px=param('margin_px', 120.0, 0.0),
-                                     tilted_deg=param('tilted_deg', 35.0, 0.0, 180.0),
-                                     lying_deg=param('lying_deg', 60.0, 0.0, 180.0),
-                                     min_visibility=param('min_visibility', 0.5, 0.0, 1.0))
-        self.sway = Sway(param('sway_speed_mps', 0.2, 0.0), param('sway_half_period_s', 0.2, 0.01))
-        self.timeout_s = param('timeout_s', 1.0, 0.05)
+        self.detector = FallDetector(margin_px=PARAMS.number('margin_px', 120.0, 0.0),
+                                     tilted_deg=PARAMS.number('tilted_deg', 35.0, 0.0, 180.0),
+                                     lying_deg=PARAMS.number('lying_deg', 60.0, 0.0, 180.0),
+                                     min_visibility=PARAMS.number('min_visibility', 0.5, 0.0, 1.0))
+        self.sway = Sway(PARAMS.number('sway_speed_mps', 0.2, 0.0), PARAMS.number('sway_half_period_s', 0.2, 0.01))
+        self.timeout_s = PARAMS.number('timeout_s', 1.0, 0.05)
         self.reader = HolisticReader(('pose',))
         self.lock = threading.Lock()
         self.fallen = False

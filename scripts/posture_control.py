@@ -10,27 +10,23 @@ import sys
 
 import rospy
 
-from sk_tracking.rules.body import BodyRuleError, HeldGesture, PostureRules
+from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.msg import Gesture, Holistic
-from sk_tracking.core.params import MISSING, ParameterError, parse_float
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import private_lookup
+from sk_tracking.rules.body import BodyRuleError, HeldGesture, PostureRules
 
 
-def param(name, default, minimum=None, maximum=None):
-    value = private_lookup(name)
-    return parse_float(default if value is MISSING else value, name, minimum, maximum)
+#: This node's private parameters (typed reads that name the parameter on a bad value).
+PARAMS = Params(private_lookup)
 
 
 class PostureControlNode:
     def __init__(self):
-        self.rules = PostureRules(arm_ratio_max=param('arm_ratio_max', 1.0, 0.0),
-                                  leg_ratio_max=param('leg_ratio_max', 2.0, 0.0),
-                                  min_visibility=param('min_visibility', 0.5, 0.0, 1.0))
-        frames = param('hold_frames', 3, 1)
-        if frames != int(frames):
-            raise ParameterError('parameter hold_frames must be an integer, got %g' % frames)
-        self.held = HeldGesture(int(frames))
+        self.rules = PostureRules(arm_ratio_max=PARAMS.number('arm_ratio_max', 1.0, 0.0),
+                                  leg_ratio_max=PARAMS.number('leg_ratio_max', 2.0, 0.0),
+                                  min_visibility=PARAMS.number('min_visibility', 0.5, 0.0, 1.0))
+        self.held = HeldGesture(PARAMS.integer('hold_frames', 3, 1))
         self.reader = HolisticReader(('pose',))
         self.pub = rospy.Publisher('gesture', Gesture, queue_size=10)
         rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)

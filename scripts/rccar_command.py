@@ -11,27 +11,25 @@ import sys
 import rospy
 from std_msgs.msg import String
 
-from sk_tracking.rules.body import BodyRuleError
-from sk_tracking.msg import Holistic
-from sk_tracking.core.params import MISSING, ParameterError, parse_float
 from sk_tracking.control.rccar import WristStates, rc_command
+from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import private_lookup
+from sk_tracking.rules.body import BodyRuleError
 
 
-def param(name, default, minimum=None, maximum=None):
-    value = private_lookup(name)
-    return parse_float(default if value is MISSING else value, name, minimum, maximum)
+#: This node's private parameters (typed reads that name the parameter on a bad value).
+PARAMS = Params(private_lookup)
 
 
 def main():
     rospy.init_node('rccar_command')
     try:
-        states = WristStates(out_threshold=param('out_threshold', 1.0, 0.0),
-                             vertical_threshold=param('vertical_threshold', 0.25, 0.0),
-                             min_visibility=param('min_visibility', 0.5, 0.0, 1.0))
-        topic = private_lookup('command_topic')
-        topic = '/cmd_command' if topic is MISSING else str(topic)
+        states = WristStates(out_threshold=PARAMS.number('out_threshold', 1.0, 0.0),
+                             vertical_threshold=PARAMS.number('vertical_threshold', 0.25, 0.0),
+                             min_visibility=PARAMS.number('min_visibility', 0.5, 0.0, 1.0))
+        topic = PARAMS.text('command_topic', '/cmd_command')
     except (ParameterError, BodyRuleError) as exc:
         rospy.logfatal(str(exc))
         sys.exit(2)

@@ -14,26 +14,24 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
-from sk_tracking.rules.body import BodyRuleError
-from sk_tracking.core.params import MISSING, ParameterError, parse_float
 from sk_tracking.control.rccar import CommandAverager, CommandError, parse_command
+from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.ros.params import private_lookup
+from sk_tracking.rules.body import BodyRuleError
 
 CMD_VEL_TOPIC = 'rccar/cmd_vel'
 
 
-def param(name, default, minimum=None, maximum=None):
-    value = private_lookup(name)
-    return parse_float(default if value is MISSING else value, name, minimum, maximum)
+#: This node's private parameters (typed reads that name the parameter on a bad value).
+PARAMS = Params(private_lookup)
 
 
 def main():
     rospy.init_node('rccar_movement')
     try:
-        averager = CommandAverager(param('velocity_speed', 0.3, 0.0, 2.0), param('direction_speed', 0.8, 0.0, 4.0))
-        period_s = param('period_s', 0.5, 0.05)
-        topic = private_lookup('command_topic')
-        topic = '/cmd_command' if topic is MISSING else str(topic)
+        averager = CommandAverager(PARAMS.number('velocity_speed', 0.3, 0.0, 2.0), PARAMS.number('direction_speed', 0.8, 0.0, 4.0))
+        period_s = PARAMS.number('period_s', 0.5, 0.05)
+        topic = PARAMS.text('command_topic', '/cmd_command')
     except (ParameterError, BodyRuleError) as exc:
         rospy.logfatal(str(exc))
         sys.exit(2)

@@ -15,10 +15,7 @@ class BenchStatsError(ValueError):
 
 
 def percentile(values, q):
-    """The q-th percentile with linear interpolation between closest ranks.
-
-    Same definition as ``numpy.percentile``'s default: the sorted values sit at ranks
-    0 .. n-1 and the percentile is at rank ``q / 100 * (n - 1)``.
+    """The q-th percentile, linear between closest ranks (``numpy.percentile``'s default).
 
     Args:
         values: a non-empty sequence of numbers.
@@ -27,15 +24,12 @@ def percentile(values, q):
     Raises:
         BenchStatsError: on no values or q outside [0, 100].
     """
-    data = sorted(float(v) for v in values)
-    if not data:
+    data = np.asarray([float(v) for v in values])
+    if not data.size:
         raise BenchStatsError('percentile of no values')
     if not 0.0 <= q <= 100.0:
         raise BenchStatsError('percentile q must be within [0, 100], got %r' % (q,))
-    rank = q / 100.0 * (len(data) - 1)
-    low = int(math.floor(rank))
-    high = min(low + 1, len(data) - 1)
-    return data[low] + (data[high] - data[low]) * (rank - low)
+    return float(np.percentile(data, q))
 
 
 Summary = collections.namedtuple('Summary', ['n', 'median', 'p95', 'mean', 'minimum', 'maximum'])
@@ -99,11 +93,9 @@ def slope_per_s(times_s, values):
     v = np.asarray(values, dtype=float)
     if len(t) < 2 or len(t) != len(v):
         raise BenchStatsError('a slope needs at least two (time, value) points')
-    dt = t - t.mean()
-    denom = float((dt * dt).sum())
-    if denom == 0:
+    if np.ptp(t) == 0:
         raise BenchStatsError('a slope needs points at different times')
-    return float((dt * (v - v.mean())).sum() / denom)
+    return float(np.polyfit(t, v, 1)[0])
 
 
 def transition_latencies(changes, observations, matches):

@@ -10,22 +10,12 @@ import collections
 import json
 import math
 
+import numpy as np
+
 
 def unwrap_angles(angles_rad):
     """Removes the 2*pi jumps of a yaw sequence so that a full turn reads as 2*pi."""
-    out = []
-    offset = 0.0
-    prev = None
-    for a in angles_rad:
-        if prev is not None:
-            d = a - prev
-            if d > math.pi:
-                offset -= 2 * math.pi
-            elif d < -math.pi:
-                offset += 2 * math.pi
-        out.append(a + offset)
-        prev = a
-    return out
+    return [float(a) for a in np.unwrap(np.asarray(angles_rad, dtype=float))]
 
 
 def yaw_from_quaternion(x, y, z, w):
