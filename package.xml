@@ -27,6 +27,11 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <!-- TF and robot models: the simulator broadcasts odom -> base_link, the launch files
+       start robot_state_publisher and make robot_description with rosrun. -->
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rosbash</exec_depend>
 
   <!-- Python libraries with a rosdep key (ros/rosdistro rosdep/python.yaml; Debian packages).
        In the project's own set-up the venv's pinned versions (requirements.txt) shadow them.

@@ -2,7 +2,10 @@
   <!-- Pan-tilt hand following: the hand centre drives PID joint targets on pan_tilt/command.
          with the simulated pan-tilt (default): roslaunch sk_tracking hand_follower.launch
          video file, looped:  roslaunch sk_tracking hand_follower.launch source:=/path/clip.mp4 loop:=true
-         a real pan-tilt listening on pan_tilt/command: sim:=false -->
+         a real pan-tilt listening on pan_tilt/command: sim:=false
+       robot_state_publisher (robot_state_publisher:=true) publishes the head's links
+       (urdf/pan_tilt.urdf: pan_tilt_base -> pan_link -> tilt_link -> camera_link -> camera)
+       from the joint_states of the pan-tilt, simulated or real. -->
   <arg name="perception" default="true" doc="start the holistic publisher (mediapipe.launch, hands solution)"/>
   <arg name="source" default="0" doc="camera index, /dev/videoN, video file, image folder or topic:NAME"/>
   <arg name="loop" default="false" doc="video files and folders: start again at the end"/>
@@ -17,6 +20,8 @@
   <arg name="kp" default="1.5" doc="PID proportional gain (pan and tilt)"/>
   <arg name="ki" default="0.2" doc="PID integral gain (pan and tilt)"/>
   <arg name="kd" default="0.02" doc="PID derivative gain (pan and tilt)"/>
+  <arg name="robot_state_publisher" default="true" doc="load urdf/pan_tilt.urdf as robot_description and publish its links from joint_states"/>
+  <arg name="joint_states_topic" default="joint_states" doc="the pan-tilt's sensor_msgs/JointState (pan_joint, tilt_joint)"/>
   <include if="$(arg perception)" file="$(find sk_tracking)/launch/mediapipe.launch">
     <arg name="source" value="$(arg source)"/>
     <arg name="loop" value="$(arg loop)"/>
@@ -40,9 +45,16 @@
   </node>
   <node if="$(arg sim)" pkg="sk_tracking" type="pan_tilt_sim.py" name="pan_tilt_sim" output="screen" clear_params="true">
     <remap from="pan_tilt/command" to="$(arg command_topic)"/>
+    <remap from="joint_states" to="$(arg joint_states_topic)"/>
     <param name="pan_min" value="$(arg pan_min)"/>
     <param name="pan_max" value="$(arg pan_max)"/>
     <param name="tilt_min" value="$(arg tilt_min)"/>
     <param name="tilt_max" value="$(arg tilt_max)"/>
   </node>
+  <group if="$(arg robot_state_publisher)">
+    <param name="robot_description" textfile="$(find sk_tracking)/urdf/pan_tilt.urdf"/>
+    <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" clear_params="true">
+      <remap from="joint_states" to="$(arg joint_states_topic)"/>
+    </node>
+  </group>
 </launch>

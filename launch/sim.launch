@@ -5,11 +5,15 @@
        Real time by default; for fast tests: use_sim_time:=true real_time_factor:=4 (or 0 = max),
        which makes the simulator publish /clock.
        Video-time replays (demo.launch): follow_clock:=true; another node (the publisher)
-       publishes /clock and the simulator steps its physics to each one. -->
+       publishes /clock and the simulator steps its physics to each one.
+       TF (REP 105): the simulator publishes odom_frame -> base_frame with its odometry and the
+       arm's link_base in odom_frame (static); robot_state_publisher (robot_state_publisher:=true)
+       adds the Husky's links from robot_description and the arm's from arm_description, both
+       pybullet_data's URDFs read at launch time (scripts/robot_description.py). -->
   <arg name="cmd_vel_topic" default="cmd_vel" doc="Twist the base follows"/>
   <arg name="arm_command_topic" default="arm/command" doc="JointTrajectory the arm follows"/>
   <arg name="odom_topic" default="odom" doc="nav_msgs/Odometry of the base"/>
-  <arg name="joint_states_topic" default="joint_states" doc="sensor_msgs/JointState of the arm"/>
+  <arg name="joint_states_topic" default="joint_states" doc="sensor_msgs/JointState of the Husky's wheels and the arm (each robot's alone: base_joint_states, arm_joint_states)"/>
   <arg name="use_sim_time" default="false" doc="publish /clock and let every node use simulated time"/>
   <arg name="real_time_factor" default="1.0" doc="1 real time, 4 four times faster, 0 as fast as possible"/>
   <arg name="rate_hz" default="50.0" doc="odom and joint_states rate (simulated time)"/>
@@ -20,6 +24,10 @@
   <arg name="base" default="true" doc="simulate the Husky base"/>
   <arg name="arm" default="true" doc="simulate the xarm6 arm"/>
   <arg name="output" default="log" doc="the simulator's output: log or screen"/>
+  <arg name="publish_tf" default="true" doc="publish odom_frame -> base_frame on /tf (and the arm's place on /tf_static)"/>
+  <arg name="odom_frame" default="odom" doc="the odometry frame (odom's header.frame_id, the TF parent)"/>
+  <arg name="base_frame" default="base_link" doc="the base's frame (odom's child_frame_id, the root link of robot_description)"/>
+  <arg name="robot_state_publisher" default="true" doc="load robot_description (base) and arm_description (arm) and publish their links with robot_state_publisher"/>
 
   <param name="/use_sim_time" value="$(eval use_sim_time or follow_clock)"/>
   <node pkg="sk_tracking" type="simulator.py" name="simulator" output="$(arg output)" clear_params="true">
@@ -33,9 +41,31 @@
     <param name="cmd_timeout_s" value="$(arg cmd_timeout_s)"/>
     <param name="base" value="$(arg base)"/>
     <param name="arm" value="$(arg arm)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="odom_frame" value="$(arg odom_frame)"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
     <remap from="arm/command" to="$(arg arm_command_topic)"/>
     <remap from="odom" to="$(arg odom_topic)"/>
     <remap from="joint_states" to="$(arg joint_states_topic)"/>
   </node>
+
+  <!-- The robots' links on /tf from each robot's own joint states (joint_states holds both
+       robots' joints, and robot_state_publisher warns about joints its URDF lacks), fixed
+       joints on /tf_static. -->
+  <group if="$(arg robot_state_publisher)">
+    <group if="$(arg base)">
+      <param name="robot_description" command="rosrun sk_tracking robot_description.py husky --base-frame $(arg base_frame)"/>
+      <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" clear_params="true">
+        <remap from="joint_states" to="base_joint_states"/>
+      </node>
+    </group>
+    <group if="$(arg arm)">
+      <param name="arm_description" command="rosrun sk_tracking robot_description.py xarm6"/>
+      <node pkg="robot_state_publisher" type="robot_state_publisher" name="arm_state_publisher" clear_params="true">
+        <remap from="robot_description" to="arm_description"/>
+        <remap from="joint_states" to="arm_joint_states"/>
+      </node>
+    </group>
+  </group>
 </launch>

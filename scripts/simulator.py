@@ -1,9 +1,14 @@
 #!/usr/bin/env python3
 """Headless PyBullet simulator: a Husky base on ``cmd_vel`` and an xarm6 arm on ``arm/command``.
 
-Publishes nav_msgs/Odometry on ``odom`` and sensor_msgs/JointState on ``joint_states`` at
-``rate_hz``; with ``publish_clock`` it also publishes the simulated time on /clock (for
-nodes run with use_sim_time). Runs at ``real_time_factor`` times real time (0: as fast as
+Publishes nav_msgs/Odometry on ``odom`` (ground truth of ``base_frame`` in ``odom_frame``,
+with small covariances), the same pose as the ``odom_frame -> base_frame`` transform on
+/tf (``publish_tf``; the arm's ``link_base`` in ``odom_frame`` on /tf_static) and
+sensor_msgs/JointState of the Husky's four wheels and the arm's six joints on
+``joint_states`` (each robot's alone on ``base_joint_states`` and ``arm_joint_states``,
+for its robot_state_publisher, which warns about joints its URDF lacks), all at
+``rate_hz`` with one stamp; with ``publish_clock`` it also
+publishes the simulated time on /clock (for nodes run with use_sim_time). Runs at ``real_time_factor`` times real time (0: as fast as
 possible). The base stops when cmd_vel is silent for ``cmd_timeout_s`` (wall time, at
 most 5 s); malformed commands are logged and dropped. A bad parameter ends the node with
 exit code 2.
@@ -23,6 +28,7 @@ import threading
 import time
 
 import rospy
+import tf2_ros
 from geometry_msgs.msg import Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
@@ -31,7 +37,9 @@ from std_msgs.msg import Header
 from trajectory_msgs.msg import JointTrajectory
 
 from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.sim_msgs import joint_state_msg, odometry_msg, transform_msg
 from sk_tracking.sim import Arm, ArmError, DiffDriveBase, SimWorld, TrajectoryError
+from sk_tracking.sim.arm import ARM_ROOT_LINK
 from sk_tracking.sim.config import simulator_config
 
 
@@ -60,8 +68,19 @@ class SimulatorNode:
                 self.cmd_sub = rospy.Subscriber('cmd_vel', Twist, self._on_twist, queue_size=1)
         if config.arm:
             self.arm = Arm(self.world)
-            self.joint_pub = rospy.Publisher('joint_states', JointState, queue_size=10)
             rospy.Subscriber('arm/command', JointTrajectory, self._on_trajectory, queue_size=1)
+        self.joint_pub = rospy.Publisher('joint_states', JointState, queue_size=10)
+        self.robot_joint_pubs = {name: rospy.Publisher(name + '_joint_states', JointState, queue_size=10)
+                                 for name, robot in (('base', self.base), ('arm', self.arm)) if robot}
+        self.tf_pub = tf2_ros.TransformBroadcaster() if config.publish_tf and self.base else None
+        if config.publish_tf and self.arm:
+            # The arm stands still in the world, so where it is in the odometry frame never changes.
+            position, orientation = self.arm.link_pose(ARM_ROOT_LINK)
+            if self.base is not None:
+                position, orientation = self.base.to_odom(position, orientation)
+            self.static_tf_pub = tf2_ros.StaticTransformBroadcaster()
+            self.static_tf_pub.sendTransform(transform_msg(position, orientation, rospy.Time.now(),
+                                                           config.odom_frame, ARM_ROOT_LINK))
 
     def _on_twist(self, msg):
         with self.lock:
@@ -129,22 +148,19 @@ class SimulatorNode:
             self.clock_pub.publish(Clock(clock=stamp))
         else:
             stamp = rospy.Time.now()
+        states = {}
         if self.base is not None:
-            odom = self.base.odometry()
-            msg = Odometry()
-            msg.header.stamp, msg.header.frame_id = stamp, self.config.odom_frame
-            msg.child_frame_id = self.config.base_frame
-            msg.pose.pose.position.x, msg.pose.pose.position.y = odom.x_m, odom.y_m
-            q = msg.pose.pose.orientation
-            q.x, q.y, q.z, q.w = self.base.pose_quaternion()
-            msg.twist.twist.linear.x, msg.twist.twist.angular.z = odom.linear_mps, odom.angular_radps
-            self.odom_pub.publish(msg)
+            state = self.base.state()
+            self.odom_pub.publish(odometry_msg(state, stamp, self.config.odom_frame, self.config.base_frame))
+            if self.tf_pub is not None:
+                self.tf_pub.sendTransform(transform_msg(state.position_m, state.orientation_xyzw, stamp,
+                                                        self.config.odom_frame, self.config.base_frame))
+            states['base'] = self.base.wheel_state()
         if self.arm is not None:
-            state = self.arm.joint_state()
-            msg = JointState(name=list(state.names), position=list(state.positions),
-                             velocity=list(state.velocities), effort=list(state.efforts))
-            msg.header.stamp = stamp
-            self.joint_pub.publish(msg)
+            states['arm'] = self.arm.joint_state()
+        self.joint_pub.publish(joint_state_msg(states.values(), stamp))
+        for name, state in states.items():
+            self.robot_joint_pubs[name].publish(joint_state_msg([state], stamp))
 
 
 def main():

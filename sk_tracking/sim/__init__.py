@@ -4,13 +4,24 @@ Plain Python, no rospy: :class:`~sk_tracking.sim.world.SimWorld` steps the physi
 :class:`~sk_tracking.sim.base.DiffDriveBase` follows (linear, angular) velocity commands
 as a differential drive and reports odometry; :class:`~sk_tracking.sim.arm.Arm` follows
 joint targets (directly or along a :class:`~sk_tracking.sim.trajectory.JointTrajectory`)
-and reports joint states. The simulator node wires them to ROS topics.
+and reports joint states; :mod:`sk_tracking.sim.description` makes their URDFs for
+robot_state_publisher. The simulator node wires them to ROS topics.
+
+The names below are imported on first use, so ``sk_tracking.sim.description`` and
+``sk_tracking.sim.config`` load without PyBullet (whose import prints a banner on
+stderr, which would land in every ``roslaunch`` that runs robot_description.py).
 """
 
-from sk_tracking.sim.arm import Arm, ArmError, JointState
-from sk_tracking.sim.base import DiffDriveBase, Odometry
-from sk_tracking.sim.trajectory import JointTrajectory, TrajectoryError
-from sk_tracking.sim.world import SimWorld
+import importlib
 
-__all__ = ['Arm', 'ArmError', 'DiffDriveBase', 'JointState', 'JointTrajectory', 'Odometry',
-           'SimWorld', 'TrajectoryError']
+_WHERE = {'Arm': 'arm', 'ArmError': 'arm', 'JointState': 'arm', 'DiffDriveBase': 'base', 'Odometry': 'base',
+          'BaseState': 'base', 'JointTrajectory': 'trajectory', 'TrajectoryError': 'trajectory',
+          'SimWorld': 'world'}
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name):
+    if name not in _WHERE:
+        raise AttributeError('module %r has no attribute %r' % (__name__, name))
+    return getattr(importlib.import_module('sk_tracking.sim.' + _WHERE[name]), name)

@@ -8,6 +8,8 @@ import pybullet
 from sk_tracking.sim.trajectory import JointTrajectory, TrajectoryError
 
 XARM6_URDF = 'xarm/xarm6_robot.urdf'
+#: The xarm6's base link: the root of its robot description (sk_tracking.sim.description).
+ARM_ROOT_LINK = 'link_base'
 
 #: One reading of the arm's joints, in URDF order: names, rad, rad/s, N m.
 JointState = collections.namedtuple('JointState', ['names', 'positions', 'velocities', 'efforts'])
@@ -33,8 +35,10 @@ class Arm:
         self._client = world.client
         self.body = pybullet.loadURDF(urdf, position, useFixedBase=True, physicsClientId=self._client)
         self._joints, names, self.limits, forces, speeds = [], [], {}, [], []
+        self._links = {}
         for j in range(pybullet.getNumJoints(self.body, physicsClientId=self._client)):
             info = pybullet.getJointInfo(self.body, j, physicsClientId=self._client)
+            self._links[info[12].decode()] = j
             if info[2] != pybullet.JOINT_REVOLUTE:
                 continue
             name = info[1].decode()
@@ -109,6 +113,12 @@ class Arm:
         for j, target, force, speed in zip(self._joints, self._targets, self._forces, self._speeds):
             pybullet.setJointMotorControl2(self.body, j, pybullet.POSITION_CONTROL, targetPosition=target,
                                            force=force, maxVelocity=speed, physicsClientId=self._client)
+
+    def link_pose(self, link=ARM_ROOT_LINK):
+        """The world pose of one of the arm's URDF links: ((x, y, z) m, quaternion xyzw)."""
+        state = pybullet.getLinkState(self.body, self._links[link], computeForwardKinematics=True,
+                                      physicsClientId=self._client)
+        return tuple(state[4]), tuple(state[5])
 
     def joint_state(self):
         """The current JointState of the revolute joints."""

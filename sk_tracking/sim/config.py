@@ -7,7 +7,7 @@ from sk_tracking.sim.world import DEFAULT_TIME_STEP_S
 
 SimulatorConfig = collections.namedtuple('SimulatorConfig', [
     'rate_hz', 'real_time_factor', 'publish_clock', 'time_step_s', 'cmd_timeout_s',
-    'max_linear_mps', 'max_angular_radps', 'base', 'arm', 'odom_frame', 'base_frame',
+    'max_linear_mps', 'max_angular_radps', 'base', 'arm', 'odom_frame', 'base_frame', 'publish_tf',
     'follow_clock', 'wait_for_command', 'stamped_cmd_topic'])
 
 #: The base's command timeout is a safety limit: a longer silence must stop it. 5 s is
@@ -41,6 +41,8 @@ def simulator_config(lookup):
         arm=parse_enable(get('arm', True), 'arm'),
         odom_frame=str(get('odom_frame', 'odom')),
         base_frame=str(get('base_frame', 'base_link')),
+        # odom -> base_frame on /tf (and odom -> the arm's link_base on /tf_static).
+        publish_tf=parse_enable(get('publish_tf', True), 'publish_tf'),
         # Step the physics to each /clock another node publishes (video-time replays).
         follow_clock=parse_enable(get('follow_clock', False), 'follow_clock'),
         # With follow_clock: publish no odometry (so acknowledge no clock) until a node
@@ -63,4 +65,10 @@ def simulator_config(lookup):
     for name in ('odom_frame', 'base_frame'):
         if not getattr(config, name):
             raise ParameterError('parameter %s must not be empty' % name)
+        if getattr(config, name).startswith('/'):
+            # tf2 refuses frame ids with a leading slash.
+            raise ParameterError('parameter %s must not start with "/" (tf2 frame ids do not): %r'
+                                 % (name, getattr(config, name)))
+    if config.odom_frame == config.base_frame:
+        raise ParameterError('parameters odom_frame and base_frame must differ, both are %r' % config.odom_frame)
     return config
