@@ -6,6 +6,7 @@ import time
 import pytest
 
 from sk_tracking.sim import Arm, ArmError, DiffDriveBase, JointTrajectory, SimWorld, TrajectoryError
+from sk_tracking.sim.base import POSE_COVARIANCE, TWIST_COVARIANCE, WHEEL_JOINTS
 
 XARM6_JOINTS = ('joint1', 'joint2', 'joint3', 'joint4', 'joint5', 'joint6')
 
@@ -81,6 +82,83 @@ def test_base_stops_when_commands_go_silent(world):
     world.run_for(1.0)
     assert abs(base.odometry().x_m - x) < 0.005
     assert abs(base.odometry().linear_mps) < 0.01
+
+
+def turned_in_place(world, base, angular_radps, seconds=4.0):
+    """Distance (m) base_link moved and angle (rad, unwrapped) it turned in a turn from rest."""
+    world.run_for(0.5)
+    start = previous = base.odometry()
+    turned_rad = 0.0
+    for _ in range(int(round(seconds / 0.05))):
+        drive(world, base, 0.0, angular_radps, 0.05)
+        now = base.odometry()
+        turned_rad += math.atan2(math.sin(now.yaw_rad - previous.yaw_rad), math.cos(now.yaw_rad - previous.yaw_rad))
+        previous = now
+    return math.hypot(now.x_m - start.x_m, now.y_m - start.y_m), turned_rad
+
+
+@pytest.mark.parametrize('angular_radps', [0.5, -0.5, 1.0])
+def test_turn_in_place_stays_in_place(world, angular_radps):
+    moved_m, turned_rad = turned_in_place(world, DiffDriveBase(world), angular_radps)
+    print('4 s at %+.1f rad/s: base_link moved %.3f m, turned %.2f rad' % (angular_radps, moved_m, turned_rad))
+    assert moved_m < 0.05
+    assert turned_rad * angular_radps > 0 and abs(turned_rad) > 1.3
+
+
+def test_unbalanced_wheel_grip_turns_about_the_rear_axle(world):
+    """The cause of the old drift: husky.urdf's rear-heavy chassis with one friction on every wheel."""
+    moved_m, _ = turned_in_place(world, DiffDriveBase(world, balance_grip=False), 0.5)
+    assert moved_m > 0.2
+
+
+def test_balanced_grip_lowers_the_heavier_rear_axle_friction(world):
+    friction = DiffDriveBase(world).wheel_friction
+    assert friction['front_left_wheel'] == friction['front_right_wheel'] == 1.0  # husky.urdf's
+    assert friction['rear_left_wheel'] == friction['rear_right_wheel'] == pytest.approx(0.656, abs=0.01)
+    assert set(DiffDriveBase(world, position=(5, 5), balance_grip=False).wheel_friction.values()) == {1.0}
+
+
+def test_state_is_base_link_above_the_ground_in_the_start_frame(world):
+    base = DiffDriveBase(world, position=(3.0, -1.0), yaw_rad=math.pi / 2)
+    world.run_for(0.5)
+    state = base.state()
+    assert state.position_m == pytest.approx((0.0, 0.0, 0.1449), abs=0.003)  # husky.urdf's chassis_joint height
+    assert math.sqrt(sum(q * q for q in state.orientation_xyzw)) == pytest.approx(1.0)
+    assert state.orientation_xyzw == pytest.approx((0, 0, 0, 1), abs=0.003)
+    drive(world, base, 0.3, 0.0, 1.0)
+    state, odom = base.state(), base.odometry()
+    assert state.position_m[0] > 0.15 and abs(state.position_m[1]) < 0.01  # along its own heading
+    assert state.linear_mps[0] == pytest.approx(0.3, abs=0.05) and abs(state.linear_mps[1]) < 0.01
+    assert (odom.x_m, odom.y_m, odom.linear_mps) == (state.position_m[0], state.position_m[1], state.linear_mps[0])
+    assert base.pose_quaternion() == state.orientation_xyzw
+
+
+def test_to_odom_places_world_points_relative_to_the_start_pose(world):
+    base = DiffDriveBase(world, position=(1.0, 2.0), yaw_rad=math.pi / 2)
+    position, orientation = base.to_odom((1.0, 3.0, 0.5), (0, 0, 0, 1))
+    assert position == pytest.approx((1.0, 0.0, 0.5), abs=1e-6)  # 1 m ahead of the start
+    assert orientation == pytest.approx((0, 0, -math.sqrt(0.5), math.sqrt(0.5)), abs=1e-6)
+
+
+def test_wheel_state_names_the_urdf_wheel_joints_and_rolls_forward(world):
+    base = DiffDriveBase(world)
+    world.run_for(0.5)
+    before = base.wheel_state()
+    assert before.names == WHEEL_JOINTS == ('front_left_wheel', 'rear_left_wheel', 'front_right_wheel',
+                                            'rear_right_wheel')
+    drive(world, base, 0.2, 0.0, 2.0)
+    after = base.wheel_state()
+    for name, p0, p1, v in zip(after.names, before.positions, after.positions, after.velocities):
+        assert p1 - p0 == pytest.approx(0.4 / 0.17775, rel=0.15), name  # 0.4 m on 0.178 m wheels
+        assert v == pytest.approx(0.2 / 0.17775, rel=0.15), name
+
+
+def test_odometry_covariances_are_small_positive_and_diagonal():
+    for matrix in (POSE_COVARIANCE, TWIST_COVARIANCE):
+        assert len(matrix) == 36
+        diagonal = [matrix[7 * i] for i in range(6)]
+        assert all(0 < v <= 1e-4 for v in diagonal)
+        assert sum(abs(v) for v in matrix) == pytest.approx(sum(diagonal))
 
 
 def test_commands_are_clamped_and_nan_is_zero(world):
