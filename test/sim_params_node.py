@@ -15,7 +15,8 @@ SCRIPT = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts', 'simu
 BAD = [('rate_hz', '0'), ('real_time_factor', '-2'), ('publish_clock', 'perhaps'), ('cmd_timeout_s', 'x'),
        # issue #17: a safety timeout no config can switch off
        ('cmd_timeout_s', '.inf'), ('cmd_timeout_s', '.nan'), ('cmd_timeout_s', '6'),
-       ('follow_clock', 'perhaps'), ('stamped_cmd_topic', '/robot_control/acted')]
+       ('follow_clock', 'perhaps'), ('stamped_cmd_topic', '/robot_control/acted'),
+       ('publish_tf', 'perhaps'), ('odom_frame', '/odom')]
 
 
 class SimParams(unittest.TestCase):

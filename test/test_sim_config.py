@@ -14,6 +14,7 @@ def test_defaults():
     c = config()
     assert (c.rate_hz, c.real_time_factor, c.publish_clock, c.cmd_timeout_s) == (50.0, 1.0, False, 0.5)
     assert c.base and c.arm and (c.odom_frame, c.base_frame) == ('odom', 'base_link')
+    assert c.publish_tf is True
 
 
 def test_enable_strings_and_fast_mode():
@@ -25,7 +26,9 @@ def test_enable_strings_and_fast_mode():
     ({'rate_hz': 0}, 'rate_hz'), ({'rate_hz': 'x'}, 'rate_hz'), ({'real_time_factor': -1}, 'real_time_factor'),
     ({'publish_clock': 'maybe'}, 'publish_clock'), ({'cmd_timeout_s': 0}, 'cmd_timeout_s'),
     ({'time_step_s': 0.5}, 'time_step_s'), ({'max_linear_mps': -0.1}, 'max_linear_mps'),
-    ({'rate_hz': 500}, 'rate_hz'), ({'odom_frame': ''}, 'odom_frame')])
+    ({'rate_hz': 500}, 'rate_hz'), ({'odom_frame': ''}, 'odom_frame'),
+    ({'publish_tf': 'maybe'}, 'publish_tf'), ({'odom_frame': '/odom'}, 'odom_frame'),
+    ({'base_frame': '/base_link'}, 'base_frame')])
 def test_bad_parameter_is_named(params, name):
     with pytest.raises(ParameterError, match='parameter %s ' % name):
         config(**params)
@@ -34,3 +37,10 @@ def test_bad_parameter_is_named(params, name):
 def test_no_robot_enabled():
     with pytest.raises(ParameterError, match='parameters base and arm'):
         config(base=False, arm=False)
+
+
+def test_tf_frames_and_switch():
+    c = config(publish_tf='disable', odom_frame='world_odom', base_frame='husky')
+    assert (c.publish_tf, c.odom_frame, c.base_frame) == (False, 'world_odom', 'husky')
+    with pytest.raises(ParameterError, match='parameters odom_frame and base_frame must differ'):
+        config(odom_frame='base_link')
