@@ -5,7 +5,8 @@ PyBullet: their mesh paths are relative to the URDF's folder (``meshes/wheel.stl
 name a ROS package nobody has installed (``package://xarm_description/...``), the Husky's
 still holds an unexpanded xacro ``$(optenv ...)``, its tree starts at ``base_footprint``
 (REP 105 wants ``odom -> base_link`` from the simulator, so base_link must be the root),
-and the xarm6's starts at a ``world`` link. These functions read the URDF from the
+the xarm6's starts at a ``world`` link, and both root links have an ``<inertial>``, which
+KDL (robot_state_publisher) warns about. These functions read the URDF from the
 installed pybullet wheel (never a copy in this repository), fix those points, and return
 the text; nothing is written to disk.
 
