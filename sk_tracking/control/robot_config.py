@@ -3,7 +3,7 @@
 roslaunch's ``<rosparam command="load" file=...>`` reads these files with PyYAML's own
 rules: a key given twice keeps the *last* value, silently. A second ``timeout_s: 1.5``
 further down a file would then replace the ``timeout_s: 0.5`` its author reads at the
-top; the hard bounds of :data:`sk_tracking.control.robot_control.LIMITS` catch only values past
+top; the hard bounds of :data:`sk_tracking.control.limits.LIMITS` catch only values past
 them. The launch files therefore pass the file's path (``~robot_config``) and robot
 control reads it here, with :func:`sk_tracking.core.config_files.load_yaml` (duplicate keys,
 anchors and boolean keys refused, naming the line), refusing any key robot control does
@@ -17,7 +17,7 @@ replaced one of its values.
 
 import yaml
 
-from sk_tracking.control.robot_control import RobotControlConfig
+from sk_tracking.control.robot_control_config import RobotControlConfig
 from sk_tracking.core.config_files import StrictLoader, brief, load_yaml
 from sk_tracking.core.params import MISSING, ParameterError
 
@@ -50,7 +50,7 @@ def load_robot_config(path):
 
     Returns:
         dict: parameter name -> value, exactly as written (the bounds are checked by
-        :func:`sk_tracking.control.robot_control.robot_control_config`).
+        :func:`sk_tracking.control.robot_control_config.robot_control_config`).
 
     Raises:
         RobotConfigError: the file cannot be read, is not strict YAML (a duplicate key, an

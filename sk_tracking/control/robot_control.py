@@ -15,47 +15,21 @@ can exceed (issue #17: ``timeout_s: .inf`` switched the watchdog off).
 """
 
 import collections
-import math
-import re
 import threading
 import time
 
 from sk_tracking.core.actions import KNOWN_ACTIONS
 from sk_tracking.core.config_files import brief
-from sk_tracking.core.params import ParameterError, Params
-
-#: Hard bounds (lowest, highest) of the settings, checked by the constructor and by
-#: :func:`robot_control_config`. A lowest bound of 0 is exclusive (the value must be > 0).
-LIMITS = {
-    # The longest a base may drive on after the last gesture. The design default is
-    # 0.5 s (the report's detector runs at camera rate, a frame every 33-100 ms); 2 s is
-    # already 20 frames at the slowest camera, and 6 m driven blind at the top speed below.
-    'timeout_s': (0.0, 2.0),
-    # Publishing rate. Below 1 Hz the repeats that keep a base driver's own command
-    # timeout fed are gone; base controllers run at 50-100 Hz, so more than 100 Twists/s
-    # only loads every cmd_vel topic.
-    'rate_hz': (1.0, 100.0),
-    # Speed limits: the Summit XL of the report tops out at 3 m/s; no base here turns
-    # faster than about 4 rad/s (the Husky: 2).
-    'max_linear_mps': (0.0, 3.0),
-    'max_angular_radps': (0.0, 4.0),
-    # Ramp limits: beyond these (about half a g) the ramp no longer limits anything a
-    # base can do, so a larger value is a way to switch it off.
-    'max_linear_accel_mps2': (0.0, 5.0),
-    'max_angular_accel_radps2': (0.0, 20.0),
-    # Zeros sent after a stop: 20 is a second at 20 Hz; more keeps the topic busy long
-    # after the stop, so a mux never hands it to another source.
-    'stop_repeats': (1, 20),
-}
-
-#: Spacing tolerance of the rate limit, as a fraction of one period: absorbs the float
-#: error of clock arithmetic without letting the rate exceed rate_hz by more than 1 %.
-PERIOD_TOLERANCE = 0.01
-
-#: A stop (moving -> zero) skips the rate limit, so it never waits for the period, but
-#: at most once per this interval: a flood of alternating gestures still gets no more
-#: than rate_hz + 1 Twists a second.
-URGENT_STOP_INTERVAL_S = 1.0
+from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age
+from sk_tracking.core.tuning import Tunable
+# LIMITS, Watchdog and the rate constants live in limits.py and watchdog.py; imported here
+# by name too, for the scripts, tests and modules that import them from this module.
+from sk_tracking.control.limits import (LIMITS, PERIOD_TOLERANCE, SPEED_BOUNDS, SPEED_LIMIT_OF, TUNABLE,  # noqa: F401
+                                        TUNABLE_LIMITS, URGENT_STOP_INTERVAL_S, bounds_of, clamp, out_of_bounds,
+                                        step, tuned_values)
+from sk_tracking.control.watchdog import Backstop, Watchdog  # noqa: F401
+from sk_tracking.control.robot_control_config import (DEFAULT_CMD_VEL_TOPICS, DEFAULTS,  # noqa: F401
+                                                      RobotControlConfig, check_topic_name, robot_control_config)
 
 #: A base command: forward speed in m/s (negative backwards) and yaw rate in rad/s
 #: (positive counter-clockwise, REP 103).
@@ -64,42 +38,6 @@ ZERO = Velocity(0.0, 0.0)
 
 #: The actions that move the base: (sign of linear speed, sign of angular speed).
 MOTION_ACTIONS = {'GO': (1, 0), 'BACK': (-1, 0), 'LEFT': (0, 1), 'RIGHT': (0, -1)}
-
-
-class Watchdog:
-    """Says whether the last sign of life is older than a timeout.
-
-    Args:
-        timeout_s: how long silence is tolerated, a finite number > 0 (an infinite
-            timeout would never expire: a watchdog that is switched off).
-        clock: callable returning seconds (monotonic).
-
-    Raises:
-        ValueError: ``timeout_s`` is not a finite number > 0.
-    """
-
-    def __init__(self, timeout_s, clock=time.monotonic):
-        if isinstance(timeout_s, bool) or not isinstance(timeout_s, (int, float)) \
-                or not (math.isfinite(timeout_s) and timeout_s > 0):
-            raise ValueError('timeout_s must be a finite number > 0, got %s' % brief(timeout_s))
-        self.timeout_s = timeout_s
-        self._clock = clock
-        self._last = None
-
-    def feed(self, now=None):
-        """Records a sign of life at ``now`` (default: the clock)."""
-        self._last = self._clock() if now is None else now
-
-    def expired(self, now=None):
-        """True when never fed, or fed more than ``timeout_s`` ago."""
-        if self._last is None:
-            return True
-        now = self._clock() if now is None else now
-        return now - self._last > self.timeout_s
-
-    def deadline(self):
-        """The clock time after which it is expired (None when never fed)."""
-        return None if self._last is None else self._last + self.timeout_s
 
 
 class RobotControl:
@@ -119,6 +57,14 @@ class RobotControl:
     motion ends, then the node stays silent so another source may use the topic; it
     never publishes before the first motion.
 
+    The watchdog counts ``clock``; in video time that is ROS time, which stands still when
+    /clock stalls. A backstop on ``wall_clock`` (:class:`Backstop`) stops the base when no
+    gesture arrived for ``sync_timeout_s`` of wall time, whatever /clock does: the caller
+    calls :meth:`check_backstop` from a loop that runs on the wall clock.
+
+    Speeds and limits may change while it runs (:meth:`tune`), never above the values it
+    was built with (the configured maxima).
+
     Args:
         publish: callable taking a :class:`Velocity`.
         linear_speed_mps: speed of GO and BACK (the original project: 0.1, or 0.05).
@@ -130,7 +76,10 @@ class RobotControl:
         timeout_s: silence after which the base stops (default 0.5 s).
         rate_hz: the highest publishing rate, and the rate of the repeats.
         stop_repeats: how many zero commands follow the end of a motion.
-        clock: callable returning monotonic seconds.
+        sync_timeout_s: wall-clock silence after which the backstop stops the base.
+        clock: callable returning monotonic seconds (ROS time in video time).
+        wall_clock: callable returning wall-clock monotonic seconds, for the backstop
+            and the rates and ages of :meth:`status`.
         warn: callable taking a message, for dropped input (the node passes a throttled
             logger).
 
@@ -144,14 +93,14 @@ class RobotControl:
     def __init__(self, publish, linear_speed_mps=0.1, angular_speed_radps=0.1,
                  max_linear_mps=0.5, max_angular_radps=1.0, max_linear_accel_mps2=0.5,
                  max_angular_accel_radps2=1.0, timeout_s=0.5, rate_hz=20.0, stop_repeats=3,
-                 clock=time.monotonic, warn=None):
+                 sync_timeout_s=10.0, clock=time.monotonic, wall_clock=time.monotonic, warn=None):
         settings = {'linear_speed_mps': linear_speed_mps, 'angular_speed_radps': angular_speed_radps,
                     'max_linear_mps': max_linear_mps, 'max_angular_radps': max_angular_radps,
                     'max_linear_accel_mps2': max_linear_accel_mps2,
                     'max_angular_accel_radps2': max_angular_accel_radps2, 'timeout_s': timeout_s,
-                    'rate_hz': rate_hz, 'stop_repeats': stop_repeats}
+                    'rate_hz': rate_hz, 'stop_repeats': stop_repeats, 'sync_timeout_s': sync_timeout_s}
         for name, value in settings.items():
-            message = _out_of_bounds(name, value)
+            message = out_of_bounds(name, value)
             if message:
                 raise ValueError(message)
         if linear_speed_mps > max_linear_mps:
@@ -171,6 +120,12 @@ class RobotControl:
         self._clock = clock
         self._warn = warn or (lambda message: None)
         self.watchdog = Watchdog(timeout_s, clock)
+        self.backstop = Backstop(sync_timeout_s, self.stop_repeats, self.period_s, wall_clock)
+        self._wall_clock = wall_clock
+        #: The configured maxima: live tuning never goes above them.
+        self.ceilings = {name: getattr(self, name) for name in TUNABLE_LIMITS}
+        self.gestures = EventRate(clock=wall_clock)
+        self.commands = EventRate(clock=wall_clock)
         self._lock = threading.Lock()
         self._target = ZERO
         self._output = ZERO
@@ -231,13 +186,13 @@ class RobotControl:
                 else:
                     dt_s = min(max(now - self._last_publish_s, 0.0), self.period_s)
                 out = Velocity(
-                    _step(self._output.linear_mps, self._target.linear_mps, self.max_linear_accel_mps2 * dt_s),
-                    _step(self._output.angular_radps, self._target.angular_radps,
+                    step(self._output.linear_mps, self._target.linear_mps, self.max_linear_accel_mps2 * dt_s),
+                    step(self._output.angular_radps, self._target.angular_radps,
                           self.max_angular_accel_radps2 * dt_s))
             # The speeds are checked against the limits at construction; the clamp keeps
             # the output inside them whatever changes the speeds later.
-            out = Velocity(_clamp(out.linear_mps, self.max_linear_mps),
-                           _clamp(out.angular_radps, self.max_angular_radps))
+            out = Velocity(clamp(out.linear_mps, self.max_linear_mps),
+                           clamp(out.angular_radps, self.max_angular_radps))
             if out == ZERO:
                 if self._zeros_left <= 0:
                     self._output = out
@@ -248,6 +203,7 @@ class RobotControl:
             self._output = out
             self._last_publish_s = now
             self._publish(out)
+            self.commands.tick()
             return out
 
     def _urgent_stop_locked(self, now):
@@ -298,6 +254,8 @@ class RobotControl:
     def _apply_gesture_locked(self, name, action, now):
         """apply_gesture's decision; the caller holds the lock."""
         self.watchdog.feed(now)
+        self.backstop.feed()
+        self.gestures.tick()
         if self._halted:
             return
         if name == '':
@@ -323,6 +281,107 @@ class RobotControl:
             self.stop_reason = 'shutdown'
             self._publish(ZERO)  # outside the rate limit: the last word must go out
 
+    # --- the wall-clock backstop, live tuning, health ----------------------------------------
+
+    @property
+    def moving(self):
+        """True while the command, or the last one published, is not zero."""
+        with self._lock:
+            return self._moving_locked()
+
+    def _moving_locked(self):
+        return self._target != ZERO or self._output != ZERO
+
+    def check_backstop(self, wall_now=None):
+        """Stops the base when no gesture came for ``sync_timeout_s`` of wall time.
+
+        Call it from a loop on the wall clock at least once per period (the node's tick
+        thread): it publishes a zero at once, outside the rate limit (which counts
+        ``clock``, the one that may have stalled), then ``stop_repeats`` - 1 more one
+        period apart. The next gesture drives again.
+
+        Returns:
+            True when it published a zero.
+        """
+        with self._lock:
+            if self._halted or not self.backstop.due(self._moving_locked(), wall_now):
+                return False
+            if self._moving_locked():
+                self.stop_reason = 'no gesture for %.1f s of wall time' % self.backstop.timeout_s
+            self._target = ZERO
+            self._output = ZERO
+            self._zeros_left = 0
+            self._publish(ZERO)
+            self.commands.tick()
+            return True
+
+    def tunables(self):
+        """What :meth:`tune` changes, as :class:`sk_tracking.core.tuning.Tunable` values.
+
+        Each is in force now, with bounds 0 (exclusive: the library refuses 0) to its
+        configured maximum: a limit's own start value, a speed's limit's start value.
+        """
+        with self._lock:
+            return [Tunable(name, 'double', getattr(self, name), 0.0,
+                            self.ceilings[SPEED_LIMIT_OF.get(name, name)], TUNING_DESCRIPTIONS[name])
+                    for name in TUNABLE]
+
+    def tune(self, **changes):
+        """Changes speeds and limits while it runs (the names of :data:`TUNABLE`).
+
+        A limit above its configured maximum (:attr:`ceilings`: the value robot control
+        was built with) is clamped to it; a speed above its limit in force is clamped to
+        that limit; a limit lowered below a speed lowers the speed with it. Each clamp is
+        reported through ``warn``. The command in force follows at once: a lower limit
+        caps the next Twist, a new speed is reached through the acceleration ramp.
+
+        Args:
+            changes: name -> value (m/s, rad/s, m/s^2, rad/s^2).
+
+        Returns:
+            dict: every tunable setting -> the value in force after the call.
+
+        Raises:
+            sk_tracking.core.tuning.TuningError: an unknown name, or a value that is not
+                a finite number > 0 (NaN, inf, a string, 0): nothing is changed.
+        """
+        with self._lock:
+            values, clamped = tuned_values({name: getattr(self, name) for name in TUNABLE}, self.ceilings, changes)
+            for name, value in values.items():
+                setattr(self, name, value)
+            if self._target != ZERO and not self._halted:
+                # The motion in force takes the new speeds now, not at the next gesture.
+                lin, ang = _sign(self._target.linear_mps), _sign(self._target.angular_radps)
+                self._target = Velocity(lin * self.linear_speed_mps, ang * self.angular_speed_radps)
+        for name, (wanted, applied) in sorted(clamped.items()):
+            self._warn('%s %g is above its maximum: %g in force' % (name, wanted, applied))
+        return values
+
+    def status(self):
+        """Robot control's health (:class:`sk_tracking.core.health.Status`) for /diagnostics.
+
+        OK while gestures arrive; WARN when none came for ``timeout_s`` (wall clock) or
+        none yet: the gesture source is silent. The message says moving, or stopped and
+        why; the values give the command in force, gesture and Twist rates and the last
+        gesture's age (wall clock), and the speeds and limits in force.
+        """
+        with self._lock:
+            moving = self._moving_locked()
+            reason, output = self.stop_reason, self._output
+            tuned = [(name, '%g' % getattr(self, name)) for name in TUNABLE]
+        age_s = self.gestures.age_s()
+        message = 'moving' if moving else 'stopped (%s)' % reason
+        level = OK
+        if age_s is None or age_s > self.watchdog.timeout_s:
+            level = WARN
+            message += '; no gesture yet' if age_s is None else '; no gesture for %.1f s' % age_s
+        values = [('state', 'moving' if moving else 'stopped'), ('stop_reason', '' if moving else reason),
+                  ('linear_mps', '%g' % output.linear_mps), ('angular_radps', '%g' % output.angular_radps),
+                  ('gesture_rate_hz', '%.1f' % self.gestures.rate_hz()), ('last_gesture_age_s', format_age(age_s)),
+                  ('twist_rate_hz', '%.1f' % self.commands.rate_hz()), ('timeout_s', '%g' % self.watchdog.timeout_s),
+                  ('sync_timeout_s', '%g' % self.backstop.timeout_s)] + tuned
+        return Status(level, message, values)
+
     @property
     def target(self):
         """The commanded Velocity before limits."""
@@ -334,6 +393,7 @@ class RobotControl:
     def _set_and_publish(self, velocity, reason):
         with self._lock:
             self.watchdog.feed()
+            self.backstop.feed()
             if not self._halted:
                 self._set_target_locked(velocity, reason)
             if velocity == ZERO:
@@ -346,104 +406,16 @@ class RobotControl:
         self._target = velocity
 
 
-#: GO/BACK and LEFT/RIGHT speeds are bounded like the limits they must not exceed.
-_SPEED_BOUNDS = {'linear_speed_mps': LIMITS['max_linear_mps'], 'angular_speed_radps': LIMITS['max_angular_radps']}
+#: One line per live-tunable setting, for rqt_reconfigure.
+TUNING_DESCRIPTIONS = {
+    'linear_speed_mps': 'GO/BACK speed, m/s (at most max_linear_mps)',
+    'angular_speed_radps': 'LEFT/RIGHT turn rate, rad/s (at most max_angular_radps)',
+    'max_linear_mps': 'limit on |linear.x| of every Twist, m/s (at most the configured maximum)',
+    'max_angular_radps': 'limit on |angular.z| of every Twist, rad/s (at most the configured maximum)',
+    'max_linear_accel_mps2': 'ramp limit when speeding up, m/s^2 (at most the configured value)',
+    'max_angular_accel_radps2': 'ramp limit when turning faster, rad/s^2 (at most the configured value)',
+}
 
 
-def _out_of_bounds(name, value):
-    """Why ``value`` is not a valid ``name`` (see :data:`LIMITS`), or None when it is."""
-    low, high = _SPEED_BOUNDS.get(name) or LIMITS[name]
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        return '%s must be a finite number, got %s' % (name, brief(value))
-    if name == 'stop_repeats' and value != int(value):
-        return 'stop_repeats must be a whole number, got %s' % brief(value)
-    if value > high or (value <= low if low == 0 else value < low):
-        return '%s must be in %s%g, %g], got %g' % (name, '(' if low == 0 else '[', low, high, value)
-    return None
-
-
-def _step(current, target, max_delta):
-    delta = target - current
-    if delta > max_delta:
-        return current + max_delta
-    if delta < -max_delta:
-        return current - max_delta
-    return target
-
-
-def _clamp(value, limit):
-    return max(-limit, min(limit, value))
-
-
-RobotControlConfig = collections.namedtuple('RobotControlConfig', [
-    'cmd_vel_topics', 'linear_speed_mps', 'angular_speed_radps', 'max_linear_mps',
-    'max_angular_radps', 'max_linear_accel_mps2', 'max_angular_accel_radps2', 'timeout_s',
-    'rate_hz', 'stop_repeats'])
-
-DEFAULT_CMD_VEL_TOPICS = ('cmd_vel', '/summit_xl_control/cmd_vel')
-
-
-#: A legal ROS graph name (as rosgraph.names.is_legal_name, without a trailing "/").
-_TOPIC_NAME = re.compile(r'^[~/A-Za-z][A-Za-z0-9_/]*$')
-
-#: Parameter defaults (the Summit XL of the report; see config/robots/summit_xl.yaml).
-DEFAULTS = {'linear_speed_mps': 0.1, 'angular_speed_radps': 0.1, 'max_linear_mps': 0.5,
-            'max_angular_radps': 1.0, 'max_linear_accel_mps2': 0.5, 'max_angular_accel_radps2': 1.0,
-            'timeout_s': 0.5, 'rate_hz': 20.0, 'stop_repeats': 3}
-
-
-def check_topic_name(name):
-    """Why ``name`` is not a legal ROS topic name, or None when it is."""
-    if not isinstance(name, str):
-        return 'a topic name must be a string, got %s' % brief(name)
-    if not _TOPIC_NAME.match(name) or '//' in name or name.endswith('/') or name.startswith('/~'):
-        return ('%s is not a legal ROS topic name (a letter, "/" or "~" first, then letters, digits, '
-                '"_" and single "/")' % brief(name))
-    return None
-
-
-def robot_control_config(lookup, resolve_name=None):
-    """Reads and validates the robot control node's parameters, bounds included.
-
-    Args:
-        lookup: callable name -> value or MISSING.
-        resolve_name: optional callable topic -> fully resolved name (the node passes
-            rospy.resolve_name), so that two spellings of one topic count as one.
-
-    Raises:
-        ParameterError: naming the first bad parameter; a value beyond its bound in
-            :data:`LIMITS` is one.
-    """
-    params = Params(lookup)
-    topics = params.raw('cmd_vel_topics', list(DEFAULT_CMD_VEL_TOPICS))
-    if isinstance(topics, str):
-        topics = [t.strip() for t in topics.split(',')]
-    if not isinstance(topics, (list, tuple)) or not topics or \
-            not all(isinstance(t, str) and t.strip() for t in topics):
-        raise ParameterError('parameter cmd_vel_topics must be a non-empty list of topic names, got %s'
-                             % brief(topics))
-    topics = tuple(t.strip() for t in topics)
-    for topic in topics:
-        problem = check_topic_name(topic)
-        if problem:
-            raise ParameterError('parameter cmd_vel_topics: %s' % problem)
-    resolved = [resolve_name(t) if resolve_name else t for t in topics]
-    for i, topic in enumerate(resolved):
-        if topic in resolved[:i]:
-            # Two publishers on one topic would double the Twist rate.
-            raise ParameterError('parameter cmd_vel_topics names %s twice' % topic)
-
-    values = {}
-    for name in ('linear_speed_mps', 'angular_speed_radps', 'max_linear_mps', 'max_angular_radps',
-                 'max_linear_accel_mps2', 'max_angular_accel_radps2', 'timeout_s'):
-        high = (_SPEED_BOUNDS.get(name) or LIMITS[name])[1]
-        values[name] = params.positive(name, DEFAULTS[name], maximum=high)
-    values['rate_hz'] = params.number('rate_hz', DEFAULTS['rate_hz'], *LIMITS['rate_hz'])
-    values['stop_repeats'] = params.integer('stop_repeats', DEFAULTS['stop_repeats'], *LIMITS['stop_repeats'])
-    if values['linear_speed_mps'] > values['max_linear_mps']:
-        raise ParameterError('parameter linear_speed_mps (%g) exceeds max_linear_mps (%g)'
-                             % (values['linear_speed_mps'], values['max_linear_mps']))
-    if values['angular_speed_radps'] > values['max_angular_radps']:
-        raise ParameterError('parameter angular_speed_radps (%g) exceeds max_angular_radps (%g)'
-                             % (values['angular_speed_radps'], values['max_angular_radps']))
-    return RobotControlConfig(cmd_vel_topics=topics, **values)
+def _sign(value):
+    return (value > 0) - (value < 0)
