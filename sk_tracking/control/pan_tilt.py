@@ -15,7 +15,18 @@ import math
 
 import numpy as np
 
+from sk_tracking.control.pid import check_gains
+from sk_tracking.core.tuning import Tunable, check_names
 from sk_tracking.perception.landmarks import Hand
+
+#: The highest gain live tuning offers (unless the node started with more). The error is
+#: in half-image units (at most about 1) and the output is capped at max_speed_rps, so at
+#: kp 20 an offset of a few percent already saturates the joint speed: beyond that the
+#: axis only switches between full speed left and right.
+MAX_TUNED_GAIN = 20.0
+
+#: The gains live tuning changes: ``pan_kp`` ... ``tilt_kd``.
+GAIN_NAMES = tuple('%s_%s' % (axis, gain) for axis in ('pan', 'tilt') for gain in ('kp', 'ki', 'kd'))
 
 PAN, TILT = 'pan', 'tilt'
 
@@ -70,6 +81,40 @@ class PanTiltFollower:
         self.pan_pid, self.tilt_pid = pan_pid, tilt_pid
         self.deadband = float(deadband)
         self.target = [float(home[0]), float(home[1])]
+        self._start_gains = self.gains()
+
+    def gains(self):
+        """dict ``pan_kp`` ... ``tilt_kd`` -> the gain in force."""
+        out = {}
+        for axis, pid in (('pan', self.pan_pid), ('tilt', self.tilt_pid)):
+            out.update(zip(('%s_kp' % axis, '%s_ki' % axis, '%s_kd' % axis), pid.gains))
+        return out
+
+    def tunables(self):
+        """The PID gains as :class:`sk_tracking.core.tuning.Tunable` values, 0 to :data:`MAX_TUNED_GAIN`."""
+        units = {'kp': 'rad/s per half-image', 'ki': 'rad/s per half-image second',
+                 'kd': 'rad per half-image'}
+        return [Tunable(name, 'double', value, 0.0, max(MAX_TUNED_GAIN, self._start_gains[name]),
+                        '%s PID gain (%s)' % (name.replace('_', ' '), units[name[-2:]]))
+                for name, value in self.gains().items()]
+
+    def tune(self, **changes):
+        """Changes PID gains while it runs (names of :data:`GAIN_NAMES`); returns :meth:`gains`.
+
+        The targets stay inside the joint limits and the speeds inside max_speed_rps
+        whatever the gains. The caller serialises this with :meth:`update`.
+
+        Raises:
+            sk_tracking.core.tuning.TuningError: an unknown name.
+            sk_tracking.control.pid.PIDError: a negative or non-finite gain; nothing
+                is changed on either axis.
+        """
+        check_names(changes, GAIN_NAMES)
+        wanted = dict(self.gains(), **changes)
+        check_gains(wanted)  # both axes before either changes: a bad tilt gain leaves pan as it was
+        for axis, pid in (('pan', self.pan_pid), ('tilt', self.tilt_pid)):
+            pid.tune(*[wanted['%s_%s' % (axis, g)] for g in ('kp', 'ki', 'kd')])
+        return self.gains()
 
     def update(self, centre_px, width, height, dt_s):
         """New (pan, tilt) targets after seeing the hand at ``centre_px`` for ``dt_s`` seconds.

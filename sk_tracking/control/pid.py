@@ -28,15 +28,33 @@ class PID:
     """
 
     def __init__(self, kp, ki=0.0, kd=0.0, output_min=-1.0, output_max=1.0):
-        for name, value in (('kp', kp), ('ki', ki), ('kd', kd)):
-            if not (math.isfinite(float(value)) and float(value) >= 0.0):
-                raise PIDError('%s must be a finite gain >= 0, got %r' % (name, value))
+        gains = check_gains({'kp': kp, 'ki': ki, 'kd': kd})
         if not float(output_min) < float(output_max):
             raise PIDError('output_min (%r) must be below output_max (%r)' % (output_min, output_max))
         self.output_limits = (float(output_min), float(output_max))
         # setpoint 0 and input -error: simple-pid's error (setpoint - input) is then ours.
-        self._pid = _SimplePID(float(kp), float(ki), float(kd), setpoint=0.0, sample_time=None,
+        self._pid = _SimplePID(gains['kp'], gains['ki'], gains['kd'], setpoint=0.0, sample_time=None,
                                output_limits=self.output_limits)
+
+    @property
+    def gains(self):
+        """(kp, ki, kd) in force."""
+        return tuple(float(g) for g in self._pid.tunings)
+
+    def tune(self, kp=None, ki=None, kd=None):
+        """Changes gains while it runs (None keeps one); returns (kp, ki, kd) in force.
+
+        The integral memory is kept: simple-pid sums ``ki * error * dt``, so a new ki
+        changes what is added from now on, without a jump in the output.
+
+        Raises:
+            PIDError: on a negative or non-finite gain (nothing is changed).
+        """
+        kp0, ki0, kd0 = self.gains
+        gains = check_gains({'kp': kp0 if kp is None else kp, 'ki': ki0 if ki is None else ki,
+                              'kd': kd0 if kd is None else kd})
+        self._pid.tunings = (gains['kp'], gains['ki'], gains['kd'])
+        return self.gains
 
     def update(self, error, dt_s):
         """The control output for ``error`` after ``dt_s`` seconds (> 0).
@@ -53,3 +71,17 @@ class PID:
     def reset(self):
         """Clears the integral and derivative memory (after the target was lost)."""
         self._pid.reset()
+
+
+def check_gains(gains):
+    """The gains as floats, if each is a finite number >= 0 (raises PIDError naming the first that is not)."""
+    out = {}
+    for name, value in gains.items():
+        try:
+            number = float(value)
+        except (TypeError, ValueError, OverflowError):
+            number = math.nan
+        if isinstance(value, bool) or not (math.isfinite(number) and number >= 0.0):
+            raise PIDError('%s must be a finite gain >= 0, got %r' % (name, value))
+        out[name] = number
+    return out

@@ -15,10 +15,19 @@ import collections
 
 import numpy as np
 
+from sk_tracking.core.health import OK, WARN, Status, format_age
 from sk_tracking.core.params import ParameterError, parse_float
+from sk_tracking.core.tuning import Tunable, TuningError, check_names, finite_number, whole_number
 
 #: The original project's probability threshold for every class but one.
 DEFAULT_THRESHOLD = 0.7
+
+#: The most smoothing frames live tuning offers (unless the node started with more):
+#: about 3 s at 30 frames/s, past which a gesture reaches the robot too late to steer it.
+MAX_TUNED_SMOOTHING_FRAMES = 100
+
+#: What the detector's live tuning changes.
+TUNABLE = ('threshold', 'smoothing_frames')
 
 
 def softmax(scores):
@@ -166,6 +175,7 @@ class Detector:
                 raise ValueError('threshold for %s must be within [0, 1], got %r' % (c, t))
         self.default_threshold = float(default_threshold)
         self.smoother = Smoother(smoothing_frames)
+        self._start_frames = self.smoother.frames
         self.action_map = action_map
         parts = bundle.required_parts if required_parts is None else tuple(required_parts)
         extra = [p for p in parts if p not in bundle.layout.parts]
@@ -178,6 +188,45 @@ class Detector:
     def threshold(self, name):
         """The minimum probability at which ``name`` is accepted."""
         return self.thresholds.get(name, self.default_threshold)
+
+    def tunables(self):
+        """What :meth:`tune` changes, as :class:`sk_tracking.core.tuning.Tunable` values."""
+        return [Tunable('threshold', 'double', self.default_threshold, 0.0, 1.0,
+                        'minimum probability of classes without their own threshold'),
+                Tunable('smoothing_frames', 'int', self.smoother.frames, 1,
+                        max(MAX_TUNED_SMOOTHING_FRAMES, self._start_frames),
+                        'consecutive frames a class must hold before it is published')]
+
+    def tune(self, **changes):
+        """Changes the default threshold and the smoothing while it runs.
+
+        ``threshold`` applies to every class without its own entry in ``thresholds``;
+        ``smoothing_frames`` counts the frames the current class already held (a lower
+        value can publish it at the next frame). The caller serialises this with
+        :meth:`update` (the node holds its lock).
+
+        Args:
+            changes: ``threshold`` (a probability in [0, 1]) and/or ``smoothing_frames``
+                (a whole number in [1, the tunables' maximum]).
+
+        Returns:
+            dict: both settings as they are in force after the call.
+
+        Raises:
+            TuningError: an unknown name, or a value out of range, NaN or infinite:
+                nothing is changed.
+        """
+        check_names(changes, TUNABLE)
+        threshold, frames = self.default_threshold, self.smoother.frames
+        if 'threshold' in changes:
+            threshold = finite_number('threshold', changes['threshold'])
+            if not 0.0 <= threshold <= 1.0:
+                raise TuningError('threshold must be within [0, 1], got %g' % threshold)
+        if 'smoothing_frames' in changes:
+            frames = whole_number('smoothing_frames', changes['smoothing_frames'], 1,
+                                  max(MAX_TUNED_SMOOTHING_FRAMES, self._start_frames))
+        self.default_threshold, self.smoother.frames = threshold, frames
+        return {'threshold': threshold, 'smoothing_frames': frames}
 
     def check_layout(self, layout):
         """Raises ``bundle.LayoutMismatchError`` when ``layout`` lacks a part the model reads."""
@@ -224,6 +273,41 @@ class Detector:
         return FrameResult(name, prob, action, top, prob, '')
 
 
+def detector_status(detector, inputs, gestures, dropped, last, input_timeout_s):
+    """The detector node's health (:class:`sk_tracking.core.health.Status`) for /diagnostics.
+
+    OK while landmarks arrive; WARN when none came for ``input_timeout_s`` (or none yet):
+    the perception node is gone or stalled.
+
+    Args:
+        detector: the :class:`Detector` (its settings in force).
+        inputs, gestures: ``sk_tracking.core.health.EventRate`` of the Holistic messages
+            taken and the Gesture messages published.
+        dropped: how many Holistic messages were dropped (malformed, wrong layout).
+        last: the newest :class:`FrameResult`, or None.
+        input_timeout_s: silence on the input that counts as a fault, s.
+    """
+    age_s = inputs.age_s()
+    if age_s is None or age_s > input_timeout_s:
+        level = WARN
+        message = 'no landmarks yet' if age_s is None else 'no landmarks for %.1f s' % age_s
+    elif last is not None and last.name:
+        level, message = OK, 'recognising %s (%.2f)' % (last.name, last.probability)
+    else:
+        level = OK
+        message = 'nothing recognised (%s)' % last.reason if last is not None and last.reason else 'nothing recognised'
+    values = [('input_rate_hz', '%.1f' % inputs.rate_hz()), ('last_input_age_s', format_age(age_s)),
+              ('gesture_rate_hz', '%.1f' % gestures.rate_hz()), ('dropped_messages', str(dropped)),
+              ('gesture', last.name if last else ''),
+              ('probability', '%.3f' % last.probability if last else ''),
+              ('top_class', last.top_name if last else ''),
+              ('top_probability', '%.3f' % last.top_probability if last else ''),
+              ('reason', last.reason if last else ''),
+              ('threshold', '%g' % detector.default_threshold),
+              ('smoothing_frames', str(detector.smoother.frames))]
+    return Status(level, message, values)
+
+
 def overlay_anchor(landmarks, width, height):
     """Where the report drew its box: beside the left ear, in pixels; top-left without a pose.
 
@@ -255,7 +339,7 @@ def draw_overlay(image, result, landmarks):
 
 DetectorConfig = collections.namedtuple('DetectorConfig', [
     'model', 'data_dir', 'allow_outside_data_dir', 'model_sha256', 'threshold', 'thresholds',
-    'smoothing_frames', 'actions', 'required_parts', 'image_topic', 'source'])
+    'smoothing_frames', 'actions', 'required_parts', 'image_topic', 'source', 'input_timeout_s'])
 
 
 def detector_config(lookup):
@@ -267,7 +351,8 @@ def detector_config(lookup):
     class -> probability; checked against the model by :func:`parse_thresholds`),
     ``smoothing_frames`` (1), ``actions`` (YAML path, '' for none), ``required_parts``
     ('' for the model's own), ``image_topic`` ('' for no overlay), ``source`` (the
-    Gesture ``source`` field; '' for the model's name).
+    Gesture ``source`` field; '' for the model's name), ``input_timeout_s`` (2.0: no
+    landmarks for this long is a WARN on /diagnostics; at most 600).
 
     Args:
         lookup: callable name -> value or ``params.MISSING``.
@@ -305,7 +390,8 @@ def detector_config(lookup):
         model_sha256=text('model_sha256') or None,
         threshold=parse_float(get('threshold', DEFAULT_THRESHOLD), 'threshold', 0.0, 1.0),
         thresholds=thresholds, smoothing_frames=frames, actions=text('actions'),
-        required_parts=required, image_topic=text('image_topic'), source=text('source'))
+        required_parts=required, image_topic=text('image_topic'), source=text('source'),
+        input_timeout_s=params.positive('input_timeout_s', 2.0, maximum=600.0))
 
 
 def build_detector(config):
