@@ -7,7 +7,9 @@ YAML. A frame missing a part the model needs publishes an empty name. With
 ``image_topic`` set, the report's CLASS/PROB box is drawn beside the person's left ear
 on each incoming image and published on ``gesture_image`` while someone subscribes.
 Malformed messages are logged (throttled) and dropped; a bad parameter ends the node
-with exit code 2.
+with exit code 2. ``threshold`` and ``smoothing_frames`` can be changed while it runs
+(dynamic_reconfigure in ``~``); rates, the last message's age and the last gesture go out
+on /diagnostics (WARN after ``input_timeout_s`` without landmarks).
 """
 
 import threading
@@ -16,11 +18,14 @@ import rospy
 from sensor_msgs.msg import Image
 
 from sk_tracking.core.actions import check_mapped_classes
+from sk_tracking.core.health import EventRate
 from sk_tracking.learning.bundle import LayoutMismatchError, version_warnings
-from sk_tracking.learning.detection import build_detector, detector_config, draw_overlay
+from sk_tracking.learning.detection import build_detector, detector_config, detector_status, draw_overlay
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
+from sk_tracking.ros.diagnostics import Diagnostics
 from sk_tracking.ros.params import build_or_exit, lookup
+from sk_tracking.ros.reconfigure import ReconfigureServer
 
 TOPIC = 'H_Topic'
 GESTURE_TOPIC = 'gesture'
@@ -36,6 +41,7 @@ class DetectorNode:
         self.reader = HolisticReader()
         self.lock = threading.Lock()
         self.last = None  # (result, landmarks) of the newest frame, for the overlay
+        self.inputs, self.outputs, self.dropped = EventRate(), EventRate(), 0
         self.pub = rospy.Publisher(GESTURE_TOPIC, Gesture, queue_size=10)
         self.overlay_pub = None
         if config.image_topic:
@@ -43,6 +49,11 @@ class DetectorNode:
             self.bridge = CvBridge()
             self.overlay_pub = rospy.Publisher(OVERLAY_TOPIC, Image, queue_size=1)
             rospy.Subscriber(config.image_topic, Image, self._on_image, queue_size=1, buff_size=2 ** 24)
+        self.reconfigure = ReconfigureServer(detector.tunables(), lambda values: detector.tune(**values),
+                                             lambda: {t.name: t.value for t in detector.tunables()},
+                                             lock=self.lock, what='detector')
+        self.diagnostics = Diagnostics([('detector', lambda: detector_status(
+            detector, self.inputs, self.outputs, self.dropped, self.last and self.last[0], config.input_timeout_s))])
         rospy.Subscriber(TOPIC, Holistic, self._on_holistic, queue_size=1)
         bundle = detector.bundle
         rospy.loginfo('detector: model %s (%s, accuracy %s) on %s, classes %s, required parts %s, '
@@ -53,14 +64,17 @@ class DetectorNode:
             rospy.logwarn('detector: %s', warning)
 
     def _on_holistic(self, msg):
+        self.inputs.tick()
         got = self.reader.read_or_warn(msg, TOPIC)
         if got is None:
+            self.dropped += 1
             return
         layout, landmarks = got
         with self.lock:
             try:
                 result = self.detector.update(layout, landmarks)
             except LayoutMismatchError as exc:
+                self.dropped += 1
                 rospy.logerr_throttle(5.0, 'dropping Holistic message: %s' % exc)
                 return
             self.last = (result, landmarks)
@@ -71,6 +85,7 @@ class DetectorNode:
         out.action = result.action
         out.source = self.source
         self.pub.publish(out)
+        self.outputs.tick()
 
     def _on_image(self, msg):
         if self.overlay_pub.get_num_connections() == 0:

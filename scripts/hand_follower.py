@@ -6,7 +6,8 @@ Publishes ``hand_centre`` (geometry_msgs/PointStamped, pixels; nothing when no h
 and P from it and ``horizontal_fov_deg``, default 60; not a calibration, no distortion)
 and ``pan_tilt/command`` (sensor_msgs/JointState: joints ``pan_joint``/``tilt_joint``
 names as parameters, positions in rad, inside the limits). When the hand is lost or no
-message arrives for ``timeout_s`` the targets hold still.
+message arrives for ``timeout_s`` the targets hold still. The six PID gains
+(``pan_kp`` ... ``tilt_kd``) can be changed while it runs (dynamic_reconfigure in ``~``).
 """
 
 import threading
@@ -22,6 +23,7 @@ from sk_tracking.msg import Holistic
 from sk_tracking.perception.image_geometry import ImageGeometryError, pinhole_matrices
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.demo import NodeParams, build_or_exit
+from sk_tracking.ros.reconfigure import ReconfigureServer
 from sk_tracking.rules.hand import HAND_CHOICES, select_hand
 
 
@@ -47,6 +49,8 @@ class HandFollowerNode:
         self.joint_pub = rospy.Publisher('pan_tilt/command', JointState, queue_size=1)
         rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
         self.rate_hz = p.number('rate_hz', 30.0, 1.0, 200.0)
+        self.reconfigure = ReconfigureServer(self.follower.tunables(), lambda values: self.follower.tune(**values),
+                                             self.follower.gains, lock=self.lock, what='hand follower')
         rospy.Timer(rospy.Duration(1.0 / self.rate_hz), self.on_timer)
 
     def on_holistic(self, msg):

@@ -21,6 +21,12 @@ gesture is applied and ticked at its own header stamp, then acknowledged on ``~a
 zero when silent), and the free-running tick only enforces the watchdog, so the
 commands depend on the frames alone and not on the machine's speed. A simulator that
 follows /clock takes its command from ``~acted``: stamp and value on one connection.
+Whatever /clock does, no gesture for ``sync_timeout_s`` of wall time stops the base (the
+wall-clock backstop, for a replay whose /clock publisher died).
+
+Speeds and limits can be changed while it runs through dynamic_reconfigure in ``~``
+(``dynparam set /robot_control max_linear_mps 0.2``), never above the configured values;
+its state (moving or stopped and why, rates, last gesture age) goes out on /diagnostics.
 """
 
 import sys
@@ -33,7 +39,9 @@ from geometry_msgs.msg import Twist, TwistStamped
 from sk_tracking.control.robot_config import robot_config_lookup
 from sk_tracking.control.robot_control import RobotControl, robot_control_config
 from sk_tracking.msg import Gesture
+from sk_tracking.ros.diagnostics import Diagnostics
 from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.reconfigure import ReconfigureServer
 
 SHUTDOWN_FLUSH_S = 0.3  # rospy publishes asynchronously: let the last zero leave
 MIN_SLEEP_S = 0.001     # never spin without sleeping, even when a tick is due at once
@@ -60,12 +68,16 @@ class RobotControlNode:
             max_angular_radps=config.max_angular_radps,
             max_linear_accel_mps2=config.max_linear_accel_mps2,
             max_angular_accel_radps2=config.max_angular_accel_radps2, timeout_s=config.timeout_s,
-            rate_hz=config.rate_hz, stop_repeats=config.stop_repeats,
-            clock=rospy.get_time if self.sim_time else time.monotonic,
+            rate_hz=config.rate_hz, stop_repeats=config.stop_repeats, sync_timeout_s=config.sync_timeout_s,
+            clock=rospy.get_time if self.sim_time else time.monotonic, wall_clock=time.monotonic,
             warn=self._warn)
         self._last_reason = None
         self._reason_lock = threading.Lock()
         rospy.on_shutdown(self._on_shutdown)
+        self.reconfigure = ReconfigureServer(self.control.tunables(), lambda values: self.control.tune(**values),
+                                             lambda: {t.name: t.value for t in self.control.tunables()},
+                                             what='robot control')
+        self.diagnostics = Diagnostics([('robot control', self.control.status)])
         self.subscriber = rospy.Subscriber('gesture', Gesture, self._on_gesture, queue_size=10)
 
     def _publish(self, velocity):
@@ -114,8 +126,8 @@ class RobotControlNode:
 
         In wall-clock mode the watchdog counts wall time. In video time it counts ROS time,
         so if /clock stops (the publisher is gone) the watchdog stops with it; the
-        simulator follows the same clock and stands still too. Video time is for replays
-        into the simulator, not for real bases (README, "What happens when").
+        wall-clock backstop, checked here on every tick, then stops the base after
+        ``sync_timeout_s`` without a gesture (README, "What happens when").
 
         Each tick sleeps until the library says the next repeat, deferred change or
         watchdog expiry is due (at most one period; the library enforces the rate).
@@ -129,6 +141,7 @@ class RobotControlNode:
             # tick racing a /clock step cannot change the path.
             if not self.sim_time or self.control.watchdog.expired():
                 self.control.publish_once_in_cmd_vel()
+            self.control.check_backstop()
             self._log_stop_reason()
             time.sleep(max(self.control.seconds_to_next_tick(), MIN_SLEEP_S))
 

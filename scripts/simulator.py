@@ -21,6 +21,8 @@ the simulator has reached it); the command timeout counts in that time. With
 the base follows that topic instead of cmd_vel, and acknowledges each command on
 ``~commanded`` (std_msgs/Header): the command and the frame time it belongs to travel on
 one connection, so no race between a command and the next /clock can change the path.
+Its state (moving or stopped, rates, last command age, real-time factor) goes out on
+/diagnostics.
 """
 
 import sys
@@ -36,11 +38,13 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 from trajectory_msgs.msg import JointTrajectory
 
+from sk_tracking.ros.diagnostics import Diagnostics
 from sk_tracking.ros.params import build_or_exit, private_lookup
 from sk_tracking.ros.sim_msgs import joint_state_msg, odometry_msg, transform_msg
 from sk_tracking.sim import Arm, ArmError, DiffDriveBase, SimWorld, TrajectoryError
 from sk_tracking.sim.arm import ARM_ROOT_LINK
 from sk_tracking.sim.config import simulator_config
+from sk_tracking.sim.health import SimulatorHealth
 
 
 class SimulatorNode:
@@ -53,6 +57,9 @@ class SimulatorNode:
         self.base = self.arm = None
         self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=1) if config.publish_clock else None
         self._origin_s = None
+        # /diagnostics (sk_tracking.sim.health): published from a wall-clock thread.
+        self.health = SimulatorHealth()
+        self.diagnostics = Diagnostics([('simulator', self._status)])
         if config.base:
             # Following /clock, the timeout counts in simulated time (the base's default).
             self.base = DiffDriveBase(self.world, cmd_timeout_s=config.cmd_timeout_s,
@@ -82,13 +89,19 @@ class SimulatorNode:
             self.static_tf_pub.sendTransform(transform_msg(position, orientation, rospy.Time.now(),
                                                            config.odom_frame, ARM_ROOT_LINK))
 
+    def _status(self):
+        with self.lock:
+            return self.health.status(self.world.time_s, self.base.command if self.base else None)
+
     def _on_twist(self, msg):
         with self.lock:
             self.base.set_twist(msg.linear.x, msg.angular.z)
+        self.health.commands.tick()
 
     def _on_stamped_twist(self, msg):
         with self.lock:
             self.base.set_twist(msg.twist.linear.x, msg.twist.angular.z)
+        self.health.commands.tick()
         self.commanded_pub.publish(msg.header)
 
     def _on_trajectory(self, msg):
@@ -134,6 +147,7 @@ class SimulatorNode:
                 self._publish_states()
             if self.config.real_time_factor > 0:
                 delay_s = wall_start_s + self.world.time_s / self.config.real_time_factor - time.monotonic()
+                self.health.behind_s = max(-delay_s, 0.0)
                 if delay_s > 0:
                     time.sleep(delay_s)
                 elif delay_s < -1.0:
@@ -141,6 +155,7 @@ class SimulatorNode:
         self.world.close()
 
     def _publish_states(self, stamp=None):
+        self.health.states.tick()
         if stamp is not None:
             pass  # following /clock: the time it was told
         elif self.clock_pub is not None:

@@ -88,3 +88,22 @@ def test_detector_status_ok_while_landmarks_arrive_warn_when_they_stop():
     clock.now += 3.0
     status = detector_status(Detector, inputs, gestures, 2, last, 2.0)
     assert (status.level, status.message) == (WARN, 'no landmarks for 3.1 s')
+
+
+def test_simulator_status_moving_stopped_rates_and_real_time_factor():
+    from sk_tracking.sim.health import SimulatorHealth
+    clock = FakeClock()
+    health = SimulatorHealth(clock=clock)
+    assert health.status(0.0, (0.0, 0.0)).message == 'stopped'
+    for _ in range(11):
+        health.commands.tick()
+        health.states.tick()
+        clock.now += 0.1
+    status = health.status(4.4, (0.3, 0.0))  # 4.4 simulated s in 1.1 wall s: 4x real time
+    assert (status.level, status.message) == (OK, 'moving')
+    assert values(status)['real_time_factor'] == '4.00' and values(status)['command_rate_hz'] == '10.0'
+    assert values(status)['last_command_age_s'] == '0.10'
+    health.behind_s = 2.5
+    status = health.status(4.5, (0.0, 0.0))
+    assert (status.level, status.message) == (WARN, 'stopped; 2.5 s behind real time')
+    assert health.status(4.5, None).message.startswith('arm only')
