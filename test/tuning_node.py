@@ -15,31 +15,26 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 import unittest
 
 import dynamic_reconfigure.client
 import numpy as np
-import rospkg
 import rospy
 import rostest
 from sensor_msgs.msg import JointState
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
-import synthetic  # noqa: E402
 from cmd_vel_probe import GestureSender, TwistProbe  # noqa: E402
+from pose_stream import SCRIPTS, Streamer, pose_frame, start_detector  # noqa: E402
 from ros_helpers import DEADLINE_S, Collector, wait_for, wait_for_connections  # noqa: E402
 
-from sk_tracking.learning.bundle import Bundle, models_dir  # noqa: E402
-from sk_tracking.learning.training import train  # noqa: E402
-from sk_tracking.msg import Gesture, Holistic  # noqa: E402
+from sk_tracking.msg import Gesture  # noqa: E402
 from sk_tracking.perception.landmark_detector import Detection  # noqa: E402
 from sk_tracking.perception.layout import Layout  # noqa: E402
 from sk_tracking.ros.convert import to_holistic  # noqa: E402
 
-SCRIPTS = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts')
 CONFIGURED_MAX_MPS = 0.5  # tuning.test's max_linear_mps
 HANDS = Layout(('right_hand', 'left_hand'))
 
@@ -55,25 +50,6 @@ def dynparam(*args):
 def descriptions(node):
     client = dynamic_reconfigure.client.Client(node, timeout=DEADLINE_S)
     return client, {d['name']: d for d in client.get_parameter_descriptions()}
-
-
-class Streamer:
-    """Publishes a message built by ``make()`` at 20 Hz from a thread."""
-
-    def __init__(self, topic, make):
-        self.pub = rospy.Publisher(topic, Holistic, queue_size=10)
-        self.make, self.running = make, True
-        self.thread = threading.Thread(target=self._loop, daemon=True)
-        self.thread.start()
-
-    def _loop(self):
-        while self.running and not rospy.is_shutdown():
-            self.pub.publish(self.make())
-            time.sleep(0.05)
-
-    def stop(self):
-        self.running = False
-        self.thread.join()
 
 
 class LiveTuning(unittest.TestCase):
@@ -144,18 +120,9 @@ class LiveTuning(unittest.TestCase):
         log = open(os.path.join(data_dir, 'detector.log'), 'w')
         detector = None
         try:
-            Bundle.from_training(train(synthetic.dataset(per_class=20), algorithms='lr')).save(
-                os.path.join(models_dir(data_dir), 'poses'))
-            detector = subprocess.Popen([sys.executable, os.path.join(SCRIPTS, 'detector.py'), '__name:=detector',
-                                         '_model:=poses', '_data_dir:=' + data_dir],
-                                        stdout=log, stderr=subprocess.STDOUT)
-            go = synthetic.templates(synthetic.POSE, ('GO', 'LEFT', 'STOP'))['GO']
+            detector = start_detector(data_dir, log)
             # One frame, sent again and again: every gesture has the same probability.
-            row = go + np.random.default_rng(0).normal(0, 0.003, go.shape)
-
-            def frame():
-                return to_holistic(synthetic.POSE, Detection(synthetic.POSE.unpack(row), 640, 480, 0.0),
-                                   rospy.Time.now())
+            frame = pose_frame('GO')
             gestures = Collector('gesture', Gesture)
             streamer = Streamer('H_Topic', frame)
             try:
