@@ -18,18 +18,19 @@ import collections
 import threading
 import time
 
+# LIMITS, Watchdog, the rate constants and the parameter builder live in limits.py,
+# watchdog.py and robot_control_config.py; imported here by name too, for the scripts,
+# tests and modules that import them from this module.
+from sk_tracking.control.limits import (LIMITS, PERIOD_TOLERANCE, SPEED_BOUNDS, SPEED_LIMIT_OF, TUNABLE,  # noqa: F401
+                                        TUNABLE_LIMITS, URGENT_STOP_INTERVAL_S, bounds_of, clamp, out_of_bounds,
+                                        step, tuned_values)
+from sk_tracking.control.robot_control_config import (DEFAULT_CMD_VEL_TOPICS, DEFAULTS,  # noqa: F401
+                                                      RobotControlConfig, check_topic_name, robot_control_config)
+from sk_tracking.control.watchdog import Backstop, Watchdog  # noqa: F401
 from sk_tracking.core.actions import KNOWN_ACTIONS
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age
 from sk_tracking.core.tuning import Tunable
-# LIMITS, Watchdog and the rate constants live in limits.py and watchdog.py; imported here
-# by name too, for the scripts, tests and modules that import them from this module.
-from sk_tracking.control.limits import (LIMITS, PERIOD_TOLERANCE, SPEED_BOUNDS, SPEED_LIMIT_OF, TUNABLE,  # noqa: F401
-                                        TUNABLE_LIMITS, URGENT_STOP_INTERVAL_S, bounds_of, clamp, out_of_bounds,
-                                        step, tuned_values)
-from sk_tracking.control.watchdog import Backstop, Watchdog  # noqa: F401
-from sk_tracking.control.robot_control_config import (DEFAULT_CMD_VEL_TOPICS, DEFAULTS,  # noqa: F401
-                                                      RobotControlConfig, check_topic_name, robot_control_config)
 
 #: A base command: forward speed in m/s (negative backwards) and yaw rate in rad/s
 #: (positive counter-clockwise, REP 103).

@@ -8,9 +8,9 @@ them is read by :mod:`sk_tracking.control.robot_config`.
 import collections
 import re
 
+from sk_tracking.control.limits import LIMITS, bounds_of
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.params import ParameterError, Params
-from sk_tracking.control.limits import LIMITS, bounds_of
 
 RobotControlConfig = collections.namedtuple('RobotControlConfig', [
     'cmd_vel_topics', 'linear_speed_mps', 'angular_speed_radps', 'max_linear_mps',
