@@ -7,28 +7,29 @@ who claimed control with the claim gesture (sk_tracking.people.arbiter) reaches 
 ``operator_id`` says who. While nobody holds control every message is "nobody" (all
 parts absent), so the detector sends no gesture and robot control keeps the robot
 stopped. Control changes are logged and published, latched, on ``operator``
-(std_msgs/String, "" = nobody). Parameters: see launch/operator.launch. A bad parameter
-ends the node with exit code 2, a source that does not open with 1.
+(std_msgs/String, "" = nobody). The operator is shown in RViz as in holistic_publisher.py:
+skeleton markers on ``skeleton`` and the TF frame ``body_<track id>`` (body_b1, ...), while
+they hold control and are found (only their landmarks are computed). Messages carry an
+image topic's own frame_id. Parameters: see launch/operator.launch. A bad parameter ends
+the node with exit code 2, a source that does not open with 1.
 """
 
 import sys
 
 import rospy
-from sensor_msgs.msg import Image
 from std_msgs.msg import String
 
-from sk_tracking.core.params import ParameterError
-from sk_tracking.msg import Holistic, TrackedPeople, TrackedPerson
+from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
 from sk_tracking.people.arbiter import operator_config
 from sk_tracking.people.operator_tracking import build_operator_tracker, draw_people
-from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
-from sk_tracking.perception.pipeline import LandmarkPipeline
+from sk_tracking.core.params import ParameterError
 from sk_tracking.perception.publisher_config import publisher_config
-from sk_tracking.perception.sources import SourceError, open_source
-from sk_tracking.ros.convert import to_holistic
+from sk_tracking.perception.pipeline import LandmarkPipeline
+from sk_tracking.perception.skeleton import skeleton_config
 from sk_tracking.ros.params import build_or_exit, lookup
-
-TOPIC_PREFIX = 'topic:'
+from sk_tracking.ros.perception_node import AnnotatedImagePublisher, HolisticOutputs, open_configured_source
+from sk_tracking.perception.sources import SourceError
+from sk_tracking.msg import TrackedPeople, TrackedPerson
 
 
 def configs(lookup_fn):
@@ -37,7 +38,7 @@ def configs(lookup_fn):
     if 'pose' not in config.parts:
         raise ParameterError('parameter parts (or solution): the operator publisher needs pose '
                              'landmarks for the claim and release gestures; got %s' % ','.join(config.parts))
-    return config, operator_config(lookup_fn)
+    return config, operator_config(lookup_fn), skeleton_config(lookup_fn)
 
 
 def people_message(state, header):
@@ -54,17 +55,15 @@ def people_message(state, header):
 class OperatorPublisherNode:
     """Wires the operator tracker to H_Topic, the people list, the operator topic and an image."""
 
-    def __init__(self, config, op_config, source):
+    def __init__(self, config, op_config, source, skeleton=None):
         self.config, self.source = config, source
         self.tracker = build_operator_tracker(op_config, config, clock=lambda: rospy.get_time())
         self.pipeline = LandmarkPipeline(source, self.tracker, config.rate_hz, config.frame_timeout_s)
-        self.pub = rospy.Publisher(config.topic, Holistic, queue_size=10)
+        self.outputs = HolisticOutputs(config, self.tracker.layout, skeleton)
         self.people_pub = rospy.Publisher(op_config.people_topic, TrackedPeople, queue_size=10)
         self.operator_pub = rospy.Publisher(op_config.operator_topic, String, queue_size=1, latch=True)
-        self.image_pub = rospy.Publisher(config.image_topic, Image, queue_size=1)
+        self.image_pub = AnnotatedImagePublisher(config.image_topic)
         self.operator_pub.publish(String(''))
-        self._bridge = None
-        self._last_size = (0, 0)
 
     def spin(self):
         rospy.loginfo('operator publisher: %s landmarks of the operator from %s on %s; nobody in control',
@@ -73,6 +72,7 @@ class OperatorPublisherNode:
         if outcome == 'ended':
             rospy.loginfo('%s ended: publishing "nobody" and exiting', self.source.description)
             self._publish_nobody()
+            self.outputs.end()
             rospy.sleep(0.3)  # let the last "nobody" leave before the node goes
         self.tracker.close()
 
@@ -86,23 +86,18 @@ class OperatorPublisherNode:
                               'out of view' if event.reason == 'lost' else 'release gesture')
             self.operator_pub.publish(String(state.operator_id))
         stamp = rospy.Time.from_sec(result.frame.stamp_s)
-        msg = to_holistic(self.tracker.layout, result.detection, stamp, self.config.frame_id, self.config.name)
-        msg.operator_id = state.operator_id  # set while someone holds control, found this frame or not
-        self.pub.publish(msg)
+        shown = {state.operator_id: result.detection} if state.operator_id else {}
+        # operator_id is set while someone holds control, found this frame or not.
+        msg = self.outputs.publish(result.detection, stamp, result.frame, self.config.name, shown,
+                                   operator_id=state.operator_id)
         self.people_pub.publish(people_message(state, msg.header))
-        self._last_size = (result.detection.width, result.detection.height)
-        if self.image_pub.get_num_connections() > 0:
+        if self.image_pub.wanted:
             image = result.frame.image.copy()
             draw_people(image, state)
             draw_landmarks(image, result.detection.landmarks)
             draw_text_box(image, ['operator: %s' % (state.operator_id or 'nobody'),
                                   '%.0f fps' % self.pipeline.stats.fps])
-            if self._bridge is None:
-                from cv_bridge import CvBridge
-                self._bridge = CvBridge()
-            out = self._bridge.cv2_to_imgmsg(image, encoding='bgr8')
-            out.header = msg.header
-            self.image_pub.publish(out)
+            self.image_pub.publish(image, msg.header)
 
     def _on_idle(self, silent_s):
         rospy.logwarn_throttle(5.0, 'no frames from %s for %.1f s: publishing "nobody"'
@@ -110,25 +105,18 @@ class OperatorPublisherNode:
         self._publish_nobody()
 
     def _publish_nobody(self):
-        msg = to_holistic(self.tracker.layout, None, rospy.Time.now(), self.config.frame_id)
-        msg.width, msg.height = self._last_size
-        self.pub.publish(msg)
+        self.outputs.publish_nobody(rospy.Time.now())
 
 
 def main():
     rospy.init_node('mediapipe')
-    config, op_config = build_or_exit(lambda: configs(lookup))
+    config, op_config, skeleton = build_or_exit(lambda: configs(lookup))
     try:
-        if isinstance(config.source, str) and config.source.startswith(TOPIC_PREFIX):
-            from sk_tracking.ros.image_source import ImageTopicSource
-            source = ImageTopicSource(config.source[len(TOPIC_PREFIX):], roi=config.roi)
-        else:
-            source = open_source(config.source, realtime=config.realtime, loop=config.loop,
-                                 roi=config.roi, rate_hz=config.rate_hz)
+        source = open_configured_source(config)
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1
-    OperatorPublisherNode(config, op_config, source).spin()
+    OperatorPublisherNode(config, op_config, source, skeleton).spin()
     return 0
 
 

@@ -128,6 +128,7 @@ class OperatorTracker:
         self.layout = self._operator_detector.layout
         self.clock = clock
         self._turn = 0
+        self._world = None
         self.state = FrameState([], '', [], '', 0.0, 0.0)
 
     def close(self):
@@ -138,7 +139,8 @@ class OperatorTracker:
     def process(self, image_bgr):
         """Processes one BGR frame; returns the operator's full-frame Detection.
 
-        Every part is absent when nobody holds control or the operator is not found.
+        Every part is absent when nobody holds control or the operator is not found. The
+        world landmarks (metres) are the operator's, as MediaPipe gave them for the crop.
         """
         now_s = self.clock()
         height, width = image_bgr.shape[:2]
@@ -148,6 +150,7 @@ class OperatorTracker:
         people_s = time.perf_counter() - t0
         events = []
         landmarks = {part: None for part in self.layout.parts}
+        world = None
         checked = ''
         t1 = time.perf_counter()
         operator = self.tracker.get(self.arbiter.operator_id) if self.arbiter.operator_id else None
@@ -157,7 +160,7 @@ class OperatorTracker:
             checked = operator.id
             found = self._landmarks(self._detector_for(operator.id), image_bgr, operator, tracks)
             if found is not None:
-                landmarks = found
+                landmarks, world = found, self._world
             self._record(events, self.arbiter.observe(operator.id, found.get('pose') if found else None, now_s))
         elif tracks:
             candidate = tracks[self._turn % len(tracks)]
@@ -170,13 +173,14 @@ class OperatorTracker:
                                                  [t.id for t in tracks]))
         if not self.arbiter.operator_id:
             landmarks = {part: None for part in self.layout.parts}  # nobody in control: nobody's landmarks
+            world = None
         landmarks_s = time.perf_counter() - t1
         operator_id = self.arbiter.operator_id or ''
         people = [PersonState(t.id, t.face, body_region(t.face, width, height), t.visible,
                               t.id == operator_id, t.seen_s(now_s), t.score,
                               self.arbiter.claim_progress(t.id, now_s)) for t in tracks]
         self.state = FrameState(people, operator_id, events, checked, people_s, landmarks_s)
-        return Detection(landmarks, width, height, people_s + landmarks_s)
+        return Detection(landmarks, width, height, people_s + landmarks_s, world)
 
     @staticmethod
     def _record(events, event):
@@ -202,6 +206,8 @@ class OperatorTracker:
         crop = masked_crop(image, region, others)
         detection = detector.process(crop)
         found = map_to_frame(detection.landmarks, region, width, height)
+        # World landmarks are metres about the person: the crop does not change them.
+        self._world = detection.world_landmarks
         pose = found.get('pose')
         if not nose_on_face(pose, person.face, width, height):
             return None

@@ -35,7 +35,8 @@ class PerceptionError(ValueError):
     """Raised on a bad solution name or a part the solution cannot provide."""
 
 
-Detection = collections.namedtuple('Detection', ['landmarks', 'width', 'height', 'inference_s'])
+Detection = collections.namedtuple('Detection', ['landmarks', 'width', 'height', 'inference_s',
+                                                 'world_landmarks'], defaults=(None,))
 Detection.__doc__ = """Landmarks found in one frame.
 
 Attributes:
@@ -43,6 +44,13 @@ Attributes:
         part was not found. x and y are normalised to [0, 1] by the image width and height.
     width, height: image size in pixels.
     inference_s: seconds spent inside MediaPipe.
+    world_landmarks: dict part -> float64 array (n, 4) of x, y, z in metres and the
+        visibility, for the parts whose solution gives MediaPipe's world landmarks: the
+        pose (holistic and pose solutions; origin midway between the hips) and the hands
+        of the hands solution (origin near the hand's centre). Axes as the image's: x to
+        the image's right, y down, z away from the camera. Parts without world landmarks
+        (Holistic's hands, the face) are missing from the dict; None for the whole field
+        when the detection was made without them (a "nobody" message, an older caller).
 """
 
 _POSE_SWAP = None
@@ -196,20 +204,32 @@ class LandmarkDetector:
         t0 = time.perf_counter()
         results = self._model.process(rgb)
         inference_s = time.perf_counter() - t0
-        found = self._extract(results)
+        found, world = self._extract(results)
         landmarks = {part: found.get(part) for part in self.layout.parts}
-        return Detection(landmarks, width, height, inference_s)
+        world = {part: world[part] for part in self.layout.parts if world.get(part) is not None}
+        return Detection(landmarks, width, height, inference_s, world)
 
     def _extract(self, results):
-        found = {}
+        """(image landmarks, world landmarks): dicts part -> array or None."""
+        found, world = {}, {}
         if self.solution == 'hands':
             hands = []
-            for lms, handedness in zip(results.multi_hand_landmarks or [], results.multi_handedness or []):
+            world_lists = results.multi_hand_world_landmarks or [None] * len(results.multi_hand_landmarks or [])
+            for lms, handedness, world_lms in zip(results.multi_hand_landmarks or [],
+                                                  results.multi_handedness or [], world_lists):
                 cls = handedness.classification[0]
-                hands.append((cls.label, cls.score, _to_array(lms, with_visibility=False)))
-            found.update(assign_hand_sides(hands, self.mirrored))
-            return found
+                # The world array rides along in the image array's row so that both get the same side.
+                both = np.hstack([_to_array(lms, with_visibility=False),
+                                  _to_array(world_lms, with_visibility=False)
+                                  if world_lms is not None else np.full((len(lms.landmark), 4), np.nan)])
+                hands.append((cls.label, cls.score, both))
+            for side, both in assign_hand_sides(hands, self.mirrored).items():
+                found[side] = np.ascontiguousarray(both[:, :4])
+                if not np.isnan(both[0, 4]):
+                    world[side] = np.ascontiguousarray(both[:, 4:])
+            return found, world
         pose = _to_array(results.pose_landmarks)
+        pose_world = _to_array(getattr(results, 'pose_world_landmarks', None))
         if self.solution == 'holistic':
             right = _to_array(results.right_hand_landmarks, with_visibility=False)
             left = _to_array(results.left_hand_landmarks, with_visibility=False)
@@ -219,7 +239,12 @@ class LandmarkDetector:
             found['left_hand'] = left
             face = getattr(results, 'face_landmarks', None)
             found['face'] = _to_array(face, with_visibility=False) if face is not None else None
-        if pose is not None and self.mirrored:
-            pose = pose[_pose_swap_index()]
+        if self.mirrored:
+            if pose is not None:
+                pose = pose[_pose_swap_index()]
+            if pose_world is not None:
+                # Sides swapped as in the image landmarks; axes stay the mirrored image's.
+                pose_world = pose_world[_pose_swap_index()]
         found['pose'] = pose
-        return found
+        world['pose'] = pose_world if pose is not None else None
+        return found, world

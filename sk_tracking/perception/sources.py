@@ -31,7 +31,8 @@ CAMERA_PREFIX = 'camera:'
 PERFORMANCE_PREFIX = 'performance:'
 IMAGE_EXTENSIONS = ('.jpg', '.jpeg', '.png', '.bmp', '.tif', '.tiff', '.webp')
 
-Frame = collections.namedtuple('Frame', ['image', 'index', 'stamp_s', 'source_time_s'])
+Frame = collections.namedtuple('Frame', ['image', 'index', 'stamp_s', 'source_time_s', 'frame_id'],
+                               defaults=(None,))
 Frame.__doc__ = """One frame from a source.
 
 Attributes:
@@ -39,6 +40,8 @@ Attributes:
     index: 0-based frame number within the source.
     stamp_s: wall-clock time (time.time()) at which the frame was captured or read.
     source_time_s: position in the source in seconds (video time; index / fps otherwise).
+    frame_id: the camera frame the image came with (an image topic's header.frame_id), or
+        None when the source has none (cameras, files: the node's ``frame_id`` parameter).
 """
 
 

@@ -45,7 +45,7 @@ class ImageTopicSource:
         with self._cond:
             if self._frame is not None:
                 self.dropped += 1
-            self._frame = Frame(crop(image, self.roi), self.frames_read, stamp, stamp)
+            self._frame = Frame(crop(image, self.roi), self.frames_read, stamp, stamp, msg.header.frame_id or None)
             self.frames_read += 1
             self._cond.notify_all()
 

@@ -1,0 +1,148 @@
+"""ROS glue the two perception nodes share (holistic_publisher.py, operator_publisher.py).
+
+- :class:`HolisticOutputs`: a frame's landmarks out on ``H_Topic`` and its people as
+  skeleton markers and TF (:mod:`sk_tracking.ros.people_viz`), all in the frame's frame_id;
+- :func:`open_configured_source`: the frame source of the ``source`` parameter, an image
+  topic included;
+- :class:`AnnotatedImagePublisher`: a drawn frame out as sensor_msgs/Image, converted only
+  when someone listens;
+- :func:`perception_diagnostics`: the perception loop's rates and latencies for /diagnostics;
+- :func:`frame_id_of`: the frame a result is in: the input image's own ``frame_id`` when it
+  came from an image topic, else the ``frame_id`` parameter.
+"""
+
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from sensor_msgs.msg import Image
+
+from sk_tracking.core.params import ParameterError
+from sk_tracking.perception.sources import is_camera_spec, open_source
+from sk_tracking.ros.convert import to_holistic
+from sk_tracking.ros.people_viz import PeopleViz
+from sk_tracking.msg import Holistic
+
+TOPIC_PREFIX = 'topic:'
+
+
+def open_configured_source(config, video_time=False):
+    """The frame source the configuration names (an image topic or sources.open_source).
+
+    In video time a recorded source is read as fast as the lockstep asks (never paced);
+    a camera or an image topic runs on its own clock and is refused.
+
+    Raises:
+        SourceError: the source does not open.
+        ParameterError: video time was asked for a live source.
+    """
+    if isinstance(config.source, str) and config.source.startswith(TOPIC_PREFIX):
+        if video_time:
+            raise ParameterError('parameter video_time: an image topic runs on its own clock; replay a bag '
+                                 'with rosbag play --clock instead')
+        from sk_tracking.ros.image_source import ImageTopicSource
+        return ImageTopicSource(config.source[len(TOPIC_PREFIX):], roi=config.roi)
+    if video_time and is_camera_spec(config.source):
+        raise ParameterError('parameter video_time: camera %s runs in wall-clock time; video time needs a '
+                             'video, a performance or an image folder' % config.source)
+    return open_source(config.source, realtime=config.realtime and not video_time, loop=config.loop,
+                       roi=config.roi, rate_hz=0.0 if video_time else config.rate_hz)
+
+
+def frame_id_of(frame, default):
+    """The input image's frame_id (image topics), else ``default`` (the ``frame_id`` parameter)."""
+    return getattr(frame, 'frame_id', None) or default
+
+
+class HolisticOutputs:
+    """What a perception node publishes per frame: H_Topic, and its people in RViz.
+
+    Every message of a frame carries the frame's frame_id (:func:`frame_id_of`); a
+    "nobody" message carries the latest input's, so a consumer sees one frame throughout.
+
+    Args:
+        config: the node's PublisherConfig (``topic``, ``frame_id``, ``mirrored``).
+        layout: the Layout of the messages.
+        skeleton: a SkeletonConfig, or None for no markers and no TF.
+    """
+
+    def __init__(self, config, layout, skeleton=None):
+        self.layout = layout
+        self.default_frame_id = self.frame_id = config.frame_id
+        self.pub = rospy.Publisher(config.topic, Holistic, queue_size=10)
+        self.people = PeopleViz(skeleton, config.mirrored) if skeleton is not None else None
+        self._last_size = (0, 0)
+
+    def publish(self, detection, stamp, frame, name='', people=None, operator_id=None):
+        """Publishes one frame's Holistic message (returned) and its people.
+
+        Args:
+            detection: the frame's Detection. stamp: rospy.Time. frame: the sources.Frame.
+            name: the class label of the message.
+            people: dict body id -> Detection of the people to show (None: nobody).
+            operator_id: the message's operator_id (the operator publisher's).
+        """
+        self.frame_id = frame_id_of(frame, self.default_frame_id)
+        msg = to_holistic(self.layout, detection, stamp, self.frame_id, name)
+        if operator_id is not None:
+            msg.operator_id = operator_id
+        self.pub.publish(msg)
+        self._last_size = (detection.width, detection.height)
+        if self.people is not None:
+            self.people.publish(stamp, self.frame_id, people or {})
+        return msg
+
+    def publish_nobody(self, stamp):
+        """An all-absent message (the last image's size) and no people."""
+        msg = to_holistic(self.layout, None, stamp, self.frame_id)
+        msg.width, msg.height = self._last_size
+        self.pub.publish(msg)
+        if self.people is not None:
+            self.people.publish(stamp, self.frame_id, {})
+        return msg
+
+    def end(self):
+        """The source ended: every skeleton is removed (DELETEALL)."""
+        if self.people is not None:
+            self.people.clear(rospy.Time.now(), self.frame_id)
+
+
+class AnnotatedImagePublisher:
+    """Publishes drawn frames as bgr8 sensor_msgs/Image on ``topic`` (queue 1)."""
+
+    def __init__(self, topic):
+        self.pub = rospy.Publisher(topic, Image, queue_size=1)
+        self._bridge = None
+
+    @property
+    def wanted(self):
+        """Someone subscribes: worth drawing a frame for."""
+        return self.pub.get_num_connections() > 0
+
+    def publish(self, image, header):
+        """Sends ``image`` (BGR uint8) with ``header`` (the Holistic message's stamp and frame)."""
+        if self._bridge is None:
+            from cv_bridge import CvBridge
+            self._bridge = CvBridge()
+        out = self._bridge.cv2_to_imgmsg(image, encoding='bgr8')
+        out.header = header
+        self.pub.publish(out)
+
+
+def perception_diagnostics(stats, dropped, hardware_id):
+    """A DiagnosticArray of the perception loop's frame rate, latency and dropped frames.
+
+    Args:
+        stats: the pipeline's RunningStats.
+        dropped: frames a live source delivered that were replaced unprocessed.
+        hardware_id: the source's description.
+    """
+    status = DiagnosticStatus(level=DiagnosticStatus.OK, name=rospy.get_name() + ': perception',
+                              hardware_id=hardware_id, message='%.1f frames/s' % stats.fps)
+    status.values = [KeyValue('frames', str(stats.frames)),
+                     KeyValue('frames_per_s', '%.2f' % stats.fps),
+                     KeyValue('mean_latency_ms', '%.1f' % (1000 * stats.mean_latency_s)),
+                     KeyValue('mean_inference_ms', '%.1f' % (1000 * stats.mean_inference_s)),
+                     KeyValue('dropped_stale_frames', str(dropped))]
+    array = DiagnosticArray()
+    array.header.stamp = rospy.Time.now()
+    array.status = [status]
+    return array

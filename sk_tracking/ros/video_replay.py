@@ -1,0 +1,57 @@
+"""The holistic publisher's replay in video time: a VideoClock and a Lockstep around its loop.
+
+Per frame: ``before_process`` moves /clock to the frame's stamp (so the simulator steps
+while MediaPipe runs), ``stamp_s`` waits for the clock-sync topics and gives the frame's
+stamp, ``acknowledged`` waits for the sync topics. See sk_tracking.perception.video_time.
+"""
+
+import rospy
+
+from sk_tracking.perception.sources import ImageFolderSource
+from sk_tracking.perception.video_time import VideoClock
+from sk_tracking.ros.lockstep import Lockstep
+
+
+class VideoReplay:
+    """Drives one recorded source through the pipeline in video time.
+
+    Args:
+        video_time: the enabled VideoTimeConfig.
+        source: the recorded source (a video, a performance or a folder).
+        rate_hz: the ``rate_hz`` parameter: a folder plays at it when given; a video or a
+            performance at its own rate.
+    """
+
+    def __init__(self, video_time, source, rate_hz):
+        self.config = video_time
+        fps = rate_hz if rate_hz > 0 and isinstance(source, ImageFolderSource) else source.fps
+        self.clock = VideoClock(fps, video_time.clock_start_s)
+        self.lockstep = Lockstep(video_time, rospy.is_shutdown)
+
+    def start(self, publish_nobody):
+        """Before the first frame: waits (with "nobody" probes) for the chain to answer."""
+        rospy.loginfo('video time: every frame at %.3g frames/s of ROS time; waiting on %s',
+                      self.clock.fps, ', '.join(self.config.clock_sync_topics + self.config.sync_topics) or 'nothing')
+        self.lockstep.prime(self.clock.stamp_s(-1), publish_nobody, 6 * self.config.sync_timeout_s)
+
+    def before_process(self, frame):
+        self.lockstep.advance(self.clock.stamp_s(frame.index))
+
+    def stamp_s(self, frame):
+        """The frame's stamp, once the clock-sync topics reached it."""
+        stamp_s = self.clock.stamp_s(frame.index)
+        self.lockstep.wait_clock_sync(stamp_s)
+        return stamp_s
+
+    def acknowledged(self, stamp_s):
+        """Waits until the sync topics acknowledged the frame stamped ``stamp_s``."""
+        self.lockstep.wait_sync(stamp_s)
+
+    def finish(self, frames, publish_nobody):
+        """After the last of ``frames`` frames: the closing "nobody", acknowledged, one period on."""
+        end_s = self.clock.stamp_s(frames)
+        self.lockstep.advance(end_s)
+        publish_nobody(end_s)
+        self.lockstep.wait_sync(end_s)
+        rospy.loginfo('video time: %d frames in lockstep; acknowledgement timeouts: %s',
+                      frames, self.lockstep.stats() or 'none')
