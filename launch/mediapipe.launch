@@ -38,6 +38,15 @@
   <arg name="sync_topics" default="none" doc="video time: comma list of topics (any message with a Header) that must acknowledge each frame's stamp before the next; none: wait for nothing"/>
   <arg name="clock_sync_topics" default="none" doc="video time: topics that must reach each /clock before the frame's landmarks go out (the simulator's odom); none: wait for nothing"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wall-clock wait for one acknowledgement"/>
+  <!-- People in RViz: the skeleton markers and TF camera -> body_<id> (README, "People in RViz") -->
+  <arg name="frame_id" default="camera" doc="frame of the messages for cameras, videos and folders (an image topic's own frame_id wins)"/>
+  <arg name="publish_markers" default="true" doc="publish each person's skeleton as a MarkerArray on marker_topic"/>
+  <arg name="marker_topic" default="skeleton" doc="visualization_msgs/MarkerArray of the skeletons (relative)"/>
+  <arg name="publish_tf" default="true" doc="broadcast TF frame_id -> body_ID at each person's hips while they are seen"/>
+  <arg name="body_id" default="b1" doc="the person's id: frame body_ID, marker namespace body_ID"/>
+  <arg name="horizontal_fov_deg" default="60" doc="the camera's horizontal field of view (degrees): the skeleton's distance scales with it"/>
+  <arg name="camera_convention" default="auto" doc="axes of frame_id: body (x forward, z up), optical (z forward, y down), auto (optical for *_optical_frame)"/>
+  <arg name="marker_lifetime_s" default="1.0" doc="seconds a skeleton stays without an update (0: until deleted)"/>
   <arg name="node_name" default="mediapipe" doc="node name (the original project's: mediapipe)"/>
   <arg name="required" default="false" doc="end the whole launch when the publisher ends"/>
 
@@ -67,5 +76,13 @@
     <param name="clock_sync_topics" value="$(arg clock_sync_topics)" type="str"
            unless="$(eval clock_sync_topics in ('', 'none'))"/>
     <param name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
+    <param name="frame_id" value="$(arg frame_id)" type="str"/>
+    <param name="publish_markers" value="$(arg publish_markers)"/>
+    <param name="marker_topic" value="$(arg marker_topic)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="body_id" value="$(arg body_id)" type="str"/>
+    <param name="horizontal_fov_deg" value="$(arg horizontal_fov_deg)"/>
+    <param name="camera_convention" value="$(arg camera_convention)"/>
+    <param name="marker_lifetime_s" value="$(arg marker_lifetime_s)"/>
   </node>
 </launch>

@@ -30,6 +30,14 @@
   <arg name="min_face_confidence" default="0.5" doc="lowest face detector score that counts as a person"/>
   <arg name="people_topic" default="humans/bodies/tracked" doc="TrackedPeople: every tracked person"/>
   <arg name="operator_topic" default="operator" doc="std_msgs/String, latched: operator's id, empty for nobody"/>
+  <!-- People in RViz: the skeleton markers and TF camera -> body_<id> (README, "People in RViz") -->
+  <arg name="frame_id" default="camera" doc="frame of the messages for cameras, videos and folders (an image topic's own frame_id wins)"/>
+  <arg name="publish_markers" default="true" doc="publish each person's skeleton as a MarkerArray on marker_topic"/>
+  <arg name="marker_topic" default="skeleton" doc="visualization_msgs/MarkerArray of the skeletons (relative)"/>
+  <arg name="publish_tf" default="true" doc="broadcast TF frame_id -> body_ID at each person's hips while they are seen"/>
+  <arg name="horizontal_fov_deg" default="60" doc="the camera's horizontal field of view (degrees): the skeleton's distance scales with it"/>
+  <arg name="camera_convention" default="auto" doc="axes of frame_id: body (x forward, z up), optical (z forward, y down), auto (optical for *_optical_frame)"/>
+  <arg name="marker_lifetime_s" default="1.0" doc="seconds a skeleton stays without an update (0: until deleted)"/>
   <arg name="node_name" default="mediapipe" doc="node name (the report's tools expect mediapipe)"/>
   <arg name="required" default="false" doc="end the whole launch when the publisher ends"/>
 
@@ -55,5 +63,12 @@
     <param name="min_face_confidence" value="$(arg min_face_confidence)"/>
     <param name="people_topic" value="$(arg people_topic)"/>
     <param name="operator_topic" value="$(arg operator_topic)"/>
+    <param name="frame_id" value="$(arg frame_id)" type="str"/>
+    <param name="publish_markers" value="$(arg publish_markers)"/>
+    <param name="marker_topic" value="$(arg marker_topic)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="horizontal_fov_deg" value="$(arg horizontal_fov_deg)"/>
+    <param name="camera_convention" value="$(arg camera_convention)"/>
+    <param name="marker_lifetime_s" value="$(arg marker_lifetime_s)"/>
   </node>
 </launch>
