@@ -101,7 +101,10 @@ class PeopleVideoTest(unittest.TestCase):
         self.assertTrue((joints_m[:, 0] > 1.0).all() and (joints_m[:, 0] < 15.0).all(), joints_m[:, 0])
 
         # The TF at the hips: inside that frame's skeleton, upright.
-        joints_m = xyz(next(j for b, j in skeletons if b.header.stamp == t.header.stamp).points)
+        at_tf = [j for b, j in skeletons if same_stamp(b.header.stamp, t.header.stamp)]
+        self.assertTrue(at_tf, 'no skeleton at the TF stamp %s among %d (%s .. %s)' % (
+            t.header.stamp, len(skeletons), skeletons[0][0].header.stamp, skeletons[-1][0].header.stamp))
+        joints_m = xyz(at_tf[0].points)
         origin = np.array([t.transform.translation.x, t.transform.translation.y, t.transform.translation.z])
         self.assertTrue((origin > joints_m.min(axis=0) - 0.05).all() and (origin < joints_m.max(axis=0) + 0.05).all(),
                         (origin, joints_m.min(axis=0), joints_m.max(axis=0)))
