@@ -142,22 +142,21 @@ class PeopleTopicTest(unittest.TestCase):
         msg.header.stamp = rospy.Time.now()
         return msg
 
-    def send(self, bgr):
+    def exchange(self, bgr):
+        """Sends one image and returns its Holistic message (one frame at a time: none is dropped)."""
         msg = self.image(bgr)
         publish_taken(self.pub, msg, self.ns + 'mediapipe')
-        return msg.header.stamp
+        stamp = msg.header.stamp
+        return wait_for(lambda: [m for m in self.holistic.messages() if same_stamp(m.header.stamp, stamp)], bool,
+                        what='the Holistic message of the image sent at %s' % stamp)[0]
 
     def test_image_frame_id_everywhere_and_the_skeleton_goes_with_the_person(self):
         photo = cv2.imread(rospy.get_param('~photo'))
         buffer = tf2_ros.Buffer(cache_time=rospy.Duration(120))
         tf2_ros.TransformListener(buffer)
 
-        def pose_found():
-            stamp = self.send(photo)
-            return wait_for(lambda: [m for m in self.holistic.messages() if same_stamp(m.header.stamp, stamp)], bool,
-                            what='the Holistic message of the photo sent at %s' % stamp)[0].present[0]
-        wait_for(pose_found, bool, timeout_s=60, what='a pose found in the photo on the image topic')
-        found = next(m for m in self.holistic.messages() if m.present[0])
+        found = wait_for(lambda: self.exchange(photo), lambda msg: msg.present[0], timeout_s=60,
+                         what='a pose found in the photo on the image topic')
         self.assertEqual(found.header.frame_id, ODD_FRAME)
         arrays = self.markers.wait_for(lambda got: with_bones(got, 'body_topic1'), 'the skeleton of the photo')
         bones, _ = with_bones(arrays, 'body_topic1')[0]
@@ -175,16 +174,12 @@ class PeopleTopicTest(unittest.TestCase):
 
         # The person leaves (a blank frame): their markers are deleted, the TF stops.
         blank = np.full(photo.shape, 255, np.uint8)
-        left = self.send(blank)
+        after = [self.exchange(blank) for _ in range(4)]
         self.markers.wait_for(lambda got: people_markers(got, 'body_topic1', Marker.DELETE),
                               'DELETE of the markers of body_topic1')
-        for _ in range(3):
-            self.send(blank)
-        since = left - rospy.Duration(1e-4)
-        after = wait_for(lambda: [m for m in self.holistic.messages() if m.header.stamp >= since],
-                         lambda got: len(got) >= 4, what='4 messages for the blank frames')
         self.assertTrue(all(m.header.frame_id == ODD_FRAME and not any(m.present) for m in after),
                         [(m.header.frame_id, m.present) for m in after])
+        since = after[0].header.stamp - rospy.Duration(1e-4)
         self.assertEqual([s for s in body_stamps(self.tf_messages.messages(), 'body_topic1') if s >= since], [],
                          'TF of a person no longer seen')
 
