@@ -10,7 +10,10 @@ fault tests' GO/STOP model with every class mapped to GO, so *any* person's pose
 - ``test_claim_drives_and_leaving_stops`` (../shared/media): a person with arms out
   (a drive gesture) next to one with arms down: zero Twist throughout; then the second
   raises both arms for the claim duration: the robot drives; then the operator leaves:
-  control is released and the robot stops within ``lost_timeout_s`` plus a margin.
+  control is released and the robot stops within ``lost_timeout_s`` plus a margin. The
+  operator, and only the operator, is shown in RViz: skeleton markers in namespace
+  ``body_<operator id>`` and TF ``camera -> body_<operator id>`` while in control, the
+  markers deleted on the release; bystanders get neither.
 
 Private parameter ``mode``: ``chain`` (default) or ``bad_param``.
 """
@@ -31,6 +34,8 @@ import rostest
 from cv_bridge import CvBridge
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker, MarkerArray
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
@@ -103,6 +108,9 @@ class OperatorChainTest(unittest.TestCase):
         self.cmd = TwistProbe(('cmd_vel',))
         self.lock = threading.Lock()
         self.holistic, self.people, self.operator, self.gestures = [], [], [], []
+        self.skeleton, self.tf = [], []
+        rospy.Subscriber('skeleton', MarkerArray, self._keep, callback_args=self.skeleton)
+        rospy.Subscriber('/tf', TFMessage, self._keep, callback_args=self.tf)
         rospy.Subscriber('gesture', Gesture, self._keep, callback_args=self.gestures)
         rospy.Subscriber('H_Topic', Holistic, self._keep, callback_args=self.holistic)
         rospy.Subscriber('humans/bodies/tracked', TrackedPeople, self._keep, callback_args=self.people)
@@ -141,6 +149,17 @@ class OperatorChainTest(unittest.TestCase):
         with self.lock:
             leaked = [m for t, m in self.holistic if t >= after_s and (any(m.present) or m.operator_id)]
         self.assertFalse(leaked, 'landmarks reached H_Topic with nobody in control (%s)' % what)
+        with self.lock:
+            shown = [m.ns for t, a in self.skeleton if t >= after_s for m in a.markers if m.action == Marker.ADD]
+            frames = [x.child_frame_id for t, m in self.tf if t >= after_s for x in m.transforms
+                      if x.child_frame_id.startswith('body_')]
+        self.assertFalse(shown or frames, 'a skeleton or a body frame with nobody in control (%s): %s'
+                         % (what, sorted(set(shown + frames))))
+
+    def markers_of(self, ns, action, after_s):
+        with self.lock:
+            return [m for t, a in self.skeleton if t >= after_s for m in a.markers
+                    if m.ns == ns and m.action == action]
 
     def test_bystanders_never_move_the_robot(self):
         astronaut = load(os.path.join(REGISTRY_MEDIA, 'astronaut.png'), 400)
@@ -181,6 +200,13 @@ class OperatorChainTest(unittest.TestCase):
             carried = [m for t, m in self.holistic if t > t_claim and any(m.present)]
         self.assertTrue(carried and all(m.operator_id == claimed[-1].data for m in carried),
                         'H_Topic does not carry the operator id with their landmarks')
+        # In RViz: the operator's skeleton and body frame, under the image's frame.
+        ns = 'body_' + claimed[-1].data
+        self.assertTrue(wait_until(lambda: self.markers_of(ns, Marker.ADD, t_claim), 10.0),
+                        'no skeleton markers in namespace %s' % ns)
+        with self.lock:
+            frames = [x for _, m in self.tf for x in m.transforms if x.child_frame_id == ns]
+        self.assertTrue(frames and all(x.header.frame_id == 'camera' for x in frames), 'no TF camera -> %s' % ns)
         # The operator leaves; the bystander stays with arms out.
         self.camera.show(np.hstack([out, np.full_like(up, 90)]))
         t_gone = time.monotonic()
@@ -188,6 +214,8 @@ class OperatorChainTest(unittest.TestCase):
         self.assertIsNotNone(stopped, 'the robot did not stop after the operator left')
         self.assertTrue(wait_until(lambda: self.watcher.matching('mediapipe', 'released control (out of view)'),
                                    LOST_S + MARGIN_S + 10.0), 'no release logged:\n%s' % self.logs())
+        self.assertTrue(wait_until(lambda: self.markers_of(ns, Marker.DELETE, t_gone), 10.0),
+                        'the skeleton of %s was not deleted when they left' % ns)
         print('claim -> drive %.2f s; operator gone -> zero Twist %.2f s'
               % (drove[0] - t_claim, stopped[0] - t_gone))
         # From the release on, the bystander's arms-out never moves the robot again.
