@@ -34,6 +34,10 @@
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rosbash</exec_depend>
+  <!-- People in RViz: the perception nodes broadcast camera -> body_<id> (tf2_ros, above) and
+       publish the skeletons as visualization_msgs/MarkerArray. -->
+  <exec_depend>tf2_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
 
   <!-- Python libraries with a rosdep key (ros/rosdistro rosdep/python.yaml; Debian packages).
        In the project's own set-up the venv's pinned versions (requirements.txt) shadow them.
