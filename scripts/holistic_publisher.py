@@ -26,18 +26,18 @@ import time
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 
-from sk_tracking.perception.drawing import DisplayWindow, draw_landmarks, draw_text_box
 from sk_tracking.core.params import ParameterError
-from sk_tracking.perception.publisher_config import publisher_config
+from sk_tracking.data.recording import schedule_from_params
+from sk_tracking.perception.drawing import DisplayWindow, draw_landmarks, draw_text_box
 from sk_tracking.perception.landmark_detector import LandmarkDetector
 from sk_tracking.perception.pipeline import LandmarkPipeline
+from sk_tracking.perception.publisher_config import publisher_config
 from sk_tracking.perception.skeleton import skeleton_config
-from sk_tracking.data.recording import schedule_from_params
+from sk_tracking.perception.sources import SourceError
+from sk_tracking.perception.video_time import video_time_config
 from sk_tracking.ros.params import lookup
 from sk_tracking.ros.perception_node import (AnnotatedImagePublisher, HolisticOutputs, open_configured_source,
                                              perception_diagnostics)
-from sk_tracking.perception.sources import SourceError
-from sk_tracking.perception.video_time import video_time_config
 
 
 class HolisticPublisherNode:

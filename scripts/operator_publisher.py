@@ -19,17 +19,17 @@ import sys
 import rospy
 from std_msgs.msg import String
 
-from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
+from sk_tracking.core.params import ParameterError
+from sk_tracking.msg import TrackedPeople, TrackedPerson
 from sk_tracking.people.arbiter import operator_config
 from sk_tracking.people.operator_tracking import build_operator_tracker, draw_people
-from sk_tracking.core.params import ParameterError
-from sk_tracking.perception.publisher_config import publisher_config
+from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
 from sk_tracking.perception.pipeline import LandmarkPipeline
+from sk_tracking.perception.publisher_config import publisher_config
 from sk_tracking.perception.skeleton import skeleton_config
+from sk_tracking.perception.sources import SourceError
 from sk_tracking.ros.params import build_or_exit, lookup
 from sk_tracking.ros.perception_node import AnnotatedImagePublisher, HolisticOutputs, open_configured_source
-from sk_tracking.perception.sources import SourceError
-from sk_tracking.msg import TrackedPeople, TrackedPerson
 
 
 def configs(lookup_fn):

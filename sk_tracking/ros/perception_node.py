@@ -16,10 +16,10 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import Image
 
 from sk_tracking.core.params import ParameterError
+from sk_tracking.msg import Holistic
 from sk_tracking.perception.sources import is_camera_spec, open_source
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.people_viz import PeopleViz
-from sk_tracking.msg import Holistic
 
 TOPIC_PREFIX = 'topic:'
 
