@@ -15,7 +15,9 @@
        /clock. A slow machine takes longer but drives the same path. Cameras (source:=0) run in wall-clock time:
        video_time:=false.
          roslaunch sk_tracking demo.launch model:=/path/demo.skbundle data_dir:=/path/data
-         roslaunch sk_tracking demo.launch model:=demo source:=0 video_time:=false -->
+         roslaunch sk_tracking demo.launch model:=demo source:=0 video_time:=false
+       rviz:=true opens RViz on the run (launch/rviz.launch, rviz/sk_tracking.rviz): the
+       Husky, TF, its path, the skeleton seen by the camera and the annotated image. -->
   <arg name="performance" default="$(find sk_tracking)/config/demo_performance.yaml" doc="performance file: spans of a video's real frames, played as the input"/>
   <arg name="source" default="performance:$(arg performance)" doc="the input: performance:FILE, or a camera index, video, folder or topic:NAME"/>
   <arg name="roi" default="none" doc="crop x,y,w,h after the source's own (the performance crops to the person itself); none: no further crop"/>
@@ -30,6 +32,7 @@
   <arg name="out_dir" default="demo_results" doc="where the summary, path plot and annotated frames go (relative: to ROS_HOME)"/>
   <arg name="max_duration_s" default="300" doc="the run ends after this many wall-clock seconds at the latest"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wait for one node's acknowledgement"/>
+  <arg name="rviz" default="false" doc="open RViz on the run (robot model, TF, path, skeleton, annotated image)"/>
 
   <include file="$(find sk_tracking)/launch/detect.launch">
     <arg name="source" value="$(arg source)"/>
@@ -52,6 +55,11 @@
     <arg name="follow_clock" value="$(arg video_time)"/>
     <arg name="wait_for_command" value="$(arg video_time)"/>
     <arg name="stamped_cmd_topic" value="/robot_control/acted" if="$(arg video_time)"/>
+  </include>
+
+  <!-- the camera frame (the skeleton's) stands where rviz.launch's camera_* args put it -->
+  <include if="$(arg rviz)" file="$(find sk_tracking)/launch/rviz.launch">
+    <arg name="camera" value="true"/>
   </include>
 
   <node pkg="sk_tracking" type="demo_monitor.py" name="demo_monitor" output="screen" clear_params="true">

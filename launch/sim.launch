@@ -9,7 +9,8 @@
        TF (REP 105): the simulator publishes odom_frame -> base_frame with its odometry and the
        arm's link_base in odom_frame (static); robot_state_publisher (robot_state_publisher:=true)
        adds the Husky's links from robot_description and the arm's from arm_description, both
-       pybullet_data's URDFs read at launch time (scripts/robot_description.py). -->
+       pybullet_data's URDFs read at launch time (scripts/robot_description.py).
+       rviz:=true opens RViz on it (launch/rviz.launch: robot model, TF, the base's path). -->
   <arg name="cmd_vel_topic" default="cmd_vel" doc="Twist the base follows"/>
   <arg name="arm_command_topic" default="arm/command" doc="JointTrajectory the arm follows"/>
   <arg name="odom_topic" default="odom" doc="nav_msgs/Odometry of the base"/>
@@ -28,6 +29,7 @@
   <arg name="odom_frame" default="odom" doc="the odometry frame (odom's header.frame_id, the TF parent)"/>
   <arg name="base_frame" default="base_link" doc="the base's frame (odom's child_frame_id, the root link of robot_description)"/>
   <arg name="robot_state_publisher" default="true" doc="load robot_description (base) and arm_description (arm) and publish their links with robot_state_publisher"/>
+  <arg name="rviz" default="false" doc="open RViz (rviz/sk_tracking.rviz) with the base's path"/>
 
   <param name="/use_sim_time" value="$(eval use_sim_time or follow_clock)"/>
   <node pkg="sk_tracking" type="simulator.py" name="simulator" output="$(arg output)" clear_params="true">
@@ -68,4 +70,8 @@
       </node>
     </group>
   </group>
+
+  <include if="$(arg rviz)" file="$(find sk_tracking)/launch/rviz.launch">
+    <arg name="odom_topic" value="$(arg odom_topic)"/>
+  </include>
 </launch>

@@ -2,7 +2,8 @@
 
 The house (README, "Inside the library"): ``core`` at the bottom; ``perception`` on it;
 ``data``, ``rules`` and ``people`` on perception; ``learning`` on data; ``motion`` on
-learning; ``control`` on rules and learning; ``sim`` on control; ``ros``, ``commands`` and
+learning; ``control`` on rules and learning; ``sim`` on control; ``viz`` (what viewers are
+fed) on core; ``ros``, ``commands`` and
 ``bench`` on top. Every import is counted, also those inside functions, so a late import
 cannot hide an arrow running back up.
 """
@@ -26,7 +27,8 @@ ALLOWED = {
     'control': {'core', 'perception', 'rules', 'learning'},
     'demo': {'core'},
     'sim': {'core', 'control'},
-    'ros': {'core', 'perception', 'people', 'data', 'rules', 'learning', 'motion', 'control', 'demo', 'sim'},
+    'viz': {'core'},
+    'ros': {'core', 'perception', 'people', 'data', 'rules', 'learning', 'motion', 'control', 'demo', 'sim', 'viz'},
     'commands': {'core', 'perception', 'people', 'data', 'rules', 'learning', 'motion', 'control'},
     'bench': {'core', 'perception', 'people', 'data', 'rules', 'learning', 'motion', 'control'},
     'cli': {'commands'},

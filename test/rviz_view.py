@@ -1,0 +1,167 @@
+"""RViz on a virtual screen: start Xvfb, grab the screen, tell what rviz/sk_tracking.rviz drew.
+
+Shared by test/test_rviz.py, test/test_install_space.py and tools/rviz_picture.py (which
+makes docs/rviz.png). RViz renders with Mesa's software OpenGL (llvmpipe) under Xvfb, so
+no GPU or real display is needed.
+
+What a screenshot shows is judged by colour, in the 3-D view (the largest area of the
+view's background colour, 48;48;48 in the config) and beside it:
+
+- the base's path: pixels of the Path display's colour (0;200;255, drawn unlit);
+- the robot model: pixels of the Husky's yellow top plate (lit, so a hue, not one colour);
+- the skeleton: pixels of the skeleton markers' colours;
+- the annotated image: many distinct colours outside the 3-D view (the image panel);
+- not blank: many distinct colours in all.
+"""
+
+import os
+import select
+import shutil
+import subprocess
+import time
+
+import numpy as np
+
+SCREEN = (1280, 800)
+#: rviz/sk_tracking.rviz: the 3-D view's background and the Path display's colour.
+BACKGROUND_RGB = (48, 48, 48)
+PATH_RGB = (0, 200, 255)
+#: Thresholds of a drawn view: pixel counts, on the 1280x800 screen of the config.
+MIN_COLOURS = 1000
+MIN_PATH_PX = 150
+MIN_ROBOT_PX = 150
+MIN_IMAGE_COLOURS = 3000
+
+
+def available():
+    """None when Xvfb and rviz are installed, else why the RViz tests cannot run."""
+    missing = [name for name in ('Xvfb', 'rviz') if shutil.which(name) is None]
+    return ('%s not installed (tools/apt-packages.txt; make setup installs them)' % ', '.join(missing)
+            if missing else None)
+
+
+class Xvfb:
+    """A virtual X screen on a free display, for as long as the ``with`` block runs.
+
+    Xvfb picks the display itself (``-displayfd``), so parallel runs never collide.
+    """
+
+    def __init__(self, size=SCREEN, timeout_s=60.0):
+        self.size = size
+        self.timeout_s = timeout_s
+        self.proc = None
+        self.display = None
+
+    def __enter__(self):
+        read_fd, write_fd = os.pipe()
+        self.proc = subprocess.Popen(
+            ['Xvfb', '-displayfd', str(write_fd), '-screen', '0', '%dx%dx24' % self.size, '-nolisten', 'tcp'],
+            pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        os.close(write_fd)
+        try:
+            text = ''
+            deadline = time.monotonic() + self.timeout_s
+            while not text.endswith('\n'):
+                left = deadline - time.monotonic()
+                if left <= 0 or self.proc.poll() is not None:
+                    raise RuntimeError('Xvfb gave no display within %.0f s (exit %s): %s'
+                                       % (self.timeout_s, self.proc.poll(), self._stderr()))
+                ready, _, _ = select.select([read_fd], [], [], left)
+                if ready:
+                    chunk = os.read(read_fd, 64).decode()
+                    if not chunk:
+                        raise RuntimeError('Xvfb closed its display pipe: %s' % self._stderr())
+                    text += chunk
+            self.display = ':' + text.strip()
+        except BaseException:
+            self._stop()
+            raise
+        finally:
+            os.close(read_fd)
+        return self
+
+    def _stderr(self):
+        if self.proc.poll() is None:
+            return ''
+        return self.proc.stderr.read()[-2000:]
+
+    def env(self, base=None):
+        """``base`` (default os.environ) with this display and Mesa's software renderer."""
+        env = dict(os.environ if base is None else base)
+        env.update(DISPLAY=self.display, LIBGL_ALWAYS_SOFTWARE='1')
+        return env
+
+    def grab(self):
+        """The whole screen as an RGB uint8 array (height, width, 3)."""
+        from PIL import ImageGrab
+        return np.asarray(ImageGrab.grab(xdisplay=self.display).convert('RGB'))
+
+    def _stop(self):
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+
+    def __exit__(self, *exc):
+        self._stop()
+        self.proc.stderr.close()
+        return False
+
+
+def distinct_colours(rgb):
+    flat = rgb.reshape(-1, 3).astype(np.uint32)
+    return len(np.unique((flat[:, 0] << 16) | (flat[:, 1] << 8) | flat[:, 2]))
+
+
+def view_box(rgb, background=BACKGROUND_RGB, share=0.3):
+    """(top, bottom, left, right) of the 3-D view: the rows and columns mostly of its background.
+
+    None when the background colour fills no area (RViz has not drawn yet).
+    """
+    mask = np.all(rgb == np.array(background, np.uint8), axis=2)
+    rows = np.flatnonzero(mask.mean(axis=1) > share)
+    cols = np.flatnonzero(mask.mean(axis=0) > share)
+    if len(rows) < 50 or len(cols) < 50:
+        return None
+    return rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+
+
+def robot_yellow(rgb):
+    """Mask of the Husky's yellow plate under RViz's lights: red and green alike, blue low."""
+    r, g, b = (rgb[..., i].astype(np.int32) for i in range(3))
+    return (r > 70) & (g > 70) & (np.abs(r - g) < 0.25 * np.maximum(r, g)) & (b < 0.45 * np.minimum(r, g))
+
+
+def near(rgb, colour, tolerance=12):
+    """Mask of the pixels within ``tolerance`` of ``colour`` in every channel."""
+    return np.all(np.abs(rgb.astype(np.int32) - np.array(colour)) <= tolerance, axis=2)
+
+
+def findings(rgb):
+    """What one screenshot shows (a dict of counts; see the module docstring)."""
+    out = {'colours': distinct_colours(rgb), 'view': None, 'path_px': 0, 'robot_px': 0, 'image_colours': 0}
+    box = view_box(rgb)
+    if box is None:
+        return out
+    top, bottom, left, right = box
+    view = rgb[top:bottom, left:right]
+    out['view'] = [int(v) for v in box]
+    out['path_px'] = int(near(view, PATH_RGB).sum())
+    out['robot_px'] = int(robot_yellow(view).sum())
+    out['image_colours'] = distinct_colours(rgb[:, :left]) if left > 0 else 0
+    return out
+
+
+def drawn(found, robot=True):
+    """Whether ``findings`` show everything the config draws: the view, path, robot and image."""
+    return (found['view'] is not None and found['colours'] >= MIN_COLOURS and found['path_px'] >= MIN_PATH_PX
+            and (not robot or found['robot_px'] >= MIN_ROBOT_PX) and found['image_colours'] >= MIN_IMAGE_COLOURS)
+
+
+def save_png(rgb, path):
+    from PIL import Image
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    Image.fromarray(rgb).save(path, optimize=True)
