@@ -38,6 +38,9 @@
        publish the skeletons as visualization_msgs/MarkerArray. -->
   <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
+  <!-- rviz:=true (launch/rviz.launch): RViz itself (tf2_ros above also serves the camera
+       frame's static transform, scripts/static_frame.py) -->
+  <exec_depend>rviz</exec_depend>
 
   <!-- Python libraries with a rosdep key (ros/rosdistro rosdep/python.yaml; Debian packages).
        In the project's own set-up the venv's pinned versions (requirements.txt) shadow them.
@@ -59,4 +62,7 @@
   <test_depend>rosparam</test_depend>
   <test_depend>python3-rospkg</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <!-- the RViz screenshot tests: a virtual screen, and Pillow to grab and save it -->
+  <test_depend>xvfb</test_depend>
+  <test_depend>python3-pil</test_depend>
 </package>

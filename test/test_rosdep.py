@@ -20,10 +20,12 @@ DEBIAN_KEYS = '/usr/share/python3-rosdep2/debian.yaml'
 #: import name -> the rosdep key that provides it.
 PYTHON_KEYS = {'yaml': 'python3-yaml', 'numpy': 'python3-numpy', 'cv2': 'python3-opencv',
                'sklearn': 'python3-sklearn', 'scipy': 'python3-scipy', 'pandas': 'python3-pandas',
-               'matplotlib': 'python3-matplotlib', 'tqdm': 'python3-tqdm', 'rosgraph_msgs': 'rosgraph_msgs'}
+               'matplotlib': 'python3-matplotlib', 'tqdm': 'python3-tqdm', 'rosgraph_msgs': 'rosgraph_msgs',
+               'PIL': 'python3-pil'}
 #: Debian package -> module the venv provides instead (requirements.txt pins it).
 VENV_PROVIDED = {'python3-sklearn': 'sklearn', 'python3-scipy': 'scipy', 'python3-pandas': 'pandas',
-                 'python3-matplotlib': 'matplotlib', 'python3-tqdm': 'tqdm', 'python3-pytest': 'pytest'}
+                 'python3-matplotlib': 'matplotlib', 'python3-tqdm': 'tqdm', 'python3-pytest': 'pytest',
+                 'python3-pil': 'PIL'}
 PIP_ONLY = ('mediapipe', 'pybullet', 'skops', 'simple-pid', 'bezier')
 
 pytestmark = pytest.mark.skipif(not (shutil.which('rosdep') and os.path.exists(DEBIAN_KEYS)),

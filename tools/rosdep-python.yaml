@@ -26,3 +26,8 @@ python3-rospkg:
   debian: [python3-rospkg]
 python3-setuptools:
   debian: [python3-setuptools]
+python3-pil:
+  debian: [python3-pil]
+# rosdistro's base.yaml key (not a Python one) for the RViz tests' virtual screen
+xvfb:
+  debian: [xvfb]
