@@ -165,3 +165,102 @@ def save_png(rgb, path):
     from PIL import Image
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     Image.fromarray(rgb).save(path, optimize=True)
+
+
+# --- a demo run watched on the screen ------------------------------------------------------
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEMO_ROI = '350,0,650,500'  # tools/demo.sh's crop of the Sports2D video to the person
+
+
+def free_port():
+    import socket
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
+
+
+def train_demo_model(video, data_dir, env=None):
+    """Records the demo's labelled frames of ``video`` and trains the model, as make demo does.
+
+    Returns the bundle name (``demo``) in ``data_dir``/models.
+    """
+    import sys
+    steps = [['record', '--source', video, '--roi', DEMO_ROI, '--solution', 'pose',
+              '--labels', os.path.join(ROOT, 'config', 'demo_labels.csv'), '--project', 'demo',
+              '--data-dir', data_dir],
+             ['train', '--csv', os.path.join(data_dir, 'demo.csv'), '--data-dir', data_dir, '--no-progress']]
+    for step in steps:
+        out = subprocess.run([sys.executable, '-m', 'sk_tracking'] + step, capture_output=True, text=True,
+                             timeout=600, env=env, stdin=subprocess.DEVNULL)
+        assert out.returncode == 0, (step[0], out.stdout[-2000:], out.stderr[-2000:])
+    return 'demo'
+
+
+class Watch:
+    """What a watched run showed: the last shot, the last one that showed everything, counts."""
+
+    def __init__(self):
+        self.last = self.last_found = None
+        self.drawn = self.drawn_found = None
+        self.shots = 0
+        self.first_drawn_s = None
+
+
+def watch(screen, proc, deadline_s, until_end=False, robot=True, period_s=0.5):
+    """Grabs ``screen`` every ``period_s`` while ``proc`` runs.
+
+    Stops at the first shot that shows everything (:func:`drawn`), or, with ``until_end``,
+    runs on until ``proc`` ends and keeps the last such shot; in any case at ``deadline_s``
+    wall-clock seconds. Returns a :class:`Watch`.
+    """
+    seen = Watch()
+    start = time.monotonic()
+    while proc.poll() is None and time.monotonic() - start < deadline_s:
+        try:
+            rgb = screen.grab()
+        except OSError:  # the X server is busy or going: try again
+            time.sleep(period_s)
+            continue
+        seen.shots += 1
+        seen.last, seen.last_found = rgb, findings(rgb)
+        if drawn(seen.last_found, robot=robot):
+            seen.drawn, seen.drawn_found = rgb, seen.last_found
+            if seen.first_drawn_s is None:
+                seen.first_drawn_s = time.monotonic() - start
+            if not until_end:
+                break
+        time.sleep(period_s)
+    return seen
+
+
+def start_launch(command, env, log_path):
+    """Starts ``command`` (``roslaunch ...``, or a shell that execs it) in a session of its own,
+    so that :func:`stop` can end all of it; its output goes to ``log_path``."""
+    log = open(log_path, 'w')
+    try:
+        return subprocess.Popen(list(command), env=env, stdout=log, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL, start_new_session=True)
+    finally:
+        log.close()
+
+
+def stop(proc, timeout_s=60.0):
+    """Ends a roslaunch from :func:`start_launch` as Ctrl-C does (SIGINT) and waits for it.
+
+    Returns its exit code. Should it hang, its whole session is killed and AssertionError raised.
+    """
+    import signal
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        return proc.wait(timeout_s)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+        raise AssertionError('roslaunch did not end within %.0f s of SIGINT' % timeout_s) from None
+
+
+def tail(path, n=3000):
+    with open(path, errors='replace') as f:
+        return f.read()[-n:]

@@ -7,6 +7,14 @@ links to this repository, installs it into a temporary prefix with the venv's py
 the install space's setup.bash is sourced and nothing points at the source tree, runs
 ``python -m sk_tracking --help`` and imports every installed node script's modules (the
 simulator's ``sk_tracking.sim`` among them) without running their main.
+
+Then what a user does with the install space (README, "In RViz"): every launch file and
+the RViz config are installed; ``roslaunch sk_tracking demo.launch rviz:=true`` resolves
+every node and file inside the install space (or Debian's ROS for rviz and
+robot_state_publisher); and, under Xvfb, with a model recorded and trained by the installed
+``python -m sk_tracking`` and a short performance of the registry video, the demo runs to
+its end (every frame, exit 0) while RViz, started from the installed launch file with the
+installed config, draws the base's path and the annotated image.
 """
 
 import json
@@ -18,6 +26,9 @@ import xml.etree.ElementTree as ET
 
 import pytest
 import yaml
+
+import media
+import rviz_view
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -37,11 +48,13 @@ print(json.dumps({'package': sk_tracking.__file__, 'scripts': sorted(scripts),
 '''
 
 
-def clean_env(tmp_path):
+def clean_env(tmp_path, **extra):
     """Only the venv's python and the system on PATH: no devel space, no PYTHONPATH."""
-    return {'PATH': os.path.dirname(sys.executable) + os.pathsep + '/usr/bin:/bin', 'HOME': str(tmp_path),
-            'LANG': 'C.UTF-8', 'ROS_HOME': str(tmp_path / 'ros_home'), 'GLOG_minloglevel': '2',
-            'MPLBACKEND': 'Agg'}
+    env = {'PATH': os.path.dirname(sys.executable) + os.pathsep + '/usr/bin:/bin', 'HOME': str(tmp_path),
+           'LANG': 'C.UTF-8', 'ROS_HOME': str(tmp_path / 'ros_home'), 'GLOG_minloglevel': '2',
+           'MPLBACKEND': 'Agg'}
+    env.update(extra)
+    return env
 
 
 @pytest.fixture(scope='module')
@@ -61,11 +74,14 @@ def install_space(tmp_path_factory):
     return tmp, prefix
 
 
-def in_install_space(tmp, prefix, command):
+def install_space_script(tmp, prefix, command):
+    return 'source %s/setup.bash && cd %s && %s' % (prefix, tmp, command)
+
+
+def in_install_space(tmp, prefix, command, timeout_s=300):
     """Runs ``command`` (bash) from a folder outside the repository with only the install space sourced."""
-    script = 'source %s/setup.bash && cd %s && %s' % (prefix, tmp, command)
-    return subprocess.run(['bash', '-c', script], env=clean_env(tmp), capture_output=True, text=True,
-                          timeout=300)
+    return subprocess.run(['bash', '-c', install_space_script(tmp, prefix, command)], env=clean_env(tmp),
+                          capture_output=True, text=True, timeout=timeout_s)
 
 
 def test_the_install_space_holds_every_subpackage(install_space):
@@ -118,3 +134,79 @@ def test_robot_descriptions_work_from_the_install_space(install_space):
     assert yaml.safe_load(out.stdout)['/robot_description'].count('<joint ') == 4
     out = in_install_space(tmp, prefix, 'rospack find sk_tracking')
     assert out.stdout.strip().startswith(str(prefix))
+
+
+def test_the_install_space_holds_every_launch_file_and_the_rviz_config(install_space):
+    _, prefix = install_space
+    share = os.path.join(str(prefix), 'share', 'sk_tracking')
+    for name in os.listdir(os.path.join(ROOT, 'launch')):
+        assert os.path.isfile(os.path.join(share, 'launch', name)), name
+    with open(os.path.join(ROOT, 'rviz', 'sk_tracking.rviz')) as src, \
+            open(os.path.join(share, 'rviz', 'sk_tracking.rviz')) as installed:
+        assert installed.read() == src.read()
+
+
+def test_demo_launch_with_rviz_resolves_every_node_and_file_in_the_install_space(install_space):
+    tmp, prefix = install_space
+    args = 'sk_tracking demo.launch rviz:=true model:=demo'
+    out = in_install_space(tmp, prefix, 'roslaunch --files %s && echo NODES && roslaunch --nodes %s' % (args, args))
+    assert out.returncode == 0, out.stderr[-3000:]
+    files, nodes = out.stdout.split('NODES')
+    files, nodes = files.split(), nodes.split()
+    assert files and all(f.startswith(str(prefix)) for f in files), files
+    assert os.path.join(str(prefix), 'share', 'sk_tracking', 'launch', 'rviz.launch') in files
+    assert {'/rviz', '/odom_path', '/camera_frame', '/simulator', '/mediapipe', '/demo_monitor'} <= set(nodes)
+    commands = in_install_space(tmp, prefix, ' && '.join('roslaunch --args %s %s' % (n, args) for n in nodes))
+    assert commands.returncode == 0, commands.stderr[-3000:]
+    lines = commands.stdout.splitlines()
+    assert len(lines) == len(nodes)
+    for node, line in zip(nodes, lines):
+        executable = line.split()[0]
+        assert os.access(executable, os.X_OK), (node, line)
+        assert executable.startswith((str(prefix), '/usr/lib/')), (node, line)  # Debian's rviz, not the source tree
+        assert ROOT not in line, (node, line)
+    config = [line for node, line in zip(nodes, lines) if node == '/rviz'][0]
+    assert '-d %s' % os.path.join(str(prefix), 'share', 'sk_tracking', 'rviz', 'sk_tracking.rviz') in config
+
+
+@pytest.mark.skipif(rviz_view.available() is not None, reason=str(rviz_view.available()))
+def test_demo_launch_with_rviz_runs_from_the_install_space_and_rviz_draws(install_space):
+    tmp, prefix = install_space
+    share = os.path.join(str(prefix), 'share', 'sk_tracking')
+    video = media.registry('sports2d_demo.mp4')
+    data = tmp / 'data'
+    record = ('python -m sk_tracking record --source %s --roi %s --solution pose --labels %s/config/demo_labels.csv '
+              '--project demo --data-dir %s && python -m sk_tracking train --csv %s/demo.csv --data-dir %s '
+              '--no-progress' % (video, rviz_view.DEMO_ROI, share, data, data, data))
+    trained = in_install_space(tmp, prefix, record, timeout_s=600)
+    assert trained.returncode == 0, trained.stdout[-2000:] + trained.stderr[-2000:]
+    # The installed performance names the video beside the source tree (.cache/media), which an
+    # install space lacks: a user's own performance names it where it is. The first three
+    # segments: arms down, arms up (the base drives), arms out (it turns).
+    from sk_tracking.core.config_files import load_yaml
+    performance = load_yaml(os.path.join(share, 'config', 'demo_performance.yaml'), 'performance')
+    performance['video'] = video
+    performance['segments'] = performance['segments'][:3]
+    short = tmp / 'short_performance.yaml'
+    short.write_text(json.dumps(performance))  # JSON is YAML
+    from sk_tracking.perception.performance import load_performance
+    n_frames = load_performance(str(short)).n_frames
+
+    out_dir = tmp / 'demo_out'
+    log = tmp / 'install_demo.log'
+    with rviz_view.Xvfb() as screen:
+        env = clean_env(tmp, DISPLAY=screen.display, LIBGL_ALWAYS_SOFTWARE='1')
+        command = ('exec roslaunch -p %d sk_tracking demo.launch rviz:=true model:=demo data_dir:=%s out_dir:=%s '
+                   'performance:=%s' % (rviz_view.free_port(), data, out_dir, short))
+        proc = rviz_view.start_launch(['bash', '-c', install_space_script(tmp, prefix, command)], env, log)
+        try:
+            seen = rviz_view.watch(screen, proc, 300, until_end=True, robot=False)
+        finally:
+            code = rviz_view.stop(proc)
+    if seen.last is not None:
+        rviz_view.save_png(seen.last, str(tmp / 'install_last_shot.png'))
+    assert code == 0, rviz_view.tail(log)
+    summary = json.loads((out_dir / 'summary.json').read_text())
+    assert summary['frames'] == n_frames + 1  # every frame, and the publisher's final "nobody"
+    assert summary['distance_m'] > 0.5
+    assert seen.drawn is not None, 'RViz drew no path and image (%d shots, last %s)' % (seen.shots, seen.last_found)

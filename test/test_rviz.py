@@ -1,0 +1,68 @@
+"""RViz shows the demo: ``roslaunch sk_tracking demo.launch rviz:=true`` opens RViz with
+rviz/sk_tracking.rviz, and under Xvfb (Mesa's software OpenGL) its screen shows the base's
+path, the annotated image and many colours within a generous deadline.
+
+The demo replays the registry video in video time with a model trained from it (as make
+demo does). The screen is grabbed every half second until it shows everything
+(test/rviz_view.py says how each display is recognised); then the launch is ended as
+Ctrl-C would. The shot is saved as docs/rviz.png under the test's tmp folder
+(tools/rviz_picture.py makes the README's one).
+"""
+
+import os
+import subprocess
+
+import pytest
+
+import media
+import rviz_view
+
+pytestmark = pytest.mark.skipif(rviz_view.available() is not None, reason=str(rviz_view.available()))
+
+#: RViz's start-up under software rendering, MediaPipe's and the replay's first seconds,
+#: on a 2-core machine running the suite beside other work.
+DRAWN_DEADLINE_S = 240
+
+
+@pytest.fixture(scope='module')
+def model_dir(tmp_path_factory):
+    data = tmp_path_factory.mktemp('rviz_model')
+    rviz_view.train_demo_model(media.registry('sports2d_demo.mp4'), str(data))
+    return data
+
+
+def nodes(name, *args):
+    out = subprocess.run(['roslaunch', '--nodes', 'sk_tracking', name] + list(args), capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    return set(out.stdout.split())
+
+
+def test_rviz_is_off_by_default_and_rviz_true_adds_the_viewer():
+    assert not {'/rviz', '/odom_path', '/camera_frame'} & nodes('demo.launch', 'model:=m')
+    assert {'/rviz', '/odom_path', '/camera_frame'} <= nodes('demo.launch', 'model:=m', 'rviz:=true')
+    assert not {'/rviz', '/odom_path'} & nodes('sim.launch')
+    viewer = nodes('sim.launch', 'rviz:=true')
+    assert {'/rviz', '/odom_path'} <= viewer and '/camera_frame' not in viewer  # no camera in the simulator alone
+
+
+def test_rviz_draws_the_demo_path_and_image(tmp_path, model_dir):
+    log = tmp_path / 'roslaunch.log'
+    with rviz_view.Xvfb() as screen:
+        env = screen.env()
+        env.update(ROS_HOME=str(tmp_path / 'ros_home'), GLOG_minloglevel='2', MPLBACKEND='Agg')
+        proc = rviz_view.start_launch(
+            ['roslaunch', '-p', str(rviz_view.free_port()), 'sk_tracking', 'demo.launch', 'rviz:=true', 'model:=demo',
+             'data_dir:=%s' % model_dir, 'out_dir:=%s' % (tmp_path / 'demo')], env, log)
+        try:
+            seen = rviz_view.watch(screen, proc, DRAWN_DEADLINE_S, robot=False)
+        finally:
+            code = rviz_view.stop(proc)
+    if seen.last is not None:
+        rviz_view.save_png(seen.last, str(tmp_path / 'last_shot.png'))
+    assert seen.drawn is not None, ('RViz did not show path and image within %d s (%d shots; last: %s; '
+                                    'last shot in %s); roslaunch exit %s:\n%s'
+                                    % (DRAWN_DEADLINE_S, seen.shots, seen.last_found, tmp_path, proc.returncode,
+                                       rviz_view.tail(log)))
+    rviz_view.save_png(seen.drawn, str(tmp_path / 'docs' / 'rviz.png'))
+    assert code == 0, rviz_view.tail(log)
