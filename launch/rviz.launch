@@ -1,14 +1,15 @@
 <launch>
   <!-- RViz on the robot's world (rviz/sk_tracking.rviz, fixed frame odom): the robot model
        (robot_description), TF, the base's path (odom_path, from odom by the odom_path node),
-       the skeleton markers (/mediapipe/skeleton, frame camera) and the annotated image
+       the skeleton markers (/skeleton, frame camera) and the annotated image
        (/annotated_image). demo.launch and sim.launch include it with rviz:=true; alone:
          roslaunch sk_tracking rviz.launch
        The camera frame stands in odom by a static transform (static_frame.py) when
        camera:=true (the demo's default: where the person is seen from); roll, pitch and yaw
-       in degrees about odom's axes, roll first. The defaults stand the camera 1 m above the
-       base's start with its optical axes (x right, y down, z ahead) turned to look along the
-       base's first heading (odom's +x): the person seen stands ahead of the robot. -->
+       in degrees about odom's axes, roll first. The camera frame has body axes (x ahead, y
+       left, z up; the perception node's camera_convention body). The defaults stand it 1 m
+       above the base's start, looking along the base's first heading (odom's +x): the
+       person seen stands ahead of the robot, upright. -->
   <arg name="config" default="$(find sk_tracking)/rviz/sk_tracking.rviz" doc="the RViz display config"/>
   <arg name="odom_topic" default="odom" doc="nav_msgs/Odometry the path is made from"/>
   <arg name="path_topic" default="odom_path" doc="nav_msgs/Path of the base (rviz/sk_tracking.rviz shows /odom_path)"/>
@@ -18,9 +19,9 @@
   <arg name="camera_x" default="0.0" doc="camera position in camera_parent (m)"/>
   <arg name="camera_y" default="0.0" doc="camera position in camera_parent (m)"/>
   <arg name="camera_z" default="1.0" doc="camera position in camera_parent (m)"/>
-  <arg name="camera_roll_deg" default="-90" doc="camera rotation about camera_parent's x (deg, first)"/>
+  <arg name="camera_roll_deg" default="0" doc="camera rotation about camera_parent's x (deg, first)"/>
   <arg name="camera_pitch_deg" default="0" doc="camera rotation about camera_parent's y (deg, second)"/>
-  <arg name="camera_yaw_deg" default="-90" doc="camera rotation about camera_parent's z (deg, last)"/>
+  <arg name="camera_yaw_deg" default="0" doc="camera rotation about camera_parent's z (deg, last)"/>
 
   <node pkg="sk_tracking" type="odom_path.py" name="odom_path" clear_params="true">
     <remap from="odom" to="$(arg odom_topic)"/>

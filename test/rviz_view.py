@@ -7,7 +7,7 @@ no GPU or real display is needed.
 What a screenshot shows is judged by colour, in the 3-D view (the largest area of the
 view's background colour, 48;48;48 in the config) and beside it:
 
-- the base's path: pixels of the Path display's colour (0;200;255, drawn unlit);
+- the base's path: pixels of the Path display's colour (255;140;0, drawn unlit);
 - the robot model: pixels of the Husky's yellow top plate (lit, so a hue, not one colour);
 - the skeleton: pixels of the skeleton markers' colours;
 - the annotated image: many distinct colours outside the 3-D view (the image panel);
@@ -25,7 +25,7 @@ import numpy as np
 SCREEN = (1280, 800)
 #: rviz/sk_tracking.rviz: the 3-D view's background and the Path display's colour.
 BACKGROUND_RGB = (48, 48, 48)
-PATH_RGB = (0, 200, 255)
+PATH_RGB = (255, 140, 0)
 #: Thresholds of a drawn view: pixel counts, on the 1280x800 screen of the config.
 MIN_COLOURS = 1000
 MIN_PATH_PX = 150

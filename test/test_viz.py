@@ -151,8 +151,8 @@ def test_quaternion_from_rpy_is_yaw_after_pitch_after_roll_about_fixed_axes(rpy)
     np.testing.assert_allclose(rotation(q), expected, atol=1e-12)
 
 
-def test_the_demo_camera_looks_along_the_bases_first_heading():
-    """rviz.launch's defaults: roll -90, yaw -90 turn the optical axes: z ahead = odom +x, y down = odom -z."""
+def test_a_quarter_roll_then_a_quarter_yaw_turn_optical_axes_to_look_along_x():
+    """roll -90, yaw -90 (an optical frame, z ahead and y down, looking along the parent's +x)."""
     r = rotation(frame_quaternion(static_frame_config(lookup_of({'roll_deg': -90, 'yaw_deg': -90}))))
     np.testing.assert_allclose(r @ [0, 0, 1], [1, 0, 0], atol=1e-12)
     np.testing.assert_allclose(r @ [0, 1, 0], [0, 0, -1], atol=1e-12)
