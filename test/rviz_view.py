@@ -9,7 +9,7 @@ view's background colour, 48;48;48 in the config) and beside it:
 
 - the base's path: pixels of the Path display's colour (255;140;0, drawn unlit);
 - the robot model: pixels of the Husky's yellow top plate (lit, so a hue, not one colour);
-- the skeleton: pixels of the skeleton markers' colours;
+- the skeleton: pixels of the pose's bone colour (60;160;230, unlit lines);
 - the annotated image: many distinct colours outside the 3-D view (the image panel);
 - not blank: many distinct colours in all.
 """
@@ -26,10 +26,13 @@ SCREEN = (1280, 800)
 #: rviz/sk_tracking.rviz: the 3-D view's background and the Path display's colour.
 BACKGROUND_RGB = (48, 48, 48)
 PATH_RGB = (255, 140, 0)
+#: The skeleton's bones: the pose's colour of the annotated image (perception.drawing), unlit lines.
+SKELETON_RGB = (60, 160, 230)
 #: Thresholds of a drawn view: pixel counts, on the 1280x800 screen of the config.
 MIN_COLOURS = 1000
 MIN_PATH_PX = 150
 MIN_ROBOT_PX = 150
+MIN_SKELETON_PX = 100
 MIN_IMAGE_COLOURS = 3000
 
 
@@ -142,7 +145,8 @@ def near(rgb, colour, tolerance=12):
 
 def findings(rgb):
     """What one screenshot shows (a dict of counts; see the module docstring)."""
-    out = {'colours': distinct_colours(rgb), 'view': None, 'path_px': 0, 'robot_px': 0, 'image_colours': 0}
+    out = {'colours': distinct_colours(rgb), 'view': None, 'path_px': 0, 'robot_px': 0, 'skeleton_px': 0,
+           'image_colours': 0}
     box = view_box(rgb)
     if box is None:
         return out
@@ -151,14 +155,16 @@ def findings(rgb):
     out['view'] = [int(v) for v in box]
     out['path_px'] = int(near(view, PATH_RGB).sum())
     out['robot_px'] = int(robot_yellow(view).sum())
+    out['skeleton_px'] = int(near(view, SKELETON_RGB).sum())
     out['image_colours'] = distinct_colours(rgb[:, :left]) if left > 0 else 0
     return out
 
 
-def drawn(found, robot=True):
-    """Whether ``findings`` show everything the config draws: the view, path, robot and image."""
+def drawn(found):
+    """Whether ``findings`` show everything the config draws: the view, path, robot, skeleton and image."""
     return (found['view'] is not None and found['colours'] >= MIN_COLOURS and found['path_px'] >= MIN_PATH_PX
-            and (not robot or found['robot_px'] >= MIN_ROBOT_PX) and found['image_colours'] >= MIN_IMAGE_COLOURS)
+            and found['robot_px'] >= MIN_ROBOT_PX and found['skeleton_px'] >= MIN_SKELETON_PX
+            and found['image_colours'] >= MIN_IMAGE_COLOURS)
 
 
 def save_png(rgb, path):
@@ -207,7 +213,7 @@ class Watch:
         self.first_drawn_s = None
 
 
-def watch(screen, proc, deadline_s, until_end=False, robot=True, period_s=0.5):
+def watch(screen, proc, deadline_s, until_end=False, period_s=0.5):
     """Grabs ``screen`` every ``period_s`` while ``proc`` runs.
 
     Stops at the first shot that shows everything (:func:`drawn`), or, with ``until_end``,
@@ -224,7 +230,7 @@ def watch(screen, proc, deadline_s, until_end=False, robot=True, period_s=0.5):
             continue
         seen.shots += 1
         seen.last, seen.last_found = rgb, findings(rgb)
-        if drawn(seen.last_found, robot=robot):
+        if drawn(seen.last_found):
             seen.drawn, seen.drawn_found = rgb, seen.last_found
             if seen.first_drawn_s is None:
                 seen.first_drawn_s = time.monotonic() - start

@@ -200,7 +200,7 @@ def test_demo_launch_with_rviz_runs_from_the_install_space_and_rviz_draws(instal
                    'performance:=%s' % (rviz_view.free_port(), data, out_dir, short))
         proc = rviz_view.start_launch(['bash', '-c', install_space_script(tmp, prefix, command)], env, log)
         try:
-            seen = rviz_view.watch(screen, proc, 300, until_end=True, robot=False)
+            seen = rviz_view.watch(screen, proc, 300, until_end=True)
         finally:
             code = rviz_view.stop(proc)
     if seen.last is not None:

@@ -55,7 +55,7 @@ def test_rviz_draws_the_demo_path_and_image(tmp_path, model_dir):
             ['roslaunch', '-p', str(rviz_view.free_port()), 'sk_tracking', 'demo.launch', 'rviz:=true', 'model:=demo',
              'data_dir:=%s' % model_dir, 'out_dir:=%s' % (tmp_path / 'demo')], env, log)
         try:
-            seen = rviz_view.watch(screen, proc, DRAWN_DEADLINE_S, robot=False)
+            seen = rviz_view.watch(screen, proc, DRAWN_DEADLINE_S)
         finally:
             code = rviz_view.stop(proc)
     if seen.last is not None:
