@@ -38,5 +38,5 @@
     <param name="yaw_deg" value="$(arg camera_yaw_deg)"/>
   </node>
   <!-- not required: closing the window leaves the robot running -->
-  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)"/>
+  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)" clear_params="true"/>
 </launch>
