@@ -204,10 +204,12 @@ def train_demo_model(video, data_dir, env=None):
 
 
 class Watch:
-    """What a watched run showed: the last shot, the last one that showed everything, counts."""
+    """What a watched run showed: the last shot, the last with RViz on screen, the last that
+    showed everything (each with its findings), how many shots, when the first full one came."""
 
     def __init__(self):
         self.last = self.last_found = None
+        self.window = self.window_found = None
         self.drawn = self.drawn_found = None
         self.shots = 0
         self.first_drawn_s = None
@@ -230,6 +232,8 @@ def watch(screen, proc, deadline_s, until_end=False, period_s=0.5):
             continue
         seen.shots += 1
         seen.last, seen.last_found = rgb, findings(rgb)
+        if seen.last_found['view'] is not None:
+            seen.window, seen.window_found = rgb, seen.last_found
         if drawn(seen.last_found):
             seen.drawn, seen.drawn_found = rgb, seen.last_found
             if seen.first_drawn_s is None:

@@ -203,10 +203,11 @@ def test_demo_launch_with_rviz_runs_from_the_install_space_and_rviz_draws(instal
             seen = rviz_view.watch(screen, proc, 300, until_end=True)
         finally:
             code = rviz_view.stop(proc)
-    if seen.last is not None:
-        rviz_view.save_png(seen.last, str(tmp / 'install_last_shot.png'))
+    if seen.window is not None:
+        rviz_view.save_png(seen.window, str(tmp / 'install_last_shot.png'))
     assert code == 0, rviz_view.tail(log)
     summary = json.loads((out_dir / 'summary.json').read_text())
     assert summary['frames'] == n_frames + 1  # every frame, and the publisher's final "nobody"
     assert summary['distance_m'] > 0.5
-    assert seen.drawn is not None, 'RViz drew no path and image (%d shots, last %s)' % (seen.shots, seen.last_found)
+    assert seen.drawn is not None, ('RViz did not show robot, path, skeleton and image (%d shots; the last with RViz '
+                                    'on screen: %s)' % (seen.shots, seen.window_found))

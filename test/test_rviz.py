@@ -58,11 +58,11 @@ def test_rviz_draws_the_demo_path_and_image(tmp_path, model_dir):
             seen = rviz_view.watch(screen, proc, DRAWN_DEADLINE_S)
         finally:
             code = rviz_view.stop(proc)
-    if seen.last is not None:
-        rviz_view.save_png(seen.last, str(tmp_path / 'last_shot.png'))
-    assert seen.drawn is not None, ('RViz did not show path and image within %d s (%d shots; last: %s; '
-                                    'last shot in %s); roslaunch exit %s:\n%s'
-                                    % (DRAWN_DEADLINE_S, seen.shots, seen.last_found, tmp_path, proc.returncode,
+    if seen.window is not None:
+        rviz_view.save_png(seen.window, str(tmp_path / 'last_shot.png'))
+    assert seen.drawn is not None, ('RViz did not show robot, path, skeleton and image within %d s (%d shots; '
+                                    'the last with RViz on screen, in %s/last_shot.png: %s); roslaunch exit %s:\n%s'
+                                    % (DRAWN_DEADLINE_S, seen.shots, tmp_path, seen.window_found, proc.returncode,
                                        rviz_view.tail(log)))
     rviz_view.save_png(seen.drawn, str(tmp_path / 'docs' / 'rviz.png'))
     assert code == 0, rviz_view.tail(log)

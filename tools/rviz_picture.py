@@ -54,11 +54,11 @@ def main(argv=None):
                 seen = rviz_view.watch(screen, proc, DEADLINE_S, until_end=True)
             finally:
                 code = rviz_view.stop(proc)
-        if seen.last is not None:
-            rviz_view.save_png(seen.last, os.path.join(work, 'last_shot.png'))
+        if seen.window is not None:
+            rviz_view.save_png(seen.window, os.path.join(work, 'last_shot.png'))
         if code != 0 or seen.drawn is None:
-            print('no picture: roslaunch exit %s, %d shots, last showed %s\n%s'
-                  % (code, seen.shots, seen.last_found, rviz_view.tail(log)), file=sys.stderr)
+            print('no picture: roslaunch exit %s, %d shots, the last with RViz on screen showed %s\n%s'
+                  % (code, seen.shots, seen.window_found, rviz_view.tail(log)), file=sys.stderr)
             return 1
         rviz_view.save_png(seen.drawn, args.out)
         print('%s: %s (%d shots, first full one after %.0f s)' % (args.out, seen.drawn_found, seen.shots,
