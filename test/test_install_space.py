@@ -14,7 +14,7 @@ every node and file inside the install space (or Debian's ROS for rviz and
 robot_state_publisher); and, under Xvfb, with a model recorded and trained by the installed
 ``python -m sk_tracking`` and a short performance of the registry video, the demo runs to
 its end (every frame, exit 0) while RViz, started from the installed launch file with the
-installed config, draws the base's path and the annotated image.
+installed config, shows the robot, its path, the skeleton and the annotated image.
 """
 
 import json
@@ -166,7 +166,8 @@ def test_demo_launch_with_rviz_resolves_every_node_and_file_in_the_install_space
         assert executable.startswith((str(prefix), '/usr/lib/')), (node, line)  # Debian's rviz, not the source tree
         assert ROOT not in line, (node, line)
     config = [line for node, line in zip(nodes, lines) if node == '/rviz'][0]
-    assert '-d %s' % os.path.join(str(prefix), 'share', 'sk_tracking', 'rviz', 'sk_tracking.rviz') in config
+    installed_config = os.path.join(str(prefix), 'share', 'sk_tracking', 'rviz', 'sk_tracking.rviz')
+    assert '-d %s' % installed_config in config and os.path.isfile(installed_config), config
 
 
 @pytest.mark.skipif(rviz_view.available() is not None, reason=str(rviz_view.available()))

@@ -1,6 +1,6 @@
 """RViz shows the demo: ``roslaunch sk_tracking demo.launch rviz:=true`` opens RViz with
-rviz/sk_tracking.rviz, and under Xvfb (Mesa's software OpenGL) its screen shows the base's
-path, the annotated image and many colours within a generous deadline.
+rviz/sk_tracking.rviz, and under Xvfb (Mesa's software OpenGL) its screen shows the robot
+model, the base's path, the skeleton and the annotated image within a generous deadline.
 
 The demo replays the registry video in video time with a model trained from it (as make
 demo does). The screen is grabbed every half second until it shows everything
@@ -46,7 +46,7 @@ def test_rviz_is_off_by_default_and_rviz_true_adds_the_viewer():
     assert {'/rviz', '/odom_path'} <= viewer and '/camera_frame' not in viewer  # no camera in the simulator alone
 
 
-def test_rviz_draws_the_demo_path_and_image(tmp_path, model_dir):
+def test_rviz_draws_the_robot_path_skeleton_and_image(tmp_path, model_dir):
     log = tmp_path / 'roslaunch.log'
     with rviz_view.Xvfb() as screen:
         env = screen.env()
