@@ -3,12 +3,15 @@ rviz/sk_tracking.rviz, and under Xvfb (Mesa's software OpenGL) its screen shows 
 model, the base's path, the skeleton and the annotated image within a generous deadline.
 
 The demo replays the registry video in video time with a model trained from it (as make
-demo does). The screen is grabbed every half second until it shows everything
-(test/rviz_view.py says how each display is recognised); then the launch is ended as
-Ctrl-C would. The shot is saved as docs/rviz.png under the test's tmp folder
+demo does), its drive segments three times over (arms up, out, up again), so that a
+slow RViz start on a busy machine still finds the robot driving with the person in view
+(a passing run ends long before). The screen is grabbed every half second until it
+shows everything (test/rviz_view.py says how each display is recognised); then the
+launch is ended as Ctrl-C would. The shot is saved as docs/rviz.png under the test's tmp folder
 (tools/rviz_picture.py makes the README's one).
 """
 
+import json
 import os
 import subprocess
 
@@ -29,6 +32,18 @@ def model_dir(tmp_path_factory):
     data = tmp_path_factory.mktemp('rviz_model')
     rviz_view.train_demo_model(media.registry('sports2d_demo.mp4'), str(data))
     return data
+
+
+def long_performance(path):
+    """config/demo_performance.yaml with its drive segments three times over, written to ``path``."""
+    from sk_tracking.core.config_files import load_yaml
+    config = os.path.join(media.ROOT, 'config', 'demo_performance.yaml')
+    performance = load_yaml(config, 'performance')
+    performance['video'] = media.registry('sports2d_demo.mp4')
+    first, drive, rest = performance['segments'][:1], performance['segments'][1:4], performance['segments'][4:]
+    performance['segments'] = first + drive * 3 + rest
+    path.write_text(json.dumps(performance))  # JSON is YAML
+    return str(path)
 
 
 def nodes(name, *args):
@@ -53,7 +68,8 @@ def test_rviz_draws_the_robot_path_skeleton_and_image(tmp_path, model_dir):
         env.update(ROS_HOME=str(tmp_path / 'ros_home'), GLOG_minloglevel='2', MPLBACKEND='Agg')
         proc = rviz_view.start_launch(
             ['roslaunch', '-p', str(rviz_view.free_port()), 'sk_tracking', 'demo.launch', 'rviz:=true', 'model:=demo',
-             'data_dir:=%s' % model_dir, 'out_dir:=%s' % (tmp_path / 'demo')], env, log)
+             'data_dir:=%s' % model_dir, 'out_dir:=%s' % (tmp_path / 'demo'),
+             'performance:=%s' % long_performance(tmp_path / 'performance.yaml')], env, log)
         try:
             seen = rviz_view.watch(screen, proc, DRAWN_DEADLINE_S)
         finally:
