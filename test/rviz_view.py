@@ -92,6 +92,11 @@ class Xvfb:
         """``base`` (default os.environ) with this display and Mesa's software renderer."""
         env = dict(os.environ if base is None else base)
         env.update(DISPLAY=self.display, LIBGL_ALWAYS_SOFTWARE='1')
+        # Importing the venv's opencv-python points Qt at its own bundled plugins; RViz
+        # (Debian's Qt 5) then aborts loading that xcb plugin (seen in a full make test,
+        # where earlier tests import cv2 in this process). Let RViz find its own.
+        for name in ('QT_QPA_PLATFORM_PLUGIN_PATH', 'QT_PLUGIN_PATH'):
+            env.pop(name, None)
         return env
 
     def grab(self):
