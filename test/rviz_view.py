@@ -1,8 +1,8 @@
 """RViz on a virtual screen: start Xvfb, grab the screen, tell what rviz/sk_tracking.rviz drew.
 
 Shared by test/test_rviz.py, test/test_install_space.py and tools/rviz_picture.py (which
-makes docs/rviz.png). RViz renders with Mesa's software OpenGL (llvmpipe) under Xvfb, so
-no GPU or real display is needed.
+makes docs/rviz.png). RViz renders with Mesa's software OpenGL (softpipe, see
+SOFTWARE_GL) under Xvfb, so no GPU or real display is needed.
 
 What a screenshot shows is judged by colour, in the 3-D view (the largest area of the
 view's background colour, 48;48;48 in the config) and beside it:
@@ -23,6 +23,11 @@ import time
 import numpy as np
 
 SCREEN = (1280, 800)
+#: Mesa's software OpenGL, and its softpipe driver rather than llvmpipe: with llvmpipe
+#: (Mesa 22.3, LLVM 15) about one RViz start in eight here died at once with SIGABRT
+#: "free(): invalid next size (fast)" (gdb: inside LLVM's MCJIT teardown in swrast_dri.so)
+#: or SIGSEGV, before any window; softpipe, which compiles no shaders, started 50 of 50.
+SOFTWARE_GL = {'LIBGL_ALWAYS_SOFTWARE': '1', 'GALLIUM_DRIVER': 'softpipe'}
 #: rviz/sk_tracking.rviz: the 3-D view's background and the Path display's colour.
 BACKGROUND_RGB = (48, 48, 48)
 PATH_RGB = (255, 140, 0)
@@ -58,7 +63,8 @@ class Xvfb:
     def __enter__(self):
         read_fd, write_fd = os.pipe()
         self.proc = subprocess.Popen(
-            ['Xvfb', '-displayfd', str(write_fd), '-screen', '0', '%dx%dx24' % self.size, '-nolisten', 'tcp'],
+            ['Xvfb', '-displayfd', str(write_fd), '-screen', '0', '%dx%dx24' % self.size, '-nolisten', 'tcp',
+             '-noreset'],  # no server reset (and refused connections) each time the last client leaves
             pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         os.close(write_fd)
         try:
@@ -91,7 +97,7 @@ class Xvfb:
     def env(self, base=None):
         """``base`` (default os.environ) with this display and Mesa's software renderer."""
         env = dict(os.environ if base is None else base)
-        env.update(DISPLAY=self.display, LIBGL_ALWAYS_SOFTWARE='1')
+        env.update(DISPLAY=self.display, **SOFTWARE_GL)
         # Importing the venv's opencv-python points Qt at its own bundled plugins; RViz
         # (Debian's Qt 5) then aborts loading that xcb plugin (seen in a full make test,
         # where earlier tests import cv2 in this process). Let RViz find its own.

@@ -196,7 +196,7 @@ def test_demo_launch_with_rviz_runs_from_the_install_space_and_rviz_draws(instal
     out_dir = tmp / 'demo_out'
     log = tmp / 'install_demo.log'
     with rviz_view.Xvfb() as screen:
-        env = clean_env(tmp, DISPLAY=screen.display, LIBGL_ALWAYS_SOFTWARE='1')
+        env = clean_env(tmp, DISPLAY=screen.display, **rviz_view.SOFTWARE_GL)
         command = ('exec roslaunch -p %d sk_tracking demo.launch rviz:=true model:=demo data_dir:=%s out_dir:=%s '
                    'performance:=%s' % (rviz_view.free_port(), data, out_dir, short))
         proc = rviz_view.start_launch(['bash', '-c', install_space_script(tmp, prefix, command)], env, log)

@@ -1,6 +1,7 @@
 """RViz shows the demo: ``roslaunch sk_tracking demo.launch rviz:=true`` opens RViz with
-rviz/sk_tracking.rviz, and under Xvfb (Mesa's software OpenGL) its screen shows the robot
-model, the base's path, the skeleton and the annotated image within a generous deadline.
+rviz/sk_tracking.rviz, and under Xvfb (Mesa's softpipe, rviz_view.SOFTWARE_GL) its screen
+shows the robot model, the base's path, the skeleton and the annotated image within a
+generous deadline.
 
 The demo replays the registry video in video time with a model trained from it (as make
 demo does), its drive segments three times over (arms up, out, up again), so that a
