@@ -2,54 +2,88 @@
 """Arm poses (the arm manual) -> trajectory_msgs/JointTrajectory on ``arm/command``.
 
 Poses from ``H_Topic`` go to their targets in ``config`` (YAML, degrees); after
-``hold_s`` the arm goes back to the reset pose, driven by a timer (no callback sleeps).
-Also back to reset on shutdown.
+``hold_s`` the arm goes back to the reset pose, driven by a wall-clock loop (no callback
+sleeps, no rospy Timer: a stalled /clock holds the arm where it is, a /clock gone back
+restarts the hold). Every target goes through the safety layer
+(sk_tracking.control.safety.TargetGuard): inside the configured joint limits (within an
+arm's hard maximum) and never faster than ``max_joint_speed_radps`` (a trajectory's
+``move_s`` is stretched when a joint would go faster). Back to reset on shutdown.
 """
 
+import math
 import threading
 
 import rospy
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from sk_tracking.core.params import MISSING, ParameterError, parse_float
+from sk_tracking.control.safety import TargetGuard, check_bounded, device_maximum, speed_setting
+from sk_tracking.core.params import MISSING, ParameterError, Params
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
+from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock
 from sk_tracking.ros.params import build_or_exit, private_lookup
 from sk_tracking.rules.arm_poses import ArmConfigError, ArmPoseCommander, load_arm_config
 from sk_tracking.rules.body import ArmPoseRules, BodyRuleError
 
+TICK_HZ = 10.0  # how often the hold time is checked
+
+
+def arm_config(p):
+    """The node's settings from a :class:`Params` (raises ParameterError/ArmConfigError naming one)."""
+    path = p.raw('config', MISSING)
+    if path is MISSING or not path:
+        raise ParameterError('parameter config (path of arm_poses.yaml) is required')
+    config = load_arm_config(p.text('config'))
+    if p.raw('hold_s', MISSING) is not MISSING:  # overrides the YAML's hold_s
+        config = config._replace(hold_s=check_bounded('hold_s', p.raw('hold_s', None), 0.0, 600.0))
+    reach = device_maximum('arm', 'joint_position_rad')
+    for name, degrees in [('reset', config.reset_deg)] + sorted(config.poses_deg.items()):
+        if any(abs(math.radians(d)) > reach for d in degrees):
+            raise ParameterError('parameter config: %s has a joint beyond the arm\'s hard limit of %g deg'
+                                 % (name, math.degrees(reach)))
+    return {
+        'arm': config,
+        'rules': ArmPoseRules(min_visibility=p.number('min_visibility', 0.5, 0.0, 1.0)),
+        'max_joint_speed_radps': speed_setting(p, 'max_joint_speed_radps', 1.5, 'arm', 'joint_speed_radps'),
+        'reach_rad': reach,
+    }
+
 
 class ArmPosesNode:
-    def __init__(self):
-        path = private_lookup('config')
-        if path is MISSING or not path:
-            raise ParameterError('parameter config (path of arm_poses.yaml) is required')
-        self.config = load_arm_config(path)
-        hold = private_lookup('hold_s')  # overrides the YAML's hold_s
-        if hold is not MISSING:
-            self.config = self.config._replace(hold_s=parse_float(hold, 'hold_s', 0.01))
-        vis = private_lookup('min_visibility')
-        self.rules = ArmPoseRules(min_visibility=parse_float(0.5 if vis is MISSING else vis, 'min_visibility',
-                                                             0.0, 1.0))
+    def __init__(self, config):
+        self.config = config['arm']
+        self.rules = config['rules']
         self.commander = ArmPoseCommander(self.config)
+        reach = config['reach_rad']
+        self.clock = ros_clock()
+        self.guard = TargetGuard([(-reach, reach)] * len(self.config.joint_names), config['max_joint_speed_radps'],
+                                 rate_hz=TICK_HZ, clock=self.clock)
         self.reader = HolisticReader(('pose',))
         self.lock = threading.Lock()
+        self.sent = None  # positions of the last trajectory sent
         self.pub = rospy.Publisher('arm/command', JointTrajectory, queue_size=1, latch=True)
         rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
-        self.timer = rospy.Timer(rospy.Duration(0.1), self._on_timer)
         self.publish(self.commander.reset_command())
+        self.loop = GuardLoop(self.guard, tick=self._on_tick, on_shutdown=self._reset, name='arm_poses').start()
 
     def publish(self, command):
         if command is None:
             return
+        with self.lock:
+            positions = self.guard.clamp(command.positions_rad)
+            if positions is None:
+                return
+            move_s = self.guard.move_time_s(self.sent, positions, self.config.move_s)
+            self.sent = positions
         msg = JointTrajectory()
         msg.header.stamp = rospy.Time.now()
         msg.joint_names = list(self.config.joint_names)
         point = JointTrajectoryPoint()
-        point.positions = list(command.positions_rad)
-        point.time_from_start = rospy.Duration(self.config.move_s)
+        point.positions = list(positions)
+        point.time_from_start = rospy.Duration.from_sec(move_s)
         msg.points = [point]
-        rospy.loginfo('arm -> %s', command.pose)
+        if not rospy.core.is_shutdown_requested():
+            rospy.loginfo('arm -> %s', command.pose)
         self.pub.publish(msg)
 
     def _on_holistic(self, msg):
@@ -57,7 +91,8 @@ class ArmPosesNode:
         if read is None or msg.width == 0 or msg.height == 0:
             return
         pose = read[1].get('pose')
-        now = rospy.get_time()
+        now = input_time(msg.header.stamp)
+        self.guard.feed(now)
         with self.lock:
             if pose is None:
                 self.commander.person_lost(now)
@@ -66,21 +101,19 @@ class ArmPosesNode:
                 command = self.commander.on_pose(self.rules.classify(pose, msg.width, msg.height), now)
         self.publish(command)
 
-    def _on_timer(self, _event):
+    def _on_tick(self):
         with self.lock:
-            command = self.commander.tick(rospy.get_time())
+            command = self.commander.tick(self.clock())
         self.publish(command)
 
-    def stop(self):
-        self.timer.shutdown()
-        self.publish(self.commander.reset_command())
-        rospy.sleep(0.2)
+    def _reset(self):
+        self.publish(self.commander.reset_command())  # the one target a shutdown still sends
 
 
 def main():
     rospy.init_node('arm_poses')
-    node = build_or_exit(ArmPosesNode, (ParameterError, ArmConfigError, BodyRuleError))
-    rospy.on_shutdown(node.stop)
+    config = build_or_exit(lambda: arm_config(Params(private_lookup)), (ParameterError, ArmConfigError, BodyRuleError))
+    ArmPosesNode(config)
     rospy.spin()
 
 

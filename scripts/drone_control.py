@@ -5,8 +5,11 @@ Publishes ``takeoff``, ``land``, ``emergency`` (std_msgs/Empty), ``flip``
 (std_msgs/String l/r/f/b), ``drone/cmd_vel`` (geometry_msgs/Twist; the drone's own,
 not the global ``cmd_vel`` a ground robot may follow) and ``gesture``
 (sk_tracking/Gesture). The interpreter is ``rules`` (the drone rule set) or ``learned``
-(a trained bundle, parameter ``model``). Zero Twist when no hand is seen, when no
-message arrived for ``timeout_s``, and on shutdown, which also lands the drone.
+(a trained bundle, parameter ``model``). The Twist goes through the safety layer
+(sk_tracking.control.safety.VelocityGuard on a wall-clock loop): speeds bounded by a
+drone's hard maxima, zero when no hand is seen, when no message arrived for
+``timeout_s``, after ``sync_timeout_s`` of wall time whatever /clock does, when /clock
+goes back, and on shutdown, which also lands the drone.
 """
 
 import os
@@ -16,11 +19,13 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
-from sk_tracking.control.drone import ZERO_TWIST, DroneCommander, DroneConfig, DroneConfigError, RulesInterpreter
-from sk_tracking.core.params import ParameterError
+from sk_tracking.control.drone import DroneCommander, DroneConfig, DroneConfigError, RulesInterpreter
+from sk_tracking.control.safety import VelocityGuard, guard_settings, speed_setting
+from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.demo import NodeParams, build_or_exit
+from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
+from sk_tracking.ros.params import build_or_exit, private_lookup
 from sk_tracking.rules.hand import HAND_CHOICES, ExtensionRules, HandRuleError, select_hand
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'
@@ -36,30 +41,43 @@ def make_interpreter(p):
     return LearnedInterpreter.load(p.text('model', ''), p.text('data_dir', '~/.ros/sk_tracking'))
 
 
+def drone_control_config(p):
+    """The node's settings from a :class:`Params` (raises ParameterError and friends naming one)."""
+    max_linear = speed_setting(p, 'max_linear_mps', 1.0, 'drone', 'linear_mps')
+    max_angular = speed_setting(p, 'max_angular_rps', 1.5, 'drone', 'angular_radps')
+    return {
+        'drone': DroneConfig.from_yaml(p.text('config', DEFAULT_CONFIG), max_linear_mps=max_linear,
+                                       max_angular_rps=max_angular),
+        'limits': (max_linear,) * 3 + (max_angular,) * 3,
+        'hand': p.text('hand', 'any', HAND_CHOICES),
+        'interpreter': make_interpreter(p),
+        'timing': guard_settings(p),
+    }
+
+
 class DroneControlNode:
-    def __init__(self, p):
-        self.config = DroneConfig.from_yaml(p.text('config', DEFAULT_CONFIG), max_linear_mps=p.number('max_linear_mps', 1.0, 0.0),
-                                            max_angular_rps=p.number('max_angular_rps', 1.5, 0.0))
-        self.hand = p.text('hand', 'any', HAND_CHOICES)
-        self.timeout_s = p.number('timeout_s', 0.5, 0.05)
-        self.interpreter = make_interpreter(p)
+    def __init__(self, config):
+        self.config = config['drone']
+        self.hand = config['hand']
+        self.interpreter = config['interpreter']
         self.commander = DroneCommander(self.config)
         self.reader = HolisticReader()
         self.lock = threading.Lock()
-        self.last_msg_s = None
         self.cmd_pub = rospy.Publisher(CMD_VEL_TOPIC, Twist, queue_size=1)
         self.gesture_pub = rospy.Publisher('gesture', Gesture, queue_size=10)
         self.pubs = {topic: rospy.Publisher(topic, MESSAGE_TYPES[kind], queue_size=5)
                      for topic, kind in self.config.topics().items()}
         if 'land' not in self.pubs:
             self.pubs['land'] = rospy.Publisher('land', Empty, queue_size=5)
+        self.guard = VelocityGuard(self._send, config['limits'], clock=ros_clock(), warn=throttled_warn(),
+                                   input_name='landmarks', **config['timing'])
         rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
-        rospy.Timer(rospy.Duration(self.timeout_s / 2.0), self.on_watchdog)
-        rospy.on_shutdown(self.on_shutdown)
+        self.loop = GuardLoop(self.guard, tick=self._tick, on_shutdown=self._land, name='drone_control').start()
 
-    def publish_twist(self, twist):
+    def _send(self, values):
         msg = Twist()
-        (msg.linear.x, msg.linear.y, msg.linear.z), (msg.angular.x, msg.angular.y, msg.angular.z) = twist
+        (msg.linear.x, msg.linear.y, msg.linear.z), (msg.angular.x, msg.angular.y, msg.angular.z) = \
+            values[:3], values[3:]
         self.cmd_pub.publish(msg)
 
     def on_holistic(self, msg):
@@ -71,34 +89,29 @@ class DroneControlNode:
         if hand is not None and msg.width and msg.height:
             gesture, probability = self.interpreter.interpret(hand, msg.width, msg.height, side)
         with self.lock:
-            self.last_msg_s = rospy.get_time()
             out = self.commander.update(gesture, probability, hand is not None)
             for command in out.fire:
                 rospy.loginfo('gesture %s -> %s', gesture, command.action)
                 self.pubs[command.topic].publish(String(data=command.data) if command.type == 'string' else Empty())
-            self.publish_twist(out.twist)
+        self.guard.command(out.twist[0] + out.twist[1], out.action or 'no hand', input_time(msg.header.stamp))
         self.gesture_pub.publish(Gesture(header=msg.header, name=gesture, probability=probability,
                                          action=out.action, source=self.interpreter.name))
 
-    def on_watchdog(self, _event):
-        with self.lock:
-            stale = self.last_msg_s is None or rospy.get_time() - self.last_msg_s > self.timeout_s
-            if stale:
-                if self.last_msg_s is not None:
-                    rospy.logwarn_throttle(5.0, 'no H_Topic for %.1f s: zero motion' % self.timeout_s)
-                self.commander.reset()
-                self.publish_twist(ZERO_TWIST)
+    def _tick(self):
+        if not self.guard.fresh():
+            with self.lock:
+                self.commander.reset()  # a held gesture does not survive the input's silence
+        self.guard.tick()
 
-    def on_shutdown(self):
-        self.publish_twist(ZERO_TWIST)
+    def _land(self):
         self.pubs['land'].publish(Empty())
-        rospy.sleep(0.3)  # let the last zero and land leave before the node goes
 
 
 def main():
     rospy.init_node('drone_control')
-    build_or_exit(lambda: DroneControlNode(NodeParams()),
-                  (ParameterError, HandRuleError, DroneConfigError))
+    config = build_or_exit(lambda: drone_control_config(Params(private_lookup)),
+                           (ParameterError, HandRuleError, DroneConfigError))
+    DroneControlNode(config)
     rospy.spin()
 
 

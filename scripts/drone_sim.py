@@ -6,10 +6,16 @@ Publishes ``drone_state`` (std_msgs/String: landed or flying, latched), ``drone_
 ``drone/odom`` (nav_msgs/Odometry, frames ``odom_frame`` -> ``base_frame``, default
 ``drone/odom`` -> ``drone/base_link``) at ``rate_hz``. The drone's topics and frames are
 its own so that the ground simulator's ``odom`` / ``base_link`` stay the Husky's.
+
+A device, so its settings have the safety layer's hard bounds (a drone's maxima for the
+speeds and the height, the watchdog's bound for ``cmd_timeout_s``); it steps on the wall
+clock (time.sleep), so a stalled or backwards /clock never freezes or kills it, and its
+own ``cmd_timeout_s`` stops a drone whose commands stop.
 """
 
 import math
 import threading
+import time
 
 import rospy
 from geometry_msgs.msg import Twist
@@ -17,8 +23,9 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Empty, String
 
 from sk_tracking.control.drone import DroneConfigError, SimulatedDrone
-from sk_tracking.core.params import ParameterError
-from sk_tracking.ros.demo import NodeParams, build_or_exit
+from sk_tracking.control.safety import TIMING_LIMITS, check_bounded, device_maximum, speed_setting
+from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.ros.params import build_or_exit, private_lookup
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'
 ODOM_TOPIC = 'drone/odom'
@@ -26,8 +33,11 @@ ODOM_TOPIC = 'drone/odom'
 
 class DroneSimNode:
     def __init__(self, p):
-        self.drone = SimulatedDrone(p.number('takeoff_height_m', 1.0), p.number('max_linear_mps', 1.0),
-                                    p.number('max_angular_rps', 1.5), p.number('cmd_timeout_s', 0.5))
+        self.drone = SimulatedDrone(
+            check_bounded('takeoff_height_m', p.raw('takeoff_height_m', 1.0), 0.0, device_maximum('drone', 'height_m')),
+            speed_setting(p, 'max_linear_mps', 1.0, 'drone', 'linear_mps'),
+            speed_setting(p, 'max_angular_rps', 1.5, 'drone', 'angular_radps'),
+            check_bounded('cmd_timeout_s', p.raw('cmd_timeout_s', 0.5), *TIMING_LIMITS['timeout_s']))
         self.rate_hz = p.number('rate_hz', 30.0, 1.0, 1000.0)
         self.odom_frame = p.text('odom_frame', 'drone/odom')
         self.base_frame = p.text('base_frame', 'drone/base_link')
@@ -72,7 +82,8 @@ class DroneSimNode:
             self.drone.command_velocity(values[:3], values[3:])
 
     def spin(self):
-        rate, dt_s = rospy.Rate(self.rate_hz), 1.0 / self.rate_hz
+        dt_s = 1.0 / self.rate_hz
+        next_s = time.monotonic()
         while not rospy.is_shutdown():
             with self.lock:
                 self.drone.step(dt_s)
@@ -85,15 +96,15 @@ class DroneSimNode:
             t = odom.twist.twist
             (t.linear.x, t.linear.y, t.linear.z), (t.angular.x, t.angular.y, t.angular.z) = lin, ang
             self.odom_pub.publish(odom)
-            try:
-                rate.sleep()
-            except rospy.ROSInterruptException:
-                break
+            # Wall-clock steps: rospy.Rate sleeps on ROS time, which under use_sim_time
+            # stalls with /clock or raises when it goes back.
+            next_s = max(next_s + dt_s, time.monotonic() - dt_s)
+            time.sleep(max(next_s - time.monotonic(), 0.0))
 
 
 def main():
     rospy.init_node('drone_sim')
-    build_or_exit(lambda: DroneSimNode(NodeParams()), (ParameterError, DroneConfigError)).spin()
+    build_or_exit(lambda: DroneSimNode(Params(private_lookup)), (ParameterError, DroneConfigError)).spin()
 
 
 if __name__ == '__main__':

@@ -5,9 +5,13 @@ Publishes ``hand_centre`` (geometry_msgs/PointStamped, pixels; nothing when no h
 ``hand_centre/camera_info`` (sensor_msgs/CameraInfo: the image size and an ideal pinhole K
 and P from it and ``horizontal_fov_deg``, default 60; not a calibration, no distortion)
 and ``pan_tilt/command`` (sensor_msgs/JointState: joints ``pan_joint``/``tilt_joint``
-names as parameters, positions in rad, inside the limits). When the hand is lost or no
-message arrives for ``timeout_s`` the targets hold still. The six PID gains
-(``pan_kp`` ... ``tilt_kd``) can be changed while it runs (dynamic_reconfigure in ``~``).
+names as parameters, positions in rad) at ``rate_hz``. The targets go through the safety
+layer (sk_tracking.control.safety.TargetGuard, ticked on the wall clock): inside the joint
+limits (within a pan-tilt's hard maximum), never faster than ``max_speed_rps`` (within
+its hard maximum), and held still when the hand is lost, when no message arrives for
+``timeout_s`` (ROS time) or ``sync_timeout_s`` (wall time), when /clock goes back, and on
+shutdown. The six PID gains (``pan_kp`` ... ``tilt_kd``) can be changed while it runs
+(dynamic_reconfigure in ``~``).
 """
 
 import threading
@@ -18,40 +22,60 @@ from sensor_msgs.msg import CameraInfo, JointState
 
 from sk_tracking.control.pan_tilt import JointLimits, PanTiltError, PanTiltFollower, hand_centre_px
 from sk_tracking.control.pid import PID, PIDError
-from sk_tracking.core.params import ParameterError
+from sk_tracking.control.safety import TargetGuard, guard_settings, joint_limits_setting, speed_setting
+from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.msg import Holistic
 from sk_tracking.perception.image_geometry import ImageGeometryError, pinhole_matrices
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.demo import NodeParams, build_or_exit
+from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock
+from sk_tracking.ros.params import build_or_exit, private_lookup
 from sk_tracking.ros.reconfigure import ReconfigureServer
 from sk_tracking.rules.hand import HAND_CHOICES, select_hand
 
+TIMING_DEFAULTS = {'timeout_s': 0.5, 'rate_hz': 30.0}
+
+
+def follower_config(p):
+    """The node's settings from a :class:`Params` (raises ParameterError and friends naming one)."""
+    speed = speed_setting(p, 'max_speed_rps', 1.5, 'pan_tilt', 'joint_speed_radps')
+    pids = [PID(p.number(axis + '_kp', 1.5, 0.0), p.number(axis + '_ki', 0.2, 0.0),
+                p.number(axis + '_kd', 0.02, 0.0), -speed, speed) for axis in ('pan', 'tilt')]
+    limits = JointLimits(*joint_limits_setting(p, (('pan_min', -1.57), ('pan_max', 1.57),
+                                                   ('tilt_min', -0.5), ('tilt_max', 0.8)), 'pan_tilt'))
+    horizontal_fov_deg = p.number('horizontal_fov_deg', 60.0)
+    pinhole_matrices(640, 480, horizontal_fov_deg)  # refuses a bad field of view now, not per frame
+    timing = guard_settings(p, TIMING_DEFAULTS)
+    return {
+        'follower': PanTiltFollower(pids[0], pids[1], limits, (p.number('pan_home', 0.0), p.number('tilt_home', 0.0))),
+        'limits': limits, 'max_speed_rps': speed,
+        'names': [p.text('pan_joint', 'pan_joint'), p.text('tilt_joint', 'tilt_joint')],
+        'hand': p.text('hand', 'any', HAND_CHOICES),
+        'horizontal_fov_deg': horizontal_fov_deg,
+        'timing': {name: timing[name] for name in ('timeout_s', 'sync_timeout_s', 'rate_hz')},
+    }
+
 
 class HandFollowerNode:
-    def __init__(self, p):
-        speed = p.number('max_speed_rps', 1.5, 0.0)
-        pids = [PID(p.number(axis + '_kp', 1.5, 0.0), p.number(axis + '_ki', 0.2, 0.0),
-                    p.number(axis + '_kd', 0.02, 0.0), -speed, speed) for axis in ('pan', 'tilt')]
-        limits = JointLimits(p.number('pan_min', -1.57), p.number('pan_max', 1.57),
-                             p.number('tilt_min', -0.5), p.number('tilt_max', 0.8))
-        self.follower = PanTiltFollower(pids[0], pids[1], limits, (p.number('pan_home', 0.0),
-                                                                  p.number('tilt_home', 0.0)))
-        self.names = [p.text('pan_joint', 'pan_joint'), p.text('tilt_joint', 'tilt_joint')]
-        self.hand = p.text('hand', 'any', HAND_CHOICES)
-        self.timeout_s = p.number('timeout_s', 0.5, 0.05)
-        self.horizontal_fov_deg = p.number('horizontal_fov_deg', 60.0)
-        pinhole_matrices(640, 480, self.horizontal_fov_deg)  # refuses a bad field of view now, not per frame
+    def __init__(self, config):
+        self.follower = config['follower']
+        self.names = config['names']
+        self.hand = config['hand']
+        self.horizontal_fov_deg = config['horizontal_fov_deg']
+        limits = config['limits']
+        self.clock = ros_clock()
+        self.guard = TargetGuard(((limits.pan_min, limits.pan_max), (limits.tilt_min, limits.tilt_max)),
+                                 config['max_speed_rps'], clock=self.clock, **config['timing'])
+        self.rate_hz = config['timing']['rate_hz']
         self.reader = HolisticReader()
         self.lock = threading.Lock()
-        self.last = None  # (time s, centre px or None, width, height)
+        self.last = None  # (centre px or None, width, height)
         self.centre_pub = rospy.Publisher('hand_centre', PointStamped, queue_size=5)
         self.info_pub = rospy.Publisher('hand_centre/camera_info', CameraInfo, queue_size=1, latch=True)
         self.joint_pub = rospy.Publisher('pan_tilt/command', JointState, queue_size=1)
         rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
-        self.rate_hz = p.number('rate_hz', 30.0, 1.0, 200.0)
         self.reconfigure = ReconfigureServer(self.follower.tunables(), lambda values: self.follower.tune(**values),
                                              self.follower.gains, lock=self.lock, what='hand follower')
-        rospy.Timer(rospy.Duration(1.0 / self.rate_hz), self.on_timer)
+        self.loop = GuardLoop(self.guard, tick=self.on_tick, name='hand_follower').start()
 
     def on_holistic(self, msg):
         read = self.reader.read_or_warn(msg, 'H_Topic')
@@ -69,15 +93,19 @@ class HandFollowerNode:
                               D=[0.0] * 5, K=k, R=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0], P=p)
             self.info_pub.publish(info)
         with self.lock:
-            self.last = (rospy.get_time(), centre, msg.width, msg.height)
+            self.last = (centre, msg.width, msg.height)
+        self.guard.feed(input_time(msg.header.stamp))
 
-    def on_timer(self, _event):
+    def on_tick(self):
+        now = self.clock()
         with self.lock:
-            now = rospy.get_time()
-            centre, width, height = (None, 1, 1) if self.last is None else self.last[1:]
-            if self.last is not None and now - self.last[0] > self.timeout_s:
+            centre, width, height = (None, 1, 1) if self.last is None else self.last
+            if not self.guard.fresh(now):
                 centre = None  # stale: hold still
-            target = self.follower.update(centre, width, height, 1.0 / self.rate_hz)
+            wanted = self.follower.update(centre, width, height, 1.0 / self.rate_hz)
+        target = self.guard.limit(wanted, now)
+        if target is None:
+            return
         msg = JointState(name=self.names, position=list(target))
         msg.header.stamp = rospy.Time.now()
         self.joint_pub.publish(msg)
@@ -85,7 +113,9 @@ class HandFollowerNode:
 
 def main():
     rospy.init_node('hand_follower')
-    build_or_exit(lambda: HandFollowerNode(NodeParams()), (ParameterError, PIDError, PanTiltError, ImageGeometryError))
+    config = build_or_exit(lambda: follower_config(Params(private_lookup)),
+                           (ParameterError, PIDError, PanTiltError, ImageGeometryError))
+    HandFollowerNode(config)
     rospy.spin()
 
 

@@ -2,24 +2,28 @@
 """A simulated pan-tilt: ``pan_tilt/command`` (sensor_msgs/JointState targets) in,
 ``joint_states`` (sensor_msgs/JointState positions, rad) out at ``rate_hz``; joints move
 at most ``max_speed_rps`` and stay inside the limits (out-of-range targets are clamped).
+A device, so the speed and limits have the safety layer's hard bounds for a pan-tilt; it
+steps on the wall clock (time.sleep), so a stalled or backwards /clock never freezes it.
 """
 
 import math
 import threading
+import time
 
 import rospy
 from sensor_msgs.msg import JointState
 
 from sk_tracking.control.pan_tilt import JointLimits, PanTiltError, SimulatedPanTilt
-from sk_tracking.core.params import ParameterError
-from sk_tracking.ros.demo import NodeParams, build_or_exit
+from sk_tracking.control.safety import joint_limits_setting, speed_setting
+from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.ros.params import build_or_exit, private_lookup
 
 
 class PanTiltSimNode:
     def __init__(self, p):
-        limits = JointLimits(p.number('pan_min', -1.57), p.number('pan_max', 1.57),
-                             p.number('tilt_min', -0.5), p.number('tilt_max', 0.8))
-        self.sim = SimulatedPanTilt(limits, p.number('max_speed_rps', 2.0))
+        limits = JointLimits(*joint_limits_setting(p, (('pan_min', -1.57), ('pan_max', 1.57),
+                                                       ('tilt_min', -0.5), ('tilt_max', 0.8)), 'pan_tilt'))
+        self.sim = SimulatedPanTilt(limits, speed_setting(p, 'max_speed_rps', 2.0, 'pan_tilt', 'joint_speed_radps'))
         self.names = [p.text('pan_joint', 'pan_joint'), p.text('tilt_joint', 'tilt_joint')]
         self.rate_hz = p.number('rate_hz', 50.0, 1.0, 1000.0)
         self.lock = threading.Lock()
@@ -39,22 +43,21 @@ class PanTiltSimNode:
             self.sim.command(targets[self.names[0]], targets[self.names[1]])
 
     def spin(self):
-        rate, dt_s = rospy.Rate(self.rate_hz), 1.0 / self.rate_hz
+        dt_s = 1.0 / self.rate_hz
+        next_s = time.monotonic()
         while not rospy.is_shutdown():
             with self.lock:
                 position = self.sim.step(dt_s)
             msg = JointState(name=self.names, position=list(position))
             msg.header.stamp = rospy.Time.now()
             self.pub.publish(msg)
-            try:
-                rate.sleep()
-            except rospy.ROSInterruptException:
-                break
+            next_s = max(next_s + dt_s, time.monotonic() - dt_s)  # wall clock, not /clock
+            time.sleep(max(next_s - time.monotonic(), 0.0))
 
 
 def main():
     rospy.init_node('pan_tilt_sim')
-    build_or_exit(lambda: PanTiltSimNode(NodeParams()), (ParameterError, PanTiltError)).spin()
+    build_or_exit(lambda: PanTiltSimNode(Params(private_lookup)), (ParameterError, PanTiltError)).spin()
 
 
 if __name__ == '__main__':

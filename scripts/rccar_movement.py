@@ -2,12 +2,15 @@
 """The Robomaster report's movement node: ``/cmd_command`` averaged every ``period_s`` -> Twist on ``rccar/cmd_vel``.
 
 linear.x = mean movement * velocity_speed, angular.z = mean direction * direction_speed
-(positive turns left, REP 103). An empty window sends zero; so does shutdown. The
-Twist topic is the car's own (``rccar/cmd_vel``), not the global ``cmd_vel`` another
-demo may drive: remap it to the base's topic.
+(positive turns left, REP 103). An empty window sends zero. The Twist goes through the
+safety layer (sk_tracking.control.safety.VelocityGuard on a wall-clock loop): speeds
+bounded by an rc-car's hard maxima, zero when commands stop for ``timeout_s``, after
+``sync_timeout_s`` of wall time whatever /clock does, when /clock goes back, and on
+shutdown. The Twist topic is the car's own (``rccar/cmd_vel``), not the global
+``cmd_vel`` another demo may drive: remap it to the base's topic, or feed it to
+cmd_vel_mux.
 """
 
-import sys
 import threading
 
 import rospy
@@ -15,54 +18,71 @@ from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
 from sk_tracking.control.rccar import CommandAverager, CommandError, parse_command
+from sk_tracking.control.safety import (Periodic, VelocityGuard, check_bounded, device_maximum, guard_settings,
+                                        speed_setting)
 from sk_tracking.core.params import ParameterError, Params
-from sk_tracking.ros.params import private_lookup
+from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
+from sk_tracking.ros.params import build_or_exit, private_lookup
 from sk_tracking.rules.body import BodyRuleError
 
 CMD_VEL_TOPIC = 'rccar/cmd_vel'
+TIMING_DEFAULTS = {'timeout_s': 1.0}
 
 
-#: This node's private parameters (typed reads that name the parameter on a bad value).
-PARAMS = Params(private_lookup)
+def movement_config(p):
+    """The node's settings from a :class:`Params` (raises ParameterError naming one)."""
+    velocity = speed_setting(p, 'velocity_speed', 0.3, 'rccar', 'linear_mps')
+    direction = speed_setting(p, 'direction_speed', 0.8, 'rccar', 'angular_radps')
+    return {
+        'averager': CommandAverager(velocity, direction),
+        'limits': (device_maximum('rccar', 'linear_mps'), device_maximum('rccar', 'angular_radps')),
+        'period_s': check_bounded('period_s', p.raw('period_s', 0.5), 0.0, 2.0),
+        'topic': p.text('command_topic', '/cmd_command'),
+        'timing': guard_settings(p, TIMING_DEFAULTS),
+    }
+
+
+class RcCarMovementNode:
+    def __init__(self, config):
+        self.averager = config['averager']
+        self.topic = config['topic']
+        self.lock = threading.Lock()
+        self.clock = ros_clock()
+        self.window = Periodic(config['period_s'])
+        self.pub = rospy.Publisher(CMD_VEL_TOPIC, Twist, queue_size=1)
+        self.guard = VelocityGuard(self._send, config['limits'], clock=self.clock, warn=throttled_warn(),
+                                   input_name='command', **config['timing'])
+        rospy.Subscriber(self.topic, String, self._on_command, queue_size=50)
+        self.loop = GuardLoop(self.guard, tick=self._tick, name='rccar_movement').start()
+
+    def _send(self, values):
+        twist = Twist()
+        twist.linear.x, twist.angular.z = values
+        self.pub.publish(twist)
+
+    def _on_command(self, msg):
+        try:
+            d, m = parse_command(msg.data)
+        except CommandError as exc:
+            rospy.logwarn_throttle(5.0, 'dropping %s: %s' % (self.topic, exc))
+            return
+        with self.lock:
+            self.averager.add(d, m)
+        self.guard.feed(input_time(rospy.Time(0)))
+
+    def _tick(self):
+        """Once per window the mean becomes the target; the guard sends and stops it."""
+        now = self.clock()
+        if self.window.due(now):
+            with self.lock:
+                speed, turn = self.averager.flush()
+            self.guard.set_target((speed, turn), 'empty window', now)
+        self.guard.tick(now)
 
 
 def main():
     rospy.init_node('rccar_movement')
-    try:
-        averager = CommandAverager(PARAMS.number('velocity_speed', 0.3, 0.0, 2.0), PARAMS.number('direction_speed', 0.8, 0.0, 4.0))
-        period_s = PARAMS.number('period_s', 0.5, 0.05)
-        topic = PARAMS.text('command_topic', '/cmd_command')
-    except (ParameterError, BodyRuleError) as exc:
-        rospy.logfatal(str(exc))
-        sys.exit(2)
-    lock = threading.Lock()
-    pub = rospy.Publisher(CMD_VEL_TOPIC, Twist, queue_size=1)
-
-    def on_command(msg):
-        try:
-            d, m = parse_command(msg.data)
-        except CommandError as exc:
-            rospy.logwarn_throttle(5.0, 'dropping %s: %s' % (topic, exc))
-            return
-        with lock:
-            averager.add(d, m)
-
-    def on_timer(_event):
-        with lock:
-            speed, turn = averager.flush()
-        twist = Twist()
-        twist.linear.x, twist.angular.z = speed, turn
-        pub.publish(twist)
-
-    rospy.Subscriber(topic, String, on_command, queue_size=50)
-    timer = rospy.Timer(rospy.Duration(period_s), on_timer)
-
-    def stop():
-        timer.shutdown()
-        pub.publish(Twist())
-        rospy.sleep(0.2)
-
-    rospy.on_shutdown(stop)
+    RcCarMovementNode(build_or_exit(lambda: movement_config(Params(private_lookup)), (ParameterError, BodyRuleError)))
     rospy.spin()
 
 

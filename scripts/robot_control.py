@@ -37,14 +37,13 @@ import rospy
 from geometry_msgs.msg import Twist, TwistStamped
 
 from sk_tracking.control.robot_config import robot_config_lookup
-from sk_tracking.control.robot_control import RobotControl, robot_control_config
+from sk_tracking.control.robot_control import RobotControl
+from sk_tracking.control.robot_control_config import robot_control_config
 from sk_tracking.msg import Gesture
 from sk_tracking.ros.diagnostics import Diagnostics
+from sk_tracking.ros.guard import GuardLoop, input_time, throttled_warn
 from sk_tracking.ros.params import build_or_exit, private_lookup
 from sk_tracking.ros.reconfigure import ReconfigureServer
-
-SHUTDOWN_FLUSH_S = 0.3  # rospy publishes asynchronously: let the last zero leave
-MIN_SLEEP_S = 0.001     # never spin without sleeping, even when a tick is due at once
 
 
 def to_twist(velocity):
@@ -70,10 +69,12 @@ class RobotControlNode:
             max_angular_accel_radps2=config.max_angular_accel_radps2, timeout_s=config.timeout_s,
             rate_hz=config.rate_hz, stop_repeats=config.stop_repeats, sync_timeout_s=config.sync_timeout_s,
             clock=rospy.get_time if self.sim_time else time.monotonic, wall_clock=time.monotonic,
-            warn=self._warn)
+            warn=throttled_warn())
         self._last_reason = None
         self._reason_lock = threading.Lock()
-        rospy.on_shutdown(self._on_shutdown)
+        # The one safety layer's loop: ticks on the wall clock, the backstop, the last
+        # zero on shutdown (never waiting on ROS time).
+        self.loop = GuardLoop(self.control.guard, tick=self._tick, name='robot_control_tick')
         self.reconfigure = ReconfigureServer(self.control.tunables(), lambda values: self.control.tune(**values),
                                              lambda: {t.name: t.value for t in self.control.tunables()},
                                              what='robot control')
@@ -85,21 +86,14 @@ class RobotControlNode:
         for publisher in self.publishers:
             publisher.publish(twist)
 
-    @staticmethod
-    def _warn(message):
-        # Once shutdown is requested rospy logging is off limits: each rosout message asks
-        # the master for a parameter with the node's own address, so a node replaced by a
-        # newer one of the same name would register again and end the newer one ("new
-        # node registered with same name": both would exit).
-        if not rospy.core.is_shutdown_requested():
-            rospy.logwarn_throttle(2.0, message)
-
     def _on_gesture(self, msg):
         if self.ack_pub is None:
             self.control.apply_gesture(msg.name, msg.action)
             return
-        # Video time: act and tick at the frame's own time, then tell the publisher.
-        now_s = msg.header.stamp.to_sec() or rospy.get_time()
+        # Video time: act and tick at the frame's own time, then tell the publisher. A
+        # stamp in the future counts as now (a GO stamped an hour ahead would feed the
+        # watchdog for an hour).
+        now_s = input_time(msg.header.stamp)
         self.control.apply_gesture(msg.name, msg.action, now=now_s)
         velocity = self.control.publish_once_in_cmd_vel(now_s)  # None: silent, i.e. stopped
         ack = TwistStamped(header=msg.header)
@@ -108,7 +102,7 @@ class RobotControlNode:
         self.ack_pub.publish(ack)
 
     def spin(self):
-        """Runs the ticks on their own thread while the main thread only waits.
+        """Runs the ticks on the guard's wall-clock thread while the main thread only waits.
 
         Signal handlers run on the main thread; rospy's SIGINT/SIGTERM handler calls the
         master, and if the signal lands while the main thread is itself inside a master
@@ -116,34 +110,26 @@ class RobotControlNode:
         right after its start-up line and never sent its last zero. A main thread in
         rospy.spin() holds no such call.
         """
-        ticker = threading.Thread(target=self._tick, name='robot_control_tick', daemon=True)
-        ticker.start()
-        rospy.spin()
-        ticker.join(timeout=1.0)
-
-    def _tick(self):
-        """Ticks on the wall clock (sleeping in wall time, not on /clock).
-
-        In wall-clock mode the watchdog counts wall time. In video time it counts ROS time,
-        so if /clock stops (the publisher is gone) the watchdog stops with it; the
-        wall-clock backstop, checked here on every tick, then stops the base after
-        ``sync_timeout_s`` without a gesture (README, "What happens when").
-
-        Each tick sleeps until the library says the next repeat, deferred change or
-        watchdog expiry is due (at most one period; the library enforces the rate).
-        """
         rospy.loginfo('robot control: gesture -> %s at %.1f Hz, timeout %.2f s, %.2f m/s, %.2f rad/s',
                       ', '.join(rospy.resolve_name(t) for t in self.config.cmd_vel_topics),
                       self.config.rate_hz, self.config.timeout_s, self.config.linear_speed_mps,
                       self.config.angular_speed_radps)
-        while not rospy.is_shutdown():
-            # In video time the gestures tick (above); here only the watchdog may act, so a
-            # tick racing a /clock step cannot change the path.
-            if not self.sim_time or self.control.watchdog.expired():
-                self.control.publish_once_in_cmd_vel()
-            self.control.check_backstop()
-            self._log_stop_reason()
-            time.sleep(max(self.control.seconds_to_next_tick(), MIN_SLEEP_S))
+        self.loop.start()
+        rospy.spin()
+
+    def _tick(self):
+        """One tick of the guard's loop (sk_tracking.ros.guard.GuardLoop, wall clock).
+
+        In wall-clock mode the watchdog counts wall time. In video time it counts ROS time,
+        so if /clock stops (the publisher is gone) the watchdog stops with it; the
+        wall-clock backstop, checked by the loop after every tick, then stops the base after
+        ``sync_timeout_s`` without a gesture (README, "What happens when"). In video time
+        the gestures tick (_on_gesture); here only the watchdog may act, so a tick racing
+        a /clock step cannot change the path.
+        """
+        if not self.sim_time or self.control.watchdog.expired():
+            self.control.publish_once_in_cmd_vel()
+        self._log_stop_reason()
 
     def _log_stop_reason(self):
         reason = self.control.stop_reason
@@ -157,11 +143,6 @@ class RobotControlNode:
                     print('robot control: stopped (%s)' % reason, flush=True)
                 else:
                     rospy.loginfo('robot control: stopped (%s)', reason)
-
-    def _on_shutdown(self):
-        # Client shutdown hooks run before rospy closes its publishers.
-        self.control.shutdown()
-        time.sleep(SHUTDOWN_FLUSH_S)
 
 
 def main():

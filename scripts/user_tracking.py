@@ -3,11 +3,14 @@
 
 Shoulder midpoint vs image centre (dead band ``epsilon``) -> geometry_msgs/Vector3 on
 ``gimbal/cmd_speed`` (z: yaw rad/s, positive left; y: pitch rad/s, positive up). Nobody
-seen: sweep, reversing at ``yaw_min``/``yaw_max`` read against ``joint_states``
-(``yaw_joint``). Stops (zero) when landmarks stop for ``timeout_s`` and on shutdown.
+seen in a frame: the report's sweep, reversing at ``yaw_min``/``yaw_max`` read against
+``joint_states`` (``yaw_joint``) — only while frames arrive. The speeds go through the
+safety layer (sk_tracking.control.safety.VelocityGuard on a wall-clock loop): bounded
+by a gimbal's hard maximum, zero when landmarks stop for ``timeout_s``, after
+``sync_timeout_s`` of wall time whatever /clock does, when /clock goes back, and on
+shutdown.
 """
 
-import sys
 import threading
 
 import rospy
@@ -15,72 +18,65 @@ from geometry_msgs.msg import Vector3
 from sensor_msgs.msg import JointState
 
 from sk_tracking.control.rccar import UserTracker
-from sk_tracking.core.params import MISSING, ParameterError, parse_float
+from sk_tracking.control.safety import VelocityGuard, device_maximum, guard_settings, speed_setting
+from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import private_lookup
+from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
+from sk_tracking.ros.params import build_or_exit, private_lookup
 from sk_tracking.rules.body import BodyRuleError
 
+TIMING_DEFAULTS = {'timeout_s': 1.0}
 
-def get(name, default):
-    value = private_lookup(name)
-    return default if value is MISSING else value
+
+def tracking_config(p):
+    """The node's settings from a :class:`Params` (raises ParameterError/BodyRuleError naming one)."""
+    return {
+        'tracker': UserTracker(epsilon=p.number('epsilon', 0.1, 0.0, 0.49),
+                               yaw_speed=speed_setting(p, 'yaw_speed', 0.5, 'gimbal', 'angular_radps'),
+                               pitch_speed=speed_setting(p, 'pitch_speed', 0.3, 'gimbal', 'angular_radps'),
+                               yaw_min=p.number('yaw_min', -4.0, -10.0, 10.0),
+                               yaw_max=p.number('yaw_max', 4.0, -10.0, 10.0)),
+        'yaw_joint': p.text('yaw_joint', 'gimbal_yaw_joint'),
+        'timing': guard_settings(p, TIMING_DEFAULTS),
+    }
+
+
+class UserTrackingNode:
+    def __init__(self, config):
+        self.tracker = config['tracker']
+        self.yaw_joint = config['yaw_joint']
+        self.lock = threading.Lock()
+        self.reader = HolisticReader(('pose',))
+        self.pub = rospy.Publisher('gimbal/cmd_speed', Vector3, queue_size=1)
+        limit = device_maximum('gimbal', 'angular_radps')
+        self.guard = VelocityGuard(self._send, (limit, limit), clock=ros_clock(), warn=throttled_warn(),
+                                   input_name='landmarks', **config['timing'])
+        rospy.Subscriber('joint_states', JointState, self._on_joints, queue_size=10)
+        rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
+        self.loop = GuardLoop(self.guard, name='user_tracking').start()
+
+    def _send(self, values):
+        yaw, pitch = values
+        self.pub.publish(Vector3(x=0.0, y=pitch, z=yaw))
+
+    def _on_joints(self, msg):
+        if self.yaw_joint in msg.name and len(msg.position) == len(msg.name):
+            with self.lock:
+                self.tracker.set_yaw(msg.position[msg.name.index(self.yaw_joint)])
+
+    def _on_holistic(self, msg):
+        read = self.reader.read_or_warn(msg, 'H_Topic')
+        if read is None:
+            return
+        with self.lock:
+            yaw, pitch = self.tracker.command(read[1].get('pose'))
+        self.guard.command((yaw, pitch), 'user centred', input_time(msg.header.stamp))
 
 
 def main():
     rospy.init_node('user_tracking')
-    try:
-        tracker = UserTracker(epsilon=parse_float(get('epsilon', 0.1), 'epsilon', 0.0, 0.49),
-                              yaw_speed=parse_float(get('yaw_speed', 0.5), 'yaw_speed', 0.01, 5.0),
-                              pitch_speed=parse_float(get('pitch_speed', 0.3), 'pitch_speed', 0.0, 5.0),
-                              yaw_min=parse_float(get('yaw_min', -4.0), 'yaw_min'),
-                              yaw_max=parse_float(get('yaw_max', 4.0), 'yaw_max'))
-        timeout_s = parse_float(get('timeout_s', 1.0), 'timeout_s', 0.05)
-        yaw_joint = str(get('yaw_joint', 'gimbal_yaw_joint'))
-    except (ParameterError, BodyRuleError) as exc:
-        rospy.logfatal(str(exc))
-        sys.exit(2)
-    lock = threading.Lock()
-    reader = HolisticReader(('pose',))
-    pub = rospy.Publisher('gimbal/cmd_speed', Vector3, queue_size=1)
-    last = {'s': None}
-
-    def send(yaw, pitch):
-        pub.publish(Vector3(x=0.0, y=pitch, z=yaw))
-
-    def on_joints(msg):
-        if yaw_joint in msg.name and len(msg.position) == len(msg.name):
-            with lock:
-                tracker.set_yaw(msg.position[msg.name.index(yaw_joint)])
-
-    def on_holistic(msg):
-        read = reader.read_or_warn(msg, 'H_Topic')
-        if read is None:
-            return
-        with lock:
-            last['s'] = rospy.get_time()
-            yaw, pitch = tracker.command(read[1].get('pose'))
-        send(yaw, pitch)
-
-    def on_timer(_event):
-        with lock:
-            stale = last['s'] is not None and rospy.get_time() - last['s'] > timeout_s
-            if stale:
-                last['s'] = None
-        if stale:
-            rospy.logwarn('no landmarks for %.1f s: gimbal stopped', timeout_s)
-            send(0.0, 0.0)
-
-    rospy.Subscriber('joint_states', JointState, on_joints, queue_size=10)
-    rospy.Subscriber('H_Topic', Holistic, on_holistic, queue_size=1, buff_size=2 ** 20)
-    timer = rospy.Timer(rospy.Duration(0.1), on_timer)
-
-    def stop():
-        timer.shutdown()
-        send(0.0, 0.0)
-        rospy.sleep(0.2)
-
-    rospy.on_shutdown(stop)
+    UserTrackingNode(build_or_exit(lambda: tracking_config(Params(private_lookup)), (ParameterError, BodyRuleError)))
     rospy.spin()
 
 

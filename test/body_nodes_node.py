@@ -98,7 +98,12 @@ class BodyNodesTest(unittest.TestCase):
         # No more landmarks: the timeout (timeout_s 1.0) stops the sway with one zero Twist...
         self.twists.wait_for(lambda ts: ts and ts[-1].linear.x == 0.0, 'a zero Twist after the landmarks stop')
         self.twists.take()
-        # ...and then cmd_vel stays silent. A bounded wait: silence cannot be polled for.
+        # ...repeated stop_repeats (3) times in all, one period apart (the safety layer's
+        # stop), and then cmd_vel stays silent. Bounded waits: silence cannot be polled for.
+        rospy.sleep(1.0)
+        rest = self.twists.take()
+        self.assertLessEqual(len(rest), 2)
+        self.assertTrue(all(t.linear.x == 0.0 for t in rest), rest)
         rospy.sleep(1.0)
         self.assertEqual(self.twists.take(), [])
         self.send_until(self.standing, self.alarms, lambda al: al and not al[-1].active, 'the alarm cleared')

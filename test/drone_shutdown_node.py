@@ -31,17 +31,16 @@ class DroneShutdownTest(unittest.TestCase):
                     events.append((kind, msg))
             return callback
         land_sub = rospy.Subscriber('shutdown_case/land', Empty, record('land'), queue_size=10)
-        rospy.Subscriber('shutdown_case/drone/cmd_vel', Twist, record('cmd_vel'), queue_size=10)
+        cmd_sub = rospy.Subscriber('shutdown_case/drone/cmd_vel', Twist, record('cmd_vel'), queue_size=10)
         proc = subprocess.Popen([sys.executable, SCRIPT, '__name:=drone_control_shutdown',
                                  '__ns:=/shutdown_case'], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 text=True)
         try:
-            # Wait until the node is up: its watchdog publishes zero Twists while no landmarks
-            # come, and its land publisher is connected to us (land goes out only at shutdown).
+            # Wait until the node is up: its cmd_vel and land publishers are connected to us
+            # (it is silent before the first motion; land goes out only at shutdown).
             def came_up():
-                with lock:
-                    return any(kind == 'cmd_vel' for kind, _ in events), land_sub.get_num_connections() > 0
-            wait_for(came_up, all, timeout_s=40, what='drone_control up (a zero Twist, land connected)')
+                return cmd_sub.get_num_connections() > 0, land_sub.get_num_connections() > 0
+            wait_for(came_up, all, timeout_s=40, what='drone_control up (cmd_vel and land connected)')
             with lock:
                 self.assertFalse(any(kind == 'land' for kind, _ in events), 'landed before shutdown')
                 events.clear()

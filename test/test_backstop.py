@@ -3,7 +3,8 @@ wall time, even when its own clock (ROS time in video time) stands still."""
 
 import pytest
 
-from sk_tracking.control.robot_control import ZERO, RobotControl, robot_control_config
+from sk_tracking.control.robot_control import ZERO, RobotControl
+from sk_tracking.control.robot_control_config import robot_control_config
 from sk_tracking.control.watchdog import Backstop
 from sk_tracking.core.params import MISSING, ParameterError
 

@@ -6,7 +6,7 @@ import os
 import pytest
 
 from sk_tracking.control.robot_config import ROBOT_CONFIG_KEYS, RobotConfigError, load_robot_config, robot_config_lookup
-from sk_tracking.control.robot_control import robot_control_config
+from sk_tracking.control.robot_control_config import robot_control_config
 from sk_tracking.core.params import MISSING
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -5,8 +5,10 @@ import threading
 
 import pytest
 
-from sk_tracking.control.robot_control import (LIMITS, ZERO, RobotControl, Velocity, Watchdog,
-                                       robot_control_config)
+from sk_tracking.control.limits import LIMITS
+from sk_tracking.control.robot_control import ZERO, RobotControl, Velocity
+from sk_tracking.control.robot_control_config import robot_control_config
+from sk_tracking.control.watchdog import Watchdog
 from sk_tracking.core.params import MISSING, ParameterError
 
 

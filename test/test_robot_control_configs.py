@@ -6,7 +6,7 @@ import os
 import pytest
 import yaml
 
-from sk_tracking.control.robot_control import robot_control_config
+from sk_tracking.control.robot_control_config import robot_control_config
 from sk_tracking.core.params import MISSING
 
 ROBOTS = sorted(glob.glob(os.path.join(os.path.dirname(__file__), '..', 'config', 'robots', '*.yaml')))

@@ -9,46 +9,26 @@ never above them (:func:`tuned_values`).
 
 import math
 
+from sk_tracking.control.safety import DEVICE_LIMITS, TIMING_LIMITS
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.tuning import TuningError, check_names, finite_number
 
 #: Hard bounds (lowest, highest) of the settings, checked by the constructor and by
-#: robot_control_config. A lowest bound of 0 is exclusive (the value must be > 0).
+#: robot_control_config. A lowest bound of 0 is exclusive (the value must be > 0). The
+#: timing bounds and the speed maxima are the safety layer's (control/safety.py), the
+#: same for every mover: robot control drives a 'base'.
 LIMITS = {
-    # The longest a base may drive on after the last gesture. The design default is
-    # 0.5 s (the report's detector runs at camera rate, a frame every 33-100 ms); 2 s is
-    # already 20 frames at the slowest camera, and 6 m driven blind at the top speed below.
-    'timeout_s': (0.0, 2.0),
-    # Publishing rate. Below 1 Hz the repeats that keep a base driver's own command
-    # timeout fed are gone; base controllers run at 50-100 Hz, so more than 100 Twists/s
-    # only loads every cmd_vel topic.
-    'rate_hz': (1.0, 100.0),
-    # Speed limits: the Summit XL of the report tops out at 3 m/s; no base here turns
-    # faster than about 4 rad/s (the Husky: 2).
-    'max_linear_mps': (0.0, 3.0),
-    'max_angular_radps': (0.0, 4.0),
+    'timeout_s': TIMING_LIMITS['timeout_s'],
+    'rate_hz': TIMING_LIMITS['rate_hz'],
+    'max_linear_mps': (0.0, DEVICE_LIMITS['base']['linear_mps']),
+    'max_angular_radps': (0.0, DEVICE_LIMITS['base']['angular_radps']),
     # Ramp limits: beyond these (about half a g) the ramp no longer limits anything a
     # base can do, so a larger value is a way to switch it off.
     'max_linear_accel_mps2': (0.0, 5.0),
     'max_angular_accel_radps2': (0.0, 20.0),
-    # Zeros sent after a stop: 20 is a second at 20 Hz; more keeps the topic busy long
-    # after the stop, so a mux never hands it to another source.
-    'stop_repeats': (1, 20),
-    # The wall-clock backstop (watchdog.Backstop): no gesture for this long in wall time
-    # stops the base whatever /clock does. It must not be shorter than the video-time
-    # publisher's own wall-clock wait for a slow node (its sync_timeout_s, default 10 s,
-    # at most 600 s), or a slow but live simulator would stop the replay's base.
-    'sync_timeout_s': (0.0, 600.0),
+    'stop_repeats': TIMING_LIMITS['stop_repeats'],
+    'sync_timeout_s': TIMING_LIMITS['sync_timeout_s'],
 }
-
-#: Spacing tolerance of the rate limit, as a fraction of one period: absorbs the float
-#: error of clock arithmetic without letting the rate exceed rate_hz by more than 1 %.
-PERIOD_TOLERANCE = 0.01
-
-#: A stop (moving -> zero) skips the rate limit, so it never waits for the period, but
-#: at most once per this interval: a flood of alternating gestures still gets no more
-#: than rate_hz + 1 Twists a second.
-URGENT_STOP_INTERVAL_S = 1.0
 
 #: GO/BACK and LEFT/RIGHT speeds are bounded like the limits they must not exceed.
 SPEED_BOUNDS = {'linear_speed_mps': LIMITS['max_linear_mps'], 'angular_speed_radps': LIMITS['max_angular_radps']}
@@ -114,18 +94,3 @@ def tuned_values(current, ceilings, changes):
         if speed in requested and values[speed] < wanted:
             clamped[speed] = (wanted, values[speed])
     return values, clamped
-
-
-def step(current, target, max_delta):
-    """``current`` moved towards ``target`` by at most ``max_delta``."""
-    delta = target - current
-    if delta > max_delta:
-        return current + max_delta
-    if delta < -max_delta:
-        return current - max_delta
-    return target
-
-
-def clamp(value, limit):
-    """``value`` within [-limit, limit]."""
-    return max(-limit, min(limit, value))

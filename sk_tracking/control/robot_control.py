@@ -15,18 +15,13 @@ can exceed (issue #17: ``timeout_s: .inf`` switched the watchdog off).
 """
 
 import collections
-import threading
 import time
 
 # LIMITS, Watchdog, the rate constants and the parameter builder live in limits.py,
 # watchdog.py and robot_control_config.py; imported here by name too, for the scripts,
 # tests and modules that import them from this module.
-from sk_tracking.control.limits import (LIMITS, PERIOD_TOLERANCE, SPEED_BOUNDS, SPEED_LIMIT_OF, TUNABLE,  # noqa: F401
-                                        TUNABLE_LIMITS, URGENT_STOP_INTERVAL_S, bounds_of, clamp, out_of_bounds,
-                                        step, tuned_values)
-from sk_tracking.control.robot_control_config import (DEFAULT_CMD_VEL_TOPICS, DEFAULTS,  # noqa: F401
-                                                      RobotControlConfig, check_topic_name, robot_control_config)
-from sk_tracking.control.watchdog import Backstop, Watchdog  # noqa: F401
+from sk_tracking.control.limits import SPEED_LIMIT_OF, TUNABLE, TUNABLE_LIMITS, out_of_bounds, tuned_values
+from sk_tracking.control.safety import VelocityGuard
 from sk_tracking.core.actions import KNOWN_ACTIONS
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age
@@ -120,21 +115,30 @@ class RobotControl:
         self.stop_repeats = int(stop_repeats)
         self._clock = clock
         self._warn = warn or (lambda message: None)
-        self.watchdog = Watchdog(timeout_s, clock)
-        self.backstop = Backstop(sync_timeout_s, self.stop_repeats, self.period_s, wall_clock)
+        self.gestures = EventRate(clock=wall_clock)
+        self.commands = EventRate(clock=wall_clock)
+        # The one safety layer (control/safety.py): watchdog, rate cap, limits, ramps,
+        # stop repeats and the wall-clock backstop are the guard's; this class maps
+        # actions to velocities and keeps the original project's API on top.
+        self.guard = VelocityGuard(self._send, (self.max_linear_mps, self.max_angular_radps), timeout_s=timeout_s,
+                                   rate_hz=rate_hz, stop_repeats=stop_repeats, sync_timeout_s=sync_timeout_s,
+                                   accel_limits=(self.max_linear_accel_mps2, self.max_angular_accel_radps2),
+                                   clock=clock, wall_clock=wall_clock, warn=self._warn, input_name='gesture')
+        self.watchdog = self.guard.watchdog
+        self.backstop = self.guard.backstop
         self._wall_clock = wall_clock
         #: The configured maxima: live tuning never goes above them.
         self.ceilings = {name: getattr(self, name) for name in TUNABLE_LIMITS}
-        self.gestures = EventRate(clock=wall_clock)
-        self.commands = EventRate(clock=wall_clock)
-        self._lock = threading.Lock()
-        self._target = ZERO
-        self._output = ZERO
-        self._last_publish_s = None
-        self._last_urgent_stop_s = None
-        self._zeros_left = 0
-        self._halted = False
-        self.stop_reason = 'not started'
+        self._lock = self.guard.lock
+
+    def _send(self, values):
+        self._publish(Velocity(*values))
+        self.commands.tick()
+
+    @property
+    def stop_reason(self):
+        """Why the base stopped last ('not started' before the first motion)."""
+        return self.guard.stop_reason
 
     # --- the original project's API ------------------------------------------------------
 
@@ -170,51 +174,8 @@ class RobotControl:
             last one when the rate limit holds a new one back; None when the node is
             silent (stopped, its zeros sent).
         """
-        with self._lock:
-            now = self._clock() if now is None else now
-            if self._target != ZERO and self.watchdog.expired(now):
-                self._set_target_locked(ZERO, 'no gesture for %.2f s' % self.watchdog.timeout_s)
-            if self._last_publish_s is not None and \
-                    now - self._last_publish_s < self.period_s * (1.0 - PERIOD_TOLERANCE) and \
-                    not self._urgent_stop_locked(now):
-                # The rate limit: the next tick publishes whatever is current then.
-                return None if self._output == ZERO and self._zeros_left <= 0 else self._output
-            if self._target == ZERO:
-                out = ZERO  # stopping is never ramped
-            else:
-                if self._last_publish_s is None:
-                    dt_s = self.period_s
-                else:
-                    dt_s = min(max(now - self._last_publish_s, 0.0), self.period_s)
-                out = Velocity(
-                    step(self._output.linear_mps, self._target.linear_mps, self.max_linear_accel_mps2 * dt_s),
-                    step(self._output.angular_radps, self._target.angular_radps,
-                          self.max_angular_accel_radps2 * dt_s))
-            # The speeds are checked against the limits at construction; the clamp keeps
-            # the output inside them whatever changes the speeds later.
-            out = Velocity(clamp(out.linear_mps, self.max_linear_mps),
-                           clamp(out.angular_radps, self.max_angular_radps))
-            if out == ZERO:
-                if self._zeros_left <= 0:
-                    self._output = out
-                    return None
-                self._zeros_left -= 1
-            else:
-                self._zeros_left = self.stop_repeats
-            self._output = out
-            self._last_publish_s = now
-            self._publish(out)
-            self.commands.tick()
-            return out
-
-    def _urgent_stop_locked(self, now):
-        """True (and counted) when a stop may skip the rate limit now (see URGENT_STOP_INTERVAL_S)."""
-        if self._target != ZERO or self._output == ZERO:
-            return False
-        if self._last_urgent_stop_s is not None and now - self._last_urgent_stop_s < URGENT_STOP_INTERVAL_S:
-            return False
-        self._last_urgent_stop_s = now
-        return True
+        out = self.guard.tick(now)
+        return None if out is None else Velocity(*out)
 
     def seconds_to_next_tick(self, now=None):
         """How long the caller may wait before the next :meth:`publish_once_in_cmd_vel`.
@@ -222,15 +183,7 @@ class RobotControl:
         That is when the next repeat, a deferred change or the watchdog's expiry is due,
         and never more than one period.
         """
-        with self._lock:
-            now = self._clock() if now is None else now
-            wait_s = self.period_s
-            if self._last_publish_s is not None:
-                wait_s = min(wait_s, self._last_publish_s + self.period_s - now)
-            deadline = self.watchdog.deadline()
-            if self._target != ZERO and deadline is not None:
-                wait_s = min(wait_s, deadline - now)
-            return max(wait_s, 0.0)
+        return self.guard.seconds_to_next_tick(now)
 
     # --- gesture input ---------------------------------------------------------------------
 
@@ -246,52 +199,36 @@ class RobotControl:
             action: the mapped action, "" for none.
         """
         with self._lock:
-            before = self._target
-            self._apply_gesture_locked(name, action, now)
-            changed = self._target != before
+            changed = self._apply_gesture_locked(name, action, now)
         if changed:
             self.publish_once_in_cmd_vel(now)
 
     def _apply_gesture_locked(self, name, action, now):
-        """apply_gesture's decision; the caller holds the lock."""
-        self.watchdog.feed(now)
-        self.backstop.feed()
+        """apply_gesture's decision; the caller holds the lock. True when the target changed."""
+        self.guard.feed(now)
         self.gestures.tick()
-        if self._halted:
-            return
         if name == '':
-            self._set_target_locked(ZERO, 'nobody in view')
-        elif action in MOTION_ACTIONS:
+            return self.guard.set_target(ZERO, 'nobody in view')
+        if action in MOTION_ACTIONS:
             lin, ang = MOTION_ACTIONS[action]
-            self._set_target_locked(Velocity(lin * self.linear_speed_mps, ang * self.angular_speed_radps), action)
-        elif action == '':
-            self._set_target_locked(ZERO, 'no action for %s' % name)
-        elif action in KNOWN_ACTIONS:
-            self._set_target_locked(ZERO, action)
-        else:
-            self._warn('gesture %s has unknown action %s: stopping' % (brief(name, 60), brief(action, 60)))
-            self._set_target_locked(ZERO, 'unknown action %s' % brief(action, 60))
+            return self.guard.set_target(Velocity(lin * self.linear_speed_mps, ang * self.angular_speed_radps), action)
+        if action == '':
+            return self.guard.set_target(ZERO, 'no action for %s' % name)
+        if action in KNOWN_ACTIONS:
+            return self.guard.set_target(ZERO, action)
+        self._warn('gesture %s has unknown action %s: stopping' % (brief(name, 60), brief(action, 60)))
+        return self.guard.set_target(ZERO, 'unknown action %s' % brief(action, 60))
 
     def shutdown(self):
         """Stops for good: the target becomes zero and one zero is published now."""
-        with self._lock:
-            self._halted = True
-            self._target = ZERO
-            self._output = ZERO
-            self._zeros_left = 0
-            self.stop_reason = 'shutdown'
-            self._publish(ZERO)  # outside the rate limit: the last word must go out
+        self.guard.shutdown()
 
     # --- the wall-clock backstop, live tuning, health ----------------------------------------
 
     @property
     def moving(self):
         """True while the command, or the last one published, is not zero."""
-        with self._lock:
-            return self._moving_locked()
-
-    def _moving_locked(self):
-        return self._target != ZERO or self._output != ZERO
+        return self.guard.moving
 
     def check_backstop(self, wall_now=None):
         """Stops the base when no gesture came for ``sync_timeout_s`` of wall time.
@@ -304,17 +241,7 @@ class RobotControl:
         Returns:
             True when it published a zero.
         """
-        with self._lock:
-            if self._halted or not self.backstop.due(self._moving_locked(), wall_now):
-                return False
-            if self._moving_locked():
-                self.stop_reason = 'no gesture for %.1f s of wall time' % self.backstop.timeout_s
-            self._target = ZERO
-            self._output = ZERO
-            self._zeros_left = 0
-            self._publish(ZERO)
-            self.commands.tick()
-            return True
+        return self.guard.check_backstop(wall_now)
 
     def tunables(self):
         """What :meth:`tune` changes, as :class:`sk_tracking.core.tuning.Tunable` values.
@@ -350,10 +277,13 @@ class RobotControl:
             values, clamped = tuned_values({name: getattr(self, name) for name in TUNABLE}, self.ceilings, changes)
             for name, value in values.items():
                 setattr(self, name, value)
-            if self._target != ZERO and not self._halted:
+            self.guard.limits = [self.max_linear_mps, self.max_angular_radps]
+            self.guard.accel_limits = [self.max_linear_accel_mps2, self.max_angular_accel_radps2]
+            target = self.guard.target
+            if target != ZERO:
                 # The motion in force takes the new speeds now, not at the next gesture.
-                lin, ang = _sign(self._target.linear_mps), _sign(self._target.angular_radps)
-                self._target = Velocity(lin * self.linear_speed_mps, ang * self.angular_speed_radps)
+                lin, ang = _sign(target[0]), _sign(target[1])
+                self.guard.set_target(Velocity(lin * self.linear_speed_mps, ang * self.angular_speed_radps))
         for name, (wanted, applied) in sorted(clamped.items()):
             self._warn('%s %g is above its maximum: %g in force' % (name, wanted, applied))
         return values
@@ -367,8 +297,8 @@ class RobotControl:
         gesture's age (wall clock), and the speeds and limits in force.
         """
         with self._lock:
-            moving = self._moving_locked()
-            reason, output = self.stop_reason, self._output
+            moving = self.guard.moving
+            reason, output = self.stop_reason, Velocity(*self.guard.output)
             tuned = [(name, '%g' % getattr(self, name)) for name in TUNABLE]
         age_s = self.gestures.age_s()
         message = 'moving' if moving else 'stopped (%s)' % reason
@@ -386,25 +316,17 @@ class RobotControl:
     @property
     def target(self):
         """The commanded Velocity before limits."""
-        with self._lock:
-            return self._target
+        return Velocity(*self.guard.target)
 
     # --- internals -------------------------------------------------------------------------
 
     def _set_and_publish(self, velocity, reason):
         with self._lock:
-            self.watchdog.feed()
-            self.backstop.feed()
-            if not self._halted:
-                self._set_target_locked(velocity, reason)
+            self.guard.feed()
+            self.guard.set_target(velocity, reason)
             if velocity == ZERO:
-                self._zeros_left = max(self._zeros_left, 1)  # an explicit stop() always goes out
+                self.guard.ensure_stop_sent()  # an explicit stop() always goes out
         self.publish_once_in_cmd_vel()
-
-    def _set_target_locked(self, velocity, reason):
-        if velocity == ZERO and self._target != ZERO:
-            self.stop_reason = reason
-        self._target = velocity
 
 
 #: One line per live-tunable setting, for rqt_reconfigure.

@@ -5,6 +5,12 @@ import time
 
 from sk_tracking.core.config_files import brief
 
+#: How far a clock may read earlier than the last sign of life before the watchdog takes
+#: it for a clock that went back (a bag looped, a replay restarted) and expires: /clock
+#: and an input travel on different connections, so an input stamped with its frame's
+#: time may arrive a little before that frame's /clock message.
+BACKWARD_TOLERANCE_S = 0.25
+
 
 class Watchdog:
     """Says whether the last sign of life is older than a timeout.
@@ -31,11 +37,21 @@ class Watchdog:
         self._last = self._clock() if now is None else now
 
     def expired(self, now=None):
-        """True when never fed, or fed more than ``timeout_s`` ago."""
+        """True when never fed, fed more than ``timeout_s`` ago, or when the clock reads
+        more than :data:`BACKWARD_TOLERANCE_S` before the last feed (it went back: the
+        sign of life belongs to a time that is gone)."""
         if self._last is None:
             return True
         now = self._clock() if now is None else now
-        return now - self._last > self.timeout_s
+        age_s = now - self._last
+        return age_s > self.timeout_s or age_s < -BACKWARD_TOLERANCE_S
+
+    def went_back(self, now=None):
+        """True when the clock reads more than :data:`BACKWARD_TOLERANCE_S` before the last feed."""
+        if self._last is None:
+            return False
+        now = self._clock() if now is None else now
+        return now - self._last < -BACKWARD_TOLERANCE_S
 
     def deadline(self):
         """The clock time after which it is expired (None when never fed)."""

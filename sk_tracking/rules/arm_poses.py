@@ -148,6 +148,8 @@ class ArmPoseCommander:
         Returns:
             ArmCommand for the reset pose, or None.
         """
+        if self.state == 'holding' and now_s < self._since_s:
+            self._since_s = now_s  # the clock went back (a replay restarted): the hold starts again
         if self.state == 'holding' and now_s - self._since_s >= self.config.hold_s:
             self.state = 'rearming'
             return self.reset_command()

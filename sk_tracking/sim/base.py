@@ -6,7 +6,7 @@ import math
 import pybullet
 from simple_pid import PID
 
-from sk_tracking.control.robot_control import Watchdog
+from sk_tracking.control.watchdog import Watchdog
 from sk_tracking.sim.arm import JointState
 from sk_tracking.sim.description import LEFT_WHEELS, RIGHT_WHEELS, WHEEL_JOINTS  # noqa: F401 (re-exported)
 

@@ -2,6 +2,7 @@
 
 import collections
 
+from sk_tracking.control.safety import speed_setting
 from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float
 from sk_tracking.sim.world import DEFAULT_TIME_STEP_S
 
@@ -35,8 +36,9 @@ def simulator_config(lookup):
         publish_clock=parse_enable(get('publish_clock', False), 'publish_clock'),
         time_step_s=positive('time_step_s', DEFAULT_TIME_STEP_S, maximum=0.1),
         cmd_timeout_s=positive('cmd_timeout_s', 0.5, maximum=MAX_CMD_TIMEOUT_S),
-        max_linear_mps=positive('max_linear_mps', 1.0),
-        max_angular_radps=positive('max_angular_radps', 2.0),
+        # A simulated base is a base: the safety layer's hard maxima bound its speeds.
+        max_linear_mps=speed_setting(Params(lookup), 'max_linear_mps', 1.0, 'base', 'linear_mps'),
+        max_angular_radps=speed_setting(Params(lookup), 'max_angular_radps', 2.0, 'base', 'angular_radps'),
         base=parse_enable(get('base', True), 'base'),
         arm=parse_enable(get('arm', True), 'arm'),
         odom_frame=str(get('odom_frame', 'odom')),
