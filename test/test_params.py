@@ -2,7 +2,8 @@
 
 import pytest
 
-from sk_tracking.core.params import MISSING, ParameterError, parse_enable, parse_float
+from sk_tracking.core.errors import ConfigurationError
+from sk_tracking.core.params import MISSING, ParameterError, Params, parse_enable, parse_float
 from sk_tracking.perception.publisher_config import publisher_config
 
 
@@ -99,3 +100,52 @@ def test_parse_float_bounds():
         parse_float(4, 'x', 0, 3)
     with pytest.raises(ParameterError, match='x must be a number'):
         parse_float(True, 'x')
+
+
+@pytest.mark.parametrize('value, shown', [(float('inf'), 'inf'), (float('-inf'), '-inf'), ('inf', 'inf'),
+                                          ('-Infinity', '-inf'), (1e309, 'inf')])
+def test_parse_float_refuses_infinity_by_default_naming_the_parameter(value, shown):
+    with pytest.raises(ParameterError) as info:
+        parse_float(value, 'timeout_s', minimum=0.05)
+    assert str(info.value) == 'parameter timeout_s must be a finite number, got %s' % shown
+
+
+def test_infinity_is_refused_even_without_bounds():
+    with pytest.raises(ParameterError, match='parameter gain must be a finite number, got -inf'):
+        parse_float(float('-inf'), 'gain')
+
+
+def test_allow_inf_lets_infinity_through_within_the_bounds():
+    assert parse_float(float('inf'), 'max_duration_s', minimum=1.0, allow_inf=True) == float('inf')
+    assert parse_float('.5', 'x', allow_inf=True) == 0.5
+    with pytest.raises(ParameterError, match='parameter x must be <= 3, got inf'):
+        parse_float(float('inf'), 'x', 0, 3, allow_inf=True)
+    with pytest.raises(ParameterError, match='parameter x must be >= 0, got -inf'):
+        parse_float(float('-inf'), 'x', 0, allow_inf=True)
+    with pytest.raises(ParameterError, match='NaN'):
+        parse_float(float('nan'), 'x', allow_inf=True)
+
+
+def test_params_number_and_positive_refuse_infinity_unless_allowed():
+    params = Params(lookup_from(private={'timeout_s': float('inf'), 'offset': float('-inf')}))
+    with pytest.raises(ParameterError, match='parameter timeout_s must be a finite number, got inf'):
+        params.positive('timeout_s', 1.0)
+    with pytest.raises(ParameterError, match='parameter offset must be a finite number, got -inf'):
+        params.number('offset', 0.0)
+    with pytest.raises(ParameterError, match='parameter timeout_s must be a finite number'):
+        params.number('timeout_s', 1.0, minimum=0.0)
+    assert params.positive('timeout_s', 1.0, allow_inf=True) == float('inf')
+    assert params.number('offset', 0.0, allow_inf=True) == float('-inf')
+    with pytest.raises(ParameterError, match='parameter offset must be >= 0'):
+        params.positive('offset', 1.0, allow_inf=True)
+
+
+@pytest.mark.parametrize('name', ['frame_timeout_s', 'rate_hz'])
+def test_the_publisher_refuses_an_infinite_timeout_or_rate(name):
+    with pytest.raises(ParameterError, match='parameter %s must be a finite number, got inf' % name):
+        publisher_config(lookup_from(private={name: float('inf')}))
+
+
+def test_parameter_errors_are_configuration_errors_and_value_errors():
+    assert issubclass(ParameterError, ConfigurationError)
+    assert issubclass(ConfigurationError, ValueError)

@@ -8,11 +8,12 @@ then plain Python and unit-tested.
 import math
 
 from sk_tracking.core.config_files import brief
+from sk_tracking.core.errors import ConfigurationError
 
 MISSING = object()
 
 
-class ParameterError(ValueError):
+class ParameterError(ConfigurationError):
     """A parameter has a value it cannot take. The message names the parameter."""
 
 
@@ -39,8 +40,24 @@ def parse_enable(value, name):
     raise ParameterError('parameter %s must be "enable", "disable", true or false; got %s' % (name, brief(value)))
 
 
-def parse_float(value, name, minimum=None, maximum=None):
-    """Reads a number within optional bounds, naming ``name`` when it is not one."""
+def parse_float(value, name, minimum=None, maximum=None, allow_inf=False):
+    """Reads a finite number within optional bounds, naming ``name`` when it is not one.
+
+    Args:
+        value: the parameter's value (a number, or a string such as "0.5").
+        name: the parameter's name, for the message.
+        minimum: the smallest value allowed, or None.
+        maximum: the largest value allowed, or None.
+        allow_inf: True for the rare parameter where infinity means something (say what
+            in its documentation); the bounds still apply to it.
+
+    Returns:
+        The value as a float.
+
+    Raises:
+        ParameterError: naming ``name`` for a bool, a non-number, NaN, infinity (unless
+            ``allow_inf``) or a value out of bounds.
+    """
     if isinstance(value, bool):
         raise ParameterError('parameter %s must be a number, got %r' % (name, value))
     try:
@@ -49,6 +66,8 @@ def parse_float(value, name, minimum=None, maximum=None):
         raise ParameterError('parameter %s must be a number, got %s' % (name, brief(value))) from None
     if number != number:
         raise ParameterError('parameter %s must be a number, got NaN' % name)
+    if math.isinf(number) and not allow_inf:
+        raise ParameterError('parameter %s must be a finite number, got %g' % (name, number))
     if minimum is not None and number < minimum:
         raise ParameterError('parameter %s must be >= %g, got %g' % (name, minimum, number))
     if maximum is not None and number > maximum:
@@ -75,13 +94,13 @@ class Params:
         value = self._lookup(name)
         return default if value is MISSING else value
 
-    def number(self, name, default, minimum=None, maximum=None):
-        """A float within the optional bounds."""
-        return parse_float(self.raw(name, default), name, minimum, maximum)
+    def number(self, name, default, minimum=None, maximum=None, allow_inf=False):
+        """A finite float within the optional bounds (infinity too with ``allow_inf``)."""
+        return parse_float(self.raw(name, default), name, minimum, maximum, allow_inf)
 
-    def positive(self, name, default, maximum=None):
-        """A float > 0 (and <= ``maximum``)."""
-        value = self.number(name, default, 0.0, maximum)
+    def positive(self, name, default, maximum=None, allow_inf=False):
+        """A finite float > 0 (and <= ``maximum``; infinity too with ``allow_inf``)."""
+        value = self.number(name, default, 0.0, maximum, allow_inf)
         if value <= 0:
             raise ParameterError('parameter %s must be > 0, got %g' % (name, value))
         return value
