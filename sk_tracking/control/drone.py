@@ -24,6 +24,7 @@ import math
 
 from sk_tracking.core.actions import ActionMap, ActionMapError
 from sk_tracking.core.config_files import load_yaml
+from sk_tracking.core.errors import ConfigurationError
 
 FLIP_DIRECTIONS = ('l', 'r', 'f', 'b')
 COMMAND_TYPES = ('empty', 'string', 'twist')
@@ -35,7 +36,7 @@ _COMMAND_KEYS = {
 }
 
 
-class DroneConfigError(ValueError):
+class DroneConfigError(ConfigurationError):
     """The drone YAML cannot be used; the message names the file and entry."""
 
 

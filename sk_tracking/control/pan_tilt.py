@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from sk_tracking.control.pid import check_gains
+from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.tuning import Tunable, check_names
 from sk_tracking.perception.landmarks import Hand
 
@@ -36,7 +37,7 @@ PALM = (Hand.WRIST, Hand.INDEX_FINGER_MCP, Hand.MIDDLE_FINGER_MCP, Hand.RING_FIN
 JointLimits = collections.namedtuple('JointLimits', ['pan_min', 'pan_max', 'tilt_min', 'tilt_max'])
 
 
-class PanTiltError(ValueError):
+class PanTiltError(ConfigurationError):
     """Raised on bad limits or follower settings."""
 
 

@@ -10,8 +10,10 @@ import math
 
 from simple_pid import PID as _SimplePID
 
+from sk_tracking.core.errors import ConfigurationError
 
-class PIDError(ValueError):
+
+class PIDError(ConfigurationError):
     """Raised on bad gains or limits."""
 
 

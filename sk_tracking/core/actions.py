@@ -14,6 +14,7 @@ Every action any node understands is listed once, in :data:`KNOWN_ACTIONS`.
 import math
 
 from sk_tracking.core.config_files import brief, cut
+from sk_tracking.core.errors import ConfigurationError
 
 #: Every action a gesture can map to. Mobile base: GO, BACK, LEFT, RIGHT, STOP. Drone:
 #: TAKEOFF, LAND, EMERGENCY, FLIP_L/R/F/B, UP, DOWN, FORWARD, BACKWARD. Body demos: SWAY.
@@ -30,7 +31,7 @@ DEFAULT_MIN_PROBABILITY = 0.7
 _ENTRY_KEYS = ('action', 'min_probability')
 
 
-class ActionMapError(ValueError):
+class ActionMapError(ConfigurationError):
     """The mapping cannot be used. The message names the file and entry at fault."""
 
 

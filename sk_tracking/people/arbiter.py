@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 
+from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.perception.landmarks import Pose
 
@@ -80,7 +81,7 @@ Attributes:
 """
 
 
-class OperatorError(ValueError):
+class OperatorError(ConfigurationError):
     """A bad arbiter setting; the message names it."""
 
 

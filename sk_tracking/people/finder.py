@@ -20,6 +20,8 @@ import collections
 
 import numpy as np
 
+from sk_tracking.core.errors import ConfigurationError
+
 #: Body region around a face, in face widths (x) and face heights (y) from the face box.
 #: Wide enough for outstretched forearms, high enough for wrists above the head.
 BODY_HALF_WIDTH_FACES = 3.0
@@ -34,7 +36,7 @@ PersonDetection.__doc__ = """One person found in a frame: the face :class:`Box` 
 the detector's score (0..1)."""
 
 
-class PeopleError(ValueError):
+class PeopleError(ConfigurationError):
     """A bad tracker or detector setting; the message names it."""
 
 

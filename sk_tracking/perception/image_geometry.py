@@ -7,10 +7,12 @@ from the image size and a stated field of view (not a calibration).
 
 import math
 
+from sk_tracking.core.errors import ConfigurationError
+
 __all__ = ['ImageGeometryError', 'normalised_points', 'pinhole_matrices']
 
 
-class ImageGeometryError(ValueError):
+class ImageGeometryError(ConfigurationError):
     """A field of view or an image size that cannot describe a camera."""
 
 

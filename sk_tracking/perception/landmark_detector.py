@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.perception.layout import DEFAULT_PARTS, Layout
 
 SOLUTIONS = ('holistic', 'hands', 'pose')
@@ -31,7 +32,7 @@ SOLUTION_PARTS = {
 BUNDLED_MODEL_COMPLEXITY = 1
 
 
-class PerceptionError(ValueError):
+class PerceptionError(ConfigurationError):
     """Raised on a bad solution name or a part the solution cannot provide."""
 
 

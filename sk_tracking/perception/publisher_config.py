@@ -13,6 +13,11 @@ PublisherConfig = collections.namedtuple('PublisherConfig', [
     'roi', 'display', 'mirrored', 'static_image_mode', 'min_detection_confidence',
     'min_tracking_confidence', 'frame_timeout_s', 'name', 'frame_id'])
 
+#: The original project's parameters that its launch file set globally (``/webcam``, ...);
+#: the perception nodes read them as ``~name``, else ``/name``; every other parameter is
+#: private only.
+GLOBAL_PARAMETERS = ('webcam', 'enable_right_hand', 'enable_left_hand', 'enable_pose', 'enable_face_mesh')
+
 
 def publisher_config(lookup):
     """Builds the holistic publisher's configuration from its parameters.
@@ -23,7 +28,8 @@ def publisher_config(lookup):
     enables when given.
 
     Args:
-        lookup: callable name -> value or MISSING (private first, then global).
+        lookup: callable name -> value or MISSING (private; the nodes fall back to the
+            global ``/name`` for :data:`GLOBAL_PARAMETERS` only).
 
     Raises:
         ParameterError: naming the first parameter with a bad value.

@@ -42,6 +42,7 @@ import re
 
 import numpy as np
 
+from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.perception.image_geometry import pinhole_matrices
 from sk_tracking.perception.landmarks import Hand, Pose
@@ -80,7 +81,7 @@ Attributes:
 """
 
 
-class SkeletonError(ValueError):
+class SkeletonError(ConfigurationError):
     """A skeleton setting that cannot work; the message names the parameter."""
 
 

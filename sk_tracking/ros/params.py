@@ -1,10 +1,21 @@
-"""Parameter lookup for nodes: private ``~name`` first, then the global ``/name``."""
+"""Parameter lookup for nodes, and the one way a node builds its configuration.
 
+A node reads its own parameters (``~name``: :func:`private_lookup`). Only the original
+project's documented global parameters are also read as ``/name`` when ``~name`` is not
+set (:func:`lookup_with_globals`; :func:`lookup` reads every name so, for the nodes that
+still use it). :func:`build_or_exit` turns any configuration error into one fatal line
+and exit code 2.
+"""
+
+import os
 import sys
 
 import rospy
 
-from sk_tracking.core.params import MISSING, ParameterError
+from sk_tracking.core.errors import ConfigurationError
+from sk_tracking.core.params import MISSING
+
+__all__ = ['MISSING', 'build_or_exit', 'lookup', 'lookup_with_globals', 'private_lookup']
 
 
 def lookup(name):
@@ -21,15 +32,49 @@ def private_lookup(name):
     return rospy.get_param(key) if rospy.has_param(key) else MISSING
 
 
-def build_or_exit(build, errors=(ParameterError,)):
-    """Calls ``build()`` (a node's configuration, or the node); on one of ``errors`` logs it
-    as fatal, naming the node, and exits with status 2.
+def lookup_with_globals(global_names):
+    """A lookup of ``~name`` that falls back to the global ``/name`` only for ``global_names``.
 
-    Library constructors raise their own ValueError subclasses whose messages use the
-    parameter names, so nodes list those in ``errors``.
+    Args:
+        global_names: the original project's documented global parameters the node reads
+            (e.g. ``/webcam``); every other name is private only.
+
+    Returns:
+        callable name -> value or MISSING.
+    """
+    global_names = frozenset(global_names)
+
+    def get(name):
+        return lookup(name) if name in global_names else private_lookup(name)
+    return get
+
+
+def _one_line(exc):
+    return ' '.join(line.strip() for line in str(exc).splitlines() if line.strip())
+
+
+def build_or_exit(build, errors=(ConfigurationError,)):
+    """Calls ``build()`` (a node's configuration, or the node) and returns what it returns.
+
+    On one of ``errors`` (by default :class:`sk_tracking.core.errors.ConfigurationError`,
+    the base of ``ParameterError`` and of every library error raised for a bad
+    parameter or configuration file) it logs one fatal line naming the node, whose
+    message names the parameter, and exits with status 2. In a program that is not a
+    node (no ``rospy.init_node``: a tool a launch file runs with arguments) the line goes
+    to stderr, naming the program.
+
+    Args:
+        build: callable without arguments.
+        errors: the exception classes that mean a bad configuration.
+
+    Raises:
+        SystemExit: with code 2 after one of ``errors``.
     """
     try:
         return build()
     except errors as exc:
-        rospy.logfatal('%s: bad parameter: %s', rospy.get_name(), exc)
+        if rospy.core.is_initialized():
+            rospy.logfatal('%s: bad parameter: %s', rospy.get_name(), _one_line(exc))
+        else:
+            print('%s: bad parameter: %s' % (os.path.basename(sys.argv[0]), _one_line(exc)), file=sys.stderr)
         sys.exit(2)

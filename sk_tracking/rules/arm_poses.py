@@ -12,10 +12,11 @@ import collections
 import math
 
 from sk_tracking.core.config_files import load_yaml
+from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.rules.body import ARM_POSES, BodyRuleError, HeldGesture
 
 
-class ArmConfigError(ValueError):
+class ArmConfigError(ConfigurationError):
     """The arm pose configuration is malformed; the message names the key."""
 
 

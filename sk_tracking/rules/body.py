@@ -18,10 +18,11 @@ import collections
 
 import numpy as np
 
+from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.perception.landmarks import Pose
 
 
-class BodyRuleError(ValueError):
+class BodyRuleError(ConfigurationError):
     """Bad rule parameters or landmark arrays; the message says which."""
 
 

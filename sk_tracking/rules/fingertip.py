@@ -11,11 +11,13 @@ import math
 
 import numpy as np
 
+from sk_tracking.core.errors import ConfigurationError
+
 IDLE = 'IDLE'
 TRACKING = 'TRACKING'
 
 
-class TrajectoryError(ValueError):
+class TrajectoryError(ConfigurationError):
     """Raised on a bad tracker parameter."""
 
 

@@ -21,6 +21,7 @@ import collections
 
 import numpy as np
 
+from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.perception.landmarks import FINGERS, Hand
 
 #: Finger names in the order angles and states are reported.
@@ -39,7 +40,7 @@ Attributes:
 """
 
 
-class HandRuleError(ValueError):
+class HandRuleError(ConfigurationError):
     """Raised on landmarks of the wrong shape or a bad rule parameter."""
 
 

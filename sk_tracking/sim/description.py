@@ -22,6 +22,8 @@ import xml.etree.ElementTree as ET
 
 import pybullet_data
 
+from sk_tracking.core.errors import ConfigurationError
+
 HUSKY_URDF = os.path.join('husky', 'husky.urdf')
 XARM6_URDF = os.path.join('xarm', 'xarm6_robot.urdf')
 #: husky.urdf's wheel joints (continuous), per side, and in the order joint states list them.
@@ -33,7 +35,7 @@ WHEEL_JOINTS = LEFT_WHEELS + RIGHT_WHEELS
 _OPTENV = re.compile(r'\$\(optenv\s+\S+\s*([^)]*)\)')
 
 
-class DescriptionError(ValueError):
+class DescriptionError(ConfigurationError):
     """A URDF that cannot be read or turned into a description (the message names the file)."""
 
 
