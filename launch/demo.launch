@@ -30,7 +30,7 @@
   <arg name="robot" default="$(find sk_tracking)/config/robots/demo_husky.yaml" doc="robot config (speeds, limits, topics), read strictly by robot control and the monitor"/>
   <arg name="smoothing_frames" default="2" doc="consecutive frames a class must hold before it is published"/>
   <arg name="out_dir" default="demo_results" doc="where the summary, path plot and annotated frames go (relative: to ROS_HOME)"/>
-  <arg name="max_duration_s" default="300" doc="the run ends after this many wall-clock seconds at the latest"/>
+  <arg name="max_duration_s" default="300" doc="the run ends after this many wall-clock seconds at the latest (inf: no limit; it still ends when landmarks stop)"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wait for one node's acknowledgement"/>
   <arg name="rviz" default="false" doc="open RViz on the run (robot model, TF, path, skeleton, annotated image)"/>
 

@@ -5,7 +5,8 @@ Records frames on ``H_Topic``, gestures on ``gesture`` and the base's ``odom``, 
 its header stamp (video time in a replay); saves a few annotated frames from
 ``gesture_image`` (one for each new action that holds 5 frames). The run is over when the
 landmark publisher has gone, when landmarks have stopped arriving for ``idle_end_s``
-wall seconds (/clock stands still then), or after ``max_duration_s`` wall seconds; then summary.txt/.json and
+wall seconds (/clock stands still then), or after ``max_duration_s`` wall seconds (``inf``, ``.inf``
+in YAML: no such limit, the run ends when landmarks stop); then summary.txt/.json and
 path.png go to ``out_dir``, the summary is printed, and the node exits; with ``end_launch``
 true (demo.launch) it then ends its roslaunch as Ctrl-C would, also when it refuses its
 parameters, so a normal end is no "REQUIRED process has died" banner and exit 0.
@@ -20,6 +21,7 @@ landmark message is acknowledged on ``~seen`` (std_msgs/Header) once all its
 subscriptions are connected, so a video-time publisher can wait for the monitor too.
 """
 
+import collections
 import os
 import sys
 import threading
@@ -37,12 +39,15 @@ from sk_tracking.demo.report import RunLog, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.perception.performance import PerformanceError, load_performance, plan_path
 from sk_tracking.ros.launch_end import end_launch
-from sk_tracking.ros.params import private_lookup, MISSING
+from sk_tracking.ros.params import MISSING, build_or_exit, private_lookup
 
 
 #: This node's private parameters (typed reads that name the parameter on a bad value).
 PARAMS = Params(private_lookup)
 
+
+MonitorConfig = collections.namedtuple('MonitorConfig', [
+    'out_dir', 'idle_end_s', 'max_duration_s', 'max_frames_saved', 'ignore_before_s', 'plan', 'intro_lines'])
 
 SNAPSHOT_AFTER_FRAMES = 5  # an action held this many frames gets its annotated frame saved
 PUBLISHER_GONE_S = 0.5  # the publisher's last messages are in once it has disconnected
@@ -175,27 +180,32 @@ def main():
             end_launch('demo run over')
 
 
+def monitor_config():
+    """The monitor's parameters, read and checked once."""
+    return MonitorConfig(
+        out_dir=os.path.abspath(os.path.expanduser(PARAMS.text('out_dir', 'demo_results'))),
+        idle_end_s=PARAMS.number('idle_end_s', 2.5, minimum=0.1),
+        # The one number that may be infinite: .inf is "no wall-clock limit" (the run
+        # still ends when landmarks stop or the publisher goes).
+        max_duration_s=PARAMS.number('max_duration_s', 300.0, minimum=1.0, allow_inf=True),
+        max_frames_saved=PARAMS.integer('max_frames_saved', 8, minimum=0),
+        ignore_before_s=PARAMS.number('ignore_before_s', 0.0, minimum=0.0),
+        plan=read_plan(),
+        intro_lines=[str(line) for line in PARAMS.raw('intro_lines', [])])
+
+
 def run():
-    try:
-        out_dir = os.path.abspath(os.path.expanduser(PARAMS.text('out_dir', 'demo_results')))
-        idle_end_s = PARAMS.number('idle_end_s', 2.5, minimum=0.1)
-        max_duration_s = PARAMS.number('max_duration_s', 300.0, minimum=1.0)
-        max_frames_saved = PARAMS.integer('max_frames_saved', 8, minimum=0)
-        ignore_before_s = PARAMS.number('ignore_before_s', 0.0, minimum=0.0)
-        plan = read_plan()
-    except ParameterError as exc:
-        rospy.logfatal('demo_monitor: %s', exc)
-        return 2
-    extra = [str(line) for line in PARAMS.raw('intro_lines', [])]
-    monitor = DemoMonitor(out_dir, idle_end_s, max_frames_saved, plan, ignore_before_s)
+    config = build_or_exit(monitor_config)
+    monitor = DemoMonitor(config.out_dir, config.idle_end_s, config.max_frames_saved, config.plan,
+                          config.ignore_before_s)
     # Wall clock: in a replay /clock stands still once the publisher has ended.
     start = time.monotonic()
     while not rospy.is_shutdown() and not monitor.finished():
-        if time.monotonic() - start > max_duration_s:
-            rospy.logwarn('demo_monitor: %.0f s passed; ending the run', max_duration_s)
+        if time.monotonic() - start > config.max_duration_s:
+            rospy.logwarn('demo_monitor: %.0f s passed; ending the run', config.max_duration_s)
             break
         time.sleep(0.1)
-    monitor.write(extra)
+    monitor.write(config.intro_lines)
     return 0
 
 

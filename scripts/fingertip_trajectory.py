@@ -19,15 +19,15 @@ from nav_msgs.msg import Path
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
 
-from sk_tracking.core.params import ParameterError
+from sk_tracking.core.params import Params
 from sk_tracking.msg import Holistic
 from sk_tracking.perception.drawing import draw_text_box
 from sk_tracking.perception.image_geometry import normalised_points
 from sk_tracking.perception.landmarks import Hand
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.demo import NodeParams, build_or_exit
-from sk_tracking.rules.fingertip import FingertipTrajectory, TrajectoryError, draw_trajectory
-from sk_tracking.rules.hand import HAND_CHOICES, AngleRules, HandRuleError, select_hand, to_pixels
+from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.rules.fingertip import FingertipTrajectory, draw_trajectory
+from sk_tracking.rules.hand import HAND_CHOICES, AngleRules, select_hand, to_pixels
 
 
 class TrajectoryNode:
@@ -99,7 +99,7 @@ class TrajectoryNode:
 
 def main():
     rospy.init_node('fingertip_trajectory')
-    build_or_exit(lambda: TrajectoryNode(NodeParams()), (ParameterError, HandRuleError, TrajectoryError))
+    build_or_exit(lambda: TrajectoryNode(Params(private_lookup)))
     rospy.spin()
 
 

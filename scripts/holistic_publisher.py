@@ -26,16 +26,15 @@ import time
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 
-from sk_tracking.core.params import ParameterError
 from sk_tracking.data.recording import schedule_from_params
 from sk_tracking.perception.drawing import DisplayWindow, draw_landmarks, draw_text_box
 from sk_tracking.perception.landmark_detector import LandmarkDetector
 from sk_tracking.perception.pipeline import LandmarkPipeline
-from sk_tracking.perception.publisher_config import publisher_config
+from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher_config
 from sk_tracking.perception.skeleton import skeleton_config
 from sk_tracking.perception.sources import SourceError
 from sk_tracking.perception.video_time import video_time_config
-from sk_tracking.ros.params import lookup
+from sk_tracking.ros.params import build_or_exit, lookup_with_globals
 from sk_tracking.ros.perception_node import (AnnotatedImagePublisher, HolisticOutputs, open_configured_source,
                                              perception_diagnostics)
 
@@ -135,17 +134,20 @@ class HolisticPublisherNode:
                                                      self.source.description))
 
 
+def configure(lookup_fn):
+    """The publisher's, the skeleton's, the recording schedule's and video time's configurations."""
+    return (publisher_config(lookup_fn), skeleton_config(lookup_fn),
+            schedule_from_params(lookup_fn, log=rospy.loginfo), video_time_config(lookup_fn))
+
+
 def main():
     rospy.init_node('mediapipe')
+    # Private parameters; the original project's /webcam and /enable_* also globally.
+    config, skeleton, schedule, video_time = build_or_exit(
+        lambda: configure(lookup_with_globals(GLOBAL_PARAMETERS)))
     try:
-        config = publisher_config(lookup)
-        skeleton = skeleton_config(lookup)
-        schedule = schedule_from_params(lookup, log=rospy.loginfo)
-        video_time = video_time_config(lookup)
-        source = open_configured_source(config, video_time.enabled)
-    except ParameterError as exc:
-        rospy.logfatal('%s: %s', rospy.get_name(), exc)
-        return 2
+        # A source its mode refuses (video time on a camera) is a bad parameter, exit 2.
+        source = build_or_exit(lambda: open_configured_source(config, video_time.enabled))
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1

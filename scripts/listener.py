@@ -29,7 +29,7 @@ from sk_tracking.msg import Holistic
 from sk_tracking.perception.layout import LayoutError
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.launch_end import EndAfterProcess
-from sk_tracking.ros.params import build_or_exit, lookup
+from sk_tracking.ros.params import build_or_exit, private_lookup
 
 TOPIC = 'H_Topic'
 
@@ -129,7 +129,7 @@ def main():
     rospy.init_node('listener', disable_signals=True)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda signum, _frame: rospy.signal_shutdown(signal.Signals(signum).name))
-    config = build_or_exit(lambda: logger_config(lookup))
+    config = build_or_exit(lambda: logger_config(private_lookup))
     try:
         node = ListenerNode(config)
     except PathError as exc:

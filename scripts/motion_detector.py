@@ -10,18 +10,16 @@ nothing. Malformed messages are logged (throttled) and dropped; a bad parameter 
 the node with exit code 2.
 """
 
-import sys
 import threading
 
 import rospy
 
 from sk_tracking.core.actions import check_mapped_classes
-from sk_tracking.core.params import ParameterError
 from sk_tracking.learning.bundle import version_warnings
 from sk_tracking.motion import build_recogniser, motion_config, pick_hand
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import lookup
+from sk_tracking.ros.params import build_or_exit, private_lookup
 
 TOPIC = 'H_Topic'
 GESTURE_TOPIC = 'gesture'
@@ -69,13 +67,10 @@ class MotionDetectorNode:
 
 def main():
     rospy.init_node('motion_detector')
-    try:
-        config = motion_config(lookup)
-        bundle, recogniser = build_recogniser(config)
-        check_mapped_classes(recogniser.action_map, bundle.classes)  # a typo would map nothing
-    except ParameterError as exc:
-        rospy.logfatal('%s: %s', rospy.get_name(), exc)
-        sys.exit(2)
+    config = build_or_exit(lambda: motion_config(private_lookup))
+    bundle, recogniser = build_or_exit(lambda: build_recogniser(config))
+    # A map key the model cannot output is a typo that would silently map nothing.
+    build_or_exit(lambda: check_mapped_classes(recogniser.action_map, bundle.classes))
     MotionDetectorNode(config, bundle, recogniser)
     rospy.spin()
 

@@ -25,10 +25,10 @@ from sk_tracking.people.arbiter import operator_config
 from sk_tracking.people.operator_tracking import build_operator_tracker, draw_people
 from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
 from sk_tracking.perception.pipeline import LandmarkPipeline
-from sk_tracking.perception.publisher_config import publisher_config
+from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher_config
 from sk_tracking.perception.skeleton import skeleton_config
 from sk_tracking.perception.sources import SourceError
-from sk_tracking.ros.params import build_or_exit, lookup
+from sk_tracking.ros.params import build_or_exit, lookup_with_globals
 from sk_tracking.ros.perception_node import AnnotatedImagePublisher, HolisticOutputs, open_configured_source
 
 
@@ -110,9 +110,10 @@ class OperatorPublisherNode:
 
 def main():
     rospy.init_node('mediapipe')
-    config, op_config, skeleton = build_or_exit(lambda: configs(lookup))
+    # Private parameters; the original project's /webcam and /enable_* also globally.
+    config, op_config, skeleton = build_or_exit(lambda: configs(lookup_with_globals(GLOBAL_PARAMETERS)))
     try:
-        source = open_configured_source(config)
+        source = build_or_exit(lambda: open_configured_source(config))
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1

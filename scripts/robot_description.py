@@ -7,13 +7,16 @@ from ``<param command=...>``, as they would xacro).
 
 The URDFs are pybullet_data's, read from the installed pybullet wheel at run time with
 their mesh paths made absolute file:// URIs (see sk_tracking.sim.description). Exits 2
-with one line on stderr when the description cannot be made.
+with one line on stderr when the description cannot be made (its DescriptionError is a
+configuration error: ``sk_tracking.ros.params.build_or_exit``). Not a node: it runs
+before the nodes start, with arguments, not parameters.
 """
 
 import argparse
 import sys
 
-from sk_tracking.sim.description import DESCRIPTIONS, DescriptionError
+from sk_tracking.ros.params import build_or_exit
+from sk_tracking.sim.description import DESCRIPTIONS
 
 
 def main(argv=None):
@@ -21,14 +24,10 @@ def main(argv=None):
     parser.add_argument('robot', choices=sorted(DESCRIPTIONS))
     parser.add_argument('--base-frame', default='base_link', help="husky: the root link's name (default base_link)")
     args = parser.parse_args(argv)
-    try:
-        if args.robot == 'husky':
-            text = DESCRIPTIONS['husky'](base_frame=args.base_frame)
-        else:
-            text = DESCRIPTIONS[args.robot]()
-    except DescriptionError as exc:
-        print('robot_description.py: %s' % exc, file=sys.stderr)
-        return 2
+    if args.robot == 'husky':
+        text = build_or_exit(lambda: DESCRIPTIONS['husky'](base_frame=args.base_frame))
+    else:
+        text = build_or_exit(DESCRIPTIONS[args.robot])
     sys.stdout.write(text + '\n')
     return 0
 

@@ -18,7 +18,7 @@ from sk_tracking.learning.algorithms import TrainingError
 from sk_tracking.learning.bundle import BundleError
 from sk_tracking.learning.trainer import train_to_bundle, trainer_config
 from sk_tracking.ros.launch_end import end_launch
-from sk_tracking.ros.params import build_or_exit, lookup
+from sk_tracking.ros.params import build_or_exit, private_lookup
 
 
 def main():
@@ -33,7 +33,7 @@ def main():
 
 
 def train():
-    config = build_or_exit(lambda: trainer_config(lookup))
+    config = build_or_exit(lambda: trainer_config(private_lookup))
     rospy.loginfo('training on %s', config.csv)
     try:
         run = train_to_bundle(config.csv, config.data_dir, out=config.out, parts=config.parts,

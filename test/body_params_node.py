@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Bad parameters end posture_control and fall_detector with exit code 2, naming the parameter."""
+"""Bad parameters end posture_control, fall_detector, fingertip_trajectory and rccar_command with
+exit code 2, naming the parameter."""
 
 import subprocess
 import unittest
@@ -25,6 +26,23 @@ class BodyParamsTest(unittest.TestCase):
         code, out = self.run_node('fall_detector.py', 'margin_px', 'high')
         self.assertEqual(code, 2, out)
         self.assertIn('margin_px', out)
+
+    def assert_one_fatal_line(self, out, text):
+        fatal = [line for line in out.splitlines() if 'bad parameter' in line]
+        self.assertEqual(len(fatal), 1, out)
+        self.assertIn(text, fatal[0])
+        self.assertNotIn('Traceback', out)
+
+    def test_fingertip_negative_start_frames(self):
+        # The library's TrajectoryError, not a ParameterError: build_or_exit's default takes it.
+        code, out = self.run_node('fingertip_trajectory.py', 'start_frames', -1)
+        self.assertEqual(code, 2, out)
+        self.assert_one_fatal_line(out, 'start_frames must be >= 0')
+
+    def test_rccar_command_infinite_threshold(self):
+        code, out = self.run_node('rccar_command.py', 'out_threshold', float('inf'))
+        self.assertEqual(code, 2, out)
+        self.assert_one_fatal_line(out, 'parameter out_threshold must be a finite number, got inf')
 
 
 if __name__ == '__main__':

@@ -25,7 +25,8 @@ class DemoMonitorParams(unittest.TestCase):
         bad = [('performance', ['_performance:=/no/such/performance.yaml', '_actions:=' + actions]),
                ('performance', ['_performance:=' + broken, '_actions:=' + actions]),
                ('actions', ['_performance:=' + performance, '_actions:=/no/such/actions.yaml']),
-               ('idle_end_s', ['_idle_end_s:=0'])]
+               ('idle_end_s', ['_idle_end_s:=0']),
+               ('idle_end_s', ['_idle_end_s:=inf'])]
         for i, (name, params) in enumerate(bad):
             with self.subTest(parameter=name, params=params):
                 proc = subprocess.run([sys.executable, SCRIPT, '__name:=bad_monitor_%d' % i,
