@@ -22,8 +22,8 @@ from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock
 from sk_tracking.ros.params import build_or_exit, private_lookup
-from sk_tracking.rules.arm_poses import ArmConfigError, ArmPoseCommander, load_arm_config
-from sk_tracking.rules.body import ArmPoseRules, BodyRuleError
+from sk_tracking.rules.arm_poses import ArmPoseCommander, load_arm_config
+from sk_tracking.rules.body import ArmPoseRules
 
 TICK_HZ = 10.0  # how often the hold time is checked
 
@@ -112,7 +112,7 @@ class ArmPosesNode:
 
 def main():
     rospy.init_node('arm_poses')
-    config = build_or_exit(lambda: arm_config(Params(private_lookup)), (ParameterError, ArmConfigError, BodyRuleError))
+    config = build_or_exit(lambda: arm_config(Params(private_lookup)))
     ArmPosesNode(config)
     rospy.spin()
 

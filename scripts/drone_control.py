@@ -19,14 +19,14 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
-from sk_tracking.control.drone import DroneCommander, DroneConfig, DroneConfigError, RulesInterpreter
+from sk_tracking.control.drone import DroneCommander, DroneConfig, RulesInterpreter
 from sk_tracking.control.safety import VelocityGuard, guard_settings, speed_setting
-from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.core.params import Params
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
 from sk_tracking.ros.params import build_or_exit, private_lookup
-from sk_tracking.rules.hand import HAND_CHOICES, ExtensionRules, HandRuleError, select_hand
+from sk_tracking.rules.hand import HAND_CHOICES, ExtensionRules, select_hand
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'
 MESSAGE_TYPES = {'empty': Empty, 'string': String}
@@ -109,8 +109,7 @@ class DroneControlNode:
 
 def main():
     rospy.init_node('drone_control')
-    config = build_or_exit(lambda: drone_control_config(Params(private_lookup)),
-                           (ParameterError, HandRuleError, DroneConfigError))
+    config = build_or_exit(lambda: drone_control_config(Params(private_lookup)))
     DroneControlNode(config)
     rospy.spin()
 

@@ -104,7 +104,7 @@ class DroneSimNode:
 
 def main():
     rospy.init_node('drone_sim')
-    build_or_exit(lambda: DroneSimNode(Params(private_lookup)), (ParameterError, DroneConfigError)).spin()
+    build_or_exit(lambda: DroneSimNode(Params(private_lookup))).spin()
 
 
 if __name__ == '__main__':

@@ -20,12 +20,12 @@ import rospy
 from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import CameraInfo, JointState
 
-from sk_tracking.control.pan_tilt import JointLimits, PanTiltError, PanTiltFollower, hand_centre_px
-from sk_tracking.control.pid import PID, PIDError
+from sk_tracking.control.pan_tilt import JointLimits, PanTiltFollower, hand_centre_px
+from sk_tracking.control.pid import PID
 from sk_tracking.control.safety import TargetGuard, guard_settings, joint_limits_setting, speed_setting
-from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.core.params import Params
 from sk_tracking.msg import Holistic
-from sk_tracking.perception.image_geometry import ImageGeometryError, pinhole_matrices
+from sk_tracking.perception.image_geometry import pinhole_matrices
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock
 from sk_tracking.ros.params import build_or_exit, private_lookup
@@ -113,8 +113,7 @@ class HandFollowerNode:
 
 def main():
     rospy.init_node('hand_follower')
-    config = build_or_exit(lambda: follower_config(Params(private_lookup)),
-                           (ParameterError, PIDError, PanTiltError, ImageGeometryError))
+    config = build_or_exit(lambda: follower_config(Params(private_lookup)))
     HandFollowerNode(config)
     rospy.spin()
 

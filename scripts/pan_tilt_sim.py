@@ -13,9 +13,9 @@ import time
 import rospy
 from sensor_msgs.msg import JointState
 
-from sk_tracking.control.pan_tilt import JointLimits, PanTiltError, SimulatedPanTilt
+from sk_tracking.control.pan_tilt import JointLimits, SimulatedPanTilt
 from sk_tracking.control.safety import joint_limits_setting, speed_setting
-from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.core.params import Params
 from sk_tracking.ros.params import build_or_exit, private_lookup
 
 
@@ -57,7 +57,7 @@ class PanTiltSimNode:
 
 def main():
     rospy.init_node('pan_tilt_sim')
-    build_or_exit(lambda: PanTiltSimNode(Params(private_lookup)), (ParameterError, PanTiltError)).spin()
+    build_or_exit(lambda: PanTiltSimNode(Params(private_lookup))).spin()
 
 
 if __name__ == '__main__':

@@ -6,27 +6,26 @@ right leg: BACK; sides are the person's own. A limb must be held for ``hold_fram
 frames. robot_control turns the action into a Twist. Nobody seen: an empty Gesture.
 """
 
-import sys
-
 import rospy
 
-from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.core.params import Params
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import private_lookup
-from sk_tracking.rules.body import BodyRuleError, HeldGesture, PostureRules
+from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.rules.body import HeldGesture, PostureRules
 
 
-#: This node's private parameters (typed reads that name the parameter on a bad value).
-PARAMS = Params(private_lookup)
+def posture_config(p):
+    """The rules and the debounce from a :class:`Params` (raises ConfigurationError naming one)."""
+    return (PostureRules(arm_ratio_max=p.number('arm_ratio_max', 1.0, 0.0),
+                         leg_ratio_max=p.number('leg_ratio_max', 2.0, 0.0),
+                         min_visibility=p.number('min_visibility', 0.5, 0.0, 1.0)),
+            HeldGesture(p.integer('hold_frames', 3, 1)))
 
 
 class PostureControlNode:
-    def __init__(self):
-        self.rules = PostureRules(arm_ratio_max=PARAMS.number('arm_ratio_max', 1.0, 0.0),
-                                  leg_ratio_max=PARAMS.number('leg_ratio_max', 2.0, 0.0),
-                                  min_visibility=PARAMS.number('min_visibility', 0.5, 0.0, 1.0))
-        self.held = HeldGesture(PARAMS.integer('hold_frames', 3, 1))
+    def __init__(self, config):
+        self.rules, self.held = config
         self.reader = HolisticReader(('pose',))
         self.pub = rospy.Publisher('gesture', Gesture, queue_size=10)
         rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
@@ -51,11 +50,7 @@ class PostureControlNode:
 
 def main():
     rospy.init_node('posture_control')
-    try:
-        PostureControlNode()
-    except (ParameterError, BodyRuleError) as exc:
-        rospy.logfatal(str(exc))
-        sys.exit(2)
+    PostureControlNode(build_or_exit(lambda: posture_config(Params(private_lookup))))
     rospy.spin()
 
 

@@ -18,12 +18,11 @@ from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
 from sk_tracking.control.rccar import CommandAverager, CommandError, parse_command
-from sk_tracking.control.safety import (Periodic, VelocityGuard, check_bounded, device_maximum, guard_settings,
+from sk_tracking.control.safety import (Periodic, VelocityGuard, check_bounded, device_maximum, guard_settings, 
                                         speed_setting)
-from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.core.params import Params
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
 from sk_tracking.ros.params import build_or_exit, private_lookup
-from sk_tracking.rules.body import BodyRuleError
 
 CMD_VEL_TOPIC = 'rccar/cmd_vel'
 TIMING_DEFAULTS = {'timeout_s': 1.0}
@@ -82,7 +81,7 @@ class RcCarMovementNode:
 
 def main():
     rospy.init_node('rccar_movement')
-    RcCarMovementNode(build_or_exit(lambda: movement_config(Params(private_lookup)), (ParameterError, BodyRuleError)))
+    RcCarMovementNode(build_or_exit(lambda: movement_config(Params(private_lookup))))
     rospy.spin()
 
 

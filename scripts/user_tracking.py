@@ -19,12 +19,11 @@ from sensor_msgs.msg import JointState
 
 from sk_tracking.control.rccar import UserTracker
 from sk_tracking.control.safety import VelocityGuard, device_maximum, guard_settings, speed_setting
-from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.core.params import Params
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
 from sk_tracking.ros.params import build_or_exit, private_lookup
-from sk_tracking.rules.body import BodyRuleError
 
 TIMING_DEFAULTS = {'timeout_s': 1.0}
 
@@ -76,7 +75,7 @@ class UserTrackingNode:
 
 def main():
     rospy.init_node('user_tracking')
-    UserTrackingNode(build_or_exit(lambda: tracking_config(Params(private_lookup)), (ParameterError, BodyRuleError)))
+    UserTrackingNode(build_or_exit(lambda: tracking_config(Params(private_lookup))))
     rospy.spin()
 
 

@@ -18,6 +18,7 @@ import threading
 import time
 import unittest
 
+import rospkg
 import rospy
 import rostest
 from rosgraph_msgs.msg import Clock
@@ -123,7 +124,7 @@ class MoverStops(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        path = os.path.join(os.environ.get('ROS_HOME', '/tmp'), 'mover_stops.json')
+        path = os.path.join(rospkg.get_ros_home(), 'mover_stops.json')
         with open(path, 'w') as f:
             json.dump(RESULTS, f, indent=1, sort_keys=True)
         for name, figures in sorted(RESULTS.items()):
@@ -144,23 +145,24 @@ class MoverStops(unittest.TestCase):
         wait_for(lambda: self.moving(entry, out, t0), what='%s moving (%s)' % (entry['script'], what),
                  timeout_s=DEADLINE_S)
 
-    def stop_latency(self, entry, out, t0, bound_s, proc=None):
+    def stop_latency(self, entry, out, t0, bound_s, kind=None):
         """Seconds from ``t0`` to the stop: the first zero (velocity), the last change of the
         targets (target), the rest pose (arm). Fails past ``bound_s``."""
         deadline = t0 + bound_s
+        kind = kind or entry['kind']
 
         def stopped():
             samples = out.since(t0)
-            if entry['kind'] == 'velocity':
+            if kind == 'velocity':
                 hit = next((t for t, v in samples if is_zero(v)), None)
                 return hit - t0 if hit is not None else None
-            if entry['kind'] == 'arm':
+            if kind == 'arm':
                 hit = next((t for t, v in samples if close(v, entry['rest'])), None)
                 return hit - t0 if hit is not None else None
-            last = out.last()
+            # Targets hold: none changed for HOLD_S (a silent node changes none either).
             changes = [t for (t, v), (_, w) in zip(samples[1:], samples) if not close(v, w)]
             quiet_since = max(changes[-1] if changes else t0, t0)
-            if time.monotonic() - quiet_since >= HOLD_S and (last is None or last[0] >= quiet_since or proc):
+            if time.monotonic() - quiet_since >= HOLD_S:
                 return quiet_since - t0
             return None
 
@@ -221,7 +223,7 @@ class MoverStops(unittest.TestCase):
             node.proc.send_signal(signal.SIGINT)
             node.proc.wait(EXIT_BOUND_S)
             feed.stop()
-            figures['sigint_s'] = self.stop_latency(entry, out, t0, EXIT_BOUND_S, proc=node.proc)
+            figures['sigint_s'] = self.stop_latency(entry, out, t0, EXIT_BOUND_S)
             figures['sigint_exit_s'] = time.monotonic() - t0
         finally:
             node.stop()
@@ -236,7 +238,10 @@ class MoverStops(unittest.TestCase):
             feed.start()
             self.wait_moving(entry, out, 'fed in sim time')
             clock.run(False)
-            figures['clock_stalled_s'] = self.stop_latency(entry, out, feed.stop(), SYNC_TIMEOUT_S + STOP_BOUND_S)
+            # An arm counts its hold in ROS time: with /clock stalled it holds its pose
+            # (no new target), which is its stop.
+            figures['clock_stalled_s'] = self.stop_latency(entry, out, feed.stop(), SYNC_TIMEOUT_S + STOP_BOUND_S,
+                                                           kind='target' if entry['kind'] == 'arm' else None)
             clock.run(True)
             feed.start()
             self.wait_moving(entry, out, 'fed after the stall')
@@ -252,7 +257,7 @@ class MoverStops(unittest.TestCase):
             feed.stop()
             figures['sigint_stalled_exit_s'] = time.monotonic() - t0
             if entry['kind'] == 'velocity':
-                self.stop_latency(entry, out, t0, EXIT_BOUND_S, proc=node.proc)
+                self.stop_latency(entry, out, t0, EXIT_BOUND_S)
         finally:
             node.stop()
             clock.run(True)

@@ -379,16 +379,16 @@ def test_config_comma_string_topics():
 # --- issue #17: no configuration switches a safety limit off -------------------------------
 
 @pytest.mark.parametrize('name, value, text', [
-    ('timeout_s', math.inf, 'parameter timeout_s must be <= 2, got inf'),
+    ('timeout_s', math.inf, 'parameter timeout_s must be a finite number, got inf'),
     ('timeout_s', 30, 'parameter timeout_s must be <= 2, got 30'),
     ('timeout_s', math.nan, 'parameter timeout_s must be a number, got NaN'),
-    ('rate_hz', math.inf, 'parameter rate_hz must be <= 100, got inf'),
+    ('rate_hz', math.inf, 'parameter rate_hz must be a finite number, got inf'),
     ('rate_hz', 1000, 'parameter rate_hz must be <= 100, got 1000'),
     ('rate_hz', 0.5, 'parameter rate_hz must be >= 1, got 0.5'),
-    ('max_linear_accel_mps2', math.inf, 'parameter max_linear_accel_mps2 must be <= 5, got inf'),
+    ('max_linear_accel_mps2', math.inf, 'parameter max_linear_accel_mps2 must be a finite number, got inf'),
     ('max_angular_accel_radps2', 1e9, 'parameter max_angular_accel_radps2 must be <= 20'),
     ('max_linear_mps', 10, 'parameter max_linear_mps must be <= 3, got 10'),
-    ('max_angular_radps', math.inf, 'parameter max_angular_radps must be <= 4, got inf'),
+    ('max_angular_radps', math.inf, 'parameter max_angular_radps must be a finite number, got inf'),
     ('linear_speed_mps', 5, 'parameter linear_speed_mps must be <= 3, got 5'),
     ('stop_repeats', math.inf, 'parameter stop_repeats must be a whole number, got inf'),
     ('stop_repeats', math.nan, 'parameter stop_repeats must be a whole number, got nan'),
