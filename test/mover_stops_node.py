@@ -267,6 +267,29 @@ class MoverStops(unittest.TestCase):
     def test_robot_control(self):
         self.check('robot_control')
 
+    def test_robot_control_takes_a_future_stamp_as_now(self):
+        """One GO stamped an hour ahead (video time): zero after the watchdog's timeout,
+        not after an hour, nor after the wall-clock backstop (30 s here)."""
+        entry = movers()['robot_control']
+        out = Output(*entry['output'])
+        self.clock.run(True)
+        rospy.set_param('/use_sim_time', True)
+        node = Node(entry['script'], 'robot_control_future', entry['args'] + ['_sync_timeout_s:=30'],
+                    self.log_dir).start()
+        try:
+            topic, cls, make = entry['input']
+            pub = rospy.Publisher(topic, cls, queue_size=10)
+            wait_for_connections(pub)
+            pub.publish(make(self.clock() + rospy.Duration.from_sec(3600.0)))
+            t0 = time.monotonic()
+            wait_for(lambda: self.moving(entry, out, t0), what='robot control driving on the GO')
+            latency = self.stop_latency(entry, out, t0, TIMEOUT_S + STOP_BOUND_S)
+            RESULTS.setdefault('robot_control', {})['future_stamp_s'] = latency
+        finally:
+            node.stop()
+            rospy.set_param('/use_sim_time', False)
+            out.sub.unregister()
+
     def test_fall_detector_sway(self):
         self.check('fall_detector')
 
