@@ -41,8 +41,8 @@ MOVERS = {
                                  tilt_max='3.5')),
     'simulator.py': (['_arm:=false'], dict(max_linear_mps='3.5', max_angular_radps='4.5', cmd_timeout_s='6')),
 }
-#: Negative values a few parameters may take: a lower joint limit is negative.
-NEGATIVE_OK = {'pan_min', 'tilt_min'}
+#: Joint limits may be negative: for them -inf stands in for "a negative value".
+NEGATIVE_OK = {'pan_min', 'pan_max', 'tilt_min', 'tilt_max'}
 
 
 def cases():
