@@ -182,6 +182,9 @@ class MoverStops(unittest.TestCase):
         return node
 
     def check(self, name):
+        only = os.environ.get('SK_TRACKING_MOVERS')  # a comma list, to run some movers by hand
+        if only and name not in only.split(','):
+            self.skipTest('SK_TRACKING_MOVERS=%s' % only)
         self.feeds, self.feeders = [], []
         try:
             self._check(name)
@@ -270,6 +273,9 @@ class MoverStops(unittest.TestCase):
     def test_robot_control_takes_a_future_stamp_as_now(self):
         """One GO stamped an hour ahead (video time): zero after the watchdog's timeout,
         not after an hour, nor after the wall-clock backstop (30 s here)."""
+        only = os.environ.get('SK_TRACKING_MOVERS')
+        if only and 'robot_control' not in only.split(','):
+            self.skipTest('SK_TRACKING_MOVERS=%s' % only)
         entry = movers()['robot_control']
         out = Output(*entry['output'])
         self.clock.run(True)
