@@ -54,6 +54,55 @@ class LayoutError(ValueError):
     """Raised when parts or values do not fit a layout."""
 
 
+# "Nobody" is never a class (DESIGN.md): a part that is absent, all zero, or has every
+# landmark in one point is no detection of a person. MediaPipe never returns such a part;
+# it is what a frame without a person, a zero-filled part or a broken sender looks like.
+# Recording, training and classification all ask :func:`part_problem` and
+# :meth:`Layout.frame_problems`, so they agree on what "nobody" is.
+
+#: A part whose landmarks all lie within this many image widths in x and image heights
+#: in y of each other is one point, not a detection (a tenth of a pixel on a
+#: 1000-pixel image). The smallest real part seen here is far wider: a hand a few
+#: pixels across spans about 0.003, a whole pose about 0.1.
+POINT_TOLERANCE = 1e-4
+
+#: :func:`part_problem`'s answers.
+ABSENT = 'absent'
+ALL_ZERO = 'all zero'
+ONE_POINT = 'one point'
+
+#: :meth:`Layout.frame_problems`' answer for a frame in which no part is a detection.
+NOBODY = 'nobody found'
+
+
+def part_problem(values):
+    """Why one part's landmarks are no detection of a person, '' when they are one.
+
+    The one check of "is this part empty or degenerate" that the recorder, the trainer
+    and the detector share.
+
+    Args:
+        values: None (the part is absent), an (n, 4) array of one part's landmarks, or
+            an (rows, n, 4) array of the same part in many frames.
+
+    Returns:
+        :data:`ABSENT` for None; per frame :data:`ALL_ZERO` when every value is 0,
+        :data:`ONE_POINT` when every landmark's x and y lie within
+        :data:`POINT_TOLERANCE` of one point, else ''. A str for one frame, an array
+        of str for many.
+    """
+    if values is None:
+        return ABSENT
+    arr = np.asarray(values, dtype=np.float64)
+    if arr.ndim < 2 or arr.shape[-1] != VALUES_PER_LANDMARK:
+        raise LayoutError('a part needs landmarks of shape (n, 4), got %s' % (arr.shape,))
+    zero = ~arr.any(axis=(-2, -1))
+    xy = arr[..., :2]
+    spread = (xy.max(axis=-2) - xy.min(axis=-2)).max(axis=-1) if arr.shape[-2] else np.zeros(arr.shape[:-2])
+    out = np.where(zero, ALL_ZERO, np.where(spread <= POINT_TOLERANCE, ONE_POINT, ''))
+    return str(out) if out.ndim == 0 else out
+
+
 def parse_parts(parts):
     """Returns a validated tuple of part names.
 
@@ -184,6 +233,62 @@ class Layout:
             else:
                 out[part] = arr[self._slices[part]].reshape(size, VALUES_PER_LANDMARK)
         return out
+
+    def frame_problems(self, rows, present=None, required_parts=()):
+        """Why each frame holds nobody to record, train on or classify; '' for a person.
+
+        A frame holds nobody when a required part is missing (``missing PART``) or
+        degenerate (``degenerate PART``: flagged present but all zero, or every landmark
+        in one point), when any other part is degenerate (a broken detection), or, with
+        no required part, when no part is a detection at all (:data:`NOBODY`).
+
+        Args:
+            rows: one H_Key (``n_values`` numbers) or an array (n_rows, ``n_values``).
+            present: per-part presence flags (one list, or one per row); None: a part
+                whose values are all zero is absent (CSV rows carry no flags).
+            required_parts: parts that must each be a detection.
+
+        Returns:
+            a str for one H_Key, else an array of str, one per row.
+
+        Raises:
+            LayoutError: on a wrong width, wrong flags or a required part outside the layout.
+        """
+        arr = np.asarray(rows, dtype=np.float64)
+        single = arr.ndim == 1
+        arr = np.atleast_2d(arr)
+        if arr.ndim != 2 or arr.shape[1] != self.n_values:
+            raise LayoutError('rows have %d values, layout %s needs %d'
+                              % (arr.shape[-1], ','.join(self.parts), self.n_values))
+        flags = None
+        if present is not None:
+            flags = np.atleast_2d(np.asarray(present, dtype=bool))
+            if flags.shape != (arr.shape[0], len(self.parts)):
+                raise LayoutError('present has %d flags for %d parts (%s)'
+                                  % (flags.shape[-1], len(self.parts), ','.join(self.parts)))
+        for part in required_parts:
+            self.slice_of(part)
+        found = {}  # part -> per row: 'ok', 'missing' or 'degenerate'
+        for i, (part, size) in enumerate(zip(self.parts, self.sizes)):
+            problem = part_problem(arr[:, self._slices[part]].reshape(len(arr), size, VALUES_PER_LANDMARK))
+            flagged = flags[:, i] if flags is not None else problem != ALL_ZERO
+            found[part] = np.where(~flagged, 'missing', np.where(problem == '', 'ok', 'degenerate'))
+        out = np.full(len(arr), '', dtype=object)
+        anyone = np.zeros(len(arr), dtype=bool)
+        for part in self.parts:
+            anyone |= found[part] == 'ok'
+        for part in self.parts:  # a degenerate part anywhere is a broken detection
+            out = np.where((out == '') & (found[part] == 'degenerate'), 'degenerate ' + part, out)
+        for part in reversed(tuple(required_parts)):  # the first required part's problem wins
+            out = np.where(found[part] == 'missing', 'missing ' + part,
+                           np.where(found[part] == 'degenerate', 'degenerate ' + part, out))
+        out = np.where((out == '') & ~anyone, NOBODY, out)
+        return str(out[0]) if single else out.astype(str)
+
+    def frame_problem(self, landmarks, required_parts=()):
+        """:meth:`frame_problems` of one frame given as a dict part -> (n, 4) array or None."""
+        h_key, present = self.pack(landmarks)
+        return self.frame_problems(h_key, present, required_parts)
 
     def check_values(self, h_key):
         """Returns ``h_key`` as a float64 array after checking its length and finiteness.
