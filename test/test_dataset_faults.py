@@ -23,11 +23,16 @@ POSE = Layout(('pose',))
 RH = Layout(('right_hand', 'left_hand', 'pose'))
 
 
+def a_pose(i=0):
+    """A pose row whose landmarks are spread out (one in a single point is nobody, never written)."""
+    return list(0.25 + i / 100.0 + np.arange(POSE.n_values) / 1000.0)
+
+
 def write_pose_project(tmp_path, n=3, name='p', classes=('A', 'B')):
     path = str(tmp_path / (name + '.csv'))
     with dataset_writer.DatasetWriter(path, POSE, 'take') as w:
         for i in range(n):
-            w.write(classes[i % len(classes)], list(np.full(POSE.n_values, 0.25 + i / 100.0)))
+            w.write(classes[i % len(classes)], a_pose(i))
     return path
 
 
@@ -72,7 +77,7 @@ def test_a_byte_order_mark_is_read_the_same_everywhere(tmp_path):
     assert validation.info(path)['n_rows'] == 4
     assert len(dataset.read_dataset(path).y) == 4
     with dataset_writer.DatasetWriter(path, POSE, 'more') as w:  # appending keeps the file one layout
-        w.write('A', [0.5] * POSE.n_values)
+        w.write('A', a_pose())
     assert validation.validate(path) == ([], 5)
 
 
@@ -123,9 +128,9 @@ def test_control_characters_in_classes_are_refused_by_reader_and_writer(tmp_path
         dataset.read_dataset(path)
     other = str(tmp_path / 'w.csv')
     with dataset_writer.DatasetWriter(other, POSE, 't') as w:
-        assert not w.write('A\x00x', [0.5] * POSE.n_values)
-        assert not w.write('B\nC', [0.5] * POSE.n_values)
-        assert w.write('A', [0.5] * POSE.n_values)
+        assert not w.write('A\x00x', a_pose())
+        assert not w.write('B\nC', a_pose())
+        assert w.write('A', a_pose())
     assert w.summary()['skipped'] == {dataset_writer.SKIP_BAD_CLASS: 2}
     assert validation.validate(other) == ([], 1)
 

@@ -32,6 +32,11 @@ ROOT = os.path.dirname(HERE)
 LAYOUT = Layout(('right_hand', 'left_hand', 'pose'))
 
 
+def spread(start, n=132):
+    """``n`` values from ``start`` up: a row whose landmarks do not all sit in one point."""
+    return list(start + np.arange(n) / 1000.0)
+
+
 def good_message_values():
     rng = np.random.default_rng(3)
     landmarks = {'right_hand': rng.uniform(0.2, 0.8, (21, 4)), 'left_hand': None,
@@ -177,12 +182,12 @@ def test_the_writer_cuts_a_torn_last_line_before_appending(tmp_path):
     layout = Layout(('pose',))
     path = str(tmp_path / 'p.csv')
     with dataset_writer.DatasetWriter(path, layout, 'a') as w:
-        w.write('A', [0.5] * 132)
+        w.write('A', spread(0.5))
     with open(path, 'a') as f:
         f.write('A,0.5,0.')
     w = dataset_writer.DatasetWriter(path, layout, 'b')
     assert 'cut the partial last line 3' in w.repaired
-    w.write('B', [0.25] * 132)
+    w.write('B', spread(0.25))
     w.close()
     assert validation.validate(path) == ([], 2)
 
@@ -250,13 +255,13 @@ def test_disk_full_stops_with_a_clear_error_and_leaves_only_whole_rows(tiny_disk
     written = 0
     with pytest.raises(project.WriteFailedError, match='No space left on device.*recording stops'):
         for i in range(10000):
-            w.write('A', [0.123456789 + i] * 132)
+            w.write('A', spread(0.123456789 + i))
             written += 1
             if written % 10 == 0:
                 w.flush()
     # Every later call fails the same way at once: nothing retries in a loop.
     with pytest.raises(project.WriteFailedError):
-        w.write('A', [0.5] * 132)
+        w.write('A', spread(0.5))
     w.close()
     assert 0 < w.rows_written < written
     assert w.lost_rows >= 1 and w.rows_written + w.lost_rows == written

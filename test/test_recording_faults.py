@@ -71,11 +71,12 @@ def test_a_failed_session_never_touches_an_existing_project(tmp_path, capsys):
 def test_a_span_past_the_end_is_warned_about_by_name(tmp_path, capsys):
     video = registry(DEMO)
     end_s = video_length_s(video)
-    labels = write_labels(tmp_path / 'l.csv', [(end_s - 0.2, end_s + 3, 'TAIL')])
+    # The span starts while the person is still in view (the last 0.2 s hold nobody).
+    labels = write_labels(tmp_path / 'l.csv', [(end_s - 0.5, end_s + 3, 'TAIL')])
     assert record('--source', video, '--labels', labels, '--project', 'p', '--data-dir', str(tmp_path),
                   '--solution', 'pose') == 0
     err = capsys.readouterr().err
-    assert "span %g-%g s (TAIL) runs past the video's end at %.2f s" % (end_s - 0.2, end_s + 3, end_s) in err
+    assert "span %g-%g s (TAIL) runs past the video's end at %.2f s" % (end_s - 0.5, end_s + 3, end_s) in err
     assert 'truncated' not in err
 
 

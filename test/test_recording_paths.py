@@ -12,6 +12,7 @@ import csv
 import json
 import os
 
+import numpy as np
 import pytest
 from media import registry
 
@@ -69,7 +70,7 @@ def test_the_writer_keeps_metadata_where_it_is_told_not_beside_the_link_target(l
     data, elsewhere = linked
     csv_path, json_path = projects.project_paths(str(data), 'p', allow_outside=True)
     with dataset_writer.DatasetWriter(csv_path, LAYOUT, 't', json_path=json_path) as w:
-        w.write('GO', [0.5] * LAYOUT.n_values)
+        w.write('GO', list(0.25 + np.arange(LAYOUT.n_values) / 1000.0))
     assert sorted(os.listdir(elsewhere)) == ['take.csv']
     loaded = dataset.read_dataset(str(data / 'p.csv'))  # through the link, metadata beside it
     assert loaded.metadata['classes'] == {'GO': 1}

@@ -10,7 +10,7 @@ from media import registry, shared
 from sk_tracking import cli
 from sk_tracking.data.recording import SpanLabels
 from sk_tracking.perception.landmarks import Pose
-from sk_tracking.perception.layout import Layout
+from sk_tracking.perception.layout import NOBODY, Layout
 from sk_tracking.perception.sources import open_source
 
 ARMS = 'video/arms_up_down_4s__tfjs_pose_1.mp4'
@@ -67,14 +67,18 @@ def test_several_videos_append_to_one_project_with_their_sources(tmp_path, capsy
     arms = shared(ARMS)
     demo = registry('sports2d_demo.mp4')
     labels_a = write_labels(tmp_path / 'a.csv', [(0.2, 0.5, 'STILL')])
-    labels_b = write_labels(tmp_path / 'b.csv', [(0.5, 0.8, 'MOVING')])
+    labels_b = write_labels(tmp_path / 'b.csv', [(0.2, 0.8, 'MOVING')])
+    written = []
     for video, labels in ((arms, labels_a), (demo, labels_b)):
         assert record('--source', video, '--labels', labels, '--project', 'p', '--data-dir', str(tmp_path),
-                      '--solution', 'pose') == 0
-    out = capsys.readouterr().out
-    assert 'STILL' in out and 'MOVING' in out
-    n_a = sum(1 for x in expected_labels(arms, labels_a) if x)
-    n_b = sum(1 for x in expected_labels(demo, labels_b) if x)
+                      '--solution', 'pose', '--json') == 0
+        summary = json.loads(capsys.readouterr().out)
+        # every labelled frame is a row, or skipped because MediaPipe found nobody in it
+        labelled = sum(1 for x in expected_labels(video, labels) if x)
+        assert summary['rows_written'] + summary['skipped'].get(NOBODY, 0) == labelled
+        assert summary['rows_written'] >= labelled // 2
+        written.append(summary['rows_written'])
+    n_a, n_b = written
     meta = json.load(open(tmp_path / 'p.json'))
     assert [(s['name'], s['first_row'], s['n_rows']) for s in meta['sources']] == [
         (os.path.basename(arms), 0, n_a), ('sports2d_demo.mp4', n_a, n_b)]
@@ -113,10 +117,14 @@ def test_schedule_mode_on_a_video_labels_class_by_class(tmp_path, capsys):
     assert record('--source', video, '--classes', 'A,B', '--samples-per-class', '3', '--countdown', '0.2',
                   '--project', 's', '--data-dir', str(tmp_path), '--solution', 'pose', '--json') == 0
     captured = capsys.readouterr()
-    assert json.loads(captured.out)['classes'] == {'A': 3, 'B': 3}
+    summary = json.loads(captured.out)
+    # A frame labelled by the schedule in which MediaPipe found nobody is not written
+    # (MediaPipe starts cold after each countdown and misses the person at first).
+    classes = summary['classes']
+    assert set(classes) == {'A', 'B'} and sum(classes.values()) + summary['skipped'].get(NOBODY, 0) == 6
     assert 'recording A' in captured.err and 'done: A 3, B 3' in captured.err
     _, rows = read_rows(tmp_path / 's.csv')
-    assert [r[0] for r in rows] == ['A'] * 3 + ['B'] * 3
+    assert [r[0] for r in rows] == ['A'] * classes['A'] + ['B'] * classes['B']
 
 
 # --- bags --------------------------------------------------------------------------

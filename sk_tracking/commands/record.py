@@ -51,7 +51,9 @@ def register(subparsers):
                    help="ask for the project and positions at the terminal (the original project's prompts)")
     p.add_argument('--solution', choices=SOLUTIONS, default='holistic', help='videos and cameras')
     p.add_argument('--parts', help='comma list of parts (default: every part of the solution but face)')
-    p.add_argument('--required-parts', default='', help='frames missing one of these parts are skipped')
+    p.add_argument('--required-parts', default='',
+                   help='frames missing one of these parts are skipped (without it, frames in which no '
+                        'part was found are; frames with a degenerate part always are)')
     p.add_argument('--topic', help='bag topic (default: the only sk_tracking/Holistic topic)')
     p.add_argument('--mirrored', action='store_true', help='the input is a mirrored selfie view')
     p.add_argument('--roi', default='', help='videos and cameras: crop x,y,w,h in pixels before MediaPipe')
@@ -242,6 +244,11 @@ def print_summary(summary, as_json):
         print('  %-*s  %8d  %8d' % (width, name, summary['classes'].get(name, 0), total))
     if summary['skipped']:
         print('  skipped: ' + ', '.join('%s %d' % kv for kv in summary['skipped'].items()))
+    nobody = sum(n for reason, n in summary['skipped'].items()
+                 if reason == dataset_writer.SKIP_NOBODY or reason.startswith(('degenerate ', 'missing ')))
+    if nobody:
+        print('  %d labelled frame%s without the person (nobody found, a part missing or degenerate) '
+              'not recorded: "nobody" is never a class' % (nobody, '' if nobody == 1 else 's'))
 
 
 def run(args):

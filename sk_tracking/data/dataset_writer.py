@@ -21,7 +21,7 @@ from sk_tracking.data.metadata import (metadata_path, mediapipe_version, utc_now
                                        write_metadata)
 from sk_tracking.data.project import (FORMAT_VERSION, DEFAULT_DATA_DIR, DatasetError, HeaderMismatchError,
                                       WriteFailedError, expand_data_dir, check_project_name, project_paths)
-from sk_tracking.perception.layout import LayoutError
+from sk_tracking.perception.layout import NOBODY, LayoutError
 
 
 #: Skip reason for a frame without a class label.
@@ -33,6 +33,12 @@ SKIP_OTHER_LAYOUT = 'other layout'
 #: Skip reason for a frame whose class name has a control character (see
 #: :func:`class_name_problem`): it would be cut or split by CSV readers.
 SKIP_BAD_CLASS = 'bad class name'
+
+#: Skip reason for a frame in which no part is a detection ("nobody" is never a class):
+#: every part absent, all zero or degenerate (see :meth:`Layout.frame_problems`).
+#: Frames with a degenerate part are counted as ``degenerate PART``, frames missing a
+#: required part as ``missing PART``.
+SKIP_NOBODY = NOBODY
 
 
 class DatasetWriter:
@@ -56,7 +62,10 @@ class DatasetWriter:
         source_name: what the rows of this session come from (a video, a topic, a bag);
             recorded as one entry of the metadata's ``sources``.
         required_parts: parts that must be present in a frame for it to be written;
-            frames missing one are skipped and counted under ``missing PART``.
+            frames missing one are skipped and counted under ``missing PART``. Whatever
+            they are, a frame in which no part is a detection (``nobody found``) or one
+            with a degenerate part (all zero though flagged present, or every landmark
+            in one point: ``degenerate PART``) is never written.
         flush_period_s: longest time rows stay in the buffer (> 0).
         clock: monotonic time source in seconds (injectable for tests).
         json_path: the metadata file; default: ``csv_path`` with ``.json``. Give the
@@ -187,12 +196,15 @@ class DatasetWriter:
         Args:
             label: the class; an empty label skips the frame (``unlabelled``).
             h_key: the ``layout.n_values`` numbers of the frame.
-            present: per-part presence flags (needed when parts are required).
+            present: per-part presence flags (needed when parts are required; without
+                them a part whose values are all zero counts as absent).
             layout: the frame's layout when it may differ from the file's; a different
                 one skips the frame (``other layout``) instead of mixing layouts.
 
         Returns:
-            True when the row was written (to the buffer), False when skipped.
+            True when the row was written (to the buffer), False when skipped: no
+            label, a bad class name, another layout, a required part missing, a
+            degenerate part, or nobody found (see :meth:`Layout.frame_problems`).
 
         Raises:
             DatasetError: after :meth:`close`.
@@ -211,17 +223,17 @@ class DatasetWriter:
         if layout is not None and layout != self.layout:
             self.skipped[SKIP_OTHER_LAYOUT] += 1
             return False
-        if self._required_index:
-            if present is None:
-                raise LayoutError('presence flags are needed to check required parts %s'
-                                  % ','.join(self.required_parts))
-            for index in self._required_index:
-                if not present[index]:
-                    self.skipped['missing ' + self.layout.parts[index]] += 1
-                    return False
+        if self._required_index and present is None:
+            raise LayoutError('presence flags are needed to check required parts %s'
+                              % ','.join(self.required_parts))
         if len(h_key) != self.layout.n_values:
             raise LayoutError('H_Key has %d values, layout %s needs %d'
                               % (len(h_key), ','.join(self.layout.parts), self.layout.n_values))
+        problem = self.layout.frame_problems(h_key, None if present is None else list(present),
+                                             self.required_parts)
+        if problem:  # nobody in the frame, or a broken part: never a row of a class
+            self.skipped[problem] += 1
+            return False
         row = [label]
         row.extend(h_key)
         self._csv.writerow(row)
