@@ -45,6 +45,9 @@ def register(subparsers):
     p.add_argument('--drop-class', action='append', default=[], metavar='NAME',
                    help='leave the rows of this class out (repeatable); a class with fewer than %d rows '
                         'is refused otherwise' % training.MIN_ROWS_PER_CLASS)
+    p.add_argument('--drop-empty', action='store_true',
+                   help='leave out rows in which nobody was found (every part all zero, or a part with all '
+                        'its landmarks in one point); without it such rows are refused, naming their lines')
     p.add_argument('--allow-outside', action='store_true',
                    help='write the bundle, PNG and report outside the data directory')
     p.add_argument('--no-progress', action='store_true', help='no progress bar')
@@ -62,7 +65,7 @@ def run(args):
             run_ = trainer.train_to_bundle(
                 args.csv, project.expand_data_dir(args.data_dir), out=args.out, parts=parts,
                 report_json=args.report_json, confusion_png=args.confusion_png, allow_outside=args.allow_outside,
-                drop=args.drop_class, algorithms=algorithms, features=args.features, test_size=args.test_size,
+                drop=args.drop_class, drop_empty=args.drop_empty, algorithms=algorithms, features=args.features, test_size=args.test_size,
                 random_state=args.random_state, split=args.split, cv_folds=args.cv,
                 params=params, progress=not args.no_progress)
     except paths.WriteError as exc:
@@ -75,9 +78,12 @@ def run(args):
         else:  # others (scikit-learn's) as Python shows them
             warnings.showwarning(warning.message, warning.category, warning.filename, warning.lineno)
     result = run_.result
+    if run_.dropped_empty:
+        print('dropped %d row%s in which nobody was found (--drop-empty)'
+              % (run_.dropped_empty, '' if run_.dropped_empty == 1 else 's'))
     print(result.table())
     print()
-    print('chosen: %s' % result.chosen)
+    print('chosen: %s (required parts: %s)' % (result.chosen, ','.join(result.required_parts)))
     print(result.per_class_table())
     print()
     print('bundle: %s' % run_.bundle_path)

@@ -10,7 +10,7 @@ from sk_tracking.data.dataset import read_dataset
 from sk_tracking.learning.algorithms import (DEFAULT_TEST_SIZE, DEFAULT_RANDOM_STATE, FEATURE_KINDS,
                                              DEFAULT_ALGORITHMS, TrainingError, parse_algorithms)
 from sk_tracking.learning.splits import SPLIT_MODES
-from sk_tracking.learning.training import drop_classes, train
+from sk_tracking.learning.training import drop_classes, nobody_rows, train
 from sk_tracking.perception.layout import LayoutError
 
 
@@ -59,7 +59,8 @@ def save_confusion_png(result, path, name=None):
     return path
 
 
-TrainingRun = collections.namedtuple('TrainingRun', ['result', 'bundle_path', 'confusion_png', 'report_json'])
+TrainingRun = collections.namedtuple('TrainingRun', ['result', 'bundle_path', 'confusion_png', 'report_json',
+                                                   'dropped_empty'])
 
 
 def default_bundle_path(data_dir, csv_path):
@@ -127,7 +128,7 @@ def write_outputs(files):
 
 
 def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, confusion_png=None,
-                    allow_outside=False, drop=(), **train_kwargs):
+                    allow_outside=False, drop=(), drop_empty=False, **train_kwargs):
     """Loads a CSV, trains, and writes the bundle, the confusion-matrix PNG and the report.
 
     The trainer command and the trainer node both call this. The output paths are
@@ -141,10 +142,12 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
         out, report_json, confusion_png, allow_outside: see :func:`output_paths`.
         parts: parts of a bare CSV (see :func:`read_dataset`).
         drop: class names to leave out (see :func:`drop_classes`).
+        drop_empty: leave out rows that hold nobody (see :func:`nobody_rows`); without
+            it they are refused, naming their CSV lines.
         train_kwargs: passed to :func:`train`.
 
     Returns:
-        a :class:`TrainingRun`.
+        a :class:`TrainingRun` (``dropped_empty``: how many rows ``drop_empty`` left out).
 
     Raises:
         DatasetError, TrainingError, sk_tracking.learning.bundle.BundleError,
@@ -153,7 +156,8 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
     from sk_tracking.learning.bundle import Bundle
     bundle_path, confusion_png, report_json = output_paths(csv_path, data_dir, out, report_json,
                                                            confusion_png, allow_outside)
-    dataset = drop_classes(read_dataset(csv_path, parts), drop)
+    dataset, dropped_empty = nobody_rows(read_dataset(csv_path, parts), drop=drop_empty)
+    dataset = drop_classes(dataset, drop)
     result = train(dataset, **train_kwargs)
     extra = []
     if confusion_png:
@@ -168,7 +172,7 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
         if not bundle_existed and os.path.exists(bundle_path):
             os.remove(bundle_path)  # every write completes, or the run leaves nothing new
         raise
-    return TrainingRun(result, bundle_path, confusion_png, report_json)
+    return TrainingRun(result, bundle_path, confusion_png, report_json, dropped_empty)
 
 
 TrainerConfig = collections.namedtuple('TrainerConfig', [

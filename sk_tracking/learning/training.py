@@ -14,6 +14,7 @@ from sk_tracking.learning.algorithms import (DEFAULT_TEST_SIZE, DEFAULT_RANDOM_S
                                              TrainingError, ALGORITHM_NAMES, parse_algorithms, make_pipeline,
                                              check_params)
 from sk_tracking.learning.splits import split_dataset
+from sk_tracking.perception.layout import VALUES_PER_LANDMARK, part_problem
 
 
 #: Fewest rows a class needs to be trained on: one for the training rows, one to test.
@@ -42,8 +43,9 @@ class TrainingResult:
         classes: sorted class names.
         split: the :class:`Split` used.
         layout, features: the input layout and feature kind.
-        required_parts: parts present in every training row (a live frame without one
-            of them cannot be classified like the training data).
+        required_parts: parts present in every training row, or every part of the
+            layout when none is (see :func:`required_parts`; a live frame without one of
+            them cannot be classified like the training data).
     """
 
     def __init__(self, results, chosen, classes, split, layout, features, required_parts, settings):
@@ -134,13 +136,66 @@ class TrainingResult:
 
 
 def required_parts(X, layout):
-    """Parts present (not all zero) in every row of ``X``."""
+    """The parts a frame must carry to be classified like the rows ``X``.
+
+    The parts that are a detection (:func:`sk_tracking.perception.layout.part_problem`
+    finds nothing wrong) in every row; when no part is in every row, every part of
+    ``layout``: a model always knows what it needs, and a frame without its parts is
+    never classified (DESIGN.md: "nobody" is never a class).
+    """
+    X = np.asarray(X, dtype=np.float64)
     out = []
-    for part in layout.parts:
-        block = np.asarray(X)[:, layout.slice_of(part)]
-        if len(block) and np.any(block != 0.0, axis=1).all():
+    for part, size in zip(layout.parts, layout.sizes):
+        problems = part_problem(X[:, layout.slice_of(part)].reshape(len(X), size, VALUES_PER_LANDMARK))
+        if len(X) and (problems == '').all():
             out.append(part)
-    return tuple(out)
+    return tuple(out) or tuple(layout.parts)
+
+
+#: CSV lines named in a refusal of rows that hold nobody (the rest are counted).
+SHOWN_LINES = 10
+
+
+def nobody_rows(dataset, lines=True, drop=False):
+    """Refuses (or drops) the rows in which nobody was found; "nobody" is never a class.
+
+    A row holds nobody when no part is a detection (every part all zero or with all
+    its landmarks in one point) or when a part is degenerate (see
+    :meth:`sk_tracking.perception.layout.Layout.frame_problems`, the check the recorder
+    and the detector use too).
+
+    Args:
+        dataset: a per-frame :class:`sk_tracking.data.dataset.Dataset`.
+        lines: name CSV lines (row ``i`` is line ``i + 2`` of a file
+            :func:`sk_tracking.data.dataset.read_dataset` read, before any row was
+            left out); False names 0-based rows.
+        drop: leave such rows out instead of refusing them.
+
+    Returns:
+        (dataset without those rows, number of rows dropped).
+
+    Raises:
+        TrainingError: naming the file, the lines and why, when such rows exist and
+            ``drop`` is false.
+    """
+    if dataset.X.shape[1] != dataset.layout.n_values:
+        return dataset, 0  # a motion dataset (several frames per row) is checked by its own trainer
+    problems = dataset.layout.frame_problems(dataset.X) if len(dataset.X) else np.array([], dtype=str)
+    bad = np.flatnonzero(problems != '')
+    if not len(bad):
+        return dataset, 0
+    if not drop:
+        where = ('line %d' if lines else 'row %d')
+        offset = 2 if lines else 0
+        shown = '; '.join((where + ': %s (class %s)') % (i + offset, problems[i], dataset.y[i])
+                          for i in bad[:SHOWN_LINES])
+        more = ' (and %d more)' % (len(bad) - SHOWN_LINES) if len(bad) > SHOWN_LINES else ''
+        raise TrainingError('%s: %d of %d rows hold nobody, refusing to train on them ("nobody" is never a '
+                            'class): %s%s; leave them out with --drop-empty, or record again'
+                            % (dataset.path or 'the dataset', len(bad), len(problems), shown, more))
+    keep = problems == ''
+    groups = dataset.groups[keep] if dataset.groups is not None else None
+    return dataset._replace(X=dataset.X[keep], y=dataset.y[keep], groups=groups), len(bad)
 
 
 def drop_classes(dataset, names):
@@ -201,7 +256,8 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
         a :class:`TrainingResult`.
 
     Raises:
-        TrainingError: on fewer than two classes, a class with fewer than
+        TrainingError: on rows that hold nobody (:func:`nobody_rows`), fewer than two
+            classes, a class with fewer than
             :data:`MIN_ROWS_PER_CLASS` rows, a class missing from the training rows,
             an unknown algorithm, parameters the classifier refuses, or a bad split.
     """
@@ -209,6 +265,7 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
     from tqdm import tqdm
     algorithms = parse_algorithms(algorithms)
     params = params or {}
+    nobody_rows(dataset, lines=False)  # never trained on, whoever calls (the trainer names CSV lines first)
     classes = sorted(set(dataset.y))
     if len(classes) < 2:
         raise TrainingError('need at least two classes to train, found %s' % (classes or 'none'))
