@@ -127,7 +127,7 @@ def test_frame_missing_a_required_part_has_an_empty_name_and_resets_smoothing(bu
     det = Detector(bundles['lr'], default_threshold=0.5, smoothing_frames=2)
     assert det.update(POSE, frame('GO')).name == ''
     r = det.update(POSE, {'pose': None})
-    assert (r.name, r.probability, r.action, r.reason) == ('', 0.0, '', 'missing part pose')
+    assert (r.name, r.probability, r.action, r.reason) == ('', 0.0, '', 'missing pose')
     assert det.update(POSE, frame('GO')).name == ''  # the streak started again
     assert det.update(POSE, frame('GO')).name == 'GO'
 

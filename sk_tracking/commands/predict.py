@@ -4,6 +4,8 @@ import json
 import os
 import sys
 
+import numpy as np
+
 from sk_tracking.data import metadata
 from sk_tracking.data import project
 from sk_tracking.data.dataset import read_dataset, scan
@@ -19,7 +21,8 @@ def register(subparsers):
         'predict', help='classify the rows of a dataset CSV, or images and video frames, with a bundle',
         description='With --csv: the class and probability of every row, and the accuracy against '
                     'its class column. With PATH (an image, folder or video): MediaPipe runs on every '
-                    'frame and each is classified; a frame missing a part the model needs gets "".')
+                    'frame and each is classified; a frame (or row) missing a part the model needs, '
+                    'or in which nobody was found, gets "".')
     p.add_argument('path', nargs='?', help='an image, a folder of images, or a video file')
     p.add_argument('--model', required=True, help='bundle name in DATA_DIR/models, or a path')
     p.add_argument('--csv', default=None, help='a dataset CSV instead of PATH')
@@ -59,12 +62,24 @@ def csv_parts(bundle, csv_path, parts):
 
 
 def predict_csv(bundle, csv_path, parts):
-    """Rows of predictions and the accuracy against the CSV's class column."""
+    """Rows of predictions and the accuracy against the CSV's class column.
+
+    A row in which nobody was found (or without a part the model needs: see
+    ``Layout.frame_problems``) gets no class (name '', probability 0, and the reason),
+    as the live detector gives none; it counts as wrong in the accuracy.
+    """
     ds = read_dataset(csv_path, csv_parts(bundle, csv_path, parts))
     X = ds.X[:, bundle.column_index(ds.layout)]
     names, probs = top_classes(bundle.model, X)
-    rows = [{'row': i, 'name': str(n), 'probability': round(float(p), 4), 'class': str(c)}
-            for i, (n, p, c) in enumerate(zip(names, probs, ds.y))]
+    problems = bundle.layout.frame_problems(X, required_parts=bundle.required_parts)
+    names = np.where(problems == '', names, '')
+    probs = np.where(problems == '', probs, 0.0)
+    rows = []
+    for i, (n, p, c) in enumerate(zip(names, probs, ds.y)):
+        row = {'row': i, 'name': str(n), 'probability': round(float(p), 4), 'class': str(c)}
+        if problems[i]:
+            row['reason'] = str(problems[i])
+        rows.append(row)
     accuracy = float((names == ds.y).mean()) if len(rows) else None
     return rows, accuracy
 
@@ -115,8 +130,8 @@ def run(args):
         return 0
     key = 'row' if args.csv else 'frame'
     for row in rows:
-        extra = ('  (class %s)' % row['class']) if 'class' in row else (
-            ('  (%s)' % row['reason']) if row.get('reason') else '')
+        extra = ('  (class %s)' % row['class']) if 'class' in row else ''
+        extra += ('  (%s)' % row['reason']) if row.get('reason') else ''
         print('%s %d: %s %.2f%s' % (key, row[key], row['name'] or '-', row['probability'], extra))
     if accuracy is not None:
         print('accuracy: %.3f on %d rows' % (accuracy, len(rows)))

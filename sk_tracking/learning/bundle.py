@@ -120,7 +120,9 @@ class Bundle:
         classes: class names in the classifier's order.
         layout: the Layout of the rows the model reads.
         features: 'normalised', 'raw' or 'motion'.
-        required_parts: parts a frame must carry (present) to be classified.
+        required_parts: parts a frame must carry (present) to be classified; never
+            empty: a bundle whose metadata names none (saved before training computed
+            them, or by hand) requires every part of its layout.
         metrics: scores it was chosen on (see ``TrainingResult.metrics``).
         versions: library versions at training time.
         created: ISO-8601 UTC time of training.
@@ -139,7 +141,7 @@ class Bundle:
         self.classes = list(classes)
         self.layout = layout
         self.features = features
-        self.required_parts = tuple(required_parts)
+        self.required_parts = tuple(required_parts) or tuple(layout.parts)
         self.metrics = metrics or {}
         self.versions = versions or library_versions()
         self.created = created or datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')

@@ -4,7 +4,10 @@ Per frame: the model's top class and its probability; the class is accepted when
 probability reaches the class's threshold (the original project: 0.7, and 0.6 for one
 class); it is reported once the same class has been accepted for ``smoothing_frames``
 frames in a row. A frame missing a part the model needs reports an empty name, so
-consumers can tell "nothing recognised" from a stale gesture.
+consumers can tell "nothing recognised" from a stale gesture; so does a frame in which
+nobody was found (no part of the model a detection, or a part with every landmark in
+one point: :meth:`sk_tracking.perception.layout.Layout.frame_problems`), whatever the
+bundle's metadata or the ``required_parts`` parameter say. "Nobody" is never a class.
 
 RidgeClassifier has no ``predict_proba``; its "probability" here is the softmax of its
 ``decision_function``. That is a monotone score in [0, 1], not a calibrated probability:
@@ -139,8 +142,8 @@ Attributes:
     action: the mapped robot action, '' for none.
     top_name, top_probability: the model's raw answer for this frame ('' and 0.0 when
         it could not run), for overlays and debugging.
-    reason: why ``name`` is empty ('missing part pose', 'below threshold 0.70',
-        'smoothing 1/3'), '' when it is not.
+    reason: why ``name`` is empty ('missing pose', 'degenerate pose', 'nobody found',
+        'below threshold 0.70', 'smoothing 1/3'), '' when it is not.
 """
 
 
@@ -155,7 +158,8 @@ class Detector:
         action_map: an ``sk_tracking.core.actions.ActionMap`` (or anything with
             ``lookup(name, probability)``), or None for no actions.
         required_parts: parts a frame must have present; the bundle's own (parts present
-            in every training row) when None.
+            in every training row) when None. A frame holding nobody gets no class
+            whatever these are.
 
     Raises:
         ValueError: on a threshold outside [0, 1], bad smoothing frames, an unknown
@@ -252,11 +256,11 @@ class Detector:
             LayoutMismatchError: when the frame's layout lacks a part the model reads.
         """
         self.check_layout(layout)
-        missing = [p for p in self.required_parts if landmarks.get(p) is None]
-        if missing:
+        row, present = self.bundle.layout.pack({p: landmarks.get(p) for p in self.bundle.layout.parts})
+        problem = self.bundle.layout.frame_problems(row, present, self.required_parts)
+        if problem:  # nobody (or not the parts the model needs): never a class
             self.smoother.reset()
-            return FrameResult('', 0.0, '', '', 0.0, 'missing part %s' % ','.join(missing))
-        row, _ = self.bundle.layout.pack({p: landmarks.get(p) for p in self.bundle.layout.parts})
+            return FrameResult('', 0.0, '', '', 0.0, problem)
         names, probs = top_classes(self.bundle.model, row[None])
         top, prob = str(names[0]), float(probs[0])
         accepted = top if prob >= self.threshold(top) else ''
