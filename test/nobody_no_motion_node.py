@@ -136,10 +136,9 @@ class NobodyNoMotion(unittest.TestCase):
                 expected += reaches
         got = self.gestures.wait_for(lambda msgs: len(msgs) >= gestures_before + expected,
                                      '%d gestures for the nobody frames' % expected)
-        names = sorted({(m.name, m.action) for m in got[gestures_before:]})
-        self.assertEqual(names, [('', '')], 'the detector gave a class to a frame without a person')
         wait_for(lambda: messages_taken('/robot_control', '/gesture'), lambda n: n >= taken_before + expected,
                  what='robot control to take the %d gestures' % expected)
+        return sorted({(m.name, m.action) for m in got[gestures_before:]})
 
     def assert_still_since(self, since_s, what):
         """No non-zero Twist on cmd_vel from ``since_s`` on, over a bounded quiet wait."""
@@ -150,9 +149,10 @@ class NobodyNoMotion(unittest.TestCase):
 
     def test_1_nobody_in_view_never_moves_the_base(self):
         start_s = time.monotonic()
-        self.feed_nobody()
-        self.assert_still_since(start_s, 'while nobody was in view')
+        names = self.feed_nobody()
+        self.assert_still_since(start_s, 'while nobody was in view (gestures: %s)' % names)
         self.assertEqual([t for _, t in self.twists.messages('cmd_vel') if moving(t)], [])
+        self.assertEqual(names, [('', '')], 'the detector gave a class to a frame without a person')
 
     def test_2_a_person_drives_the_base(self):
         start_s = time.monotonic()
@@ -169,8 +169,9 @@ class NobodyNoMotion(unittest.TestCase):
         self.send(nobody_frames()[0][1], [False])
         stop = self.twists.wait_for(is_zero, 'cmd_vel', STOP_BOUND_S, after_s=left_s)
         self.assertIsNotNone(stop, 'no zero Twist after the person left')
-        self.feed_nobody()
-        self.assert_still_since(stop[0], 'after the person left')
+        names = self.feed_nobody()
+        self.assert_still_since(stop[0], 'after the person left (gestures: %s)' % names)
+        self.assertEqual(names, [('', '')], 'the detector gave a class to a frame without a person')
 
 
 if __name__ == '__main__':
