@@ -40,8 +40,10 @@ LOG_EVERY_ROWS = 500
 
 def value(index, k):
     """Value k of row ``index``: distinct, exactly representable, and inside the ranges a
-    real detection has (the listener drops frames outside them), for index < 1024."""
-    return (1024 * index + k) / 2.0 ** 21
+    real detection has (the listener drops frames outside them), for index < 1024; the
+    landmarks of a part lie 1/256 apart, since a part whose landmarks all sit in one
+    point is nobody and never written. Value 0 is ``index / 2048``."""
+    return (1024 * index + k) / 2.0 ** 21 + (k // 4) / 256.0
 
 
 def message(index, name, present=(True, True, True), n_values=None):
