@@ -79,14 +79,23 @@ class NobodyNoMotion(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node('nobody_no_motion_test')
         cls.data_dir = tempfile.mkdtemp(prefix='sk_nobody_')
+        cls.nodes = []
+        try:
+            cls.set_up()
+        except BaseException:
+            cls.tearDownClass()  # unittest skips it when set-up fails: no node or folder left behind
+            raise
+
+    @classmethod
+    def set_up(cls):
         d = cls.data_dir
         labels = os.path.join(d, 'labels.csv')
         with open(labels, 'w') as f:
             f.write('start_s,end_s,class\n0,1.5,GO\n4,6,STOP\n')
         assert cli.main(['record', '--source', registry(DEMO), '--solution', 'pose', '--labels', labels,
                          '--project', 'nb', '--data-dir', d]) == 0
-        assert cli.main(['train', '--csv', os.path.join(d, 'nb.csv'), '--data-dir', d, '--out', os.path.join('models', MODEL),
-                         '--algorithms', 'lr', '--no-progress']) == 0
+        assert cli.main(['train', '--csv', os.path.join(d, 'nb.csv'), '--data-dir', d,
+                         '--out', os.path.join('models', MODEL), '--algorithms', 'lr', '--no-progress']) == 0
         with open(os.path.join(d, 'nb.csv'), newline='') as f:
             rows = [r for r in csv.reader(f)][1:]
         go = [r for r in rows if r[0] == 'GO']
@@ -105,18 +114,23 @@ class NobodyNoMotion(unittest.TestCase):
         cls.seq = 0
         for node in cls.nodes:
             node.start()
-        try:
-            wait_for(lambda: [n.name for n in cls.nodes if not n.alive()] or cls.pub.get_num_connections(),
-                     lambda got: not isinstance(got, list) and got >= 1, DEADLINE_S,
-                     'the detector subscribed to H_Topic (a list names dead nodes)')
-            wait_for_connections(cls.twists.subscribers[0])
-        except AssertionError:
-            cls.tearDownClass()  # unittest skips it when set-up fails: leave no node running
-            raise
+        wait_for(lambda: [n.name for n in cls.nodes if not n.alive()] or cls.pub.get_num_connections(),
+                 lambda got: not isinstance(got, list) and got >= 1, DEADLINE_S,
+                 'the detector subscribed to H_Topic (a list names dead nodes)')
+        wait_for_connections(cls.twists.subscribers[0])
+        wait_for_connections(cls.gestures.sub)
+
+        def warm_up():  # a gesture sent before robot control connected to the detector is lost
+            cls.seq += 1
+            publish_taken(cls.pub, holistic(np.zeros(LAYOUT.n_values), [False], cls.seq), '/detector')
+            return messages_taken('/robot_control', '/gesture')
+        wait_for(warm_up, lambda n: n >= 1, DEADLINE_S, 'robot control to take a gesture from the detector')
 
     @classmethod
     def tearDownClass(cls):
         for node in cls.nodes:
+            if node.proc is None:
+                continue
             node.stop()
             print('--- %s (exit %s) ---\n%s' % (node.name, node.proc.returncode, node.output()[-3000:]))
         shutil.rmtree(cls.data_dir, ignore_errors=True)
