@@ -18,6 +18,7 @@
   <arg name="random_state" default="1234" doc="seed of the split and the models"/>
   <arg name="split" default="auto" doc="auto, grouped (by recording source), stratified or random"/>
   <arg name="cv_folds" default="0" doc="0 for none, else K-fold cross-validation"/>
+  <arg name="drop_empty" default="false" doc="leave out rows in which nobody was found (false: such rows refuse the dataset, naming their lines)"/>
 
   <node pkg="sk_tracking" type="trainer.py" name="trainer" output="screen" clear_params="true">
     <param name="end_launch" value="true"/>
@@ -34,5 +35,6 @@
     <param name="random_state" value="$(arg random_state)"/>
     <param name="split" value="$(arg split)"/>
     <param name="cv_folds" value="$(arg cv_folds)"/>
+    <param name="drop_empty" value="$(arg drop_empty)"/>
   </node>
 </launch>

@@ -41,10 +41,12 @@ def train():
                               allow_outside=config.allow_outside_data_dir, algorithms=config.algorithms,
                               features=config.features, test_size=config.test_size,
                               random_state=config.random_state, split=config.split,
-                              cv_folds=config.cv_folds, progress=False)
+                              cv_folds=config.cv_folds, drop_empty=config.drop_empty, progress=False)
     except (DatasetError, TrainingError, BundleError, PathError) as exc:
         rospy.logfatal('%s: %s', rospy.get_name(), exc)
         sys.exit(1)
+    if run.dropped_empty:
+        rospy.loginfo('dropped %d rows in which nobody was found (drop_empty)', run.dropped_empty)
     rospy.loginfo('\n%s\n%s', run.result.table(), run.result.per_class_table())
     rospy.loginfo('chosen %s; bundle %s; confusion matrix %s%s', run.result.chosen, run.bundle_path,
                   run.confusion_png, '; report %s' % run.report_json if run.report_json else '')

@@ -24,6 +24,8 @@ def test_trainer_config_defaults_are_the_reports(tmp_path):
     assert config.confusion_png == os.path.join(str(tmp_path), 'models', 'demo.confusion.png')
     assert config.report_json is None and config.features == 'normalised'
     assert config.allow_outside_data_dir is False
+    assert config.drop_empty is False
+    assert trainer_config(lookup({'csv': 'demo.csv', 'data_dir': str(tmp_path), 'drop_empty': True})).drop_empty
 
 
 @pytest.mark.parametrize('values, text', [
@@ -40,6 +42,7 @@ def test_trainer_config_defaults_are_the_reports(tmp_path):
     ({'csv': 'a.csv', 'report_json': '../r.json'}, 'parameter report_json: .*outside'),
     ({'csv': 'a.csv', 'confusion_png': '/nonexistent/x.png'}, 'parameter confusion_png: .*outside'),
     ({'csv': 'a.csv', 'allow_outside_data_dir': 'maybe'}, 'allow_outside_data_dir'),
+    ({'csv': 'a.csv', 'drop_empty': 'maybe'}, 'parameter drop_empty'),
 ])
 def test_trainer_config_names_bad_parameters(values, text, tmp_path):
     values = dict(values, data_dir=str(tmp_path / 'data'))

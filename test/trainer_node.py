@@ -53,6 +53,20 @@ class TrainerTest(unittest.TestCase):
         self.assertEqual(bundle.metrics['split'], 'grouped')
         self.assertIn('chosen %s' % report['chosen'], out)
 
+    def test_rows_holding_nobody_refuse_the_dataset_unless_drop_empty(self):
+        from sk_tracking.data.dataset_writer import save_dataset
+        X, y = synthetic.rows(synthetic.POSE, per_class=10)
+        X = X.copy()
+        X[3] = 0.0  # nobody found in that frame
+        save_dataset(os.path.join(self.data_dir, 'nb.csv'), X, y, synthetic.POSE)
+        args = ('_csv:=nb.csv', '_data_dir:=' + self.data_dir, '_algorithms:=lr', '_parts:=pose')
+        code, out = run_trainer(*args)
+        self.assertEqual(code, 1, out)
+        self.assertIn('line 5: nobody found', out)
+        code, out = run_trainer(*(args + ('_drop_empty:=true',)))
+        self.assertEqual(code, 0, out)
+        self.assertIn('dropped 1 rows in which nobody was found', out)
+
     def test_bad_parameter_ends_it_with_code_2(self):
         code, out = run_trainer('_csv:=demo.csv', '_data_dir:=' + self.data_dir, '_algorithms:=svm')
         self.assertEqual(code, 2, out)

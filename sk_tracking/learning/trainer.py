@@ -177,7 +177,7 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
 
 TrainerConfig = collections.namedtuple('TrainerConfig', [
     'csv', 'data_dir', 'out', 'parts', 'report_json', 'algorithms', 'features', 'test_size',
-    'random_state', 'split', 'cv_folds', 'confusion_png', 'allow_outside_data_dir'])
+    'random_state', 'split', 'cv_folds', 'confusion_png', 'allow_outside_data_dir', 'drop_empty'])
 
 
 def trainer_config(lookup):
@@ -190,7 +190,8 @@ def trainer_config(lookup):
     ``allow_outside_data_dir`` (false: ``out``, ``report_json`` and ``confusion_png``
     must resolve inside ``data_dir``), ``algorithms`` ('lr,rc,rf,gb'), ``features``
     ('normalised'), ``test_size`` (0.3), ``random_state`` (1234), ``split`` ('auto'),
-    ``cv_folds`` (0).
+    ``cv_folds`` (0), ``drop_empty`` (false: rows in which nobody was found refuse the
+    dataset, naming their lines; true: they are left out and counted, as ``train --drop-empty``).
 
     Raises:
         sk_tracking.core.params.ParameterError: naming the first bad parameter.
@@ -255,4 +256,4 @@ def trainer_config(lookup):
         algorithms=algorithms, features=features,
         test_size=parse_float(get('test_size', DEFAULT_TEST_SIZE), 'test_size', 0.01, 0.99),
         random_state=random_state, split=split, cv_folds=cv_folds, confusion_png=png_path,
-        allow_outside_data_dir=allow_outside)
+        allow_outside_data_dir=allow_outside, drop_empty=parse_enable(get('drop_empty', False), 'drop_empty'))
