@@ -46,7 +46,8 @@ class HolisticPublisherNode:
         self.config = config
         self.source = source
         self.schedule = schedule
-        self.label_fn = label_fn or (schedule.label_frame if schedule else (lambda frame: config.name))
+        self.label_fn = label_fn or (schedule.label_frame if schedule
+                                     else (lambda frame, detection, layout: config.name))
         self.detector = LandmarkDetector(
             config.solution, config.parts, static_image_mode=config.static_image_mode,
             min_detection_confidence=config.min_detection_confidence,
@@ -94,7 +95,8 @@ class HolisticPublisherNode:
     def _on_result(self, result):
         stamp_s = self.replay.stamp_s(result.frame) if self.replay is not None else result.frame.stamp_s
         msg = self.outputs.publish(result.detection, rospy.Time.from_sec(stamp_s), result.frame,
-                                   self.label_fn(result.frame), {self.body_id: result.detection})
+                                   self.label_fn(result.frame, result.detection, self.detector.layout),
+                                   {self.body_id: result.detection})
         if self.image_pub.wanted or self._display is not None or self.config.display:
             self._publish_annotated(result, msg)
         if self.replay is not None:

@@ -37,6 +37,23 @@ def test_schedule_without_countdown_labels_from_the_first_frame():
     assert s.done
 
 
+def test_a_frame_holding_nobody_is_not_labelled_and_not_counted():
+    s = RecordingSchedule('A,B', 2, 0)
+    labels = [s.label(0.0, usable=False), s.label(0.1), s.label(0.2, usable=False), s.label(0.3),
+              s.label(0.4), s.label(0.5, usable=False), s.label(0.6)]
+    assert labels == ['', 'A', '', 'A', 'B', '', 'B']
+    assert s.done and s.counts == {'A': 2, 'B': 2}
+
+
+def test_recording_at_says_when_a_frame_would_be_labelled():
+    s = RecordingSchedule(['A'], 1, 1.0)
+    assert not s.recording_at(0.0)  # not started
+    s.label(0.0)
+    assert not s.recording_at(0.5) and s.recording_at(1.0)
+    s.label(1.0)
+    assert s.done and not s.recording_at(2.0)
+
+
 def test_countdown_is_driven_by_time_not_by_frame_count():
     s = RecordingSchedule(['A'], 1, 1.5)
     assert run(s, [10.0, 10.5, 11.4]) == ['', '', '']

@@ -118,10 +118,11 @@ def test_schedule_mode_on_a_video_labels_class_by_class(tmp_path, capsys):
                   '--project', 's', '--data-dir', str(tmp_path), '--solution', 'pose', '--json') == 0
     captured = capsys.readouterr()
     summary = json.loads(captured.out)
-    # A frame labelled by the schedule in which MediaPipe found nobody is not written
-    # (MediaPipe starts cold after each countdown and misses the person at first).
+    # A frame in which MediaPipe found nobody (it starts cold after each countdown and
+    # misses the person at first) gets no label and is not counted: each class still
+    # ends with its 3 samples.
     classes = summary['classes']
-    assert set(classes) == {'A', 'B'} and sum(classes.values()) + summary['skipped'].get(NOBODY, 0) == 6
+    assert classes == {'A': 3, 'B': 3}
     assert 'recording A' in captured.err and 'done: A 3, B 3' in captured.err
     _, rows = read_rows(tmp_path / 's.csv')
     assert [r[0] for r in rows] == ['A'] * classes['A'] + ['B'] * classes['B']

@@ -87,6 +87,14 @@ def record_frames(source, detector, writer, labeller, live=False, max_frames=Non
         frames += 1
         t_s = frame.stamp_s if live else frame.source_time_s
         if isinstance(labeller, RecordingSchedule):
+            if labeller.recording_at(t_s):
+                # Look first: a frame in which nobody was found must not count as a sample.
+                h_key, present = detector.layout.pack(detector.process(frame.image).landmarks)
+                label = labeller.label(t_s, usable=not detector.layout.frame_problems(h_key, present))
+                writer.write(label, h_key.tolist() if label else (), present if label else None)
+                if labeller.done:
+                    break
+                continue
             label = labeller.label(t_s)
         else:
             if t_s >= labeller.end_s:

@@ -91,7 +91,8 @@ class RecordingSchedule:
 
     Call :meth:`label` once per frame with the frame's time; it returns the class to
     label that frame with, or '' while counting down and after the last class. Every
-    labelled frame counts as one sample.
+    labelled frame counts as one sample; a frame in which nobody was found (``usable``
+    false) gets no label and does not count, so each class ends with its samples.
 
     Args:
         classes: class names, in recording order.
@@ -121,8 +122,22 @@ class RecordingSchedule:
         """True once every class has its samples."""
         return self._state == DONE
 
-    def label(self, now_s):
-        """The class for a frame at ``now_s`` (seconds, monotonic), advancing the schedule."""
+    def recording_at(self, now_s):
+        """True when a frame at ``now_s`` would be labelled (not counting down, not done)."""
+        if self._state == DONE:
+            return False
+        if self._countdown_end_s is None or self._state == COUNTDOWN:
+            return self._countdown_end_s is not None and now_s >= self._countdown_end_s
+        return True
+
+    def label(self, now_s, usable=True):
+        """The class for a frame at ``now_s`` (seconds, monotonic), advancing the schedule.
+
+        Args:
+            now_s: the frame's time.
+            usable: False when nobody was found in the frame: it gets no label and is not
+                counted (the countdown still advances).
+        """
         self._now_s = now_s
         if self._state == DONE:
             return ''
@@ -135,6 +150,8 @@ class RecordingSchedule:
             self._log('recording %s (%d/%d): %d samples'
                       % (self.current_class, self._index + 1, len(self.classes), self.samples_per_class))
         name = self.current_class
+        if not usable:
+            return ''
         self._samples += 1
         self.counts[name] += 1
         if self._samples >= self.samples_per_class:
@@ -147,9 +164,14 @@ class RecordingSchedule:
                 self._start_countdown(now_s)
         return name
 
-    def label_frame(self, frame):
-        """:meth:`label` with the current monotonic time (the publisher's ``label_fn``)."""
-        return self.label(time.monotonic())
+    def label_frame(self, frame, detection=None, layout=None):
+        """:meth:`label` with the current monotonic time (the publisher's ``label_fn``); with
+        ``detection`` and its ``layout``, a frame in which nobody was found is not counted."""
+        usable = True
+        if detection is not None and layout is not None:
+            h_key, present = layout.pack(detection.landmarks)
+            usable = not layout.frame_problems(h_key, present)
+        return self.label(time.monotonic(), usable)
 
     def _start_countdown(self, now_s):
         self._state = COUNTDOWN
