@@ -55,7 +55,7 @@ class CmdVelMuxNode:
                              rate_hz=config.rate_hz, clock=time.monotonic, warn=self._warn,
                              on_select=lambda name: self.selected_pub.publish(String(name)))
         rospy.on_shutdown(self._on_shutdown)
-        self.diagnostics = Diagnostics([('cmd_vel_mux', self.mux.status)])
+        self.diagnostics = Diagnostics([('velocity mux', self.mux.status)])
         self.subscribers = [rospy.Subscriber(spec.topic, Twist, self._on_input, callback_args=spec.name, queue_size=10)
                             for spec in config.inputs]
         self.subscribers += [rospy.Subscriber(spec.topic, LOCK_TYPES[spec.kind], self._on_lock,

@@ -216,9 +216,10 @@ class CmdVelMuxTest(unittest.TestCase):
         self.expect(0.1, time.monotonic(), 'low drives')
 
         def statuses():
-            return [s for array in self.diagnostics.messages() for s in array.status if s.name.endswith('cmd_vel_mux')]
+            return [s for array in self.diagnostics.messages() for s in array.status
+                    if s.name == 'cmd_vel_mux: velocity mux']
         wait_for(statuses, lambda got: any(s.message == 'driving from low' for s in got),
-                 what='a cmd_vel_mux status "driving from low" on /diagnostics')
+                 what='a "cmd_vel_mux: velocity mux" status "driving from low" on /diagnostics')
 
 
 if __name__ == '__main__':

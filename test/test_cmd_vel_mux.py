@@ -2,6 +2,7 @@
 
 import math
 import os
+import subprocess
 
 import pytest
 
@@ -265,3 +266,30 @@ def test_parameters_default_and_are_checked(tmp_path):
                         ('output_topic', 'bad topic'), ('output_topic', 'fall/cmd_vel')]:
         with pytest.raises(ParameterError, match='parameter %s' % name):
             mux_config(lookup({name: value}), SHIPPED)
+
+
+# --- the launch file ------------------------------------------------------------------------
+
+def node_args(launch, node):
+    """The command line roslaunch would start ``node`` with (no master needed)."""
+    out = subprocess.run(['roslaunch', '--args', node, os.path.join(ROOT, 'launch', launch)],
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    return out.stdout.split()
+
+
+def remapped(args, name):
+    return next((a.split(':=', 1)[1] for a in args if a.startswith(name + ':=')), name)
+
+
+def test_two_demos_one_base_routes_both_demos_and_the_alarm_into_the_mux_only():
+    inputs, locks = load_mux_config(SHIPPED)
+    topics = {spec.name: spec.topic for spec in inputs + locks}
+    control = node_args('two_demos_one_base.launch', '/robot_control')
+    assert remapped(control, 'cmd_vel') == topics['gestures']
+    assert remapped(control, '/summit_xl_control/cmd_vel') not in ('/summit_xl_control/cmd_vel', 'cmd_vel')
+    fall = node_args('two_demos_one_base.launch', '/fall_detector')
+    assert remapped(fall, 'fall/cmd_vel') == topics['fall_sway']
+    assert remapped(fall, 'alarm') == topics['fall_alarm']
+    sim = node_args('two_demos_one_base.launch', '/simulator')
+    assert remapped(sim, 'cmd_vel') == mux_config(lookup({}), SHIPPED).output_topic
