@@ -54,13 +54,14 @@
   <exec_depend>python3-pandas</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
+  <!-- cmd_vel_mux finds its default config with it -->
+  <exec_depend>python3-rospkg</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rostopic</test_depend>
   <test_depend>rosgraph</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>rosparam</test_depend>
-  <test_depend>python3-rospkg</test_depend>
   <test_depend>python3-pytest</test_depend>
   <!-- the RViz screenshot tests: a virtual screen, and Pillow to grab and save it -->
   <test_depend>xvfb</test_depend>
