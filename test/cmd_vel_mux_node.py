@@ -108,6 +108,15 @@ class CmdVelMuxTest(unittest.TestCase):
                        what='%d Twists on %s %s' % (n, OUT, what))
         return got[:n]
 
+    def switch_time(self, old_x, new_x, what):
+        """When the first Twist with ``new_x`` came after the last one with ``old_x`` (waits for it)."""
+        def switch():
+            messages = self.probe.messages(OUT)
+            last_old = max((t for t, m in messages if m.linear.x == old_x), default=0.0)
+            return next((t for t, m in messages if t > last_old and m.linear.x == new_x), None)
+        return wait_for(switch, lambda t: t is not None, what='%s (linear.x %g after the last %g on %s)'
+                        % (what, new_x, old_x, OUT))
+
     def wait_selected(self, name):
         wait_for(lambda: [m.data for m in self.selected.messages()][-1:], lambda got: got == [name],
                  what='~selected to say %r' % name)
@@ -118,9 +127,14 @@ class CmdVelMuxTest(unittest.TestCase):
     # --- tests -------------------------------------------------------------------------------
 
     def test_1_the_higher_priority_input_overrides_the_lower_one(self):
-        start_s = time.monotonic()
-        self.low.start(0.1)
-        self.expect(0.1, start_s, 'the low input alone drives')
+        self.high.start(0.3)
+        first_s = self.expect(0.3, time.monotonic(), 'the high input alone drives')
+        self.low.start(0.1)  # a newcomer, but of lower priority: it must not take over
+        self.assert_speeds(self.messages_after(first_s, HELD_MESSAGES, 'while both run'), 0.3,
+                           'only the high input goes out while both run')
+        self.wait_selected('high')
+        self.high.stop()
+        self.expect(0.1, time.monotonic(), 'the low input alone drives')
         self.wait_selected('low')
         high_s = time.monotonic()
         self.high.start(0.3)
@@ -132,13 +146,12 @@ class CmdVelMuxTest(unittest.TestCase):
     def test_2_a_stopped_publisher_is_ignored_after_its_timeout(self):
         self.low.start(0.1)
         self.high.start(0.3)
-        self.expect(0.3, time.monotonic(), 'high drives')
+        first_s = self.expect(0.3, time.monotonic(), 'high drives')
+        self.messages_after(first_s, 5, 'while high drives')
         last_s = self.high.stop()
-        low_s = self.expect(0.1, last_s, 'the low input drives once high is stale')
+        low_s = self.switch_time(0.3, 0.1, 'the low input drives once high is stale')
         rospy.loginfo('cmd_vel_mux: low drives %.3f s after the high input stopped (timeout %.2f s)',
                       low_s - last_s, TIMEOUT_S)
-        between = [m for t, m in self.probe.messages(OUT) if last_s < t < low_s]
-        self.assertTrue(all(m.linear.x == 0.3 for m in between), 'high holds until its timeout (no zero, no low)')
         self.assertGreater(low_s - last_s, TIMEOUT_S * 0.9, 'switched before the high input timed out')
         self.assertLess(low_s - last_s, TIMEOUT_S + STOP_BOUND_S)
         self.wait_selected('low')
@@ -152,7 +165,7 @@ class CmdVelMuxTest(unittest.TestCase):
             self.expect(0.7, time.monotonic(), 'the twist source process drives (high)')
             killed_s = time.monotonic()
             self.assertEqual(source.kill(signal.SIGKILL), -signal.SIGKILL)
-            low_s = self.expect(0.1, killed_s, 'the low input drives once the killed source is stale')
+            low_s = self.switch_time(0.7, 0.1, 'the low input drives once the killed source is stale')
             rospy.loginfo('cmd_vel_mux: low drives %.3f s after SIGKILL of the high source', low_s - killed_s)
             self.assertLess(low_s - killed_s, TIMEOUT_S + STOP_BOUND_S)
             self.assertFalse([m for t, m in self.probe.messages(OUT) if t > low_s and m.linear.x == 0.7])

@@ -65,6 +65,14 @@ def test_the_higher_priority_input_overrides_the_lower_one():
     assert rig.mux.selected == 'high' and rig.selections == ['low', 'high']
 
 
+def test_a_lower_priority_newcomer_does_not_take_over():
+    rig = Rig()
+    rig.run(0.2, high=twist(0.3))
+    rig.sent.clear()
+    rig.run(0.5, high=twist(0.3), low=twist(0.1))
+    assert rig.values() and set(rig.values()) == {twist(0.3)} and rig.mux.selected == 'high'
+
+
 def test_a_dead_input_is_ignored_after_its_timeout_and_the_lower_one_drives_again():
     rig = Rig()
     rig.run(0.2, low=twist(0.1), high=twist(0.5))
