@@ -23,7 +23,7 @@ still when something goes wrong:
 Output goes out only on the arrival of the selected input's messages, plus the stops:
 never more than ``rate_hz`` a second (a faster input is thinned, the newest message
 going out when the period is over), except that a stop of a moving base skips the wait,
-at most once per :data:`sk_tracking.control.limits.URGENT_STOP_INTERVAL_S`. A message with
+at most once per :data:`sk_tracking.control.safety.URGENT_STOP_INTERVAL_S`. A message with
 a NaN or infinite value is dropped (``warn`` says so; the node throttles it) and does not
 count as a sign of life.
 
@@ -36,8 +36,9 @@ import math
 import threading
 import time
 
-from sk_tracking.control.limits import PERIOD_TOLERANCE, URGENT_STOP_INTERVAL_S, out_of_bounds
+from sk_tracking.control.limits import out_of_bounds
 from sk_tracking.control.mux_config import MuxInput, MuxLock  # noqa: F401 - the specs, importable from here
+from sk_tracking.control.safety import PERIOD_TOLERANCE, URGENT_STOP_INTERVAL_S
 from sk_tracking.control.watchdog import Watchdog
 from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age
 
