@@ -6,15 +6,16 @@ topic, priority 0-255, timeout_s) and the locks (std_msgs/Bool ``data`` or
 sk_tracking/Alarm ``active``; true forces zero for inputs at or below the lock's
 priority). The fresh input with the highest priority drives; one silent for its
 timeout is ignored; every input silent gives ``stop_repeats`` zeros, then nothing. All
-decisions live in sk_tracking.control.mux; the timeouts count wall time, on a thread of
-its own, so a stalled or backwards /clock cannot keep the base moving. The selected
+decisions live in sk_tracking.control.mux; what goes out goes through the safety layer
+(a base's hard limits, the rate cap, the stop's zeros, the backstop, the last zero on
+shutdown), ticked by sk_tracking.ros.guard.GuardLoop on the wall clock, so a stalled or
+backwards /clock cannot keep the base moving. The selected
 input's name goes out on ``~selected`` (std_msgs/String, latched; "" for none), the
 state on /diagnostics. A bad parameter or config file ends the node with exit code 2.
 """
 
 import os
 import sys
-import threading
 import time
 
 import rospkg
@@ -26,10 +27,9 @@ from sk_tracking.control.mux import CmdVelMux
 from sk_tracking.control.mux_config import LOCK_KINDS, mux_config
 from sk_tracking.msg import Alarm
 from sk_tracking.ros.diagnostics import Diagnostics
+from sk_tracking.ros.guard import GuardLoop
 from sk_tracking.ros.params import build_or_exit, private_lookup
 
-SHUTDOWN_FLUSH_S = 0.3  # rospy publishes asynchronously: let the last zero leave
-MIN_SLEEP_S = 0.001
 LOCK_TYPES = {'bool': Bool, 'alarm': Alarm}
 
 
@@ -54,7 +54,9 @@ class CmdVelMuxNode:
         self.mux = CmdVelMux(self._publish, config.inputs, config.locks, stop_repeats=config.stop_repeats,
                              rate_hz=config.rate_hz, clock=time.monotonic, warn=self._warn,
                              on_select=lambda name: self.selected_pub.publish(String(name)))
-        rospy.on_shutdown(self._on_shutdown)
+        # The mux is its own loop's "guard": its tick applies the inputs' timeouts, then the
+        # safety layer's; GuardLoop also runs the backstop and the last zero on shutdown.
+        self.loop = GuardLoop(self.mux, name='cmd_vel_mux_tick')
         self.diagnostics = Diagnostics([('velocity mux', self.mux.status)])
         self.subscribers = [rospy.Subscriber(spec.topic, Twist, self._on_input, callback_args=spec.name, queue_size=10)
                             for spec in config.inputs]
@@ -78,26 +80,14 @@ class CmdVelMuxNode:
         self.mux.on_lock(name, getattr(msg, field))
 
     def spin(self):
-        """Ticks on a wall-clock thread; the main thread only waits (see robot_control.py's spin)."""
-        ticker = threading.Thread(target=self._tick, name='cmd_vel_mux_tick', daemon=True)
-        ticker.start()
-        rospy.spin()
-        ticker.join(timeout=1.0)
-
-    def _tick(self):
+        """Ticks on the guard loop's wall-clock thread; the main thread only waits (see robot_control.py)."""
         describe = ', '.join('%s (%s, priority %d, %.2f s)' % (i.name, rospy.resolve_name(i.topic), i.priority,
                                                                i.timeout_s) for i in self.config.inputs)
         locks = ', '.join('%s (%s, priority %d)' % (k.name, rospy.resolve_name(k.topic), k.priority)
                           for k in self.config.locks) or 'none'
         rospy.loginfo('cmd_vel_mux: %s -> %s; locks %s', describe, rospy.resolve_name(self.config.output_topic), locks)
-        while not rospy.core.is_shutdown_requested():
-            self.mux.tick()
-            time.sleep(max(self.mux.seconds_to_next_tick(), MIN_SLEEP_S))
-
-    def _on_shutdown(self):
-        # Client shutdown hooks run before rospy closes its publishers; wall-clock wait.
-        self.mux.shutdown()
-        time.sleep(SHUTDOWN_FLUSH_S)
+        self.loop.start()
+        rospy.spin()
 
 
 def main():

@@ -32,7 +32,9 @@ from sk_tracking.msg import Alarm  # noqa: E402
 OUT = 'base/cmd_vel'
 TIMEOUT_S = 0.5
 STOP_REPEATS = 3
-HELD_MESSAGES = 20  # messages that must all be zero while a lock is held
+HELD_MESSAGES = 20  # messages that must all keep their speed while a lock below the input is held
+HOLD_CHECK_S = 1.0  # how long a held lock is watched (the low input sends 20 Twists meanwhile)
+STOP_REPEATS = 3    # the mux's stop_repeats (cmd_vel_mux.test)
 QUIET_S = 1.5
 
 
@@ -121,6 +123,15 @@ class CmdVelMuxTest(unittest.TestCase):
         wait_for(lambda: [m.data for m in self.selected.messages()][-1:], lambda got: got == [name],
                  what='~selected to say %r' % name)
 
+    def held_at_zero(self, after_s, what):
+        """While a lock holds the base: a bounded wait (stillness cannot be polled for), then
+        every Twist since ``after_s`` is zero: at most the stop's repeats, then silence."""
+        time.sleep(HOLD_CHECK_S)
+        messages = [m for t, m in self.probe.messages(OUT) if t >= after_s]
+        self.assertTrue(messages, 'no zero on %s %s' % (OUT, what))
+        self.assertLessEqual(len(messages), STOP_REPEATS, 'the stop repeats, then silence: %s' % what)
+        self.assert_speeds(messages, 0.0, what)
+
     def assert_speeds(self, messages, x, what):
         self.assertEqual([m.linear.x for m in messages], [x] * len(messages), what)
 
@@ -182,8 +193,7 @@ class CmdVelMuxTest(unittest.TestCase):
         self.stop_lock.publish(Bool(True))
         zero_s = self.expect(0, locked_s, 'the stop lock is held')
         rospy.loginfo('cmd_vel_mux: zero %.3f s after the lock was taken', zero_s - locked_s)
-        self.assert_speeds(self.messages_after(zero_s, HELD_MESSAGES, 'while locked'), 0.0,
-                           'the lock holds zero while the low input keeps sending')
+        self.held_at_zero(zero_s, 'the lock holds zero while the low input keeps sending')
         self.wait_selected('')
         released_s = time.monotonic()
         self.stop_lock.publish(Bool(False))
@@ -197,8 +207,7 @@ class CmdVelMuxTest(unittest.TestCase):
         alarm_s = time.monotonic()
         self.alarm.publish(Alarm(active=True))
         zero_s = self.expect(0, alarm_s, 'the fall alarm is active')
-        self.assert_speeds(self.messages_after(zero_s, HELD_MESSAGES, 'while the alarm is active'), 0.0,
-                           'the alarm holds zero')
+        self.held_at_zero(zero_s, 'the alarm holds zero')
         self.alarm.publish(Alarm(active=False))
         self.expect(0.3, time.monotonic(), 'the alarm is inactive again')
 

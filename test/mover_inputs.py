@@ -89,6 +89,15 @@ def forward_command(stamp):
     return String(data='0,1')
 
 
+def gestures_forward(stamp):
+    """A Twist from the gestures input of the mux (robot control's, remapped)."""
+    from geometry_msgs.msg import Twist
+    del stamp
+    msg = Twist()
+    msg.linear.x = 0.2
+    return msg
+
+
 def twist_values(msg):
     return (msg.linear.x, msg.linear.y, msg.linear.z, msg.angular.x, msg.angular.y, msg.angular.z)
 
@@ -141,6 +150,8 @@ def movers():
         'hand_follower': dict(script='hand_follower.py', args=TIMING_ARGS + ['_pan_kp:=0.5', '_pan_ki:=0.0'],
                               input=('H_Topic', t['Holistic'], hand_right_of_centre),
                               output=('pan_tilt/command', t['JointState'], joint_values), kind='target'),
+        'cmd_vel_mux': dict(script='cmd_vel_mux.py', args=[], input=('gestures/cmd_vel', t['Twist'], gestures_forward),
+                            output=('cmd_vel', t['Twist'], twist_values), kind='velocity'),
         'arm_poses': dict(script='arm_poses.py', args=['_config:=' + arm_config, '_hold_s:=1.0'],
                           input=('H_Topic', t['Holistic'], right_arm_up),
                           output=('arm/command', t['JointTrajectory'], trajectory_values), kind='arm', rest=reset),

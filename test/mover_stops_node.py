@@ -311,6 +311,9 @@ class MoverStops(unittest.TestCase):
     def test_hand_follower_pan_tilt(self):
         self.check('hand_follower')
 
+    def test_cmd_vel_mux(self):
+        self.check('cmd_vel_mux')
+
     def test_arm_poses(self):
         self.check('arm_poses')
 

@@ -39,6 +39,7 @@ MOVERS = {
                               takeoff_height_m='11')),
     'pan_tilt_sim.py': ([], dict(max_speed_rps='5.5', pan_min='-3.5', pan_max='3.5', tilt_min='-3.5',
                                  tilt_max='3.5')),
+    'cmd_vel_mux.py': ([], dict(rate_hz='150', stop_repeats='25')),
     'simulator.py': (['_arm:=false'], dict(max_linear_mps='3.5', max_angular_radps='4.5', cmd_timeout_s='6')),
 }
 #: Joint limits may be negative: for them -inf stands in for "a negative value".

@@ -92,7 +92,8 @@ def test_a_held_lock_forces_zero_at_once_and_for_as_long_as_it_is_held():
     rig.mux.on_lock('stop', True)
     assert rig.values() == [ZERO], 'the first zero goes out when the lock is taken'
     rig.run(1.0, low=twist(0.2))
-    assert len(rig.values()) > 50 and set(rig.values()) == {ZERO}, 'held: every message goes out as zero'
+    # Held: nothing but zeros, stop_repeats of them (the safety layer's stop), then silence.
+    assert rig.values() == [ZERO] * 3, 'held: zeros only'
     assert rig.mux.selected == ''
     assert rig.mux.status().level == 1 and 'held by lock stop' in rig.mux.status().message
     rig.mux.on_lock('stop', False)
@@ -110,7 +111,7 @@ def test_an_input_above_the_lock_still_drives():
 def test_a_lock_with_a_timeout_is_held_when_never_heard_or_silent():
     rig = Rig(locks=(HEARTBEAT,))
     rig.run(0.3, high=twist(0.4))
-    assert set(rig.values()) == {ZERO}, 'a heartbeat lock never heard holds the base'
+    assert twist(0.4) not in rig.values() and set(rig.values()) <= {ZERO}, 'a heartbeat lock never heard holds the base'
     rig.sent.clear()
     for _ in range(50):
         rig.mux.on_lock('heartbeat', False)
@@ -129,8 +130,11 @@ def test_every_input_silent_gives_zero_stop_repeats_times_then_silence():
     assert rig.values()[-1] == twist(0.2)
     rig.sent.clear()
     rig.run(2.9)
-    assert rig.values() == [ZERO] * 3
-    times = [t for t, _ in rig.sent]
+    # While the inputs are still fresh the last command repeats once per period; when
+    # they go stale, stop_repeats zeros, then silence.
+    zeros = [(t, v) for t, v in rig.sent if v == ZERO]
+    assert rig.values()[-3:] == [ZERO] * 3 and len(zeros) == 3 and set(rig.values()) <= {ZERO, twist(0.2)}
+    times = [t for t, _ in zeros]
     assert 0.5 <= times[0] - last_s <= 0.52, 'the first zero when the timeout expires'
     assert all(b - a >= 0.05 * 0.99 for a, b in zip(times, times[1:])), 'one period apart'
     assert rig.mux.selected == '' and rig.mux.status().message.startswith('idle')
@@ -162,7 +166,9 @@ def test_non_finite_twists_are_dropped_with_a_warning_and_are_no_sign_of_life(ba
     assert rig.sent == [] and rig.mux.dropped == 1 and 'not finite' in rig.warnings[0]
     rig.run(1.0, low=twist(0.0, bad))
     assert not any(math.isnan(x) or math.isinf(x) for v in rig.values() for x in v)
-    assert rig.values() == [ZERO] * 3, 'only non-finite messages: the input went stale and stopped'
+    assert rig.values()[-3:] == [ZERO] * 3 and rig.values().count(ZERO) == 3, \
+        'only non-finite messages: the input went stale and stopped'
+    assert set(rig.values()) <= {ZERO, twist(0.1)}
 
 
 def test_the_output_rate_is_capped_and_the_newest_message_goes_out():

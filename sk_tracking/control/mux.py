@@ -38,7 +38,7 @@ import time
 
 from sk_tracking.control.limits import out_of_bounds
 from sk_tracking.control.mux_config import MuxInput, MuxLock  # noqa: F401 - the specs, importable from here
-from sk_tracking.control.safety import PERIOD_TOLERANCE, URGENT_STOP_INTERVAL_S
+from sk_tracking.control.safety import DEVICE_LIMITS, TIMING_LIMITS, VelocityGuard
 from sk_tracking.control.watchdog import Watchdog
 from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age
 
@@ -82,13 +82,19 @@ class _LockState:
 class CmdVelMux:
     """Chooses which of several Twist inputs drives a base (see the module docstring).
 
+    The choice is this class's; what goes out, and when, is the safety layer's
+    (:class:`sk_tracking.control.safety.VelocityGuard`, as for every mover): the base's
+    hard limits (:data:`sk_tracking.control.safety.DEVICE_LIMITS`), the rate cap, the
+    stop's repeated zeros, the wall-clock backstop and the last zero on shutdown.
+
     Args:
         publish: callable taking a Twist as a 6-tuple of floats (see :data:`ZERO`).
         inputs: sequence of :class:`MuxInput` (at least one, names unique).
         locks: sequence of :class:`MuxLock` (names unique).
-        stop_repeats: zeros sent when every input has gone stale (robot control's bound,
-            1-20).
-        rate_hz: the highest output rate, and the spacing of the stop's zeros (1-100).
+        stop_repeats: zeros sent when every input has gone stale or a lock is taken
+            (1-20).
+        rate_hz: the highest output rate, the repeat rate while the base moves, and the
+            spacing of the stop's zeros (1-100).
         clock: callable returning monotonic seconds (the wall clock).
         warn: callable taking a message, for dropped input (the node throttles it).
         on_select: callable taking the selected input's name, "" for none (every input
@@ -122,18 +128,23 @@ class CmdVelMux:
         self.period_s = 1.0 / rate_hz
         self._sources = {spec.name: _Source(spec, clock) for spec in inputs}
         self._locks = {spec.name: _LockState(spec, clock) for spec in locks}
-        self._mutex = threading.Lock()
+        self._mutex = threading.RLock()
         self._selected = ''
-        self._pending = None        # the next value to go out (held back by the rate limit)
-        self._zeros_left = 0        # zeros of a stop still to send
-        self._stopped = True        # True once the stop after the last output has begun
-        self._last_value = ZERO
-        self._last_publish_s = None
-        self._last_urgent_s = None
-        self._halted = False
         self.reason = 'no input yet'
         self.dropped = 0
         self.outputs = EventRate(clock=clock)
+        # The output stage: the safety layer's guard over a base's six Twist axes. Its own
+        # watchdog is the longest input timeout allowed (the inputs' own decide first);
+        # its backstop counts the same wall clock.
+        linear, angular = DEVICE_LIMITS['base']['linear_mps'], DEVICE_LIMITS['base']['angular_radps']
+        self.guard = VelocityGuard(self._send, (linear,) * 3 + (angular,) * 3,
+                                   timeout_s=TIMING_LIMITS['timeout_s'][1], rate_hz=rate_hz,
+                                   stop_repeats=stop_repeats, sync_timeout_s=TIMING_LIMITS['timeout_s'][1],
+                                   clock=clock, wall_clock=clock, warn=self._warn, input_name='selected input')
+
+    def _send(self, values):
+        self._publish(values)
+        self.outputs.tick()
 
     # --- input ---------------------------------------------------------------------------
 
@@ -179,21 +190,25 @@ class CmdVelMux:
             self._update_locked(now)
 
     def tick(self, now=None):
-        """Applies the timeouts and sends what is due (held-back values, a stop's zeros)."""
+        """Applies the timeouts, then the guard's tick (repeats, deferred changes, zeros)."""
         with self._mutex:
-            self._update_locked(self._clock() if now is None else now)
+            now = self._clock() if now is None else now
+            self._update_locked(now)
+            self.guard.tick(now)
+
+    def check_backstop(self, wall_now=None):
+        """The guard's wall-clock backstop (see :class:`VelocityGuard`)."""
+        return self.guard.check_backstop(wall_now)
 
     def seconds_to_next_tick(self, now=None):
         """How long the caller may sleep before the next :meth:`tick`: at most one period,
-        less when an input's or a lock's timeout or a held-back output falls due sooner."""
+        less when an input's or a lock's timeout or the guard's next send falls due sooner."""
         with self._mutex:
             now = self._clock() if now is None else now
-            wait_s = self.period_s
+            wait_s = self.guard.seconds_to_next_tick(now)
             deadlines = [s.watchdog.deadline() for s in self._sources.values() if not s.watchdog.expired(now)]
             deadlines += [lock.watchdog.deadline() for lock in self._locks.values()
                           if lock.watchdog is not None and not lock.watchdog.expired(now)]
-            if (self._pending is not None or self._zeros_left > 0) and self._last_publish_s is not None:
-                deadlines.append(self._last_publish_s + self.period_s)
             for deadline in deadlines:
                 # Just past the deadline: the watchdogs expire strictly after it.
                 wait_s = min(wait_s, deadline - now + 1e-4)
@@ -202,12 +217,8 @@ class CmdVelMux:
     def shutdown(self):
         """Stops for good: one zero now, outside the rate limit; nothing after it."""
         with self._mutex:
-            self._halted = True
-            self._pending = None
-            self._zeros_left = 0
             self.reason = 'shutdown'
-            self._publish(ZERO)
-            self._last_value = ZERO
+            self.guard.shutdown()
 
     # --- the decision ----------------------------------------------------------------------
 
@@ -221,62 +232,24 @@ class CmdVelMux:
         return best, (max(holding, key=lambda lock: lock.spec.priority) if holding else None)
 
     def _update_locked(self, now, arrival=None):
-        if self._halted:
+        if self.guard.halted:
             return
         best, lock = self._decide_locked(now)
         selected = best.spec.name if best is not None and lock is None else ''
         if selected != self._selected:
             self._selected = selected
-            self._pending = None  # a held-back value of the previous choice never goes out
             self._on_select(selected)
         if best is None:
-            if not self._stopped:
-                # Every input went stale: a stop of stop_repeats zeros, then silence.
-                self._stopped = True
-                self._pending = None
-                self._zeros_left = self.stop_repeats
+            if self.guard.moving:
                 self.reason = 'no input for %.2f s' % min(s.spec.timeout_s for s in self._sources.values())
+            self.guard.stop(self.reason, now)
         elif lock is not None:
             self.reason = 'held by lock %s (input %s)' % (lock.spec.name, best.spec.name)
-            moving = self._last_value != ZERO or (self._pending not in (None, ZERO))
-            if arrival == best.spec.name or moving:
-                self._queue_locked(ZERO)
+            self.guard.command(ZERO, self.reason, now)
         else:
             self.reason = 'input %s' % best.spec.name
             if arrival == best.spec.name:
-                self._queue_locked(best.value)
-        self._send_due_locked(now)
-
-    def _queue_locked(self, value):
-        self._pending = value
-        self._zeros_left = 0
-        self._stopped = False
-
-    def _send_due_locked(self, now):
-        if self._pending is None and self._zeros_left <= 0:
-            return
-        value = ZERO if self._pending is None else self._pending
-        if self._last_publish_s is not None and \
-                now - self._last_publish_s < self.period_s * (1.0 - PERIOD_TOLERANCE) and \
-                not self._urgent_locked(value, now):
-            return  # the rate limit: tick() sends it when the period is over
-        if self._pending is not None:
-            self._pending = None
-        else:
-            self._zeros_left -= 1
-        self._publish(value)
-        self._last_value = value
-        self._last_publish_s = now
-        self.outputs.tick(now)
-
-    def _urgent_locked(self, value, now):
-        """True (and counted) when a stop of a moving base may skip the rate limit now."""
-        if value != ZERO or self._last_value == ZERO:
-            return False
-        if self._last_urgent_s is not None and now - self._last_urgent_s < URGENT_STOP_INTERVAL_S:
-            return False
-        self._last_urgent_s = now
-        return True
+                self.guard.command(best.value, self.reason, now)
 
     # --- state, health ---------------------------------------------------------------------
 
