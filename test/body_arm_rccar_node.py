@@ -55,6 +55,9 @@ class ArmRccarTest(unittest.TestCase):
         self.assertAlmostEqual(arm[0].points[0].positions[3], math.radians(80))
         self.assertAlmostEqual(arm[1].points[0].positions[5], math.radians(-45))
         self.assertAlmostEqual(arm[1].points[0].positions[3], 0.0)
+        # No joint faster than max_joint_speed_radps (0.5): 80 deg takes 2.79 s, not move_s 1.5.
+        for command in arm:
+            self.assertAlmostEqual(command.points[0].time_from_start.to_sec(), math.radians(80) / 0.5, places=3)
         self.assertTrue(self.commands.take()[-1].data == '1,1')
         self.twists.take()
         # No landmarks: the next averaging window is empty and sends zero.
