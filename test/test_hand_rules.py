@@ -9,7 +9,7 @@ import pytest
 from sk_tracking.perception.landmarks import FINGERS, Hand
 from sk_tracking.rules.hand import (ANGLE_GESTURES, FINGER_NAMES, NO_GESTURE, AngleRules, ExtensionRules,
                                     HandRuleError, finger_angles, hand_frame, in_hand_frame, to_pixels,
-                                    vector_angle_deg)
+                                    to_points, vector_angle_deg)
 
 # A non-square image, so the synthetic hands also check that angles are taken in pixels.
 SYNTH_W, SYNTH_H = 640, 480
@@ -64,18 +64,21 @@ def synthetic_hand(bends_deg, width=SYNTH_W, height=SYNTH_H):
 def with_finger_bent(hand, width, height, finger, bend_deg):
     """A real hand with one long finger's tip moved (about its DIP) to give exactly ``bend_deg``.
 
-    The tip keeps its distance from the DIP and stays on the side the finger already
-    bends to, so the hand is the photo's except for that one joint.
+    The tip keeps its distance from the DIP and stays in the plane of the finger's own
+    bend (the 3-D vectors wrist - PIP and DIP - tip), so the hand is the photo's except
+    for that one joint.
     """
     _, pip, dip, tip = FINGERS[finger]
     out = np.array(hand, dtype=np.float64, copy=True)
-    p = to_pixels(out, width, height)
+    p = to_points(out, width, height)
     back = p[Hand.WRIST] - p[pip]
     back = back / np.linalg.norm(back)
     distal = p[dip] - p[tip]
-    side = 1.0 if back[0] * distal[1] - back[1] * distal[0] >= 0 else -1.0
-    new_tip = p[dip] - np.linalg.norm(distal) * _turned(back, side * bend_deg)
-    out[tip, :2] = new_tip / [width, height]
+    across = distal - np.dot(distal, back) * back
+    across = across / np.linalg.norm(across)
+    theta = math.radians(bend_deg)
+    new_tip = p[dip] - np.linalg.norm(distal) * (math.cos(theta) * back + math.sin(theta) * across)
+    out[tip, :3] = new_tip / [width, height, width]
     return out
 
 
@@ -205,7 +208,7 @@ def test_real_index_bent_to_a_known_angle(bend_deg, gesture):
     """The index-up photo (index at about 15 degrees) with its index tip bent to ``bend_deg``.
 
     None of the shared photos has a finger between 30 and 49 degrees (open palms 1-19,
-    index up 15, curled fingers above 160), so the real hand's one joint is set.
+    index up 19, curled fingers above 130), so the real hand's one joint is set.
     """
     hand, w, h = real_hand(hand_media.INDEX_UP)
     bent = with_finger_bent(hand, w, h, 'index', bend_deg)

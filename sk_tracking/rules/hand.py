@@ -1,20 +1,34 @@
 """Rule-based hand gestures from the 21 hand landmarks (no learning, no rospy).
 
-Two rule sets, both chosen so that a hand tilted in the image plane gives the same
-answer as an upright one:
+Two rule sets, both chosen so that the answer depends on the hand's shape, not on how it
+is turned to the camera:
 
 - :class:`AngleRules` (the ROS 2 robot manual's finger-angle rules, ``--rules hand``):
-  per finger, the 2-D angle between two vectors of that finger (:func:`finger_angles`).
-  The angle between two vectors does not change when both rotate together, so the
-  rules are rotation-invariant by construction; no hand frame is needed.
+  per finger, the angle between two vectors of that finger (:func:`finger_angles`). The
+  manual took it in 2-D, on the image; here it is taken in 3-D (:func:`to_points`: x, y
+  and MediaPipe's depth z in one scale), because a 2-D angle changes when the hand turns
+  out of the image plane: a thumb lying along a fist seen side-on projects as straight,
+  and the fist was read as the thumb-straight ``hand_heart``. The angle between two 3-D
+  vectors does not change when both rotate together, in the image plane or out of it.
+  On a hand facing the camera the depths differ little, so the manual's thresholds keep
+  their meaning (measured on the shared photos: straight fingers and thumbs within 4
+  degrees of the 2-D angles; curled fingers up to ~30 degrees less bent, still far past
+  the bent threshold).
 - :class:`ExtensionRules` (the drone report's "tip beyond PIP, thumb tip beyond MCP"
   rules, ``--rules drone``): the report compared image y coordinates, which gave false
-  gestures on a rotated hand. Here every point is first expressed in a hand frame whose
-  "up" axis runs from the wrist to the middle-finger MCP (:func:`hand_frame`), so
-  "above" means "further along the hand", whatever the hand's tilt.
+  gestures on a rotated hand. Here every point is first expressed in a hand frame built
+  in 3-D whose "up" axis runs from the wrist to the middle-finger MCP and whose "side"
+  axis runs across the knuckles towards the index (:func:`hand_frame`), so "above" means
+  "further along the hand", whatever the hand's tilt or turn (in 2-D the thumb of an open
+  hand turned 70 degrees side-on no longer reached past its MCP).
 
-Inputs are (21, >=2) arrays of normalised x, y (MediaPipe's); the image size turns them
-into pixels so that a non-square image does not distort angles.
+Inputs are (21, k>=2) arrays of normalised x, y (MediaPipe's) and, from k >= 3, z; the
+image size turns them into pixels so that a non-square image does not distort angles.
+A (21, 2) array has no depth: its angles and hand frame are the 2-D ones.
+
+Why the image landmarks' z and not the Hands solution's world landmarks (metres): Holistic
+messages carry only the former, and on the shared open-palm photo the world landmarks bend
+every straight finger by 35-60 degrees.
 """
 
 import collections
@@ -44,8 +58,17 @@ class HandRuleError(ConfigurationError):
     """Raised on landmarks of the wrong shape or a bad rule parameter."""
 
 
+def _checked(hand):
+    arr = np.asarray(hand, dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[0] != len(Hand) or arr.shape[1] < 2:
+        raise HandRuleError('a hand needs shape (21, >=2), got %s' % (arr.shape,))
+    if not np.isfinite(arr[:, :min(3, arr.shape[1])]).all():
+        raise HandRuleError('hand landmarks contain non-finite values')
+    return arr
+
+
 def to_pixels(hand, width=1, height=1):
-    """The hand's x, y in pixels.
+    """The hand's x, y in pixels (the image's view; :func:`to_points` adds the depth).
 
     Args:
         hand: array-like (21, k>=2) of normalised x, y (further columns ignored).
@@ -54,16 +77,37 @@ def to_pixels(hand, width=1, height=1):
     Raises:
         HandRuleError: if ``hand`` is not (21, k>=2) or not finite.
     """
-    arr = np.asarray(hand, dtype=np.float64)
-    if arr.ndim != 2 or arr.shape[0] != len(Hand) or arr.shape[1] < 2:
-        raise HandRuleError('a hand needs shape (21, >=2), got %s' % (arr.shape,))
-    if not np.isfinite(arr[:, :2]).all():
-        raise HandRuleError('hand landmarks contain non-finite values')
-    return arr[:, :2] * np.array([float(width), float(height)])
+    return _checked(hand)[:, :2] * np.array([float(width), float(height)])
+
+
+def to_points(hand, width=1, height=1):
+    """The hand in 3-D, every axis in pixels: x * width, y * height, z * width.
+
+    MediaPipe's hand z is the depth relative to the wrist (smaller is nearer the camera)
+    "in roughly the same scale as x" (its Hands documentation), and x is normalised by
+    the image width: z * width is therefore in the pixels of x.
+
+    Args:
+        hand: array-like (21, k>=2) of normalised x, y and, when k >= 3, z (further
+            columns ignored). Without a z column every depth is 0.
+        width, height: image size in pixels (1, 1 keeps normalised units).
+
+    Returns:
+        (21, 3) float array.
+
+    Raises:
+        HandRuleError: if ``hand`` is not (21, k>=2) or not finite.
+    """
+    arr = _checked(hand)
+    points = np.zeros((len(Hand), 3))
+    points[:, :2] = arr[:, :2] * np.array([float(width), float(height)])
+    if arr.shape[1] >= 3:
+        points[:, 2] = arr[:, 2] * float(width)
+    return points
 
 
 def vector_angle_deg(v1, v2):
-    """Unsigned angle between two 2-D vectors, degrees in [0, 180]; 180 for a zero vector."""
+    """Unsigned angle between two vectors (2-D or 3-D), degrees in [0, 180]; 180 for a zero vector."""
     n1, n2 = np.linalg.norm(v1), np.linalg.norm(v2)
     if n1 == 0.0 or n2 == 0.0:
         return 180.0  # degenerate: treat as fully bent, so no "straight" rule fires
@@ -72,25 +116,26 @@ def vector_angle_deg(v1, v2):
 
 
 def finger_angles(hand, width=1, height=1):
-    """The manual's per-finger bend angles (its ``hand_angle``), degrees, thumb..pinky.
+    """The manual's per-finger bend angles (its ``hand_angle``) in 3-D, degrees, thumb..pinky.
 
     For each long finger: the angle between the vector PIP -> wrist and the vector
     tip -> DIP. On a straight finger both point back towards the wrist, so the angle is
     near 0; curling the finger turns the second vector round, towards 180. For the
-    thumb: the vector tip -> IP against the vector MCP -> wrist.
+    thumb: the vector tip -> IP against the vector MCP -> wrist. The manual's vectors,
+    taken between the 3-D points of :func:`to_points` instead of their image projection.
 
-    Rotation-invariant: both vectors of a finger rotate together with the hand.
+    View-independent: both vectors of a finger rotate together with the hand, in the
+    image plane or out of it.
 
     Args:
-        hand: (21, k>=2) normalised landmarks.
+        hand: (21, k>=2) normalised landmarks (x, y and, from k >= 3, z).
         width, height: image size in pixels.
 
     Returns:
         list of five floats, degrees in [0, 180].
     """
-    p = to_pixels(hand, width, height)
-    thumb_cmc, thumb_mcp, thumb_ip, thumb_tip = FINGERS['thumb']
-    del thumb_cmc
+    p = to_points(hand, width, height)
+    _, thumb_mcp, thumb_ip, thumb_tip = FINGERS['thumb']
     angles = [vector_angle_deg(p[thumb_ip] - p[thumb_tip], p[Hand.WRIST] - p[thumb_mcp])]
     for name in FINGER_NAMES[1:]:
         _, pip, dip, tip = FINGERS[name]
@@ -119,7 +164,7 @@ ANGLE_GESTURES = tuple(dict.fromkeys(name for name, _ in _ANGLE_TABLE))
 
 
 class AngleRules:
-    """The manual's gestures from finger bend angles (rotation-invariant, see module doc).
+    """The manual's gestures from 3-D finger bend angles (view-independent, see module doc).
 
     A finger is "bent" above ``bent_deg`` (the thumb above ``thumb_bent_deg``) and
     "straight" below ``straight_deg``; in between it is neither, so a half-bent finger
@@ -184,36 +229,42 @@ class AngleRules:
         return HandGesture(gesture, angles, 0.0 if gesture == NO_GESTURE else 1.0)
 
 
-def hand_frame(points_px):
-    """Origin and axes of the hand frame: up = wrist -> middle MCP, side = towards index.
+def hand_frame(points):
+    """Origin and axes of the hand frame: up = wrist -> middle MCP, side = towards the index.
+
+    ``side`` is the part of the pinky-MCP -> index-MCP vector at right angles to ``up``,
+    so it lies across the knuckles in the palm's plane and points to the index (and the
+    thumb) for either hand, palm or back to the camera. In 3-D the frame turns with the
+    hand; in 2-D it is the image-plane frame.
 
     Args:
-        points_px: (21, 2) pixel coordinates.
+        points: (21, 2) pixel coordinates or (21, 3) points of :func:`to_points`.
 
     Returns:
-        (origin, up, side, palm_px): the wrist, two orthonormal 2-D axes, and the
+        (origin, up, side, palm_px): the wrist, two orthonormal axes, and the
         wrist-to-middle-MCP length in pixels (the scale for margins).
 
     Raises:
-        HandRuleError: if the wrist and the middle MCP coincide.
+        HandRuleError: if the wrist and the middle MCP coincide, or the knuckles lie
+            along the wrist -> middle MCP line.
     """
-    origin = points_px[Hand.WRIST]
-    up = points_px[Hand.MIDDLE_FINGER_MCP] - origin
+    origin = points[Hand.WRIST]
+    up = points[Hand.MIDDLE_FINGER_MCP] - origin
     palm_px = float(np.linalg.norm(up))
     if palm_px == 0.0:
         raise HandRuleError('degenerate hand: wrist and middle-finger MCP coincide')
     up = up / palm_px
-    side = np.array([-up[1], up[0]])
-    # Which perpendicular is "towards the index" depends on the side and on palm/back
-    # facing the camera; fixing it by the index MCP makes the frame the same for both.
-    if np.dot(points_px[Hand.INDEX_FINGER_MCP] - points_px[Hand.PINKY_MCP], side) < 0:
-        side = -side
-    return origin, up, side, palm_px
+    across = points[Hand.INDEX_FINGER_MCP] - points[Hand.PINKY_MCP]
+    side = across - np.dot(across, up) * up
+    width_px = float(np.linalg.norm(side))
+    if width_px <= 1e-9 * palm_px:
+        raise HandRuleError('degenerate hand: the knuckles lie along the wrist-to-middle-MCP line')
+    return origin, up, side / width_px, palm_px
 
 
 def in_hand_frame(hand, width=1, height=1):
-    """The landmarks in the hand frame, in palm lengths: column 0 side, column 1 up."""
-    p = to_pixels(hand, width, height)
+    """The 3-D landmarks in the hand frame, in palm lengths: column 0 side, column 1 up."""
+    p = to_points(hand, width, height)
     origin, up, side, palm_px = hand_frame(p)
     rel = p - origin
     return np.column_stack((rel @ side, rel @ up)) / palm_px
@@ -240,7 +291,7 @@ EXTENSION_GESTURES = tuple(_EXTENSION_TABLE.values())
 
 
 class ExtensionRules:
-    """The drone report's rules, evaluated in the hand frame (see :func:`hand_frame`).
+    """The drone report's rules, evaluated in the 3-D hand frame (see :func:`hand_frame`).
 
     A long finger is extended when its tip lies further along the hand's up axis than
     its PIP joint by more than ``finger_margin`` palm lengths; the thumb is extended
