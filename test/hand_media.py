@@ -2,7 +2,8 @@
 
 Detection runs once per (photo, rotation) per process (``functools.lru_cache``), so
 pytest files and rostest nodes share the cost. ``rotate_padded`` turns a photo by a
-given angle after padding it, so the hand stays inside the frame.
+given angle after padding it, so the hand stays inside the frame. ``rotate_landmarks`` turns
+landmarks in the image plane, ``turn_landmarks`` about the vertical axis (out of it).
 """
 
 import functools
@@ -70,3 +71,45 @@ def rotate_landmarks(hand, angle_deg, width, height):
     px = (px - px[0]) @ rot.T + px[0]
     pts[:, :2] = px / [width, height]
     return pts
+
+
+def turn_landmarks(hand, angle_deg, width, height):
+    """Real landmarks turned about the image's vertical axis through the wrist, renormalised.
+
+    The hand as a camera would see it after the person turned it ``angle_deg`` about
+    the vertical (positive: the image's right side comes towards the camera), in the 3-D
+    scale the rules use (x * width, y * height, z * width, as MediaPipe's z is in the
+    scale of x), projected orthographically: x and z change, y stays.
+    """
+    pts = np.asarray(hand, dtype=np.float64).copy()
+    scale = np.array([width, height, width], dtype=np.float64)
+    p = pts[:, :3] * scale
+    theta = math.radians(angle_deg)
+    c, s = math.cos(theta), math.sin(theta)
+    rot = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    p = (p - p[0]) @ rot.T + p[0]
+    pts[:, :3] = p / scale
+    return pts
+
+
+@functools.lru_cache(maxsize=None)
+def registry_video_hands(max_frames=30):
+    """Holistic's hands in the first frames of the registry's Sports2D video (a fresh clone has it).
+
+    Returns:
+        tuple of (frame index, side, (21, 4) array, width, height).
+    """
+    from sk_tracking.perception.landmark_detector import LandmarkDetector
+    from sk_tracking.perception.sources import open_source
+    out = []
+    with open_source(media.registry('sports2d_demo.mp4')) as source, \
+            LandmarkDetector('holistic', ('right_hand', 'left_hand', 'pose')) as detector:
+        for frame in source:
+            if frame.index >= max_frames:
+                break
+            detection = detector.process(frame.image)
+            for side in ('right_hand', 'left_hand'):
+                hand = detection.landmarks.get(side)
+                if hand is not None:
+                    out.append((frame.index, side, hand, detection.width, detection.height))
+    return tuple(out)
