@@ -64,8 +64,8 @@ def _body_rule_sets():
 
 #: Rule-set name -> RuleSet. Add an entry to add a ``--rules`` choice.
 RULE_SETS = {
-    'hand': _hand_rule_set(AngleRules(), "the manual's finger-angle gestures (fist, one ... six, OK, ...)"),
-    'drone': _hand_rule_set(ExtensionRules(), "the drone report's tip-beyond-PIP rules in the hand frame"),
+    'hand': _hand_rule_set(AngleRules(), "the manual's finger-angle gestures in 3-D (fist, one ... six, OK, ...)"),
+    'drone': _hand_rule_set(ExtensionRules(), "the drone report's tip-beyond-PIP rules in the 3-D hand frame"),
 }
 RULE_SETS.update(_body_rule_sets())
 

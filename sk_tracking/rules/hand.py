@@ -301,7 +301,8 @@ class ExtensionRules:
 
     Args:
         finger_margin: palm lengths, >= 0. The default 0.2 ignores a half-curled finger
-            whose tip is level with its PIP (measured: curled 0.03-0.12, open 0.43-0.68).
+            whose tip is level with its PIP (measured in 3-D on the labelled ASL video:
+            curled at most 0.12, open 0.43-0.51; the open palms' 0.43-0.65).
         thumb_margin: palm lengths, >= 0.
 
     Raises:
