@@ -14,6 +14,8 @@ import cv2
 import media
 import numpy as np
 
+from sk_tracking.perception.landmarks import Hand
+
 FIST = 'hands/fist__tfjs_asl_f250.jpg'
 INDEX_UP = 'hands/index_up__tfjs_asl_f150.jpg'
 OPEN_PALMS = 'hands/open_palm_two_hands__tfjs.jpg'
@@ -87,7 +89,7 @@ def turn_landmarks(hand, angle_deg, width, height):
     theta = math.radians(angle_deg)
     c, s = math.cos(theta), math.sin(theta)
     rot = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-    p = (p - p[0]) @ rot.T + p[0]
+    p = (p - p[Hand.WRIST]) @ rot.T + p[Hand.WRIST]
     pts[:, :3] = p / scale
     return pts
 
