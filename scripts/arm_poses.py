@@ -5,7 +5,7 @@ Poses from ``H_Topic`` go to their targets in ``config`` (YAML, degrees); after
 ``hold_s`` the arm goes back to the reset pose, driven by a wall-clock loop (no callback
 sleeps, no rospy Timer: a stalled /clock holds the arm where it is, a /clock gone back
 restarts the hold). Every target goes through the safety layer
-(sk_tracking.control.safety.TargetGuard): inside the configured joint limits (within an
+(sk_tracking.control.guards.TargetGuard): inside the configured joint limits (within an
 arm's hard maximum) and never faster than ``max_joint_speed_radps`` (a trajectory's
 ``move_s`` is stretched when a joint would go faster). Back to reset on shutdown.
 """
@@ -16,7 +16,8 @@ import threading
 import rospy
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from sk_tracking.control.safety import TargetGuard, check_bounded, device_maximum, speed_setting
+from sk_tracking.control.guards import TargetGuard
+from sk_tracking.control.safety import check_bounded, device_maximum, speed_setting
 from sk_tracking.core.params import MISSING, ParameterError, Params
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader

@@ -6,7 +6,7 @@ Publishes ``takeoff``, ``land``, ``emergency`` (std_msgs/Empty), ``flip``
 not the global ``cmd_vel`` a ground robot may follow) and ``gesture``
 (sk_tracking/Gesture). The interpreter is ``rules`` (the drone rule set) or ``learned``
 (a trained bundle, parameter ``model``). The Twist goes through the safety layer
-(sk_tracking.control.safety.VelocityGuard on a wall-clock loop): speeds bounded by a
+(sk_tracking.control.guards.VelocityGuard on a wall-clock loop): speeds bounded by a
 drone's hard maxima, zero when no hand is seen, when no message arrived for
 ``timeout_s``, after ``sync_timeout_s`` of wall time whatever /clock does, when /clock
 goes back, and on shutdown, which also lands the drone.
@@ -20,7 +20,8 @@ from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
 from sk_tracking.control.drone import DroneCommander, DroneConfig, RulesInterpreter
-from sk_tracking.control.safety import VelocityGuard, guard_settings, speed_setting
+from sk_tracking.control.guards import VelocityGuard
+from sk_tracking.control.safety import guard_settings, speed_setting
 from sk_tracking.core.params import Params
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader

@@ -4,7 +4,7 @@
 While the person is fallen the alarm sounds (active, the manual's 1000 Hz pattern) and
 the robot sways forward and back at ``sway_speed_mps``; when they are up again one
 clear beep (inactive alarm with the 1900 Hz pattern) and a zero Twist. The sway goes
-through the safety layer (sk_tracking.control.safety.VelocityGuard, ticked on the wall
+through the safety layer (sk_tracking.control.guards.VelocityGuard, ticked on the wall
 clock by sk_tracking.ros.guard.GuardLoop): it stops when landmarks stop arriving for
 ``timeout_s`` (ROS time), after ``sync_timeout_s`` of wall time whatever /clock does, when
 /clock goes back, and on shutdown; ``sway_speed_mps`` is bounded by a base's hard maximum.
@@ -20,7 +20,8 @@ import threading
 import rospy
 from geometry_msgs.msg import Twist
 
-from sk_tracking.control.safety import VelocityGuard, check_bounded, device_maximum, guard_settings
+from sk_tracking.control.guards import VelocityGuard
+from sk_tracking.control.safety import check_bounded, device_maximum, guard_settings
 from sk_tracking.core.params import Params
 from sk_tracking.msg import Alarm, Holistic
 from sk_tracking.ros.convert import HolisticReader

@@ -6,7 +6,7 @@ Publishes ``hand_centre`` (geometry_msgs/PointStamped, pixels; nothing when no h
 and P from it and ``horizontal_fov_deg``, default 60; not a calibration, no distortion)
 and ``pan_tilt/command`` (sensor_msgs/JointState: joints ``pan_joint``/``tilt_joint``
 names as parameters, positions in rad) at ``rate_hz``. The targets go through the safety
-layer (sk_tracking.control.safety.TargetGuard, ticked on the wall clock): inside the joint
+layer (sk_tracking.control.guards.TargetGuard, ticked on the wall clock): inside the joint
 limits (within a pan-tilt's hard maximum), never faster than ``max_speed_rps`` (within
 its hard maximum), and held still when the hand is lost, when no message arrives for
 ``timeout_s`` (ROS time) or ``sync_timeout_s`` (wall time), when /clock goes back, and on
@@ -22,7 +22,8 @@ from sensor_msgs.msg import CameraInfo, JointState
 
 from sk_tracking.control.pan_tilt import JointLimits, PanTiltFollower, hand_centre_px
 from sk_tracking.control.pid import PID
-from sk_tracking.control.safety import TargetGuard, guard_settings, joint_limits_setting, speed_setting
+from sk_tracking.control.guards import TargetGuard
+from sk_tracking.control.safety import guard_settings, joint_limits_setting, speed_setting
 from sk_tracking.core.params import Params
 from sk_tracking.msg import Holistic
 from sk_tracking.perception.image_geometry import pinhole_matrices

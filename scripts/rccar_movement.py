@@ -3,7 +3,7 @@
 
 linear.x = mean movement * velocity_speed, angular.z = mean direction * direction_speed
 (positive turns left, REP 103). An empty window sends zero. The Twist goes through the
-safety layer (sk_tracking.control.safety.VelocityGuard on a wall-clock loop): speeds
+safety layer (sk_tracking.control.guards.VelocityGuard on a wall-clock loop): speeds
 bounded by an rc-car's hard maxima, zero when commands stop for ``timeout_s``, after
 ``sync_timeout_s`` of wall time whatever /clock does, when /clock goes back, and on
 shutdown. The Twist topic is the car's own (``rccar/cmd_vel``), not the global
@@ -18,8 +18,8 @@ from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
 from sk_tracking.control.rccar import CommandAverager, CommandError, parse_command
-from sk_tracking.control.safety import (Periodic, VelocityGuard, check_bounded, device_maximum, guard_settings, 
-                                        speed_setting)
+from sk_tracking.control.guards import VelocityGuard
+from sk_tracking.control.safety import Periodic, check_bounded, device_maximum, guard_settings, speed_setting
 from sk_tracking.core.params import Params
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
 from sk_tracking.ros.params import build_or_exit, private_lookup

@@ -5,7 +5,7 @@ Shoulder midpoint vs image centre (dead band ``epsilon``) -> geometry_msgs/Vecto
 ``gimbal/cmd_speed`` (z: yaw rad/s, positive left; y: pitch rad/s, positive up). Nobody
 seen in a frame: the report's sweep, reversing at ``yaw_min``/``yaw_max`` read against
 ``joint_states`` (``yaw_joint``) — only while frames arrive. The speeds go through the
-safety layer (sk_tracking.control.safety.VelocityGuard on a wall-clock loop): bounded
+safety layer (sk_tracking.control.guards.VelocityGuard on a wall-clock loop): bounded
 by a gimbal's hard maximum, zero when landmarks stop for ``timeout_s``, after
 ``sync_timeout_s`` of wall time whatever /clock does, when /clock goes back, and on
 shutdown.
@@ -18,7 +18,8 @@ from geometry_msgs.msg import Vector3
 from sensor_msgs.msg import JointState
 
 from sk_tracking.control.rccar import UserTracker
-from sk_tracking.control.safety import VelocityGuard, device_maximum, guard_settings, speed_setting
+from sk_tracking.control.guards import VelocityGuard
+from sk_tracking.control.safety import device_maximum, guard_settings, speed_setting
 from sk_tracking.core.params import Params
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader

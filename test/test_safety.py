@@ -5,9 +5,9 @@ import math
 import pytest
 
 from sk_tracking.control import limits as robot_limits
-from sk_tracking.control.safety import (DEVICE_LIMITS, TIMING_LIMITS, Periodic, SafetyError, TargetGuard,
-                                        VelocityGuard, check_bounded, effective_stamp, guard_settings,
-                                        joint_limits_setting, speed_setting)
+from sk_tracking.control.guards import TargetGuard, VelocityGuard
+from sk_tracking.control.safety import (DEVICE_LIMITS, Periodic, SafetyError, TIMING_LIMITS,
+                                        check_bounded, effective_stamp, guard_settings, joint_limits_setting, speed_setting)
 from sk_tracking.control.watchdog import BACKWARD_TOLERANCE_S, Watchdog
 from sk_tracking.core.params import MISSING, Params
 

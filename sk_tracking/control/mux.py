@@ -38,7 +38,8 @@ import time
 
 from sk_tracking.control.limits import out_of_bounds
 from sk_tracking.control.mux_config import MuxInput, MuxLock  # noqa: F401 - the specs, importable from here
-from sk_tracking.control.safety import DEVICE_LIMITS, TIMING_LIMITS, VelocityGuard
+from sk_tracking.control.guards import VelocityGuard
+from sk_tracking.control.safety import DEVICE_LIMITS, TIMING_LIMITS
 from sk_tracking.control.watchdog import Watchdog
 from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age
 
@@ -83,7 +84,7 @@ class CmdVelMux:
     """Chooses which of several Twist inputs drives a base (see the module docstring).
 
     The choice is this class's; what goes out, and when, is the safety layer's
-    (:class:`sk_tracking.control.safety.VelocityGuard`, as for every mover): the base's
+    (:class:`sk_tracking.control.guards.VelocityGuard`, as for every mover): the base's
     hard limits (:data:`sk_tracking.control.safety.DEVICE_LIMITS`), the rate cap, the
     stop's repeated zeros, the wall-clock backstop and the last zero on shutdown.
 

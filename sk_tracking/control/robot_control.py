@@ -21,7 +21,7 @@ import time
 # watchdog.py and robot_control_config.py; imported here by name too, for the scripts,
 # tests and modules that import them from this module.
 from sk_tracking.control.limits import SPEED_LIMIT_OF, TUNABLE, TUNABLE_LIMITS, out_of_bounds, tuned_values
-from sk_tracking.control.safety import VelocityGuard
+from sk_tracking.control.guards import VelocityGuard
 from sk_tracking.core.actions import KNOWN_ACTIONS
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age

@@ -47,7 +47,7 @@ class GuardLoop:
     """Ticks a guard from a wall-clock thread and sends its last word on shutdown.
 
     Args:
-        guard: a :class:`sk_tracking.control.safety.VelocityGuard` (anything with
+        guard: a :class:`sk_tracking.control.guards.VelocityGuard` (anything with
             ``tick``, ``check_backstop``, ``seconds_to_next_tick`` and ``shutdown``).
         tick: what one tick does (default ``guard.tick``); a node whose target changes
             with time (a sway, an averaging window) sets it here first.
