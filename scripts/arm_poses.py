@@ -63,9 +63,9 @@ class ArmPosesNode:
         self.lock = threading.Lock()
         self.sent = None  # positions of the last trajectory sent
         self.pub = rospy.Publisher('arm/command', JointTrajectory, queue_size=1, latch=True)
-        rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
         self.publish(self.commander.reset_command())
         self.loop = GuardLoop(self.guard, tick=self._on_tick, on_shutdown=self._reset, name='arm_poses').start()
+        rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
 
     def publish(self, command):
         if command is None:

@@ -72,8 +72,8 @@ class DroneControlNode:
             self.pubs['land'] = rospy.Publisher('land', Empty, queue_size=5)
         self.guard = VelocityGuard(self._send, config['limits'], clock=ros_clock(), warn=throttled_warn(),
                                    input_name='landmarks', **config['timing'])
-        rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
         self.loop = GuardLoop(self.guard, tick=self._tick, on_shutdown=self._land, name='drone_control').start()
+        rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
 
     def _send(self, values):
         msg = Twist()

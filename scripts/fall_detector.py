@@ -71,8 +71,8 @@ class FallDetectorNode:
         self.guard = VelocityGuard(self._send, (self.sway.speed_mps,), clock=self.clock, warn=throttled_warn(),
                                    input_name='landmarks', **config['timing'])
         self.alarm_pub.publish(alarm_msg(SILENT, False))
-        rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
         self.loop = GuardLoop(self.guard, tick=self._tick, name='fall_sway').start()
+        rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
 
     def _send(self, values):
         twist = Twist()

@@ -73,10 +73,10 @@ class HandFollowerNode:
         self.centre_pub = rospy.Publisher('hand_centre', PointStamped, queue_size=5)
         self.info_pub = rospy.Publisher('hand_centre/camera_info', CameraInfo, queue_size=1, latch=True)
         self.joint_pub = rospy.Publisher('pan_tilt/command', JointState, queue_size=1)
-        rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
+        self.loop = GuardLoop(self.guard, tick=self.on_tick, name='hand_follower').start()
         self.reconfigure = ReconfigureServer(self.follower.tunables(), lambda values: self.follower.tune(**values),
                                              self.follower.gains, lock=self.lock, what='hand follower')
-        self.loop = GuardLoop(self.guard, tick=self.on_tick, name='hand_follower').start()
+        rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
 
     def on_holistic(self, msg):
         read = self.reader.read_or_warn(msg, 'H_Topic')

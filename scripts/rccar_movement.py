@@ -51,8 +51,8 @@ class RcCarMovementNode:
         self.pub = rospy.Publisher(CMD_VEL_TOPIC, Twist, queue_size=1)
         self.guard = VelocityGuard(self._send, config['limits'], clock=self.clock, warn=throttled_warn(),
                                    input_name='command', **config['timing'])
-        rospy.Subscriber(self.topic, String, self._on_command, queue_size=50)
         self.loop = GuardLoop(self.guard, tick=self._tick, name='rccar_movement').start()
+        rospy.Subscriber(self.topic, String, self._on_command, queue_size=50)
 
     def _send(self, values):
         twist = Twist()

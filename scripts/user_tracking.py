@@ -52,9 +52,9 @@ class UserTrackingNode:
         limit = device_maximum('gimbal', 'angular_radps')
         self.guard = VelocityGuard(self._send, (limit, limit), clock=ros_clock(), warn=throttled_warn(),
                                    input_name='landmarks', **config['timing'])
+        self.loop = GuardLoop(self.guard, name='user_tracking').start()
         rospy.Subscriber('joint_states', JointState, self._on_joints, queue_size=10)
         rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
-        self.loop = GuardLoop(self.guard, name='user_tracking').start()
 
     def _send(self, values):
         yaw, pitch = values

@@ -17,6 +17,8 @@ from std_msgs.msg import Empty
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ros_helpers import wait_for  # noqa: E402
 
+from sk_tracking.msg import Holistic  # noqa: E402
+
 SCRIPT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'scripts', 'drone_control.py')
 
 
@@ -31,16 +33,19 @@ class DroneShutdownTest(unittest.TestCase):
                     events.append((kind, msg))
             return callback
         land_sub = rospy.Subscriber('shutdown_case/land', Empty, record('land'), queue_size=10)
+        landmarks = rospy.Publisher('shutdown_case/H_Topic', Holistic, queue_size=1)
         cmd_sub = rospy.Subscriber('shutdown_case/drone/cmd_vel', Twist, record('cmd_vel'), queue_size=10)
         proc = subprocess.Popen([sys.executable, SCRIPT, '__name:=drone_control_shutdown',
                                  '__ns:=/shutdown_case'], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 text=True)
         try:
             # Wait until the node is up: its cmd_vel and land publishers are connected to us
-            # (it is silent before the first motion; land goes out only at shutdown).
+            # (it is silent before the first motion; land goes out only at shutdown), and it
+            # subscribes to H_Topic, which it does once its shutdown hook is in place.
             def came_up():
-                return cmd_sub.get_num_connections() > 0, land_sub.get_num_connections() > 0
-            wait_for(came_up, all, timeout_s=40, what='drone_control up (cmd_vel and land connected)')
+                return (cmd_sub.get_num_connections() > 0, land_sub.get_num_connections() > 0,
+                        landmarks.get_num_connections() > 0)
+            wait_for(came_up, all, timeout_s=40, what='drone_control up (cmd_vel, land and H_Topic connected)')
             with lock:
                 self.assertFalse(any(kind == 'land' for kind, _ in events), 'landed before shutdown')
                 events.clear()

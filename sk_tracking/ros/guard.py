@@ -46,6 +46,9 @@ def throttled_warn(period_s=2.0):
 class GuardLoop:
     """Ticks a guard from a wall-clock thread and sends its last word on shutdown.
 
+    Build it before the node subscribes to its input: its shutdown hook is then in place
+    before anything can make the node move (a node whose input is connected has it).
+
     Args:
         guard: a :class:`sk_tracking.control.guards.VelocityGuard` (anything with
             ``tick``, ``check_backstop``, ``seconds_to_next_tick`` and ``shutdown``).
