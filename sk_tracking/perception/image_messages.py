@@ -1,0 +1,59 @@
+"""Images out of recorded sensor_msgs/Image and CompressedImage messages, without ROS.
+
+A bag read back with rosbag gives message objects; these functions only read their
+fields (``encoding``, ``width``, ``height``, ``step``, ``data``, ``is_bigendian`` of an
+Image; ``format`` and ``data`` of a CompressedImage), so the library needs neither
+rospy nor cv_bridge to turn them into the BGR arrays MediaPipe is given.
+"""
+
+import numpy as np
+
+#: Image encodings read, and their channel count.
+ENCODINGS = {'bgr8': 3, 'rgb8': 3, 'bgra8': 4, 'rgba8': 4, 'mono8': 1, '8UC1': 1, '8UC3': 3}
+
+
+class ImageMessageError(ValueError):
+    """A message does not hold an image this module can read; the message says why."""
+
+
+def image_from_message(msg):
+    """The BGR uint8 image of an Image or CompressedImage message.
+
+    Args:
+        msg: an object with an Image's fields (``encoding``...) or a CompressedImage's
+            (``format``, ``data``).
+
+    Returns:
+        numpy uint8 array (height, width, 3).
+
+    Raises:
+        ImageMessageError: on an encoding other than :data:`ENCODINGS`, a data size that
+            does not match the image size, or compressed bytes that do not decode.
+    """
+    import cv2
+    data = msg.data if isinstance(msg.data, (bytes, bytearray)) else bytes(bytearray(msg.data))
+    if hasattr(msg, 'format') and not hasattr(msg, 'encoding'):
+        image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
+        if image is None:
+            raise ImageMessageError('compressed image (format %r) does not decode' % msg.format)
+        return image
+    encoding = msg.encoding
+    if encoding not in ENCODINGS:
+        raise ImageMessageError('image encoding %r is not read (only %s)' % (encoding, ', '.join(ENCODINGS)))
+    channels = ENCODINGS[encoding]
+    height, width, step = int(msg.height), int(msg.width), int(msg.step)
+    if step < width * channels or len(data) < step * height or height < 1 or width < 1:
+        raise ImageMessageError('a %dx%d %s image needs %d bytes in rows of %d, got %d bytes in rows of %d'
+                                % (width, height, encoding, width * channels * height, width * channels,
+                                   len(data), step))
+    rows = np.frombuffer(data, np.uint8)[:step * height].reshape(height, step)
+    image = rows[:, :width * channels].reshape(height, width, channels)
+    if channels == 1:
+        return cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
+    if encoding == 'rgb8':
+        return cv2.cvtColor(image, cv2.COLOR_RGB2BGR)
+    if encoding == 'bgra8':
+        return cv2.cvtColor(image, cv2.COLOR_BGRA2BGR)
+    if encoding == 'rgba8':
+        return cv2.cvtColor(image, cv2.COLOR_RGBA2BGR)
+    return image.copy()
