@@ -19,6 +19,7 @@ COMMAND_MODULES = (
     'sk_tracking.commands.record',
     'sk_tracking.commands.dataset',
     'sk_tracking.commands.train', 'sk_tracking.commands.predict', 'sk_tracking.commands.models',
+    'sk_tracking.commands.evaluate',
     'sk_tracking.commands.augment', 'sk_tracking.commands.train_motion',
 )
 
