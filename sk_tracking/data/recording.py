@@ -330,6 +330,47 @@ class SpanLabels:
             return self.spans[i].label
         return ''
 
+    def hold_back(self, fraction):
+        """Splits the labels by time: the last ``fraction`` of each class's labelled time is held back.
+
+        Frames of one take next to each other are near-duplicates, so a random split of
+        them overstates accuracy; the held-back part is the latest stretch of every
+        class (walking its spans from the last, cutting the one the cut falls in), which
+        a model trained on the rest has not seen.
+
+        Args:
+            fraction: of each class's labelled seconds, in (0, 1).
+
+        Returns:
+            (kept, held_back): two :class:`SpanLabels`.
+
+        Raises:
+            LabelsError: on a fraction outside (0, 1).
+        """
+        if not 0.0 < fraction < 1.0:
+            raise LabelsError('the held-back fraction must be within (0, 1), got %r' % (fraction,))
+        kept, held = [], []
+        for name in self.classes:
+            spans = [s for s in self.spans if s.label == name]
+            remaining_s = fraction * sum(s.end_s - s.start_s for s in spans)
+            for span in reversed(spans):
+                length_s = span.end_s - span.start_s
+                if remaining_s <= 0:
+                    kept.append(span)
+                elif remaining_s >= length_s:
+                    held.append(span)
+                    remaining_s -= length_s
+                else:
+                    cut_s = round(span.end_s - remaining_s, 6)
+                    kept.append(Span(span.start_s, cut_s, name))
+                    held.append(Span(cut_s, span.end_s, name))
+                    remaining_s = 0.0
+        return SpanLabels(kept, 'kept labels'), SpanLabels(held, 'held-back labels')
+
+    def to_csv_text(self):
+        """The spans as a LABELS.csv (``start_s,end_s,class`` header and rows), readable by :meth:`from_csv`."""
+        return ''.join(['start_s,end_s,class\n'] + ['%r,%r,%s\n' % (s.start_s, s.end_s, s.label) for s in self.spans])
+
 
 #: What ``rosbag record -o PREFIX`` adds to the prefix: ``_YYYY-MM-DD-HH-MM-SS.bag``
 #: (and ``.active`` while recording); the checked name has the same length.
