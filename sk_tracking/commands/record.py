@@ -21,6 +21,7 @@ import json
 import os
 import sys
 
+from sk_tracking.core import paths
 from sk_tracking.core.params import ParameterError
 from sk_tracking.data import dataset_writer
 from sk_tracking.data import project as projects
@@ -44,6 +45,11 @@ def register(subparsers):
     p.add_argument('--allow-outside', action='store_true',
                    help='write project files that resolve (through a symlink) outside the data directory')
     p.add_argument('--labels', help='LABELS.csv of start_s,end_s,class rows')
+    p.add_argument('--hold-back', type=float, default=None, metavar='FRACTION',
+                   help='with --labels: record all but the last FRACTION of each class\'s labelled time, '
+                        'and write those held-back spans to --held-back-labels (for evaluate --model)')
+    p.add_argument('--held-back-labels', metavar='FILE',
+                   help='where --hold-back writes the held-back spans (a LABELS.csv; relative to DATA_DIR)')
     p.add_argument('--classes', help='comma list of classes to record in turn (schedule mode)')
     p.add_argument('--samples-per-class', type=int, default=100, help='schedule mode (default %(default)s)')
     p.add_argument('--countdown', type=float, default=3.0, help='schedule mode, seconds (default %(default)s)')
@@ -254,9 +260,21 @@ def print_summary(summary, as_json):
         print('  skipped: ' + ', '.join('%s %d' % kv for kv in summary['skipped'].items()))
     nobody = sum(n for reason, n in summary['skipped'].items()
                  if reason == dataset_writer.SKIP_NOBODY or reason.startswith(('degenerate ', 'missing ')))
+    if summary.get('held_back_labels'):
+        print('  held back from this recording (evaluate a model on them): %s' % summary['held_back_labels'])
     if nobody:
         print('  %d labelled frame%s without the person (nobody found, a part missing or degenerate) '
               'not recorded: "nobody" is never a class' % (nobody, '' if nobody == 1 else 's'))
+
+
+def held_back_labels_path(args):
+    """The checked path of ``--held-back-labels``: inside the data directory, not the labels read."""
+    from sk_tracking.commands import CommandError
+    path = paths.writable_path(args.held_back_labels, projects.expand_data_dir(args.data_dir), args.allow_outside,
+                               what='held-back labels')
+    if path == os.path.realpath(args.labels):
+        raise CommandError('--held-back-labels %s would overwrite the --labels file' % path)
+    return path
 
 
 def run(args):
@@ -275,11 +293,17 @@ def run(args):
         csv_path, json_path = projects.project_paths(args.data_dir, project, args.allow_outside)
         required = parse_parts(args.required_parts) if args.required_parts else ()
         spans = SpanLabels.from_csv(args.labels) if args.labels else None
+        held_back = held_back_path = None
+        if args.hold_back is not None or args.held_back_labels:
+            if spans is None or args.hold_back is None or not args.held_back_labels:
+                raise CommandError('--hold-back FRACTION and --held-back-labels FILE go together, with --labels')
+            spans, held_back = spans.hold_back(args.hold_back)
+            held_back_path = held_back_labels_path(args)
         schedule = None
         if classes:
             schedule = RecordingSchedule(parse_classes(classes), args.samples_per_class, args.countdown,
                                          log=lambda text: print(text, file=sys.stderr))
-    except (projects.DatasetError, LayoutError, LabelsError, ParameterError) as exc:
+    except (projects.DatasetError, LayoutError, LabelsError, ParameterError, paths.PathError) as exc:
         raise CommandError(str(exc)) from None
     except OSError as exc:
         raise CommandError('%s: %s' % (exc.filename, exc.strerror)) from None
@@ -318,15 +342,19 @@ def run(args):
         if writer.rows_written == 0:
             raise CommandError('%s: %s; nothing written' % (args.source, nothing_written(writer, n_read, unit)))
         writer.close()
+        if held_back is not None:
+            paths.atomic_write_text(held_back_path, held_back.to_csv_text())
     except BaseException as exc:
         if writer is not None:
             writer.discard_if_empty()  # a failed recording leaves no header-only project behind
-        if isinstance(exc, projects.WriteFailedError):
+        if isinstance(exc, (projects.WriteFailedError, paths.WriteError)):
             raise CommandError(str(exc), status=1) from None
         if isinstance(exc, (projects.DatasetError, LayoutError, SourceError, PerceptionError)):
             raise CommandError(str(exc)) from None
         raise
     summary = writer.summary()
     summary.update(frames_read=n_read, unit=unit, project_classes=writer.metadata()['classes'])
+    if held_back is not None:
+        summary['held_back_labels'] = held_back_path
     print_summary(summary, args.json)
     return 0
