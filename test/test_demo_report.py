@@ -117,3 +117,30 @@ def test_write_keeps_every_event_to_compare_runs(tmp_path):
     events = json.loads((tmp_path / 'run_log.json').read_text())
     assert len(events['poses']) == 31 and len(events['frames']) == 30 and len(events['gestures']) == 32
     assert log.planned_polyline() == [(0.0, 0.0), (1.0, 0.0), (1.0, 0.0), (1.0, 1.0)]
+
+
+TRAIN_REPORT = {'algorithms': {'lr': {'accuracy': 1.0}, 'rf': {'accuracy': 0.9}}, 'chosen': 'lr',
+                'classes': ['DOWN', 'OUT', 'UP'], 'n_train': 42, 'n_test': 18}
+HELD_BACK = {'accuracy': 0.8148, 'scored': 27, 'right': 22, 'nobody': 0, 'labelled': 27}
+
+
+def test_model_figures_sit_beside_the_existing_keys(tmp_path):
+    from sk_tracking.demo.report import model_figures
+    plain = drive_square_log().summary()
+    log = drive_square_log()
+    log.model = model_figures(TRAIN_REPORT, HELD_BACK)
+    s = log.summary()
+    assert {k: s[k] for k in plain} == plain  # every existing key unchanged
+    assert {k: s[k] for k in set(s) - set(plain)} == {
+        'training_accuracy': 1.0, 'training_test_frames': 18, 'held_back_accuracy': 0.8148,
+        'held_back_frames': 27, 'held_back_right': 22, 'held_back_nobody': 0}
+    text = log.write(str(tmp_path))
+    assert 'model: accuracy 1.000 on 18 frames split at random' in text
+    assert "model: accuracy 0.815 on 27 held-back frames it never saw" in text
+    assert json.loads((tmp_path / 'summary.json').read_text())['held_back_accuracy'] == 0.8148
+
+
+def test_no_model_figures_no_model_lines():
+    from sk_tracking.demo.report import model_figures
+    assert model_figures() == {}
+    assert 'model:' not in drive_square_log().summary_text()

@@ -23,15 +23,63 @@ def yaw_from_quaternion(x, y, z, w):
     return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
-class RunLog:
-    """Accumulates one run's events. Times are seconds on any common clock."""
+def model_figures(train_report=None, held_back=None):
+    """How the run's model did before the run: on its training split and on held-back frames.
 
-    def __init__(self, plan=None):
+    Args:
+        train_report: the ``train --report-json`` document (dict), or None.
+        held_back: the ``evaluate --json`` document of the frames held back from training
+            (``record --hold-back``), or None.
+
+    Returns:
+        dict (empty when both are None): ``training_accuracy`` (the chosen algorithm's,
+        on the random split of the training frames), ``training_test_frames``, and
+        ``held_back_accuracy`` (per frame, None when no frame had a person),
+        ``held_back_frames`` (frames with a person), ``held_back_right``,
+        ``held_back_nobody`` (frames without one: not scored).
+    """
+    out = {}
+    if train_report:
+        out['training_accuracy'] = float(train_report['algorithms'][train_report['chosen']]['accuracy'])
+        out['training_test_frames'] = int(train_report['n_test'])
+    if held_back:
+        out['held_back_accuracy'] = held_back['accuracy']
+        out['held_back_frames'] = int(held_back['scored'])
+        out['held_back_right'] = int(held_back['right'])
+        out['held_back_nobody'] = int(held_back['nobody'])
+    return out
+
+
+def model_lines(figures):
+    """The summary's lines for :func:`model_figures` ([] without figures)."""
+    lines = []
+    if 'training_accuracy' in figures:
+        lines.append('model: accuracy %.3f on %d frames split at random from the frames it was trained on '
+                     '(near-duplicates of them)' % (figures['training_accuracy'], figures['training_test_frames']))
+    if 'held_back_accuracy' in figures:
+        accuracy = figures['held_back_accuracy']
+        lines.append('model: accuracy %s on %d held-back frames it never saw (the last part of each class\'s '
+                     'time; %d right, %d without a person not scored)'
+                     % ('-' if accuracy is None else '%.3f' % accuracy, figures['held_back_frames'],
+                        figures['held_back_right'], figures['held_back_nobody']))
+    return lines
+
+
+class RunLog:
+    """Accumulates one run's events. Times are seconds on any common clock.
+
+    Args:
+        plan: performance.PlannedSegment list, or None.
+        model: :func:`model_figures` of the run's model, or None.
+    """
+
+    def __init__(self, plan=None, model=None):
         self.frames = []          # (t, person_seen)
         self.gestures = []        # (t, name, action, probability)
         self.poses = []           # (t, x, y, yaw)
         #: performance.PlannedSegment list, times from the first frame; None without one.
         self.plan = plan
+        self.model = dict(model or {})
 
     def add_frame(self, t, person_seen):
         self.frames.append((float(t), bool(person_seen)))
@@ -108,7 +156,7 @@ class RunLog:
         else:
             xs = ys = xe = ye = 0.0
             heading_deg = 0.0
-        return {
+        out = {
             'frames': frames,
             'frames_with_person': sum(1 for _, seen in self.frames if seen),
             'duration_s': round(duration_s, 2),
@@ -122,6 +170,8 @@ class RunLog:
             'end_pose': [round(xe, 3), round(ye, 3)],
             'segments': self.driven_segments(),
         }
+        out.update(self.model)
+        return out
 
     def summary_text(self, extra_lines=()):
         """The summary as a few lines of plain text."""
@@ -149,7 +199,7 @@ class RunLog:
             planned_deg = sum(seg['planned_heading_deg'] for seg in s['segments'])
             lines.append('  %-16s %-6s %8.2f %8.2f   %+9.0f %+9.0f' % ('total', '', planned_m, s['distance_m'],
                                                                    planned_deg, s['heading_change_deg']))
-        return '\n'.join(list(extra_lines) + lines)
+        return '\n'.join(list(extra_lines) + lines + model_lines(self.model))
 
     def planned_polyline(self):
         """[(x, y)] of the planned path (from the plan's segment end poses), starting at (0, 0)."""
