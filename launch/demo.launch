@@ -32,6 +32,8 @@
   <arg name="out_dir" default="demo_results" doc="where the summary, path plot and annotated frames go (relative: to ROS_HOME)"/>
   <arg name="max_duration_s" default="300" doc="the run ends after this many wall-clock seconds at the latest (inf: no limit; it still ends when landmarks stop)"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wait for one node's acknowledgement"/>
+  <arg name="train_report" default="none" doc="train --report-json of the model, for the summary (none: not reported)"/>
+  <arg name="held_back" default="none" doc="evaluate --json of the model on frames held back from training, for the summary (none: not reported)"/>
   <arg name="rviz" default="false" doc="open RViz on the run (robot model, TF, path, skeleton, annotated image)"/>
 
   <include file="$(find sk_tracking)/launch/detect.launch">
@@ -74,6 +76,8 @@
     <param name="idle_end_s" value="$(eval 3 * float(sync_timeout_s))" if="$(arg video_time)"/>
     <param name="performance" value="$(arg performance)" if="$(eval str(source).startswith('performance:'))"/>
     <param name="actions" value="$(arg actions)"/>
+    <param name="train_report" value="$(arg train_report)" unless="$(eval train_report in ('', 'none'))"/>
+    <param name="held_back" value="$(arg held_back)" unless="$(eval held_back in ('', 'none'))"/>
     <param name="robot_config" value="$(arg robot)" type="str"/>
   </node>
 </launch>

@@ -19,9 +19,14 @@ the planned path beside the driven one, segment by segment. Messages stamped bef
 ``ignore_before_s`` (the video-time publisher's start-up probes) are not counted. Each
 landmark message is acknowledged on ``~seen`` (std_msgs/Header) once all its
 subscriptions are connected, so a video-time publisher can wait for the monitor too.
+
+With ``train_report`` (``train --report-json``) and ``held_back`` (``evaluate --json`` on
+frames held back from training), the summary also says how the model did on its random
+training split and on frames it never saw (``sk_tracking.demo.report.model_figures``).
 """
 
 import collections
+import json
 import os
 import sys
 import threading
@@ -35,7 +40,7 @@ from std_msgs.msg import Header
 from sk_tracking.control.robot_config import robot_config_lookup
 from sk_tracking.core.actions import ActionMap, ActionMapError
 from sk_tracking.core.params import ParameterError, Params, parse_float
-from sk_tracking.demo.report import RunLog, yaw_from_quaternion
+from sk_tracking.demo.report import RunLog, model_figures, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.perception.performance import PerformanceError, load_performance, plan_path
 from sk_tracking.ros.launch_end import end_launch
@@ -47,7 +52,8 @@ PARAMS = Params(private_lookup)
 
 
 MonitorConfig = collections.namedtuple('MonitorConfig', [
-    'out_dir', 'idle_end_s', 'max_duration_s', 'max_frames_saved', 'ignore_before_s', 'plan', 'intro_lines'])
+    'out_dir', 'idle_end_s', 'max_duration_s', 'max_frames_saved', 'ignore_before_s', 'plan', 'intro_lines',
+    'model'])
 
 SNAPSHOT_AFTER_FRAMES = 5  # an action held this many frames gets its annotated frame saved
 PUBLISHER_GONE_S = 0.5  # the publisher's last messages are in once it has disconnected
@@ -59,12 +65,12 @@ def stamp_or_now(header):
 
 
 class DemoMonitor:
-    def __init__(self, out_dir, idle_end_s, max_frames_saved, plan=None, ignore_before_s=0.0):
+    def __init__(self, out_dir, idle_end_s, max_frames_saved, plan=None, ignore_before_s=0.0, model=None):
         self.out_dir = out_dir
         self.idle_end_s = idle_end_s
         self.max_frames_saved = max_frames_saved
         self.ignore_before_s = ignore_before_s
-        self.log = RunLog(plan)
+        self.log = RunLog(plan, model)
         self.lock = threading.Lock()
         self.last_frame_t = None
         self.last_action = None
@@ -180,6 +186,27 @@ def main():
             end_launch('demo run over')
 
 
+def read_json_parameter(name):
+    """The JSON document at the path of parameter ``name``, or None when it is unset."""
+    path = PARAMS.text(name, '')
+    if not path:
+        return None
+    try:
+        with open(os.path.expanduser(path)) as f:
+            return json.load(f)
+    except (OSError, ValueError) as exc:
+        raise ParameterError('parameter %s: %s cannot be read as JSON: %s' % (name, path, exc)) from None
+
+
+def read_model_figures():
+    """The model's figures from the ``train_report`` and ``held_back`` parameters' files."""
+    try:
+        return model_figures(read_json_parameter('train_report'), read_json_parameter('held_back'))
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ParameterError('parameters train_report/held_back: not a train report and an evaluate '
+                             'JSON: %r missing or wrong' % (exc,)) from None
+
+
 def monitor_config():
     """The monitor's parameters, read and checked once."""
     return MonitorConfig(
@@ -191,13 +218,14 @@ def monitor_config():
         max_frames_saved=PARAMS.integer('max_frames_saved', 8, minimum=0),
         ignore_before_s=PARAMS.number('ignore_before_s', 0.0, minimum=0.0),
         plan=read_plan(),
-        intro_lines=[str(line) for line in PARAMS.raw('intro_lines', [])])
+        intro_lines=[str(line) for line in PARAMS.raw('intro_lines', [])],
+        model=read_model_figures())
 
 
 def run():
     config = build_or_exit(monitor_config)
     monitor = DemoMonitor(config.out_dir, config.idle_end_s, config.max_frames_saved, config.plan,
-                          config.ignore_before_s)
+                          config.ignore_before_s, config.model)
     # Wall clock: in a replay /clock stands still once the publisher has ended.
     start = time.monotonic()
     while not rospy.is_shutdown() and not monitor.finished():

@@ -2,7 +2,9 @@
 # The main job, end to end, on an embedded default input (no camera needed):
 #   1. record labelled landmark rows from the demo video (Sports2D's, fetched by set-up),
 #      jumping-jack spans labelled in config/demo_labels.csv (UP, OUT, DOWN);
-#   2. train the four classifiers, keep the best;
+#      the last 30% of each class's labelled time is held back from the recording;
+#   2. train the four classifiers, keep the best; evaluate it on the held-back frames
+#      (frames it never saw, unlike its random test split of near-duplicate neighbours);
 #   3. play the performance (config/demo_performance.yaml: spans of the same video's real
 #      frames, arms up 3 s, arms out 1.1 s, arms up 3 s, arms down, person leaves) through
 #      publisher -> detector -> robot control -> simulated Husky, in video time: every
@@ -26,7 +28,8 @@ mkdir -p "$DATA"
 echo "== 1/3 record: landmarks of labelled frames -> $DATA/demo.csv"
 if [ "$SOURCE" = "$VIDEO" ]; then
   python -m sk_tracking record --source "$SOURCE" --roi "$ROI" --solution pose \
-    --labels config/demo_labels.csv --project demo --data-dir "$DATA"
+    --labels config/demo_labels.csv --project demo --data-dir "$DATA" \
+    --hold-back 0.3 --held-back-labels "$DATA/held_back_labels.csv"
 else
   ROI=""
   python -m sk_tracking record --source "$SOURCE" --solution pose --classes UP,OUT,DOWN \
@@ -37,6 +40,14 @@ echo "== 2/3 train: four classifiers, the best kept"
 python -m sk_tracking train --csv "$DATA/demo.csv" --data-dir "$DATA" --no-progress \
   --report-json "$DATA/train_report.json"
 cp "$DATA/train_report.json" "$OUT/train_report.json"  # (train writes only inside its data directory)
+MODEL_FIGURES=(train_report:="$OUT/train_report.json")
+if [ "$SOURCE" = "$VIDEO" ]; then
+  echo "== 2/3 evaluate: the model on the held-back frames"
+  python -m sk_tracking evaluate "$SOURCE" --roi "$ROI" --solution pose --model demo --data-dir "$DATA" \
+    --labels "$DATA/held_back_labels.csv" --json held_back.json --contact-sheet held_back_misread.png
+  cp "$DATA/held_back.json" "$DATA/held_back_misread.png" "$OUT/"
+  MODEL_FIGURES+=(held_back:="$OUT/held_back.json")
+fi
 
 PORT="${ROS_PORT:-11311}"
 export ROS_MASTER_URI="http://localhost:$PORT"
@@ -51,7 +62,7 @@ fi
 # (The filter only drops PyBullet's and MediaPipe's start-up chatter.)
 set +e
 roslaunch -p "$PORT" --screen sk_tracking demo.launch "${DRIVE[@]}" \
-  model:=demo data_dir:="$DATA" out_dir:="$OUT" 2>&1 \
+  model:=demo data_dir:="$DATA" out_dir:="$OUT" "${MODEL_FIGURES[@]}" 2>&1 \
   | grep -vE 'b3Warning|inertial|^W0000|^I0000|XNNPACK|absl::InitializeLog'
 launch_status=${PIPESTATUS[0]}
 set -e
