@@ -45,6 +45,11 @@ def test_demo_records_trains_detects_and_drives_the_simulated_base(tmp_path):
     assert summary['frames'] == performance.n_frames + 1
     assert {'UP', 'OUT', 'DOWN'} <= set(summary['gestures_seen'])
     assert summary['distance_m'] >= 1.0
+    # The held-back frames (the last 30% of each class's time, 30 frames/s): OUT frame 51
+    # and 66-69, UP 58-65, DOWN 89-102; a person in each, judged by a model never trained on them.
+    assert summary['held_back_frames'] + summary['held_back_nobody'] == 27
+    assert summary['held_back_accuracy'] is not None and 'training_accuracy' in summary
+    assert (out / 'held_back_misread.png').stat().st_size > 1000
     assert summary['heading_change_deg'] >= 45.0
     segments = {(s['name'], s['start_s']): s for s in summary['segments']}
     assert len(segments) == len(performance.segments)

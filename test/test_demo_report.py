@@ -135,8 +135,8 @@ def test_model_figures_sit_beside_the_existing_keys(tmp_path):
         'training_accuracy': 1.0, 'training_test_frames': 18, 'held_back_accuracy': 0.8148,
         'held_back_frames': 27, 'held_back_right': 22, 'held_back_nobody': 0}
     text = log.write(str(tmp_path))
-    assert 'model: accuracy 1.000 on 18 frames split at random' in text
-    assert "model: accuracy 0.815 on 27 held-back frames it never saw" in text
+    assert 'model: accuracy 1.000 on 18 test frames split at random from its recording' in text
+    assert 'accuracy 0.815 on those 27 held-back frames it never saw (22 right; 0 without' in text
     assert json.loads((tmp_path / 'summary.json').read_text())['held_back_accuracy'] == 0.8148
 
 

@@ -2,9 +2,10 @@
 # The main job, end to end, on an embedded default input (no camera needed):
 #   1. record labelled landmark rows from the demo video (Sports2D's, fetched by set-up),
 #      jumping-jack spans labelled in config/demo_labels.csv (UP, OUT, DOWN);
-#      the last 30% of each class's labelled time is held back from the recording;
-#   2. train the four classifiers, keep the best; evaluate it on the held-back frames
-#      (frames it never saw, unlike its random test split of near-duplicate neighbours);
+#      and again without the last 30% of each class's labelled time (held back);
+#   2. train the four classifiers, keep the best: on every labelled frame (the model that
+#      drives), and on all but the held-back ones, which that second model is evaluated on
+#      (frames it never saw, unlike a random test split of near-duplicate neighbours);
 #   3. play the performance (config/demo_performance.yaml: spans of the same video's real
 #      frames, arms up 3 s, arms out 1.1 s, arms up 3 s, arms down, person leaves) through
 #      publisher -> detector -> robot control -> simulated Husky, in video time: every
@@ -28,7 +29,10 @@ mkdir -p "$DATA"
 echo "== 1/3 record: landmarks of labelled frames -> $DATA/demo.csv"
 if [ "$SOURCE" = "$VIDEO" ]; then
   python -m sk_tracking record --source "$SOURCE" --roi "$ROI" --solution pose \
-    --labels config/demo_labels.csv --project demo --data-dir "$DATA" \
+    --labels config/demo_labels.csv --project demo --data-dir "$DATA"
+  echo "== 1/3 record again, the last 30% of each class's time held back -> $DATA/demo_held_out.csv"
+  python -m sk_tracking record --source "$SOURCE" --roi "$ROI" --solution pose \
+    --labels config/demo_labels.csv --project demo_held_out --data-dir "$DATA" \
     --hold-back 0.3 --held-back-labels "$DATA/held_back_labels.csv"
 else
   ROI=""
@@ -42,8 +46,9 @@ python -m sk_tracking train --csv "$DATA/demo.csv" --data-dir "$DATA" --no-progr
 cp "$DATA/train_report.json" "$OUT/train_report.json"  # (train writes only inside its data directory)
 MODEL_FIGURES=(train_report:="$OUT/train_report.json")
 if [ "$SOURCE" = "$VIDEO" ]; then
-  echo "== 2/3 evaluate: the model on the held-back frames"
-  python -m sk_tracking evaluate "$SOURCE" --roi "$ROI" --solution pose --model demo --data-dir "$DATA" \
+  echo "== 2/3 train without the held-back frames, evaluate on them"
+  python -m sk_tracking train --csv "$DATA/demo_held_out.csv" --data-dir "$DATA" --no-progress
+  python -m sk_tracking evaluate "$SOURCE" --roi "$ROI" --solution pose --model demo_held_out --data-dir "$DATA" \
     --labels "$DATA/held_back_labels.csv" --json held_back.json --contact-sheet held_back_misread.png
   cp "$DATA/held_back.json" "$DATA/held_back_misread.png" "$OUT/"
   MODEL_FIGURES+=(held_back:="$OUT/held_back.json")

@@ -28,8 +28,8 @@ def model_figures(train_report=None, held_back=None):
 
     Args:
         train_report: the ``train --report-json`` document (dict), or None.
-        held_back: the ``evaluate --json`` document of the frames held back from training
-            (``record --hold-back``), or None.
+        held_back: the ``evaluate --json`` document of a model trained the same way on
+            all but the frames held back (``record --hold-back``), on those frames; or None.
 
     Returns:
         dict (empty when both are None): ``training_accuracy`` (the chosen algorithm's,
@@ -54,12 +54,12 @@ def model_lines(figures):
     """The summary's lines for :func:`model_figures` ([] without figures)."""
     lines = []
     if 'training_accuracy' in figures:
-        lines.append('model: accuracy %.3f on %d frames split at random from the frames it was trained on '
-                     '(near-duplicates of them)' % (figures['training_accuracy'], figures['training_test_frames']))
+        lines.append('model: accuracy %.3f on %d test frames split at random from its recording '
+                     '(near-duplicates of its training frames)' % (figures['training_accuracy'], figures['training_test_frames']))
     if 'held_back_accuracy' in figures:
         accuracy = figures['held_back_accuracy']
-        lines.append('model: accuracy %s on %d held-back frames it never saw (the last part of each class\'s '
-                     'time; %d right, %d without a person not scored)'
+        lines.append('model: trained the same way without the last part of each class\'s time, accuracy %s '
+                     'on those %d held-back frames it never saw (%d right; %d without a person, not scored)'
                      % ('-' if accuracy is None else '%.3f' % accuracy, figures['held_back_frames'],
                         figures['held_back_right'], figures['held_back_nobody']))
     return lines
