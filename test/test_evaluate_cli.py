@@ -349,3 +349,32 @@ def test_json_and_sheet_must_be_two_files(folder, tmp_path, capsys):
     code, _, err = run_cli(capsys, images, '--labels', labels, '--rules', 'arm', '--data-dir', tmp_path,
                            '--json', 'same', '--contact-sheet', 'same')
     assert code == 2 and 'two files' in err
+
+
+def test_a_model_on_a_holistic_bag(tmp_path, capsys):
+    """--model: a bundle trained on synthetic poses, judged on other rows of the same poses
+    (1 s each: GO, LEFT, STOP), and one message with nobody in it inside the GO span."""
+    import synthetic
+    from sk_tracking.learning.bundle import Bundle, models_dir
+    from sk_tracking.learning.training import train
+    result = train(synthetic.dataset(), algorithms='lr')
+    Bundle.from_training(result).save(os.path.join(models_dir(str(tmp_path)), 'poses'))
+    X, y = synthetic.rows(per_class=4, seed=0)  # the training templates, new noise
+    layout = synthetic.POSE
+    messages, t = [], 0.0
+    for row, name in zip(X, y):
+        messages.append(('H_Topic', holistic_message(layout, layout.unpack(row), 640, 480), t))
+        t += 0.25
+    messages.insert(1, ('H_Topic', holistic_message(layout, {'pose': None}, 640, 480), 0.1))
+    bag = write_bag(tmp_path / 'poses.bag', messages)
+    labels = tmp_path / 'labels.csv'
+    labels.write_text('start_s,end_s,class\n0,1,GO\n1,2,LEFT\n2,3,STOP\n')
+    code, out, err = run_cli(capsys, bag, '--labels', labels, '--model', 'poses', '--data-dir', tmp_path,
+                             '--threshold', '0', '--json', 'm.json')
+    assert code == 0, err
+    summary = json.loads((tmp_path / 'm.json').read_text())
+    assert out.splitlines()[0] == 'model poses.skbundle on %s' % bag
+    assert summary['nobody_reasons'] == {'missing pose': 1}
+    assert {c: (r['labelled'], r['right']) for c, r in summary['classes'].items()} == {
+        'GO': (5, 4), 'LEFT': (4, 4), 'STOP': (4, 4)}
+    assert summary['accuracy'] == 1.0
