@@ -56,7 +56,7 @@ class CmdVelMuxNode:
                              on_select=lambda name: self.selected_pub.publish(String(name)))
         # The mux is its own loop's "guard": its tick applies the inputs' timeouts, then the
         # safety layer's; GuardLoop also runs the backstop and the last zero on shutdown.
-        self.loop = GuardLoop(self.mux, name='cmd_vel_mux_tick')
+        self.loop = GuardLoop(self.mux, on_start=self._log_start, name='cmd_vel_mux_tick')
         self.diagnostics = Diagnostics([('velocity mux', self.mux.status)])
         self.subscribers = [rospy.Subscriber(spec.topic, Twist, self._on_input, callback_args=spec.name, queue_size=10)
                             for spec in config.inputs]
@@ -81,13 +81,15 @@ class CmdVelMuxNode:
 
     def spin(self):
         """Ticks on the guard loop's wall-clock thread; the main thread only waits (see robot_control.py)."""
+        self.loop.start()
+        rospy.spin()
+
+    def _log_start(self):
         describe = ', '.join('%s (%s, priority %d, %.2f s)' % (i.name, rospy.resolve_name(i.topic), i.priority,
                                                                i.timeout_s) for i in self.config.inputs)
         locks = ', '.join('%s (%s, priority %d)' % (k.name, rospy.resolve_name(k.topic), k.priority)
                           for k in self.config.locks) or 'none'
         rospy.loginfo('cmd_vel_mux: %s -> %s; locks %s', describe, rospy.resolve_name(self.config.output_topic), locks)
-        self.loop.start()
-        rospy.spin()
 
 
 def main():

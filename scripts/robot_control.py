@@ -74,7 +74,7 @@ class RobotControlNode:
         self._reason_lock = threading.Lock()
         # The one safety layer's loop: ticks on the wall clock, the backstop, the last
         # zero on shutdown (never waiting on ROS time).
-        self.loop = GuardLoop(self.control.guard, tick=self._tick, name='robot_control_tick')
+        self.loop = GuardLoop(self.control.guard, tick=self._tick, on_start=self._log_start, name='robot_control_tick')
         self.reconfigure = ReconfigureServer(self.control.tunables(), lambda values: self.control.tune(**values),
                                              lambda: {t.name: t.value for t in self.control.tunables()},
                                              what='robot control')
@@ -110,12 +110,15 @@ class RobotControlNode:
         right after its start-up line and never sent its last zero. A main thread in
         rospy.spin() holds no such call.
         """
+        self.loop.start()
+        rospy.spin()
+
+    def _log_start(self):
+        """The start-up line, from the loop's thread (see spin)."""
         rospy.loginfo('robot control: gesture -> %s at %.1f Hz, timeout %.2f s, %.2f m/s, %.2f rad/s',
                       ', '.join(rospy.resolve_name(t) for t in self.config.cmd_vel_topics),
                       self.config.rate_hz, self.config.timeout_s, self.config.linear_speed_mps,
                       self.config.angular_speed_radps)
-        self.loop.start()
-        rospy.spin()
 
     def _tick(self):
         """One tick of the guard's loop (sk_tracking.ros.guard.GuardLoop, wall clock).

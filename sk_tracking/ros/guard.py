@@ -56,13 +56,17 @@ class GuardLoop:
             with time (a sway, an averaging window) sets it here first.
         on_shutdown: called after ``guard.shutdown()`` (e.g. land a drone); must not wait
             on ROS time.
+        on_start: called first on the loop's thread (a node's start-up log line: logging
+            from the main thread can deadlock with rospy's SIGTERM handler, which also
+            calls the master, so a node's main thread should only wait in rospy.spin()).
         name: the thread's name.
     """
 
-    def __init__(self, guard, tick=None, on_shutdown=None, name='guard'):
+    def __init__(self, guard, tick=None, on_shutdown=None, on_start=None, name='guard'):
         self.guard = guard
         self._tick = tick or guard.tick
         self._on_shutdown = on_shutdown
+        self._on_start = on_start
         self._thread = threading.Thread(target=self._loop, name=name, daemon=True)
         self._stopped = threading.Event()
         rospy.on_shutdown(self.shutdown)
@@ -72,6 +76,8 @@ class GuardLoop:
         return self
 
     def _loop(self):
+        if self._on_start is not None and not rospy.is_shutdown():
+            self._on_start()
         while not rospy.is_shutdown() and not self._stopped.is_set():
             self._tick()
             self.guard.check_backstop()
