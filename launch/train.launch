@@ -12,6 +12,8 @@
   <arg name="confusion_png" default="auto" doc="confusion-matrix PNG path; auto: beside the bundle; none: no PNG"/>
   <arg name="allow_outside_data_dir" default="false"
        doc="write out, report_json and confusion_png outside data_dir (otherwise refused, exit 2)"/>
+  <arg name="replace" default="false"
+       doc="out may replace another model's bundle (otherwise only the bundle trained on this csv; refused, exit 2)"/>
   <arg name="algorithms" default="lr,rc,rf,gb" doc="comma list of lr, rc, rf, gb (the report's four pipelines)"/>
   <arg name="features" default="normalised" doc="normalised or raw"/>
   <arg name="test_size" default="0.3" doc="fraction of the rows held out for testing"/>
@@ -29,6 +31,7 @@
     <param name="report_json" value="$(arg report_json)" unless="$(eval report_json in ('', 'none'))"/>
     <param name="confusion_png" value="$(arg confusion_png)" unless="$(eval confusion_png in ('', 'auto'))"/>
     <param name="allow_outside_data_dir" value="$(arg allow_outside_data_dir)"/>
+    <param name="replace" value="$(arg replace)"/>
     <param name="algorithms" value="$(arg algorithms)"/>
     <param name="features" value="$(arg features)"/>
     <param name="test_size" value="$(arg test_size)"/>

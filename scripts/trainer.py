@@ -41,7 +41,8 @@ def train():
                               allow_outside=config.allow_outside_data_dir, algorithms=config.algorithms,
                               features=config.features, test_size=config.test_size,
                               random_state=config.random_state, split=config.split,
-                              cv_folds=config.cv_folds, drop_empty=config.drop_empty, progress=False)
+                              cv_folds=config.cv_folds, drop_empty=config.drop_empty, replace=config.replace,
+                              progress=False)
     except (DatasetError, TrainingError, BundleError, PathError) as exc:
         rospy.logfatal('%s: %s', rospy.get_name(), exc)
         sys.exit(1)

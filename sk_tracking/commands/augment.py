@@ -8,7 +8,14 @@ one row per window of ``--n-frames`` frames over ``--window-s`` seconds, 21 land
 of the tracked hand per frame, frames one after the other; the metadata says
 ``kind: motion``, ``n_frames``, ``window_s``, the generator settings and, per recorded
 motion, the rows made from it (``sources``), so training splits by recording.
+
+The output is a new project, or one an earlier ``augment`` generated (metadata ``kind:
+motion`` with its ``generator``), which is generated again; it is never the project read,
+nor any other project (recorded rows are never replaced by generated ones), and is
+refused in one line before anything is generated (``project.check_outputs``).
 """
+
+import os
 
 import numpy as np
 
@@ -16,6 +23,7 @@ from sk_tracking import motion
 from sk_tracking.core import paths
 from sk_tracking.data import project
 from sk_tracking.data.dataset import read_dataset
+from sk_tracking.data.metadata import read_metadata
 from sk_tracking.data.project import DatasetError
 from sk_tracking.motion import augmentation as generator
 
@@ -43,6 +51,17 @@ def register(subparsers):
     p.set_defaults(func=run)
 
 
+def generated_before(json_path):
+    """True when ``json_path`` is missing or is the metadata of a dataset ``augment`` generated."""
+    if not os.path.exists(json_path):
+        return True
+    try:
+        meta = read_metadata(json_path)
+    except DatasetError:
+        return False
+    return bool(meta) and meta.get('kind') == 'motion' and isinstance(meta.get('generator'), dict)
+
+
 def run(args):
     from sk_tracking.commands import CommandError
     from sk_tracking.perception.layout import LayoutError, parse_parts
@@ -51,6 +70,10 @@ def run(args):
     try:
         # The output is checked before anything is generated: a bad project costs nothing.
         csv_path, json_path = project.project_paths(args.data_dir, args.project, args.allow_outside)
+        # An existing CSV without metadata is recorded rows too (the original project's files).
+        regenerate = generated_before(json_path) and (os.path.exists(json_path) or not os.path.exists(csv_path))
+        project.check_outputs([('project file', csv_path), ('project metadata', json_path)], args.data_dir,
+                              inputs=[args.input], own=[csv_path, json_path] if regenerate else [])
         data = read_dataset(args.input, parse_parts(args.parts) if args.parts else None)
         recordings = generator.recordings_from_dataset(data, args.hand, args.fps)
         rows, labels, groups = generator.generate_windows(

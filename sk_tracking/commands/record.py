@@ -291,6 +291,10 @@ def run(args):
         raise CommandError('give --labels or --classes, not both')
     try:
         csv_path, json_path = projects.project_paths(args.data_dir, project, args.allow_outside)
+        # The project is appended to (its own files); it is never the labels file or the source read.
+        projects.check_outputs([('project file', csv_path), ('project metadata', json_path)], args.data_dir,
+                               inputs=[args.labels, args.source if os.path.isfile(str(args.source)) else None],
+                               own=[csv_path, json_path])
         required = parse_parts(args.required_parts) if args.required_parts else ()
         spans = SpanLabels.from_csv(args.labels) if args.labels else None
         held_back = held_back_path = None

@@ -48,6 +48,10 @@ def register(subparsers):
     p.add_argument('--drop-empty', action='store_true',
                    help='leave out rows in which nobody was found (every part all zero, or a part with all '
                         'its landmarks in one point); without it such rows are refused, naming their lines')
+    p.add_argument('--replace', action='store_true',
+                   help='the bundle may replace another model\'s bundle (without it, only the bundle trained on '
+                        'this same dataset is replaced); no output ever replaces the dataset, its metadata, '
+                        'another project\'s file or, for the PNG and the report, a bundle')
     p.add_argument('--allow-outside', action='store_true',
                    help='write the bundle, PNG and report outside the data directory')
     p.add_argument('--no-progress', action='store_true', help='no progress bar')
@@ -65,7 +69,7 @@ def run(args):
             run_ = trainer.train_to_bundle(
                 args.csv, project.expand_data_dir(args.data_dir), out=args.out, parts=parts,
                 report_json=args.report_json, confusion_png=args.confusion_png, allow_outside=args.allow_outside,
-                drop=args.drop_class, drop_empty=args.drop_empty, algorithms=algorithms, features=args.features, test_size=args.test_size,
+                drop=args.drop_class, drop_empty=args.drop_empty, replace=args.replace, algorithms=algorithms, features=args.features, test_size=args.test_size,
                 random_state=args.random_state, split=args.split, cv_folds=args.cv,
                 params=params, progress=not args.no_progress)
     except paths.WriteError as exc:

@@ -13,7 +13,9 @@ from sk_tracking.core import paths
 from sk_tracking.data import project
 from sk_tracking.learning import algorithms
 from sk_tracking.learning import splits
-from sk_tracking.learning.bundle import BundleError, EXTENSION, models_dir
+from sk_tracking.learning import bundle
+from sk_tracking.learning import trainer
+from sk_tracking.learning.bundle import BundleError, models_dir
 
 
 def register(subparsers):
@@ -25,6 +27,8 @@ def register(subparsers):
     p.add_argument('--data-dir', default=project.DEFAULT_DATA_DIR, help='default: %(default)s')
     p.add_argument('--out', default=None, help='bundle path (default: DATA_DIR/models/<csv name>.skbundle)')
     p.add_argument('--allow-outside', action='store_true', help='write the bundle outside the data directory')
+    p.add_argument('--replace', action='store_true',
+                   help="the bundle may replace another model's (without it, only the one trained on this dataset)")
     p.add_argument('--algorithms', default='lr,rf', help='comma list (lr, rc, rf, gb, mlp; default: %(default)s)')
     p.add_argument('--test-size', type=float, default=algorithms.DEFAULT_TEST_SIZE, help='default: %(default)s')
     p.add_argument('--random-state', type=int, default=algorithms.DEFAULT_RANDOM_STATE, help='default: %(default)s')
@@ -37,12 +41,13 @@ def run(args):
     from sk_tracking.commands import CommandError
     out = args.out or os.path.join(models_dir(args.data_dir),
                                    os.path.splitext(os.path.basename(args.csv))[0])
-    if not out.endswith(EXTENSION):
-        out += EXTENSION
+    data_dir = project.expand_data_dir(args.data_dir)
     try:
-        # Checked before training: a bad --out costs no fit and leaves nothing.
-        out = paths.writable_path(out, project.expand_data_dir(args.data_dir), args.allow_outside,
-                                  what='bundle')
+        # Checked before training: a bad --out costs no fit and leaves nothing, and the
+        # bundle never replaces the dataset, a project's file or another model.
+        out = bundle.output_path(out, data_dir, args.allow_outside)
+        project.check_outputs([('bundle', out)], data_dir, inputs=[args.csv], replace_hint='--replace',
+                              own=[out] if trainer.replaceable_bundle(out, args.csv, args.replace) else [])
     except paths.PathError as exc:
         raise CommandError(str(exc)) from None
     try:

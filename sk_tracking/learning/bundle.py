@@ -104,6 +104,33 @@ def resolve(model, data_dir, allow_outside=False):
     return real
 
 
+def output_path(out, data_dir, allow_outside=False):
+    """The checked path to write a bundle to: ``out`` with ``.skbundle`` added when missing.
+
+    Args:
+        out: the bundle path (absolute, or relative to ``data_dir``).
+        data_dir: the data directory (see :func:`sk_tracking.core.paths.writable_path`).
+        allow_outside: accept a path outside ``data_dir``.
+
+    Raises:
+        sk_tracking.core.paths.PathError: for a folder (``DIR/``: it would become the hidden
+            ``DIR/.skbundle``), a name that is hidden or only the extension (``models
+            list`` never shows it), or any refusal of ``writable_path``.
+    """
+    from sk_tracking.core import paths
+    text = str(out if out is not None else '')
+    name = os.path.basename(text)
+    if text.strip() and (text.endswith(os.sep) or name in ('', '.', '..')):
+        raise paths.PathError('bundle path %s names a folder, not a file: give the bundle a name '
+                              '(%sNAME%s)' % (text, text if text.endswith(os.sep) else text + os.sep, EXTENSION))
+    if name.startswith('.'):
+        raise paths.PathError('bundle path %s is a hidden file name (it starts with "."): "models list" would '
+                              'never show it; give the bundle a plain name' % text)
+    if not text.endswith(EXTENSION):
+        text += EXTENSION
+    return paths.writable_path(text, expand_data_dir(data_dir), allow_outside, what='bundle')
+
+
 def library_versions():
     """Versions of the libraries a bundle depends on."""
     import sklearn
@@ -199,13 +226,11 @@ class Bundle:
         import skops.io as sio
 
         from sk_tracking.core import paths
-        if not str(path).endswith(EXTENSION):
-            path = str(path) + EXTENSION
         try:
             if data_dir is not None:
-                path = paths.writable_path(path, expand_data_dir(data_dir), allow_outside, what='bundle')
+                path = output_path(path, data_dir, allow_outside)
             else:
-                path = os.path.abspath(path)
+                path = os.path.abspath(path if str(path).endswith(EXTENSION) else str(path) + EXTENSION)
         except paths.PathError as exc:
             raise BundleError(str(exc)) from None
         model_bytes = sio.dumps(self.model)

@@ -13,6 +13,7 @@ import re
 import zipfile
 import zlib
 
+from sk_tracking.data.project import BUNDLE_EXTENSION
 from sk_tracking.perception.layout import Layout, LayoutError
 
 
@@ -20,7 +21,7 @@ from sk_tracking.perception.layout import Layout, LayoutError
 FORMAT = 2
 #: Formats this version reads (1: checksum over the model only).
 READABLE_FORMATS = (1, 2)
-EXTENSION = '.skbundle'
+EXTENSION = BUNDLE_EXTENSION
 MODELS_SUBDIR = 'models'
 MODEL_MEMBER = 'model.skops'
 META_MEMBER = 'meta.json'

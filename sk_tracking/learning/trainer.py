@@ -69,41 +69,63 @@ def default_bundle_path(data_dir, csv_path):
     return os.path.join(models_dir(data_dir), os.path.splitext(os.path.basename(csv_path))[0] + EXTENSION)
 
 
-def output_paths(csv_path, data_dir, out=None, report_json=None, confusion_png=None, allow_outside=False):
+def replaceable_bundle(bundle_path, csv_path, replace=False):
+    """True when a training run on ``csv_path`` may write ``bundle_path``.
+
+    A new path, or a bundle trained on the same dataset (its ``source``: the model
+    retrained), may be written; another model's bundle only with ``replace``.
+    """
+    from sk_tracking.learning.bundle_format import BundleError, read_meta
+    if replace or not os.path.exists(bundle_path):
+        return True
+    try:
+        source = read_meta(bundle_path).get('source') or ''
+    except BundleError:
+        return False  # unreadable: whose model it is cannot be told, so only --replace replaces it
+    return bool(source) and os.path.realpath(source) == os.path.realpath(csv_path)
+
+
+def output_paths(csv_path, data_dir, out=None, report_json=None, confusion_png=None, allow_outside=False,
+                 replace=False, replace_hint='--replace'):
     """The checked (bundle, confusion PNG or '', report JSON or None) paths of a training run.
 
-    Every path goes through :func:`sk_tracking.core.paths.writable_path` before anything is
-    trained or written, so a bad report path leaves no bundle behind.
+    Every path goes through :func:`sk_tracking.core.paths.writable_path` and then
+    :func:`sk_tracking.data.project.check_outputs` before anything is trained or written,
+    so a bad report path leaves no bundle behind, and no output replaces the dataset,
+    its metadata, another project's file or another model.
 
     Args:
-        csv_path: the dataset CSV (names the default bundle).
+        csv_path: the dataset CSV (names the default bundle; an input).
         data_dir: the data directory; relative paths are taken in it.
         out: bundle path; default :func:`default_bundle_path`; ``.skbundle`` is added
-            when missing.
+            when missing (see :func:`sk_tracking.learning.bundle.output_path`).
         report_json: path of the report, or None.
         confusion_png: PNG path; None for beside the bundle (``NAME.confusion.png``), ''
             for none.
         allow_outside: accept paths outside ``data_dir`` (``--allow-outside``).
+        replace: the bundle may replace another model's (``--replace``); without it only
+            a bundle trained on the same dataset is replaced (:func:`replaceable_bundle`).
+        replace_hint: how the user says ``replace``, for the message.
 
     Raises:
-        sk_tracking.core.paths.PathError: naming the first path that cannot be written.
+        sk_tracking.core.paths.PathError: naming the first path that cannot be written
+            (:class:`sk_tracking.data.project.OutputConflictError` for one that would
+            replace an input, a project's file or another model).
     """
-    from sk_tracking.learning.bundle import EXTENSION
-    from sk_tracking.core.paths import PathError, writable_path
-    out = out or default_bundle_path(data_dir, csv_path)
-    if not str(out).endswith(EXTENSION):
-        out = str(out) + EXTENSION
-    bundle_path = writable_path(out, data_dir, allow_outside, what='bundle')
+    from sk_tracking.core.paths import writable_path
+    from sk_tracking.data.project import check_outputs
+    from sk_tracking.learning.bundle import EXTENSION, output_path
+    bundle_path = output_path(out or default_bundle_path(data_dir, csv_path), data_dir, allow_outside)
     if confusion_png is None:
         confusion_png = bundle_path[:-len(EXTENSION)] + '.confusion.png'
     if confusion_png:
         confusion_png = writable_path(confusion_png, data_dir, allow_outside, what='confusion matrix PNG')
     if report_json:
         report_json = writable_path(report_json, data_dir, allow_outside, what='report JSON')
-    chosen = [p for p in (bundle_path, confusion_png, report_json) if p]
-    if len(set(chosen)) != len(chosen):
-        raise PathError('the bundle, the confusion matrix and the report must be three different files, got %s'
-                        % ', '.join(chosen))
+    check_outputs([('bundle', bundle_path), ('confusion matrix PNG', confusion_png), ('report JSON', report_json)],
+                  data_dir, inputs=[csv_path],
+                  own=[bundle_path] if replaceable_bundle(bundle_path, csv_path, replace) else [],
+                  replace_hint=replace_hint)
     return bundle_path, confusion_png, report_json
 
 
@@ -128,7 +150,7 @@ def write_outputs(files):
 
 
 def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, confusion_png=None,
-                    allow_outside=False, drop=(), drop_empty=False, **train_kwargs):
+                    allow_outside=False, drop=(), drop_empty=False, replace=False, **train_kwargs):
     """Loads a CSV, trains, and writes the bundle, the confusion-matrix PNG and the report.
 
     The trainer command and the trainer node both call this. The output paths are
@@ -139,7 +161,7 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
     Args:
         csv_path: the dataset CSV.
         data_dir: the data directory (the bundle goes to ``<data_dir>/models`` by default).
-        out, report_json, confusion_png, allow_outside: see :func:`output_paths`.
+        out, report_json, confusion_png, allow_outside, replace: see :func:`output_paths`.
         parts: parts of a bare CSV (see :func:`read_dataset`).
         drop: class names to leave out (see :func:`drop_classes`).
         drop_empty: leave out rows that hold nobody (see :func:`nobody_rows`); without
@@ -155,7 +177,7 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
     """
     from sk_tracking.learning.bundle import Bundle
     bundle_path, confusion_png, report_json = output_paths(csv_path, data_dir, out, report_json,
-                                                           confusion_png, allow_outside)
+                                                           confusion_png, allow_outside, replace)
     dataset, dropped_empty = nobody_rows(read_dataset(csv_path, parts), drop=drop_empty)
     dataset = drop_classes(dataset, drop)
     result = train(dataset, **train_kwargs)
@@ -177,7 +199,7 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
 
 TrainerConfig = collections.namedtuple('TrainerConfig', [
     'csv', 'data_dir', 'out', 'parts', 'report_json', 'algorithms', 'features', 'test_size',
-    'random_state', 'split', 'cv_folds', 'confusion_png', 'allow_outside_data_dir', 'drop_empty'])
+    'random_state', 'split', 'cv_folds', 'confusion_png', 'allow_outside_data_dir', 'drop_empty', 'replace'])
 
 
 def trainer_config(lookup):
@@ -191,7 +213,11 @@ def trainer_config(lookup):
     must resolve inside ``data_dir``), ``algorithms`` ('lr,rc,rf,gb'), ``features``
     ('normalised'), ``test_size`` (0.3), ``random_state`` (1234), ``split`` ('auto'),
     ``cv_folds`` (0), ``drop_empty`` (false: rows in which nobody was found refuse the
-    dataset, naming their lines; true: they are left out and counted, as ``train --drop-empty``).
+    dataset, naming their lines; true: they are left out and counted, as ``train --drop-empty``),
+    ``replace`` (false: ``out`` may replace only a bundle trained on the same dataset;
+    true: any bundle, as ``train --replace``). No output may be the dataset, its
+    metadata, another project's file or (``report_json``, ``confusion_png``) a bundle
+    (:func:`sk_tracking.data.project.check_outputs`).
 
     Raises:
         sk_tracking.core.params.ParameterError: naming the first bad parameter.
@@ -235,20 +261,23 @@ def trainer_config(lookup):
     if cv_folds == 1:
         raise ParameterError('parameter cv_folds must be 0 (none) or >= 2, got 1')
     allow_outside = parse_enable(get('allow_outside_data_dir', False), 'allow_outside_data_dir')
+    replace = parse_enable(get('replace', False), 'replace')
     out = str(get('out', '')).strip() or None
     report = str(get('report_json', '')).strip() or None
     png = str(get('confusion_png', '')).strip()
     png = '' if png.lower() == 'none' else (png or None)
     # Each output path is checked here, so a bad one is a bad parameter (exit 2) before
     # any training, never a failure after the bundle is saved.
-    for name, given in (('out', {'out': out}), ('report_json', {'report_json': report}),
+    for name, given in (('out', {}), ('report_json', {'report_json': report}),
                         ('confusion_png', {'confusion_png': png})):
         try:
-            output_paths(csv_path, data_dir, allow_outside=allow_outside, **dict({'confusion_png': ''}, **given))
+            output_paths(csv_path, data_dir, allow_outside=allow_outside, replace=replace,
+                         replace_hint='replace:=true', **dict({'out': out, 'confusion_png': ''}, **given))
         except PathError as exc:
             raise ParameterError('parameter %s: %s' % (name, exc)) from None
     try:
-        bundle_path, png_path, report_path = output_paths(csv_path, data_dir, out, report, png, allow_outside)
+        bundle_path, png_path, report_path = output_paths(csv_path, data_dir, out, report, png, allow_outside,
+                                                          replace, replace_hint='replace:=true')
     except PathError as exc:
         raise ParameterError('parameters out, report_json, confusion_png: %s' % exc) from None
     return TrainerConfig(
@@ -256,4 +285,5 @@ def trainer_config(lookup):
         algorithms=algorithms, features=features,
         test_size=parse_float(get('test_size', DEFAULT_TEST_SIZE), 'test_size', 0.01, 0.99),
         random_state=random_state, split=split, cv_folds=cv_folds, confusion_png=png_path,
-        allow_outside_data_dir=allow_outside, drop_empty=parse_enable(get('drop_empty', False), 'drop_empty'))
+        allow_outside_data_dir=allow_outside, drop_empty=parse_enable(get('drop_empty', False), 'drop_empty'),
+        replace=replace)
