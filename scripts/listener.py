@@ -83,7 +83,11 @@ class ListenerNode:
             except WriteFailedError as exc:
                 self._stop_on_write_error(exc)
                 return
-            if not written:
+            if not written and self.writer.refused_class:
+                # The same check as record, train and dataset validate: say why, not only how many.
+                rospy.logwarn_throttle(10.0, 'skipping frames whose class cannot be recorded: %s'
+                                       % self.writer.refused_class)
+            elif not written:
                 rospy.loginfo_throttle(10.0, 'skipped frames so far: %s' % self._skipped_text())
             elif self.writer.rows_written % 500 == 0:
                 rospy.loginfo('%d rows written: %s', self.writer.rows_written, dict(self.writer.classes))

@@ -149,7 +149,7 @@ def test_sources_beyond_the_rows_are_refused(tmp_path):
     meta['sources'][-1]['n_rows'] += 5
     with open(meta_path, 'w') as f:
         json.dump(meta, f)
-    with pytest.raises(DatasetError, match='CSV has 90 rows'):
+    with pytest.raises(DatasetError, match='sources cover 95 rows, the file has 90'):
         read_dataset(path)
 
 

@@ -78,17 +78,47 @@ Attributes:
 """
 
 
+#: Longest class name, in characters: a class is a label on a screen, a key of an action
+#: map and a CSV field; 5,000 characters is a broken or hostile input, not a gesture.
+MAX_CLASS_NAME_CHARS = 64
+
+#: First characters a spreadsheet takes for a formula (CSV injection: ``=cmd|calc``).
+FORMULA_PREFIXES = ('=', '+', '-', '@')
+
+#: What a class name may be, for messages.
+CLASS_NAME_RULE = ('a class name is 1 to %d characters, without commas, quotes, control characters, '
+                   'spaces at either end or a first %s' % (MAX_CLASS_NAME_CHARS, ' '.join(FORMULA_PREFIXES)))
+
+
 def class_name_problem(name):
     """Why ``name`` cannot be a class, or None when it can.
 
-    A class is one plain CSV field: not empty, no control characters (a NUL or a line
-    break in a class name is cut or split by CSV readers, which merges classes).
+    The one check of class names: ``record`` (``--classes``, labels files, bag messages),
+    the logger, the publisher's schedule, ``train``, ``dataset validate`` and every reader
+    ask it, so a name one of them refuses is refused by all. A class is one plain CSV
+    field that reads back as itself: not empty; no control character (a NUL or a line
+    break is cut or split by CSV readers, which merges classes); no comma or double
+    quote (the field would need quoting, and ``--classes`` lists split on commas); no
+    space at either end (``"GO "`` and ``"GO"`` would be two classes that look like one);
+    at most :data:`MAX_CLASS_NAME_CHARS` characters; not starting with one of
+    :data:`FORMULA_PREFIXES` (a spreadsheet opening the CSV would run it as a formula).
     """
+    if not isinstance(name, str):
+        return 'class %r is not text' % (name,)
     if not name:
         return 'empty class'
+    shown = name if len(name) <= 40 else name[:40] + '...'
     bad = [ch for ch in name if ord(ch) < 32 or ord(ch) == 127]
     if bad:
-        return 'class %r has a control character (%r)' % (name, bad[0])
+        return 'class %r has a control character (%r)' % (shown, bad[0])
+    if len(name) > MAX_CLASS_NAME_CHARS:
+        return 'class %r is %d characters long; a class name has at most %d' % (shown, len(name), MAX_CLASS_NAME_CHARS)
+    if ',' in name or '"' in name:
+        return 'class %r has a comma or a quote (a class name is one plain CSV field)' % (shown,)
+    if name != name.strip():
+        return 'class %r has a space at its start or end (it would be another class than %r)' % (shown, name.strip())
+    if name.startswith(FORMULA_PREFIXES):
+        return 'class %r starts with %r, which spreadsheets run as a formula' % (shown, name[0])
     return None
 
 
@@ -310,6 +340,68 @@ def scan(csv_path, parts=None, values=True):
     return result
 
 
+#: Dataset kinds the metadata's ``kind`` may name (absent: one frame per row).
+DATASET_KINDS = ('motion',)
+
+
+def metadata_problems(found):
+    """What the metadata of a scanned dataset gets wrong about its CSV, as line-0 problems.
+
+    The one check of metadata against the rows: ``dataset validate`` lists these and
+    :func:`read_dataset` (``train``, ``augment``, ``train-motion``, ``predict``) refuses a
+    dataset that has any, so a file ``validate`` rejects is never trained on. Checked:
+    ``kind`` (absent or one of :data:`DATASET_KINDS`); ``n_values`` (the header's value
+    columns); ``required_parts`` (a list of the dataset's own parts); ``classes`` (the
+    rows' counts); ``sources`` when listed (one after the other from row 0, no gap and no
+    overlap, covering every row, each one's ``classes`` those of its rows).
+
+    Args:
+        found: a :class:`Scan` whose header could be read.
+
+    Returns:
+        list of :class:`Problem` (line 0), empty when the metadata tells the truth or is absent.
+    """
+    meta = found.metadata
+    if meta is None or found.header_error is not None:
+        return []
+    out = []
+
+    def problem(text):
+        out.append(Problem(0, 'metadata ' + text))
+
+    kind = meta.get('kind')
+    if kind is not None and kind not in DATASET_KINDS:
+        problem('kind %r is not one of %s (absent: one frame per row)' % (kind, ', '.join(DATASET_KINDS)))
+    n_values = meta.get('n_values')
+    if n_values is not None and n_values != len(found.header) - 1:
+        problem('n_values %r, but the header has %d value columns' % (n_values, len(found.header) - 1))
+    required = meta.get('required_parts')
+    if required is not None:
+        parts = list(found.layout.parts) if found.layout is not None else []
+        if not isinstance(required, list) or not all(isinstance(p, str) and p in parts for p in required):
+            problem('required_parts %r must be a list of the dataset\'s parts (%s)' % (required, ','.join(parts)))
+    if meta.get('classes') is not None and dict(found.classes) != meta.get('classes'):
+        problem('classes %s differ from the rows %s' % (meta.get('classes'), dict(sorted(found.classes.items()))))
+    end = 0
+    sources = meta.get('sources', [])
+    for source in sources if isinstance(sources, list) else [{'name': repr(sources)}]:
+        source = source if isinstance(source, dict) else {'name': repr(source)}
+        first, count = source.get('first_row'), source.get('n_rows', 0)
+        if first != end:
+            problem('source %r starts at row %r, expected %d (sources follow one another: no gap, no overlap)'
+                    % (source.get('name'), first, end))
+        if isinstance(first, int) and isinstance(count, int):
+            claimed = source.get('classes')
+            if claimed is not None and claimed != dict(collections.Counter(found.labels[first:first + count])):
+                problem('source %r claims classes %s, its rows hold %s' % (
+                    source.get('name'), claimed,
+                    dict(sorted(collections.Counter(found.labels[first:first + count]).items()))))
+            end = first + count
+    if sources and end != found.n_rows:  # no sources listed claims nothing about them
+        problem('sources cover %d rows, the file has %d' % (end, found.n_rows))
+    return out
+
+
 def _block_values(rows, lines, header, problems):
     """The values of ``rows`` as an array; bad cells are added to ``problems`` by line and column."""
     try:
@@ -389,8 +481,9 @@ def read_dataset(csv_path, parts=None):
 
     Raises:
         DatasetError: on a missing file, unreadable metadata, a bad header, bad rows
-            (width, class, values that are not numbers or out of range), or sources
-            that do not fit the rows. The message names the file and the lines.
+            (width, class, values that are not numbers or out of range), or metadata
+            that disagrees with the rows (:func:`metadata_problems`: what ``dataset
+            validate`` rejects). The message names the file and the lines.
     """
     if not os.path.isfile(csv_path):
         raise DatasetError('%s: no such file' % csv_path)
@@ -408,6 +501,11 @@ def read_dataset(csv_path, parts=None):
         more = ' (and %d more)' % (len(problems) - 5) if len(problems) > 5 else ''
         raise DatasetError('%s: %d bad rows, refusing to train on them: %s%s (check with "dataset validate")'
                            % (csv_path, len(problems), shown, more))
+    lies = metadata_problems(found)
+    if lies:  # the same findings as "dataset validate": what it rejects is never trained on
+        raise DatasetError('%s: %s%s (check with "dataset validate")' % (
+            metadata_path(csv_path), lies[0].message,
+            ' (and %d more metadata problems)' % (len(lies) - 1) if len(lies) > 1 else ''))
     if found.torn is not None:
         warnings.warn('%s: line %d: %s' % (csv_path, found.torn[0], PARTIAL_LINE), DatasetWarning, stacklevel=2)
     metadata = found.metadata or {}

@@ -30,8 +30,9 @@ SKIP_UNLABELLED = 'unlabelled'
 #: Skip reason for a frame whose layout is not the file's.
 SKIP_OTHER_LAYOUT = 'other layout'
 
-#: Skip reason for a frame whose class name has a control character (see
-#: :func:`class_name_problem`): it would be cut or split by CSV readers.
+#: Skip reason for a frame whose class name :func:`class_name_problem` refuses (the one
+#: check ``record``, ``train`` and ``dataset validate`` make too): a control character,
+#: a comma or quote, spaces at either end, a formula's first character, too long.
 SKIP_BAD_CLASS = 'bad class name'
 
 #: Skip reason for a frame in which no part is a detection ("nobody" is never a class):
@@ -100,6 +101,7 @@ class DatasetWriter:
         self.failed = None  # the WriteFailedError once a flush failed
         self.lost_rows = 0
         self.repaired = None  # what was cut from a torn file on opening
+        self.refused_class = None  # why the last write's class was refused (class_name_problem), or None
 
         meta = read_metadata(self.json_path)
         # What existed before, so that a session that writes nothing can leave nothing.
@@ -217,7 +219,8 @@ class DatasetWriter:
         if not label:
             self.skipped[SKIP_UNLABELLED] += 1
             return False
-        if class_name_problem(label):
+        self.refused_class = class_name_problem(label)
+        if self.refused_class:
             self.skipped[SKIP_BAD_CLASS] += 1
             return False
         if layout is not None and layout != self.layout:

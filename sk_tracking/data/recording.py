@@ -24,7 +24,7 @@ import time
 
 from sk_tracking.core import paths
 from sk_tracking.core.params import MISSING, ParameterError, parse_float
-from sk_tracking.data.dataset import class_name_problem
+from sk_tracking.data.dataset import CLASS_NAME_RULE, class_name_problem
 from sk_tracking.data.project import check_project_name, DatasetError, expand_data_dir
 
 COUNTDOWN = 'countdown'
@@ -50,9 +50,9 @@ def parse_classes(value, name='classes'):
     """Reads a list of class names: a comma-separated string or a sequence.
 
     Raises:
-        ParameterError: naming ``name`` for an empty list, an empty or repeated name, or
-            a name with a comma, quote, line break or other control character (it must
-            fit one CSV field plainly; a NUL would merge two classes in CSV readers).
+        ParameterError: naming ``name`` for an empty list, a repeated name, or a name
+            :func:`sk_tracking.data.dataset.class_name_problem` refuses (the one check of
+            class names: spaces around the commas of a list are the list's, not the names').
     """
     if isinstance(value, str):
         names = [c.strip() for c in value.split(',')]
@@ -65,9 +65,9 @@ def parse_classes(value, name='classes'):
     if not names:
         raise ParameterError('parameter %s is empty: give at least one class name' % name)
     for c in names:
-        if not c or any(ch in c for ch in ',"') or class_name_problem(c):
-            raise ParameterError('parameter %s: class name %r must be non-empty, without commas, '
-                                 'quotes, line breaks or other control characters' % (name, c))
+        problem = class_name_problem(c)
+        if problem:
+            raise ParameterError('parameter %s: %s (%s)' % (name, problem, CLASS_NAME_RULE))
     if len(set(names)) != len(names):
         raise ParameterError('parameter %s lists a class twice: %s' % (name, ','.join(names)))
     return tuple(names)
@@ -301,8 +301,6 @@ class SpanLabels:
                 if not (math.isfinite(start_s) and math.isfinite(end_s)):
                     raise LabelsError('%s line %d: start_s and end_s must be finite seconds, got %r, %r'
                                       % (path, line, cells[0], cells[1]))
-                if any(ch in cells[2] for ch in ',"'):
-                    raise LabelsError('%s line %d: class %r has a comma or quote' % (path, line, cells[2]))
                 problem = class_name_problem(cells[2])
                 if problem and cells[2]:
                     raise LabelsError('%s line %d: %s' % (path, line, problem))

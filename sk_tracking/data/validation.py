@@ -2,7 +2,7 @@
 
 import os
 
-from sk_tracking.data.dataset import PARTIAL_LINE, Problem, scan
+from sk_tracking.data.dataset import PARTIAL_LINE, Problem, metadata_problems, scan
 from sk_tracking.data.project import DatasetError
 
 
@@ -12,7 +12,8 @@ def validate(csv_path, max_problems=100):
     Findings: a bad header; rows of the wrong width; empty classes or classes with
     control characters; values that are not finite numbers or out of range (the first
     per row, with its column name); bytes that are not UTF-8; a torn last line;
-    metadata that disagrees with the file. The header is line 1.
+    metadata that disagrees with the file (:func:`metadata_problems`, which
+    ``read_dataset`` refuses on too). The header is line 1.
 
     Args:
         csv_path: the CSV file.
@@ -29,23 +30,7 @@ def validate(csv_path, max_problems=100):
     problems = list(found.problems)
     if found.torn is not None:
         problems.append(Problem(found.torn[0], PARTIAL_LINE))
-    meta = found.metadata
-    if meta is not None and found.header_error is None:
-        if dict(found.classes) != meta.get('classes'):
-            problems.append(Problem(0, 'metadata classes %s differ from the rows %s'
-                                    % (meta.get('classes'), dict(sorted(found.classes.items())))))
-        end = 0
-        sources = meta.get('sources', [])
-        for source in sources if isinstance(sources, list) else [{'name': repr(sources)}]:
-            source = source if isinstance(source, dict) else {'name': repr(source)}
-            first, count = source.get('first_row'), source.get('n_rows', 0)
-            if first != end:
-                problems.append(Problem(0, 'metadata source %r starts at row %r, expected %d'
-                                        % (source.get('name'), first, end)))
-            if isinstance(first, int) and isinstance(count, int):
-                end = first + count
-        if end != found.n_rows:
-            problems.append(Problem(0, 'metadata sources cover %d rows, the file has %d' % (end, found.n_rows)))
+    problems.extend(metadata_problems(found))  # read_dataset refuses on the same findings
     problems.sort(key=lambda p: p.line)
     if len(problems) > max_problems:
         extra = len(problems) - max_problems
