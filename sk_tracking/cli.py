@@ -10,7 +10,7 @@ import argparse
 import importlib
 import sys
 
-from sk_tracking.commands import CommandError
+from sk_tracking.commands import CommandError, check_common
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMAND_MODULES = (
@@ -38,6 +38,7 @@ def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        check_common(args)
         return args.func(args) or 0
     except CommandError as exc:
         print('sk_tracking %s: %s' % (args.command, exc), file=sys.stderr)

@@ -153,3 +153,15 @@ def test_an_honest_dataset_still_validates_and_trains(tmp_path, capsys):
     assert validation.validate(path)[0] == []
     assert cli.main(['train', '--csv', path, '--data-dir', str(tmp_path), '--algorithms', 'lr',
                      '--no-progress']) == 0
+
+
+@pytest.mark.parametrize('argv', [
+    ['record', '--source', 'x.mp4', '--project', 'p', '--classes', 'A'],
+    ['landmarks', 'x.mp4'], ['gestures', 'x.mp4'], ['predict', '--model', 'm', 'x.mp4']])
+@pytest.mark.parametrize('value', ['-1', '0'])
+def test_max_frames_below_one_is_refused_in_one_line(tmp_path, capsys, argv, value):
+    code = cli.main(argv + ['--max-frames', value] + (['--data-dir', str(tmp_path)] if argv[0] == 'record' else []))
+    err = capsys.readouterr().err
+    assert code == 2 and err.strip() == 'sk_tracking %s: --max-frames must be >= 1 (frames or messages to read), ' \
+                                        'got %s' % (argv[0], value), err
+    assert os.listdir(str(tmp_path)) == []

@@ -13,3 +13,18 @@ class CommandError(Exception):
     def __init__(self, message, status=2):
         super().__init__(message)
         self.status = status
+
+
+def check_common(args):
+    """Checks the options several subcommands share, the same way for each.
+
+    ``--max-frames`` (``record``, ``landmarks``, ``gestures``, ``predict``, any command
+    with it) must be a whole number >= 1: ``-1`` or ``0`` would read nothing and end with
+    exit 0, as if a recording or a run had succeeded.
+
+    Raises:
+        CommandError: one line naming the option (exit 2).
+    """
+    max_frames = getattr(args, 'max_frames', None)
+    if max_frames is not None and (isinstance(max_frames, bool) or max_frames < 1):
+        raise CommandError('--max-frames must be >= 1 (frames or messages to read), got %s' % (max_frames,))
