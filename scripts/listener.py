@@ -2,14 +2,16 @@
 """The CSV logger: appends every labelled Holistic message on ``H_Topic`` to a project CSV.
 
 One row per message with a non-empty ``Name``; unlabelled frames, frames missing a
-``required_parts`` part and frames of another layout than the file's are skipped and
-counted. The project files are checked before subscribing: a project name too long for
-a file, a folder or a symlink out of the data directory in their place (unless
+``required_parts`` part, frames of another layout than the file's and frames whose class
+``record`` and ``train`` would refuse (``sk_tracking.data.dataset.class_name_problem``,
+logged with the reason) are skipped and counted. The project files are checked before
+subscribing: a project name too long for a file, a folder or a symlink out of the data directory in their place (unless
 ``allow_outside_data_dir`` is true), or a data directory that is a file ends the node
 with exit code 2 and one line naming the parameter. The file is created (or checked,
 when it exists) with the first message's layout; an existing file of another layout is
 refused, untouched, and the node ends with exit code 1 (so does a file that cannot be
-created). Rows are buffered and flushed every ``flush_period_s`` and on shutdown:
+created). Rows are buffered and flushed every ``flush_period_s`` (at most 1 s, so a
+SIGKILL loses at most a second of rows) and on shutdown:
 SIGINT and SIGTERM both end the node after every received row is written. When rows
 cannot be written (disk full), the file is cut back to its last whole row, the error is
 logged once and the node ends with exit code 1.

@@ -169,17 +169,17 @@ class LoggerTest(unittest.TestCase):
         getattr(self, 'run_' + self.mode)()
 
     def run_signal(self):
-        """Every received row is in the file after SIGINT or SIGTERM (flush_period_s is long)."""
+        """Every received row is in the file after SIGINT or SIGTERM (flush_period_s 1 s)."""
         sig = getattr(signal, rospy.get_param('~signal'))
         self.assertEqual(self.n_rows % LOG_EVERY_ROWS, 0, 'n_rows must be a multiple of %d' % LOG_EVERY_ROWS)
         self.wait_for_listener()
         self.log.wait_connected('/listener')
         pid = listener_pid()
         expected = self.publish_burst()
-        # Every row received (its log line says so); with a 60 s flush period they sit in
-        # the buffer, so only the shutdown flush can write them.
+        # Every row received (its log line says so); the rows since the last flush (1 s at
+        # most: the logger refuses a longer period) sit in the buffer, and the shutdown flush
+        # writes them. That close() flushes the buffer is test_dataset.py's, on a fake clock.
         self.log.wait_for_line('/listener', '%d rows written' % self.n_rows)
-        self.assertEqual(flushed_state(self.csv_path, self.json_path)[1], 0, 'rows flushed before the signal')
         os.kill(pid, sig)
         self.assertTrue(wait_exit(pid), 'the listener did not exit after %s' % sig.name)
         self.check_rows(expected)
@@ -264,7 +264,9 @@ class LoggerTest(unittest.TestCase):
 
     def run_bad_param(self):
         """A bad parameter ends the node with exit code 2 and a message naming it."""
-        for param, value in (('flush_period_s', 'often'), ('required_parts', 'tail'), ('project', 'a/b')):
+        # flush_period_s 1e9: a SIGKILL would lose every row, where the README promises a second.
+        for param, value in (('flush_period_s', 'often'), ('flush_period_s', '1e9'), ('required_parts', 'tail'),
+                             ('project', 'a/b')):
             # The script itself, not rosrun: rosrun's search trips over the workspace symlink.
             script = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'scripts', 'listener.py')
             proc = subprocess.run([sys.executable, script, '__name:=bad_listener',

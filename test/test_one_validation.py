@@ -165,3 +165,15 @@ def test_max_frames_below_one_is_refused_in_one_line(tmp_path, capsys, argv, val
     assert code == 2 and err.strip() == 'sk_tracking %s: --max-frames must be >= 1 (frames or messages to read), ' \
                                         'got %s' % (argv[0], value), err
     assert os.listdir(str(tmp_path)) == []
+
+
+@pytest.mark.parametrize('value', [1e9, 1.5, 'inf', float('inf')])
+def test_the_logger_refuses_a_flush_period_longer_than_the_promised_second(tmp_path, value):
+    params = {'data_dir': str(tmp_path), 'flush_period_s': value}
+    with pytest.raises(ParameterError, match='parameter flush_period_s must be'):
+        dataset_writer.logger_config(lambda name: params.get(name, MISSING))
+
+
+def test_the_logger_takes_a_flush_period_up_to_a_second(tmp_path):
+    params = {'data_dir': str(tmp_path), 'flush_period_s': dataset_writer.MAX_FLUSH_PERIOD_S}
+    assert dataset_writer.logger_config(lambda name: params.get(name, MISSING)).flush_period_s == 1.0

@@ -41,6 +41,10 @@ SKIP_BAD_CLASS = 'bad class name'
 #: required part as ``missing PART``.
 SKIP_NOBODY = NOBODY
 
+#: Longest flush period the logger accepts, in seconds: a process killed with SIGKILL
+#: loses at most the rows of one period, and the README promises at most a second.
+MAX_FLUSH_PERIOD_S = 1.0
+
 
 class DatasetWriter:
     """Appends labelled rows of one layout to a project's CSV and keeps its metadata.
@@ -374,7 +378,8 @@ def logger_config(lookup):
 
     Parameters: ``data_dir`` (default :data:`DEFAULT_DATA_DIR`, expanded here, at run
     time), ``project`` (default ``demo``), ``required_parts`` (comma list, default none),
-    ``flush_period_s`` (default 1.0), ``source_name`` (default: the topic, as the node
+    ``flush_period_s`` (default 1.0, at most :data:`MAX_FLUSH_PERIOD_S`: the rows a
+    SIGKILL can lose), ``source_name`` (default: the topic, as the node
     passes it), ``allow_outside_data_dir`` (default false: project files that resolve,
     through a symlink, outside ``data_dir`` are refused). The project files are checked
     for writing here (see :func:`project_paths`), so the node refuses a bad one before
@@ -411,7 +416,8 @@ def logger_config(lookup):
         raise ParameterError('parameter required_parts: %s' % exc) from None
     return LoggerConfig(
         data_dir=expand_data_dir(data_dir), project=project, required_parts=required_parts,
-        flush_period_s=parse_float(get('flush_period_s', 1.0), 'flush_period_s', minimum=0.001),
+        flush_period_s=parse_float(get('flush_period_s', 1.0), 'flush_period_s', minimum=0.001,
+                                   maximum=MAX_FLUSH_PERIOD_S),
         source_name=str(get('source_name', '')), csv_path=csv_path, json_path=json_path,
         allow_outside_data_dir=allow_outside)
 
