@@ -30,8 +30,9 @@ SKIP_UNLABELLED = 'unlabelled'
 #: Skip reason for a frame whose layout is not the file's.
 SKIP_OTHER_LAYOUT = 'other layout'
 
-#: Skip reason for a frame whose class name has a control character (see
-#: :func:`class_name_problem`): it would be cut or split by CSV readers.
+#: Skip reason for a frame whose class name :func:`class_name_problem` refuses (the one
+#: check ``record``, ``train`` and ``dataset validate`` make too): a control character,
+#: a comma or quote, spaces at either end, a formula's first character, too long.
 SKIP_BAD_CLASS = 'bad class name'
 
 #: Skip reason for a frame in which no part is a detection ("nobody" is never a class):
@@ -39,6 +40,10 @@ SKIP_BAD_CLASS = 'bad class name'
 #: Frames with a degenerate part are counted as ``degenerate PART``, frames missing a
 #: required part as ``missing PART``.
 SKIP_NOBODY = NOBODY
+
+#: Longest flush period the logger accepts, in seconds: a process killed with SIGKILL
+#: loses at most the rows of one period, and the README promises at most a second.
+MAX_FLUSH_PERIOD_S = 1.0
 
 
 class DatasetWriter:
@@ -100,6 +105,7 @@ class DatasetWriter:
         self.failed = None  # the WriteFailedError once a flush failed
         self.lost_rows = 0
         self.repaired = None  # what was cut from a torn file on opening
+        self.refused_class = None  # why the last write's class was refused (class_name_problem), or None
 
         meta = read_metadata(self.json_path)
         # What existed before, so that a session that writes nothing can leave nothing.
@@ -217,7 +223,8 @@ class DatasetWriter:
         if not label:
             self.skipped[SKIP_UNLABELLED] += 1
             return False
-        if class_name_problem(label):
+        self.refused_class = class_name_problem(label)
+        if self.refused_class:
             self.skipped[SKIP_BAD_CLASS] += 1
             return False
         if layout is not None and layout != self.layout:
@@ -371,7 +378,8 @@ def logger_config(lookup):
 
     Parameters: ``data_dir`` (default :data:`DEFAULT_DATA_DIR`, expanded here, at run
     time), ``project`` (default ``demo``), ``required_parts`` (comma list, default none),
-    ``flush_period_s`` (default 1.0), ``source_name`` (default: the topic, as the node
+    ``flush_period_s`` (default 1.0, at most :data:`MAX_FLUSH_PERIOD_S`: the rows a
+    SIGKILL can lose), ``source_name`` (default: the topic, as the node
     passes it), ``allow_outside_data_dir`` (default false: project files that resolve,
     through a symlink, outside ``data_dir`` are refused). The project files are checked
     for writing here (see :func:`project_paths`), so the node refuses a bad one before
@@ -408,7 +416,8 @@ def logger_config(lookup):
         raise ParameterError('parameter required_parts: %s' % exc) from None
     return LoggerConfig(
         data_dir=expand_data_dir(data_dir), project=project, required_parts=required_parts,
-        flush_period_s=parse_float(get('flush_period_s', 1.0), 'flush_period_s', minimum=0.001),
+        flush_period_s=parse_float(get('flush_period_s', 1.0), 'flush_period_s', minimum=0.001,
+                                   maximum=MAX_FLUSH_PERIOD_S),
         source_name=str(get('source_name', '')), csv_path=csv_path, json_path=json_path,
         allow_outside_data_dir=allow_outside)
 
