@@ -378,3 +378,20 @@ def test_a_model_on_a_holistic_bag(tmp_path, capsys):
     assert {c: (r['labelled'], r['right']) for c, r in summary['classes'].items()} == {
         'GO': (5, 4), 'LEFT': (4, 4), 'STOP': (4, 4)}
     assert summary['accuracy'] == 1.0
+
+
+@pytest.mark.parametrize('target', ['proj.csv', 'proj.json', 'models/other.skbundle'])
+def test_outputs_never_replace_a_projects_files_or_a_model(folder, tmp_path, capsys, target):
+    """The JSON aimed at a project's dataset or metadata, or at another model's bundle:
+    refused in one line, the file untouched (data.project.check_outputs)."""
+    images, labels, _ = folder
+    data = tmp_path / 'data'
+    (data / 'models').mkdir(parents=True)
+    (data / 'proj.csv').write_text('class,x1,y1,z1,v1\nGO,0.1,0.2,0.0,1.0\n')
+    (data / 'proj.json').write_text('{"format": 1}\n')
+    (data / 'models' / 'other.skbundle').write_bytes(b'PK\x05\x06' + b'\0' * 18)
+    before = {p: p.read_bytes() for p in (data / 'proj.csv', data / 'proj.json', data / 'models' / 'other.skbundle')}
+    code, _, err = run_cli(capsys, images, '--labels', labels, '--rules', 'arm', '--data-dir', str(data),
+                           '--json', target)
+    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert {p: p.read_bytes() for p in before} == before

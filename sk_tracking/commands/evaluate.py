@@ -167,6 +167,11 @@ def output_paths(args, inputs):
                                    % (what, out[key], 'a file in' if os.path.isdir(real) else '', name, path))
     if 'json' in out and out.get('json') == out.get('sheet'):
         raise CommandError('the evaluation JSON and the contact sheet must be two files, got %s twice' % out['json'])
+    try:  # never a project's dataset or metadata, nor a model bundle (data.project's one check)
+        project.check_outputs([('evaluation JSON', out.get('json')), ('contact sheet', out.get('sheet'))], data_dir,
+                              inputs=[path for _, path in inputs])
+    except project.OutputConflictError as exc:
+        raise CommandError(str(exc)) from None
     return out.get('json'), out.get('sheet')
 
 
