@@ -26,7 +26,7 @@ PYTHON_KEYS = {'yaml': 'python3-yaml', 'numpy': 'python3-numpy', 'cv2': 'python3
 VENV_PROVIDED = {'python3-sklearn': 'sklearn', 'python3-scipy': 'scipy', 'python3-pandas': 'pandas',
                  'python3-matplotlib': 'matplotlib', 'python3-tqdm': 'tqdm', 'python3-pytest': 'pytest',
                  'python3-pil': 'PIL'}
-PIP_ONLY = ('mediapipe', 'pybullet', 'skops', 'simple-pid', 'bezier')
+PIP_ONLY = ('mediapipe', 'tflite-runtime', 'pybullet', 'skops', 'simple-pid', 'bezier')
 
 pytestmark = pytest.mark.skipif(not (shutil.which('rosdep') and os.path.exists(DEBIAN_KEYS)),
                                 reason='python3-rosdep2 not installed (tools/apt-packages.txt; make setup)')
