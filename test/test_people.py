@@ -68,3 +68,58 @@ def test_square_tiles_cover_wide_and_tall_images():
     assert square_tiles(1226, 576) == [(0, 0, 576), (288, 0, 576), (576, 0, 576), (650, 0, 576)]
     assert square_tiles(480, 640) == [(0, 0, 480), (0, 160, 480)]
     assert square_tiles(500, 500) == [(0, 0, 500)]
+
+
+def test_faces_and_bodies_join_into_one_person_each():
+    import numpy as np
+    from sk_tracking.people.body_detector import BodyDetection, body_box, head_box
+    from sk_tracking.people.finder import join_faces_and_bodies
+    # A standing body: hips (300, 400), whole-body circle radius 200, shoulders 120 above
+    # the hips, upper-body circle radius 150.
+    keypoints = np.array([[300.0, 400.0], [300.0, 200.0], [300.0, 280.0], [300.0, 130.0]])
+    body = BodyDetection(body_box(keypoints), 0.9, keypoints)
+    head = head_box(body)
+    assert abs(head.x + head.w / 2 - 300) < 1 and 220 < head.y + head.h / 2 < 240
+    own_face = det(head.x + 5, head.y - 5, size=head.w, score=0.6)
+    other_face = det(600, 100, size=40)
+    people = join_faces_and_bodies([own_face, other_face], [body])
+    assert len(people) == 2
+    joined = next(p for p in people if p.body is not None)
+    assert joined.face == own_face.face and joined.face_found and joined.score == 0.9
+    (alone,) = join_faces_and_bodies([], [body])
+    assert alone.face == head and not alone.face_found
+
+
+def body_det(cx, cy, face=40, side=400, score=0.9, face_found=False):
+    return PersonDetection(Box(cx - face / 2, cy - face / 2, face, face), score,
+                           Box(cx - side / 2, cy - side / 4, side, side), face_found)
+
+
+def test_a_body_keeps_its_id_through_a_gap_and_moves_on_with_its_velocity():
+    """A person walking 15 px a frame (the registry video's woman), unseen for 20 frames
+    (0.67 s: a tree), comes back 300 px on: the motion model continues the track."""
+    tracker = PeopleTracker(max_people=3, track_timeout_s=2.0)
+    for k in range(10):
+        (track,) = tracker.update([body_det(1500 - 15 * k, 550)], k / 30.0)
+    first = track.id
+    for k in range(10, 30):
+        tracker.update([], k / 30.0)
+    (track,) = tracker.update([body_det(1500 - 15 * 30, 550)], 30 / 30.0)
+    assert track.id == first and track.visible
+
+
+def test_a_fast_body_is_continued_by_its_body_centre():
+    """A flip: the head estimate jumps 2.5 face widths in a frame, the hips only 0.2 body sizes."""
+    tracker = PeopleTracker(max_people=3, track_timeout_s=2.0)
+    (a,) = tracker.update([body_det(500, 300)], 0.0)
+    (b,) = tracker.update([body_det(600, 300, side=400)], 1 / 30.0)
+    assert b.id == a.id
+
+
+def test_a_weak_body_alone_starts_no_track_but_continues_one():
+    tracker = PeopleTracker(max_people=3, track_timeout_s=2.0, min_new_body_score=0.7)
+    assert tracker.update([body_det(500, 300, score=0.6)], 0.0) == []
+    (a,) = tracker.update([body_det(500, 300, score=0.9)], 0.1)
+    (b,) = tracker.update([body_det(505, 300, score=0.55)], 0.2)
+    assert b.id == a.id and b.visible
+    assert tracker.update([det(100, 100, score=0.55)], 0.3)[-1].id != a.id, 'a found face starts a track'

@@ -273,7 +273,8 @@ def gestures_from_action_map(path):
 
 OperatorConfig = collections.namedtuple('OperatorConfig', [
     'claim_gesture', 'release_gesture', 'claim_duration_s', 'release_duration_s', 'lost_timeout_s',
-    'max_people', 'min_face_confidence', 'people_topic', 'operator_topic'])
+    'max_people', 'min_face_confidence', 'people_topic', 'operator_topic', 'body_cue', 'min_body_confidence'],
+    defaults=(True, 0.5))
 
 
 def operator_config(lookup):
@@ -312,6 +313,8 @@ def operator_config(lookup):
         min_face_confidence=params.number('min_face_confidence', 0.5, 0.0, 1.0),
         people_topic=params.text('people_topic', 'humans/bodies/tracked'),
         operator_topic=params.text('operator_topic', 'operator'),
+        body_cue=params.flag('body_cue', True),
+        min_body_confidence=params.number('min_body_confidence', 0.5, 0.0, 1.0),
     )
     try:
         config_arbiter(config)

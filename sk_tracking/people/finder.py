@@ -1,6 +1,10 @@
 """Every person in the frame, each with a track id that stays with them across frames.
 
-People are found by their faces: MediaPipe's full-range face detector ships inside the
+People are found by their faces and, with the body cue, by their bodies
+(:class:`sk_tracking.people.body_detector.PoseBodyDetector`, which also finds people in
+profile, from behind or half hidden); :class:`PeopleFinder` joins the two, so each person
+is one :class:`PersonDetection` with a face box, found or estimated from the body. Faces:
+MediaPipe's full-range face detector ships inside the
 mediapipe 0.10.21 wheel (``face_detection_full_range_sparse.tflite``, nothing is
 downloaded) and, measured on ../shared/media, finds all three people of the three-person
 photo and the one person of every single-person photo in 6-25 ms a frame, where
@@ -8,9 +12,11 @@ OpenCV's built-in HOG people detector took 110-400 ms and returned seven boxes f
 three people. A face box is then widened to the region the body can reach with raised
 or outstretched arms (:func:`body_region`): that is the crop MediaPipe runs on.
 
-:class:`PeopleTracker` keeps ids stable with greedy IoU matching of face boxes, falling
-back to centroid distance (in face widths) for a head that moved further than its own
-size between two frames, and forgets a track unseen for ``track_timeout_s``.
+:class:`PeopleTracker` keeps ids stable with greedy IoU matching of face boxes (each
+moved on by the track's velocity, a constant-velocity motion model), falling back to
+centroid distance (in face widths, a gate that widens the longer a track was unseen) for
+a head that moved further than its own size, and forgets a track unseen for
+``track_timeout_s``.
 
 Nothing here imports rospy; times are plain seconds from whatever clock the caller uses
 (ROS time in the node, so a replay in video time behaves as it does live).
@@ -31,9 +37,21 @@ BODY_BELOW_FACES = 9.0
 Box = collections.namedtuple('Box', ['x', 'y', 'w', 'h'])
 Box.__doc__ = """An axis-aligned box in pixels: top-left corner x, y and size w, h."""
 
-PersonDetection = collections.namedtuple('PersonDetection', ['face', 'score'])
-PersonDetection.__doc__ = """One person found in a frame: the face :class:`Box` (pixels) and
-the detector's score (0..1)."""
+PersonDetection = collections.namedtuple('PersonDetection', ['face', 'score', 'body', 'face_found'],
+                                         defaults=(None, True))
+PersonDetection.__doc__ = """One person found in a frame.
+
+Attributes:
+    face: the face :class:`Box` (pixels): the face detector's, or where the body
+        detector puts the head when no face was found.
+    score: the best detector score (0..1).
+    body: the whole body's :class:`Box` (pixels) when the body detector found it, else None.
+    face_found: False when the face box is only where the body puts the head.
+"""
+
+#: A face and a body are one person when the face's centre lies within this many face
+#: widths of where the body puts the head (registry video: within 1.1).
+FACE_ON_BODY_FACES = 1.5
 
 
 class PeopleError(ConfigurationError):
@@ -133,6 +151,68 @@ class FacePeopleDetector:
         return found
 
 
+def join_faces_and_bodies(faces, bodies, max_faces=FACE_ON_BODY_FACES):
+    """One :class:`PersonDetection` per person from face and body detections.
+
+    Each body takes the nearest free face within ``max_faces`` face widths of where it
+    puts the head (:func:`sk_tracking.people.body_detector.head_box`); a body without a
+    face gets that head box as its face, a face without a body stays a face-only person.
+
+    Args:
+        faces: list of :class:`PersonDetection` (face only).
+        bodies: list of :class:`sk_tracking.people.body_detector.BodyDetection`.
+
+    Returns:
+        The people, best score first.
+    """
+    from sk_tracking.people.body_detector import head_box
+    heads = [head_box(b) for b in bodies]
+    pairs = []
+    for bi, head in enumerate(heads):
+        for fi, face in enumerate(faces):
+            dist = np.hypot(_cx(head) - _cx(face.face), _cy(head) - _cy(face.face)) / max(face.face.w, 1.0)
+            if dist <= max_faces:
+                pairs.append((dist, bi, fi))
+    used_bodies, used_faces, people = set(), set(), []
+    for _, bi, fi in sorted(pairs):
+        if bi in used_bodies or fi in used_faces:
+            continue
+        used_bodies.add(bi)
+        used_faces.add(fi)
+        people.append(PersonDetection(faces[fi].face, max(faces[fi].score, bodies[bi].score), bodies[bi].body))
+    people += [PersonDetection(heads[bi], b.score, b.body, False) for bi, b in enumerate(bodies)
+               if bi not in used_bodies]
+    people += [f for fi, f in enumerate(faces) if fi not in used_faces]
+    return sorted(people, key=lambda p: -p.score)
+
+
+class PeopleFinder:
+    """Finds people by face and, when given a body detector, by body too.
+
+    Args:
+        face_detector: a :class:`FacePeopleDetector` (``detect``, ``close``).
+        body_detector: a :class:`sk_tracking.people.body_detector.PoseBodyDetector`, or
+            None for faces only.
+    """
+
+    def __init__(self, face_detector, body_detector=None):
+        self.face_detector = face_detector
+        self.body_detector = body_detector
+
+    def close(self):
+        """Releases both models."""
+        self.face_detector.close()
+        if self.body_detector is not None:
+            self.body_detector.close()
+
+    def detect(self, image_bgr):
+        """Returns a list of :class:`PersonDetection`, best score first."""
+        faces = self.face_detector.detect(image_bgr)
+        if self.body_detector is None:
+            return faces
+        return join_faces_and_bodies(faces, self.body_detector.detect(image_bgr))
+
+
 def square_tiles(width, height):
     """Square tiles (x, y, side) of the shorter side covering an image, overlapping by half."""
     side = min(width, height)
@@ -150,8 +230,10 @@ class Track:
 
     Attributes:
         id: stable track id ("b1", "b2", ...; never reused within a tracker's life).
-        face: the last matched face :class:`Box`.
+        face: the last matched face :class:`Box` (found, or estimated from the body).
+        body: the last matched body :class:`Box`, or None (never seen by the body cue).
         score: the last detection score.
+        velocity: (vx, vy) of the face's centre in pixels per second (smoothed).
         first_seen_s, last_seen_s: clock seconds of the first and the latest match.
         visible: matched in the latest frame.
     """
@@ -159,7 +241,9 @@ class Track:
     def __init__(self, track_id, detection, now_s):
         self.id = track_id
         self.face = detection.face
+        self.body = detection.body
         self.score = detection.score
+        self.velocity = (0.0, 0.0)
         self.first_seen_s = now_s
         self.last_seen_s = now_s
         self.visible = True
@@ -168,6 +252,16 @@ class Track:
         """Seconds since this person was first seen."""
         return max(0.0, now_s - self.first_seen_s)
 
+    def predicted(self, now_s, horizon_s):
+        """The face and body boxes moved on by the velocity to ``now_s`` (at most ``horizon_s`` ahead).
+
+        Returns:
+            (face, body): :class:`Box` values; body is None for a track never seen by the body cue.
+        """
+        dt = min(max(0.0, now_s - self.last_seen_s), horizon_s)
+        dx, dy = self.velocity[0] * dt, self.velocity[1] * dt
+        return _shifted(self.face, dx, dy), (None if self.body is None else _shifted(self.body, dx, dy))
+
     def __repr__(self):
         return 'Track(%s, face=%s, visible=%s)' % (self.id, tuple(int(v) for v in self.face), self.visible)
 
@@ -175,27 +269,59 @@ class Track:
 class PeopleTracker:
     """Gives each detected person a stable id across frames.
 
+    Association is greedy, each track's boxes first moved on by its velocity: pairs whose
+    face boxes (found or estimated from the body) overlap by ``min_iou`` or more rank
+    first, by overlap; then pairs whose face centres lie within ``max_jump_faces`` face
+    widths, or whose body centres within ``max_jump_bodies`` body sizes (a person in
+    fast motion, a flip, whose head estimate jumps), nearer first. Both gates widen by
+    ``gate_growth_per_s`` (a fraction of themselves) for every second the track went
+    unseen: someone out of sight for a while may have moved further. Body boxes are not
+    compared by overlap: they are as tall as the person, so the boxes of two people side
+    by side overlap as much as one person's in two frames.
+
     Args:
         max_people: at most this many tracks at a time; extra detections (smallest
             faces, i.e. furthest away, first) are ignored.
         track_timeout_s: a track unmatched this long is dropped (> 0).
         min_iou: lowest face-box IoU that counts as the same person.
         max_jump_faces: without overlap, a detection whose centre lies within this many
-            face widths of a track's centre still continues it.
+            face widths of a track's (predicted) centre still continues it.
+        max_jump_bodies: the same in body sizes (the body box's side), between bodies.
+        gate_growth_per_s: how much both gates widen per second unseen (>= 0).
+        velocity_smoothing: weight of the newest velocity measurement, in (0, 1]; the
+            face's size is smoothed with the same weight, so one bad box (a face
+            estimated from a body in mid-flip) does not shrink the gate to nothing.
+        max_speed_faces_per_s: velocities are clipped to this many face widths a second.
+        min_new_body_score: a person found by the body cue alone starts a new track only
+            with this score or more (a track, once started, continues on any detection
+            the body detector kept): weak bodies are mostly a second, smaller box on
+            someone already tracked (registry video: 0.52-0.67 on the man in mid-flip,
+            where real people start at 0.82 and more).
 
     Raises:
         PeopleError: naming a bad setting.
     """
 
-    def __init__(self, max_people=3, track_timeout_s=1.0, min_iou=0.2, max_jump_faces=1.5):
+    def __init__(self, max_people=3, track_timeout_s=1.0, min_iou=0.2, max_jump_faces=1.5, max_jump_bodies=0.25,
+                 gate_growth_per_s=1.0, velocity_smoothing=0.5, max_speed_faces_per_s=20.0,
+                 min_new_body_score=0.7):
         if int(max_people) != max_people or max_people < 1:
             raise PeopleError('max_people must be a whole number >= 1, got %r' % (max_people,))
         if not track_timeout_s > 0:
             raise PeopleError('track_timeout_s must be > 0, got %r' % (track_timeout_s,))
+        if not gate_growth_per_s >= 0:
+            raise PeopleError('gate_growth_per_s must be >= 0, got %r' % (gate_growth_per_s,))
+        if not 0 < velocity_smoothing <= 1:
+            raise PeopleError('velocity_smoothing must be within (0, 1], got %r' % (velocity_smoothing,))
         self.max_people = int(max_people)
         self.track_timeout_s = float(track_timeout_s)
         self.min_iou = float(min_iou)
         self.max_jump_faces = float(max_jump_faces)
+        self.max_jump_bodies = float(max_jump_bodies)
+        self.gate_growth_per_s = float(gate_growth_per_s)
+        self.velocity_smoothing = float(velocity_smoothing)
+        self.max_speed_faces_per_s = float(max_speed_faces_per_s)
+        self.min_new_body_score = float(min_new_body_score)
         self._tracks = []
         self._next_id = 1
 
@@ -221,7 +347,24 @@ class PeopleTracker:
         """
         track = self.get(track_id)
         if track is not None:
-            track.face, track.last_seen_s, track.visible = face, now_s, True
+            self._move(track, face, now_s)
+            track.visible = True
+
+    def _move(self, track, face, now_s):
+        dt = now_s - track.last_seen_s
+        if dt > 0:
+            limit = self.max_speed_faces_per_s * max(face.w, 1.0)
+            measured = [float(np.clip(d / dt, -limit, limit))
+                        for d in (_cx(face) - _cx(track.face), _cy(face) - _cy(track.face))]
+            a = self.velocity_smoothing
+            track.velocity = tuple(a * m + (1.0 - a) * v for m, v in zip(measured, track.velocity))
+        a = self.velocity_smoothing
+        w = a * face.w + (1.0 - a) * track.face.w
+        h = a * face.h + (1.0 - a) * track.face.h
+        if track.body is not None:  # a body not seen this time moves with the face
+            track.body = _shifted(track.body, _cx(face) - _cx(track.face), _cy(face) - _cy(track.face))
+        track.face = Box(_cx(face) - w / 2.0, _cy(face) - h / 2.0, w, h)
+        track.last_seen_s = now_s
 
     def update(self, detections, now_s):
         """Matches one frame's detections to the tracks.
@@ -235,16 +378,20 @@ class PeopleTracker:
         """
         pairs = []
         for ti, track in enumerate(self._tracks):
+            face, body = track.predicted(now_s, self.track_timeout_s)
+            widen = 1.0 + self.gate_growth_per_s * max(0.0, now_s - track.last_seen_s)
             for di, det in enumerate(detections):
-                overlap = iou(track.face, det.face)
+                overlap = iou(face, det.face)
                 if overlap >= self.min_iou:
                     pairs.append((overlap, ti, di))
-                else:
-                    dist = np.hypot(_cx(track.face) - _cx(det.face), _cy(track.face) - _cy(det.face))
-                    faces = dist / max(track.face.w, 1.0)
-                    if faces <= self.max_jump_faces:
-                        # Ranked below every overlapping pair, nearer first.
-                        pairs.append((-faces, ti, di))
+                    continue
+                # Distances in units of their gate: <= 1 continues the track.
+                near = _distance(face, det.face) / (self.max_jump_faces * max(track.face.w, 1.0) * widen)
+                if body is not None and det.body is not None:
+                    near = min(near, _distance(body, det.body) / (self.max_jump_bodies * max(body.w, 1.0) * widen))
+                if near <= 1.0:
+                    # Ranked below every overlapping pair, nearer first.
+                    pairs.append((-near, ti, di))
         used_tracks, used_dets = set(), set()
         for track in self._tracks:
             track.visible = False
@@ -254,15 +401,27 @@ class PeopleTracker:
             used_tracks.add(ti)
             used_dets.add(di)
             track, det = self._tracks[ti], detections[di]
-            track.face, track.score, track.last_seen_s, track.visible = det.face, det.score, now_s, True
+            self._move(track, det.face, now_s)
+            track.score, track.visible = det.score, True
+            if det.body is not None:
+                track.body = det.body
         self._tracks = [t for t in self._tracks if t.visible or now_s - t.last_seen_s <= self.track_timeout_s]
-        unmatched = [detections[di] for di in range(len(detections)) if di not in used_dets]
+        unmatched = [d for di, d in enumerate(detections) if di not in used_dets
+                     and (d.face_found or d.score >= self.min_new_body_score)]
         for det in sorted(unmatched, key=lambda d: -d.face.w * d.face.h):
             if len(self._tracks) >= self.max_people:
                 break
             self._tracks.append(Track('b%d' % self._next_id, det, now_s))
             self._next_id += 1
         return self.tracks
+
+
+def _shifted(box, dx, dy):
+    return Box(box.x + dx, box.y + dy, box.w, box.h)
+
+
+def _distance(a, b):
+    return float(np.hypot(_cx(a) - _cx(b), _cy(a) - _cy(b)))
 
 
 def _cx(box):

@@ -4,8 +4,8 @@
 :class:`sk_tracking.perception.landmark_detector.LandmarkDetector`, so the ordinary
 :class:`sk_tracking.perception.pipeline.LandmarkPipeline` drives it unchanged. Per frame it
 
-1. finds every face (:class:`sk_tracking.people.finder.FacePeopleDetector`) and updates the
-   tracks (:class:`sk_tracking.people.finder.PeopleTracker`);
+1. finds every person by face and body (:class:`sk_tracking.people.finder.PeopleFinder`)
+   and updates the tracks (:class:`sk_tracking.people.finder.PeopleTracker`);
 2. runs MediaPipe on *one* crop only, so the cost stays bounded whatever the number of
    people: the operator's body region while someone holds control (their landmarks,
    mapped back to full-frame coordinates, are the returned Detection), otherwise one
@@ -105,7 +105,9 @@ class OperatorTracker:
     """Tracks people, arbitrates control and returns the operator's landmarks.
 
     Args:
-        people_detector: a :class:`sk_tracking.people.finder.FacePeopleDetector` (``detect``).
+        people_detector: a :class:`sk_tracking.people.finder.PeopleFinder` (faces, and bodies
+            with the body cue) or a :class:`sk_tracking.people.finder.FacePeopleDetector`:
+            anything with ``detect(image) -> [PersonDetection]`` and ``close()``.
         tracker: a :class:`sk_tracking.people.finder.PeopleTracker`.
         arbiter: a :class:`sk_tracking.people.arbiter.OperatorArbiter`.
         operator_detector_factory: callable () -> LandmarkDetector for the operator's
@@ -261,7 +263,7 @@ def build_operator_tracker(operator_config, publisher_config, clock):
         clock: callable -> seconds.
     """
     from sk_tracking.people.arbiter import config_arbiter
-    from sk_tracking.people.finder import FacePeopleDetector, PeopleTracker
+    from sk_tracking.people.finder import PeopleTracker
     from sk_tracking.perception.landmark_detector import LandmarkDetector
     pc = publisher_config
 
@@ -274,8 +276,19 @@ def build_operator_tracker(operator_config, publisher_config, clock):
                                  min_detection_confidence=pc.min_detection_confidence, mirrored=pc.mirrored)
     # A coasting track lives as long as the operator may be away and still keep control.
     tracker = PeopleTracker(operator_config.max_people, track_timeout_s=operator_config.lost_timeout_s)
-    return OperatorTracker(FacePeopleDetector(operator_config.min_face_confidence), tracker,
-                           config_arbiter(operator_config), operator_detector, candidate, clock)
+    return OperatorTracker(people_finder(operator_config), tracker, config_arbiter(operator_config),
+                           operator_detector, candidate, clock)
+
+
+def people_finder(operator_config):
+    """The :class:`sk_tracking.people.finder.PeopleFinder` an :class:`OperatorConfig` asks for:
+    faces, and bodies too unless ``body_cue`` is off."""
+    from sk_tracking.people.finder import FacePeopleDetector, PeopleFinder
+    body = None
+    if operator_config.body_cue:
+        from sk_tracking.people.body_detector import PoseBodyDetector
+        body = PoseBodyDetector(operator_config.min_body_confidence)
+    return PeopleFinder(FacePeopleDetector(operator_config.min_face_confidence), body)
 
 
 def region_of(person):
