@@ -7,6 +7,10 @@
          camera:       roslaunch sk_tracking operator.launch webcam:=0
          video file:   roslaunch sk_tracking operator.launch source:=/path/clip.mp4 loop:=true
          image topic:  roslaunch sk_tracking operator.launch source:=topic:/camera/image_raw
+         video time:   roslaunch sk_tracking operator.launch source:=/path/clip.mp4 video_time:=true
+                       (every frame processed, /clock from the frames, /use_sim_time set; the
+                       claim's hold and every timeout count video seconds, so the outcome does
+                       not depend on the machine's speed; sync_topics to wait for consumers)
        Feed the detector and robot control as with mediapipe.launch (they read H_Topic).
   -->
   <arg name="webcam" default="0" doc="camera index or /dev/videoN, used when source is empty"/>
@@ -28,6 +32,12 @@
   <arg name="lost_timeout_s" default="2.0" doc="the operator out of view this long loses control"/>
   <arg name="max_people" default="3" doc="people tracked at most (the nearest first)"/>
   <arg name="min_face_confidence" default="0.5" doc="lowest face detector score that counts as a person"/>
+  <arg name="body_cue" default="true" doc="find people by their bodies too (the wheel's pose detector): keeps ids through profile views and short occlusions"/>
+  <arg name="min_body_confidence" default="0.5" doc="lowest body detector score that counts"/>
+  <arg name="video_time" default="false" doc="replay a recorded source in video time (see mediapipe.launch); sets /use_sim_time"/>
+  <arg name="sync_topics" default="none" doc="video time: comma list of topics (any message with a Header) that must acknowledge each frame's stamp before the next; none: wait for nothing"/>
+  <arg name="clock_sync_topics" default="none" doc="video time: topics that must reach each /clock before the frame's landmarks go out; none: wait for nothing"/>
+  <arg name="sync_timeout_s" default="10.0" doc="video time: longest wall-clock wait for one acknowledgement"/>
   <arg name="people_topic" default="humans/bodies/tracked" doc="TrackedPeople: every tracked person"/>
   <arg name="operator_topic" default="operator" doc="std_msgs/String, latched: operator's id, empty for nobody"/>
   <!-- People in RViz: the skeleton markers and TF camera -> body_<id> (README, "People in RViz") -->
@@ -42,6 +52,8 @@
   <arg name="required" default="false" doc="end the whole launch when the publisher ends"/>
 
   <param name="webcam" value="$(arg webcam)"/>
+  <!-- video time: every node of this launch follows the publisher's /clock -->
+  <param name="/use_sim_time" value="true" if="$(arg video_time)"/>
 
   <node pkg="sk_tracking" type="operator_publisher.py" name="$(arg node_name)" output="screen"
         required="$(arg required)" clear_params="true">
@@ -61,6 +73,14 @@
     <param name="lost_timeout_s" value="$(arg lost_timeout_s)"/>
     <param name="max_people" value="$(arg max_people)"/>
     <param name="min_face_confidence" value="$(arg min_face_confidence)"/>
+    <param name="body_cue" value="$(arg body_cue)"/>
+    <param name="min_body_confidence" value="$(arg min_body_confidence)"/>
+    <param name="video_time" value="$(arg video_time)"/>
+    <param name="sync_topics" value="$(arg sync_topics)" type="str"
+           unless="$(eval sync_topics in ('', 'none'))"/>
+    <param name="clock_sync_topics" value="$(arg clock_sync_topics)" type="str"
+           unless="$(eval clock_sync_topics in ('', 'none'))"/>
+    <param name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
     <param name="people_topic" value="$(arg people_topic)"/>
     <param name="operator_topic" value="$(arg operator_topic)"/>
     <param name="frame_id" value="$(arg frame_id)" type="str"/>

@@ -12,9 +12,16 @@ skeleton markers on ``skeleton`` and the TF frame ``body_<track id>`` (body_b1, 
 they hold control and are found (only their landmarks are computed). Messages carry an
 image topic's own frame_id. Parameters: see launch/operator.launch. A bad parameter ends
 the node with exit code 2, a source that does not open with 1.
+
+With ``video_time: true`` a recorded source is replayed in video time, as by
+holistic_publisher.py (sk_tracking.ros.video_replay): every frame is processed, /clock
+follows the frames, each frame waits for the ``sync_topics``, and the tracker and the
+arbiter count the frames' stamps, so the claim's hold and every timeout mean the same on
+a slow or busy machine as on a fast one.
 """
 
 import sys
+import time
 
 import rospy
 from std_msgs.msg import String
@@ -28,17 +35,21 @@ from sk_tracking.perception.pipeline import LandmarkPipeline
 from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher_config
 from sk_tracking.perception.skeleton import skeleton_config
 from sk_tracking.perception.sources import SourceError
+from sk_tracking.perception.video_time import video_time_config
 from sk_tracking.ros.params import build_or_exit, lookup_with_globals
 from sk_tracking.ros.perception_node import AnnotatedImagePublisher, HolisticOutputs, open_configured_source
 
 
 def configs(lookup_fn):
-    """Both configurations; the operator publisher needs pose landmarks for its gestures."""
+    """The publisher's, operator's, skeleton's and video time's configurations.
+
+    The operator publisher needs pose landmarks for its gestures.
+    """
     config = publisher_config(lookup_fn)
     if 'pose' not in config.parts:
         raise ParameterError('parameter parts (or solution): the operator publisher needs pose '
                              'landmarks for the claim and release gestures; got %s' % ','.join(config.parts))
-    return config, operator_config(lookup_fn), skeleton_config(lookup_fn)
+    return config, operator_config(lookup_fn), skeleton_config(lookup_fn), video_time_config(lookup_fn)
 
 
 def people_message(state, header):
@@ -55,25 +66,49 @@ def people_message(state, header):
 class OperatorPublisherNode:
     """Wires the operator tracker to H_Topic, the people list, the operator topic and an image."""
 
-    def __init__(self, config, op_config, source, skeleton=None):
+    def __init__(self, config, op_config, source, skeleton=None, video_time=None):
         self.config, self.source = config, source
-        self.tracker = build_operator_tracker(op_config, config, clock=lambda: rospy.get_time())
-        self.pipeline = LandmarkPipeline(source, self.tracker, config.rate_hz, config.frame_timeout_s)
+        self.replay = None
+        self._frame_stamp_s = None
+        if video_time is not None and video_time.enabled:
+            from sk_tracking.ros.video_replay import VideoReplay
+            self.replay = VideoReplay(video_time, source, config.rate_hz)
+        self.tracker = build_operator_tracker(op_config, config, clock=self._now_s)
+        # In video time nothing is paced by the wall clock: the lockstep sets the pace.
+        self.pipeline = LandmarkPipeline(source, self.tracker, 0.0 if self.replay else config.rate_hz,
+                                         config.frame_timeout_s)
         self.outputs = HolisticOutputs(config, self.tracker.layout, skeleton)
         self.people_pub = rospy.Publisher(op_config.people_topic, TrackedPeople, queue_size=10)
         self.operator_pub = rospy.Publisher(op_config.operator_topic, String, queue_size=1, latch=True)
         self.image_pub = AnnotatedImagePublisher(config.image_topic)
         self.operator_pub.publish(String(''))
 
+    def _now_s(self):
+        """The tracker's and arbiter's clock: the frame's stamp in video time, else ROS time."""
+        if self.replay is not None and self._frame_stamp_s is not None:
+            return self._frame_stamp_s
+        return rospy.get_time()
+
+    def _before_process(self, frame):
+        self._frame_stamp_s = self.replay.clock.stamp_s(frame.index)
+        self.replay.before_process(frame)
+
     def spin(self):
         rospy.loginfo('operator publisher: %s landmarks of the operator from %s on %s; nobody in control',
                       self.config.solution, self.source.description, rospy.resolve_name(self.config.topic))
-        outcome = self.pipeline.run(self._on_result, rospy.is_shutdown, self._on_idle)
+        if self.replay is not None:
+            self.replay.start(self._publish_nobody)
+        outcome = self.pipeline.run(self._on_result, rospy.is_shutdown, self._on_idle,
+                                    before_process=self._before_process if self.replay else None)
         if outcome == 'ended':
-            rospy.loginfo('%s ended: publishing "nobody" and exiting', self.source.description)
-            self._publish_nobody()
+            rospy.loginfo('%s ended after %d frames: publishing "nobody" and exiting', self.source.description,
+                          self.pipeline.stats.frames)
+            if self.replay is not None:
+                self.replay.finish(self.pipeline.stats.frames, self._publish_nobody)
+            else:
+                self._publish_nobody()
             self.outputs.end()
-            rospy.sleep(0.3)  # let the last "nobody" leave before the node goes
+            time.sleep(0.3)  # let the last "nobody" leave (wall time: in video time /clock no longer moves)
         self.tracker.close()
 
     def _on_result(self, result):
@@ -85,7 +120,8 @@ class OperatorPublisherNode:
                 rospy.loginfo('operator: %s released control (%s)', event.track_id,
                               'out of view' if event.reason == 'lost' else 'release gesture')
             self.operator_pub.publish(String(state.operator_id))
-        stamp = rospy.Time.from_sec(result.frame.stamp_s)
+        stamp_s = self.replay.stamp_s(result.frame) if self.replay is not None else result.frame.stamp_s
+        stamp = rospy.Time.from_sec(stamp_s)
         shown = {state.operator_id: result.detection} if state.operator_id else {}
         # operator_id is set while someone holds control, found this frame or not.
         msg = self.outputs.publish(result.detection, stamp, result.frame, self.config.name, shown,
@@ -98,26 +134,30 @@ class OperatorPublisherNode:
             draw_text_box(image, ['operator: %s' % (state.operator_id or 'nobody'),
                                   '%.0f fps' % self.pipeline.stats.fps])
             self.image_pub.publish(image, msg.header)
+        if self.replay is not None:
+            self.replay.acknowledged(stamp_s)
 
     def _on_idle(self, silent_s):
         rospy.logwarn_throttle(5.0, 'no frames from %s for %.1f s: publishing "nobody"'
                                % (self.source.description, silent_s))
         self._publish_nobody()
 
-    def _publish_nobody(self):
-        self.outputs.publish_nobody(rospy.Time.now())
+    def _publish_nobody(self, stamp_s=None):
+        self.outputs.publish_nobody(rospy.Time.now() if stamp_s is None else rospy.Time.from_sec(stamp_s))
 
 
 def main():
     rospy.init_node('mediapipe')
     # Private parameters; the original project's /webcam and /enable_* also globally.
-    config, op_config, skeleton = build_or_exit(lambda: configs(lookup_with_globals(GLOBAL_PARAMETERS)))
+    config, op_config, skeleton, video_time = build_or_exit(
+        lambda: configs(lookup_with_globals(GLOBAL_PARAMETERS)))
     try:
-        source = build_or_exit(lambda: open_configured_source(config))
+        # A source its mode refuses (video time on a camera) is a bad parameter, exit 2.
+        source = build_or_exit(lambda: open_configured_source(config, video_time.enabled))
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1
-    OperatorPublisherNode(config, op_config, source, skeleton).spin()
+    OperatorPublisherNode(config, op_config, source, skeleton, video_time).spin()
     return 0
 
 

@@ -14,7 +14,9 @@ from sk_tracking.people.arbiter import operator_config
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCH = os.path.join(ROOT, 'launch', 'operator.launch')
 OPERATOR_PARAMS = ('claim_gesture', 'release_gesture', 'claim_duration_s', 'release_duration_s',
-                   'lost_timeout_s', 'max_people', 'min_face_confidence', 'people_topic', 'operator_topic')
+                   'lost_timeout_s', 'max_people', 'min_face_confidence', 'people_topic', 'operator_topic',
+                   'body_cue', 'min_body_confidence')
+VIDEO_TIME_PARAMS = ('video_time', 'sync_timeout_s')
 
 
 def dumped(*args):
@@ -39,6 +41,22 @@ def test_launch_values_reach_the_node_and_parse():
     config = operator_config(lambda name: params.get(name, MISSING))
     assert (config.max_people, config.claim_duration_s, config.lost_timeout_s) == (2, 1.5, 4.0)
     assert set(OPERATOR_PARAMS) <= set(params)
+
+
+def test_video_time_reaches_the_node_and_sets_use_sim_time():
+    from sk_tracking.perception.video_time import video_time_config
+    out = subprocess.run(['roslaunch', '--dump-params', LAUNCH, 'video_time:=true', 'sync_topics:=a,b'],
+                         capture_output=True, text=True, timeout=60,
+                         env=dict(os.environ, ROS_HOME=os.environ.get('ROS_HOME', '/tmp')))
+    assert out.returncode == 0, out.stderr
+    everything = yaml.safe_load(out.stdout)
+    assert everything.get('/use_sim_time') is True
+    params = {k[len('/mediapipe/'):]: v for k, v in everything.items() if k.startswith('/mediapipe/')}
+    config = video_time_config(lambda name: params.get(name, MISSING))
+    assert config.enabled and config.sync_topics == ('a', 'b')
+    assert '/use_sim_time' not in yaml.safe_load(subprocess.run(
+        ['roslaunch', '--dump-params', LAUNCH], capture_output=True, text=True, timeout=60).stdout)
+    assert set(VIDEO_TIME_PARAMS) <= set(dumped())
 
 
 @pytest.mark.parametrize('arg, name', [('max_people:=0', 'max_people'), ('max_people:=-1', 'max_people'),
