@@ -8,7 +8,7 @@ the detector its Pose solution starts from,
 SSD-style network that scores every anchor of a 224x224 input; taking every anchor above
 the threshold, not only the best, finds several people. It runs here through the
 ``tflite-runtime`` interpreter (requirements.txt; OpenCV 4.11's TFLite importer refuses
-the model's DENSIFY operator). On that video it found the woman in 160 of her 164
+the model's DENSIFY operator). On that video it found the woman in 157 of her 164
 frames, in profile and half hidden by a tree.
 
 What the network gives per anchor (decoded here, :func:`decode`): a score logit and 12
