@@ -25,6 +25,8 @@ import json
 import os
 import sys
 
+from sk_tracking.commands import bags
+from sk_tracking.commands.bags import HOLISTIC_TYPE, IMAGE_TYPES
 from sk_tracking.core import paths
 from sk_tracking.data import project
 from sk_tracking.data.recording import LabelsError, SpanLabels
@@ -37,8 +39,6 @@ from sk_tracking.perception.layout import Layout, LayoutError
 from sk_tracking.perception.sources import SourceError, open_source
 from sk_tracking.rules.frame_rules import FRAME_RULES
 
-HOLISTIC_TYPE = 'sk_tracking/Holistic'
-IMAGE_TYPES = ('sensor_msgs/Image', 'sensor_msgs/CompressedImage')
 #: Most tiles a contact sheet shows (the first misread frames); the JSON lists every one.
 DEFAULT_MAX_TILES = 100
 
@@ -76,27 +76,6 @@ def is_bag(path):
     return str(path).lower().endswith('.bag') and os.path.isfile(path)
 
 
-def _choose_topic(path, topics, topic):
-    """The (topic, type) to read from a bag's ``{topic: type}``; raises CommandError."""
-    from sk_tracking.commands import CommandError
-    usable = {t: kind for t, kind in topics.items() if kind == HOLISTIC_TYPE or kind in IMAGE_TYPES}
-    if topic is not None:
-        same = [t for t in usable if t.lstrip('/') == topic.lstrip('/')]
-        if len(same) != 1:
-            raise CommandError('%s has no image or %s topic %s (it has: %s)'
-                               % (path, HOLISTIC_TYPE, topic, ', '.join(sorted(usable)) or 'none'))
-        return same[0], usable[same[0]]
-    for kinds in ((HOLISTIC_TYPE,), IMAGE_TYPES):
-        found = sorted(t for t, kind in usable.items() if kind in kinds)
-        if len(found) == 1:
-            return found[0], usable[found[0]]
-        if len(found) > 1:
-            raise CommandError('%s has several %s topics (%s): choose one with --topic'
-                               % (path, ' or '.join(kinds), ', '.join(found)))
-    raise CommandError('%s has no image or %s topic (it has: %s)'
-                       % (path, HOLISTIC_TYPE, ', '.join(sorted(topics)) or 'nothing'))
-
-
 def bag_frames(path, topic, detector_factory):
     """The :class:`evaluation.FrameInput` stream of a bag's image or Holistic topic.
 
@@ -109,21 +88,11 @@ def bag_frames(path, topic, detector_factory):
     Raises:
         CommandError: when the bag cannot be read or has no such topic.
     """
-    import rosbag  # rosbag imports rospy: kept out of the library
-    from sk_tracking.commands import CommandError
+    layouts = {}
+    detector = []
+    t0 = None
     try:
-        bag = rosbag.Bag(path)
-    except Exception as exc:  # rosbag raises ROSBagException, ValueError, OSError alike
-        raise CommandError('%s: not a readable bag: %s' % (path, exc)) from None
-    with bag:
-        info = bag.get_type_and_topic_info().topics
-        topic, kind = _choose_topic(path, {t: i.msg_type for t, i in info.items()}, topic)
-        layouts = {}
-        detector = []
-        t0 = None
-        for index, (_, msg, t) in enumerate(bag.read_messages(topics=[topic])):
-            stamp = msg.header.stamp
-            t_s = stamp.to_sec() if not stamp.is_zero() else t.to_sec()
+        for index, (kind, t_s, msg) in enumerate(bags.read_bag(path, topic, ((HOLISTIC_TYPE,), IMAGE_TYPES))):
             t0 = t_s if t0 is None else t0
             if kind == HOLISTIC_TYPE:
                 def observe(msg=msg):
@@ -143,6 +112,7 @@ def bag_frames(path, topic, detector_factory):
                     return evaluation.Observation(detector[0].layout, detection.landmarks, detection.width,
                                                   detection.height, image)
             yield evaluation.FrameInput(index, t_s - t0, observe)
+    finally:
         if detector:
             detector[0].close()
 

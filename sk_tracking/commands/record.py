@@ -21,6 +21,7 @@ import json
 import os
 import sys
 
+from sk_tracking.commands import bags
 from sk_tracking.core import paths
 from sk_tracking.core.params import ParameterError
 from sk_tracking.data import dataset_writer
@@ -31,7 +32,6 @@ from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, 
 from sk_tracking.perception.layout import Layout, LayoutError, parse_parts
 from sk_tracking.perception.sources import SourceError, open_source
 
-HOLISTIC_TYPE = 'sk_tracking/Holistic'
 
 
 def register(subparsers):
@@ -158,38 +158,13 @@ def end_warnings(spans, frames_read, fps, announced=None):
 
 
 def bag_messages(path, topic=None):
-    """Yields (t_s, msg) of the Holistic messages in a bag, t_s from the header stamp
-    (the bag's receive time when the stamp is zero).
+    """Yields (t_s, msg) of the Holistic messages in a bag (:func:`sk_tracking.commands.bags.read_bag`).
 
     Raises:
         CommandError: when the bag cannot be read, or the topic is absent or ambiguous.
     """
-    import rosbag
-    from sk_tracking.commands import CommandError
-    try:
-        bag = rosbag.Bag(path)
-    except Exception as exc:  # rosbag raises ROSBagException, ValueError, OSError alike
-        raise CommandError('%s: not a readable bag: %s' % (path, exc)) from None
-    with bag:
-        topics = bag.get_type_and_topic_info().topics
-        holistic = sorted(t for t, info in topics.items() if info.msg_type == HOLISTIC_TYPE)
-        if topic is None:
-            if len(holistic) != 1:
-                raise CommandError('%s has %s %s topics (%s): choose one with --topic'
-                                   % (path, 'no' if not holistic else len(holistic), HOLISTIC_TYPE,
-                                      ', '.join(holistic) or 'topics: ' + ', '.join(sorted(topics))))
-            topic = holistic[0]
-        elif topic not in holistic:
-            # rosbag record keeps a relative topic as given ("H_Topic"): match either spelling.
-            same = [t for t in holistic if t.lstrip('/') == topic.lstrip('/')]
-            if len(same) == 1:
-                topic = same[0]
-        if topic not in holistic:
-            raise CommandError('%s has no %s topic %s (it has: %s)'
-                               % (path, HOLISTIC_TYPE, topic, ', '.join(holistic) or 'none'))
-        for _, msg, t in bag.read_messages(topics=[topic]):
-            stamp = msg.header.stamp
-            yield (stamp.to_sec() if not stamp.is_zero() else t.to_sec()), msg
+    for _, t_s, msg in bags.read_bag(path, topic, ((bags.HOLISTIC_TYPE,),)):
+        yield t_s, msg
 
 
 def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frames=None, json_path=None):
