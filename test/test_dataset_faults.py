@@ -144,7 +144,14 @@ def test_the_dataset_is_opened_once_for_training(tmp_path, monkeypatch):
         if os.path.abspath(str(file)) == os.path.abspath(path):
             opened.append(file)
         return real_open(file, *args, **kwargs)
+    real_os_open = os.open
+
+    def counting_os_open(file, *args, **kwargs):  # sk_tracking.core.files opens with os.open
+        if os.path.abspath(str(file)) == os.path.abspath(path):
+            opened.append(file)
+        return real_os_open(file, *args, **kwargs)
     monkeypatch.setattr(builtins, 'open', counting_open)
+    monkeypatch.setattr(os, 'open', counting_os_open)
     data = dataset.read_dataset(path)
     assert len(data.y) == 6 and data.X.shape == (6, POSE.n_values)
     assert len(opened) == 1

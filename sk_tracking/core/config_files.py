@@ -10,10 +10,16 @@ other than what its author sees, and :func:`load_yaml` refuses each of them:
 - a plain key that YAML 1.1 reads as a boolean or null (``ON``, ``OFF``, ``NO``, ``yes``,
   ``~``): a gesture class named ``NO`` would become ``False``.
 
+It also refuses nesting deeper than :attr:`StrictLoader.MAX_DEPTH`, and reads only regular
+files of at most :data:`sk_tracking.core.files.MAX_CONFIG_BYTES` (a FIFO would block the
+reader for good, ``/dev/zero`` would fill the memory).
+
 Values in messages go through :func:`brief`, so an error never formats an unbounded value.
 """
 
 import yaml
+
+from sk_tracking.core import files
 
 #: Longest rendering of a user value inside an error message, in characters.
 BRIEF_CHARS = 80
@@ -71,7 +77,22 @@ class ConfigSyntaxError(yaml.YAMLError):
 class StrictLoader(yaml.SafeLoader):
     """SafeLoader without anchors, aliases, merge keys, duplicate keys and bool/null keys."""
 
+    #: Deepest nesting of mappings and sequences (PyYAML composes recursively: a file
+    #: nested 100,000 deep would end in a RecursionError).
+    MAX_DEPTH = 64
+
     def compose_node(self, parent, index):
+        depth = getattr(self, '_depth', 0)
+        if depth >= self.MAX_DEPTH:
+            raise ConfigSyntaxError('line %d: nested more than %d deep' % (self.peek_event().start_mark.line + 1,
+                                                                          self.MAX_DEPTH))
+        self._depth = depth + 1
+        try:
+            return self._compose_node(parent, index)
+        finally:
+            self._depth = depth
+
+    def _compose_node(self, parent, index):
         event = self.peek_event()
         if isinstance(event, yaml.AliasEvent):
             raise ConfigSyntaxError('line %d: alias *%s: anchors and aliases are not allowed '
@@ -124,12 +145,13 @@ def load_yaml(path, error_cls, what=''):
         what: what the file is, for the message ("the action mapping").
 
     Raises:
-        error_cls: the file cannot be read, is not valid YAML, or uses a construct that
-            is refused; the message names the file (and the line).
+        error_cls: the file cannot be read (missing, a FIFO or a device, larger than
+            :data:`sk_tracking.core.files.MAX_CONFIG_BYTES`), is not valid YAML, or uses a
+            construct that is refused; the message names the file (and the line).
     """
     try:
-        with open(path, encoding='utf-8') as stream:
-            return yaml.load(stream, Loader=StrictLoader)  # noqa: S506 - a SafeLoader
+        text = files.read_text(path, files.MAX_CONFIG_BYTES)
+        return yaml.load(text, Loader=StrictLoader)  # noqa: S506 - a SafeLoader
     except OSError as exc:
         raise error_cls('%s: cannot read%s: %s' % (path, ' ' + what if what else '', exc.strerror)) from None
     except UnicodeDecodeError as exc:

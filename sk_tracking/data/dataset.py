@@ -18,6 +18,7 @@ import warnings
 
 import numpy as np
 
+from sk_tracking.core import files
 from sk_tracking.data.metadata import metadata_path, read_metadata
 from sk_tracking.data.project import DatasetError
 from sk_tracking.perception.layout import Layout, LayoutError
@@ -54,6 +55,10 @@ def describe_header(header, parts=None):
 #: [0, 1]; a value a thousand image widths away is a broken file, and values like 1e308
 #: overflow the scaler into NaN, so they are refused like text.
 MAX_ABS_VALUE = 1000.0
+
+#: Largest dataset CSV read (it is read whole; 30 minutes of holistic rows at 30 fps is
+#: about 1 GB, and needs several times that in memory once parsed).
+MAX_DATASET_BYTES = 2 << 30
 
 #: How :func:`validate` and the trainer name a torn last line.
 PARTIAL_LINE = 'partial last line (the recording stopped in the middle of a row); readers drop it'
@@ -128,12 +133,9 @@ def _read_bytes(csv_path):
     Raises:
         DatasetError: when the file cannot be opened or read (missing, a folder).
     """
-    if os.path.exists(csv_path) and not os.path.isdir(csv_path) and not os.path.isfile(csv_path):
-        # A FIFO or a device (/dev/zero) would be read forever.
-        raise DatasetError('%s: not a regular file' % csv_path)
     try:
-        with open(csv_path, 'rb') as f:
-            return f.read()
+        # A FIFO would block for good, a device (/dev/zero) be read forever: refused by name.
+        return files.read_bytes(csv_path, MAX_DATASET_BYTES)
     except OSError as exc:
         raise DatasetError('%s: %s' % (csv_path, exc.strerror or exc)) from None
 
@@ -485,9 +487,9 @@ def read_dataset(csv_path, parts=None):
             that disagrees with the rows (:func:`metadata_problems`: what ``dataset
             validate`` rejects). The message names the file and the lines.
     """
-    if not os.path.isfile(csv_path):
+    if not os.path.exists(csv_path):
         raise DatasetError('%s: no such file' % csv_path)
-    if os.path.getsize(csv_path) == 0:
+    if files.is_regular(csv_path) and os.path.getsize(csv_path) == 0:
         raise DatasetError('%s: the file is empty (no header, no rows)' % csv_path)
     found = scan(csv_path, parts)
     meta_problems = [p for p in found.problems if p.line == 0]

@@ -10,7 +10,7 @@ import datetime
 import json
 import os
 
-from sk_tracking.core import paths
+from sk_tracking.core import files, paths
 from sk_tracking.data.project import FORMAT_VERSION, DatasetError
 
 
@@ -38,14 +38,17 @@ def read_metadata(json_path):
     """The metadata dict of ``json_path``, or None if the file does not exist.
 
     Raises:
-        DatasetError: when the file is not valid JSON or not format 1.
+        DatasetError: when the file is not a regular file (a FIFO, a device), is larger
+            than :data:`sk_tracking.core.files.MAX_METADATA_BYTES`, is not valid JSON, nests
+            deeper than :data:`sk_tracking.core.files.MAX_JSON_DEPTH` or is not format 1.
     """
     if not os.path.exists(json_path):
         return None
     try:
-        with open(json_path) as f:
-            meta = json.load(f)
-    except (OSError, ValueError) as exc:
+        meta = files.loads_json(files.read_bytes(json_path, files.MAX_METADATA_BYTES))
+    except OSError as exc:
+        raise DatasetError('%s: unreadable metadata: %s' % (json_path, exc.strerror or exc)) from None
+    except ValueError as exc:  # not UTF-8, not JSON, nested too deep
         raise DatasetError('%s: unreadable metadata: %s' % (json_path, exc)) from None
     if not isinstance(meta, dict) or meta.get('format') != FORMAT_VERSION:
         raise DatasetError('%s: metadata format %r, expected %d'

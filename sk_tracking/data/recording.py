@@ -22,7 +22,7 @@ import math
 import os
 import time
 
-from sk_tracking.core import paths
+from sk_tracking.core import files, paths
 from sk_tracking.core.params import MISSING, ParameterError, parse_float
 from sk_tracking.data.dataset import CLASS_NAME_RULE, class_name_problem
 from sk_tracking.data.project import check_project_name, DatasetError, expand_data_dir
@@ -272,10 +272,10 @@ class SpanLabels:
                 that is not UTF-8; OSError if unreadable.
         """
         spans = []
-        if os.path.exists(path) and not os.path.isdir(path) and not os.path.isfile(path):
-            raise LabelsError('%s: not a regular file' % path)  # a FIFO or /dev/zero never ends
-        with open(path, 'rb') as f:
-            data = f.read()
+        try:  # a FIFO would block for good, /dev/zero never ends: refused by name
+            data = files.read_bytes(path, files.MAX_METADATA_BYTES)
+        except (files.NotRegularFileError, files.FileTooLargeError) as exc:
+            raise LabelsError('%s: %s' % (path, exc.strerror)) from None
         try:
             text = data.decode('utf-8-sig')
         except UnicodeDecodeError as exc:

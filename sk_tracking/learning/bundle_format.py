@@ -7,12 +7,12 @@ model. Every refusal is a :class:`BundleError` with one line saying why."""
 
 import collections
 import hashlib
-import json
 import math
 import re
 import zipfile
 import zlib
 
+from sk_tracking.core import files
 from sk_tracking.data.project import BUNDLE_EXTENSION
 from sk_tracking.perception.layout import Layout, LayoutError
 
@@ -34,6 +34,8 @@ MAX_META_BYTES = 1 << 20
 MAX_MODEL_BYTES = 256 << 20
 _MAX_SUMS_BYTES = 4096
 MEMBER_LIMITS = {META_MEMBER: MAX_META_BYTES, MODEL_MEMBER: MAX_MODEL_BYTES, SUMS_MEMBER: _MAX_SUMS_BYTES}
+#: Largest bundle file opened: its members at their limits, stored, with the zip's own records.
+MAX_BUNDLE_BYTES = sum(MEMBER_LIMITS.values()) + (1 << 20)
 
 
 _HEX64 = re.compile(r'^[0-9a-f]{64}$')
@@ -73,7 +75,8 @@ def _read_members(path):
             member, or a member larger than its limit.
     """
     try:
-        with zipfile.ZipFile(path) as z:
+        # A FIFO or a device named like a bundle is refused by name, never opened.
+        with files.open_regular(path, MAX_BUNDLE_BYTES) as f, zipfile.ZipFile(f) as z:
             infos = z.infolist()
             names = [i.filename for i in infos]
             if len(set(names)) != len(names):
@@ -100,6 +103,8 @@ def _read_members(path):
         raise BundleError('%s: no such bundle' % path) from None
     except IsADirectoryError:
         raise BundleError('%s: a folder, not a bundle file' % path) from None
+    except (files.NotRegularFileError, files.FileTooLargeError) as exc:
+        raise BundleError('%s: %s' % (path, exc.strerror)) from None
     except (OSError, EOFError, ValueError, NotImplementedError, RuntimeError, zlib.error, zipfile.BadZipFile,
             zipfile.LargeZipFile) as exc:
         # zipfile raises all of these on damaged archives (truncated, bad CRC, corrupt
@@ -114,8 +119,8 @@ def short_error(exc):
 
 def _parse_json(data, path):
     try:
-        return json.loads(data.decode('utf-8'))
-    except (UnicodeDecodeError, ValueError, RecursionError) as exc:
+        return files.loads_json(data.decode('utf-8'))
+    except (UnicodeDecodeError, ValueError) as exc:  # JSONDepthError too: never a RecursionError
         raise BundleError('%s: %s is not valid JSON (%s)' % (path, META_MEMBER, short_error(exc))) from None
 
 

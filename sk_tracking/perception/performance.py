@@ -27,12 +27,18 @@ import math
 import os
 import time
 
-from sk_tracking.perception.sources import FrameSource, SourceError, crop, parse_roi
+from sk_tracking.perception.sources import FrameSource, SourceError, crop, open_video_file, parse_roi
 
 MODES = ('pingpong', 'hold')
 SEGMENT_KEYS = {'name', 'class', 'from_s', 'to_s', 'play_s', 'mode', 'roi'}
 TOP_KEYS = {'video', 'roi', 'segments'}
 MAX_PLAY_S = 600.0  # one segment; a longer one is a typo, not a demo
+#: Most segments a performance may have, and its longest total play time, s: the frame
+#: plan is built at opening (a list entry per frame), so without them 20,000 segments of
+#: 600 s each (every one within its bounds) would take hours and gigabytes before the
+#: first frame.
+MAX_SEGMENTS = 1000
+MAX_TOTAL_S = 3600.0
 
 Segment = collections.namedtuple('Segment', [
     'name', 'label', 'from_s', 'to_s', 'play_s', 'mode', 'roi', 'start_s', 'n_frames', 'video_frames'])
@@ -92,7 +98,10 @@ class Performance:
 
 def _video_info(path):
     import cv2
-    cap = cv2.VideoCapture(path)
+    try:
+        cap = open_video_file(path, 'video %s' % path)
+    except SourceError as exc:
+        raise PerformanceError(str(exc)) from None
     try:
         if not cap.isOpened():
             raise PerformanceError('video %s could not be opened' % path)
@@ -154,13 +163,16 @@ def load_performance(path):
         raise PerformanceError('%s: video must name a video file' % path)
     video = os.path.expanduser(os.path.expandvars(video.strip()))
     video = os.path.normpath(os.path.join(os.path.dirname(path), video))
-    if not os.path.isfile(video):
+    if not os.path.exists(video):
         raise PerformanceError('%s: video %s: no such file' % (path, video))
-    fps, count, width, height = _video_info(video)
-    default_roi = _roi(path, data.get('roi'), width, height)
     entries = data.get('segments')
     if not isinstance(entries, list) or not entries:
         raise PerformanceError('%s: segments must be a non-empty list' % path)
+    if len(entries) > MAX_SEGMENTS:
+        raise PerformanceError('%s: %d segments, more than the %d a performance may have'
+                               % (path, len(entries), MAX_SEGMENTS))
+    fps, count, width, height = _video_info(video)
+    default_roi = _roi(path, data.get('roi'), width, height)
     segments = []
     start_frames = 0
     for number, entry in enumerate(entries, 1):
@@ -188,6 +200,9 @@ def load_performance(path):
         first = min(count - 1, int(math.ceil(from_s * fps - 1e-6)))
         last = max(first, min(count - 1, int(math.floor(to_s * fps + 1e-6))))
         n_frames = max(1, int(round(play_s * fps)))
+        if (start_frames + n_frames) / fps > MAX_TOTAL_S:
+            raise PerformanceError('%s: the performance would last more than %g s (the longest allowed)'
+                                   % (where, MAX_TOTAL_S))
         segments.append(Segment(name, label, from_s, to_s, play_s, mode, roi, start_frames / fps,
                                 n_frames, _video_frames(mode, first, last, n_frames)))
         start_frames += n_frames
@@ -212,7 +227,6 @@ class PerformanceSource(FrameSource):
 
     def __init__(self, path, realtime=False, loop=False, roi=None):
         super().__init__(roi)
-        import cv2
         self.performance = load_performance(path)
         self.description = 'performance %s' % self.performance.path
         self.fps = self.performance.fps
@@ -223,7 +237,7 @@ class PerformanceSource(FrameSource):
         wanted = {}
         for index, roi_of in self._plan:
             wanted.setdefault(index, set()).add(roi_of)
-        cap = cv2.VideoCapture(self.performance.video)
+        cap = open_video_file(self.performance.video, 'video %s' % self.performance.video)
         try:
             index = 0
             while len(self._images) < sum(len(v) for v in wanted.values()):

@@ -27,6 +27,8 @@ import os
 import threading
 import time
 
+from sk_tracking.core import files
+
 CAMERA_PREFIX = 'camera:'
 PERFORMANCE_PREFIX = 'performance:'
 IMAGE_EXTENSIONS = ('.jpg', '.jpeg', '.png', '.bmp', '.tif', '.tiff', '.webp')
@@ -47,6 +49,52 @@ Attributes:
 
 class SourceError(RuntimeError):
     """Raised when a source cannot be opened or fails while reading."""
+
+
+def open_video_file(path, description=None):
+    """An OpenCV capture of a video file that is a regular file (never a FIFO or a device).
+
+    The file is opened here (refused by name when it is a FIFO, a device or a socket, see
+    :func:`sk_tracking.core.files.open_regular`) and OpenCV reads it through that open
+    descriptor (``/proc/self/fd/N``), so a file swapped for a FIFO after the check is
+    still the checked file.
+
+    Raises:
+        SourceError: naming ``description`` (default: the path) when the file is missing
+            or not a regular file. A capture that does not open is the caller's to check.
+    """
+    import cv2
+    description = description or str(path)
+    try:
+        handle = files.open_regular(path)
+    except FileNotFoundError:
+        raise SourceError('%s: no such file' % description) from None
+    except OSError as exc:
+        raise SourceError('%s: %s' % (description, exc.strerror or exc)) from None
+    with handle:
+        proc_path = '/proc/self/fd/%d' % handle.fileno()
+        # OpenCV opens the path itself; /proc/self/fd/N is the very file opened above.
+        return cv2.VideoCapture(proc_path if os.path.exists(proc_path) else str(path))
+
+
+def read_image(path, description=None):
+    """A BGR image from a regular image file of at most ``files.MAX_IMAGE_BYTES``, or None
+    when its bytes are not an image.
+
+    Raises:
+        SourceError: naming ``description`` (default: the path) when the file cannot be
+            read: missing, a FIFO or a device, too large.
+    """
+    import cv2
+    import numpy as np
+    description = description or str(path)
+    try:
+        data = files.read_bytes(path, files.MAX_IMAGE_BYTES)
+    except OSError as exc:
+        raise SourceError('%s: %s' % (description, exc.strerror or exc)) from None
+    if not data:
+        return None
+    return cv2.imdecode(np.frombuffer(data, dtype=np.uint8), cv2.IMREAD_COLOR)
 
 
 def parse_roi(value):
@@ -143,9 +191,10 @@ class VideoCaptureSource(FrameSource):
         self.description = ('camera %s' % spec) if self.is_camera else ('video %s' % spec)
         self.live = self.is_camera or bool(realtime)
         self.loop = bool(loop) and not self.is_camera
-        if not self.is_camera and not os.path.isfile(str(spec)):
-            raise SourceError('%s: no such file' % self.description)
-        self._cap = cv2.VideoCapture(spec)
+        if self.is_camera:
+            self._cap = cv2.VideoCapture(spec)
+        else:
+            self._cap = open_video_file(spec, self.description)
         if not self._cap.isOpened():
             raise SourceError('%s could not be opened' % self.description)
         fps = self._cap.get(cv2.CAP_PROP_FPS)
@@ -226,10 +275,17 @@ class ImageFolderSource(FrameSource):
             if not self.paths:
                 raise SourceError('%s: the folder holds no images (%s)'
                                   % (self.description, ' '.join(IMAGE_EXTENSIONS)))
-        elif os.path.isfile(path):
+        elif os.path.exists(path):
             self.paths = [path]
         else:
             raise SourceError('%s: no such file or folder' % self.description)
+        # A FIFO or a device among the images would block or never end: refused by name
+        # now, not when its turn comes (each is checked again when it is read).
+        for image_path in self.paths:
+            try:
+                files.check_regular(image_path, os.stat(image_path), files.MAX_IMAGE_BYTES)
+            except OSError as exc:
+                raise SourceError('%s: %s %s' % (self.description, image_path, exc.strerror or exc)) from None
         self.loop = bool(loop)
         self.rate_hz = float(rate_hz)
         self.live = self.rate_hz > 0
@@ -243,7 +299,7 @@ class ImageFolderSource(FrameSource):
             self._next = 0
         path = self.paths[self._next]
         self._next += 1
-        image = self._cv2.imread(path, self._cv2.IMREAD_COLOR)
+        image = read_image(path, self.description)
         if image is None:
             raise SourceError('%s: %s is not a readable image' % (self.description, path))
         if self.rate_hz > 0:
@@ -260,7 +316,7 @@ class ImageFolderSource(FrameSource):
     @property
     def frame_size(self):
         """(width, height) of the first image, after the crop."""
-        image = self._cv2.imread(self.paths[0], self._cv2.IMREAD_COLOR)
+        image = read_image(self.paths[0], self.description)
         if image is None:
             raise SourceError('%s: %s is not a readable image' % (self.description, self.paths[0]))
         image = crop(image, self.roi)
