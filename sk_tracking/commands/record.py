@@ -30,7 +30,7 @@ from sk_tracking.data.recording import (LabelsError, RecordingSchedule, SpanLabe
                                    parse_classes)
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
 from sk_tracking.perception.layout import Layout, LayoutError, parse_parts
-from sk_tracking.perception.sources import SourceError, open_source
+from sk_tracking.perception.sources import SourceError, open_source, open_video_file
 
 
 
@@ -121,7 +121,10 @@ def announced_frames(path):
     import cv2
     if not os.path.isfile(str(path)):
         return None
-    cap = cv2.VideoCapture(str(path))
+    try:
+        cap = open_video_file(str(path))  # a regular file only: never blocks on a FIFO
+    except SourceError:
+        return None
     try:
         count = cap.get(cv2.CAP_PROP_FRAME_COUNT) if cap.isOpened() else 0
     finally:
