@@ -16,7 +16,9 @@ BAD = [('rate_hz', '0'), ('real_time_factor', '-2'), ('publish_clock', 'perhaps'
        # issue #17: a safety timeout no config can switch off
        ('cmd_timeout_s', '.inf'), ('cmd_timeout_s', '.nan'), ('cmd_timeout_s', '6'),
        ('follow_clock', 'perhaps'), ('stamped_cmd_topic', '/robot_control/acted'),
-       ('publish_tf', 'perhaps'), ('odom_frame', '/odom')]
+       ('publish_tf', 'perhaps'), ('odom_frame', '/odom'),
+       # issue #26: a tick of 1e-300 s steps never ended (no traceback, no exit: a hang)
+       ('time_step_s', '1e-300')]
 
 
 class SimParams(unittest.TestCase):

@@ -28,7 +28,10 @@ def test_enable_strings_and_fast_mode():
     ({'time_step_s': 0.5}, 'time_step_s'), ({'max_linear_mps': -0.1}, 'max_linear_mps'),
     ({'rate_hz': 500}, 'rate_hz'), ({'odom_frame': ''}, 'odom_frame'),
     ({'publish_tf': 'maybe'}, 'publish_tf'), ({'odom_frame': '/odom'}, 'odom_frame'),
-    ({'base_frame': '/base_link'}, 'base_frame')])
+    ({'base_frame': '/base_link'}, 'base_frame'),
+    # bounded below, so a tick ends: 1e-300 s steps (or a tick every 1e300 s) never would
+    ({'time_step_s': 1e-300}, 'time_step_s'), ({'time_step_s': 0}, 'time_step_s'),
+    ({'rate_hz': 1e-300}, 'rate_hz')])
 def test_bad_parameter_is_named(params, name):
     with pytest.raises(ParameterError, match='parameter %s ' % name):
         config(**params)

@@ -15,6 +15,12 @@ SimulatorConfig = collections.namedtuple('SimulatorConfig', [
 #: already far past any gesture pipeline's frame gap (robot control's own is 0.5 s).
 MAX_CMD_TIMEOUT_S = 5.0
 
+#: The shortest physics step, s (10 kHz, 42 times PyBullet's default). Each tick runs
+#: ``1 / rate_hz / time_step_s`` steps: a step of 1e-300 s would never finish one tick.
+MIN_TIME_STEP_S = 1e-4
+#: The slowest odometry rate, Hz: a tick waits ``1 / rate_hz`` (1e-300 Hz would be forever).
+MIN_RATE_HZ = 1.0
+
 
 def simulator_config(lookup):
     """Builds the simulator configuration from its parameters.
@@ -30,11 +36,11 @@ def simulator_config(lookup):
     positive = Params(lookup).positive
 
     config = SimulatorConfig(
-        rate_hz=positive('rate_hz', 50.0, maximum=1000.0),
+        rate_hz=Params(lookup).number('rate_hz', 50.0, minimum=MIN_RATE_HZ, maximum=1000.0),
         # 1: real time; 4: four times faster; 0: as fast as the machine allows.
         real_time_factor=parse_float(get('real_time_factor', 1.0), 'real_time_factor', minimum=0.0),
         publish_clock=parse_enable(get('publish_clock', False), 'publish_clock'),
-        time_step_s=positive('time_step_s', DEFAULT_TIME_STEP_S, maximum=0.1),
+        time_step_s=Params(lookup).number('time_step_s', DEFAULT_TIME_STEP_S, minimum=MIN_TIME_STEP_S, maximum=0.1),
         cmd_timeout_s=positive('cmd_timeout_s', 0.5, maximum=MAX_CMD_TIMEOUT_S),
         # A simulated base is a base: the safety layer's hard maxima bound its speeds.
         max_linear_mps=speed_setting(Params(lookup), 'max_linear_mps', 1.0, 'base', 'linear_mps'),
