@@ -34,7 +34,7 @@ from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher
 from sk_tracking.perception.skeleton import skeleton_config
 from sk_tracking.perception.sources import SourceError
 from sk_tracking.perception.video_time import video_time_config
-from sk_tracking.ros.params import build_or_exit, lookup_with_globals
+from sk_tracking.ros.params import build_or_exit, init_node, lookup_with_globals
 from sk_tracking.ros.perception_node import (AnnotatedImagePublisher, HolisticOutputs, open_configured_source,
                                              perception_diagnostics)
 
@@ -143,7 +143,7 @@ def configure(lookup_fn):
 
 
 def main():
-    rospy.init_node('mediapipe')
+    init_node('mediapipe')  # rospy.init_node, after a check of _name:=value arguments
     # Private parameters; the original project's /webcam and /enable_* also globally.
     config, skeleton, schedule, video_time = build_or_exit(
         lambda: configure(lookup_with_globals(GLOBAL_PARAMETERS)))

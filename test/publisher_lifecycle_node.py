@@ -65,6 +65,18 @@ class PublisherLifecycleTest(unittest.TestCase):
         self.assertEqual(code, 2, output)
         self.assertIn('solution', output)
 
+    def test_a_rate_of_1e_300_hz_or_an_unnamed_topic_exits_2_without_a_traceback(self):
+        # issue #26: the first slept 1e300 s (OverflowError), the second subscribed to ''
+        # ('topic:' reads as YAML {topic: null}, which rospy.init_node could not set; quoted,
+        # it is the string, which publisher_config refuses)
+        for name, params, says in (('tiny_rate', ['_source:=/tmp/x.mp4', '_rate_hz:=1e-300'], 'parameter rate_hz'),
+                                   ('no_topic', ['_source:=topic:'], 'parameter source'),
+                                   ('no_topic_quoted', ["_source:='topic:'"], 'parameter source')):
+            code, _, output = run_publisher(name, *params)
+            self.assertEqual(code, 2, output)
+            self.assertIn(says, output)
+            self.assertNotIn('Traceback', output)
+
     def test_video_time_refuses_a_camera_and_sync_topics_need_video_time(self):
         code, _, output = run_publisher('vt_camera', '_source:=camera:7', '_video_time:=true')
         self.assertEqual(code, 2, output)

@@ -98,3 +98,22 @@ def test_lookup_with_globals_reads_the_global_only_for_the_names_given(monkeypat
     assert get('project') is ros_params.MISSING  # not an original global: private only
     server['~webcam'] = 4
     assert get('webcam') == 4  # the private one wins
+
+
+@pytest.mark.parametrize('argv, says', [
+    (['node', '_source:=topic:'], "parameter source: 'topic:' reads as YAML with an empty (null) value"),
+    (['node', '_x:=[1, ~]'], 'parameter x'),
+    (['node', '_rate_hz:=1e-300', '_source:=topic:image_raw', '__name:=a', 'cmd_vel:=b'], ''),
+])
+def test_command_line_values_a_parameter_cannot_hold_are_named(argv, says):
+    # rospy.init_node ended in a TypeError traceback for a null (issue #26)
+    problem = ros_params.command_line_problem(argv)
+    assert problem.startswith(says) if says else problem == ''
+
+
+def test_init_node_exits_2_naming_the_parameter_before_rospy_sees_it(capsys, monkeypatch):
+    monkeypatch.setattr(rospy, 'init_node', lambda *a, **k: pytest.fail('rospy.init_node was called'))
+    with pytest.raises(SystemExit) as info:
+        ros_params.init_node('mediapipe', argv=['holistic_publisher.py', '_source:=topic:'])
+    assert info.value.code == 2
+    assert capsys.readouterr().err.strip().startswith('mediapipe: bad parameter: parameter source:')

@@ -82,6 +82,11 @@ def test_hands_solution_keeps_only_the_hands():
     ({'min_detection_confidence': 1.5}, 'min_detection_confidence'),
     ({'roi': '1,2,3'}, 'roi'),
     ({'topic': ''}, 'topic'),
+    # issue #26: 1e-300 Hz slept 1e300 s per frame (an OverflowError traceback); topic: with
+    # no name subscribed to '' (a ValueError traceback)
+    ({'rate_hz': 1e-300}, 'rate_hz must be 0 .unpaced. or >= 0.01'),
+    ({'source': 'topic:'}, 'parameter source: topic: must be followed by an image topic name'),
+    ({'source': 'topic:  '}, 'parameter source'),
 ])
 def test_bad_values_name_their_parameter(private, name):
     with pytest.raises(ParameterError, match=name):

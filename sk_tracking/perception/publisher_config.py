@@ -18,6 +18,12 @@ PublisherConfig = collections.namedtuple('PublisherConfig', [
 #: private only.
 GLOBAL_PARAMETERS = ('webcam', 'enable_right_hand', 'enable_left_hand', 'enable_pose', 'enable_face_mesh')
 
+#: The slowest paced rate, Hz (0 is "unpaced"): a frame every 100 s. A rate of 1e-300 Hz
+#: waited 1e300 s per frame, which time.sleep cannot even take (OverflowError).
+MIN_RATE_HZ = 0.01
+#: What ``source`` starts with to name a sensor_msgs/Image topic (``topic:NAME``).
+TOPIC_PREFIX = 'topic:'
+
 
 def publisher_config(lookup):
     """Builds the holistic publisher's configuration from its parameters.
@@ -69,6 +75,13 @@ def publisher_config(lookup):
             source = int(webcam)
         except (TypeError, ValueError):
             source = str(webcam)  # a device path such as /dev/video2
+    if isinstance(source, str) and source.strip().startswith(TOPIC_PREFIX) \
+            and not source.strip()[len(TOPIC_PREFIX):].strip():
+        raise ParameterError('parameter source: %s must be followed by an image topic name (topic:image_raw)'
+                             % TOPIC_PREFIX)
+    rate_hz = parse_float(get('rate_hz', 0.0), 'rate_hz', minimum=0.0)
+    if 0 < rate_hz < MIN_RATE_HZ:
+        raise ParameterError('parameter rate_hz must be 0 (unpaced) or >= %g, got %g' % (MIN_RATE_HZ, rate_hz))
     try:
         roi = parse_roi(get('roi', ''))
     except SourceError as exc:
@@ -83,7 +96,7 @@ def publisher_config(lookup):
         parts=parts,
         topic=topic,
         image_topic=str(get('image_topic', 'annotated_image')),
-        rate_hz=parse_float(get('rate_hz', 0.0), 'rate_hz', minimum=0.0),
+        rate_hz=rate_hz,
         realtime=parse_enable(get('realtime', True), 'realtime'),
         loop=parse_enable(get('loop', False), 'loop'),
         roi=roi,

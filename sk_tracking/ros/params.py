@@ -15,7 +15,8 @@ import rospy
 from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.params import MISSING
 
-__all__ = ['MISSING', 'build_or_exit', 'lookup', 'lookup_with_globals', 'private_lookup']
+__all__ = ['MISSING', 'build_or_exit', 'command_line_problem', 'init_node', 'lookup', 'lookup_with_globals',
+           'private_lookup']
 
 
 def lookup(name):
@@ -78,3 +79,51 @@ def build_or_exit(build, errors=(ConfigurationError,)):
         else:
             print('%s: bad parameter: %s' % (os.path.basename(sys.argv[0]), _one_line(exc)), file=sys.stderr)
         sys.exit(2)
+
+
+def _holds_null(value):
+    if value is None:
+        return True
+    if isinstance(value, dict):
+        return any(_holds_null(k) or _holds_null(v) for k, v in value.items())
+    if isinstance(value, list):
+        return any(_holds_null(v) for v in value)
+    return False
+
+
+def command_line_problem(argv):
+    """Why the private parameters given on the command line (``_name:=value``) cannot be
+    set, or ''.
+
+    rospy reads each value as YAML and sends it to the parameter server, which cannot hold
+    a null: ``_source:=topic:`` reads as ``{topic: null}`` and ``rospy.init_node`` ends in
+    a TypeError traceback before the node can say anything.
+    """
+    from rospy.client import load_command_line_node_params
+    from rospy.exceptions import ROSInitException
+    try:
+        params = load_command_line_node_params(argv)
+    except ROSInitException as exc:
+        return _one_line(exc)
+    for name, value in sorted(params.items()):
+        if _holds_null(value):
+            raw = next((a.split(':=', 1)[1] for a in argv if a.startswith('_%s:=' % name)), '')
+            return ('parameter %s: %r reads as YAML with an empty (null) value, which a ROS parameter cannot '
+                    'hold' % (name, raw))
+    return ''
+
+
+def init_node(name, argv=None, **kwargs):
+    """``rospy.init_node(name, ...)``, after checking the command line's private parameters.
+
+    A value rospy cannot set (see :func:`command_line_problem`) gets one line on stderr
+    naming the node and the parameter, and exit code 2, as any bad parameter does.
+
+    Raises:
+        SystemExit: with code 2 for such a value.
+    """
+    problem = command_line_problem(sys.argv if argv is None else argv)
+    if problem:
+        print('%s: bad parameter: %s' % (name, problem), file=sys.stderr)
+        sys.exit(2)
+    rospy.init_node(name, argv=argv, **kwargs)

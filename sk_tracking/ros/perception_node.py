@@ -17,11 +17,10 @@ from sensor_msgs.msg import Image
 
 from sk_tracking.core.params import ParameterError
 from sk_tracking.msg import Holistic
+from sk_tracking.perception.publisher_config import TOPIC_PREFIX  # declared beside its check
 from sk_tracking.perception.sources import is_camera_spec, open_source
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.people_viz import PeopleViz
-
-TOPIC_PREFIX = 'topic:'
 
 
 def open_configured_source(config, video_time=False):
