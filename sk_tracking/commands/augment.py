@@ -65,8 +65,12 @@ def generated_before(json_path):
 def run(args):
     from sk_tracking.commands import CommandError
     from sk_tracking.perception.layout import LayoutError, parse_parts
-    if not args.fps > 0 or not args.window_s > 0 or args.n_frames < 4 or args.samples < 1:
-        raise CommandError('--fps and --window-s must be > 0, --n-frames >= 4, --samples >= 1')
+    import math
+    from sk_tracking.learning.algorithms import MAX_RANDOM_STATE
+    if not 0 < args.fps < math.inf or not 0 < args.window_s < math.inf or args.n_frames < 4 or args.samples < 1:
+        raise CommandError('--fps and --window-s must be finite and > 0, --n-frames >= 4, --samples >= 1')
+    if not 0 <= args.seed <= MAX_RANDOM_STATE:
+        raise CommandError('--seed must be a whole number in [0, %d], got %d' % (MAX_RANDOM_STATE, args.seed))
     try:
         # The output is checked before anything is generated: a bad project costs nothing.
         csv_path, json_path = project.project_paths(args.data_dir, args.project, args.allow_outside)

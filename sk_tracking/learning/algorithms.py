@@ -25,6 +25,23 @@ class TrainingError(ValueError):
     """Training cannot go ahead (too few rows or classes, unknown algorithm)."""
 
 
+#: Random states and seeds are 32-bit unsigned integers (numpy's legacy seeding, which
+#: scikit-learn uses, refuses anything else with a ValueError deep inside a fit).
+MAX_RANDOM_STATE = 2 ** 32 - 1
+
+
+def check_random_state(value, name='random state'):
+    """``value`` as an int when it is a whole number in [0, 2**32 - 1].
+
+    Raises:
+        TrainingError: naming ``name`` for a bool, a non-integer or a number out of range.
+    """
+    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= MAX_RANDOM_STATE:
+        shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + '...'
+        raise TrainingError('%s must be a whole number in [0, %d], got %s' % (name, MAX_RANDOM_STATE, shown))
+    return int(value)
+
+
 def _lr(random_state, **params):
     from sklearn.linear_model import LogisticRegression
     return LogisticRegression(max_iter=params.pop('max_iter', 1000), random_state=random_state, **params)

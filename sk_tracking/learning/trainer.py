@@ -9,6 +9,7 @@ import os
 from sk_tracking.data.dataset import read_dataset
 from sk_tracking.learning.algorithms import (DEFAULT_TEST_SIZE, DEFAULT_RANDOM_STATE, FEATURE_KINDS,
                                              DEFAULT_ALGORITHMS, TrainingError, parse_algorithms)
+from sk_tracking.learning.algorithms import MAX_RANDOM_STATE  # seeds are 32-bit unsigned
 from sk_tracking.learning.splits import SPLIT_MODES
 from sk_tracking.learning.training import drop_classes, nobody_rows, train
 from sk_tracking.perception.layout import LayoutError
@@ -256,8 +257,10 @@ def trainer_config(lookup):
     random_state = get('random_state', DEFAULT_RANDOM_STATE)
     cv_folds = get('cv_folds', 0)
     for name, value in (('random_state', random_state), ('cv_folds', cv_folds)):
-        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-            raise ParameterError('parameter %s must be a whole number >= 0, got %r' % (name, value))
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0 or \
+                (name == 'random_state' and value > MAX_RANDOM_STATE):
+            raise ParameterError('parameter %s must be a whole number >= 0%s, got %r' % (
+                name, ' and <= %d' % MAX_RANDOM_STATE if name == 'random_state' else '', value))
     if cv_folds == 1:
         raise ParameterError('parameter cv_folds must be 0 (none) or >= 2, got 1')
     allow_outside = parse_enable(get('allow_outside_data_dir', False), 'allow_outside_data_dir')

@@ -12,7 +12,7 @@ import numpy as np
 
 from sk_tracking.learning.algorithms import (DEFAULT_TEST_SIZE, DEFAULT_RANDOM_STATE, DEFAULT_ALGORITHMS,
                                              TrainingError, ALGORITHM_NAMES, parse_algorithms, make_pipeline,
-                                             check_params)
+                                             check_params, check_random_state)
 from sk_tracking.learning.splits import split_dataset
 from sk_tracking.perception.layout import VALUES_PER_LANDMARK, part_problem
 
@@ -264,6 +264,7 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
     from sklearn.metrics import accuracy_score, confusion_matrix, precision_recall_fscore_support
     from tqdm import tqdm
     algorithms = parse_algorithms(algorithms)
+    random_state = check_random_state(random_state)
     params = params or {}
     nobody_rows(dataset, lines=False)  # never trained on, whoever calls (the trainer names CSV lines first)
     classes = sorted(set(dataset.y))
