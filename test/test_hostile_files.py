@@ -86,6 +86,21 @@ def test_open_regular_refuses_a_fifo_or_a_device_by_name(tmp_path, hostile, kind
     assert out.startswith('NotRegularFileError %s is %s' % (path, says)), out
 
 
+def test_a_fifo_or_a_device_is_refused_before_it_is_opened(tmp_path, monkeypatch):
+    # Opening a device can act on it (a tape rewinds, a serial line hangs up): the stat
+    # of the resolved path decides first.
+    fifo = str(tmp_path / 'x.csv')
+    os.mkfifo(fifo)
+    link = str(tmp_path / 'zero.csv')
+    os.symlink('/dev/zero', link)
+    opened = []
+    monkeypatch.setattr(os, 'open', lambda path, *a, **k: opened.append(path) or pytest.fail('opened %s' % path))
+    for path in (fifo, link):
+        with pytest.raises(files.NotRegularFileError):
+            files.open_regular(path)
+    assert opened == []
+
+
 def test_a_file_swapped_for_a_fifo_after_the_check_is_refused_not_waited_on(tmp_path):
     # os.stat says "regular file", as it would have a moment before the swap: the open
     # must not block (O_NONBLOCK) and the descriptor's fstat must refuse it.
