@@ -26,7 +26,6 @@ training split and on frames it never saw (``sk_tracking.demo.report.model_figur
 """
 
 import collections
-import json
 import os
 import sys
 import threading
@@ -38,6 +37,7 @@ from sensor_msgs.msg import Image
 from std_msgs.msg import Header
 
 from sk_tracking.control.robot_config import robot_config_lookup
+from sk_tracking.core import files
 from sk_tracking.core.actions import ActionMap, ActionMapError
 from sk_tracking.core.params import ParameterError, Params, parse_float
 from sk_tracking.demo.report import RunLog, model_figures, yaw_from_quaternion
@@ -191,10 +191,11 @@ def read_json_parameter(name):
     path = PARAMS.text(name, '')
     if not path:
         return None
-    try:
-        with open(os.path.expanduser(path)) as f:
-            return json.load(f)
-    except (OSError, ValueError) as exc:
+    try:  # a regular file only (a FIFO would block the monitor), bounded in size and nesting
+        return files.loads_json(files.read_bytes(os.path.expanduser(path), files.MAX_METADATA_BYTES))
+    except OSError as exc:
+        raise ParameterError('parameter %s: %s cannot be read as JSON: %s' % (name, path, exc.strerror or exc)) from None
+    except ValueError as exc:
         raise ParameterError('parameter %s: %s cannot be read as JSON: %s' % (name, path, exc)) from None
 
 

@@ -3,10 +3,9 @@ two files (``NAME.csv`` and ``NAME.json``), the errors of datasets on disk, and
 :func:`check_outputs`, the one check that no output replaces an input, a project's file
 or another model."""
 
-import json
 import os
 
-from sk_tracking.core import paths
+from sk_tracking.core import files, paths
 
 
 
@@ -111,8 +110,8 @@ def _looks_like_metadata(path):
     try:
         if os.path.getsize(path) > _MAX_METADATA_PEEK_BYTES:
             return True  # no report is this big; leave it alone rather than read it
-        with open(path, 'rb') as f:
-            doc = json.loads(f.read().decode('utf-8', 'replace'))
+        # a regular file only (a FIFO would block here), nesting bounded
+        doc = files.loads_json(files.read_bytes(path, _MAX_METADATA_PEEK_BYTES).decode('utf-8', 'replace'))
     except (OSError, ValueError):
         return False
     return isinstance(doc, dict) and doc.get('format') == FORMAT_VERSION and ('classes' in doc or 'parts' in doc)
@@ -121,7 +120,7 @@ def _looks_like_metadata(path):
 def _looks_like_dataset(path):
     """True when the existing file ``path`` starts with a dataset header (``class,``)."""
     try:
-        with open(path, 'rb') as f:
+        with files.open_regular(path) as f:  # a FIFO would block here
             head = f.read(16)
     except OSError:
         return False
