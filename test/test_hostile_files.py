@@ -249,3 +249,17 @@ def test_the_checked_video_is_the_one_opencv_reads(tmp_path):
     writer.release()
     with open_source(path) as source:
         assert len(list(source)) == 5 and source.frame_size == (32, 24)
+
+
+@pytest.mark.parametrize('kind', ['fifo', 'zero'])
+def test_a_bag_that_is_a_fifo_or_dev_zero_is_refused_by_name(tmp_path, hostile, kind):
+    path = hostile(tmp_path, 'take.bag', kind)
+    out = run_code('''
+        from sk_tracking.commands import CommandError
+        from sk_tracking.commands.bags import read_bag
+        try:
+            list(read_bag(%r))
+        except CommandError as exc:
+            print(exc)
+    ''' % path)
+    assert path in out and 'not a regular file' in out, out

@@ -56,8 +56,11 @@ def read_bag(path, topic=None, kinds=((HOLISTIC_TYPE,),)):
     """
     import rosbag
     from sk_tracking.commands import CommandError
+    from sk_tracking.core import files
     try:
-        bag = rosbag.Bag(path)
+        bag = rosbag.Bag(files.open_regular(path))  # a FIFO or a device is refused by name, never read
+    except OSError as exc:
+        raise CommandError('%s: not a readable bag: %s' % (path, exc.strerror or exc)) from None
     except Exception as exc:  # rosbag raises ROSBagException, ValueError, OSError alike
         raise CommandError('%s: not a readable bag: %s' % (path, exc)) from None
     with bag:
