@@ -24,6 +24,7 @@ import yaml
 
 from sk_tracking.control.limits import LIMITS
 from sk_tracking.control.robot_control_config import check_topic_name
+from sk_tracking.core import files
 from sk_tracking.core.config_files import StrictLoader, brief, load_yaml
 from sk_tracking.core.params import ParameterError, Params
 
@@ -80,8 +81,8 @@ class MuxConfigError(ParameterError):
 def _lines(path):
     """The composed YAML tree of ``path`` (for line numbers), or None."""
     try:
-        with open(path, encoding='utf-8') as stream:
-            return yaml.compose(stream, Loader=StrictLoader)  # noqa: S506 - a SafeLoader
+        # Read as load_yaml read it (a regular file within its bound), not opened a second way.
+        return yaml.compose(files.read_text(path, files.MAX_CONFIG_BYTES), Loader=StrictLoader)  # noqa: S506
     except (OSError, yaml.YAMLError, UnicodeDecodeError):
         return None
 

@@ -18,6 +18,7 @@ replaced one of its values.
 import yaml
 
 from sk_tracking.control.robot_control_config import RobotControlConfig
+from sk_tracking.core import files
 from sk_tracking.core.config_files import StrictLoader, brief, load_yaml
 from sk_tracking.core.params import MISSING, ParameterError
 
@@ -35,8 +36,8 @@ class RobotConfigError(ParameterError):
 
 def _key_lines(path):
     """Line (1-based) of each top-level key, for messages about a file that has loaded."""
-    with open(path, encoding='utf-8') as stream:
-        node = yaml.compose(stream, Loader=StrictLoader)  # noqa: S506 - a SafeLoader
+    # Read as load_yaml read it (a regular file within its bound), not opened a second way.
+    node = yaml.compose(files.read_text(path, files.MAX_CONFIG_BYTES), Loader=StrictLoader)  # noqa: S506
     return {key.value: key.start_mark.line + 1 for key, _ in getattr(node, 'value', ())
             if isinstance(key, yaml.ScalarNode)}
 
