@@ -22,7 +22,7 @@ from sk_tracking.core.params import MISSING, ParameterError, Params
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.rules.arm_poses import ArmPoseCommander, load_arm_config
 from sk_tracking.rules.body import ArmPoseRules
 
@@ -112,7 +112,7 @@ class ArmPosesNode:
 
 
 def main():
-    rospy.init_node('arm_poses')
+    init_node('arm_poses')
     config = build_or_exit(lambda: arm_config(Params(private_lookup)))
     ArmPosesNode(config)
     rospy.spin()

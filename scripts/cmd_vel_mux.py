@@ -28,7 +28,7 @@ from sk_tracking.control.mux_config import LOCK_KINDS, mux_config
 from sk_tracking.msg import Alarm
 from sk_tracking.ros.diagnostics import Diagnostics
 from sk_tracking.ros.guard import GuardLoop
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 LOCK_TYPES = {'bool': Bool, 'alarm': Alarm}
 
@@ -93,7 +93,7 @@ class CmdVelMuxNode:
 
 
 def main():
-    rospy.init_node('cmd_vel_mux')
+    init_node('cmd_vel_mux')
     default = os.path.join(rospkg.RosPack().get_path('sk_tracking'), 'config', 'cmd_vel_mux.yaml')
     config = build_or_exit(lambda: mux_config(private_lookup, default, rospy.resolve_name))
     CmdVelMuxNode(config).spin()

@@ -44,7 +44,7 @@ from sk_tracking.demo.report import RunLog, model_figures, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.perception.performance import PerformanceError, load_performance, plan_path
 from sk_tracking.ros.launch_end import end_launch
-from sk_tracking.ros.params import MISSING, build_or_exit, private_lookup
+from sk_tracking.ros.params import MISSING, build_or_exit, init_node, private_lookup
 
 
 #: This node's private parameters (typed reads that name the parameter on a bad value).
@@ -175,7 +175,7 @@ def read_plan():
 
 
 def main():
-    rospy.init_node('demo_monitor')
+    init_node('demo_monitor')
     try:
         return run()
     finally:

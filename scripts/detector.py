@@ -24,7 +24,7 @@ from sk_tracking.learning.detection import build_detector, detector_config, dete
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.diagnostics import Diagnostics
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.ros.reconfigure import ReconfigureServer
 
 TOPIC = 'H_Topic'
@@ -106,7 +106,7 @@ class DetectorNode:
 
 
 def main():
-    rospy.init_node('detector')
+    init_node('detector')
     config = build_or_exit(lambda: detector_config(private_lookup))
     detector = build_or_exit(lambda: build_detector(config))
     # A map key the model cannot output is a typo that would silently map nothing.

@@ -26,7 +26,7 @@ from sk_tracking.core.params import Params
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.rules.hand import HAND_CHOICES, ExtensionRules, select_hand
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'
@@ -109,7 +109,7 @@ class DroneControlNode:
 
 
 def main():
-    rospy.init_node('drone_control')
+    init_node('drone_control')
     config = build_or_exit(lambda: drone_control_config(Params(private_lookup)))
     DroneControlNode(config)
     rospy.spin()

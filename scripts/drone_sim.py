@@ -25,7 +25,7 @@ from std_msgs.msg import Empty, String
 from sk_tracking.control.drone import DroneConfigError, SimulatedDrone
 from sk_tracking.control.safety import TIMING_LIMITS, check_bounded, device_maximum, speed_setting
 from sk_tracking.core.params import ParameterError, Params
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'
 ODOM_TOPIC = 'drone/odom'
@@ -39,8 +39,8 @@ class DroneSimNode:
             speed_setting(p, 'max_angular_rps', 1.5, 'drone', 'angular_radps'),
             check_bounded('cmd_timeout_s', p.raw('cmd_timeout_s', 0.5), *TIMING_LIMITS['timeout_s']))
         self.rate_hz = p.number('rate_hz', 30.0, 1.0, 1000.0)
-        self.odom_frame = p.text('odom_frame', 'drone/odom')
-        self.base_frame = p.text('base_frame', 'drone/base_link')
+        self.odom_frame = p.frame_id('odom_frame', 'drone/odom')
+        self.base_frame = p.frame_id('base_frame', 'drone/base_link')
         for name, frame in (('odom_frame', self.odom_frame), ('base_frame', self.base_frame)):
             if not frame or frame.startswith('/'):
                 raise ParameterError('parameter %s must be a frame id without a leading /, got %r' % (name, frame))
@@ -103,7 +103,7 @@ class DroneSimNode:
 
 
 def main():
-    rospy.init_node('drone_sim')
+    init_node('drone_sim')
     build_or_exit(lambda: DroneSimNode(Params(private_lookup))).spin()
 
 

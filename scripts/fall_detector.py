@@ -26,7 +26,7 @@ from sk_tracking.core.params import Params
 from sk_tracking.msg import Alarm, Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.rules.fall import CLEAR_BEEP, FALL_ALARM, FallDetector, Sway
 
 CMD_VEL_TOPIC = 'fall/cmd_vel'
@@ -104,7 +104,7 @@ class FallDetectorNode:
 
 
 def main():
-    rospy.init_node('fall_detector')
+    init_node('fall_detector')
     config = build_or_exit(lambda: fall_config(Params(private_lookup)))
     FallDetectorNode(config)
     rospy.spin()

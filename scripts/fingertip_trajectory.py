@@ -25,7 +25,7 @@ from sk_tracking.perception.drawing import draw_text_box
 from sk_tracking.perception.image_geometry import normalised_points
 from sk_tracking.perception.landmarks import Hand
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.rules.fingertip import FingertipTrajectory, draw_trajectory
 from sk_tracking.rules.hand import HAND_CHOICES, AngleRules, select_hand, to_pixels
 
@@ -33,7 +33,7 @@ from sk_tracking.rules.hand import HAND_CHOICES, AngleRules, select_hand, to_pix
 class TrajectoryNode:
     def __init__(self, p):
         self.hand = p.text('hand', 'any', HAND_CHOICES)
-        self.frame_id = p.text('frame_id', 'camera_image')
+        self.frame_id = p.frame_id('frame_id', 'camera_image')
         manual = AngleRules()  # the manual's thresholds, kept in one place
         self.rules = AngleRules(p.number('bent_deg', manual.bent_deg),
                                 p.number('thumb_bent_deg', manual.thumb_bent_deg),
@@ -98,7 +98,7 @@ class TrajectoryNode:
 
 
 def main():
-    rospy.init_node('fingertip_trajectory')
+    init_node('fingertip_trajectory')
     build_or_exit(lambda: TrajectoryNode(Params(private_lookup)))
     rospy.spin()
 

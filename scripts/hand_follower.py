@@ -29,7 +29,7 @@ from sk_tracking.msg import Holistic
 from sk_tracking.perception.image_geometry import pinhole_matrices
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.ros.reconfigure import ReconfigureServer
 from sk_tracking.rules.hand import HAND_CHOICES, select_hand
 
@@ -113,7 +113,7 @@ class HandFollowerNode:
 
 
 def main():
-    rospy.init_node('hand_follower')
+    init_node('hand_follower')
     config = build_or_exit(lambda: follower_config(Params(private_lookup)))
     HandFollowerNode(config)
     rospy.spin()

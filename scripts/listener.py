@@ -31,7 +31,7 @@ from sk_tracking.msg import Holistic
 from sk_tracking.perception.layout import LayoutError
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.launch_end import EndAfterProcess
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 TOPIC = 'H_Topic'
 
@@ -132,7 +132,7 @@ class ListenerNode:
 def main():
     # rospy's own handlers are replaced by ours so both signals take the same path:
     # request shutdown, leave spin(), then close() flushes every received row.
-    rospy.init_node('listener', disable_signals=True)
+    init_node('listener', disable_signals=True)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda signum, _frame: rospy.signal_shutdown(signal.Signals(signum).name))
     config = build_or_exit(lambda: logger_config(private_lookup))

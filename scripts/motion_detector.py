@@ -19,7 +19,7 @@ from sk_tracking.learning.bundle import version_warnings
 from sk_tracking.motion import build_recogniser, motion_config, pick_hand
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 TOPIC = 'H_Topic'
 GESTURE_TOPIC = 'gesture'
@@ -66,7 +66,7 @@ class MotionDetectorNode:
 
 
 def main():
-    rospy.init_node('motion_detector')
+    init_node('motion_detector')
     config = build_or_exit(lambda: motion_config(private_lookup))
     bundle, recogniser = build_or_exit(lambda: build_recogniser(config))
     # A map key the model cannot output is a typo that would silently map nothing.

@@ -16,7 +16,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry, Path
 
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.viz.trail import PathTrail, trail_config
 
 
@@ -57,7 +57,7 @@ class OdomPathNode:
 
 
 def main():
-    rospy.init_node('odom_path')
+    init_node('odom_path')
     build_or_exit(lambda: OdomPathNode(trail_config(private_lookup)))
     rospy.spin()
 

@@ -26,7 +26,7 @@ import time
 import rospy
 from std_msgs.msg import String
 
-from sk_tracking.core.params import ParameterError
+from sk_tracking.core.params import ParameterError, parse_topic
 from sk_tracking.msg import TrackedPeople, TrackedPerson
 from sk_tracking.people.arbiter import operator_config
 from sk_tracking.people.operator_tracking import build_operator_tracker, draw_people
@@ -36,7 +36,7 @@ from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher
 from sk_tracking.perception.skeleton import skeleton_config
 from sk_tracking.perception.sources import SourceError
 from sk_tracking.perception.video_time import video_time_config
-from sk_tracking.ros.params import build_or_exit, lookup_with_globals
+from sk_tracking.ros.params import build_or_exit, init_node, lookup_with_globals
 from sk_tracking.ros.perception_node import AnnotatedImagePublisher, HolisticOutputs, open_configured_source
 
 
@@ -49,7 +49,10 @@ def configs(lookup_fn):
     if 'pose' not in config.parts:
         raise ParameterError('parameter parts (or solution): the operator publisher needs pose '
                              'landmarks for the claim and release gestures; got %s' % ','.join(config.parts))
-    return config, operator_config(lookup_fn), skeleton_config(lookup_fn), video_time_config(lookup_fn)
+    op_config = operator_config(lookup_fn)
+    for name in ('people_topic', 'operator_topic'):  # issue #26; belongs in arbiter.operator_config
+        parse_topic(getattr(op_config, name), name)
+    return config, op_config, skeleton_config(lookup_fn), video_time_config(lookup_fn)
 
 
 def people_message(state, header):
@@ -147,7 +150,7 @@ class OperatorPublisherNode:
 
 
 def main():
-    rospy.init_node('mediapipe')
+    init_node('mediapipe')
     # Private parameters; the original project's /webcam and /enable_* also globally.
     config, op_config, skeleton, video_time = build_or_exit(
         lambda: configs(lookup_with_globals(GLOBAL_PARAMETERS)))

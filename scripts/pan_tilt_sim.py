@@ -16,7 +16,7 @@ from sensor_msgs.msg import JointState
 from sk_tracking.control.pan_tilt import JointLimits, SimulatedPanTilt
 from sk_tracking.control.safety import joint_limits_setting, speed_setting
 from sk_tracking.core.params import Params
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 
 class PanTiltSimNode:
@@ -56,7 +56,7 @@ class PanTiltSimNode:
 
 
 def main():
-    rospy.init_node('pan_tilt_sim')
+    init_node('pan_tilt_sim')
     build_or_exit(lambda: PanTiltSimNode(Params(private_lookup))).spin()
 
 

@@ -11,7 +11,7 @@ import rospy
 from sk_tracking.core.params import Params
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.rules.body import HeldGesture, PostureRules
 
 
@@ -49,7 +49,7 @@ class PostureControlNode:
 
 
 def main():
-    rospy.init_node('posture_control')
+    init_node('posture_control')
     PostureControlNode(build_or_exit(lambda: posture_config(Params(private_lookup))))
     rospy.spin()
 

@@ -22,7 +22,7 @@ from sk_tracking.control.guards import VelocityGuard
 from sk_tracking.control.safety import Periodic, check_bounded, device_maximum, guard_settings, speed_setting
 from sk_tracking.core.params import Params
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 CMD_VEL_TOPIC = 'rccar/cmd_vel'
 TIMING_DEFAULTS = {'timeout_s': 1.0}
@@ -36,7 +36,7 @@ def movement_config(p):
         'averager': CommandAverager(velocity, direction),
         'limits': (device_maximum('rccar', 'linear_mps'), device_maximum('rccar', 'angular_radps')),
         'period_s': check_bounded('period_s', p.raw('period_s', 0.5), 0.0, 2.0),
-        'topic': p.text('command_topic', '/cmd_command'),
+        'topic': p.topic('command_topic', '/cmd_command'),
         'timing': guard_settings(p, TIMING_DEFAULTS),
     }
 
@@ -80,7 +80,7 @@ class RcCarMovementNode:
 
 
 def main():
-    rospy.init_node('rccar_movement')
+    init_node('rccar_movement')
     RcCarMovementNode(build_or_exit(lambda: movement_config(Params(private_lookup))))
     rospy.spin()
 

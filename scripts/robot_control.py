@@ -42,7 +42,7 @@ from sk_tracking.control.robot_control_config import robot_control_config
 from sk_tracking.msg import Gesture
 from sk_tracking.ros.diagnostics import Diagnostics
 from sk_tracking.ros.guard import GuardLoop, input_time, throttled_warn
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.ros.reconfigure import ReconfigureServer
 
 
@@ -149,7 +149,7 @@ class RobotControlNode:
 
 
 def main():
-    rospy.init_node('robot_control')
+    init_node('robot_control')
     config = build_or_exit(lambda: robot_control_config(robot_config_lookup(private_lookup), rospy.resolve_name))
     RobotControlNode(config).spin()
     return 0

@@ -39,7 +39,7 @@ from std_msgs.msg import Header
 from trajectory_msgs.msg import JointTrajectory
 
 from sk_tracking.ros.diagnostics import Diagnostics
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.ros.sim_msgs import joint_state_msg, odometry_msg, transform_msg
 from sk_tracking.sim import Arm, ArmError, DiffDriveBase, SimWorld, TrajectoryError
 from sk_tracking.sim.arm import ARM_ROOT_LINK
@@ -179,7 +179,7 @@ class SimulatorNode:
 
 
 def main():
-    rospy.init_node('simulator')
+    init_node('simulator')
     config = build_or_exit(lambda: simulator_config(private_lookup))
     SimulatorNode(config).spin()
     return 0

@@ -11,7 +11,7 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.viz.frames import frame_quaternion, static_frame_config
 
 
@@ -27,7 +27,7 @@ def transform_of(config):
 
 
 def main():
-    rospy.init_node('static_frame')
+    init_node('static_frame')
     config = build_or_exit(lambda: static_frame_config(private_lookup))
     broadcaster = tf2_ros.StaticTransformBroadcaster()  # latched: late listeners get it too
     broadcaster.sendTransform(transform_of(config))

@@ -18,11 +18,11 @@ from sk_tracking.learning.algorithms import TrainingError
 from sk_tracking.learning.bundle import BundleError
 from sk_tracking.learning.trainer import train_to_bundle, trainer_config
 from sk_tracking.ros.launch_end import end_launch
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 
 def main():
-    rospy.init_node('trainer')
+    init_node('trainer')
     try:
         train()
     finally:

@@ -24,7 +24,7 @@ from sk_tracking.core.params import Params
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
-from sk_tracking.ros.params import build_or_exit, private_lookup
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 TIMING_DEFAULTS = {'timeout_s': 1.0}
 
@@ -75,7 +75,7 @@ class UserTrackingNode:
 
 
 def main():
-    rospy.init_node('user_tracking')
+    init_node('user_tracking')
     UserTrackingNode(build_or_exit(lambda: tracking_config(Params(private_lookup))))
     rospy.spin()
 

@@ -25,6 +25,7 @@ import math
 from sk_tracking.core.actions import ActionMap, ActionMapError
 from sk_tracking.core.config_files import load_yaml
 from sk_tracking.core.errors import ConfigurationError
+from sk_tracking.core.names import topic_name_problem
 
 FLIP_DIRECTIONS = ('l', 'r', 'f', 'b')
 COMMAND_TYPES = ('empty', 'string', 'twist')
@@ -92,7 +93,7 @@ def _parse_command(origin, action, entry, max_linear_mps, max_angular_rps):
     topic, data, twist = '', '', ZERO_TWIST
     if kind in ('empty', 'string'):
         topic = entry.get('topic')
-        if not isinstance(topic, str) or not topic or topic.startswith('/'):
+        if not isinstance(topic, str) or topic.startswith(('/', '~')) or topic_name_problem(topic):
             raise DroneConfigError('%s: topic must be a relative topic name, got %r' % (where, topic))
     if kind == 'string':
         data = entry.get('data')

@@ -6,10 +6,10 @@ them is read by :mod:`sk_tracking.control.robot_config`.
 """
 
 import collections
-import re
 
 from sk_tracking.control.limits import LIMITS, bounds_of
 from sk_tracking.core.config_files import brief
+from sk_tracking.core.names import system_topic_problem, topic_name_problem
 from sk_tracking.core.params import ParameterError, Params
 
 RobotControlConfig = collections.namedtuple('RobotControlConfig', [
@@ -19,10 +19,6 @@ RobotControlConfig = collections.namedtuple('RobotControlConfig', [
 
 DEFAULT_CMD_VEL_TOPICS = ('cmd_vel', '/summit_xl_control/cmd_vel')
 
-
-#: A legal ROS graph name (as rosgraph.names.is_legal_name, without a trailing "/").
-_TOPIC_NAME = re.compile(r'^[~/A-Za-z][A-Za-z0-9_/]*$')
-
 #: Parameter defaults (the Summit XL of the report; see config/robots/summit_xl.yaml).
 DEFAULTS = {'linear_speed_mps': 0.1, 'angular_speed_radps': 0.1, 'max_linear_mps': 0.5,
             'max_angular_radps': 1.0, 'max_linear_accel_mps2': 0.5, 'max_angular_accel_radps2': 1.0,
@@ -30,13 +26,8 @@ DEFAULTS = {'linear_speed_mps': 0.1, 'angular_speed_radps': 0.1, 'max_linear_mps
 
 
 def check_topic_name(name):
-    """Why ``name`` is not a legal ROS topic name, or None when it is."""
-    if not isinstance(name, str):
-        return 'a topic name must be a string, got %s' % brief(name)
-    if not _TOPIC_NAME.match(name) or '//' in name or name.endswith('/') or name.startswith('/~'):
-        return ('%s is not a legal ROS topic name (a letter, "/" or "~" first, then letters, digits, '
-                '"_" and single "/")' % brief(name))
-    return None
+    """Why ``name`` is not a legal ROS topic name, or None (:func:`sk_tracking.core.names.topic_name_problem`)."""
+    return topic_name_problem(name)
 
 
 def robot_control_config(lookup, resolve_name=None):
@@ -65,6 +56,10 @@ def robot_control_config(lookup, resolve_name=None):
         if problem:
             raise ParameterError('parameter cmd_vel_topics: %s' % problem)
     resolved = [resolve_name(t) if resolve_name else t for t in topics]
+    for topic in resolved:
+        problem = system_topic_problem(topic)  # "clock" in the root namespace is /clock
+        if problem:
+            raise ParameterError('parameter cmd_vel_topics: %s' % problem)
     for i, topic in enumerate(resolved):
         if topic in resolved[:i]:
             # Two publishers on one topic would double the Twist rate.

@@ -9,6 +9,7 @@ import math
 
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.errors import ConfigurationError
+from sk_tracking.core.names import frame_id_problem, topic_name_problem
 
 MISSING = object()
 
@@ -75,6 +76,60 @@ def parse_float(value, name, minimum=None, maximum=None, allow_inf=False):
     return number
 
 
+def parse_topic(value, name, optional=False):
+    """Reads a ROS topic name (:func:`sk_tracking.core.names.topic_name_problem`), stripped.
+
+    Args:
+        value: the parameter's value.
+        name: the parameter's name, for the message.
+        optional: True when "" means "no topic" (returned as "").
+
+    Raises:
+        ParameterError: naming ``name`` for a value that is not a legal topic name.
+    """
+    if isinstance(value, str):
+        value = value.strip()
+        if optional and not value:
+            return ''
+    problem = topic_name_problem(value)
+    if problem:
+        raise ParameterError('parameter %s must name a topic: %s' % (name, problem))
+    return value
+
+
+def parse_topics(value, name, optional=False):
+    """Reads a list of topic names (a YAML list or a comma-separated string) as a tuple.
+
+    Args:
+        optional: True when "" (or an empty list) means no topics; else at least one.
+
+    Raises:
+        ParameterError: naming ``name`` for a value that is not such a list, or a bad name in it.
+    """
+    if isinstance(value, str):
+        value = [t for t in (t.strip() for t in value.split(',')) if t] if value.strip() else []
+    if not isinstance(value, (list, tuple)):
+        raise ParameterError('parameter %s must be a list of topic names, got %s' % (name, brief(value)))
+    if not value and not optional:
+        raise ParameterError('parameter %s must name at least one topic' % name)
+    return tuple(parse_topic(t, name) for t in value)
+
+
+def parse_frame_id(value, name):
+    """Reads a TF frame id (:func:`sk_tracking.core.names.frame_id_problem`), stripped.
+
+    Raises:
+        ParameterError: naming ``name`` for a value that is not a legal frame id
+            (``/camera``, ``a b``, "").
+    """
+    if isinstance(value, str):
+        value = value.strip()
+    problem = frame_id_problem(value)
+    if problem:
+        raise ParameterError('parameter %s must name a TF frame: %s' % (name, problem))
+    return value
+
+
 class Params:
     """Typed, validated reads of a node's parameters through a ``lookup`` callable.
 
@@ -120,6 +175,18 @@ class Params:
     def flag(self, name, default):
         """An on/off value (see :func:`parse_enable`)."""
         return parse_enable(self.raw(name, default), name)
+
+    def topic(self, name, default, optional=False):
+        """A legal ROS topic name (see :func:`parse_topic`; "" allowed with ``optional``)."""
+        return parse_topic(self.raw(name, default), name, optional)
+
+    def topics(self, name, default, optional=False):
+        """A tuple of legal ROS topic names (see :func:`parse_topics`)."""
+        return parse_topics(self.raw(name, default), name, optional)
+
+    def frame_id(self, name, default):
+        """A legal TF frame id (see :func:`parse_frame_id`)."""
+        return parse_frame_id(self.raw(name, default), name)
 
     def text(self, name, default='', choices=None):
         """A string, stripped, optionally one of ``choices``."""

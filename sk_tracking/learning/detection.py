@@ -394,7 +394,7 @@ def detector_config(lookup):
         model_sha256=text('model_sha256') or None,
         threshold=parse_float(get('threshold', DEFAULT_THRESHOLD), 'threshold', 0.0, 1.0),
         thresholds=thresholds, smoothing_frames=frames, actions=text('actions'),
-        required_parts=required, image_topic=text('image_topic'), source=text('source'),
+        required_parts=required, image_topic=params.topic('image_topic', '', optional=True), source=text('source'),
         input_timeout_s=params.positive('input_timeout_s', 2.0, maximum=600.0))
 
 

@@ -3,7 +3,7 @@
 import collections
 
 from sk_tracking.core.config_files import brief
-from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float
+from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float, parse_frame_id, parse_topic
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS
 from sk_tracking.perception.layout import LayoutError, parse_parts
 from sk_tracking.perception.sources import SourceError, parse_roi
@@ -87,15 +87,13 @@ def publisher_config(lookup):
     except SourceError as exc:
         raise ParameterError('parameter roi: %s' % exc) from None
 
-    topic = str(get('topic', 'H_Topic'))
-    if not topic:
-        raise ParameterError('parameter topic must not be empty')
+    topic = parse_topic(get('topic', 'H_Topic'), 'topic')
     return PublisherConfig(
         source=source,
         solution=solution,
         parts=parts,
         topic=topic,
-        image_topic=str(get('image_topic', 'annotated_image')),
+        image_topic=parse_topic(get('image_topic', 'annotated_image'), 'image_topic'),
         rate_hz=rate_hz,
         realtime=parse_enable(get('realtime', True), 'realtime'),
         loop=parse_enable(get('loop', False), 'loop'),
@@ -109,5 +107,5 @@ def publisher_config(lookup):
                                             'min_tracking_confidence', 0.0, 1.0),
         frame_timeout_s=parse_float(get('frame_timeout_s', 2.0), 'frame_timeout_s', minimum=0.1),
         name=str(get('name', '')),
-        frame_id=str(get('frame_id', 'camera')),
+        frame_id=parse_frame_id(get('frame_id', 'camera'), 'frame_id'),
     )

@@ -95,9 +95,7 @@ def skeleton_config(lookup):
         ParameterError: naming the first bad parameter.
     """
     p = Params(lookup)
-    topic = p.text('marker_topic', 'skeleton')
-    if not topic:
-        raise ParameterError('parameter marker_topic must not be empty')
+    topic = p.topic('marker_topic', 'skeleton')
     body_id = p.text('body_id', 'b1')
     if not _BODY_ID.match(body_id):
         raise ParameterError('parameter body_id must be letters, digits and _ (it names the frame body_<id>), '

@@ -49,16 +49,6 @@ Attributes:
 """
 
 
-def _topics(value, name):
-    if value in (None, ''):
-        return ()
-    if isinstance(value, str):
-        value = [t.strip() for t in value.split(',')]
-    if not isinstance(value, (list, tuple)) or not all(isinstance(t, str) and t.strip() for t in value):
-        raise ParameterError('parameter %s must be a list of topic names, got %r' % (name, value))
-    return tuple(t.strip() for t in value)
-
-
 def video_time_config(lookup):
     """Reads and validates the video-time parameters.
 
@@ -71,8 +61,8 @@ def video_time_config(lookup):
     """
     params = Params(lookup)
     enabled = params.flag('video_time', False)
-    sync_topics = _topics(params.raw('sync_topics', ''), 'sync_topics')
-    clock_sync_topics = _topics(params.raw('clock_sync_topics', ''), 'clock_sync_topics')
+    sync_topics = params.topics('sync_topics', '', optional=True)
+    clock_sync_topics = params.topics('clock_sync_topics', '', optional=True)
     sync_timeout_s = params.positive('sync_timeout_s', 10.0, maximum=MAX_SYNC_TIMEOUT_S)
     clock_start_s = params.positive('clock_start_s', DEFAULT_CLOCK_START_S, maximum=1e9)
     if (sync_topics or clock_sync_topics) and not enabled:

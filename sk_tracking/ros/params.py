@@ -12,11 +12,15 @@ import sys
 
 import rospy
 
+from sk_tracking.core import names
 from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.params import MISSING
 
 __all__ = ['MISSING', 'build_or_exit', 'command_line_problem', 'init_node', 'lookup', 'lookup_with_globals',
            'private_lookup']
+
+#: The exit code of a bad parameter or name.
+BAD_CONFIGURATION = 2
 
 
 def lookup(name):
@@ -78,7 +82,7 @@ def build_or_exit(build, errors=(ConfigurationError,)):
             rospy.logfatal('%s: bad parameter: %s', rospy.get_name(), _one_line(exc))
         else:
             print('%s: bad parameter: %s' % (os.path.basename(sys.argv[0]), _one_line(exc)), file=sys.stderr)
-        sys.exit(2)
+        sys.exit(BAD_CONFIGURATION)
 
 
 def _holds_null(value):
@@ -114,16 +118,25 @@ def command_line_problem(argv):
 
 
 def init_node(name, argv=None, **kwargs):
-    """``rospy.init_node(name, ...)``, after checking the command line's private parameters.
+    """``rospy.init_node(name, ...)``, after checking the names and private parameters it would get.
 
-    A value rospy cannot set (see :func:`command_line_problem`) gets one line on stderr
-    naming the node and the parameter, and exit code 2, as any bad parameter does.
+    A bad node name (``__name:=``, a launch file's ``<node name=...>``), namespace
+    (``__ns:=``, ``ROS_NAMESPACE``) or remap (:func:`sk_tracking.core.names.command_line_problem`;
+    rospy would log a FATAL line per refused registration and keep running, issue #26),
+    or a value rospy cannot set (see :func:`command_line_problem`) gets one line on stderr
+    naming the node and the argument, and exit code 2, as any bad parameter does.
 
     Raises:
-        SystemExit: with code 2 for such a value.
+        SystemExit: with code 2 for such a name or value.
     """
-    problem = command_line_problem(sys.argv if argv is None else argv)
+    args = sys.argv if argv is None else argv
+    problem = names.node_name_problem(name) or names.command_line_problem(args[1:],
+                                                                         os.environ.get('ROS_NAMESPACE', ''))
+    if problem:
+        print('%s: bad name: %s' % (name, _one_line(problem)), file=sys.stderr)
+        sys.exit(BAD_CONFIGURATION)
+    problem = command_line_problem(args)
     if problem:
         print('%s: bad parameter: %s' % (name, problem), file=sys.stderr)
-        sys.exit(2)
+        sys.exit(BAD_CONFIGURATION)
     rospy.init_node(name, argv=argv, **kwargs)

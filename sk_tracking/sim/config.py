@@ -3,7 +3,7 @@
 import collections
 
 from sk_tracking.control.safety import speed_setting
-from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float
+from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float, parse_frame_id
 from sk_tracking.sim.world import DEFAULT_TIME_STEP_S
 
 SimulatorConfig = collections.namedtuple('SimulatorConfig', [
@@ -47,8 +47,8 @@ def simulator_config(lookup):
         max_angular_radps=speed_setting(Params(lookup), 'max_angular_radps', 2.0, 'base', 'angular_radps'),
         base=parse_enable(get('base', True), 'base'),
         arm=parse_enable(get('arm', True), 'arm'),
-        odom_frame=str(get('odom_frame', 'odom')),
-        base_frame=str(get('base_frame', 'base_link')),
+        odom_frame=parse_frame_id(get('odom_frame', 'odom'), 'odom_frame'),
+        base_frame=parse_frame_id(get('base_frame', 'base_link'), 'base_frame'),
         # odom -> base_frame on /tf (and odom -> the arm's link_base on /tf_static).
         publish_tf=parse_enable(get('publish_tf', True), 'publish_tf'),
         # Step the physics to each /clock another node publishes (video-time replays).
@@ -58,7 +58,7 @@ def simulator_config(lookup):
         wait_for_command=parse_enable(get('wait_for_command', False), 'wait_for_command'),
         # With follow_clock: take commands, stamped with their frame's time, from here
         # (robot control's ~acted) instead of cmd_vel.
-        stamped_cmd_topic=Params(lookup).text('stamped_cmd_topic', ''),
+        stamped_cmd_topic=Params(lookup).topic('stamped_cmd_topic', '', optional=True),
     )
     if config.stamped_cmd_topic and not config.follow_clock:
         raise ParameterError('parameter stamped_cmd_topic needs follow_clock: true')
@@ -70,13 +70,6 @@ def simulator_config(lookup):
     if 1.0 / config.rate_hz < config.time_step_s:
         raise ParameterError('parameter rate_hz (%g) is faster than the physics step time_step_s (%g s)'
                              % (config.rate_hz, config.time_step_s))
-    for name in ('odom_frame', 'base_frame'):
-        if not getattr(config, name):
-            raise ParameterError('parameter %s must not be empty' % name)
-        if getattr(config, name).startswith('/'):
-            # tf2 refuses frame ids with a leading slash.
-            raise ParameterError('parameter %s must not start with "/" (tf2 frame ids do not): %r'
-                                 % (name, getattr(config, name)))
     if config.odom_frame == config.base_frame:
         raise ParameterError('parameters odom_frame and base_frame must differ, both are %r' % config.odom_frame)
     return config

@@ -33,11 +33,7 @@ def quaternion_from_rpy(roll_rad, pitch_rad, yaw_rad):
 
 def frame_id(params, name, default):
     """A TF frame id: non-empty, no spaces, no leading '/' (tf2 refuses those)."""
-    value = params.text(name, default)
-    if not value or any(c.isspace() for c in value) or value.startswith('/'):
-        raise ParameterError('parameter %s must be a TF frame id (not empty, no spaces, no leading /), got %r'
-                             % (name, value))
-    return value
+    return params.frame_id(name, default)
 
 
 def static_frame_config(lookup):
