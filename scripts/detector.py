@@ -24,6 +24,7 @@ from sk_tracking.learning.detection import build_detector, detector_config, dete
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.diagnostics import Diagnostics
+from sk_tracking.ros.image_source import ImageMessageError, to_bgr
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.ros.reconfigure import ReconfigureServer
 
@@ -95,8 +96,8 @@ class DetectorNode:
         if last is None:
             return
         try:
-            image = self.bridge.imgmsg_to_cv2(msg, 'bgr8')
-        except Exception as exc:  # cv_bridge raises CvBridgeError and others on bad encodings
+            image = to_bgr(self.bridge, msg)
+        except ImageMessageError as exc:
             rospy.logwarn_throttle(5.0, 'dropping image on the overlay input: %s' % exc)
             return
         draw_overlay(image, last[0], last[1])

@@ -133,7 +133,7 @@ class HolisticPublisherNode:
 
     def _publish_diagnostics(self, _event):
         self.diag_pub.publish(perception_diagnostics(self.pipeline.stats, self.pipeline.dropped,
-                                                     self.source.description))
+                                                     self.source.description, self.source))
 
 
 def configure(lookup_fn):

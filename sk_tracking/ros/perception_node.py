@@ -126,21 +126,36 @@ class AnnotatedImagePublisher:
         self.pub.publish(out)
 
 
-def perception_diagnostics(stats, dropped, hardware_id):
+#: An image topic that refused an image within this many seconds is reported as WARN.
+REJECTED_RECENT_S = 5.0
+
+
+def perception_diagnostics(stats, dropped, hardware_id, source=None):
     """A DiagnosticArray of the perception loop's frame rate, latency and dropped frames.
 
     Args:
         stats: the pipeline's RunningStats.
         dropped: frames a live source delivered that were replaced unprocessed.
         hardware_id: the source's description.
+        source: the frame source; an image topic's refused images (``rejections``, an
+            EventRate, and ``last_rejection``) are counted, and WARN while they come.
     """
-    status = DiagnosticStatus(level=DiagnosticStatus.OK, name=rospy.get_name() + ': perception',
-                              hardware_id=hardware_id, message='%.1f frames/s' % stats.fps)
+    rejections = getattr(source, 'rejections', None)
+    level, message = DiagnosticStatus.OK, '%.1f frames/s' % stats.fps
+    if rejections is not None:
+        age_s = rejections.age_s()
+        if age_s is not None and age_s < REJECTED_RECENT_S:
+            level = DiagnosticStatus.WARN
+            message += '; dropping unusable images: %s' % source.last_rejection
+    status = DiagnosticStatus(level=level, name=rospy.get_name() + ': perception',
+                              hardware_id=hardware_id, message=message)
     status.values = [KeyValue('frames', str(stats.frames)),
                      KeyValue('frames_per_s', '%.2f' % stats.fps),
                      KeyValue('mean_latency_ms', '%.1f' % (1000 * stats.mean_latency_s)),
                      KeyValue('mean_inference_ms', '%.1f' % (1000 * stats.mean_inference_s)),
                      KeyValue('dropped_stale_frames', str(dropped))]
+    if rejections is not None:
+        status.values.append(KeyValue('rejected_images', str(rejections.count)))
     array = DiagnosticArray()
     array.header.stamp = rospy.Time.now()
     array.status = [status]
