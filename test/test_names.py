@@ -193,3 +193,33 @@ def test_a_bad_name_in_any_builder_is_refused_naming_the_parameter(build, base, 
     values = dict(base, **{parameter: value})
     with pytest.raises(ParameterError, match=r'parameters? %s\b' % parameter):
         build(lambda name: values.get(name, MISSING))
+
+
+# -- the command line, before rospy.init_node --
+
+@pytest.mark.parametrize('arg, words', [
+    ('__name:=bad name', "bad name: __name:=bad name: 'bad name' is not a legal ROS node name"),
+    ('_threshold:=null', "bad parameter: parameter threshold: 'null' reads as YAML with an empty (null) value"),
+    ('_stop_repeats:=2147483648', 'bad parameter: parameter stop_repeats: the integer 2147483648'),
+    ('_x:="a\\0b"', 'bad parameter: parameter x:'),
+    ('_x:=a: b: c', 'bad parameter: invalid command-line parameters: mapping values are not allowed here'),
+])
+def test_init_node_refuses_what_rospy_would_choke_on_in_one_line(arg, words, capsys):
+    from sk_tracking.ros.params import init_node
+    with pytest.raises(SystemExit) as end:
+        init_node('robot_control', argv=['robot_control.py', arg])
+    assert end.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count('\n') == 1 and err.startswith('robot_control: ' + words), err
+
+
+@pytest.mark.parametrize('value', [None, 2 ** 31, -2 ** 31 - 1, 'a\x00b', [1, None], {'a': {'b': None}}, {1: 2}])
+def test_values_xmlrpc_cannot_carry_are_named(value):
+    from sk_tracking.core.params import parameter_value_problem
+    assert parameter_value_problem(value)
+
+
+@pytest.mark.parametrize('value', [0, 2 ** 31 - 1, -2 ** 31, 1e308, float('inf'), '', 'a\tb\n', [], {}, True, [1, 'x']])
+def test_values_xmlrpc_carries_pass(value):
+    from sk_tracking.core.params import parameter_value_problem
+    assert parameter_value_problem(value) == ''

@@ -6,6 +6,7 @@ then plain Python and unit-tested.
 """
 
 import math
+import re
 
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.errors import ConfigurationError
@@ -128,6 +129,35 @@ def parse_frame_id(value, name):
     if problem:
         raise ParameterError('parameter %s must name a TF frame: %s' % (name, problem))
     return value
+
+
+#: XML-RPC (how a parameter reaches the parameter server) carries 32-bit integers only.
+XMLRPC_INT_RANGE = (-2 ** 31, 2 ** 31 - 1)
+#: Characters XML 1.0 (so XML-RPC) cannot hold: NUL and the other C0 controls but tab and newlines.
+_XML_ILLEGAL = re.compile('[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]')
+
+
+def parameter_value_problem(value):
+    """Why ``value`` (a parameter as YAML read it) cannot reach the parameter server, or ''.
+
+    rospy sets a node's ``_name:=value`` arguments through XML-RPC, which has no null and
+    no integer beyond 32 bits and no NUL: ``_threshold:=null`` or ``_stop_repeats:=2147483648`` ended
+    the node with a traceback inside ``rospy.init_node`` (issue #26).
+    """
+    if value is None:
+        return 'null is not a parameter value'
+    if isinstance(value, str) and _XML_ILLEGAL.search(value):
+        return '%s holds a control character XML-RPC cannot carry' % brief(value)
+    if isinstance(value, int) and not isinstance(value, bool) and \
+            not XMLRPC_INT_RANGE[0] <= value <= XMLRPC_INT_RANGE[1]:
+        return 'the integer %s is beyond what a parameter can hold (32 bits)' % brief(value)
+    if isinstance(value, (list, tuple)):
+        return next((p for p in (parameter_value_problem(v) for v in value) if p), '')
+    if isinstance(value, dict):
+        if not all(isinstance(k, str) and not _XML_ILLEGAL.search(k) for k in value):
+            return 'a parameter dictionary needs string keys, got %s' % brief(value)
+        return next((p for p in (parameter_value_problem(v) for v in value.values()) if p), '')
+    return ''
 
 
 class Params:

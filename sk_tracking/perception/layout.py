@@ -114,8 +114,10 @@ def parse_parts(parts):
     """
     if isinstance(parts, str):
         names = [p.strip() for p in parts.split(',') if p.strip()]
-    else:
+    elif isinstance(parts, (list, tuple)):
         names = [str(p).strip() for p in parts]
+    else:
+        raise LayoutError('parts must be a list of part names or "a,b", got %r' % (parts,))
     if not names:
         raise LayoutError('no parts given: choose from %s' % ', '.join(PART_ORDER))
     for name in names:

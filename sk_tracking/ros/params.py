@@ -14,7 +14,7 @@ import rospy
 
 from sk_tracking.core import names
 from sk_tracking.core.errors import ConfigurationError
-from sk_tracking.core.params import MISSING
+from sk_tracking.core.params import MISSING, parameter_value_problem
 
 __all__ = ['MISSING', 'build_or_exit', 'command_line_problem', 'init_node', 'lookup', 'lookup_with_globals',
            'private_lookup']
@@ -101,7 +101,9 @@ def command_line_problem(argv):
 
     rospy reads each value as YAML and sends it to the parameter server, which cannot hold
     a null: ``_source:=topic:`` reads as ``{topic: null}`` and ``rospy.init_node`` ends in
-    a TypeError traceback before the node can say anything.
+    a TypeError traceback before the node can say anything. Nor can XML-RPC carry an
+    integer beyond 32 bits or a NUL (:func:`sk_tracking.core.params.parameter_value_problem`;
+    ``_stop_repeats:=2147483648`` was an OverflowError traceback, issue #26).
     """
     from rospy.client import load_command_line_node_params
     from rospy.exceptions import ROSInitException
@@ -114,6 +116,9 @@ def command_line_problem(argv):
             raw = next((a.split(':=', 1)[1] for a in argv if a.startswith('_%s:=' % name)), '')
             return ('parameter %s: %r reads as YAML with an empty (null) value, which a ROS parameter cannot '
                     'hold' % (name, raw))
+        problem = parameter_value_problem(value)
+        if problem:
+            return 'parameter %s: %s' % (name, problem)
     return ''
 
 
