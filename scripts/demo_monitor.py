@@ -26,6 +26,7 @@ training split and on frames it never saw (``sk_tracking.demo.report.model_figur
 """
 
 import collections
+import math
 import os
 import sys
 import threading
@@ -43,6 +44,7 @@ from sk_tracking.core.params import ParameterError, Params, parse_float
 from sk_tracking.demo.report import RunLog, model_figures, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.perception.performance import PerformanceError, load_performance, plan_path
+from sk_tracking.ros.image_source import ImageMessageError, to_bgr
 from sk_tracking.ros.launch_end import end_launch
 from sk_tracking.ros.params import MISSING, build_or_exit, init_node, private_lookup
 
@@ -57,6 +59,10 @@ MonitorConfig = collections.namedtuple('MonitorConfig', [
 
 SNAPSHOT_AFTER_FRAMES = 5  # an action held this many frames gets its annotated frame saved
 PUBLISHER_GONE_S = 0.5  # the publisher's last messages are in once it has disconnected
+
+
+#: Odometry farther than this from the origin is not a base's (a broken or hostile publisher).
+MAX_POSITION_M = 1e6
 
 
 def stamp_or_now(header):
@@ -111,7 +117,12 @@ class DemoMonitor:
         t = stamp_or_now(msg.header)
         if t < self.ignore_before_s:
             return  # the base at rest while the publisher's probes connect the chain
-        q = msg.pose.pose.orientation
+        q, p = msg.pose.pose.orientation, msg.pose.pose.position
+        if not all(math.isfinite(v) for v in (q.x, q.y, q.z, q.w)) or \
+                not all(math.isfinite(v) and abs(v) <= MAX_POSITION_M for v in (p.x, p.y)):
+            # The path plot refuses them (its limits become NaN or infinite).
+            rospy.logwarn_throttle(5.0, 'dropping odometry with a non-finite or far-off pose')
+            return
         with self.lock:
             self.log.add_pose(t, msg.pose.pose.position.x, msg.pose.pose.position.y,
                               yaw_from_quaternion(q.x, q.y, q.z, q.w))
@@ -127,8 +138,13 @@ class DemoMonitor:
         if self.bridge is None:
             from cv_bridge import CvBridge
             self.bridge = CvBridge()
+        try:
+            image = to_bgr(self.bridge, msg)
+        except ImageMessageError as exc:
+            rospy.logwarn_throttle(5.0, 'no snapshot: the gesture image is unusable: %s' % exc)
+            return
         path = os.path.join(self.out_dir, 'frames', 'frame_%02d_%s.png' % (len(self.saved), action))
-        cv2.imwrite(path, self.bridge.imgmsg_to_cv2(msg, desired_encoding='bgr8'))
+        cv2.imwrite(path, image)
         self.saved.append(path)
 
     def finished(self):
