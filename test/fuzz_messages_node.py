@@ -163,8 +163,11 @@ def wait_taken(node, topic, before, run):
         if not run.alive():
             return 'ended (exit %s)' % run.proc.returncode
         try:
-            if messages_taken(node, topic) > before:
+            taken = messages_taken(node, topic)
+            if taken > before:
                 return None
+            # Another publisher's connection closed: its messages left the sum.
+            before = min(before, taken)
         except Exception as exc:  # the node's XML-RPC server went away or hangs
             return 'bus statistics failed: %s' % exc
         time.sleep(0.01)
@@ -246,6 +249,9 @@ class FuzzMessages(unittest.TestCase):
             nodes['holistic_publisher.py'] = image_input
             nodes['operator_publisher.py'] = image_input
             nodes['detector.py'] = nodes['detector.py'] + ['_image_topic:=camera/image_raw']
+            # In the node's own namespace, not the global /cmd_command the two rc-car nodes share.
+            for script in ('rccar_command.py', 'rccar_movement.py'):
+                nodes[script] = nodes[script] + ['_command_topic:=cmd_command']
             scripts = [s for s in sorted(nodes) if s not in SKIP]
             with concurrent.futures.ThreadPoolExecutor(WORKERS) as pool:
                 futures = [pool.submit(fuzz_node, i, s, nodes[s], per_topic, seed, log_dir)
