@@ -58,7 +58,8 @@ INT_RANGES = {'int8': (-2 ** 7, 2 ** 7 - 1), 'uint8': (0, 2 ** 8 - 1), 'int16': 
               'int64': (-2 ** 63, 2 ** 63 - 1), 'uint64': (0, 2 ** 64 - 1), 'char': (0, 255), 'byte': (-128, 127)}
 FLOATS = [math.nan, math.inf, -math.inf, 0.0, -0.0, 1.0, 0.5, -1.0, 1e308, -1e308, 5e-324, 1e-3, 640.0, 1e6]
 FLOATS32 = [math.nan, math.inf, -math.inf, 0.0, -0.0, 1.0, 0.5, -1.0, 3.4e38, -3.4e38, 1e-3, 640.0]
-STRINGS = ['', 'GO', 'STOP', 'pose', 'right_hand', 'bgr8', 'mono8', 'a b', 'bad topic!', '/camera', 'x' * 5000,
+STRINGS = ['', 'GO', 'STOP', '1,0', '0,-1', '2,1', 'pose', 'right_hand', 'bgr8', 'mono8', 'a b', 'bad topic!',
+           '/camera', 'x' * 5000,
            '\u00e9\u2603', '\x00', '1,1', '-1,-1', 'nan,nan', '0.0,0.0', 'GO' * 300]
 
 
@@ -73,7 +74,7 @@ def good_messages():
     gesture = Gesture(name='GO', action='GO', probability=0.9, source='fuzz')
     return {'sk_tracking/Holistic': lambda: go_frame(0, 'GO'), 'sensor_msgs/Image': lambda: image,
             'sk_tracking/Gesture': lambda: gesture, 'geometry_msgs/Twist': Twist,
-            'std_msgs/String': lambda: String(data='0.0,0.0')}
+            'std_msgs/String': lambda: String(data='0,1')}  # rccar_movement: drive
 
 
 def random_value(slot_type, rng, depth=0):
