@@ -286,9 +286,13 @@ class MoverStops(unittest.TestCase):
             topic, cls, make = entry['input']
             pub = rospy.Publisher(topic, cls, queue_size=10)
             wait_for_connections(pub)
-            pub.publish(make(self.clock() + rospy.Duration.from_sec(3600.0)))
+            wait_for_connections(self.clock.pub)  # /clock is latched: it has the time on connecting
             t0 = time.monotonic()
-            wait_for(lambda: self.moving(entry, out, t0), what='robot control driving on the GO')
+            pub.publish(make(self.clock() + rospy.Duration.from_sec(3600.0)))
+            # It drove (a Twist that is not zero; it may already have stopped when looked at) ...
+            wait_for(lambda: any(not is_zero(v) for _, v in out.since(t0)),
+                     what='robot control driving on the GO')
+            # ... and stopped after its timeout, not after an hour nor after the 30 s backstop.
             latency = self.stop_latency(entry, out, t0, TIMEOUT_S + STOP_BOUND_S)
             RESULTS.setdefault('robot_control', {})['future_stamp_s'] = latency
         finally:
