@@ -287,6 +287,7 @@ class MoverStops(unittest.TestCase):
             pub = rospy.Publisher(topic, cls, queue_size=10)
             wait_for_connections(pub)
             wait_for_connections(self.clock.pub)  # /clock is latched: it has the time on connecting
+            wait_for_connections(out.sub)  # one GO makes few Twists: none may go before we listen
             t0 = time.monotonic()
             pub.publish(make(self.clock() + rospy.Duration.from_sec(3600.0)))
             # It drove (a Twist that is not zero; it may already have stopped when looked at) ...
