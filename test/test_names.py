@@ -128,6 +128,8 @@ def test_good_command_lines_pass():
     assert names.command_line_problem(['__name:=robot_control', '__ns:=/demo/', '_topic:=bad topic!',
                                        'H_Topic:=/H_Topic', '__log:=/tmp/x y.log', '__master:=http://h:1',
                                        'plain', '~image:=camera/image_raw'], '/sim') == ''
+    # Off ROS's own topics is fine (video_time_slow_simulator.test's simulator reads a late /clock).
+    assert names.command_line_problem(['/clock:=/simulator_clock', '__name:=simulator']) == ''
     assert names.command_line_problem([], 'a b').startswith('ROS_NAMESPACE=a b: ')
 
 

@@ -43,7 +43,8 @@ SYSTEM_TOPICS = ('/clock', '/rosout', '/rosout_agg', '/tf', '/tf_static', '/diag
 
 
 def topic_name_problem(name):
-    """Why ``name`` is not a legal ROS topic name, or None when it is.
+    """Why ``name`` is not a legal ROS topic name for a node's parameter, or None when it is
+    (:func:`legal_topic_problem`, and not one of ROS's own topics).
 
     Args:
         name: the value to check (anything: a parameter's value).
@@ -51,6 +52,12 @@ def topic_name_problem(name):
     Returns:
         None, or a phrase such as ``'bad topic!' is not a legal ROS topic name (...)``.
     """
+    return legal_topic_problem(name) or system_topic_problem(name)
+
+
+def legal_topic_problem(name):
+    """Why ``name`` is not a legal ROS topic name, or None when it is (the name's spelling
+    alone: a remap may name ROS's own topics, as ``/clock:=/simulator_clock`` does)."""
     if not isinstance(name, str):
         return 'a topic name must be a string, got %s' % brief(name)
     if name.startswith('~'):
@@ -59,7 +66,7 @@ def topic_name_problem(name):
         ok = _GLOBAL_OR_RELATIVE.match(name) is not None
     if not ok:
         return '%s is not a legal ROS topic name (%s)' % (brief(name), TOPIC_RULE)
-    return system_topic_problem(name)
+    return None
 
 
 def system_topic_problem(resolved):
@@ -116,8 +123,9 @@ def command_line_problem(args, ros_namespace=''):
         elif key == '__ns':
             checks.append((arg, _namespace_problem(value)))
         elif not key.startswith('_'):
-            problem = topic_name_problem(key)
-            checks.append((arg, problem or topic_name_problem(value)))
+            # A remap may move a node off ROS's own topics (the simulator's
+            # /clock:=/simulator_clock), never onto them (cmd_vel:=/clock).
+            checks.append((arg, legal_topic_problem(key) or topic_name_problem(value)))
     for where, problem in checks:
         if problem:
             return '%s: %s' % (where, problem)
