@@ -20,6 +20,7 @@
   <arg name="random_state" default="1234" doc="seed of the split and the models"/>
   <arg name="split" default="auto" doc="auto, grouped (by recording source), stratified or random"/>
   <arg name="cv_folds" default="0" doc="0 for none, else K-fold cross-validation"/>
+  <arg name="selection" default="cheapest" doc="cheapest: the cheapest per frame of the models within one standard error of the best score; best: the best score"/>
   <arg name="drop_empty" default="false" doc="leave out rows in which nobody was found (false: such rows refuse the dataset, naming their lines)"/>
 
   <node pkg="sk_tracking" type="trainer.py" name="trainer" output="screen" clear_params="true">
@@ -38,6 +39,7 @@
     <param name="random_state" value="$(arg random_state)"/>
     <param name="split" value="$(arg split)"/>
     <param name="cv_folds" value="$(arg cv_folds)"/>
+    <param name="selection" value="$(arg selection)"/>
     <param name="drop_empty" value="$(arg drop_empty)"/>
   </node>
 </launch>

@@ -42,7 +42,7 @@ def train():
                               features=config.features, test_size=config.test_size,
                               random_state=config.random_state, split=config.split,
                               cv_folds=config.cv_folds, drop_empty=config.drop_empty, replace=config.replace,
-                              progress=False)
+                              selection=config.selection, progress=False)
     except (DatasetError, TrainingError, BundleError, PathError) as exc:
         rospy.logfatal('%s: %s', rospy.get_name(), exc)
         sys.exit(1)

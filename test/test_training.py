@@ -57,7 +57,7 @@ def test_best_is_chosen_by_score_not_always_the_random_forest():
 def test_report_json_has_exactly_the_issue_structure():
     result = train(synthetic.dataset(), algorithms='lr,rc,rf,gb', params=FAST)
     doc = json.loads(json.dumps(result.report()))
-    assert list(doc) == ['algorithms', 'chosen', 'classes', 'n_train', 'n_test']
+    assert list(doc) == ['algorithms', 'chosen', 'classes', 'n_train', 'n_test', 'selection']
     assert list(doc['algorithms']) == ['lr', 'rc', 'rf', 'gb']
     assert all(isinstance(doc['algorithms'][a]['accuracy'], float) for a in doc['algorithms'])
     assert doc['chosen'] in doc['algorithms']

@@ -31,7 +31,7 @@ def test_train_prints_the_table_and_writes_bundle_png_and_report(project, capsys
         assert '\n%-4s  ' % algo in out
     with open(report) as f:
         doc = json.load(f)
-    assert list(doc) == ['algorithms', 'chosen', 'classes', 'n_train', 'n_test']
+    assert list(doc) == ['algorithms', 'chosen', 'classes', 'n_train', 'n_test', 'selection']
     assert set(doc['algorithms']) == {'lr', 'rc', 'rf', 'gb'}
     assert 'chosen: %s' % doc['chosen'] in out
     bundle = load('demo', data_dir)

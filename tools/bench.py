@@ -196,6 +196,19 @@ def write_reports(results, out_dir):
                                           for k, a in d['algorithms'].items()]), '']
         txt.append('detector ms per frame: ' + ', '.join('%s %.3f' % (k, a['frame_ms'])
                                                          for k, a in d['algorithms'].items()))
+        if 'demo' in d:
+            demo = d['demo']
+            md += ["### The demo's model against the demo's own inference (Pose on its crop, same run)", '',
+                   report.markdown_table(['algorithm', 'accuracy', 'ms per frame', 'share of Pose (%.1f ms)'
+                                          % demo['pose_inference_ms'], 'kept'],
+                                         [[k, fmt(a['accuracy'], 3), fmt(a['frame_ms'], 3),
+                                           '%.1f%%' % (100 * a['share_of_inference']),
+                                           'yes' if k == demo['chosen'] else '']
+                                          for k, a in demo['algorithms'].items()]),
+                   '', 'kept: %s' % demo['reason'], '']
+            txt.append("demo's detector (%s): %.1f%% of Pose on its crop (%.1f ms), %s 5%%" % (
+                demo['chosen'], 100 * demo['chosen_share_of_inference'], demo['pose_inference_ms'],
+                'within' if demo['within_budget'] else 'NOT within'))
     if 'training' in results:
         cells = results['training']['cells']
         md += ['## Training time (fit seconds) against rows and features', '',
@@ -271,6 +284,8 @@ def main(argv=None):
     if 'detector' in sections:
         extra = [] if not args.quick else ['--set', 'rf.n_estimators=3', '--set', 'gb.n_estimators=3',
                                            '--classes', '3']
+        # The demo's case (record the demo's frames, train, Pose on its crop) only in a full run.
+        extra += [] if args.quick else ['--demo']
         results['detector'] = run_tool([os.path.join(ROOT, 'tools', 'bench_detector.py'), '--rows',
                                         str(sizes['detector_rows']), '--frames', str(sizes['detector_frames'])]
                                        + extra)

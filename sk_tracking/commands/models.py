@@ -11,7 +11,8 @@ def register(subparsers):
     p = subparsers.add_parser('models', help='list the model bundles in the data directory',
                               description='Checks the size, checksums and metadata of each bundle in '
                                           'DATA_DIR/models without loading its model, and lists classes, '
-                                          'parts, algorithm and accuracy (--json adds the sha256 that '
+                                          'parts, algorithm, accuracy, per-frame cost and why the model '
+                                          'was kept (--json adds the sha256 that '
                                           'model_sha256 / predict --sha256 compare against).')
     sub = p.add_subparsers(dest='action', metavar='ACTION')
     sub.required = True
@@ -31,8 +32,13 @@ def summary(entry):
     return {'name': name, 'path': path, 'created': meta.get('created'), 'classes': meta['classes'],
             'parts': meta['parts'], 'features': meta['features'],
             'algorithm': metrics.get('algorithm'), 'accuracy': metrics.get('accuracy'),
+            'predict_ms': metrics.get('predict_ms'), 'why': metrics.get('selection_reason'),
             'split': metrics.get('split'), 'source': meta.get('source'), 'format': meta['format'],
             'sha256': entry.sha256, 'notes': entry.notes}
+
+
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 def run_list(args):
@@ -47,8 +53,10 @@ def run_list(args):
         if 'error' in e:
             print('%-20s  (unusable: %s)' % (e['name'], e['error']))
             continue
-        accuracy = '%.3f' % e['accuracy'] if isinstance(e['accuracy'], (int, float)) else '-'
-        print('%-20s  %s  %-3s %s  %s  classes: %s%s' % (
-            e['name'], e['created'] or '-', e['algorithm'] or '-', accuracy, ','.join(e['parts']),
-            ', '.join(e['classes']), '  (format 1: retrain)' if e['format'] == 1 else ''))
+        accuracy = '%.3f' % e['accuracy'] if _is_number(e['accuracy']) else '-'
+        cost = '%.2f ms/frame' % e['predict_ms'] if _is_number(e['predict_ms']) else '- ms/frame'
+        print('%-20s  %s  %-3s %s  %s  %s  classes: %s%s%s' % (
+            e['name'], e['created'] or '-', e['algorithm'] or '-', accuracy, cost, ','.join(e['parts']),
+            ', '.join(e['classes']), '  (format 1: retrain)' if e['format'] == 1 else '',
+            '  kept: %s' % e['why'] if e['why'] else ''))
     return 0

@@ -8,6 +8,7 @@ from sk_tracking.data import dataset
 from sk_tracking.data import project
 from sk_tracking.learning import algorithms as registry
 from sk_tracking.learning import splits
+from sk_tracking.learning import selection
 from sk_tracking.learning import trainer
 from sk_tracking.learning import training
 from sk_tracking.learning.bundle import BundleError
@@ -19,8 +20,9 @@ def register(subparsers):
         'train', help='train pose classifiers from a dataset CSV and save the best as a bundle',
         description='Fits StandardScaler + LogisticRegression (lr), RidgeClassifier (rc), '
                     'RandomForestClassifier (rf) and GradientBoostingClassifier (gb) on a 70/30 '
-                    'split (random_state 1234), prints their accuracies, and saves the best one, '
-                    'with its feature transform, as DATA_DIR/models/NAME.skbundle.')
+                    'split (random_state 1234), prints their accuracies and per-frame costs, and saves '
+                    'the cheapest of those within one standard error of the best (--select best: the '
+                    'best), with its feature transform, as DATA_DIR/models/NAME.skbundle.')
     p.add_argument('--csv', required=True, help='dataset CSV (its .json metadata is read when present)')
     p.add_argument('--parts', default=None,
                    help='comma list of parts of a CSV without metadata (84 columns could be either hand)')
@@ -40,6 +42,9 @@ def register(subparsers):
                    help='auto: by recording source when the metadata lists several, else stratified')
     p.add_argument('--cv', type=int, default=0, metavar='K',
                    help='also K-fold cross-validate on the training rows and choose by the mean')
+    p.add_argument('--select', choices=selection.POLICIES, default='cheapest',
+                   help='cheapest: the cheapest per frame among the models within one standard error of the '
+                        'best score (never less than one test row); best: the best score (default: %(default)s)')
     p.add_argument('--set', action='append', default=[], metavar='ALGO.PARAM=VALUE',
                    help='classifier parameter, e.g. gb.n_estimators=50 (repeatable)')
     p.add_argument('--drop-class', action='append', default=[], metavar='NAME',
@@ -71,7 +76,7 @@ def run(args):
                 report_json=args.report_json, confusion_png=args.confusion_png, allow_outside=args.allow_outside,
                 drop=args.drop_class, drop_empty=args.drop_empty, replace=args.replace, algorithms=algorithms, features=args.features, test_size=args.test_size,
                 random_state=args.random_state, split=args.split, cv_folds=args.cv,
-                params=params, progress=not args.no_progress)
+                selection=args.select, params=params, progress=not args.no_progress)
     except paths.WriteError as exc:
         raise CommandError(str(exc), status=1) from None
     except (LayoutError, project.DatasetError, registry.TrainingError, BundleError, paths.PathError) as exc:

@@ -27,6 +27,9 @@ MODEL_MEMBER = 'model.skops'
 META_MEMBER = 'meta.json'
 SUMS_MEMBER = 'SHA256SUMS'
 
+#: Longest ``metrics.selection_reason`` accepted (the trainer's lines are under 200).
+MAX_REASON_CHARS = 500
+
 #: Largest ``meta.json`` read (classes, metrics and a few confusion matrices fit in far less).
 MAX_META_BYTES = 1 << 20
 #: Largest ``model.skops`` read, and largest total of the arrays inside it; a random
@@ -225,7 +228,8 @@ def validate_meta(meta, path=''):
     strings), ``parts`` (a list of known, distinct part names), ``n_values`` (the parts'
     width), ``features`` (non-empty string), ``required_parts`` (list, a subset of
     ``parts``), optional ``metrics`` (dict; ``metrics.algorithm`` a string,
-    ``metrics.accuracy`` a number or null, ``metrics.settings.motion`` with a positive
+    ``metrics.accuracy`` a number or null, ``metrics.predict_ms`` a number >= 0,
+    ``metrics.selection_reason`` one printable line, ``metrics.settings.motion`` with a positive
     ``window_s`` and a whole ``n_frames`` >= 4), optional ``versions`` (dict of strings),
     ``created`` and ``source`` (strings); format 1 also ``sha256`` (64 lowercase hex digits:
     a format-1 bundle without it has nothing to check its model against). Other keys are
@@ -269,6 +273,14 @@ def validate_meta(meta, path=''):
         _fail(path, 'metrics.algorithm', 'must be a string, got %s' % _brief(metrics['algorithm']))
     if metrics.get('accuracy') is not None and not _is_number(metrics['accuracy']):
         _fail(path, 'metrics.accuracy', 'must be a number, got %s' % _brief(metrics['accuracy']))
+    cost = metrics.get('predict_ms')
+    if cost is not None and not (_is_number(cost) and cost >= 0):
+        _fail(path, 'metrics.predict_ms', 'must be a number >= 0, got %s' % _brief(cost))
+    reason = metrics.get('selection_reason')
+    if reason is not None and not (isinstance(reason, str) and len(reason) <= MAX_REASON_CHARS
+                                   and reason.isprintable()):
+        _fail(path, 'metrics.selection_reason', 'must be one printable line of at most %d characters, got %s'
+              % (MAX_REASON_CHARS, _brief(reason)))
     settings = metrics.get('settings', {})
     if not isinstance(settings, dict):
         _fail(path, 'metrics.settings', 'must be an object, got %s' % _brief(settings))

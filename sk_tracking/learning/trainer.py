@@ -10,6 +10,7 @@ from sk_tracking.data.dataset import read_dataset
 from sk_tracking.learning.algorithms import (DEFAULT_TEST_SIZE, DEFAULT_RANDOM_STATE, FEATURE_KINDS,
                                              DEFAULT_ALGORITHMS, TrainingError, parse_algorithms)
 from sk_tracking.learning.algorithms import MAX_RANDOM_STATE  # seeds are 32-bit unsigned
+from sk_tracking.learning.selection import POLICIES
 from sk_tracking.learning.splits import SPLIT_MODES
 from sk_tracking.learning.training import drop_classes, nobody_rows, train
 from sk_tracking.perception.layout import LayoutError
@@ -200,7 +201,8 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
 
 TrainerConfig = collections.namedtuple('TrainerConfig', [
     'csv', 'data_dir', 'out', 'parts', 'report_json', 'algorithms', 'features', 'test_size',
-    'random_state', 'split', 'cv_folds', 'confusion_png', 'allow_outside_data_dir', 'drop_empty', 'replace'])
+    'random_state', 'split', 'cv_folds', 'confusion_png', 'allow_outside_data_dir', 'drop_empty', 'replace',
+    'selection'])
 
 
 def trainer_config(lookup):
@@ -213,7 +215,8 @@ def trainer_config(lookup):
     ``allow_outside_data_dir`` (false: ``out``, ``report_json`` and ``confusion_png``
     must resolve inside ``data_dir``), ``algorithms`` ('lr,rc,rf,gb'), ``features``
     ('normalised'), ``test_size`` (0.3), ``random_state`` (1234), ``split`` ('auto'),
-    ``cv_folds`` (0), ``drop_empty`` (false: rows in which nobody was found refuse the
+    ``cv_folds`` (0), ``selection`` ('cheapest': the cheapest per frame of the models within
+    one standard error of the best; 'best': the best score), ``drop_empty`` (false: rows in which nobody was found refuse the
     dataset, naming their lines; true: they are left out and counted, as ``train --drop-empty``),
     ``replace`` (false: ``out`` may replace only a bundle trained on the same dataset;
     true: any bundle, as ``train --replace``). No output may be the dataset, its
@@ -263,6 +266,9 @@ def trainer_config(lookup):
                 name, ' and <= %d' % MAX_RANDOM_STATE if name == 'random_state' else '', value))
     if cv_folds == 1:
         raise ParameterError('parameter cv_folds must be 0 (none) or >= 2, got 1')
+    selection = get('selection', 'cheapest')
+    if selection not in POLICIES:
+        raise ParameterError('parameter selection must be one of %s, got %r' % (', '.join(POLICIES), selection))
     allow_outside = parse_enable(get('allow_outside_data_dir', False), 'allow_outside_data_dir')
     replace = parse_enable(get('replace', False), 'replace')
     out = str(get('out', '')).strip() or None
@@ -289,4 +295,4 @@ def trainer_config(lookup):
         test_size=parse_float(get('test_size', DEFAULT_TEST_SIZE), 'test_size', 0.01, 0.99),
         random_state=random_state, split=split, cv_folds=cv_folds, confusion_png=png_path,
         allow_outside_data_dir=allow_outside, drop_empty=parse_enable(get('drop_empty', False), 'drop_empty'),
-        replace=replace)
+        replace=replace, selection=selection)

@@ -2,8 +2,8 @@
 
 The original project always kept the random forest; :func:`train` scores each pipeline
 on held-out rows (split by :mod:`sk_tracking.learning.splits`), optionally cross-validates,
-reports per-class precision and recall and a confusion matrix, and keeps the best by its
-score."""
+reports per-class precision and recall and a confusion matrix, times each model on one row
+at a time, and keeps the cheapest of the equally good (:mod:`sk_tracking.learning.selection`)."""
 
 import collections
 import time
@@ -13,6 +13,7 @@ import numpy as np
 from sk_tracking.learning.algorithms import (DEFAULT_TEST_SIZE, DEFAULT_RANDOM_STATE, DEFAULT_ALGORITHMS,
                                              TrainingError, ALGORITHM_NAMES, parse_algorithms, make_pipeline,
                                              check_params, check_random_state)
+from sk_tracking.learning.selection import POLICIES, choose, noise_margin, predict_cost_ms, score_of
 from sk_tracking.learning.splits import split_dataset
 from sk_tracking.perception.layout import VALUES_PER_LANDMARK, part_problem
 
@@ -22,7 +23,7 @@ MIN_ROWS_PER_CLASS = 2
 
 
 AlgorithmResult = collections.namedtuple('AlgorithmResult', [
-    'name', 'model', 'accuracy', 'precision', 'recall', 'confusion', 'fit_s', 'cv_accuracy'])
+    'name', 'model', 'accuracy', 'precision', 'recall', 'confusion', 'fit_s', 'cv_accuracy', 'predict_ms'])
 AlgorithmResult.__doc__ = """One fitted pipeline and its scores on the test rows.
 
 Attributes:
@@ -31,6 +32,7 @@ Attributes:
         ``TrainingResult.classes`` order.
     fit_s: wall time of the fit, seconds.
     cv_accuracy: list of per-fold accuracies, or None without cross-validation.
+    predict_ms: median wall time of classifying one row (the detector's per-frame cost).
 """
 
 
@@ -39,7 +41,8 @@ class TrainingResult:
 
     Attributes:
         results: OrderedDict name -> :class:`AlgorithmResult`.
-        chosen: the name of the best algorithm.
+        chosen: the name of the algorithm kept (see ``selection``).
+        selection: the :class:`~sk_tracking.learning.selection.Selection` that chose it.
         classes: sorted class names.
         split: the :class:`Split` used.
         layout, features: the input layout and feature kind.
@@ -48,9 +51,10 @@ class TrainingResult:
             them cannot be classified like the training data).
     """
 
-    def __init__(self, results, chosen, classes, split, layout, features, required_parts, settings):
+    def __init__(self, results, selection, classes, split, layout, features, required_parts, settings):
         self.results = results
-        self.chosen = chosen
+        self.selection = selection
+        self.chosen = selection.chosen
         self.classes = classes
         self.split = split
         self.layout = layout
@@ -75,8 +79,9 @@ class TrainingResult:
         """The ``--report-json`` document.
 
         ``{"algorithms": {name: {"accuracy": ..., ...}}, "chosen": ..., "classes": [...],
-        "n_train": ..., "n_test": ...}``; each algorithm also carries its per-class
-        precision and recall, fit time and, with cross-validation, its fold accuracies.
+        "n_train": ..., "n_test": ..., "selection": {"policy", "best", "margin", "candidates",
+        "reason"}}``; each algorithm also carries its per-class precision and recall, fit
+        time, per-frame cost (``predict_ms``) and, with cross-validation, its fold accuracies.
         """
         algorithms = collections.OrderedDict()
         for name, r in self.results.items():
@@ -85,6 +90,7 @@ class TrainingResult:
                 ('precision', r.precision),
                 ('recall', r.recall),
                 ('fit_s', round(r.fit_s, 4)),
+                ('predict_ms', round(r.predict_ms, 4)),
             ])
             if r.cv_accuracy is not None:
                 entry['cv_accuracy'] = r.cv_accuracy
@@ -95,6 +101,10 @@ class TrainingResult:
             ('classes', list(self.classes)),
             ('n_train', self.n_train),
             ('n_test', self.n_test),
+            ('selection', collections.OrderedDict([
+                ('policy', self.selection.policy), ('best', self.selection.best),
+                ('margin', round(self.selection.margin, 4)), ('candidates', list(self.selection.candidates)),
+                ('reason', self.selection.reason)])),
         ])
 
     def metrics(self):
@@ -106,6 +116,8 @@ class TrainingResult:
             'precision': r.precision,
             'recall': r.recall,
             'cv_accuracy': r.cv_accuracy,
+            'predict_ms': round(r.predict_ms, 4),
+            'selection_reason': self.selection.reason,
             'split': self.split.kind,
             'split_note': self.split.note,
             'n_train': self.n_train,
@@ -115,15 +127,16 @@ class TrainingResult:
         }
 
     def table(self):
-        """The accuracies as a text table, best marked with '*'."""
-        lines = ['algo  pipeline                     accuracy  cv_mean  fit_s']
+        """The accuracies and per-frame costs as a text table, the kept one marked with '*'."""
+        lines = ['algo  pipeline                     accuracy  cv_mean  fit_s  ms/frame']
         for name, r in self.results.items():
             cv = '%.3f' % np.mean(r.cv_accuracy) if r.cv_accuracy else '-'
-            lines.append('%-4s  %-27s  %8.3f  %7s  %5.2f%s' % (
-                name, ALGORITHM_NAMES.get(name, name), r.accuracy, cv, r.fit_s,
+            lines.append('%-4s  %-27s  %8.3f  %7s  %5.2f  %8.2f%s' % (
+                name, ALGORITHM_NAMES.get(name, name), r.accuracy, cv, r.fit_s, r.predict_ms,
                 '  *' if name == self.chosen else ''))
         lines.append('split: %s, %d train / %d test rows%s' % (
             self.split.kind, self.n_train, self.n_test, (' (%s)' % self.split.note) if self.split.note else ''))
+        lines.append('kept: %s' % self.selection.reason)
         return '\n'.join(lines)
 
     def per_class_table(self):
@@ -235,12 +248,15 @@ def check_class_counts(y, minimum=MIN_ROWS_PER_CLASS):
 
 
 def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_size=DEFAULT_TEST_SIZE,
-          random_state=DEFAULT_RANDOM_STATE, split='auto', cv_folds=0, params=None, progress=False):
-    """Fits every algorithm on the training rows and scores it on the test rows.
+          random_state=DEFAULT_RANDOM_STATE, split='auto', cv_folds=0, params=None, progress=False,
+          selection='cheapest'):
+    """Fits every algorithm on the training rows, scores it on the test rows and times it.
 
-    The best is the one with the highest cross-validated mean accuracy when
-    ``cv_folds`` is given, else the highest test accuracy; ties go to the algorithm
-    listed first.
+    The score is the cross-validated mean accuracy when ``cv_folds`` is given, else the
+    test accuracy. With ``selection='cheapest'`` the kept model is the cheapest per frame
+    among those within one standard error of the best score (never less than one test
+    row); with ``'best'`` it is the highest score. Ties go to the algorithm listed first
+    (:func:`sk_tracking.learning.selection.choose`).
 
     Args:
         dataset: a :class:`Dataset` with at least two classes.
@@ -251,6 +267,7 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
             the training rows (grouped by source when the split was).
         params: dict name -> dict of classifier parameters (e.g. ``{'gb': {'n_estimators': 20}}``).
         progress: show a tqdm progress bar on stderr.
+        selection: 'cheapest' or 'best' (:data:`~sk_tracking.learning.selection.POLICIES`).
 
     Returns:
         a :class:`TrainingResult`.
@@ -259,13 +276,16 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
         TrainingError: on rows that hold nobody (:func:`nobody_rows`), fewer than two
             classes, a class with fewer than
             :data:`MIN_ROWS_PER_CLASS` rows, a class missing from the training rows,
-            an unknown algorithm, parameters the classifier refuses, or a bad split.
+            an unknown algorithm, parameters the classifier refuses, a bad split, or an
+            unknown selection policy.
     """
     from sklearn.metrics import accuracy_score, confusion_matrix, precision_recall_fscore_support
     from tqdm import tqdm
     algorithms = parse_algorithms(algorithms)
     random_state = check_random_state(random_state)
     params = params or {}
+    if selection not in POLICIES:
+        raise TrainingError('selection must be one of %s, got %r' % (', '.join(POLICIES), selection))
     nobody_rows(dataset, lines=False)  # never trained on, whoever calls (the trainer names CSV lines first)
     classes = sorted(set(dataset.y))
     if len(classes) < 2:
@@ -308,16 +328,15 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
             precision={c: float(p) for c, p in zip(classes, precision)},
             recall={c: float(r) for c, r in zip(classes, recall)},
             confusion=confusion_matrix(y_test, y_hat, labels=classes),
-            fit_s=fit_s, cv_accuracy=cv_scores)
+            fit_s=fit_s, cv_accuracy=cv_scores, predict_ms=predict_cost_ms(model, X_test))
     bar.close()
 
-    def score(name):
-        r = results[name]
-        return np.mean(r.cv_accuracy) if r.cv_accuracy else r.accuracy
-    chosen = max(results, key=score)  # max keeps the first of equal scores
+    scores = collections.OrderedDict((n, score_of(r.accuracy, r.cv_accuracy)) for n, r in results.items())
+    margins = {n: noise_margin(r.accuracy, r.cv_accuracy, len(y_test)) for n, r in results.items()}
+    chosen = choose(scores, margins, {n: r.predict_ms for n, r in results.items()}, selection)
     settings = {'features': features, 'test_size': test_size, 'random_state': random_state,
                 'split': split, 'cv_folds': cv_folds, 'algorithms': list(algorithms),
-                'params': {k: v for k, v in params.items() if k in algorithms}}
+                'params': {k: v for k, v in params.items() if k in algorithms}, 'selection': selection}
     return TrainingResult(results, chosen, classes, the_split, dataset.layout, features,
                           required_parts(dataset.X, dataset.layout), settings)
 
