@@ -32,13 +32,14 @@ import sys
 import threading
 import time
 
+import rospkg
 import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
 from std_msgs.msg import Header
 
 from sk_tracking.control.robot_config import robot_config_lookup
-from sk_tracking.core import files
+from sk_tracking.core import files, paths
 from sk_tracking.core.actions import ActionMap, ActionMapError
 from sk_tracking.core.params import ParameterError, Params, parse_float
 from sk_tracking.demo.report import RunLog, model_figures, yaw_from_quaternion
@@ -85,7 +86,7 @@ class DemoMonitor:
         self.want_snapshot = False
         self.saved = []
         self.bridge = None
-        os.makedirs(os.path.join(out_dir, 'frames'), exist_ok=True)
+        paths.make_parent(os.path.join(out_dir, 'frames', 'frame.png'))
         self.seen_pub = rospy.Publisher('~seen', Header, queue_size=100)
         self.subs = [rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=50),
                      rospy.Subscriber('gesture', Gesture, self.on_gesture, queue_size=50),
@@ -144,7 +145,14 @@ class DemoMonitor:
             rospy.logwarn_throttle(5.0, 'no snapshot: the gesture image is unusable: %s' % exc)
             return
         path = os.path.join(self.out_dir, 'frames', 'frame_%02d_%s.png' % (len(self.saved), action))
-        cv2.imwrite(path, image)
+        ok, png = cv2.imencode('.png', image)
+        try:
+            if not ok:
+                raise paths.WriteError('cannot encode %s as PNG' % path)
+            paths.atomic_write_bytes(path, png.tobytes())
+        except paths.WriteError as exc:
+            rospy.logwarn_throttle(5.0, 'no snapshot: %s' % exc)
+            return
         self.saved.append(path)
 
     def finished(self):
@@ -224,10 +232,16 @@ def read_model_figures():
                              'JSON: %r missing or wrong' % (exc,)) from None
 
 
+def out_dir_of(value):
+    """``out_dir`` as an absolute path: a relative one is taken in ROS_HOME (~/.ros), not the cwd."""
+    folder = os.path.expanduser(value)
+    return os.path.abspath(folder if os.path.isabs(folder) else os.path.join(rospkg.get_ros_home(), folder))
+
+
 def monitor_config():
     """The monitor's parameters, read and checked once."""
     return MonitorConfig(
-        out_dir=os.path.abspath(os.path.expanduser(PARAMS.text('out_dir', 'demo_results'))),
+        out_dir=out_dir_of(PARAMS.text('out_dir', 'demo_results')),
         idle_end_s=PARAMS.number('idle_end_s', 2.5, minimum=0.1),
         # The one number that may be infinite: .inf is "no wall-clock limit" (the run
         # still ends when landmarks stop or the publisher goes).

@@ -4,6 +4,8 @@ import datetime
 import os
 import platform
 
+from sk_tracking.core import paths
+
 
 def cpu_model(cpuinfo_path='/proc/cpuinfo'):
     """The first ``model name`` in /proc/cpuinfo, or platform.processor() without one."""
@@ -79,7 +81,7 @@ def plot_throughput(path, rows):
     ax.set_title('Publisher throughput against raw MediaPipe')
     ax.legend(loc='lower right')
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    paths.atomic_write_figure(path, fig, dpi=100)
     plt.close(fig)
 
 
@@ -108,7 +110,7 @@ def plot_latency_boxes(path, runs, raw_inference_ms=None):
     axes[0].set_ylabel('ms from capture stamp (box: p25-p75, whiskers p5-p95)')
     axes[0].legend(loc='upper left', fontsize='small')
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    paths.atomic_write_figure(path, fig, dpi=100)
     plt.close(fig)
 
 
@@ -122,7 +124,7 @@ def plot_latency_over_time(path, times_s, latencies_ms, title):
     ax.set_ylim(bottom=0)
     ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    paths.atomic_write_figure(path, fig, dpi=100)
     plt.close(fig)
 
 
@@ -152,5 +154,5 @@ def plot_training(path, cells):
     axes[0].set_ylabel('fit seconds (log)')
     axes[0].legend(fontsize='small')
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    paths.atomic_write_figure(path, fig, dpi=100)
     plt.close(fig)

@@ -12,16 +12,37 @@ so a bad path costs nothing and leaves nothing.
 renamed into place only when complete: a crash, a full disk or an exception leaves
 either the old file or nothing, never half a file.
 
+Every other file the package writes (the demo's summary and plots, the demo monitor's
+snapshots, the benchmarks' plots) goes through :func:`atomic_write` and its helpers too;
+the one exception is the CSV logger's append of each new row to its open dataset
+(``data/dataset_writer.py``), which cannot be atomic and repairs a torn last line instead.
+
 This module is plain Python; it never imports rospy.
 """
 
 import contextlib
+import json
 import os
 import tempfile
 
 #: Longest file name (one path component, in bytes) assumed when the file system
 #: cannot say; 255 is the limit of ext4, xfs, btrfs and tmpfs.
 DEFAULT_NAME_MAX = 255
+
+
+def _read_umask():
+    # os.umask can only be read by setting it: done once, at import, before any node starts
+    # threads (setting it later, in a threaded node, would race with every file being created).
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+#: The process's umask when this module was imported.
+UMASK = _read_umask()
+
+#: The mode a finished file gets (mkstemp makes it 0600): what ``open`` would give it.
+FILE_MODE = 0o666 & ~UMASK
 
 
 class PathError(ValueError):
@@ -182,10 +203,7 @@ def atomic_write(path, mode='w', encoding='utf-8', newline=None):
             yield handle
             handle.flush()
             os.fsync(handle.fileno())
-        # mkstemp makes the file 0600; a finished file gets the usual umask-based mode.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
+        os.chmod(tmp, FILE_MODE)  # mkstemp makes the file 0600
         os.replace(tmp, path)
     except OSError as exc:
         _remove_quietly(tmp)
@@ -205,6 +223,17 @@ def atomic_write_text(path, text):
     """Writes ``text`` (UTF-8) to ``path`` whole or not at all (see :func:`atomic_write`)."""
     with atomic_write(path, 'w') as handle:
         handle.write(text)
+
+
+def atomic_write_json(path, document, **dump_kwargs):
+    """Writes ``document`` as JSON to ``path`` whole or not at all (``dump_kwargs`` as ``json.dumps``)."""
+    atomic_write_text(path, json.dumps(document, **dump_kwargs))
+
+
+def atomic_write_figure(path, figure, **savefig_kwargs):
+    """Saves a matplotlib ``figure`` to ``path`` whole or not at all (format from the extension)."""
+    with atomic_write(path, 'wb') as handle:
+        figure.savefig(handle, format=os.path.splitext(path)[1][1:] or 'png', **savefig_kwargs)
 
 
 def _remove_quietly(path):

@@ -141,7 +141,7 @@ class DatasetWriter:
         self._meta_dirty = before is None or json.dumps(self._meta, sort_keys=True) != before
         self.first_row = sum(self._meta['classes'].values())
 
-        os.makedirs(os.path.dirname(self.csv_path), exist_ok=True)
+        paths.make_parent(self.csv_path)
         needs_newline = exists and not self._ends_with_newline()
         # Unbuffered file, rows buffered here: a flush then writes whole rows or, when it
         # fails, can be undone exactly (a library buffer would keep half a row to retry).

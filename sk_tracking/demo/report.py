@@ -7,10 +7,12 @@ and a PNG of the base's path with the gestures along it. Plain Python and matplo
 """
 
 import collections
-import json
 import math
+import os
 
 import numpy as np
+
+from sk_tracking.core import paths
 
 
 def unwrap_angles(angles_rad):
@@ -250,7 +252,7 @@ class RunLog:
         ax.grid(True, alpha=0.3)
         self._plot_timeline(fig.add_subplot(2, 1, 2), colours)
         fig.tight_layout()
-        fig.savefig(path_png)
+        paths.atomic_write_figure(path_png, fig)
 
     def _plot_timeline(self, ax, colours):
         """Action in force over time (bands) and the base's forward speed (line)."""
@@ -287,14 +289,9 @@ class RunLog:
         Returns:
             The summary text.
         """
-        import os
-        os.makedirs(out_dir, exist_ok=True)
         text = self.summary_text(extra_lines)
-        with open(os.path.join(out_dir, 'run_log.json'), 'w') as f:
-            json.dump(self.events(), f)
-        with open(os.path.join(out_dir, 'summary.json'), 'w') as f:
-            json.dump(self.summary(), f, indent=2, sort_keys=True)
-        with open(os.path.join(out_dir, 'summary.txt'), 'w') as f:
-            f.write(text + '\n')
+        paths.atomic_write_json(os.path.join(out_dir, 'run_log.json'), self.events())
+        paths.atomic_write_json(os.path.join(out_dir, 'summary.json'), self.summary(), indent=2, sort_keys=True)
+        paths.atomic_write_text(os.path.join(out_dir, 'summary.txt'), text + '\n')
         self.plot_path(os.path.join(out_dir, 'path.png'))
         return text
