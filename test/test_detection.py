@@ -1,6 +1,7 @@
 """Detector logic: probabilities, per-class thresholds, smoothing, missing parts, actions."""
 
 import numpy as np
+import scipy.special
 import pytest
 import synthetic
 
@@ -8,7 +9,7 @@ from sk_tracking.core.actions import ActionMap
 from sk_tracking.core.params import ParameterError
 from sk_tracking.learning.bundle import Bundle, LayoutMismatchError
 from sk_tracking.learning.detection import (Detector, Smoother, class_probabilities, draw_overlay,
-                                   overlay_anchor, overlay_lines, parse_thresholds, softmax, top_classes)
+                                   overlay_anchor, overlay_lines, parse_thresholds, top_classes)
 from sk_tracking.learning.training import train
 from sk_tracking.perception.landmarks import Pose
 from sk_tracking.perception.layout import Layout
@@ -50,7 +51,7 @@ def test_ridge_classifier_gets_a_softmax_of_its_decision_function(bundles):
     assert not hasattr(model, 'predict_proba')
     X = synthetic.dataset(per_class=3).X
     probs = class_probabilities(model, X)
-    np.testing.assert_allclose(probs, softmax(model.decision_function(X)))
+    np.testing.assert_allclose(probs, scipy.special.softmax(model.decision_function(X), axis=1))
     np.testing.assert_allclose(probs.sum(axis=1), 1.0)
     names, top = top_classes(model, X)
     assert list(names) == list(model.predict(X))

@@ -17,6 +17,7 @@ with one-vs-rest targets of ±1 a clean three-class answer scores about 0.79.
 import collections
 
 import numpy as np
+from scipy.special import softmax
 
 from sk_tracking.core.health import OK, WARN, Status, format_age
 from sk_tracking.core.params import ParameterError, parse_float
@@ -33,13 +34,6 @@ MAX_TUNED_SMOOTHING_FRAMES = 100
 TUNABLE = ('threshold', 'smoothing_frames')
 
 
-def softmax(scores):
-    """Row-wise softmax of an (n, k) array of scores."""
-    z = scores - scores.max(axis=1, keepdims=True)
-    e = np.exp(z)
-    return e / e.sum(axis=1, keepdims=True)
-
-
 def class_probabilities(model, X):
     """Per-class probabilities of rows ``X``, columns in ``model.classes_`` order.
 
@@ -51,7 +45,7 @@ def class_probabilities(model, X):
     scores = np.asarray(model.decision_function(X), dtype=np.float64)
     if scores.ndim == 1:
         scores = np.column_stack((-scores / 2.0, scores / 2.0))
-    return softmax(scores)
+    return softmax(scores, axis=1)
 
 
 def top_classes(model, X):
