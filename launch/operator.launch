@@ -38,7 +38,11 @@
   <arg name="sync_topics" default="none" doc="video time: comma list of topics (any message with a Header) that must acknowledge each frame's stamp before the next; none: wait for nothing"/>
   <arg name="clock_sync_topics" default="none" doc="video time: topics that must reach each /clock before the frame's landmarks go out; none: wait for nothing"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wall-clock wait for one acknowledgement"/>
-  <arg name="people_topic" default="humans/bodies/tracked" doc="TrackedPeople: every tracked person"/>
+  <arg name="people_topic" default="tracked_people" doc="TrackedPeople (sk_tracking's own): every tracked person, boxes, who holds control"/>
+  <!-- REP 155 (ROS4HRI) bodies: BODIES_NS/tracked (ids), BODIES_NS/<id>/roi and /skeleton2d (README, "Operator control") -->
+  <arg name="bodies_ns" default="humans/bodies" doc="namespace of the REP 155 body topics (relative: /humans/bodies at the root)"/>
+  <arg name="body_topics_timeout_s" default="10.0" doc="a body gone this long loses its roi and skeleton2d publishers"/>
+  <arg name="max_body_topics" default="20" doc="at most this many bodies keep their own publishers (the longest gone lose them first)"/>
   <arg name="operator_topic" default="operator" doc="std_msgs/String, latched: operator's id, empty for nobody"/>
   <!-- People in RViz: the skeleton markers and TF camera -> body_<id> (README, "People in RViz") -->
   <arg name="frame_id" default="camera" doc="frame of the messages for cameras, videos and folders (an image topic's own frame_id wins)"/>
@@ -82,6 +86,9 @@
            unless="$(eval clock_sync_topics in ('', 'none'))"/>
     <param name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
     <param name="people_topic" value="$(arg people_topic)"/>
+    <param name="bodies_ns" value="$(arg bodies_ns)"/>
+    <param name="body_topics_timeout_s" value="$(arg body_topics_timeout_s)"/>
+    <param name="max_body_topics" value="$(arg max_body_topics)"/>
     <param name="operator_topic" value="$(arg operator_topic)"/>
     <param name="frame_id" value="$(arg frame_id)" type="str"/>
     <param name="publish_markers" value="$(arg publish_markers)"/>

@@ -1,15 +1,19 @@
 #!/usr/bin/env python3
-"""Publishes the *operator's* landmarks on ``H_Topic``; every tracked person on ``humans/bodies/tracked``.
+"""Publishes the *operator's* landmarks on ``H_Topic``; every tracked body on REP 155's ``humans/bodies``.
 
 Like holistic_publisher.py (same source, solution and part parameters, same Holistic
 messages), but it tracks every person in view (sk_tracking.people.finder) and only the person
 who claimed control with the claim gesture (sk_tracking.people.arbiter) reaches ``H_Topic``;
-``operator_id`` says who. While nobody holds control every message is "nobody" (all
+``operator_id`` says who. Every tracked person goes out on the REP 155 (ROS4HRI) topics
+(sk_tracking.ros.hri_bodies: ``humans/bodies/tracked`` ids, per body ``roi`` and
+``skeleton2d``) and on ``tracked_people`` (TrackedPeople: boxes, who holds control, the
+claim's progress). While nobody holds control every message is "nobody" (all
 parts absent), so the detector sends no gesture and robot control keeps the robot
 stopped. Control changes are logged and published, latched, on ``operator``
 (std_msgs/String, "" = nobody). The operator is shown in RViz as in holistic_publisher.py:
-skeleton markers on ``skeleton`` and the TF frame ``body_<track id>`` (body_b1, ...), while
-they hold control and are found (only their landmarks are computed). Messages carry an
+skeleton markers on ``skeleton`` and the TF frame ``body_<body id>`` (body_kqzra1, ...),
+while they hold control and are found (only their landmarks are computed). Its frame rate
+and latency go to /diagnostics as ``<node>: perception``. Messages carry an
 image topic's own frame_id. Parameters: see launch/operator.launch. A bad parameter ends
 the node with exit code 2, a source that does not open with 1.
 
@@ -29,6 +33,7 @@ from std_msgs.msg import String
 from sk_tracking.core.params import ParameterError, parse_topic
 from sk_tracking.msg import TrackedPeople, TrackedPerson
 from sk_tracking.people.arbiter import operator_config
+from sk_tracking.people.hri import hri_config
 from sk_tracking.people.operator_tracking import build_operator_tracker, draw_people
 from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
 from sk_tracking.perception.pipeline import LandmarkPipeline
@@ -37,11 +42,13 @@ from sk_tracking.perception.skeleton import skeleton_config
 from sk_tracking.perception.sources import SourceError
 from sk_tracking.perception.video_time import video_time_config
 from sk_tracking.ros.params import build_or_exit, init_node, lookup_with_globals
-from sk_tracking.ros.perception_node import AnnotatedImagePublisher, HolisticOutputs, open_configured_source
+from sk_tracking.ros.hri_bodies import BodiesPublisher, roi_message
+from sk_tracking.ros.perception_node import (AnnotatedImagePublisher, HolisticOutputs, open_configured_source,
+                                             start_perception_diagnostics)
 
 
 def configs(lookup_fn):
-    """The publisher's, operator's, skeleton's and video time's configurations.
+    """The publisher's, operator's, REP 155 outputs', skeleton's and video time's configurations.
 
     The operator publisher needs pose landmarks for its gestures.
     """
@@ -52,24 +59,23 @@ def configs(lookup_fn):
     op_config = operator_config(lookup_fn)
     for name in ('people_topic', 'operator_topic'):  # issue #26; belongs in arbiter.operator_config
         parse_topic(getattr(op_config, name), name)
-    return config, op_config, skeleton_config(lookup_fn), video_time_config(lookup_fn)
+    return config, op_config, hri_config(lookup_fn), skeleton_config(lookup_fn), video_time_config(lookup_fn)
 
 
-def people_message(state, header):
+def people_message(state, header, width, height):
     msg = TrackedPeople(header=header, operator_id=state.operator_id)
     for p in state.people:
         msg.people.append(TrackedPerson(
-            id=p.id, x_offset=int(p.body.x), y_offset=int(p.body.y), width=int(p.body.w), height=int(p.body.h),
-            face_x_offset=int(max(0, p.face.x)), face_y_offset=int(max(0, p.face.y)),
-            face_width=int(p.face.w), face_height=int(p.face.h), confidence=p.score, visible=p.visible,
-            is_operator=p.is_operator, seen_s=p.seen_s, claim_progress=p.claim_progress))
+            id=p.id, body=roi_message(p.body, width, height), face=roi_message(p.face, width, height), confidence=p.score,
+            visible=p.visible, is_operator=p.is_operator, first_seen=rospy.Time.from_sec(max(0.0, p.first_seen_s)),
+            claim_progress=p.claim_progress))
     return msg
 
 
 class OperatorPublisherNode:
     """Wires the operator tracker to H_Topic, the people list, the operator topic and an image."""
 
-    def __init__(self, config, op_config, source, skeleton=None, video_time=None):
+    def __init__(self, config, op_config, hri, source, skeleton=None, video_time=None):
         self.config, self.source = config, source
         self.replay = None
         self._frame_stamp_s = None
@@ -82,9 +88,11 @@ class OperatorPublisherNode:
                                          config.frame_timeout_s)
         self.outputs = HolisticOutputs(config, self.tracker.layout, skeleton)
         self.people_pub = rospy.Publisher(op_config.people_topic, TrackedPeople, queue_size=10)
+        self.bodies = BodiesPublisher(hri)
         self.operator_pub = rospy.Publisher(op_config.operator_topic, String, queue_size=1, latch=True)
         self.image_pub = AnnotatedImagePublisher(config.image_topic)
         self.operator_pub.publish(String(''))
+        self.diagnostics = start_perception_diagnostics(self.pipeline, source)
 
     def _now_s(self):
         """The tracker's and arbiter's clock: the frame's stamp in video time, else ROS time."""
@@ -111,7 +119,9 @@ class OperatorPublisherNode:
             else:
                 self._publish_nobody()
             self.outputs.end()
+            self.bodies.end(rospy.Time.now(), self.outputs.frame_id)
             time.sleep(0.3)  # let the last "nobody" leave (wall time: in video time /clock no longer moves)
+        self.diagnostics.stop()
         self.tracker.close()
 
     def _on_result(self, result):
@@ -129,7 +139,9 @@ class OperatorPublisherNode:
         # operator_id is set while someone holds control, found this frame or not.
         msg = self.outputs.publish(result.detection, stamp, result.frame, self.config.name, shown,
                                    operator_id=state.operator_id)
-        self.people_pub.publish(people_message(state, msg.header))
+        height, width = result.frame.image.shape[:2]
+        self.people_pub.publish(people_message(state, msg.header, width, height))
+        self.bodies.publish(state, msg.header, width, height, self._now_s())
         if self.image_pub.wanted:
             image = result.frame.image.copy()
             draw_people(image, state)
@@ -152,7 +164,7 @@ class OperatorPublisherNode:
 def main():
     init_node('mediapipe')
     # Private parameters; the original project's /webcam and /enable_* also globally.
-    config, op_config, skeleton, video_time = build_or_exit(
+    config, op_config, hri, skeleton, video_time = build_or_exit(
         lambda: configs(lookup_with_globals(GLOBAL_PARAMETERS)))
     try:
         # A source its mode refuses (video time on a camera) is a bad parameter, exit 2.
@@ -160,7 +172,7 @@ def main():
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1
-    OperatorPublisherNode(config, op_config, source, skeleton, video_time).spin()
+    OperatorPublisherNode(config, op_config, hri, source, skeleton, video_time).spin()
     return 0
 
 

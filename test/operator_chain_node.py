@@ -113,7 +113,7 @@ class OperatorChainTest(unittest.TestCase):
         rospy.Subscriber('/tf', TFMessage, self._keep, callback_args=self.tf)
         rospy.Subscriber('gesture', Gesture, self._keep, callback_args=self.gestures)
         rospy.Subscriber('H_Topic', Holistic, self._keep, callback_args=self.holistic)
-        rospy.Subscriber('humans/bodies/tracked', TrackedPeople, self._keep, callback_args=self.people)
+        rospy.Subscriber('tracked_people', TrackedPeople, self._keep, callback_args=self.people)
         rospy.Subscriber('operator', String, self._keep, callback_args=self.operator)
         self.camera = Camera()
         for node in self.nodes:
@@ -235,7 +235,10 @@ class OperatorBadParamTest(unittest.TestCase):
 
     def test_bad_parameters_exit_2_naming_them(self):
         for param, name in (('_max_people:=0', 'max_people'), ('_max_people:=-3', 'max_people'),
-                            ('_claim_duration_s:=nan', 'claim_duration_s')):
+                            ('_claim_duration_s:=nan', 'claim_duration_s'),
+                            ('_max_body_topics:=0', 'max_body_topics'),
+                            ('_body_topics_timeout_s:=-1', 'body_topics_timeout_s'),
+                            ('_bodies_ns:=bad ns!', 'bodies_ns')):
             code, output = self.run_publisher(param)
             self.assertEqual(code, 2, '%s: exit %s\n%s' % (param, code, output))
             self.assertIn(name, output)

@@ -30,6 +30,7 @@ from faults_replay_node import Node  # noqa: E402
 from ros_helpers import wait_for  # noqa: E402
 
 from sk_tracking.msg import Holistic, TrackedPeople  # noqa: E402
+from sk_tracking.people.hri import PREFIX_LETTERS  # noqa: E402
 
 PERFORMANCE = os.path.join(HERE, 'operator_video_time_performance.yaml')
 FRAMES = 99
@@ -43,14 +44,19 @@ def frame_of(stamp):
 
 
 class Recorder:
-    """Acknowledges H_Topic and keeps every frame's people (frame index -> (operator, ids))."""
+    """Acknowledges H_Topic and keeps every frame's people (frame index -> (operator, ids)).
+
+    Ids are kept without their run's random prefix (REP 155 ids differ between runs by
+    design: ``kqzra1`` in one, ``bwxte1`` in the next); the prefixes seen are in ``prefixes``.
+    """
 
     def __init__(self):
         self.lock = threading.Lock()
         self.frames = {}
+        self.prefixes = set()
         self.ack = rospy.Publisher('operator_test/ack', Header, queue_size=100)
         rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1000)
-        rospy.Subscriber('humans/bodies/tracked', TrackedPeople, self._on_people, queue_size=1000)
+        rospy.Subscriber('tracked_people', TrackedPeople, self._on_people, queue_size=1000)
 
     def _on_holistic(self, msg):
         self.ack.publish(msg.header)
@@ -59,12 +65,15 @@ class Recorder:
         index = frame_of(msg.header.stamp)
         if 0 <= index < FRAMES:
             with self.lock:
-                self.frames[index] = (msg.operator_id, tuple(sorted((p.id, p.visible) for p in msg.people)))
+                self.prefixes.update(p.id[:PREFIX_LETTERS] for p in msg.people)
+                self.frames[index] = (msg.operator_id[PREFIX_LETTERS:],
+                                      tuple(sorted((p.id[PREFIX_LETTERS:], p.visible) for p in msg.people)))
 
     def take(self):
         with self.lock:
             frames, self.frames = self.frames, {}
-        return frames
+            prefixes, self.prefixes = self.prefixes, set()
+        return frames, prefixes
 
 
 def busy_loops(n=2):
@@ -72,6 +81,8 @@ def busy_loops(n=2):
 
 
 class OperatorVideoTimeTest(unittest.TestCase):
+
+    prefixes = {}  # run name -> the id prefixes its TrackedPeople carried
 
     def run_publisher(self, recorder, log_dir, name):
         node = Node('operator_publisher.py', 'mediapipe', [
@@ -89,7 +100,7 @@ class OperatorVideoTimeTest(unittest.TestCase):
                               'TrackedPeople of all %d frames (%s)' % (FRAMES, name))
         finally:
             node.stop()
-        recorder.take()
+        self.prefixes[name] = recorder.take()[1]
         return frames, time.monotonic() - started
 
     def test_same_claim_frame_and_ids_idle_and_busy(self):
@@ -117,7 +128,9 @@ class OperatorVideoTimeTest(unittest.TestCase):
                          % (differ[:5], [idle[i] for i in differ[:2]], [busy[i] for i in differ[:2]]))
         self.assertTrue(20 <= claim(idle) <= 40, 'claimed at frame %d, not while his arms are up' % claim(idle))
         ids = {pid for _, people in idle.values() for pid, _ in people}
-        self.assertEqual(ids, {'b1', 'b2'}, 'two people, one id each')
+        self.assertEqual(ids, {'1', '2'}, 'two people, one id each')
+        self.assertEqual((len(self.prefixes['idle']), len(self.prefixes['busy'])), (1, 1), self.prefixes)
+        self.assertNotEqual(self.prefixes['idle'], self.prefixes['busy'], 'the two runs gave the same ids')
 
 
 if __name__ == '__main__':

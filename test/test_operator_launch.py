@@ -65,3 +65,14 @@ def test_bad_launch_values_are_refused_naming_the_parameter(arg, name):
     params = dumped(arg)
     with pytest.raises(ParameterError, match=name):
         operator_config(lambda n: params.get(n, MISSING))
+
+
+def test_rep155_parameters_reach_the_node_and_parse():
+    from sk_tracking.people.hri import hri_config
+    params = dumped('bodies_ns:=robot1/humans/bodies', 'body_topics_timeout_s:=4', 'max_body_topics:=6')
+    config = hri_config(lambda name: params.get(name, MISSING))
+    assert config == ('robot1/humans/bodies', 4.0, 6)
+    assert hri_config(lambda name: dumped().get(name, MISSING)) == ('humans/bodies', 10.0, 20)
+    assert dumped()['people_topic'] == 'tracked_people'
+    with pytest.raises(ParameterError, match='max_body_topics'):
+        hri_config(lambda name: dumped('max_body_topics:=0').get(name, MISSING))

@@ -311,7 +311,7 @@ def operator_config(lookup):
         lost_timeout_s=params.positive('lost_timeout_s', 2.0, maximum=600.0),
         max_people=params.integer('max_people', 3, minimum=1),
         min_face_confidence=params.number('min_face_confidence', 0.5, 0.0, 1.0),
-        people_topic=params.text('people_topic', 'humans/bodies/tracked'),
+        people_topic=params.text('people_topic', 'tracked_people'),
         operator_topic=params.text('operator_topic', 'operator'),
         body_cue=params.flag('body_cue', True),
         min_body_confidence=params.number('min_body_confidence', 0.5, 0.0, 1.0),

@@ -229,7 +229,7 @@ class Track:
     """One tracked person.
 
     Attributes:
-        id: stable track id ("b1", "b2", ...; never reused within a tracker's life).
+        id: stable track id (the tracker's ``new_id``: never reused).
         face: the last matched face :class:`Box` (found, or estimated from the body).
         body: the last matched body :class:`Box`, or None (never seen by the body cue).
         score: the last detection score.
@@ -297,6 +297,9 @@ class PeopleTracker:
             the body detector kept): weak bodies are mostly a second, smaller box on
             someone already tracked (registry video: 0.52-0.67 on the man in mid-flip,
             where real people start at 0.82 and more).
+        new_id: callable () -> a new track id, never one it gave before
+            (:class:`sk_tracking.people.hri.BodyIds` in the node: unique across runs);
+            None: ``b1``, ``b2``, ... (unique within this tracker only).
 
     Raises:
         PeopleError: naming a bad setting.
@@ -304,7 +307,7 @@ class PeopleTracker:
 
     def __init__(self, max_people=3, track_timeout_s=1.0, min_iou=0.2, max_jump_faces=1.5, max_jump_bodies=0.25,
                  gate_growth_per_s=1.0, velocity_smoothing=0.5, max_speed_faces_per_s=20.0,
-                 min_new_body_score=0.7):
+                 min_new_body_score=0.7, new_id=None):
         if int(max_people) != max_people or max_people < 1:
             raise PeopleError('max_people must be a whole number >= 1, got %r' % (max_people,))
         if not track_timeout_s > 0:
@@ -324,6 +327,12 @@ class PeopleTracker:
         self.min_new_body_score = float(min_new_body_score)
         self._tracks = []
         self._next_id = 1
+        self._new_id = new_id if new_id is not None else self._counted_id
+
+    def _counted_id(self):
+        track_id = 'b%d' % self._next_id
+        self._next_id += 1
+        return track_id
 
     @property
     def tracks(self):
@@ -411,8 +420,7 @@ class PeopleTracker:
         for det in sorted(unmatched, key=lambda d: -d.face.w * d.face.h):
             if len(self._tracks) >= self.max_people:
                 break
-            self._tracks.append(Track('b%d' % self._next_id, det, now_s))
-            self._next_id += 1
+            self._tracks.append(Track(self._new_id(), det, now_s))
         return self.tracks
 
 

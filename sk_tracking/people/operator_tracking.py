@@ -34,18 +34,19 @@ FACE_MASK_BGR = (127, 127, 127)
 NOSE_MARGIN_FACES = 0.5
 
 PersonState = collections.namedtuple('PersonState', [
-    'id', 'face', 'body', 'visible', 'is_operator', 'seen_s', 'score', 'claim_progress'])
+    'id', 'face', 'body', 'visible', 'is_operator', 'first_seen_s', 'score', 'claim_progress'])
 PersonState.__doc__ = """One tracked person in one frame (what the people topic carries).
 
 Attributes:
     id: track id. face, body: :class:`sk_tracking.people.finder.Box` in pixels.
     visible: detected in this frame (False: coasting within the track timeout).
-    is_operator: holds control. seen_s: seconds since first seen. score: face score.
+    is_operator: holds control. first_seen_s: clock seconds when the track began.
+    score: face score.
     claim_progress: 0..1 of the claim gesture's hold.
 """
 
 FrameState = collections.namedtuple('FrameState', ['people', 'operator_id', 'events', 'checked_id',
-                                                   'people_s', 'landmarks_s'])
+                                                   'people_s', 'landmarks_s', 'poses'], defaults=({},))
 FrameState.__doc__ = """What :meth:`OperatorTracker.process` decided for the latest frame.
 
 Attributes:
@@ -53,6 +54,8 @@ Attributes:
     events: :class:`sk_tracking.people.arbiter.Event` list of this frame.
     checked_id: whose crop MediaPipe ran on ("" for none).
     people_s, landmarks_s: seconds spent finding faces and landmarks.
+    poses: dict track id -> (33, 4) full-frame pose landmarks of the person MediaPipe
+        ran on this frame and found (the operator, or the candidate checked), else empty.
 """
 
 
@@ -154,6 +157,7 @@ class OperatorTracker:
         landmarks = {part: None for part in self.layout.parts}
         world = None
         checked = ''
+        poses = {}
         t1 = time.perf_counter()
         operator = self.tracker.get(self.arbiter.operator_id) if self.arbiter.operator_id else None
         if operator is not None:
@@ -163,12 +167,15 @@ class OperatorTracker:
             found = self._landmarks(self._detector_for(operator.id), image_bgr, operator, tracks)
             if found is not None:
                 landmarks, world = found, self._world
+                poses[operator.id] = found.get('pose')
             self._record(events, self.arbiter.observe(operator.id, found.get('pose') if found else None, now_s))
         elif tracks:
             candidate = tracks[self._turn % len(tracks)]
             self._turn += 1
             checked = candidate.id
             found = self._landmarks(self.candidate_detector, image_bgr, candidate, tracks)
+            if found is not None:
+                poses[candidate.id] = found.get('pose')
             self._record(events, self.arbiter.observe(candidate.id, found.get('pose') if found else None, now_s))
         tracks = self.tracker.tracks
         self._record(events, self.arbiter.update([t.id for t in tracks if t.visible], now_s,
@@ -179,9 +186,11 @@ class OperatorTracker:
         landmarks_s = time.perf_counter() - t1
         operator_id = self.arbiter.operator_id or ''
         people = [PersonState(t.id, t.face, body_region(t.face, width, height), t.visible,
-                              t.id == operator_id, t.seen_s(now_s), t.score,
+                              t.id == operator_id, t.first_seen_s, t.score,
                               self.arbiter.claim_progress(t.id, now_s)) for t in tracks]
-        self.state = FrameState(people, operator_id, events, checked, people_s, landmarks_s)
+        known = {t.id for t in tracks}
+        poses = {i: p for i, p in poses.items() if p is not None and i in known}
+        self.state = FrameState(people, operator_id, events, checked, people_s, landmarks_s, poses)
         return Detection(landmarks, width, height, people_s + landmarks_s, world)
 
     @staticmethod
@@ -264,6 +273,7 @@ def build_operator_tracker(operator_config, publisher_config, clock):
     """
     from sk_tracking.people.arbiter import config_arbiter
     from sk_tracking.people.finder import PeopleTracker
+    from sk_tracking.people.hri import BodyIds
     from sk_tracking.perception.landmark_detector import LandmarkDetector
     pc = publisher_config
 
@@ -275,7 +285,9 @@ def build_operator_tracker(operator_config, publisher_config, clock):
     candidate = LandmarkDetector('pose', ('pose',), static_image_mode=True,
                                  min_detection_confidence=pc.min_detection_confidence, mirrored=pc.mirrored)
     # A coasting track lives as long as the operator may be away and still keep control.
-    tracker = PeopleTracker(operator_config.max_people, track_timeout_s=operator_config.lost_timeout_s)
+    # Ids unique across runs (REP 155): a random prefix per tracker, then a counter.
+    tracker = PeopleTracker(operator_config.max_people, track_timeout_s=operator_config.lost_timeout_s,
+                            new_id=BodyIds())
     return OperatorTracker(people_finder(operator_config), tracker, config_arbiter(operator_config),
                            operator_detector, candidate, clock)
 
