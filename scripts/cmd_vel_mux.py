@@ -57,7 +57,8 @@ class CmdVelMuxNode:
         # The mux is its own loop's "guard": its tick applies the inputs' timeouts, then the
         # safety layer's; GuardLoop also runs the backstop and the last zero on shutdown.
         self.loop = GuardLoop(self.mux, on_start=self._log_start, name='cmd_vel_mux_tick')
-        self.diagnostics = Diagnostics([('velocity mux', self.mux.status)])
+        self.diagnostics = Diagnostics([('velocity mux', self.mux.status)],
+                                       hardware_id=rospy.resolve_name(config.output_topic))
         self.subscribers = [rospy.Subscriber(spec.topic, Twist, self._on_input, callback_args=spec.name, queue_size=10)
                             for spec in config.inputs]
         self.subscribers += [rospy.Subscriber(spec.topic, LOCK_TYPES[spec.kind], self._on_lock,

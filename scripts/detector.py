@@ -53,8 +53,9 @@ class DetectorNode:
         self.reconfigure = ReconfigureServer(detector.tunables(), lambda values: detector.tune(**values),
                                              lambda: {t.name: t.value for t in detector.tunables()},
                                              lock=self.lock, what='detector')
-        self.diagnostics = Diagnostics([('detector', lambda: detector_status(
-            detector, self.inputs, self.outputs, self.dropped, self.last and self.last[0], config.input_timeout_s))])
+        self.diagnostics = Diagnostics([('gesture detection', lambda: detector_status(
+            detector, self.inputs, self.outputs, self.dropped, self.last and self.last[0], config.input_timeout_s))],
+            hardware_id=rospy.resolve_name(TOPIC))
         rospy.Subscriber(TOPIC, Holistic, self._on_holistic, queue_size=1)
         bundle = detector.bundle
         rospy.loginfo('detector: model %s (%s, accuracy %s) on %s, classes %s, required parts %s, '

@@ -24,7 +24,6 @@ import sys
 import time
 
 import rospy
-from diagnostic_msgs.msg import DiagnosticArray
 
 from sk_tracking.data.recording import schedule_from_params
 from sk_tracking.perception.drawing import DisplayWindow, draw_landmarks, draw_text_box
@@ -36,7 +35,7 @@ from sk_tracking.perception.sources import SourceError
 from sk_tracking.perception.video_time import video_time_config
 from sk_tracking.ros.params import build_or_exit, init_node, lookup_with_globals
 from sk_tracking.ros.perception_node import (AnnotatedImagePublisher, HolisticOutputs, open_configured_source,
-                                             perception_diagnostics)
+                                             start_perception_diagnostics)
 
 
 class HolisticPublisherNode:
@@ -62,9 +61,8 @@ class HolisticPublisherNode:
         self.outputs = HolisticOutputs(config, self.detector.layout, skeleton)
         self.body_id = skeleton.body_id if skeleton is not None else ''
         self.image_pub = AnnotatedImagePublisher(config.image_topic)
-        self.diag_pub = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=1)
         self._display = None
-        self._diag_timer = rospy.Timer(rospy.Duration(1.0), self._publish_diagnostics)
+        self.diagnostics = start_perception_diagnostics(self.pipeline, source)
 
     def spin(self):
         rospy.loginfo('publishing %s landmarks (%s) from %s on %s', self.config.solution,
@@ -87,7 +85,7 @@ class HolisticPublisherNode:
                 self._publish_nobody()
             self.outputs.end()
             time.sleep(0.3)  # let the last message leave (wall time: /clock no longer moves)
-        self._diag_timer.shutdown()
+        self.diagnostics.stop()
         self.detector.close()
         if self._display is not None:
             self._display.close()
@@ -130,10 +128,6 @@ class HolisticPublisherNode:
             if self._display is None:
                 self._display = DisplayWindow('sk_tracking ' + self.config.solution)
             self._display.show(image)
-
-    def _publish_diagnostics(self, _event):
-        self.diag_pub.publish(perception_diagnostics(self.pipeline.stats, self.pipeline.dropped,
-                                                     self.source.description, self.source))
 
 
 def configure(lookup_fn):

@@ -78,7 +78,8 @@ class RobotControlNode:
         self.reconfigure = ReconfigureServer(self.control.tunables(), lambda values: self.control.tune(**values),
                                              lambda: {t.name: t.value for t in self.control.tunables()},
                                              what='robot control')
-        self.diagnostics = Diagnostics([('robot control', self.control.status)])
+        self.diagnostics = Diagnostics([('velocity output', self.control.status)],
+                                       hardware_id=','.join(p.resolved_name for p in self.publishers))
         self.subscriber = rospy.Subscriber('gesture', Gesture, self._on_gesture, queue_size=10)
 
     def _publish(self, velocity):

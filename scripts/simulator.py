@@ -59,7 +59,9 @@ class SimulatorNode:
         self._origin_s = None
         # /diagnostics (sk_tracking.sim.health): published from a wall-clock thread.
         self.health = SimulatorHealth()
-        self.diagnostics = Diagnostics([('simulator', self._status)])
+        robots = [name for name, on in (('husky base', config.base), ('xarm6 arm', config.arm)) if on]
+        self.diagnostics = Diagnostics([('simulated robots', self._status)],
+                                       hardware_id='pybullet %s' % (' and '.join(robots) or 'world'))
         if config.base:
             # Following /clock, the timeout counts in simulated time (the base's default).
             self.base = DiffDriveBase(self.world, cmd_timeout_s=config.cmd_timeout_s,

@@ -60,7 +60,7 @@ class VideoTime:
 def robot_control_status(collector):
     for array in reversed(collector.messages()):
         for status in array.status:
-            if status.name == 'robot_control: robot control':
+            if status.name == 'robot_control: velocity output':
                 return status
     return None
 

@@ -22,6 +22,8 @@ from cmd_vel_probe import GestureSender  # noqa: E402
 from pose_stream import Streamer, pose_frame, start_detector  # noqa: E402
 from ros_helpers import DEADLINE_S, Collector, wait_for, wait_for_connections  # noqa: E402
 
+from sk_tracking.ros.diagnostics import NAME_PATTERN  # noqa: E402
+
 OK, WARN = DiagnosticStatus.OK, DiagnosticStatus.WARN
 
 
@@ -59,26 +61,37 @@ class Diagnostics(unittest.TestCase):
         wait_for_connections(sender.pub)
         sender.start('GO', 'GO')
         try:
-            rc = self.statuses.wait_for('robot_control: robot control',
+            rc = self.statuses.wait_for('robot_control: velocity output',
                                         lambda s, v: s.level == OK and s.message == 'moving'
                                         and float(v['gesture_rate_hz']) > 5 and float(v['twist_rate_hz']) > 5,
                                         'OK, moving, gestures and Twists flowing')
             self.assertEqual(values(rc)['linear_mps'], '0.3')
             self.assertLess(float(values(rc)['last_gesture_age_s']), 1.0)
-            sim = self.statuses.wait_for('simulator: simulator',
+            sim = self.statuses.wait_for('simulator: simulated robots',
                                          lambda s, v: s.message == 'moving' and float(v['command_rate_hz']) > 5,
                                          'moving on robot control\'s commands')
             self.assertEqual(sim.level, OK)
             self.assertGreater(float(values(sim)['state_rate_hz']), 5)
         finally:
             sender.stop()
-        rc = self.statuses.wait_for('robot_control: robot control',
+        rc = self.statuses.wait_for('robot_control: velocity output',
                                     lambda s, v: v['state'] == 'stopped', 'stopped after the gestures end')
         self.assertEqual(rc.level, WARN)
         self.assertTrue(rc.message.startswith('stopped (no gesture for 0.50 s); no gesture for'), rc.message)
         self.assertEqual(values(rc)['stop_reason'], 'no gesture for 0.50 s')
-        self.statuses.wait_for('simulator: simulator', lambda s, v: s.message == 'stopped' and v['linear_mps'] == '0',
+        self.statuses.wait_for('simulator: simulated robots', lambda s, v: s.message == 'stopped' and v['linear_mps'] == '0',
                                'stopped once the commands end')
+
+    def test_every_status_is_named_one_way_with_a_real_hardware_id(self):
+        # Issue #24: "<node>: <what>" everywhere, and what the status is about.
+        self.statuses.collector.take()
+        expected = {'robot_control: velocity output': '/cmd_vel', 'simulator: simulated robots': 'pybullet husky base'}
+        seen = wait_for(lambda: {s.name: s for a in self.statuses.collector.messages() for s in a.status},
+                        lambda got: set(expected) <= set(got), DEADLINE_S, 'both nodes\' statuses')
+        for name, status in seen.items():
+            self.assertRegex(name, NAME_PATTERN)
+            self.assertNotIn(status.hardware_id.strip().lower(), ('', 'none'), name)
+        self.assertEqual({n: seen[n].hardware_id for n in expected}, expected)
 
     def test_detector_reports_its_input_and_when_it_stops(self):
         data_dir = tempfile.mkdtemp(prefix='sk_tracking_diagnostics_')
@@ -87,7 +100,7 @@ class Diagnostics(unittest.TestCase):
         try:
             streamer = Streamer('H_Topic', pose_frame('GO'))
             try:
-                status = self.statuses.wait_for('detector: detector',
+                status = self.statuses.wait_for('detector: gesture detection',
                                                 lambda s, v: s.level == OK and v['gesture'] == 'GO'
                                                 and float(v['input_rate_hz']) > 5,
                                                 'OK, recognising GO, landmarks flowing')
@@ -96,8 +109,9 @@ class Diagnostics(unittest.TestCase):
                 self.assertEqual(values(status)['dropped_messages'], '0')
             finally:
                 streamer.stop()
-            status = self.statuses.wait_for('detector: detector', lambda s, v: s.level == WARN,
+            status = self.statuses.wait_for('detector: gesture detection', lambda s, v: s.level == WARN,
                                             'WARN once the landmarks stop')
+            self.assertEqual(status.hardware_id, '/H_Topic')
             self.assertTrue(status.message.startswith('no landmarks for '), status.message)
         finally:
             detector.terminate()

@@ -105,7 +105,7 @@ class BadImagesTest(unittest.TestCase):
 
     @classmethod
     def _on_diagnostics(cls, msg):
-        cls.statuses.extend(s for s in msg.status if s.name == '/pub/%s: perception' % PUBLISHER)
+        cls.statuses.extend(s for s in msg.status if s.name == 'pub/%s: perception' % PUBLISHER)
 
     @classmethod
     def tearDownClass(cls):

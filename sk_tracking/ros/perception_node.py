@@ -6,15 +6,18 @@
   topic included;
 - :class:`AnnotatedImagePublisher`: a drawn frame out as sensor_msgs/Image, converted only
   when someone listens;
-- :func:`perception_diagnostics`: the perception loop's rates and latencies for /diagnostics;
+- :func:`start_perception_diagnostics`: the perception loop's rates and latencies on
+  /diagnostics (:func:`perception_status`, about :func:`source_hardware_id`);
 - :func:`frame_id_of`: the frame a result is in: the input image's own ``frame_id`` when it
   came from an image topic, else the ``frame_id`` parameter.
 """
 
+import os
+
 import rospy
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import Image
 
+from sk_tracking.core import health
 from sk_tracking.core.params import ParameterError
 from sk_tracking.msg import Holistic
 from sk_tracking.perception.publisher_config import TOPIC_PREFIX  # declared beside its check
@@ -130,33 +133,48 @@ class AnnotatedImagePublisher:
 REJECTED_RECENT_S = 5.0
 
 
-def perception_diagnostics(stats, dropped, hardware_id, source=None):
-    """A DiagnosticArray of the perception loop's frame rate, latency and dropped frames.
+def perception_status(stats, dropped, source=None):
+    """The perception loop's frame rate, latency and dropped frames, as a health.Status.
 
     Args:
         stats: the pipeline's RunningStats.
         dropped: frames a live source delivered that were replaced unprocessed.
-        hardware_id: the source's description.
         source: the frame source; an image topic's refused images (``rejections``, an
             EventRate, and ``last_rejection``) are counted, and WARN while they come.
     """
     rejections = getattr(source, 'rejections', None)
-    level, message = DiagnosticStatus.OK, '%.1f frames/s' % stats.fps
+    level, message = health.OK, '%.1f frames/s' % stats.fps
     if rejections is not None:
         age_s = rejections.age_s()
         if age_s is not None and age_s < REJECTED_RECENT_S:
-            level = DiagnosticStatus.WARN
+            level = health.WARN
             message += '; dropping unusable images: %s' % source.last_rejection
-    status = DiagnosticStatus(level=level, name=rospy.get_name() + ': perception',
-                              hardware_id=hardware_id, message=message)
-    status.values = [KeyValue('frames', str(stats.frames)),
-                     KeyValue('frames_per_s', '%.2f' % stats.fps),
-                     KeyValue('mean_latency_ms', '%.1f' % (1000 * stats.mean_latency_s)),
-                     KeyValue('mean_inference_ms', '%.1f' % (1000 * stats.mean_inference_s)),
-                     KeyValue('dropped_stale_frames', str(dropped))]
+    values = [('frames', str(stats.frames)),
+              ('frames_per_s', '%.2f' % stats.fps),
+              ('mean_latency_ms', '%.1f' % (1000 * stats.mean_latency_s)),
+              ('mean_inference_ms', '%.1f' % (1000 * stats.mean_inference_s)),
+              ('dropped_stale_frames', str(dropped))]
     if rejections is not None:
-        status.values.append(KeyValue('rejected_images', str(rejections.count)))
-    array = DiagnosticArray()
-    array.header.stamp = rospy.Time.now()
-    array.status = [status]
-    return array
+        values.append(('rejected_images', str(rejections.count)))
+    return health.Status(level, message, values)
+
+
+def source_hardware_id(description):
+    """The /diagnostics hardware_id of a frame source, from its ``description``.
+
+    ``camera 0``, ``camera /dev/video2`` and ``image topic /camera/image_raw`` stay as they
+    are; a file or folder is named without its directories (``video clip.mp4``), which
+    would only say where one user keeps their media.
+    """
+    kind, _, rest = description.partition(' ')
+    if kind in ('video', 'images', 'performance') and rest:
+        rest = os.path.basename(rest.rstrip(os.sep)) or rest
+        return '%s %s' % (kind, rest)
+    return description
+
+
+def start_perception_diagnostics(pipeline, source):
+    """``<node>: perception`` on /diagnostics, about ``source``, from a wall-clock thread."""
+    from sk_tracking.ros.diagnostics import Diagnostics
+    return Diagnostics([('perception', lambda: perception_status(pipeline.stats, pipeline.dropped, source))],
+                       hardware_id=source_hardware_id(source.description))
