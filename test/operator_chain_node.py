@@ -227,9 +227,10 @@ class OperatorChainTest(unittest.TestCase):
 
 class OperatorBadParamTest(unittest.TestCase):
 
-    def run_publisher(self, *params):
+    def run_publisher(self, name, *params):
+        # Each case its own node name: private parameters set with _x:= stay on the master.
         proc = subprocess.run([sys.executable, os.path.join(SCRIPTS, 'operator_publisher.py'),
-                               '__name:=operator_bad'] + list(params) + ['_source:=topic:camera/image_raw'],
+                               '__name:=' + name] + list(params) + ['_source:=topic:camera/image_raw'],
                               capture_output=True, text=True, timeout=60)
         return proc.returncode, proc.stdout + proc.stderr
 
@@ -239,7 +240,7 @@ class OperatorBadParamTest(unittest.TestCase):
                             ('_max_body_topics:=0', 'max_body_topics'),
                             ('_body_topics_timeout_s:=-1', 'body_topics_timeout_s'),
                             ('_bodies_ns:=bad ns!', 'bodies_ns')):
-            code, output = self.run_publisher(param)
+            code, output = self.run_publisher('operator_bad_' + name, param)
             self.assertEqual(code, 2, '%s: exit %s\n%s' % (param, code, output))
             self.assertIn(name, output)
             self.assertNotIn('Traceback', output)
