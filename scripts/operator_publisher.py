@@ -66,8 +66,8 @@ def people_message(state, header, width, height):
     msg = TrackedPeople(header=header, operator_id=state.operator_id)
     for p in state.people:
         msg.people.append(TrackedPerson(
-            id=p.id, body=roi_message(p.body, width, height), face=roi_message(p.face, width, height), confidence=p.score,
-            visible=p.visible, is_operator=p.is_operator, first_seen=rospy.Time.from_sec(max(0.0, p.first_seen_s)),
+            id=p.id, body=roi_message(p.body, width, height), face=roi_message(p.face, width, height),
+            confidence=p.score, visible=p.visible, is_operator=p.is_operator, first_seen=rospy.Time.from_sec(max(0.0, p.first_seen_s)),
             claim_progress=p.claim_progress))
     return msg
 
