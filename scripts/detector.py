@@ -5,7 +5,8 @@ Every frame is classified with a trained model bundle (``sk_tracking.learning.de
 per-class thresholds, N-frame smoothing, and the mapped action from the ``actions``
 YAML. A frame missing a part the model needs publishes an empty name. With
 ``image_topic`` set, the report's CLASS/PROB box is drawn beside the person's left ear
-on each incoming image and published on ``gesture_image`` while someone subscribes.
+on each incoming image and published on ``gesture_image`` (and as JPEG on
+``gesture_image/compressed``) while someone subscribes.
 Malformed messages are logged (throttled) and dropped; a bad parameter ends the node
 with exit code 2. ``threshold`` and ``smoothing_frames`` can be changed while it runs
 (dynamic_reconfigure in ``~``); rates, the last message's age and the last gesture go out
@@ -26,6 +27,7 @@ from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.diagnostics import Diagnostics
 from sk_tracking.ros.image_source import ImageMessageError, to_bgr
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
+from sk_tracking.ros.perception_node import AnnotatedImagePublisher
 from sk_tracking.ros.reconfigure import ReconfigureServer
 
 TOPIC = 'H_Topic'
@@ -48,7 +50,7 @@ class DetectorNode:
         if config.image_topic:
             from cv_bridge import CvBridge
             self.bridge = CvBridge()
-            self.overlay_pub = rospy.Publisher(OVERLAY_TOPIC, Image, queue_size=1)
+            self.overlay_pub = AnnotatedImagePublisher(OVERLAY_TOPIC)
             rospy.Subscriber(config.image_topic, Image, self._on_image, queue_size=1, buff_size=2 ** 24)
         self.reconfigure = ReconfigureServer(detector.tunables(), lambda values: detector.tune(**values),
                                              lambda: {t.name: t.value for t in detector.tunables()},
@@ -90,7 +92,7 @@ class DetectorNode:
         self.outputs.tick()
 
     def _on_image(self, msg):
-        if self.overlay_pub.get_num_connections() == 0:
+        if not self.overlay_pub.wanted:
             return
         with self.lock:
             last = self.last
@@ -102,9 +104,7 @@ class DetectorNode:
             rospy.logwarn_throttle(5.0, 'dropping image on the overlay input: %s' % exc)
             return
         draw_overlay(image, last[0], last[1])
-        overlay = self.bridge.cv2_to_imgmsg(image, 'bgr8')
-        overlay.header = msg.header
-        self.overlay_pub.publish(overlay)
+        self.overlay_pub.publish(image, msg.header)
 
 
 def main():

@@ -23,6 +23,9 @@ GLOBAL_PARAMETERS = ('webcam', 'enable_right_hand', 'enable_left_hand', 'enable_
 MIN_RATE_HZ = 0.01
 #: What ``source`` starts with to name a sensor_msgs/Image topic (``topic:NAME``).
 TOPIC_PREFIX = 'topic:'
+#: What ``source`` starts with to name a sensor_msgs/CompressedImage topic, whatever type the
+#: master lists for it (``compressed:NAME``; ``topic:NAME`` reads either type, as listed).
+COMPRESSED_PREFIX = 'compressed:'
 
 
 def publisher_config(lookup):
@@ -75,10 +78,10 @@ def publisher_config(lookup):
             source = int(webcam)
         except (TypeError, ValueError):
             source = str(webcam)  # a device path such as /dev/video2
-    if isinstance(source, str) and source.strip().startswith(TOPIC_PREFIX) \
-            and not source.strip()[len(TOPIC_PREFIX):].strip():
-        raise ParameterError('parameter source: %s must be followed by an image topic name (topic:image_raw)'
-                             % TOPIC_PREFIX)
+    for prefix in (TOPIC_PREFIX, COMPRESSED_PREFIX):
+        if isinstance(source, str) and source.strip().startswith(prefix) and not source.strip()[len(prefix):].strip():
+            raise ParameterError('parameter source: %s must be followed by an image topic name (%simage_raw)'
+                                 % (prefix, prefix))
     rate_hz = parse_float(get('rate_hz', 0.0), 'rate_hz', minimum=0.0)
     if 0 < rate_hz < MIN_RATE_HZ:
         raise ParameterError('parameter rate_hz must be 0 (unpaced) or >= %g, got %g' % (MIN_RATE_HZ, rate_hz))

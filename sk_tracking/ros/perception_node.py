@@ -4,8 +4,9 @@
   skeleton markers and TF (:mod:`sk_tracking.ros.people_viz`), all in the frame's frame_id;
 - :func:`open_configured_source`: the frame source of the ``source`` parameter, an image
   topic included;
-- :class:`AnnotatedImagePublisher`: a drawn frame out as sensor_msgs/Image, converted only
-  when someone listens;
+- :class:`AnnotatedImagePublisher`: a drawn frame out as sensor_msgs/Image and as a JPEG
+  sensor_msgs/CompressedImage on ``<topic>/compressed``, each converted only when someone
+  listens to it;
 - :func:`start_perception_diagnostics`: the perception loop's rates and latencies on
   /diagnostics (:func:`perception_status`, about :func:`source_hardware_id`);
 - :func:`frame_id_of`: the frame a result is in: the input image's own ``frame_id`` when it
@@ -15,12 +16,13 @@
 import os
 
 import rospy
-from sensor_msgs.msg import Image
+from sensor_msgs.msg import CompressedImage, Image
 
 from sk_tracking.core import health
 from sk_tracking.core.params import ParameterError
 from sk_tracking.msg import Holistic
-from sk_tracking.perception.publisher_config import TOPIC_PREFIX  # declared beside its check
+from sk_tracking.perception.image_messages import JPEG_FORMAT, encode_jpeg
+from sk_tracking.perception.publisher_config import COMPRESSED_PREFIX, TOPIC_PREFIX  # declared beside its check
 from sk_tracking.perception.sources import is_camera_spec, open_source
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.people_viz import PeopleViz
@@ -36,12 +38,13 @@ def open_configured_source(config, video_time=False):
         SourceError: the source does not open.
         ParameterError: video time was asked for a live source.
     """
-    if isinstance(config.source, str) and config.source.startswith(TOPIC_PREFIX):
+    if isinstance(config.source, str) and config.source.startswith((TOPIC_PREFIX, COMPRESSED_PREFIX)):
         if video_time:
             raise ParameterError('parameter video_time: an image topic runs on its own clock; replay a bag '
                                  'with rosbag play --clock instead')
         from sk_tracking.ros.image_source import ImageTopicSource
-        return ImageTopicSource(config.source[len(TOPIC_PREFIX):], roi=config.roi)
+        prefix, topic = config.source.split(':', 1)
+        return ImageTopicSource(topic, roi=config.roi, compressed=prefix + ':' == COMPRESSED_PREFIX)
     if video_time and is_camera_spec(config.source):
         raise ParameterError('parameter video_time: camera %s runs in wall-clock time; video time needs a '
                              'video, a performance or an image folder' % config.source)
@@ -107,26 +110,39 @@ class HolisticOutputs:
             self.people.clear(rospy.Time.now(), self.frame_id)
 
 
+def compressed_topic(topic):
+    """image_transport's name of a topic's compressed form: ``<topic>/compressed``."""
+    return topic.rstrip('/') + '/compressed'
+
+
 class AnnotatedImagePublisher:
-    """Publishes drawn frames as bgr8 sensor_msgs/Image on ``topic`` (queue 1)."""
+    """Publishes drawn frames as bgr8 sensor_msgs/Image on ``topic`` and as JPEG
+    sensor_msgs/CompressedImage on ``<topic>/compressed`` (image_transport's naming, for a
+    viewer over Wi-Fi), both queue 1; each is converted only while someone subscribes to it.
+    """
 
     def __init__(self, topic):
         self.pub = rospy.Publisher(topic, Image, queue_size=1)
+        self.compressed_pub = rospy.Publisher(compressed_topic(topic), CompressedImage, queue_size=1)
         self._bridge = None
 
     @property
     def wanted(self):
-        """Someone subscribes: worth drawing a frame for."""
-        return self.pub.get_num_connections() > 0
+        """Someone subscribes to either: worth drawing a frame for."""
+        return self.pub.get_num_connections() > 0 or self.compressed_pub.get_num_connections() > 0
 
     def publish(self, image, header):
-        """Sends ``image`` (BGR uint8) with ``header`` (the Holistic message's stamp and frame)."""
-        if self._bridge is None:
-            from cv_bridge import CvBridge
-            self._bridge = CvBridge()
-        out = self._bridge.cv2_to_imgmsg(image, encoding='bgr8')
-        out.header = header
-        self.pub.publish(out)
+        """Sends ``image`` (BGR uint8) with ``header`` (the Holistic message's stamp and frame)
+        to whichever of the two topics has subscribers."""
+        if self.pub.get_num_connections() > 0:
+            if self._bridge is None:
+                from cv_bridge import CvBridge
+                self._bridge = CvBridge()
+            out = self._bridge.cv2_to_imgmsg(image, encoding='bgr8')
+            out.header = header
+            self.pub.publish(out)
+        if self.compressed_pub.get_num_connections() > 0:
+            self.compressed_pub.publish(CompressedImage(header=header, format=JPEG_FORMAT, data=encode_jpeg(image)))
 
 
 #: An image topic that refused an image within this many seconds is reported as WARN.
