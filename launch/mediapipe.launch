@@ -10,6 +10,9 @@
          video file:    roslaunch sk_tracking mediapipe.launch source:=/path/clip.mp4 realtime:=false
          image folder:  roslaunch sk_tracking mediapipe.launch source:=/path/photos/ static_image_mode:=true
          image topic:   roslaunch sk_tracking mediapipe.launch source:=topic:/camera/image_raw
+         compressed:    roslaunch sk_tracking mediapipe.launch source:=topic:/camera/image_raw/compressed
+                        (a robot's camera over Wi-Fi: the type, Image or CompressedImage, is the one
+                        the master lists; compressed:NAME reads a CompressedImage whatever it lists)
          hands close-up: add solution:=hands  (Holistic finds hands only through the body)
          video time:    roslaunch sk_tracking mediapipe.launch source:=/path/clip.mp4 video_time:=true
                         (every frame processed, /clock from the frames; set /use_sim_time for
@@ -22,10 +25,10 @@
   <arg name="enable_pose" default="enable" doc="enable or disable: the body pose in every message"/>
   <arg name="enable_face_mesh" default="disable" doc="enable or disable: the 468-point face mesh (holistic only)"/>
 
-  <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video file, image or folder, topic:NAME or performance:FILE"/>
+  <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video file, image or folder, topic:NAME (Image or CompressedImage), compressed:NAME or performance:FILE"/>
   <arg name="solution" default="holistic" doc="holistic, hands or pose"/>
   <arg name="topic" default="H_Topic" doc="Holistic landmark topic"/>
-  <arg name="image_topic" default="annotated_image" doc="landmarks drawn on the frame (published when subscribed)"/>
+  <arg name="image_topic" default="annotated_image" doc="landmarks drawn on the frame (published when subscribed; as JPEG on IMAGE_TOPIC/compressed)"/>
   <arg name="rate_hz" default="0" doc="upper bound on frames per second, 0 for none"/>
   <arg name="realtime" default="true" doc="video files: pace at the video's frame rate (false: as fast as possible)"/>
   <arg name="loop" default="false" doc="video files and folders: start again at the end"/>
