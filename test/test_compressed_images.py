@@ -99,21 +99,27 @@ def test_the_sent_jpeg_round_trips(photo):
 
 # -- what is refused, and why --
 
+#: A frame header (16 x 16) that comes only after the scan has started: not the image's.
+SOF_AFTER_SCAN = b'\xff\xd8\xff\xda\x00\x02\xff\xc0\x00\x11\x08\x00\x10\x00\x10\x03' + bytes(100)
+
+
 @pytest.mark.parametrize('fmt, data, words', [
     ('jpeg', b'', 'no data'),
-    ('16UC1; compressedDepth png', None, 'compressedDepth'),
-    ('bmp', None, 'names neither jpeg nor png'),
-    ('png', None, "says png but the data is a JPEG"),
+    ('16UC1; compressedDepth png', 'png', 'is a depth image'),
+    ('bmp', 'jpeg', 'names neither jpeg nor png'),
+    ('png', 'jpeg', "says png but the data is a JPEG"),
+    ('jpeg', 'png', "says jpeg but the data is a PNG"),
     ('jpeg', b'hello, not an image' * 10, 'neither a JPEG nor a PNG'),
-    ('jpeg', b'\xff\xd8\xff\xda\x00\x08' + bytes(100), 'declares no image size'),  # a scan, no frame header
-    ('png', b'\x89PNG\r\n\x1a\n' + bytes(4), 'declares no image size'),
-    (7, None, 'not a string'),
+    ('jpeg', SOF_AFTER_SCAN, 'JPEG header declares no image size'),
+    ('jpeg', b'\xff\xd8\xff\xe0\x00\x10JFIF' + bytes(20), 'JPEG header declares no image size'),
+    ('png', b'\x89PNG\r\n\x1a\n' + bytes(4), 'PNG header declares no image size'),
+    (7, 'jpeg', 'not a string'),
 ])
-def test_unusable_compressed_images_are_named(jpeg, fmt, data, words):
-    problem = compressed_image_problem(fmt, jpeg if data is None else data)
-    assert words in problem
+def test_unusable_compressed_images_are_named(jpeg, png, fmt, data, words):
+    data = {'jpeg': jpeg, 'png': png}.get(data, data)
+    assert words in compressed_image_problem(fmt, data)
     with pytest.raises(ImageMessageError, match='compressed image'):
-        image_from_message(Compressed(fmt, jpeg if data is None else data))
+        image_from_message(Compressed(fmt, data))
 
 
 @pytest.mark.parametrize('width, height', [(65535, 65535), (MAX_SIDE_PX + 1, 1), (4097, 4097), (0, 10)])
