@@ -175,7 +175,9 @@ class CompressedInputTest(unittest.TestCase):
         statuses = Keep('/diagnostics', DiagnosticArray)
 
         # Nothing advertises the camera yet: the publisher says so and reads it as an Image.
-        self.wait_output(publisher, 'is not advertised yet')
+        self.wait_output(publisher, 'is not advertised yet')  # logged just before it subscribes
+        wait_for(lambda: subscribed_type('/' + PUBLISHER, CAMERA), lambda t: t is not None, START_S,
+                 'the publisher to subscribe %s' % CAMERA)
         self.assertEqual(subscribed_type('/' + PUBLISHER, CAMERA), 'sensor_msgs/Image')
         camera = rospy.Publisher(CAMERA, CompressedImage, queue_size=10)
         self.wait_output(publisher, 'is advertised as sensor_msgs/CompressedImage')
