@@ -230,7 +230,7 @@ class CompressedInputTest(unittest.TestCase):
         for what, msg in bad:
             self.send_taken(camera, msg)
             self.assertTrue(publisher.alive(), 'the publisher ended on %s:\n%s' % (what, self.logs()))
-        name = '/%s: perception' % PUBLISHER
+        name = '%s: perception' % PUBLISHER  # ros.diagnostics.status_name: no leading slash
 
         def last_status():
             found = [s for array in statuses.all() for s in array.status if s.name == name]
