@@ -8,6 +8,9 @@ import pytest
 from media import shared
 
 
+pytestmark = pytest.mark.system  # starts programs (ROS, Xvfb, commands): make test only, not make test-fast
+
+
 def run(path, rules):
     out = subprocess.run([sys.executable, '-m', 'sk_tracking', 'gestures', path, '--rules', rules, '--json'],
                          capture_output=True, text=True, timeout=120, check=True).stdout

@@ -36,6 +36,9 @@ VISIBLE = (Pose.LEFT_SHOULDER, Pose.RIGHT_SHOULDER, Pose.LEFT_WRIST, Pose.RIGHT_
            Pose.LEFT_HIP, Pose.RIGHT_HIP)
 
 
+pytestmark = pytest.mark.slow  # real media through MediaPipe over many frames: make test only, not make test-fast
+
+
 def geometry(pose, width, height):
     """(left_up, right_up, left_out, right_out) in torso lengths, or None if not visible."""
     if pose is None or min(pose[i, 3] for i in VISIBLE) < 0.7:

@@ -101,6 +101,7 @@ def test_a_format_1_bundle_predicts_with_a_retrain_warning(hand_result, tmp_path
     assert '(format 1: retrain)' in out
 
 
+@pytest.mark.system
 def test_the_real_command_gives_one_line_for_a_bundle_whose_metadata_is_a_list(tmp_path):
     models = tmp_path / 'models'
     models.mkdir()

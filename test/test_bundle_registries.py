@@ -29,6 +29,9 @@ from sk_tracking.perception.layout import Layout
 FAST = {'rf': {'n_estimators': 3}, 'gb': {'n_estimators': 3}, 'mlp': {'max_iter': 50}}
 
 
+pytestmark = pytest.mark.system  # starts programs (ROS, Xvfb, commands): make test only, not make test-fast
+
+
 def _quiet_train(dataset, algorithm, kind, params=None):
     import warnings
     from sklearn.exceptions import ConvergenceWarning

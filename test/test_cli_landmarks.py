@@ -7,8 +7,12 @@ import sys
 import cv2
 import media
 import numpy as np
+import pytest
 
 ROOT = media.ROOT
+
+
+pytestmark = pytest.mark.system  # starts programs (ROS, Xvfb, commands): make test only, not make test-fast
 
 
 def run_cli(*args):

@@ -296,6 +296,7 @@ def remapped(args, name):
     return next((a.split(':=', 1)[1] for a in args if a.startswith(name + ':=')), name)
 
 
+@pytest.mark.system
 def test_two_demos_one_base_routes_both_demos_and_the_alarm_into_the_mux_only():
     inputs, locks = load_mux_config(SHIPPED)
     topics = {spec.name: spec.topic for spec in inputs + locks}

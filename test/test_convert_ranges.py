@@ -156,6 +156,7 @@ def test_mediapipe_on_close_crops_is_in_range():
     assert worst_y <= XY_RANGE['pose'][1]
 
 
+@pytest.mark.slow
 def test_mediapipe_on_registry_video_frames_is_in_range():
     import cv2
     from sk_tracking.perception.landmark_detector import LandmarkDetector

@@ -13,8 +13,12 @@ import socket
 import subprocess
 
 import media
+import pytest
 
 from sk_tracking.perception.performance import load_performance
+
+
+pytestmark = pytest.mark.system  # starts programs (ROS, Xvfb, commands): make test only, not make test-fast
 
 
 def free_port():

@@ -19,6 +19,9 @@ LAYOUT = Layout(('right_hand',))
 VIDEO = 'video/asl_hand_13s__tfjs.mp4'
 
 
+pytestmark = pytest.mark.slow  # real media through MediaPipe over many frames: make test only, not make test-fast
+
+
 @pytest.fixture(scope='module')
 def recorded():
     """Real hands of the ASL video and the photos, labelled by the drone rule set (the teacher)."""

@@ -166,6 +166,7 @@ def video_run(tmp_path_factory):
     return code, json.loads((data / 'video.json').read_text()), str(data / 'video.png'), str(root / 'labels.csv')
 
 
+@pytest.mark.slow
 def test_video_figures_are_the_hand_counted_ones(video_run):
     """30 frames/s: DOWN 0-0.25 s is frames 0-7, 1.217-1.517 s frames 37-45, 2.45-3.417 s
     frames 74-102 (46); UP 0.583-1.0 frames 18-29 and 1.733-2.183 frames 52-65 (26); OUT

@@ -31,6 +31,9 @@ UPRIGHT_VIDEOS = {
 }
 
 
+pytestmark = pytest.mark.slow  # real media through MediaPipe over many frames: make test only, not make test-fast
+
+
 def feed(detector, frame, n):
     return [detector.update(*frame) for _ in range(n)]
 

@@ -28,6 +28,9 @@ DEADLINE_S = 30.0
 PORT = 11000 + os.getpid() % 1000
 
 
+pytestmark = pytest.mark.system  # starts programs (ROS, Xvfb, commands): make test only, not make test-fast
+
+
 def ip(*args, check=True):
     return subprocess.run(['ip'] + list(args), capture_output=True, text=True, check=check)
 

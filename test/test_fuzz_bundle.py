@@ -40,6 +40,9 @@ ODD_VALUES = [None, True, 0, -1, 5, 1e308, float('nan'), '', 'pose', 'x' * 300, 
               ['elbow'], ['right_hand'], {}, {'a': 1}, [[[]]], [None], {'motion': {}}]
 
 
+pytestmark = pytest.mark.system  # starts programs (ROS, Xvfb, commands): make test only, not make test-fast
+
+
 @pytest.fixture(scope='module')
 def good(tmp_path_factory):
     """(members of a good bundle, a CSV it can predict on)."""

@@ -103,6 +103,7 @@ def originals(tmp_path_factory):
     return csv_bytes, meta, labels
 
 
+@pytest.mark.system
 def test_fuzzed_dataset_files_give_a_clear_error_or_success(tmp_path, capsys, originals):
     csv_bytes, meta, _ = originals
     rng = random.Random(SEED)
@@ -140,6 +141,7 @@ def test_fuzzed_dataset_files_give_a_clear_error_or_success(tmp_path, capsys, or
     assert {1, 2} <= set(statuses), 'the mutations should produce both findings and refusals'
 
 
+@pytest.mark.system
 def test_fuzzed_labels_files_give_a_clear_error(tmp_path, capsys, originals):
     _, _, labels = originals
     rng = random.Random(SEED + 1)

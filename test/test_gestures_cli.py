@@ -35,6 +35,7 @@ def test_prints_one_object_per_photo_with_the_photos_gestures(capsys, rules):
             assert len(hand['angles']) == 5 and all(0.0 <= a <= 180.0 for a in hand['angles'])
 
 
+@pytest.mark.slow
 def test_registry_video_rules_run_on_real_landmarks(capsys):
     """A fresh clone's media: hands of the Sports2D jumping jack (Holistic finds them via the body)."""
     video = media.registry('sports2d_demo.mp4')

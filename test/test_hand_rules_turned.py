@@ -29,6 +29,9 @@ PHOTOS = [
 ]
 
 
+pytestmark = pytest.mark.slow  # real media through MediaPipe over many frames: make test only, not make test-fast
+
+
 def photo_hands(rel):
     detection = hand_media.detect(rel)
     return [(side, hand, detection.width, detection.height)

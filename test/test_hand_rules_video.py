@@ -33,6 +33,9 @@ RULES = {'hand': (AngleRules(), ANGLE_GESTURES), 'drone': (ExtensionRules(), EXT
 MIN_ACCURACY = 0.95
 
 
+pytestmark = pytest.mark.slow  # real media through MediaPipe over many frames: make test only, not make test-fast
+
+
 def asl_frames():
     return labelled_video.detections(media.shared(labelled_video.ASL_VIDEO))
 

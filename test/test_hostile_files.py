@@ -185,6 +185,7 @@ def test_a_config_over_its_size_bound_is_refused(tmp_path):
 
 # --- models ----------------------------------------------------------------------------
 
+@pytest.mark.system
 @pytest.mark.parametrize('kind, says', [('fifo', 'a FIFO'), ('zero', 'a character device')])
 def test_models_list_and_predict_refuse_a_fifo_or_dev_zero_bundle(tmp_path, hostile, kind, says):
     hostile(tmp_path / 'models', 'bad.skbundle', kind)
@@ -201,6 +202,7 @@ def test_models_list_and_predict_refuse_a_fifo_or_dev_zero_bundle(tmp_path, host
 
 # --- datasets --------------------------------------------------------------------------
 
+@pytest.mark.system
 @pytest.mark.parametrize('kind', ['fifo', 'zero'])
 def test_metadata_that_is_a_fifo_or_dev_zero_is_one_line(tmp_path, hostile, kind):
     import synthetic
@@ -213,6 +215,7 @@ def test_metadata_that_is_a_fifo_or_dev_zero_is_one_line(tmp_path, hostile, kind
 
 # --- media -----------------------------------------------------------------------------
 
+@pytest.mark.system
 @pytest.mark.parametrize('kind', ['fifo', 'zero'])
 def test_an_image_folder_holding_a_fifo_or_dev_zero_is_refused_by_name(tmp_path, hostile, kind):
     import cv2

@@ -143,6 +143,7 @@ def _perf_video(tmp_path):
     (20000, 600, '20000 segments, more than the 1000'),
     (1000, 600, 'segment 7 .*would last more than 3600 s'),
 ])
+@pytest.mark.slow
 def test_a_performance_longer_than_its_bounds_is_refused_at_once(tmp_path, n_segments, play_s, says):
     from sk_tracking.perception.performance import PerformanceError, load_performance
     _perf_video(tmp_path)

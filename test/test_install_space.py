@@ -48,6 +48,9 @@ print(json.dumps({'package': sk_tracking.__file__, 'scripts': sorted(scripts),
 '''
 
 
+pytestmark = pytest.mark.system  # starts programs (ROS, Xvfb, commands): make test only, not make test-fast
+
+
 def clean_env(tmp_path, **extra):
     """Only the venv's python and the system on PATH: no devel space, no PYTHONPATH."""
     env = {'PATH': os.path.dirname(sys.executable) + os.pathsep + '/usr/bin:/bin', 'HOME': str(tmp_path),

@@ -55,6 +55,7 @@ def test_every_arg_is_documented_and_has_a_real_default(name):
     assert not [n for n, a in args.items() if a.get('default') is None and n not in REQUIRED_ARGS]
 
 
+@pytest.mark.system
 @pytest.mark.parametrize('name', ALL)
 def test_ros_args_lists_only_truly_required_args_and_no_undocumented_one(name):
     out = subprocess.run(['roslaunch', '--ros-args', os.path.join(LAUNCH, name)],
@@ -97,6 +98,7 @@ def dumped_params(name, *args):
     return yaml.safe_load(out.stdout)
 
 
+@pytest.mark.system
 @pytest.mark.parametrize('name, arg, param', [
     ('mediapipe.launch', 'roi', '/mediapipe/roi'), ('mediapipe.launch', 'name', '/mediapipe/name'),
     ('mediapipe.launch', 'sync_topics', '/mediapipe/sync_topics'),
@@ -116,6 +118,7 @@ def test_a_none_arg_sets_no_parameter_and_a_value_is_passed_on(name, arg, param)
     assert dumped_params(name, '%s:=%s' % (arg, value), *extra)[param] == value
 
 
+@pytest.mark.system
 def test_source_defaults_to_the_webcam_arg():
     for name in ('mediapipe.launch', 'detect.launch'):
         extra = ['model:=m'] if name == 'detect.launch' else []
@@ -123,6 +126,7 @@ def test_source_defaults_to_the_webcam_arg():
         assert dumped_params(name, *extra)['/mediapipe/source'] == '0'
 
 
+@pytest.mark.system
 def test_robot_yaml_is_read_by_the_nodes_not_loaded_by_roslaunch():
     """roslaunch's <rosparam file> keeps the last of two equal keys; the nodes read it strictly."""
     texts = {n: open(os.path.join(LAUNCH, n)).read() for n in ALL}
@@ -144,6 +148,7 @@ def run(cmd, env, timeout_s=60):
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s, env=env)
 
 
+@pytest.mark.system
 def test_rospack_and_rosrun_print_no_file_system_loop_warning():
     for cmd in (['rospack', 'find', 'sk_tracking'], ['rosrun', '--prefix', 'echo', 'sk_tracking', 'listener.py'],
                 ['rosrun', 'sk_tracking', 'no_such_script_xyz']):
@@ -182,6 +187,7 @@ def recorded(master, tmp_path_factory):
     return out, data, video
 
 
+@pytest.mark.system
 def test_record_launch_ends_by_itself_with_no_death_banner_and_every_row(recorded):
     out, data, _ = recorded
     text = out.stdout + out.stderr
@@ -191,6 +197,7 @@ def test_record_launch_ends_by_itself_with_no_death_banner_and_every_row(recorde
     assert [r.split(',')[0] for r in rows].count('A') == 8 and len(rows) == 16
 
 
+@pytest.mark.system
 def test_train_launch_ends_with_no_death_banner(recorded, master):
     _, data, _ = recorded
     out = run(['roslaunch', 'sk_tracking', 'train.launch', 'csv:=t.csv', 'data_dir:=%s' % data], master, DEADLINE_S)
@@ -202,6 +209,7 @@ def test_train_launch_ends_with_no_death_banner(recorded, master):
     assert 'no such file' in out.stdout + out.stderr and 'REQUIRED process' not in out.stdout + out.stderr
 
 
+@pytest.mark.system
 def test_a_plain_publisher_launch_after_a_recording_does_not_record(recorded, master):
     _, _, video = recorded
     assert run(['rosparam', 'get', '/mediapipe/classes'], master).returncode == 0, 'record leaves its classes'

@@ -33,6 +33,7 @@ def test_each_motion_class_is_recognised_once(kind, palm, amplitude, duration_s,
     assert end_s <= fires[0][0] <= end_s + 1.0, 'fired %.2f s after the stroke ended' % (fires[0][0] - end_s)
 
 
+@pytest.mark.slow
 def test_six_motions_in_one_take_fire_in_order_with_slow_returns():
     """The hand drifts back to the start between motions at 0.8 palm lengths/s: no extra fires."""
     frames, stamps, _ = ms.sequence(list(ms.MOVING), ms.synthetic_hand(0.08), rest_s=2.0,
@@ -55,6 +56,7 @@ def _still_minutes(rng, minutes=2.0):
     return frames, np.arange(len(frames)) / mm.FPS
 
 
+@pytest.mark.slow
 def test_still_and_slow_drift_are_never_fired():
     frames, stamps = _still_minutes(np.random.default_rng(8))
     fires = mm.fired(mm.synthetic_model(), frames, stamps)

@@ -22,6 +22,9 @@ import numpy as np
 import pytest
 
 
+pytestmark = pytest.mark.slow  # real media through MediaPipe over many frames: make test only, not make test-fast
+
+
 @pytest.fixture(scope='module')
 def photo_model():
     """Trained on generated windows from takes of the index-up photo's real hand."""

@@ -37,6 +37,7 @@ def run(capsys, *argv):
     return status, capsys.readouterr()
 
 
+@pytest.mark.slow
 def test_record_skips_the_frames_without_a_person(project):
     meta = json.load(open(project / 'zr.json'))
     data = read_dataset(str(project / 'zr.csv'))

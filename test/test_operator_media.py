@@ -23,6 +23,9 @@ LOST_S = 2.0
 PARTS = ('right_hand', 'left_hand', 'pose')
 
 
+pytestmark = pytest.mark.slow  # real media through MediaPipe over many frames: make test only, not make test-fast
+
+
 def load(path, height=576):
     image = cv2.imread(path)
     scale = height / image.shape[0]

@@ -30,6 +30,9 @@ WOMAN_FRAMES = range(36, 200)
 CONFIG = OperatorConfig('both_hands_up', 'one_hand_up', 1.0, 1.0, 2.0, 3, 0.5, 'people', 'operator', True, 0.5)
 
 
+pytestmark = pytest.mark.slow  # real media through MediaPipe over many frames: make test only, not make test-fast
+
+
 def who(index, face):
     """'man' or 'woman' from where a tracked face (x, y, w, h in pixels) lies in frame ``index``."""
     cx, cy = face.x + face.w / 2.0, face.y + face.h / 2.0

@@ -72,6 +72,7 @@ def test_pose_on_registry_photo_astronaut(pose_detector):
     assert pose[Pose.LEFT_ANKLE, 3] < 0.5
 
 
+@pytest.mark.slow
 def test_holistic_on_registry_video_finds_people_and_hands():
     with LandmarkDetector('holistic', BODY_PARTS) as detector:
         cap = cv2.VideoCapture(media.registry('sports2d_demo.mp4'))

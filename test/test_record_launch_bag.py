@@ -8,6 +8,9 @@ import pytest
 from test_launch_files import DEADLINE_S, ROOT, master, run  # noqa: F401  (master is a fixture)
 
 
+pytestmark = pytest.mark.system  # starts programs (ROS, Xvfb, commands): make test only, not make test-fast
+
+
 @pytest.fixture(scope='module')
 def video():
     path = os.path.join(os.environ.get('SK_TRACKING_MEDIA', os.path.join(ROOT, '.cache', 'media')), 'sports2d_demo.mp4')

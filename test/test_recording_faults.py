@@ -80,6 +80,7 @@ def test_a_span_past_the_end_is_warned_about_by_name(tmp_path, capsys):
     assert 'truncated' not in err
 
 
+@pytest.mark.slow
 def test_a_truncated_video_is_warned_about(tmp_path, capsys):
     """An AVI cut in half: its header still announces every frame, half of them decode."""
     source = cv2.VideoCapture(registry(DEMO))

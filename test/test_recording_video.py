@@ -63,6 +63,7 @@ def test_video_with_labels_writes_only_labelled_spans_in_the_right_classes(tmp_p
                                 'classes': summary['classes']}]
 
 
+@pytest.mark.slow
 def test_several_videos_append_to_one_project_with_their_sources(tmp_path, capsys):
     arms = shared(ARMS)
     demo = registry('sports2d_demo.mp4')

@@ -28,8 +28,8 @@ VENV_PROVIDED = {'python3-sklearn': 'sklearn', 'python3-scipy': 'scipy', 'python
                  'python3-pil': 'PIL'}
 PIP_ONLY = ('mediapipe', 'tflite-runtime', 'pybullet', 'skops', 'simple-pid', 'bezier')
 
-pytestmark = pytest.mark.skipif(not (shutil.which('rosdep') and os.path.exists(DEBIAN_KEYS)),
-                                reason='python3-rosdep2 not installed (tools/apt-packages.txt; make setup)')
+pytestmark = [pytest.mark.system, pytest.mark.skipif(not (shutil.which('rosdep') and os.path.exists(DEBIAN_KEYS)),
+                                reason='python3-rosdep2 not installed (tools/apt-packages.txt; make setup)')]
 
 
 def package_keys():

@@ -21,7 +21,7 @@ import pytest
 import media
 import rviz_view
 
-pytestmark = pytest.mark.skipif(rviz_view.available() is not None, reason=str(rviz_view.available()))
+pytestmark = [pytest.mark.system, pytest.mark.skipif(rviz_view.available() is not None, reason=str(rviz_view.available()))]
 
 #: RViz's start-up under software rendering, MediaPipe's and the replay's first seconds,
 #: on a 2-core machine running the suite beside other work.

@@ -111,6 +111,7 @@ def test_models_list_shows_the_bundles(project, capsys):
     assert 'demo' in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_predict_on_real_photos_runs_mediapipe_and_names_each(tmp_path, capsys):
     """Trains on landmarks of the body photos, then predicts those photos from their pixels."""
     shared('body')
