@@ -52,7 +52,8 @@ def test_a_module_fixture_counts_in_its_file(pytester):
                         'def test_a(costly):\n    pass\n')
     result = run(pytester)
     assert result.ret != 0
-    assert times(pytester)['test_fixture.py']['verdict'] == 'over'
+    row = times(pytester)['test_fixture.py']
+    assert row['verdict'] == 'over' and float(row['fast_cpu_s']) >= 0.5
 
 
 def test_marked_tests_are_reported_not_judged(pytester):
