@@ -33,7 +33,7 @@ case "${1:-}" in
 esac
 
 start_s=$(date +%s)
-rm -f "$results"/*.result
+rm -f "$results"/*.result "$results/pytest.rc"
 
 pytest_job() {
   python -m pytest test -q -p no:cacheprovider "${select[@]}" --junitxml="$results/pytest.xml" \
@@ -53,22 +53,28 @@ rostest_job() {
   echo "$verdict rostest $name"
 }
 
-# The rostests, longest first by the last run's times (new ones first of all), the
-# "alone" ones apart.
+# The rostests, longest first: by the last run's times, else by their declared time-limit
+# (a fresh clone), the "alone" ones apart.
 pool=(); alone=()
 if [ $run_ros = 1 ]; then
   while read -r name; do
     if grep -q '<!-- run_tests: alone -->' "test/$name"; then alone+=("$name"); else pool+=("$name"); fi
   done < <(python3 - "$results/rostest-times.tsv" <<'PY'
-import glob, os, sys
+import glob, os, re, sys
 last = {}
 if os.path.exists(sys.argv[1]):
     for line in open(sys.argv[1]):
-        name, _, wall = line.split()
+        name, wall = line.split()
         last[name] = float(wall)
-names = sorted(os.path.basename(p) for p in glob.glob('test/*.test'))
-for name in sorted(names, key=lambda n: -last.get(n, float('inf'))):
-    print(name)
+def expected_s(path):
+    name = os.path.basename(path)
+    if name in last:
+        return last[name]
+    with open(path) as f:
+        limits = [float(v) for v in re.findall(r'time-limit="([0-9.]+)"', f.read())]
+    return sum(limits) if limits else 60.0  # rostest's own default time-limit
+for path in sorted(glob.glob('test/*.test'), key=lambda p: (-expected_s(p), p)):
+    print(os.path.basename(path))
 PY
 )
 fi
