@@ -2,7 +2,7 @@
 # Runs every pytest test (test/test_*.py) and every rostest (test/*.test), then prints one
 # closing line "N passed, N failed" over both. Exit status is non-zero on any failure.
 #   --fast   pytest tests marked neither system nor slow (pytest.ini), no rostests
-#   --unit   every pytest test          --ros   rostests only
+#   --unit   every pytest test          --ros [NAME.test ...]   the rostests (or only those)
 # SK_TEST_JOBS (default: the number of cores) is how many jobs run at once: pytest is one
 # job, each rostest another (each rostest starts its own master on a free port). A .test
 # file holding the line "<!-- run_tests: alone -->" runs after the others, by itself.
@@ -27,9 +27,9 @@ run_unit=1; run_ros=1; select=()
 case "${1:-}" in
   --fast) run_ros=0; select=(-m 'not system and not slow') ;;
   --unit) run_ros=0 ;;
-  --ros) run_unit=0 ;;
+  --ros) run_unit=0; shift ;;
   '') ;;
-  *) echo "usage: tools/run_tests.sh [--fast|--unit|--ros]" >&2; exit 2 ;;
+  *) echo "usage: tools/run_tests.sh [--fast|--unit|--ros [NAME.test ...]]" >&2; exit 2 ;;
 esac
 
 start_s=$(date +%s)
@@ -53,13 +53,17 @@ rostest_job() {
   echo "$verdict rostest $name"
 }
 
+for name in "$@"; do
+  [ -f "test/$name" ] || { echo "no such rostest: test/$name" >&2; exit 2; }
+done
+
 # The rostests, longest first: by the last run's times, else by their declared time-limit
 # (a fresh clone), the "alone" ones apart.
 pool=(); alone=()
 if [ $run_ros = 1 ]; then
   while read -r name; do
     if grep -q '<!-- run_tests: alone -->' "test/$name"; then alone+=("$name"); else pool+=("$name"); fi
-  done < <(python3 - "$results/rostest-times.tsv" <<'PY'
+  done < <(python3 - "$results/rostest-times.tsv" "$@" <<'PY'
 import glob, os, re, sys
 last = {}
 if os.path.exists(sys.argv[1]):
@@ -73,7 +77,8 @@ def expected_s(path):
     with open(path) as f:
         limits = [float(v) for v in re.findall(r'time-limit="([0-9.]+)"', f.read())]
     return sum(limits) if limits else 60.0  # rostest's own default time-limit
-for path in sorted(glob.glob('test/*.test'), key=lambda p: (-expected_s(p), p)):
+chosen = sys.argv[2:] or sorted(os.path.basename(p) for p in glob.glob('test/*.test'))
+for path in sorted((os.path.join('test', n) for n in chosen), key=lambda p: (-expected_s(p), p)):
     print(os.path.basename(path))
 PY
 )
@@ -114,7 +119,9 @@ PY
   if [ "$rc" -ne 0 ] && [ "$f" = 0 ] && [ "$over" = 0 ]; then failed=$((failed + 1)); fi  # collection errors
 fi
 if [ $run_ros = 1 ]; then
-  cat "$results"/*.result 2>/dev/null | awk '{print $1, $3}' | sort > "$results/rostest-times.tsv.new"
+  # This run's times replace the earlier ones of the same rostests.
+  cat "$results"/*.result 2>/dev/null | awk '{print $1, $3}' | cat - "$results/rostest-times.tsv" 2>/dev/null \
+    | awk '!seen[$1]++' | sort > "$results/rostest-times.tsv.new"
   mv "$results/rostest-times.tsv.new" "$results/rostest-times.tsv"
   for name in "${pool[@]}" "${alone[@]}"; do
     if grep -q ' PASS ' "$results/${name%.test}.result"; then
