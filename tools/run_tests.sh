@@ -24,13 +24,17 @@ jobs_max=${SK_TEST_JOBS:-$(nproc)}
 case "$jobs_max" in ''|*[!0-9]*|0) echo "SK_TEST_JOBS must be a positive integer, got '$jobs_max'" >&2; exit 2 ;; esac
 
 run_unit=1; run_ros=1; select=()
-case "${1:-}" in
-  --fast) run_ros=0; select=(-m 'not system and not slow') ;;
-  --unit) run_ros=0 ;;
+mode=${1:-all}
+case "$mode" in
+  --fast) run_ros=0; select=(-m 'not system and not slow'); shift ;;
+  --unit) run_ros=0; shift ;;
   --ros) run_unit=0; shift ;;
-  '') ;;
-  *) echo "usage: tools/run_tests.sh [--fast|--unit|--ros [NAME.test ...]]" >&2; exit 2 ;;
+  all) ;;
+  *) mode=bad ;;
 esac
+if [ "$mode" = bad ] || { [ $# -gt 0 ] && [ "$mode" != --ros ]; }; then
+  echo "usage: tools/run_tests.sh [--fast|--unit|--ros [NAME.test ...]]" >&2; exit 2
+fi
 
 start_s=$(date +%s)
 rm -f "$results"/*.result "$results/pytest.rc"
