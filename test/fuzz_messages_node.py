@@ -250,11 +250,9 @@ class FuzzMessages(unittest.TestCase):
             nodes['holistic_publisher.py'] = image_input
             nodes['operator_publisher.py'] = image_input
             nodes['detector.py'] = nodes['detector.py'] + ['_image_topic:=camera/image_raw']
-            # The monitor ends a demo once landmarks have stopped for idle_end_s (2.5 s): on a busy
-            # machine the fuzzing of its other inputs leaves longer gaps than that. Its summary goes
-            # to a folder of this test, not the ROS home that rostests running beside it share.
-            nodes['demo_monitor.py'] = nodes['demo_monitor.py'] + [
-                '_idle_end_s:=86400', '_out_dir:=' + os.path.join(log_dir, 'demo_monitor')]
+            # The monitor's summary goes to a folder of this test, not the ROS home that rostests
+            # running beside it share.
+            nodes['demo_monitor.py'] = nodes['demo_monitor.py'] + ['_out_dir:=' + os.path.join(log_dir, 'demo_monitor')]
             # In the node's own namespace, not the global /cmd_command the two rc-car nodes share.
             for script in ('rccar_command.py', 'rccar_movement.py'):
                 nodes[script] = nodes[script] + ['_command_topic:=cmd_command']
