@@ -10,7 +10,9 @@ on each incoming image and published on ``gesture_image`` (and as JPEG on
 Malformed messages are logged (throttled) and dropped; a bad parameter ends the node
 with exit code 2. ``threshold`` and ``smoothing_frames`` can be changed while it runs
 (dynamic_reconfigure in ``~``); rates, the last message's age and the last gesture go out
-on /diagnostics (WARN after ``input_timeout_s`` without landmarks).
+on /diagnostics (WARN after ``input_timeout_s`` without landmarks). ``queue_size`` is
+H_Topic's subscriber queue: 1 live (the newest frame wins), 100 under use_sim_time (a
+replay such as ``rosbag play --clock``: every frame classified), at most 1000.
 """
 
 import threading
@@ -45,7 +47,9 @@ class DetectorNode:
         self.lock = threading.Lock()
         self.last = None  # (result, landmarks) of the newest frame, for the overlay
         self.inputs, self.outputs, self.dropped = EventRate(), EventRate(), 0
-        self.pub = rospy.Publisher(GESTURE_TOPIC, Gesture, queue_size=10)
+        # As long as the input's queue: a detector catching up on queued frames must not
+        # drop its gestures on the way out either.
+        self.pub = rospy.Publisher(GESTURE_TOPIC, Gesture, queue_size=max(10, config.queue_size))
         self.overlay_pub = None
         if config.image_topic:
             from cv_bridge import CvBridge
@@ -58,12 +62,14 @@ class DetectorNode:
         self.diagnostics = Diagnostics([('gesture detection', lambda: detector_status(
             detector, self.inputs, self.outputs, self.dropped, self.last and self.last[0], config.input_timeout_s))],
             hardware_id=rospy.resolve_name(TOPIC))
-        rospy.Subscriber(TOPIC, Holistic, self._on_holistic, queue_size=1)
+        # One message per frame; in a replay (use_sim_time) a queue long enough to keep
+        # every frame of a bag played with rosbag play (config.queue_size).
+        rospy.Subscriber(TOPIC, Holistic, self._on_holistic, queue_size=config.queue_size)
         bundle = detector.bundle
         rospy.loginfo('detector: model %s (%s, accuracy %s) on %s, classes %s, required parts %s, '
-                      'smoothing %d frames', bundle.path, bundle.metrics.get('algorithm'),
+                      'smoothing %d frames, queue %d', bundle.path, bundle.metrics.get('algorithm'),
                       bundle.metrics.get('accuracy'), bundle.layout.describe(), ', '.join(bundle.classes),
-                      ','.join(detector.required_parts) or 'none', detector.smoother.frames)
+                      ','.join(detector.required_parts) or 'none', detector.smoother.frames, config.queue_size)
         for warning in version_warnings(bundle):
             rospy.logwarn('detector: %s', warning)
 
@@ -109,7 +115,8 @@ class DetectorNode:
 
 def main():
     init_node('detector')
-    config = build_or_exit(lambda: detector_config(private_lookup))
+    sim_time = bool(rospy.get_param('/use_sim_time', False))
+    config = build_or_exit(lambda: detector_config(private_lookup, sim_time=sim_time))
     detector = build_or_exit(lambda: build_detector(config))
     # A map key the model cannot output is a typo that would silently map nothing.
     build_or_exit(lambda: check_mapped_classes(detector.action_map, detector.bundle.classes))

@@ -24,6 +24,10 @@ follows /clock takes its command from ``~acted``: stamp and value on one connect
 Whatever /clock does, no gesture for ``sync_timeout_s`` of wall time stops the base (the
 wall-clock backstop, for a replay whose /clock publisher died).
 
+``queue_size`` is the gesture subscriber's queue: 10 live, 100 under use_sim_time (a
+replay such as ``rosbag play --clock``: no gesture dropped), at most 1000; it is the
+node's, not the robot's, so a robot YAML cannot set it.
+
 Speeds and limits can be changed while it runs through dynamic_reconfigure in ``~``
 (``dynparam set /robot_control max_linear_mps 0.2``), never above the configured values;
 its state (moving or stopped and why, rates, last gesture age) goes out on /diagnostics.
@@ -80,7 +84,8 @@ class RobotControlNode:
                                              what='robot control')
         self.diagnostics = Diagnostics([('velocity output', self.control.status)],
                                        hardware_id=','.join(p.resolved_name for p in self.publishers))
-        self.subscriber = rospy.Subscriber('gesture', Gesture, self._on_gesture, queue_size=10)
+        # In a replay (use_sim_time) a queue long enough for every gesture of a bag.
+        self.subscriber = rospy.Subscriber('gesture', Gesture, self._on_gesture, queue_size=config.queue_size)
 
     def _publish(self, velocity):
         twist = to_twist(velocity)
@@ -151,7 +156,9 @@ class RobotControlNode:
 
 def main():
     init_node('robot_control')
-    config = build_or_exit(lambda: robot_control_config(robot_config_lookup(private_lookup), rospy.resolve_name))
+    sim_time = bool(rospy.get_param('/use_sim_time', False))
+    config = build_or_exit(lambda: robot_control_config(robot_config_lookup(private_lookup), rospy.resolve_name,
+                                                        sim_time=sim_time))
     RobotControlNode(config).spin()
     return 0
 

@@ -241,6 +241,28 @@ def test_gestures_arriving_keep_it_moving_past_timeout():
     assert ZERO not in out
 
 
+def test_a_replay_played_again_stops_at_the_jump_and_drives_on_the_new_timeline():
+    """Video time, as the node runs it: each gesture acted and ticked at its own stamp.
+    A second ``rosbag play --clock`` of the same bag starts the stamps over."""
+    published = []
+    rc = RobotControl(published.append, linear_speed_mps=0.5, max_linear_mps=1.0, max_linear_accel_mps2=2.0,
+                      clock=lambda: 0.0, wall_clock=lambda: 0.0)
+
+    def play(n_frames):
+        commands = []
+        for k in range(n_frames):
+            stamp_s = 1.0 + k / 30.0
+            rc.apply_gesture('UP', 'GO', now=stamp_s)
+            commands.append(rc.publish_once_in_cmd_vel(stamp_s))
+        return commands
+    assert play(90)[-1] == Velocity(0.5, 0.0)
+    again = play(90)
+    assert again[0] == ZERO and rc.stop_reason == 'the clock went back'
+    moving = [k for k, v in enumerate(again) if v is not None and v.linear_mps > 0]
+    assert moving and moving[0] <= 3, 'drives again within a few frames of the new timeline: %s' % again[:6]
+    assert again[-1] == Velocity(0.5, 0.0)
+
+
 def test_explicit_api_call_is_also_watched():
     rc, clock, _, _ = make(timeout_s=0.5)
     rc.move_straight()
@@ -407,7 +429,8 @@ def test_config_at_every_hard_bound_is_accepted():
     params.update(linear_speed_mps=3.0, angular_speed_radps=4.0)
     config = robot_control_config(lookup_from(params))
     assert (config.timeout_s, config.rate_hz, config.stop_repeats) == (2.0, 100.0, 20)
-    RobotControl(lambda v: None, **{k: getattr(config, k) for k in config._fields if k != 'cmd_vel_topics'})
+    RobotControl(lambda v: None, **{k: getattr(config, k) for k in config._fields
+                                    if k not in ('cmd_vel_topics', 'queue_size')})
 
 
 @pytest.mark.parametrize('topics, text', [

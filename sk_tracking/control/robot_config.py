@@ -17,15 +17,16 @@ replaced one of its values.
 
 import yaml
 
-from sk_tracking.control.robot_control_config import RobotControlConfig
+from sk_tracking.control.robot_control_config import NODE_ONLY, RobotControlConfig
 from sk_tracking.core import files
 from sk_tracking.core.config_files import StrictLoader, brief, load_yaml
 from sk_tracking.core.params import MISSING, ParameterError
 
 __all__ = ['ROBOT_CONFIG_KEYS', 'RobotConfigError', 'load_robot_config', 'layered_lookup', 'robot_config_lookup']
 
-#: Every key a robot config may set: robot control's parameters.
-ROBOT_CONFIG_KEYS = frozenset(RobotControlConfig._fields)
+#: Every key a robot config may set: robot control's parameters, but for the node's own
+#: (its input queue is not the robot's).
+ROBOT_CONFIG_KEYS = frozenset(RobotControlConfig._fields) - NODE_ONLY
 #: Values of ``robot_config`` that mean "no file" (the launch files' sentinel, and unset).
 NO_FILE = ('', 'none')
 

@@ -10,12 +10,19 @@ import collections
 from sk_tracking.control.limits import LIMITS, bounds_of
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.names import system_topic_problem, topic_name_problem
-from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.core.params import ParameterError, Params, input_queue_size
 
 RobotControlConfig = collections.namedtuple('RobotControlConfig', [
     'cmd_vel_topics', 'linear_speed_mps', 'angular_speed_radps', 'max_linear_mps',
     'max_angular_radps', 'max_linear_accel_mps2', 'max_angular_accel_radps2', 'timeout_s',
-    'rate_hz', 'stop_repeats', 'sync_timeout_s'])
+    'rate_hz', 'stop_repeats', 'sync_timeout_s', 'queue_size'])
+
+#: The node's parameters that are not the robot's (a robot YAML does not set them).
+NODE_ONLY = frozenset(['queue_size'])
+
+#: The gesture queue in wall-clock time: a few frames (robot control acts on each gesture
+#: in well under a frame's time; the watchdog, not the queue, bounds a stale command).
+LIVE_QUEUE_SIZE = 10
 
 DEFAULT_CMD_VEL_TOPICS = ('cmd_vel', '/summit_xl_control/cmd_vel')
 
@@ -30,13 +37,16 @@ def check_topic_name(name):
     return topic_name_problem(name)
 
 
-def robot_control_config(lookup, resolve_name=None):
+def robot_control_config(lookup, resolve_name=None, sim_time=False):
     """Reads and validates the robot control node's parameters, bounds included.
 
     Args:
         lookup: callable name -> value or MISSING.
         resolve_name: optional callable topic -> fully resolved name (the node passes
             rospy.resolve_name), so that two spellings of one topic count as one.
+        sim_time: the node runs with ``/use_sim_time``: ``queue_size`` (the gesture
+            subscriber's queue) defaults to a replay's, every gesture of a bag kept
+            (:func:`sk_tracking.core.params.input_queue_size`).
 
     Raises:
         ParameterError: naming the first bad parameter; a value beyond its bound in
@@ -78,4 +88,5 @@ def robot_control_config(lookup, resolve_name=None):
     if values['angular_speed_radps'] > values['max_angular_radps']:
         raise ParameterError('parameter angular_speed_radps (%g) exceeds max_angular_radps (%g)'
                              % (values['angular_speed_radps'], values['max_angular_radps']))
+    values['queue_size'] = input_queue_size(params, sim_time, LIVE_QUEUE_SIZE)
     return RobotControlConfig(cmd_vel_topics=topics, **values)

@@ -227,3 +227,34 @@ class Params:
         if choices is not None and value not in choices:
             raise ParameterError('parameter %s must be one of %s, got %s' % (name, ', '.join(choices), brief(value)))
         return value
+
+
+#: The subscriber queue of a node's input in a replay (``/use_sim_time``): a message per
+#: frame, 3.3 s of frames at 30 frames/s, as many as ``rosbag play`` itself queues (its
+#: ``--queue`` default), so a consumer that falls behind for a moment catches up instead
+#: of dropping frames.
+REPLAY_QUEUE_SIZE = 100
+#: No input queue is longer: a message per frame, 33 s at 30 frames/s. A queue that grows
+#: without bound only hides a consumer that never keeps up, and holds its memory.
+MAX_QUEUE_SIZE = 1000
+
+
+def input_queue_size(params, sim_time, live_default, name='queue_size'):
+    """The subscriber queue of a node's input (one message per frame), read as ``name``.
+
+    Live (wall-clock time) the newest frame wins: a short queue, ``live_default``. In a
+    replay (``sim_time``: ``rosbag play --clock``, video time) every frame counts:
+    :data:`REPLAY_QUEUE_SIZE` (issue #24: with a queue of 1 the detector classified 302
+    of a bag's 362 frames). Either way a whole number in [1, :data:`MAX_QUEUE_SIZE`].
+
+    Args:
+        params: the node's :class:`Params`.
+        sim_time: whether the node runs with ``/use_sim_time``.
+        live_default: the default in wall-clock time (>= 1).
+        name: the parameter's name.
+
+    Raises:
+        ParameterError: naming ``name``.
+    """
+    default = REPLAY_QUEUE_SIZE if sim_time else live_default
+    return params.integer(name, default, 1, MAX_QUEUE_SIZE)

@@ -337,10 +337,14 @@ def draw_overlay(image, result, landmarks):
 
 DetectorConfig = collections.namedtuple('DetectorConfig', [
     'model', 'data_dir', 'allow_outside_data_dir', 'model_sha256', 'threshold', 'thresholds',
-    'smoothing_frames', 'actions', 'required_parts', 'image_topic', 'source', 'input_timeout_s'])
+    'smoothing_frames', 'actions', 'required_parts', 'image_topic', 'source', 'input_timeout_s',
+    'queue_size'])
+
+#: The H_Topic queue in wall-clock time: a camera's newest frame wins (DESIGN.md, Time).
+LIVE_QUEUE_SIZE = 1
 
 
-def detector_config(lookup):
+def detector_config(lookup, sim_time=False):
     """The detector node's parameters, validated (those that need the model come raw).
 
     Parameters: ``model`` (bundle name or path, required), ``data_dir`` (default
@@ -350,17 +354,20 @@ def detector_config(lookup):
     ``smoothing_frames`` (1), ``actions`` (YAML path, '' for none), ``required_parts``
     ('' for the model's own), ``image_topic`` ('' for no overlay), ``source`` (the
     Gesture ``source`` field; '' for the model's name), ``input_timeout_s`` (2.0: no
-    landmarks for this long is a WARN on /diagnostics; at most 600).
+    landmarks for this long is a WARN on /diagnostics; at most 600), ``queue_size`` (the
+    H_Topic subscriber's queue: 1 live, 100 with ``sim_time``, at most 1000; see
+    :func:`sk_tracking.core.params.input_queue_size`).
 
     Args:
         lookup: callable name -> value or ``params.MISSING``.
+        sim_time: the node runs with ``/use_sim_time`` (a replay: every frame counts).
 
     Raises:
         ParameterError: naming the first bad parameter.
     """
     from sk_tracking.data.project import DEFAULT_DATA_DIR, expand_data_dir
     from sk_tracking.perception.layout import LayoutError, parse_parts
-    from sk_tracking.core.params import Params, parse_enable
+    from sk_tracking.core.params import Params, input_queue_size, parse_enable
 
     params = Params(lookup)
     get, text = params.raw, params.text
@@ -389,7 +396,8 @@ def detector_config(lookup):
         threshold=parse_float(get('threshold', DEFAULT_THRESHOLD), 'threshold', 0.0, 1.0),
         thresholds=thresholds, smoothing_frames=frames, actions=text('actions'),
         required_parts=required, image_topic=params.topic('image_topic', '', optional=True), source=text('source'),
-        input_timeout_s=params.positive('input_timeout_s', 2.0, maximum=600.0))
+        input_timeout_s=params.positive('input_timeout_s', 2.0, maximum=600.0),
+        queue_size=input_queue_size(params, sim_time, LIVE_QUEUE_SIZE))
 
 
 def build_detector(config):
