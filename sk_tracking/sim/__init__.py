@@ -4,7 +4,10 @@ Plain Python, no rospy: :class:`~sk_tracking.sim.world.SimWorld` steps the physi
 :class:`~sk_tracking.sim.base.DiffDriveBase` follows (linear, angular) velocity commands
 as a differential drive and reports odometry; :class:`~sk_tracking.sim.arm.Arm` follows
 joint targets (directly or along a :class:`~sk_tracking.sim.trajectory.JointTrajectory`)
-and reports joint states; :mod:`sk_tracking.sim.description` makes their URDFs for
+and reports joint states; :class:`~sk_tracking.sim.scene.SimScene` holds the world and
+its robots (built again on a reset); :class:`~sk_tracking.sim.clock_follower.ClockFollower`
+turns another node's /clock into physics times and says when it started over;
+:mod:`sk_tracking.sim.description` makes their URDFs for
 robot_state_publisher. The simulator node wires them to ROS topics.
 
 The names below are imported on first use, so ``sk_tracking.sim.description`` and
@@ -16,7 +19,7 @@ import importlib
 
 _WHERE = {'Arm': 'arm', 'ArmError': 'arm', 'JointState': 'arm', 'DiffDriveBase': 'base', 'Odometry': 'base',
           'BaseState': 'base', 'JointTrajectory': 'trajectory', 'TrajectoryError': 'trajectory',
-          'SimWorld': 'world'}
+          'SimWorld': 'world', 'SimScene': 'scene', 'ClockFollower': 'clock_follower'}
 
 __all__ = sorted(_WHERE)
 
