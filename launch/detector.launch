@@ -14,6 +14,7 @@
   <arg name="holistic_topic" default="H_Topic" doc="landmarks in (sk_tracking/Holistic)"/>
   <arg name="gesture_topic" default="gesture" doc="sk_tracking/Gesture out"/>
   <arg name="overlay_topic" default="gesture_image" doc="the image with the CLASS/PROB box"/>
+  <arg name="queue_size" default="none" doc="H_Topic's subscriber queue, frames (1-1000); none: 1 live (the newest frame wins), 100 under /use_sim_time (a replay: every frame)"/>
 
   <node pkg="sk_tracking" type="detector.py" name="detector" output="screen" required="true" clear_params="true">
     <param name="model" value="$(arg model)"/>
@@ -24,6 +25,7 @@
     <param name="smoothing_frames" value="$(arg smoothing_frames)"/>
     <param name="actions" value="$(arg actions)"/>
     <param name="image_topic" value="$(arg image_topic)" unless="$(eval image_topic in ('', 'none'))"/>
+    <param name="queue_size" value="$(arg queue_size)" unless="$(eval str(queue_size) in ('', 'none'))"/>
     <remap from="H_Topic" to="$(arg holistic_topic)"/>
     <remap from="gesture" to="$(arg gesture_topic)"/>
     <remap from="gesture_image" to="$(arg overlay_topic)"/>

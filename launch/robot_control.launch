@@ -8,11 +8,13 @@
   <arg name="gesture_topic" default="gesture" doc="Gesture messages to act on"/>
   <arg name="node_name" default="robot_control" doc="node name (two robot controls side by side need two)"/>
   <arg name="output" default="screen" doc="screen or log"/>
+  <arg name="queue_size" default="none" doc="the gesture subscriber's queue (1-1000); none: 10 live, 100 under /use_sim_time (a replay: every gesture)"/>
 
   <node pkg="sk_tracking" type="robot_control.py" name="$(arg node_name)" output="$(arg output)" clear_params="true">
     <!-- read by the node itself, strictly: roslaunch's <rosparam file> would let a key given
          twice in the file win silently -->
     <param name="robot_config" value="$(arg robot)" type="str"/>
+    <param name="queue_size" value="$(arg queue_size)" unless="$(eval str(queue_size) in ('', 'none'))"/>
     <remap from="gesture" to="$(arg gesture_topic)"/>
   </node>
 </launch>
