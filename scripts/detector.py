@@ -47,9 +47,7 @@ class DetectorNode:
         self.lock = threading.Lock()
         self.last = None  # (result, landmarks) of the newest frame, for the overlay
         self.inputs, self.outputs, self.dropped = EventRate(), EventRate(), 0
-        # As long as the input's queue: a detector catching up on queued frames must not
-        # drop its gestures on the way out either.
-        self.pub = rospy.Publisher(GESTURE_TOPIC, Gesture, queue_size=max(10, config.queue_size))
+        self.pub = rospy.Publisher(GESTURE_TOPIC, Gesture, queue_size=10)
         self.overlay_pub = None
         if config.image_topic:
             from cv_bridge import CvBridge
