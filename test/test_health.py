@@ -107,3 +107,14 @@ def test_simulator_status_moving_stopped_rates_and_real_time_factor():
     status = health.status(4.5, (0.0, 0.0))
     assert (status.level, status.message) == (WARN, 'stopped; 2.5 s behind real time')
     assert health.status(4.5, None).message.startswith('arm only')
+
+
+def test_simulator_status_has_no_real_time_factor_across_a_reset():
+    from sk_tracking.sim.health import SimulatorHealth
+    clock = FakeClock()
+    health = SimulatorHealth(clock=clock)
+    health.status(10.0, (0.0, 0.0))
+    clock.now += 1.0
+    assert values(health.status(0.5, (0.0, 0.0)))['real_time_factor'] == ''  # the replay started over
+    clock.now += 1.0
+    assert values(health.status(1.5, (0.0, 0.0)))['real_time_factor'] == '1.00'

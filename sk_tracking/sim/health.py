@@ -42,7 +42,10 @@ class SimulatorHealth:
         """
         now = self._clock()
         if self._sample is not None and now > self._sample[0]:
-            self._factor = (sim_time_s - self._sample[1]) / (now - self._sample[0])
+            # A reset (the /clock it follows started over) takes the physics back to 0:
+            # no factor across it, rather than a negative one.
+            self._factor = (sim_time_s - self._sample[1]) / (now - self._sample[0]) \
+                if sim_time_s >= self._sample[1] else None
         self._sample = (now, sim_time_s)
         moving = command is not None and tuple(command) != (0.0, 0.0)
         level, message = OK, ('moving' if moving else 'stopped') if command is not None else 'arm only'
