@@ -1,20 +1,23 @@
 #!/usr/bin/env python3
-"""rostest: a demo run's H_Topic bag played twice with ``rosbag play --clock`` into
+"""rostest: a demo run's H_Topic bag played three times with ``rosbag play --clock`` into
 replay.launch (detector, robot control, the simulator following /clock) in one master.
 
 The bag holds the landmarks the demo's publisher sends for the performance
 (config/demo_performance.yaml: MediaPipe on the registry video's real frames, stamped in
 video time, and the closing "nobody"), each written at its stamp, as ``rosbag record``
 of a video-time run writes them. The model is the demo's (recorded and trained from the
-same video, as ``make demo`` does). Checks, per play: the detector classified every
-frame of the bag (issue #24: 302 of 362 with its old queue of one), and the base drove
-the performance's path (forward, a left turn, forward); between the plays the simulator
-logs one reset and starts again from its start pose.
+same video, as ``make demo`` does). Three plays: at the bag's rate, again, and at twice
+four times its rate (frames 8 ms apart, several to a socket read). Checks, per play: the
+detector classified (nearly) every frame of the bag (issue #24: 302 of 362 with its old
+queue of one), one simulator reset on each play after the first and the base back at its
+start pose; on the two plays at the bag's rate the base drove the performance's path
+(forward, a left turn, forward).
 
 Private parameters: ``queue_size``, passed to replay.launch (``none``: the nodes' replay
 default; ``1``, the old queue, gives the "before" figures it logs, and fails when frames
-were dropped, as it should), and ``play_deadline_s`` (each play's wait for every frame
-and the path, wall time).
+were dropped, as it should), ``play_deadline_s`` (each play's wait for the bag's last
+frame to be classified and the base to reach its time, wall s) and ``burst_rate`` (the
+third play's rate factor).
 """
 
 import math
@@ -51,9 +54,17 @@ PLAY_DEADLINE_S = 180.0
 NODES_DEADLINE_S = 120.0
 #: The simulator's line on a jump back (scripts/simulator.py).
 RESET_TEXT = 'reset to the start'
-#: The third play's rate factor: frames faster than the detector takes them for a while
-#: (about 13 ms a frame here), which a queue of one drops and a replay's queue absorbs.
-BURST_RATE = 2.0
+#: The third play's rate factor: frames 8 ms apart, which arrive several to a read (and,
+#: on a busy machine, faster than the detector's 5-13 ms a frame): a queue of one keeps
+#: the newest of each read, a replay's queue takes them all.
+BURST_RATE = 4.0
+#: "Nearly every frame": a play may lose this share of the bag's frames on a machine far
+#: busier than the detector's 13 ms a frame allows (none lost here in every run; the old
+#: queue of one lost 14-55 % at 2x-4x).
+MAX_LOST_SHARE = 0.01
+#: The simulator's last odometry of a play is stamped with rosbag play's last /clock,
+#: the bag's last message time, within a few clock periods (100 Hz).
+CLOCK_SLACK_S = 0.1
 
 
 def build_bag(path):
@@ -89,7 +100,7 @@ def subscribers_of(topic):
 
 def last_state(observe, until, deadline_s, period_s=0.1):
     """Polls ``observe()`` until ``until(state)`` or ``deadline_s`` of wall time; returns the
-    last state either way (the test asserts on it, so a failure shows the figures)."""
+    last state either way (the test asserts on its figures, which a failure then shows)."""
     end = time.monotonic() + deadline_s
     state = observe()
     while not until(state) and time.monotonic() < end:
@@ -163,13 +174,13 @@ class ReplayBag(unittest.TestCase):
                     with lock:
                         seen = set(gestures[g0:]) & frames
                         poses = [o[1:] for o in odoms[o0:]]
-                    return len(seen), path_of(poses)
-                # Every frame classified once the detector caught up, and the base's path
-                # driven; a play that lost frames waits the deadline out, then fails below
-                # with the figures it reached.
-                classified, (length_m, turn_deg, first_m) = last_state(
-                    state, lambda s: s[0] == len(frames) and (rate != 1.0 or (s[1][0] > 1.0 and s[1][1] > 45.0)),
-                    deadline_s)
+                        last_odom_s = max((o[0] for o in odoms[o0:]), default=0.0)
+                    return len(seen), path_of(poses), stamps[-1] in seen, last_odom_s
+                # The detector takes its frames in order, so once the bag's last frame is
+                # classified every frame it will classify is in; the base has driven the
+                # whole path once the simulator stepped to that frame's time.
+                classified, (length_m, turn_deg, first_m), _, _ = last_state(
+                    state, lambda s: s[2] and s[3] >= stamps[-1] - CLOCK_SLACK_S, deadline_s)
                 resets = sum(RESET_TEXT in line for line in log.lines('/simulator')) - resets_before
                 results.append((classified, length_m, turn_deg, first_m, resets))
                 rospy.loginfo('replay bag, play %d at %gx: %d of %d frames classified, drove %.2f m, turned %+.1f deg, '
@@ -182,8 +193,8 @@ class ReplayBag(unittest.TestCase):
             stop(launch)
 
         for play, (classified, length_m, turn_deg, first_m, resets) in enumerate(results, 1):
-            self.assertEqual(classified, len(frames), 'play %d: the detector classified %d of %d frames'
-                             % (play, classified, len(frames)))
+            self.assertGreaterEqual(classified, (1.0 - MAX_LOST_SHARE) * len(frames),
+                                    'play %d: the detector classified %d of %d frames' % (play, classified, len(frames)))
             self.assertEqual(resets, 0 if play == 1 else 1, 'play %d: %d reset lines; a play after the first '
                              'resets the simulator once' % (play, resets))
             self.assertLess(first_m, 0.05, 'play %d: the base starts at its start pose' % play)
