@@ -30,7 +30,7 @@ def astronaut(holistic):
 
 
 def project(points, camera):
-    return points[:, :2] / points[:, 2:3] * camera.f + [camera.cx, camera.cy]
+    return points[:, :2] / points[:, 2:3] * [camera.fx, camera.fy] + [camera.cx, camera.cy]
 
 
 def test_fit_translation_recovers_where_a_shape_stands():
@@ -67,7 +67,7 @@ def test_a_photographed_person_is_placed_where_their_pixels_are(astronaut):
     world = astronaut.world_landmarks['pose']
     span_px = np.linalg.norm(pose_px[Pose.LEFT_SHOULDER] - pose_px[Pose.RIGHT_SHOULDER])
     span_m = np.linalg.norm(world[Pose.LEFT_SHOULDER, :2] - world[Pose.RIGHT_SHOULDER, :2])
-    shoulders_depth = camera.f * span_m / span_px - world[[Pose.LEFT_SHOULDER, Pose.RIGHT_SHOULDER], 2].mean()
+    shoulders_depth = camera.fx * span_m / span_px - world[[Pose.LEFT_SHOULDER, Pose.RIGHT_SHOULDER], 2].mean()
     assert skeleton.depth_m == pytest.approx(shoulders_depth, rel=0.25)
     assert 0.4 < skeleton.depth_m < 3.0  # an upper-body portrait
     # A wider lens makes the same picture nearer.

@@ -27,7 +27,7 @@ import math
 import os
 import time
 
-from sk_tracking.perception.sources import FrameSource, SourceError, crop, open_video_file, parse_roi
+from sk_tracking.perception.sources import FrameSource, SourceError, crop, crop_region, open_video_file, parse_roi
 
 MODES = ('pingpong', 'hold')
 SEGMENT_KEYS = {'name', 'class', 'from_s', 'to_s', 'play_s', 'mode', 'roi'}
@@ -234,6 +234,7 @@ class PerformanceSource(FrameSource):
         self.loop = bool(loop)
         self._plan = self.performance.frame_plan()
         self._images = {}
+        self._regions = {}  # segment roi -> where its frames lie in the video's picture
         wanted = {}
         for index, roi_of in self._plan:
             wanted.setdefault(index, set()).add(roi_of)
@@ -248,6 +249,7 @@ class PerformanceSource(FrameSource):
                                               max(wanted)))
                 for roi_of in wanted.get(index, ()):
                     self._images[(index, roi_of)] = crop(image, roi_of).copy()
+                    self._regions[roi_of] = crop_region(image.shape, roi_of)
                 index += 1
         finally:
             cap.release()
@@ -275,7 +277,7 @@ class PerformanceSource(FrameSource):
             delay = self._t_start + source_time - now
             if delay > 0:
                 time.sleep(delay)
-        return self._frame(self._images[key], source_time)
+        return self._frame(self._images[key], source_time, self._regions[key[1]])
 
 
 PlannedSegment = collections.namedtuple('PlannedSegment', [

@@ -6,15 +6,17 @@ pose's origin midway between the hips, a hand's near its centre, axes as the ima
 to the right, y down, z away from the camera). The world landmarks give the skeleton's
 shape, not its place: where the person stands is fitted here.
 
-Placement. With an ideal pinhole camera (``image_geometry.pinhole_matrices``: fx = fy =
-(width/2)/tan(horizontal_fov/2), principal point at the centre; a stated field of view, not
-a calibration) the translation T that carries the world skeleton into the camera's
-optical frame is the one whose projection of every visible joint lands on its pixel:
-u = f (X + Tx) / (Z + Tz) + cx, and the same for v. That is linear in T, so T is a
+Placement. With the frame's pinhole camera (a :class:`sk_tracking.perception.camera_model.CameraModel`:
+a calibration's fx, fy, cx, cy, or without one an ideal pinhole whose *full* input image
+spans ``horizontal_fov_deg``; a crop shifts its principal point, see that module) the
+translation T that carries the world skeleton into the camera's optical frame is the one
+whose projection of every visible joint lands on its (undistorted) pixel:
+u = fx (X + Tx) / (Z + Tz) + cx, and the same for v. That is linear in T, so T is a
 weighted least-squares fit over the joints, weighted by MediaPipe's visibility. It is the
 "how big does the person look" depth estimate (a 0.33 m shoulder span 100 px wide at
 f = 554 px is 1.8 m away) done with every joint instead of two. The depth is only as
-good as the field of view: a wrong ``horizontal_fov_deg`` scales every distance.
+good as the focal length: a wrong ``horizontal_fov_deg`` (or the full image's field of view
+taken for a crop's) scales every distance.
 
 Holistic gives no world landmarks for the hands. Its hands are back-projected at the
 depth of the pose's wrist (their image z, in units of the image width like x, gives the
@@ -44,7 +46,9 @@ import numpy as np
 
 from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.params import ParameterError, Params
-from sk_tracking.perception.image_geometry import pinhole_matrices
+from sk_tracking.perception.calibration import PARAMETER as CALIBRATION_PARAMETER
+from sk_tracking.perception.calibration import load_calibration
+from sk_tracking.perception.camera_model import CameraModel
 from sk_tracking.perception.landmarks import Hand, Pose
 
 CONVENTIONS = ('auto', 'body', 'optical')
@@ -66,7 +70,8 @@ _BODY_ID = re.compile(r'^[A-Za-z0-9_]+$')
 
 SkeletonConfig = collections.namedtuple('SkeletonConfig', [
     'publish_markers', 'marker_topic', 'publish_tf', 'body_id', 'horizontal_fov_deg',
-    'camera_convention', 'marker_lifetime_s'])
+    'camera_convention', 'marker_lifetime_s', 'calibration', 'camera_info_topic'],
+    defaults=(None, ''))
 
 PersonSkeleton = collections.namedtuple('PersonSkeleton', ['points', 'visible', 'root', 'rotation', 'depth_m'])
 PersonSkeleton.__doc__ = """One person placed in the camera frame.
@@ -103,6 +108,7 @@ def skeleton_config(lookup):
     fov = p.number('horizontal_fov_deg', 60.0)
     if not 0.0 < fov < 180.0:
         raise ParameterError('parameter horizontal_fov_deg must be in (0, 180) degrees, got %g' % fov)
+    url = p.raw(CALIBRATION_PARAMETER, '')
     return SkeletonConfig(
         publish_markers=p.flag('publish_markers', True),
         marker_topic=topic,
@@ -110,7 +116,10 @@ def skeleton_config(lookup):
         body_id=body_id,
         horizontal_fov_deg=fov,
         camera_convention=p.text('camera_convention', 'auto', CONVENTIONS),
-        marker_lifetime_s=p.number('marker_lifetime_s', 1.0, minimum=0.0))
+        marker_lifetime_s=p.number('marker_lifetime_s', 1.0, minimum=0.0),
+        # A file (camera_calibration's YAML) wins over any CameraInfo topic.
+        calibration=load_calibration(url) if url not in ('', None) else None,
+        camera_info_topic=p.topic('camera_info_topic', '', optional=True))
 
 
 def resolve_convention(convention, frame_id):
@@ -127,13 +136,9 @@ def resolve_convention(convention, frame_id):
     return 'optical' if frame_id.endswith('_optical_frame') or frame_id.endswith('_optical') else 'body'
 
 
-Camera = collections.namedtuple('Camera', ['f', 'cx', 'cy'])
-
-
 def pinhole_camera(width, height, horizontal_fov_deg):
-    """The ideal pinhole (focal length and centre, pixels) of ``image_geometry.pinhole_matrices``."""
-    k, _ = pinhole_matrices(width, height, horizontal_fov_deg)
-    return Camera(k[0], k[2], k[5])
+    """The ideal pinhole CameraModel of a ``width`` x ``height`` image spanning ``horizontal_fov_deg``."""
+    return CameraModel.from_fov(width, height, horizontal_fov_deg)
 
 
 def fit_translation(world_xyz, pixels, weights, camera):
@@ -143,7 +148,7 @@ def fit_translation(world_xyz, pixels, weights, camera):
         world_xyz: (n, 3) points in metres, axes as the optical frame's.
         pixels: (n, 2) their pixels (u right, v down).
         weights: (n,) non-negative weights; rows with weight 0 do not count.
-        camera: a :class:`Camera`.
+        camera: a CameraModel (its fx, fy, cx, cy; the pixels are taken as undistorted).
 
     Returns:
         (3,) array T, or None when fewer than 2 points count, the fit is degenerate or
@@ -162,12 +167,12 @@ def fit_translation(world_xyz, pixels, weights, camera):
     a = np.zeros((2 * n, 3))
     b = np.empty(2 * n)
     # (u - cx)(Z + Tz) = f (X + Tx)  ->  f Tx - (u - cx) Tz = (u - cx) Z - f X; likewise for v.
-    a[:n, 0] = camera.f
+    a[:n, 0] = camera.fx
     a[:n, 2] = -du
-    b[:n] = du * z - camera.f * x
-    a[n:, 1] = camera.f
+    b[:n] = du * z - camera.fx * x
+    a[n:, 1] = camera.fy
     a[n:, 2] = -dv
-    b[n:] = dv * z - camera.f * y
+    b[n:] = dv * z - camera.fy * y
     ww = np.concatenate([w, w])
     solution, _, rank, _ = np.linalg.lstsq(a * ww[:, None], b * ww, rcond=None)
     if rank < 3 or not np.isfinite(solution).all() or solution[2] < MIN_DEPTH_M:
@@ -222,39 +227,46 @@ class SkeletonBuilder:
     """Turns a Detection into a :class:`PersonSkeleton` in the camera frame.
 
     Args:
-        horizontal_fov_deg: the camera's horizontal field of view, degrees in (0, 180).
+        horizontal_fov_deg: the horizontal field of view of the detection's image, degrees in
+            (0, 180), used when :meth:`build` is given no camera model.
         convention: 'body' or 'optical' (resolve 'auto' first, see :func:`resolve_convention`).
         mirrored: the images are mirrored selfie views (the skeleton is unmirrored).
         min_visibility: pose joints below this visibility are neither fitted nor drawn.
 
     Raises:
         SkeletonError: on a convention other than 'body' or 'optical'.
-        sk_tracking.perception.image_geometry.ImageGeometryError: on a bad field of view.
+        sk_tracking.perception.camera_model.CameraModelError: on a bad field of view.
     """
 
     def __init__(self, horizontal_fov_deg=60.0, convention='body', mirrored=False, min_visibility=MIN_VISIBILITY):
         if convention not in ('body', 'optical'):
             raise SkeletonError("convention must be 'body' or 'optical', got %r" % (convention,))
-        pinhole_matrices(640, 480, horizontal_fov_deg)  # refuses a bad field of view now
+        CameraModel.from_fov(640, 480, horizontal_fov_deg)  # refuses a bad field of view now
         self.horizontal_fov_deg = horizontal_fov_deg
         self.convention = convention
         self.mirrored = bool(mirrored)
         self.min_visibility = min_visibility
 
-    def build(self, detection):
+    def build(self, detection, camera=None):
         """The person of ``detection`` in the camera frame, or None when nobody can be placed.
 
         Parts without world landmarks and not attachable to a pose (a hand without a pose
         and without world landmarks) are left out.
+
+        Args:
+            detection: a landmark_detector.Detection.
+            camera: the CameraModel of the detection's image (its crop's, see
+                ``camera_model.FrameIntrinsics``); None: the field of view on this image.
         """
         world = detection.world_landmarks or {}
-        camera = pinhole_camera(detection.width, detection.height, self.horizontal_fov_deg)
+        if camera is None:
+            camera = pinhole_camera(detection.width, detection.height, self.horizontal_fov_deg)
         size = np.array([detection.width, detection.height], np.float64)
         points, visible = {}, {}
         root = rotation = depth = None
         pose, pose_world = detection.landmarks.get('pose'), world.get('pose')
         if pose is not None and pose_world is not None:
-            pixels, shape = self._unmirror(pose, pose_world, size)
+            pixels, shape = self._unmirror(pose, pose_world, size, camera)
             vis = pose[:, 3] >= self.min_visibility
             if vis.sum() >= MIN_FIT_JOINTS:
                 t = fit_translation(shape, pixels, np.where(vis, pose[:, 3], 0.0), camera)
@@ -267,7 +279,7 @@ class SkeletonBuilder:
             if hand is None:
                 continue
             if world.get(side) is not None:
-                pixels, shape = self._unmirror(hand, world[side], size)
+                pixels, shape = self._unmirror(hand, world[side], size, camera)
                 t = fit_translation(shape, pixels, np.ones(len(hand)), camera)
                 if t is None:
                     continue
@@ -288,23 +300,23 @@ class SkeletonBuilder:
                 root, rotation = OPTICAL_TO_BODY @ root, OPTICAL_TO_BODY @ rotation
         return PersonSkeleton(points, visible, root, rotation, depth)
 
-    def _unmirror(self, image_lms, world_lms, size):
-        """(pixels (n, 2), world xyz (n, 3)) with a mirrored view turned back."""
+    def _unmirror(self, image_lms, world_lms, size, camera):
+        """(undistorted pixels (n, 2), world xyz (n, 3)) with a mirrored view turned back."""
         pixels = image_lms[:, :2] * size
         shape = np.array(world_lms[:, :3], np.float64)
         if self.mirrored:
             pixels[:, 0] = size[0] - pixels[:, 0]
             shape[:, 0] = -shape[:, 0]
-        return pixels, shape
+        return camera.undistort(pixels), shape
 
     def _hang_from_wrist(self, hand, wrist_xyz, camera, size):
         """A Holistic hand back-projected at its wrist's depth, its wrist moved onto ``wrist_xyz``."""
-        u = hand[:, 0] * size[0]
+        pixels = hand[:, :2] * size
         if self.mirrored:
-            u = size[0] - u
-        v = hand[:, 1] * size[1]
+            pixels[:, 0] = size[0] - pixels[:, 0]
+        u, v = camera.undistort(pixels).T
         # Hand z: depth relative to the wrist, in units of the image width (as x); to metres at the wrist.
-        depth = wrist_xyz[2] + (hand[:, 2] - hand[Hand.WRIST, 2]) * size[0] * wrist_xyz[2] / camera.f
+        depth = wrist_xyz[2] + (hand[:, 2] - hand[Hand.WRIST, 2]) * size[0] * wrist_xyz[2] / camera.fx
         depth = np.maximum(depth, MIN_DEPTH_M)
-        placed = np.column_stack([(u - camera.cx) * depth / camera.f, (v - camera.cy) * depth / camera.f, depth])
+        placed = np.column_stack([(u - camera.cx) * depth / camera.fx, (v - camera.cy) * depth / camera.fy, depth])
         return placed - placed[Hand.WRIST] + wrist_xyz

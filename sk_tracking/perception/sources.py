@@ -33,8 +33,8 @@ CAMERA_PREFIX = 'camera:'
 PERFORMANCE_PREFIX = 'performance:'
 IMAGE_EXTENSIONS = ('.jpg', '.jpeg', '.png', '.bmp', '.tif', '.tiff', '.webp')
 
-Frame = collections.namedtuple('Frame', ['image', 'index', 'stamp_s', 'source_time_s', 'frame_id'],
-                               defaults=(None,))
+Frame = collections.namedtuple('Frame', ['image', 'index', 'stamp_s', 'source_time_s', 'frame_id', 'region'],
+                               defaults=(None, None))
 Frame.__doc__ = """One frame from a source.
 
 Attributes:
@@ -44,7 +44,21 @@ Attributes:
     source_time_s: position in the source in seconds (video time; index / fps otherwise).
     frame_id: the camera frame the image came with (an image topic's header.frame_id), or
         None when the source has none (cameras, files: the node's ``frame_id`` parameter).
+    region: where ``image`` lies in the source's full picture, a :class:`Region` (the crop's
+        offset and the uncropped size, for the camera model of the crop), or None when
+        ``image`` is the full picture.
 """
+
+Region = collections.namedtuple('Region', ['x', 'y', 'full_width', 'full_height'])
+Region.__doc__ = """A crop's top-left pixel (x, y) in the full picture of full_width x full_height."""
+
+
+def crop_region(full_shape, *rois):
+    """The :class:`Region` of ``rois`` applied in turn to an image of ``full_shape`` (h, w, ...); None: no crop."""
+    rois = [r for r in rois if r is not None]
+    if not rois:
+        return None
+    return Region(sum(r[0] for r in rois), sum(r[1] for r in rois), full_shape[1], full_shape[0])
 
 
 class SourceError(RuntimeError):
@@ -164,8 +178,12 @@ class FrameSource:
                 return
             yield frame
 
-    def _frame(self, image, source_time_s):
-        frame = Frame(crop(image, self.roi), self.frames_read, time.time(), source_time_s)
+    def _frame(self, image, source_time_s, region=None):
+        """A Frame of ``image`` cropped to the roi; ``region``: where ``image`` already lies in the picture."""
+        if self.roi is not None:
+            region = crop_region(image.shape, self.roi) if region is None else region._replace(
+                x=region.x + self.roi[0], y=region.y + self.roi[1])
+        frame = Frame(crop(image, self.roi), self.frames_read, time.time(), source_time_s, None, region)
         self.frames_read += 1
         return frame
 

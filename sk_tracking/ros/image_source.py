@@ -32,7 +32,7 @@ from sk_tracking.core.health import EventRate
 from sk_tracking.core.names import frame_id_problem
 from sk_tracking.perception import image_messages
 from sk_tracking.perception.image_message import COMPRESSED_TYPE, IMAGE_TYPE, image_message_problem, image_topic_type
-from sk_tracking.perception.sources import Frame, SourceError, crop, parse_roi
+from sk_tracking.perception.sources import Frame, SourceError, crop, crop_region, parse_roi
 
 #: Seconds between two warnings about dropped images.
 WARN_PERIOD_S = 5.0
@@ -194,8 +194,8 @@ class ImageTopicSource:
 
     def _on_image(self, msg):
         try:
-            image = crop(compressed_to_bgr(msg) if isinstance(msg, CompressedImage)
-                         else to_bgr(self._bridge, msg), self.roi)
+            full = compressed_to_bgr(msg) if isinstance(msg, CompressedImage) else to_bgr(self._bridge, msg)
+            image = crop(full, self.roi)
         except (ImageMessageError, SourceError) as exc:
             self._reject(str(exc))
             return
@@ -209,7 +209,7 @@ class ImageTopicSource:
         with self._cond:
             if self._frame is not None:
                 self.dropped += 1
-            self._frame = Frame(image, self.frames_read, stamp, stamp, frame_id)
+            self._frame = Frame(image, self.frames_read, stamp, stamp, frame_id, crop_region(full.shape, self.roi))
             self.frames_read += 1
             self._cond.notify_all()
 

@@ -115,7 +115,7 @@ class PeopleViz:
             self._builders[convention] = SkeletonBuilder(self.config.horizontal_fov_deg, convention, self.mirrored)
         return self._builders[convention]
 
-    def publish(self, stamp, frame_id, people):
+    def publish(self, stamp, frame_id, people, camera=None):
         """Shows the people of one frame; those shown before and missing now are deleted.
 
         Args:
@@ -123,6 +123,7 @@ class PeopleViz:
             frame_id: the camera frame (the Holistic message's).
             people: dict body id -> perception Detection (its absent parts are skipped;
                 a detection that places nobody counts as the person not found).
+            camera: the CameraModel of the detections' image (None: horizontal_fov_deg on it).
         """
         if self.marker_pub is None and self.tf is None:
             return
@@ -130,7 +131,7 @@ class PeopleViz:
         builder = self._builder(frame_id)
         markers, transforms, shown = [], [], set()
         for body_id, detection in people.items():
-            skeleton = builder.build(detection) if detection is not None else None
+            skeleton = builder.build(detection, camera) if detection is not None else None
             if skeleton is None:
                 continue
             shown.add(body_id)

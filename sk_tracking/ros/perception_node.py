@@ -24,6 +24,7 @@ from sk_tracking.msg import Holistic
 from sk_tracking.perception.image_messages import JPEG_FORMAT, encode_jpeg
 from sk_tracking.perception.publisher_config import COMPRESSED_PREFIX, TOPIC_PREFIX  # declared beside its check
 from sk_tracking.perception.sources import is_camera_spec, open_source
+from sk_tracking.ros.camera_info import FrameCamera
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.people_viz import PeopleViz
 
@@ -67,6 +68,9 @@ class HolisticOutputs:
         config: the node's PublisherConfig (``topic``, ``frame_id``, ``mirrored``).
         layout: the Layout of the messages.
         skeleton: a SkeletonConfig, or None for no markers and no TF.
+
+    People are placed with each frame's camera model (:class:`sk_tracking.ros.camera_info.FrameCamera`:
+    a calibration file, a CameraInfo topic or the field of view of the full image).
     """
 
     def __init__(self, config, layout, skeleton=None):
@@ -74,6 +78,7 @@ class HolisticOutputs:
         self.default_frame_id = self.frame_id = config.frame_id
         self.pub = rospy.Publisher(config.topic, Holistic, queue_size=10)
         self.people = PeopleViz(skeleton, config.mirrored) if skeleton is not None else None
+        self.camera = FrameCamera(skeleton, config.source) if skeleton is not None else None
         self._last_size = (0, 0)
 
     def publish(self, detection, stamp, frame, name='', people=None, operator_id=None):
@@ -92,7 +97,8 @@ class HolisticOutputs:
         self.pub.publish(msg)
         self._last_size = (detection.width, detection.height)
         if self.people is not None:
-            self.people.publish(stamp, self.frame_id, people or {})
+            camera = self.camera.for_frame(frame) if people else None
+            self.people.publish(stamp, self.frame_id, people if camera is not None else {}, camera)
         return msg
 
     def publish_nobody(self, stamp):
