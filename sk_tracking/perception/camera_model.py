@@ -41,6 +41,8 @@ from sk_tracking.core.errors import ConfigurationError
 
 #: Distortion models and the numbers of coefficients each takes (CameraInfo's names).
 DISTORTION_MODELS = {'plumb_bob': (4, 5, 8), 'rational_polynomial': (8,), 'equidistant': (4,)}
+#: Most rounds of the iterative undistortion of a pixel.
+UNDISTORT_ITERATIONS = 50
 #: Relative difference of two aspect ratios still taken as "the same picture, resized".
 ASPECT_TOLERANCE = 0.01
 
@@ -172,10 +174,12 @@ class CameraModel:
         k = np.array(self.k, np.float64).reshape(3, 3)
         d = np.array(self.distortion, np.float64)
         points = pixels.reshape(-1, 1, 2)
+        # Iterated to convergence: OpenCV's default 5 rounds leave tenths of a pixel near the corners.
+        criteria = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, UNDISTORT_ITERATIONS, 1e-9)
         if self.distortion_model == 'equidistant':
-            out = cv2.fisheye.undistortPoints(points, k, d, P=k)
+            out = cv2.fisheye.undistortPoints(points, k, d, P=k, criteria=criteria)
         else:
-            out = cv2.undistortPoints(points, k, d, P=k)
+            out = cv2.undistortPointsIter(points, k, d, None, k, criteria)
         return out.reshape(-1, 2)
 
     def describe(self):
@@ -217,8 +221,10 @@ def model_from_camera_info(width, height, distortion_model, d, k, binning_x=0, b
         CameraModelError: fields that do not describe a camera (a message to drop).
     """
     k = list(k)
-    if len(k) != 9 or not _finite(*k):
-        raise CameraModelError('K must be 9 finite numbers, got %d' % len(k))
+    if len(k) != 9:
+        raise CameraModelError('K must be 9 numbers, got %d' % len(k))
+    if not _finite(*k):
+        raise CameraModelError('K must hold finite numbers, got %s' % (k,))
     if not any(k):
         return None
     if k[1] != 0.0 or k[3] != 0.0 or k[6] != 0.0 or k[7] != 0.0 or k[8] != 1.0:
