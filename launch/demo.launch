@@ -22,6 +22,7 @@
   <arg name="source" default="performance:$(arg performance)" doc="the input: performance:FILE, or a camera index, video, folder or topic:NAME"/>
   <arg name="roi" default="none" doc="crop x,y,w,h after the source's own (the performance crops to the person itself); none: no further crop"/>
   <arg name="video_time" default="true" doc="false for a camera (wall-clock time)"/>
+  <arg name="camera_info_url" default="none" doc="calibration file of the camera (camera_calibration YAML) for the skeleton in RViz; none: 60 degrees across the video's full width"/>
   <arg name="solution" default="pose" doc="holistic, hands or pose (as the model was trained)"/>
   <arg name="model" doc="bundle name in data_dir/models, or a path"/>
   <arg name="data_dir" default="~/.ros/sk_tracking" doc="where models (data_dir/models) live"/>
@@ -39,6 +40,7 @@
   <include file="$(find sk_tracking)/launch/detect.launch">
     <arg name="source" value="$(arg source)"/>
     <arg name="roi" value="$(arg roi)" unless="$(eval roi in ('', 'none'))"/>
+    <arg name="camera_info_url" value="$(arg camera_info_url)"/>
     <arg name="solution" value="$(arg solution)"/>
     <arg name="model" value="$(arg model)"/>
     <arg name="data_dir" value="$(arg data_dir)"/>

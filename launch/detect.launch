@@ -8,6 +8,7 @@
   <arg name="webcam" default="0" doc="camera index or /dev/videoN: the default source"/>
   <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video, folder, topic:NAME or performance:FILE"/>
   <arg name="roi" default="none" doc="crop x,y,w,h in pixels before MediaPipe; none: the whole frame"/>
+  <arg name="camera_info_url" default="none" doc="calibration file of the camera (camera_calibration YAML) for the skeleton in RViz; none: see mediapipe.launch"/>
   <arg name="solution" default="holistic" doc="holistic, hands or pose (as the model was trained)"/>
   <arg name="enable_right_hand" default="enable" doc="enable or disable: the right hand in every message"/>
   <arg name="enable_left_hand" default="enable" doc="enable or disable: the left hand in every message"/>
@@ -37,6 +38,7 @@
     <arg name="source" value="$(arg source)"/>
     <arg name="webcam" value="$(arg webcam)"/>
     <arg name="roi" value="$(arg roi)"/>
+    <arg name="camera_info_url" value="$(arg camera_info_url)"/>
     <arg name="solution" value="$(arg solution)"/>
     <arg name="enable_right_hand" value="$(arg enable_right_hand)"/>
     <arg name="enable_left_hand" value="$(arg enable_left_hand)"/>

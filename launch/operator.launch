@@ -49,7 +49,9 @@
   <arg name="publish_markers" default="true" doc="publish each person's skeleton as a MarkerArray on marker_topic"/>
   <arg name="marker_topic" default="skeleton" doc="visualization_msgs/MarkerArray of the skeletons (relative)"/>
   <arg name="publish_tf" default="true" doc="broadcast TF frame_id -> body_ID at each person's hips while they are seen"/>
-  <arg name="horizontal_fov_deg" default="60" doc="the camera's horizontal field of view (degrees): the skeleton's distance scales with it"/>
+  <arg name="horizontal_fov_deg" default="60" doc="horizontal field of view (degrees) of the full input image, before any roi, when no calibration is given: the skeleton's distance scales with it"/>
+  <arg name="camera_info_url" default="none" doc="calibration file (camera_calibration YAML; a path or file:///path) of the full input image: its intrinsics place the skeleton; none: a CameraInfo topic or horizontal_fov_deg"/>
+  <arg name="camera_info_topic" default="none" doc="sensor_msgs/CameraInfo of the input images; none: beside a topic: source (its namespace + camera_info), else none"/>
   <arg name="camera_convention" default="auto" doc="axes of frame_id: body (x forward, z up), optical (z forward, y down), auto (optical for *_optical_frame)"/>
   <arg name="marker_lifetime_s" default="1.0" doc="seconds a skeleton stays without an update (0: until deleted)"/>
   <arg name="node_name" default="mediapipe" doc="node name (the report's tools expect mediapipe)"/>
@@ -95,6 +97,9 @@
     <param name="marker_topic" value="$(arg marker_topic)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
     <param name="horizontal_fov_deg" value="$(arg horizontal_fov_deg)"/>
+    <param name="camera_info_url" value="$(arg camera_info_url)" type="str" unless="$(eval camera_info_url in ('', 'none'))"/>
+    <param name="camera_info_topic" value="$(arg camera_info_topic)" type="str"
+           unless="$(eval camera_info_topic in ('', 'none'))"/>
     <param name="camera_convention" value="$(arg camera_convention)"/>
     <param name="marker_lifetime_s" value="$(arg marker_lifetime_s)"/>
   </node>

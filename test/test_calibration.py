@@ -122,6 +122,9 @@ def test_a_fifo_or_another_scheme_is_refused(tmp_path):
     for url in ('package://my_camera/calibration.yaml', 'http://example.com/c.yaml'):
         with pytest.raises(CalibrationError, match='only file:// URLs and plain paths'):
             load_calibration(url)
+    for url in ('', 3, None, 'a\0b', str(tmp_path)):
+        with pytest.raises(CalibrationError, match='parameter camera_info_url'):
+            load_calibration(url)
 
 
 def test_the_skeleton_parameters_load_the_calibration(tmp_path):

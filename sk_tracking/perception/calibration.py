@@ -49,6 +49,8 @@ def calibration_path(url, parameter=PARAMETER):
     if not isinstance(url, str) or not url.strip():
         raise CalibrationError('parameter %s must name a calibration file, got %s' % (parameter, brief(url)))
     url = url.strip()
+    if '\0' in url:
+        raise CalibrationError('parameter %s: a path cannot hold a NUL character, got %s' % (parameter, brief(url)))
     if url.startswith(FILE_PREFIX):
         return url[len(FILE_PREFIX):]
     if '://' in url:

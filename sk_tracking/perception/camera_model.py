@@ -41,6 +41,10 @@ from sk_tracking.core.errors import ConfigurationError
 
 #: Distortion models and the numbers of coefficients each takes (CameraInfo's names).
 DISTORTION_MODELS = {'plumb_bob': (4, 5, 8), 'rational_polynomial': (8,), 'equidistant': (4,)}
+#: Largest image side, focal length and principal point offset a model may have, pixels: far
+#: beyond any camera, and small enough that the fit's arithmetic stays finite.
+MAX_SIZE_PX = 1 << 16
+MAX_FOCAL_PX = 1e7
 #: Most rounds of the iterative undistortion of a pixel.
 UNDISTORT_ITERATIONS = 50
 #: Relative difference of two aspect ratios still taken as "the same picture, resized".
@@ -71,12 +75,15 @@ class CameraModel:
     """
 
     def __init__(self, width, height, fx, fy, cx, cy, distortion_model='plumb_bob', distortion=(), origin=''):
-        if not (_finite(width, height) and width > 0 and height > 0):
-            raise CameraModelError('camera image size must be positive, got %rx%r' % (width, height))
-        if not (_finite(fx, fy) and fx > 0 and fy > 0):
-            raise CameraModelError('camera focal lengths must be positive and finite, got fx=%r fy=%r' % (fx, fy))
-        if not _finite(cx, cy):
-            raise CameraModelError('camera principal point must be finite, got cx=%r cy=%r' % (cx, cy))
+        if not (_finite(width, height) and 0 < width <= MAX_SIZE_PX and 0 < height <= MAX_SIZE_PX):
+            raise CameraModelError('camera image size must be positive and at most %d px, got %rx%r'
+                                   % (MAX_SIZE_PX, width, height))
+        if not (_finite(fx, fy) and 0 < fx <= MAX_FOCAL_PX and 0 < fy <= MAX_FOCAL_PX):
+            raise CameraModelError('camera focal lengths must be in (0, %g] px, got fx=%r fy=%r'
+                                   % (MAX_FOCAL_PX, fx, fy))
+        if not (_finite(cx, cy) and abs(cx) <= MAX_FOCAL_PX and abs(cy) <= MAX_FOCAL_PX):
+            raise CameraModelError('camera principal point must be finite and within %g px, got cx=%r cy=%r'
+                                   % (MAX_FOCAL_PX, cx, cy))
         distortion = tuple(float(v) for v in distortion)
         if distortion_model not in DISTORTION_MODELS:
             raise CameraModelError('distortion model must be one of %s, got %r'
