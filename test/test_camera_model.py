@@ -149,3 +149,19 @@ def test_undistort_gives_the_ideal_pinhole_pixels(model_name, d):
     plain = CameraModel(1280, 720, 900.0, 905.0, 650.0, 350.0)
     assert plain.undistort(distorted) is not None
     np.testing.assert_array_equal(plain.undistort(distorted), distorted)
+
+
+def test_frames_say_where_they_were_cut():
+    import media
+    from sk_tracking.perception.sources import open_source
+    video = media.registry('sports2d_demo.mp4')
+    with open_source(video) as source:
+        assert source.read().region is None                      # the full picture
+    with open_source(video, roi='350,0,650,500') as source:
+        frame = source.read()
+    assert frame.region == Region(350, 0, 1768, 994) and frame.image.shape[:2] == (500, 650)
+    # A performance's segment roi, then the source's own roi: the offsets add up.
+    performance = 'performance:' + media.ROOT + '/config/demo_performance.yaml'
+    with open_source(performance, roi='10,20,300,300') as source:
+        regions = {frame.region for frame in source}
+    assert regions == {Region(360, 20, 1768, 994), Region(1110, 20, 1768, 994)}   # the person, "person leaves"
