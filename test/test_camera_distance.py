@@ -1,10 +1,12 @@
 """The person of the demo's video stands 5-7 m from the camera, cropped or not, from a calibration too (#24).
 
 The registry video (Sports2D's demo, 1768x994; make demo plays it cropped to the person,
-config/demo_performance.yaml's roi 350,0,650,500) shows a person about 6 m away. The
-skeleton's distance is fitted from the camera model: a crop must keep the full image's
-focal length (its field of view is not the full 60 degrees), a calibration file at
-another resolution of the same picture is scaled to the frames.
+config/demo_performance.yaml's roi 350,0,650,500) shows a man doing jumping jacks on a box
+about 6.5 m away; later a woman walks and a man runs through the uncropped picture (MediaPipe's
+pose then follows them), so the uncropped frames are judged on the frames whose hips lie in
+the crop. The skeleton's distance is fitted from the camera model: a crop must keep the full
+image's focal length (its field of view is not the full 60 degrees) and move the principal
+point, a calibration file at another resolution of the same picture is scaled to the frames.
 """
 
 import cv2
@@ -15,12 +17,13 @@ import media
 from sk_tracking.perception.calibration import load_calibration
 from sk_tracking.perception.camera_model import FrameIntrinsics
 from sk_tracking.perception.landmark_detector import LandmarkDetector
+from sk_tracking.perception.landmarks import Pose
 from sk_tracking.perception.performance import load_performance
 from sk_tracking.perception.skeleton import SkeletonBuilder
 from sk_tracking.perception.sources import crop, crop_region, open_source
 
 #: Every how many frames of the video a frame is looked at.
-STRIDE = 10
+STRIDE = 5
 #: The person's distance, metres (the demo's camera: 60 degrees across the full width).
 NEAR_M, FAR_M = 5.0, 7.0
 #: Focal length of the calibration below, at half the video's resolution (884x497), pixels:
@@ -48,9 +51,24 @@ def detections(images, roi):
     return found
 
 
+def on_the_box(found, roi):
+    """The uncropped detections of the man on the box: hips inside the crop ``roi``."""
+    x, y, w, h = roi
+    kept = []
+    for detection, region in found:
+        pose = detection.landmarks.get('pose')
+        if pose is not None:
+            u, v = (pose[Pose.LEFT_HIP, :2] + pose[Pose.RIGHT_HIP, :2]) / 2 * [detection.width, detection.height]
+            if x <= u < x + w and y <= v < y + h:
+                kept.append((detection, region))
+                continue
+        kept.append((None, region))
+    return kept
+
+
 @pytest.fixture(scope='module')
 def full_frames(frames):
-    return detections(frames, None)
+    return on_the_box(detections(frames, None), demo_roi())
 
 
 @pytest.fixture(scope='module')
@@ -58,15 +76,22 @@ def cropped_frames(frames):
     return detections(frames, demo_roi())
 
 
-def depths(found, intrinsics):
+def roots(found, intrinsics):
+    """Frame number -> the person's hips (optical frame, metres), for the frames that place them."""
     builder = SkeletonBuilder(60.0, 'optical')
-    out = []
-    for detection, region in found:
+    out = {}
+    for i, (detection, region) in enumerate(found):
+        if detection is None:
+            continue
         skeleton = builder.build(detection, intrinsics.for_frame(detection.width, detection.height, region))
         if skeleton is not None and skeleton.root is not None:
-            out.append(skeleton.depth_m)
-    assert len(out) >= len(found) // 2, '%d of %d frames placed' % (len(out), len(found))
-    return np.array(out)
+            out[i] = skeleton.root
+    assert len(out) >= 10, '%d of %d frames placed' % (len(out), len(found))
+    return out
+
+
+def depths(found, intrinsics):
+    return np.array([root[2] for root in roots(found, intrinsics).values()])
 
 
 @pytest.fixture
@@ -80,9 +105,9 @@ def half_calibration(tmp_path):
 
 
 def test_the_uncropped_video_places_the_person_5_to_7_m_away(full_frames):
-    median = np.median(depths(full_frames, FrameIntrinsics(60.0)))
-    print('uncropped: median %.2f m' % median)
-    assert NEAR_M < median < FAR_M, median
+    measured = depths(full_frames, FrameIntrinsics(60.0))
+    print('uncropped: median %.2f m over %d frames' % (np.median(measured), len(measured)))
+    assert NEAR_M < np.median(measured) < FAR_M, np.median(measured)
 
 
 def test_the_cropped_video_places_the_person_5_to_7_m_away(cropped_frames):
@@ -92,7 +117,7 @@ def test_the_cropped_video_places_the_person_5_to_7_m_away(cropped_frames):
     assert NEAR_M < np.median(measured) < FAR_M, np.median(measured)
     # The crop's own 60 degrees would put them 650 / 1768 as far: the bug of issue #24.
     builder = SkeletonBuilder(60.0, 'optical')
-    wrong = [builder.build(d).depth_m for d, _ in cropped_frames if builder.build(d) is not None]
+    wrong = [builder.build(d).depth_m for d, _ in cropped_frames if d is not None and builder.build(d) is not None]
     assert np.median(wrong) < 3.0
 
 
@@ -106,3 +131,19 @@ def test_a_calibration_of_half_the_resolution_is_scaled_to_the_frames(cropped_fr
     ratio = np.median(calibrated / by_fov)
     assert ratio == pytest.approx(HALF_FX / (442 / np.tan(np.radians(30.0))), rel=0.01)
     assert NEAR_M < np.median(depths(full_frames, FrameIntrinsics(60.0, half_calibration))) < FAR_M
+
+
+def test_the_crop_sees_the_person_where_the_full_picture_does(full_frames, cropped_frames):
+    """Frame by frame, cropped and uncropped: the same distance (the focal length) and the same
+    bearing (the principal point moves with the crop)."""
+    full, cropped = roots(full_frames, FrameIntrinsics(60.0)), roots(cropped_frames, FrameIntrinsics(60.0))
+    both = sorted(set(full) & set(cropped))
+    assert len(both) >= 10, both
+    ratio = np.median([cropped[i][2] / full[i][2] for i in both])
+    print('cropped / uncropped distance: median %.3f over %d frames' % (ratio, len(both)))
+    assert 0.9 < ratio < 1.1, ratio
+    bearing = {name: np.degrees([np.arctan2(r[i][0], r[i][2]) for i in both]) for name, r in
+               (('full', full), ('cropped', cropped))}
+    print('bearing: full %.1f deg, cropped %.1f deg (median)' % (np.median(bearing['full']),
+                                                                 np.median(bearing['cropped'])))
+    assert abs(np.median(bearing['cropped'] - bearing['full'])) < 2.0, bearing
