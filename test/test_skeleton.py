@@ -181,3 +181,19 @@ def test_skeleton_config_defaults():
 def test_skeleton_config_names_the_bad_parameter(name, value):
     with pytest.raises(ParameterError, match=name):
         skeleton_config(lookup_from({name: value}))
+
+
+def test_a_calibrated_distorted_camera_places_a_shape_where_it_stands():
+    from sk_tracking.perception.camera_model import CameraModel
+    camera = CameraModel(1280, 720, 900.0, 960.0, 610.0, 380.0, 'plumb_bob', (-0.3, 0.1, 0.001, -0.001, 0.0))
+    rng = np.random.default_rng(5)
+    shape = rng.uniform(-0.5, 0.5, (33, 3)) * [1.0, 2.0, 0.3]        # a person-sized cloud of joints
+    t_true = np.array([1.2, 0.3, 3.0])                                # off-centre, where the lens bends
+    pixels, _ = cv2.projectPoints(shape + t_true, np.zeros(3), np.zeros(3), np.array(camera.k).reshape(3, 3),
+                                  np.array(camera.distortion))
+    pose = np.ones((33, 4))
+    pose[:, :2] = pixels.reshape(-1, 2) / [camera.width, camera.height]
+    detection = Detection({'pose': pose}, camera.width, camera.height, 0.0, {'pose': np.column_stack([shape, pose[:, 3]])})
+    skeleton = SkeletonBuilder(60.0, 'optical').build(detection, camera)
+    np.testing.assert_allclose(skeleton.root, t_true, atol=2e-3)
+    np.testing.assert_allclose(skeleton.points['pose'], shape + t_true, atol=2e-3)
