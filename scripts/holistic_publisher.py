@@ -60,7 +60,7 @@ class HolisticPublisherNode:
                                          config.frame_timeout_s)
         self.outputs = HolisticOutputs(config, self.detector.layout, skeleton)
         self.body_id = skeleton.body_id if skeleton is not None else ''
-        self.image_pub = AnnotatedImagePublisher(config.image_topic)
+        self.image_pub = AnnotatedImagePublisher(config.image_topic, self.outputs)
         self._display = None
         self.diagnostics = start_perception_diagnostics(self.pipeline, source)
 

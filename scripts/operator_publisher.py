@@ -90,7 +90,7 @@ class OperatorPublisherNode:
         self.people_pub = rospy.Publisher(op_config.people_topic, TrackedPeople, queue_size=10)
         self.bodies = BodiesPublisher(hri)
         self.operator_pub = rospy.Publisher(op_config.operator_topic, String, queue_size=1, latch=True)
-        self.image_pub = AnnotatedImagePublisher(config.image_topic)
+        self.image_pub = AnnotatedImagePublisher(config.image_topic, self.outputs)
         self.operator_pub.publish(String(''))
         self.diagnostics = start_perception_diagnostics(self.pipeline, source)
 

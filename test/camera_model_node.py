@@ -157,12 +157,22 @@ class CameraModelVideoTest(unittest.TestCase):
 
     def test_the_cropped_video_places_the_person_5_to_7_m_away(self):
         tf_messages = Collector('/tf', TFMessage)
+        # The camera model each skeleton was placed with, beside the annotated image (a subscriber
+        # to the CameraInfo alone is enough to have it drawn and sent).
+        infos = {ns: Collector('/%s/camera_info' % ns, CameraInfo) for ns in ('demo', 'calib')}
         ended = {}
         for ns in ('demo', 'calib'):
             ended[ns] = Collector('/%s/skeleton' % ns, MarkerArray)
         for ns, collector in ended.items():
             collector.wait_for(lambda got: any(m.action == Marker.DELETEALL for a in got for m in a.markers),
                                'the end of the %s performance (DELETEALL)' % ns, timeout_s=180)
+        # The crop of the full picture (roi 350,0,650,500): the full image's focal length, cx moved by 350.
+        f60 = 884.0 / np.tan(np.radians(30.0))
+        for ns, (fx, cx, cy) in (('demo', (f60, 884.0 - 350, 497.0)), ('calib', (1600.0, 884.0 - 350, 497.0))):
+            info = infos[ns].wait_for(bool, 'a CameraInfo beside /%s/annotated_image' % ns)[0]
+            self.assertEqual((info.width, info.height), (650, 500))
+            np.testing.assert_allclose(info.K, [fx, 0, cx, 0, fx, cy, 0, 0, 1], atol=0.01)
+            self.assertEqual(info.header.frame_id, 'camera')
         demo = np.array(body_x(tf_messages.messages(), 'body_demo1'))
         calib = np.array(body_x(tf_messages.messages(), 'body_calib1'))
         rospy.loginfo('TF x: demo median %.2f m (%d), calibration median %.2f m (%d)',

@@ -26,6 +26,17 @@ from sk_tracking.perception.publisher_config import TOPIC_PREFIX
 WARN_PERIOD_S = 5.0
 
 
+def camera_info_message(model, header):
+    """A sensor_msgs/CameraInfo of ``model`` (a CameraModel) with ``header``: K, D, R = I, P = [K | 0]."""
+    msg = CameraInfo(header=header, width=model.width, height=model.height,
+                     distortion_model=model.distortion_model)
+    msg.D = list(model.distortion) or [0.0] * 5
+    msg.K = model.k
+    msg.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    msg.P = model.p
+    return msg
+
+
 def camera_info_topic(skeleton, source):
     """The CameraInfo topic to follow ('' for none): the parameter, else the one beside a ``topic:`` source."""
     if skeleton.calibration is not None:
