@@ -16,15 +16,16 @@
 import os
 
 import rospy
-from sensor_msgs.msg import CompressedImage, Image
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
 from sk_tracking.core import health
 from sk_tracking.core.params import ParameterError
 from sk_tracking.msg import Holistic
+from sk_tracking.perception.camera_model import camera_info_topic_for
 from sk_tracking.perception.image_messages import JPEG_FORMAT, encode_jpeg
 from sk_tracking.perception.publisher_config import COMPRESSED_PREFIX, TOPIC_PREFIX  # declared beside its check
 from sk_tracking.perception.sources import is_camera_spec, open_source
-from sk_tracking.ros.camera_info import FrameCamera
+from sk_tracking.ros.camera_info import FrameCamera, camera_info_message
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.people_viz import PeopleViz
 
@@ -79,6 +80,8 @@ class HolisticOutputs:
         self.pub = rospy.Publisher(config.topic, Holistic, queue_size=10)
         self.people = PeopleViz(skeleton, config.mirrored) if skeleton is not None else None
         self.camera = FrameCamera(skeleton, config.source) if skeleton is not None else None
+        #: The CameraModel of the latest frame (None: no skeleton, or a model that does not fit it).
+        self.camera_model = None
         self._last_size = (0, 0)
 
     def publish(self, detection, stamp, frame, name='', people=None, operator_id=None):
@@ -97,7 +100,7 @@ class HolisticOutputs:
         self.pub.publish(msg)
         self._last_size = (detection.width, detection.height)
         if self.people is not None:
-            camera = self.camera.for_frame(frame) if people else None
+            camera = self.camera_model = self.camera.for_frame(frame)
             self.people.publish(stamp, self.frame_id, people if camera is not None else {}, camera)
         return msg
 
@@ -125,21 +128,36 @@ class AnnotatedImagePublisher:
     """Publishes drawn frames as bgr8 sensor_msgs/Image on ``topic`` and as JPEG
     sensor_msgs/CompressedImage on ``<topic>/compressed`` (image_transport's naming, for a
     viewer over Wi-Fi), both queue 1; each is converted only while someone subscribes to it.
+
+    With ``outputs`` (the node's HolisticOutputs, people shown), each image also goes out
+    with the camera model its skeleton was placed with, as sensor_msgs/CameraInfo beside it
+    (``topic``'s namespace + ``camera_info``, image_transport's convention), unless that is
+    the very CameraInfo topic the node follows (an image topic in the node's namespace).
     """
 
-    def __init__(self, topic):
+    def __init__(self, topic, outputs=None):
         self.pub = rospy.Publisher(topic, Image, queue_size=1)
         self.compressed_pub = rospy.Publisher(compressed_topic(topic), CompressedImage, queue_size=1)
         self._bridge = None
+        self._outputs = outputs
+        self.info_pub = None
+        camera = getattr(outputs, 'camera', None)
+        if camera is not None:
+            info_topic = camera_info_topic_for(rospy.resolve_name(topic))
+            if info_topic == camera.topic:
+                rospy.loginfo('the camera model is not published beside %s: %s is the input', topic, info_topic)
+            else:
+                self.info_pub = rospy.Publisher(info_topic, CameraInfo, queue_size=1)
 
     @property
     def wanted(self):
-        """Someone subscribes to either: worth drawing a frame for."""
-        return self.pub.get_num_connections() > 0 or self.compressed_pub.get_num_connections() > 0
+        """Someone subscribes to any of them: worth drawing a frame for."""
+        return (self.pub.get_num_connections() > 0 or self.compressed_pub.get_num_connections() > 0
+                or (self.info_pub is not None and self.info_pub.get_num_connections() > 0))
 
     def publish(self, image, header):
         """Sends ``image`` (BGR uint8) with ``header`` (the Holistic message's stamp and frame)
-        to whichever of the two topics has subscribers."""
+        to whichever of the topics has subscribers, and the frame's camera model beside it."""
         if self.pub.get_num_connections() > 0:
             if self._bridge is None:
                 from cv_bridge import CvBridge
@@ -149,6 +167,9 @@ class AnnotatedImagePublisher:
             self.pub.publish(out)
         if self.compressed_pub.get_num_connections() > 0:
             self.compressed_pub.publish(CompressedImage(header=header, format=JPEG_FORMAT, data=encode_jpeg(image)))
+        model = self._outputs.camera_model if self._outputs is not None else None
+        if self.info_pub is not None and model is not None and self.info_pub.get_num_connections() > 0:
+            self.info_pub.publish(camera_info_message(model, header))
 
 
 #: An image topic that refused an image within this many seconds is reported as WARN.
