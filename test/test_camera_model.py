@@ -124,6 +124,9 @@ def test_camera_info_topic_beside_the_image():
     assert camera_info_topic_for('/topic_cam/rgb/image_rect_color') == '/topic_cam/rgb/camera_info'
     assert camera_info_topic_for('/image_raw') == '/camera_info'
     assert camera_info_topic_for('image_raw') == 'camera_info'
+    # A compressed transport's CameraInfo is beside its base topic.
+    assert camera_info_topic_for('/camera/image_raw/compressed') == '/camera/camera_info'
+    assert camera_info_topic_for('/compressed') == '/camera_info'
 
 
 @pytest.mark.parametrize('model_name, d', [('plumb_bob', [-0.28, 0.09, 0.001, -0.0005, 0.0]),

@@ -249,8 +249,17 @@ def model_from_camera_info(width, height, distortion_model, d, k, binning_x=0, b
     return model
 
 
+#: The suffix of image_transport's compressed topic (its CameraInfo is beside the base topic).
+COMPRESSED_SUFFIX = '/compressed'
+
+
 def camera_info_topic_for(image_topic):
-    """The CameraInfo topic beside a (resolved) image topic: its namespace + ``camera_info``."""
+    """The CameraInfo topic beside a (resolved) image topic: its namespace + ``camera_info``.
+
+    A compressed transport's topic (``.../image_raw/compressed``) counts as its base topic.
+    """
+    if image_topic.endswith(COMPRESSED_SUFFIX) and len(image_topic) > len(COMPRESSED_SUFFIX):
+        image_topic = image_topic[:-len(COMPRESSED_SUFFIX)]
     namespace = image_topic.rsplit('/', 1)[0] if '/' in image_topic else ''
     return namespace + '/camera_info' if namespace or image_topic.startswith('/') else 'camera_info'
 

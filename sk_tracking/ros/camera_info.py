@@ -4,7 +4,7 @@ Best first (README, "People in RViz"):
 
 1. ``camera_info_url``: a calibration file, read at start-up (``perception.calibration``);
 2. a sensor_msgs/CameraInfo topic: ``camera_info_topic``, or by default, for a
-   ``topic:IMAGE`` source, the one beside the image (the image topic's namespace +
+   ``topic:IMAGE`` or ``compressed:IMAGE`` source, the one beside the image (the image topic's namespace +
    ``camera_info``, image_transport's convention). Until a calibrated CameraInfo arrives
    (and for an uncalibrated one, K all zero), the field of view applies;
 3. ``horizontal_fov_deg`` on the full input image.
@@ -20,7 +20,7 @@ from sensor_msgs.msg import CameraInfo
 
 from sk_tracking.perception.camera_model import (CameraModelError, FrameIntrinsics, camera_info_topic_for,
                                                  model_from_camera_info)
-from sk_tracking.perception.publisher_config import TOPIC_PREFIX
+from sk_tracking.perception.publisher_config import COMPRESSED_PREFIX, TOPIC_PREFIX
 
 #: Seconds between two warnings about unusable camera models.
 WARN_PERIOD_S = 5.0
@@ -43,8 +43,9 @@ def camera_info_topic(skeleton, source):
         return ''
     if skeleton.camera_info_topic:
         return skeleton.camera_info_topic
-    if isinstance(source, str) and source.strip().startswith(TOPIC_PREFIX):
-        return camera_info_topic_for(rospy.resolve_name(source.strip()[len(TOPIC_PREFIX):].strip()))
+    for prefix in (TOPIC_PREFIX, COMPRESSED_PREFIX):
+        if isinstance(source, str) and source.strip().startswith(prefix):
+            return camera_info_topic_for(rospy.resolve_name(source.strip()[len(prefix):].strip()))
     return ''
 
 

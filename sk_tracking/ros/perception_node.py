@@ -135,12 +135,15 @@ class AnnotatedImagePublisher:
     the very CameraInfo topic the node follows (an image topic in the node's namespace).
     """
 
+    #: The CameraInfo publisher beside the image and the outputs whose camera model it sends (None: none).
+    info_pub = None
+    _outputs = None
+
     def __init__(self, topic, outputs=None):
         self.pub = rospy.Publisher(topic, Image, queue_size=1)
         self.compressed_pub = rospy.Publisher(compressed_topic(topic), CompressedImage, queue_size=1)
         self._bridge = None
         self._outputs = outputs
-        self.info_pub = None
         camera = getattr(outputs, 'camera', None)
         if camera is not None:
             info_topic = camera_info_topic_for(rospy.resolve_name(topic))
