@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Publishes MediaPipe landmarks of every frame as sk_tracking/Holistic on ``H_Topic``.
 
-Frames come from a camera, a video file, an image folder or a sensor_msgs/Image topic
-(``source: topic:NAME``; then every message carries the image's own frame_id). Each
+Frames come from a camera, a video file, an image folder, a performance, a
+sensor_msgs/Image topic (``source: topic:NAME``; then every message carries the image's
+own frame_id) or a bag (``source: bag:FILE[:TOPIC]``: its images through MediaPipe, or
+its recorded Holistic messages sent on again without MediaPipe,
+sk_tracking.ros.holistic_replay). Each
 person found is also shown in RViz: skeleton markers on ``skeleton`` and the TF frame
 ``body_<body_id>`` (sk_tracking.ros.people_viz). A frame with nobody in it is still published, every part
 absent, so consumers can tell "no person" from "no frames". When the source ends the
@@ -14,7 +17,7 @@ ends the node with exit code 1 and a message naming it; a bad parameter, exit 2.
 MediaPipe is warmed up (one inference on a blank frame of the source's size) before
 the first frame is read, so a real-time video does not drop its first frames while the
 models load. With ``video_time: true`` a recorded source (video, performance, folder)
-is replayed in video time: every frame is processed, /clock follows the frames, and
+(or a bag, at its recorded times) is replayed in video time: every frame is processed, /clock follows the frames, and
 each frame waits for the downstream nodes' acknowledgements (sk_tracking.perception.video_time).
 
 (Not named mediapipe.py: run from scripts/, that name would shadow the mediapipe package.)
@@ -147,6 +150,10 @@ def main():
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1
+    if getattr(source, 'landmark_messages', False):  # a bag of Holistic messages: sent on as recorded
+        from sk_tracking.ros.holistic_replay import HolisticRepublisher
+        HolisticRepublisher(config, source, video_time).spin()
+        return 0
     HolisticPublisherNode(config, source, skeleton, schedule=schedule, video_time=video_time).spin()
     return 0
 

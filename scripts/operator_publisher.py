@@ -168,7 +168,7 @@ def main():
         lambda: configs(lookup_with_globals(GLOBAL_PARAMETERS)))
     try:
         # A source its mode refuses (video time on a camera) is a bad parameter, exit 2.
-        source = build_or_exit(lambda: open_configured_source(config, video_time.enabled))
+        source = build_or_exit(lambda: open_configured_source(config, video_time.enabled, images_only=True))
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1

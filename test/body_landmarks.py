@@ -9,7 +9,7 @@ import functools
 import cv2
 
 from sk_tracking.perception.landmark_detector import LandmarkDetector
-from sk_tracking.perception.sources import open_source
+from sk_tracking.perception.source_registry import open_source
 
 
 @functools.lru_cache(maxsize=None)

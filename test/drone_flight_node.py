@@ -39,7 +39,7 @@ def real_hand_messages():
     if not os.path.isdir(media.SHARED_MEDIA):
         return None
     from sk_tracking.perception.landmark_detector import LandmarkDetector
-    from sk_tracking.perception.sources import open_source
+    from sk_tracking.perception.source_registry import open_source
     rules, found = ExtensionRules(), {}
     with open_source(os.path.join(media.SHARED_MEDIA, VIDEO)) as source, \
             LandmarkDetector('hands', LAYOUT.parts) as detector:

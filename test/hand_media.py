@@ -102,7 +102,7 @@ def registry_video_hands(max_frames=30):
         tuple of (frame index, side, (21, 4) array, width, height).
     """
     from sk_tracking.perception.landmark_detector import LandmarkDetector
-    from sk_tracking.perception.sources import open_source
+    from sk_tracking.perception.source_registry import open_source
     out = []
     with open_source(media.registry('sports2d_demo.mp4')) as source, \
             LandmarkDetector('holistic', ('right_hand', 'left_hand', 'pose')) as detector:

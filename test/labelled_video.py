@@ -35,7 +35,7 @@ def detections(path, solution='hands'):
         tuple of (source_time_s, Detection), one per frame.
     """
     from sk_tracking.perception.landmark_detector import LandmarkDetector
-    from sk_tracking.perception.sources import open_source
+    from sk_tracking.perception.source_registry import open_source
     out = []
     with open_source(path) as source, LandmarkDetector(solution, ('right_hand', 'left_hand'),
                                                        static_image_mode=False) as detector:

@@ -26,7 +26,7 @@ pytestmark = pytest.mark.slow  # real media through MediaPipe over many frames: 
 def recorded():
     """Real hands of the ASL video and the photos, labelled by the drone rule set (the teacher)."""
     from sk_tracking.perception.landmark_detector import LandmarkDetector
-    from sk_tracking.perception.sources import open_source
+    from sk_tracking.perception.source_registry import open_source
     rules, rows, labels, groups = ExtensionRules(), [], [], []
     with open_source(media.shared(VIDEO)) as source, \
             LandmarkDetector('hands', ('right_hand', 'left_hand')) as detector:

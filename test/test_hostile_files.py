@@ -232,7 +232,8 @@ def test_an_image_folder_holding_a_fifo_or_dev_zero_is_refused_by_name(tmp_path,
 def test_a_video_that_is_a_fifo_or_dev_zero_is_refused_by_name(tmp_path, hostile, kind):
     path = hostile(tmp_path, 'clip.mp4', kind)
     out = run_code('''
-        from sk_tracking.perception.sources import SourceError, open_source
+        from sk_tracking.perception.source_registry import open_source
+        from sk_tracking.perception.sources import SourceError
         try:
             open_source(%r)
         except SourceError as exc:
@@ -244,7 +245,7 @@ def test_a_video_that_is_a_fifo_or_dev_zero_is_refused_by_name(tmp_path, hostile
 def test_the_checked_video_is_the_one_opencv_reads(tmp_path):
     import cv2
     import numpy as np
-    from sk_tracking.perception.sources import open_source
+    from sk_tracking.perception.source_registry import open_source
     path = str(tmp_path / 'clip.avi')
     writer = cv2.VideoWriter(path, cv2.VideoWriter_fourcc(*'MJPG'), 10, (32, 24))
     for i in range(5):

@@ -114,6 +114,78 @@ def test_the_allowed_graph_has_no_cycle():
         visit(part, [])
 
 
+def module_name(path):
+    """'sk_tracking.perception.sources' of .../sk_tracking/perception/sources.py (a package: its __init__)."""
+    rel = os.path.relpath(path, os.path.dirname(ROOT))[:-3].split(os.sep)
+    return '.'.join(rel[:-1] if rel[-1] == '__init__' else rel)
+
+
+def module_graph():
+    """{module: {modules of the package it imports}}, every import counted (late ones too)."""
+    paths = {module_name(path): path for _, _, path in modules()}
+    graph = {}
+    for name, path in paths.items():
+        targets = graph.setdefault(name, set())
+        with open(path) as f:
+            tree = ast.parse(f.read(), path)
+        for node in ast.walk(tree):
+            found = []
+            if isinstance(node, ast.Import):
+                found = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                # `from sk_tracking.perception import sources` imports the module sources.
+                found = [node.module + '.' + alias.name for alias in node.names] + [node.module]
+            for target in found:
+                while target and target not in paths:
+                    target = target.rpartition('.')[0]
+                if target and target != name and target.startswith('sk_tracking.'):
+                    targets.add(target)
+    return graph
+
+
+def find_cycle(graph):
+    """One import cycle as a list of modules (first == last), or None."""
+    state = {}
+    for start in sorted(graph):
+        if start in state:
+            continue
+        stack = [(start, iter(sorted(graph[start])))]
+        trail = [start]
+        state[start] = 'open'
+        while stack:
+            name, below = stack[-1]
+            nxt = next(below, None)
+            if nxt is None:
+                state[name] = 'done'
+                stack.pop()
+                trail.pop()
+            elif state.get(nxt) == 'open':
+                return trail[trail.index(nxt):] + [nxt]
+            elif nxt not in state:
+                state[nxt] = 'open'
+                stack.append((nxt, iter(sorted(graph.get(nxt, ())))))
+                trail.append(nxt)
+    return None
+
+
+def test_no_module_imports_itself_through_others():
+    """No import cycle between modules (sources and performance were one: the source
+    factory knew a subclass of its own base; the registry of sources broke it)."""
+    cycle = find_cycle(module_graph())
+    assert cycle is None, 'import cycle: ' + ' -> '.join(cycle)
+
+
+def test_the_cycle_check_sees_a_cycle():
+    assert find_cycle({'a': {'b'}, 'b': {'c'}, 'c': {'a'}, 'd': set()}) == ['a', 'b', 'c', 'a']
+    assert find_cycle({'a': {'b'}, 'b': set()}) is None
+
+
+def test_rosbag_is_read_in_one_place():
+    """sk_tracking.data.bags is the one rosbag reader (the commands and the bag: source use it)."""
+    readers = sorted({rel for _, rel, _, name in arrows() if name.split('.')[0] == 'rosbag'})
+    assert readers == [os.path.join('data', 'bags.py')], readers
+
+
 def test_the_checker_sees_an_upward_import(tmp_path, monkeypatch):
     """A late import of control from perception is caught (the checker is not blind)."""
     fake = tmp_path / 'sk_tracking' / 'perception'

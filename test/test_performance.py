@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from sk_tracking.perception.performance import PerformanceError, PerformanceSource, load_performance, plan_path
-from sk_tracking.perception.sources import open_source
+from sk_tracking.perception.source_registry import open_source
 
 FPS = 10.0
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from sk_tracking.perception.landmark_detector import Detection
 from sk_tracking.perception.pipeline import LandmarkPipeline, RateLimiter, RunningStats
-from sk_tracking.perception.sources import Frame
+from sk_tracking.perception.sources import PUSH, Frame
 
 
 class FakeClock:
@@ -108,6 +108,7 @@ def test_max_frames_and_should_stop():
 
 
 class SilentSource:
+    delivery = PUSH
     live = True
     description = 'silent'
     ended = False

@@ -11,7 +11,7 @@ from sk_tracking import cli
 from sk_tracking.data.recording import SpanLabels
 from sk_tracking.perception.landmarks import Pose
 from sk_tracking.perception.layout import NOBODY, Layout
-from sk_tracking.perception.sources import open_source
+from sk_tracking.perception.source_registry import open_source
 
 ARMS = 'video/arms_up_down_4s__tfjs_pose_1.mp4'
 

@@ -6,8 +6,9 @@ import cv2
 import numpy as np
 import pytest
 
+from sk_tracking.perception.source_registry import open_source
 from sk_tracking.perception.sources import (ImageFolderSource, LatestFrameGrabber, SourceError, VideoCaptureSource,
-                                 crop, open_source, parse_roi)
+                                            crop, parse_roi)
 
 
 def write_video(path, n_frames=12, fps=20.0, size=(160, 120)):

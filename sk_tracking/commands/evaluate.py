@@ -36,7 +36,8 @@ from sk_tracking.learning.detection import DEFAULT_THRESHOLD
 from sk_tracking.perception.image_messages import ImageMessageError, image_from_message
 from sk_tracking.perception.landmark_detector import SOLUTIONS, LandmarkDetector, PerceptionError
 from sk_tracking.perception.layout import Layout, LayoutError
-from sk_tracking.perception.sources import SourceError, open_source
+from sk_tracking.perception.source_registry import open_source
+from sk_tracking.perception.sources import SourceError
 from sk_tracking.rules.frame_rules import FRAME_RULES
 
 #: Most tiles a contact sheet shows (the first misread frames); the JSON lists every one.

@@ -12,7 +12,8 @@ import os
 import sys
 
 from sk_tracking.perception.landmark_detector import LandmarkDetector, PerceptionError
-from sk_tracking.perception.sources import SourceError, open_source
+from sk_tracking.perception.source_registry import open_source
+from sk_tracking.perception.sources import SourceError
 from sk_tracking.rules.hand import AngleRules, ExtensionRules
 
 HAND_SIDES = ('right_hand', 'left_hand')

@@ -6,7 +6,8 @@ import sys
 
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
 from sk_tracking.perception.layout import LayoutError, parse_parts
-from sk_tracking.perception.sources import SourceError, open_source
+from sk_tracking.perception.source_registry import open_source
+from sk_tracking.perception.sources import SourceError
 
 
 def register(subparsers):

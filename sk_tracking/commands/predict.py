@@ -87,7 +87,7 @@ def predict_csv(bundle, csv_path, parts):
 def predict_media(bundle, path, solution, max_frames):
     """Rows of predictions, one per image or video frame."""
     from sk_tracking.perception.landmark_detector import LandmarkDetector
-    from sk_tracking.perception.sources import open_source
+    from sk_tracking.perception.source_registry import open_source
     detector = Detector(bundle, default_threshold=0.0)
     source = open_source(path)
     still_images = source.still_images

@@ -30,7 +30,8 @@ from sk_tracking.data.recording import (LabelsError, RecordingSchedule, SpanLabe
                                    parse_classes)
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
 from sk_tracking.perception.layout import Layout, LayoutError, parse_parts
-from sk_tracking.perception.sources import SourceError, open_source, open_video_file
+from sk_tracking.perception.source_registry import open_source
+from sk_tracking.perception.sources import SourceError, open_video_file
 
 
 

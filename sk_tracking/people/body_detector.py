@@ -33,7 +33,9 @@ import os
 
 import numpy as np
 
-from sk_tracking.people.finder import Box, PeopleError, iou, square_tiles
+# head_box (and its constants) lives in finder, which joins faces with bodies by it: a
+# late import of it from here made the two modules import each other.
+from sk_tracking.people.finder import FACE_PER_UPPER, HEAD_ALONG_UPPER, Box, PeopleError, head_box, iou, square_tiles  # noqa: F401
 
 #: The network's input side in pixels.
 INPUT_SIZE = 224
@@ -46,10 +48,6 @@ ANCHORS_PER_LAYER_CELL = 2
 SCORE_CLIP = 100.0
 #: Detections whose body boxes overlap more than this are one person (the best is kept).
 NMS_IOU = 0.3
-#: Head on the upper body's axis: this fraction of the shoulder -> upper-circle radius
-#: above the shoulders, a face this many radii wide (registry video: 0.24-0.36, 0.27-0.45).
-HEAD_ALONG_UPPER = 0.30
-FACE_PER_UPPER = 0.33
 #: A body whose hips -> head axis points further down than this (the sine of its angle
 #: below the horizontal) is dropped: people in front of a robot stand, sit or lean, and
 #: the upside-down "people" the network returns are mostly half-seen ones (registry
@@ -110,15 +108,6 @@ def body_box(keypoints):
     hips = keypoints[0]
     radius = float(np.hypot(*(keypoints[1] - hips)))
     return Box(float(hips[0] - radius), float(hips[1] - radius), 2.0 * radius, 2.0 * radius)
-
-
-def head_box(detection):
-    """Where the face of a :class:`BodyDetection` lies: a square :class:`Box` in pixels."""
-    shoulders, upper = detection.keypoints[2], detection.keypoints[3]
-    radius = float(np.hypot(*(upper - shoulders)))
-    centre = shoulders + HEAD_ALONG_UPPER * (upper - shoulders)
-    side = max(2.0, FACE_PER_UPPER * radius)
-    return Box(float(centre[0] - side / 2.0), float(centre[1] - side / 2.0), side, side)
 
 
 def upright(keypoints):

@@ -52,6 +52,10 @@ Attributes:
 #: A face and a body are one person when the face's centre lies within this many face
 #: widths of where the body puts the head (registry video: within 1.1).
 FACE_ON_BODY_FACES = 1.5
+#: Head on the upper body's axis: this fraction of the shoulder -> upper-circle radius
+#: above the shoulders, a face this many radii wide (registry video: 0.24-0.36, 0.27-0.45).
+HEAD_ALONG_UPPER = 0.30
+FACE_PER_UPPER = 0.33
 
 
 class PeopleError(ConfigurationError):
@@ -151,11 +155,21 @@ class FacePeopleDetector:
         return found
 
 
+def head_box(detection):
+    """Where the face of a body detection (:class:`sk_tracking.people.body_detector.BodyDetection`:
+    its keypoints in pixels) lies: a square :class:`Box` in pixels."""
+    shoulders, upper = detection.keypoints[2], detection.keypoints[3]
+    radius = float(np.hypot(*(upper - shoulders)))
+    centre = shoulders + HEAD_ALONG_UPPER * (upper - shoulders)
+    side = max(2.0, FACE_PER_UPPER * radius)
+    return Box(float(centre[0] - side / 2.0), float(centre[1] - side / 2.0), side, side)
+
+
 def join_faces_and_bodies(faces, bodies, max_faces=FACE_ON_BODY_FACES):
     """One :class:`PersonDetection` per person from face and body detections.
 
     Each body takes the nearest free face within ``max_faces`` face widths of where it
-    puts the head (:func:`sk_tracking.people.body_detector.head_box`); a body without a
+    puts the head (:func:`head_box`); a body without a
     face gets that head box as its face, a face without a body stays a face-only person.
 
     Args:
@@ -165,7 +179,6 @@ def join_faces_and_bodies(faces, bodies, max_faces=FACE_ON_BODY_FACES):
     Returns:
         The people, best score first.
     """
-    from sk_tracking.people.body_detector import head_box
     heads = [head_box(b) for b in bodies]
     pairs = []
     for bi, head in enumerate(heads):

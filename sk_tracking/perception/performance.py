@@ -25,9 +25,8 @@ go if every segment drove its class's action for its whole duration. Plain Pytho
 import collections
 import math
 import os
-import time
 
-from sk_tracking.perception.sources import FrameSource, SourceError, crop, crop_region, open_video_file, parse_roi
+from sk_tracking.perception.sources import FrameSource, Pacer, SourceError, crop, crop_region, open_video_file, parse_roi
 
 MODES = ('pingpong', 'hold')
 SEGMENT_KEYS = {'name', 'class', 'from_s', 'to_s', 'play_s', 'mode', 'roi'}
@@ -254,7 +253,7 @@ class PerformanceSource(FrameSource):
         finally:
             cap.release()
         self._next = 0
-        self._t_start = None
+        self._pacer = Pacer(self.live)
 
     @property
     def frame_size(self):
@@ -270,13 +269,7 @@ class PerformanceSource(FrameSource):
         key = self._plan[self._next]
         self._next += 1
         source_time = self.frames_read / self.fps
-        if self.live:
-            now = time.monotonic()
-            if self._t_start is None:
-                self._t_start = now - source_time
-            delay = self._t_start + source_time - now
-            if delay > 0:
-                time.sleep(delay)
+        self._pacer.wait(source_time)
         return self._frame(self._images[key], source_time, self._regions[key[1]])
 
 

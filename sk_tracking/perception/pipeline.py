@@ -12,7 +12,7 @@ The publisher node wraps this loop; the ``landmarks`` CLI uses it directly.
 import collections
 import time
 
-from sk_tracking.perception.sources import LatestFrameGrabber
+from sk_tracking.perception.sources import PULL, PUSH, LatestFrameGrabber, Pacer
 
 Result = collections.namedtuple('Result', ['frame', 'detection', 'latency_s'])
 Result.__doc__ = """One processed frame.
@@ -25,26 +25,21 @@ Attributes:
 
 
 class RateLimiter:
-    """Keeps a loop at or below ``rate_hz`` (0 means no limit) without drifting."""
+    """Keeps a loop at or below ``rate_hz`` (0 means no limit) without drifting.
+
+    A :class:`sk_tracking.perception.sources.Pacer` on the call count: more than a period
+    behind, the schedule starts again (no burst of catch-up calls).
+    """
 
     def __init__(self, rate_hz, clock=time.monotonic, sleep=time.sleep):
         self.period_s = 1.0 / rate_hz if rate_hz and rate_hz > 0 else 0.0
-        self._clock = clock
-        self._sleep = sleep
-        self._next = None
+        self._pacer = Pacer(bool(self.period_s), max_lag_s=self.period_s, clock=clock, sleep=sleep)
+        self._calls = 0
 
     def wait(self):
         """Sleeps until the next slot; returns the seconds slept."""
-        if not self.period_s:
-            return 0.0
-        now = self._clock()
-        if self._next is None or now - self._next > self.period_s:
-            # First call, or we fell more than a period behind: restart the schedule.
-            self._next = now
-        slept = max(0.0, self._next - now)
-        if slept:
-            self._sleep(slept)
-        self._next += self.period_s
+        slept = self._pacer.wait(self._calls * self.period_s)
+        self._calls += 1
         return slept
 
 
@@ -82,8 +77,10 @@ class LandmarkPipeline:
     """Runs a detector over a frame source.
 
     Args:
-        source: a sources.FrameSource, or any object with ``live = True`` and a
-            ``get(timeout_s)`` method returning the newest frame (an image topic).
+        source: a source of the sources.FrameSource protocol: ``delivery`` PULL
+            (``read()``; read on a grabber thread when ``live``) or PUSH (``get(timeout_s)``
+            returning the newest frame and ``ended``: an image topic). Without
+            ``delivery`` a source is PULL.
         detector: a perception.LandmarkDetector (anything with ``process(image)``).
         rate_hz: upper bound on processed frames per second (0: as fast as possible).
         frame_timeout_s: a live source silent this long is reported through ``on_idle``.
@@ -97,7 +94,8 @@ class LandmarkPipeline:
         self.stats = RunningStats()
         self._grabber = None
         # The grabber (and with it a paced video's clock) starts in run(), after warm_up().
-        self._needs_grabber = getattr(source, 'live', False) and not hasattr(source, 'get')
+        self._pushes = getattr(source, 'delivery', PULL) == PUSH
+        self._needs_grabber = getattr(source, 'live', False) and not self._pushes
 
     @property
     def dropped(self):
@@ -111,7 +109,7 @@ class LandmarkPipeline:
             if frame is None and self._grabber.error is not None:
                 raise self._grabber.error
             return frame, self._grabber.ended
-        if hasattr(self.source, 'get'):
+        if self._pushes:
             return self.source.get(timeout_s), getattr(self.source, 'ended', False)
         frame = self.source.read()
         return frame, frame is None

@@ -1,22 +1,21 @@
-"""Frame sources: a camera, a video file or a folder of images, behind one interface.
+"""Frame sources: the protocol every source follows, and the camera, video and folder sources.
 
-A source is opened with :func:`open_source` from the ``source`` parameter's value:
+Sources are opened by name through the registry, :func:`sk_tracking.perception.source_registry.open_source`
+(``camera:N``, ``performance:FILE``, a path...; ``topic:`` and ``bag:`` are registered by
+``sk_tracking.ros.source_openers``). This module holds what they share:
 
-- an integer, or a string of digits: a camera index (``0``), unless a file of that
-  name exists (a video called ``7`` is the video, not camera 7);
-- ``camera:N``: camera index N, always;
-- ``/dev/videoN``: a camera device;
-- ``performance:PATH``: spans of a video's frames played in order
-  (:mod:`sk_tracking.perception.performance`);
-- a folder: its images in name order;
-- an image file: that one image;
-- any other file: a video.
-
-(A sensor_msgs/Image topic is the fourth kind; it needs rospy and lives in
-``sk_tracking.ros.image_source``.)
-
-Every source has ``fps`` (its frame rate, the rate a paced folder plays at, 30 when
-unknown) and ``frame_size`` ((width, height) of the frames it delivers, after the crop).
+- :class:`FrameSource`, the protocol: ``delivery`` (:data:`PULL`: ``read()`` returns the
+  next :class:`Frame`, None at the end; :data:`PUSH`: frames arrive on their own thread,
+  ``get(timeout_s)`` returns the newest, ``ended`` says the stream is over), ``live``
+  (frames come on their own clock: the pipeline keeps only the newest), ``still_images``,
+  ``recorded_clock`` (each frame's ``source_time_s`` is the ROS time it was recorded at:
+  a bag), ``landmark_messages`` (frames carry recorded landmark messages, no image), ``fps``, ``frame_size`` ((width, height) after the crop; may be None when unknown)
+  and ``description``;
+- :class:`Pacer`, the one pacing helper: a frame at position t s of its source comes t s
+  after the first (videos, performances, folders and bags in real time, the pipeline's
+  rate cap);
+- :class:`VideoCaptureSource` (a camera or a video file), :class:`ImageFolderSource`,
+  :class:`LatestFrameGrabber` (a live pull source read on its own thread).
 
 A source that does not open raises :class:`SourceError` naming it, at once: the node
 turns that into a non-zero exit within seconds instead of waiting for frames.
@@ -30,11 +29,11 @@ import time
 from sk_tracking.core import files
 
 CAMERA_PREFIX = 'camera:'
-PERFORMANCE_PREFIX = 'performance:'
 IMAGE_EXTENSIONS = ('.jpg', '.jpeg', '.png', '.bmp', '.tif', '.tiff', '.webp')
 
-Frame = collections.namedtuple('Frame', ['image', 'index', 'stamp_s', 'source_time_s', 'frame_id', 'region'],
-                               defaults=(None, None))
+Frame = collections.namedtuple('Frame', ['image', 'index', 'stamp_s', 'source_time_s', 'frame_id', 'region',
+                                       'message'],
+                               defaults=(None, None, None))
 Frame.__doc__ = """One frame from a source.
 
 Attributes:
@@ -47,7 +46,13 @@ Attributes:
     region: where ``image`` lies in the source's full picture, a :class:`Region` (the crop's
         offset and the uncropped size, for the camera model of the crop), or None when
         ``image`` is the full picture.
+    message: a recorded landmark message the frame is (a bag of Holistic messages:
+        ``image`` is None then and nothing is detected), else None.
 """
+
+#: How a source hands out frames (:attr:`FrameSource.delivery`).
+PULL = 'pull'
+PUSH = 'push'
 
 Region = collections.namedtuple('Region', ['x', 'y', 'full_width', 'full_height'])
 Region.__doc__ = """A crop's top-left pixel (x, y) in the full picture of full_width x full_height."""
@@ -146,14 +151,60 @@ def crop(image, roi):
     return image[y:min(y + h, height), x:min(x + w, width)]
 
 
+class Pacer:
+    """Paces frames at their position in the source, on the wall clock (monotonic).
+
+    The frame at position ``t`` s comes ``t`` s after the first one. Falling more than
+    ``max_lag_s`` behind (None: never) starts the schedule again from the late frame,
+    so a stall gives no burst of catch-up frames.
+
+    Args:
+        enabled: False: :meth:`wait` never sleeps.
+        max_lag_s: see above.
+        clock, sleep: the wall clock and its sleep (tests pass fakes).
+    """
+
+    def __init__(self, enabled=True, max_lag_s=None, clock=time.monotonic, sleep=time.sleep):
+        self.enabled = bool(enabled)
+        self.max_lag_s = max_lag_s
+        self._clock = clock
+        self._sleep = sleep
+        self._anchor = None
+
+    def restart(self):
+        """The next frame is the first of a new schedule (a loop starting again)."""
+        self._anchor = None
+
+    def wait(self, position_s):
+        """Sleeps until the frame at ``position_s`` is due; returns the seconds slept."""
+        if not self.enabled:
+            return 0.0
+        now = self._clock()
+        if self._anchor is None or (self.max_lag_s is not None
+                                    and now - (self._anchor + position_s) > self.max_lag_s):
+            self._anchor = now - position_s
+        delay = self._anchor + position_s - now
+        if delay > 0:
+            self._sleep(delay)
+            return delay
+        return 0.0
+
+
 class FrameSource:
     """Base class: ``read()`` returns the next :class:`Frame`, or None at the end."""
 
     description = 'source'
+    #: PULL: ``read()`` gives the next frame; PUSH: ``get(timeout_s)`` the newest, ``ended``.
+    delivery = PULL
     #: True for sources whose frames arrive on their own clock (cameras, paced video).
     live = False
     #: True for unrelated still images (MediaPipe's static image mode, no tracking).
     still_images = False
+    #: True when ``source_time_s`` is the ROS time the frame was recorded at (a bag): a
+    #: replay in video time stamps the frame with it instead of counting frames.
+    recorded_clock = False
+    #: True when frames carry recorded landmark messages (``Frame.message``), no image.
+    landmark_messages = False
 
     def __init__(self, roi=None):
         self.roi = parse_roi(roi)
@@ -217,8 +268,7 @@ class VideoCaptureSource(FrameSource):
             raise SourceError('%s could not be opened' % self.description)
         fps = self._cap.get(cv2.CAP_PROP_FPS)
         self.fps = fps if fps and fps > 0 and fps < 1000 else 30.0
-        self._realtime = bool(realtime) and not self.is_camera
-        self._t_start = None
+        self._pacer = Pacer(bool(realtime) and not self.is_camera)
         self._loop_start = 0
         self._pending = None
         # Read the first frame now so that a camera that opens but delivers nothing,
@@ -247,7 +297,7 @@ class VideoCaptureSource(FrameSource):
             ok, image = self._cap.read()
             if (not ok or image is None) and self.loop:
                 self._cap.set(self._cv2.CAP_PROP_POS_FRAMES, 0)
-                self._t_start = None
+                self._pacer.restart()
                 self._loop_start = self.frames_read
                 ok, image = self._cap.read()
             if not ok or image is None:
@@ -255,13 +305,7 @@ class VideoCaptureSource(FrameSource):
         # Position in the source from the frame count: container timestamps differ
         # between OpenCV back-ends, the count does not.
         source_time = (self.frames_read - self._loop_start) / self.fps
-        if self._realtime:
-            now = time.monotonic()
-            if self._t_start is None:
-                self._t_start = now - source_time
-            delay = self._t_start + source_time - now
-            if delay > 0:
-                time.sleep(delay)
+        self._pacer.wait(source_time)
         return self._frame(image, source_time)
 
     def close(self):
@@ -308,7 +352,8 @@ class ImageFolderSource(FrameSource):
         self.rate_hz = float(rate_hz)
         self.live = self.rate_hz > 0
         self._next = 0
-        self._t_next = None
+        # A late image restarts the schedule: no burst of catch-up images.
+        self._pacer = Pacer(self.rate_hz > 0, max_lag_s=1.0 / self.rate_hz if self.rate_hz > 0 else None)
 
     def read(self):
         if self._next >= len(self.paths):
@@ -320,11 +365,7 @@ class ImageFolderSource(FrameSource):
         image = read_image(path, self.description)
         if image is None:
             raise SourceError('%s: %s is not a readable image' % (self.description, path))
-        if self.rate_hz > 0:
-            now = time.monotonic()
-            if self._t_next is not None and self._t_next > now:
-                time.sleep(self._t_next - now)
-            self._t_next = max(now, self._t_next or now) + 1.0 / self.rate_hz
+        self._pacer.wait(self.frames_read / self.fps)
         return self._frame(image, self.frames_read / self.fps)
 
     @property
@@ -348,37 +389,6 @@ def is_camera_spec(spec):
     text = str(spec).strip()
     return (text.startswith(CAMERA_PREFIX) or text.startswith('/dev/video')
             or (text.isdigit() and not os.path.isfile(text)))
-
-
-def open_source(spec, realtime=False, loop=False, roi=None, rate_hz=0.0):
-    """Opens the frame source that ``spec`` names (see the module docstring).
-
-    Raises:
-        SourceError: naming the source, if it does not exist or does not open.
-    """
-    if isinstance(spec, bool):
-        raise SourceError('source must be a camera index, a device or a path, got %r' % (spec,))
-    text = str(spec).strip()
-    if text.startswith(CAMERA_PREFIX):
-        index = text[len(CAMERA_PREFIX):].strip()
-        if not index.isdigit():
-            raise SourceError('source %r: camera: must be followed by a camera index' % text)
-        return VideoCaptureSource(int(index), roi=roi)
-    if text.startswith(PERFORMANCE_PREFIX):
-        from sk_tracking.perception.performance import PerformanceSource
-        return PerformanceSource(text[len(PERFORMANCE_PREFIX):].strip(), realtime=realtime, loop=loop, roi=roi)
-    # A file wins over a camera index of the same name: `7` is camera 7 only when no
-    # file called 7 exists (camera:7 always means the camera).
-    if text.isdigit() and not os.path.isfile(text):
-        return VideoCaptureSource(int(text), roi=roi)
-    spec = os.path.expanduser(text)
-    if not spec:
-        raise SourceError('source is empty: give a camera index, a device, a video, an image or a folder')
-    if spec.startswith('/dev/video'):
-        return VideoCaptureSource(spec, roi=roi)
-    if os.path.isdir(spec) or spec.lower().endswith(IMAGE_EXTENSIONS):
-        return ImageFolderSource(spec, loop=loop, rate_hz=rate_hz, roi=roi)
-    return VideoCaptureSource(spec, realtime=realtime, loop=loop, roi=roi)
 
 
 class LatestFrameGrabber:

@@ -2,8 +2,8 @@
 
 - :class:`HolisticOutputs`: a frame's landmarks out on ``H_Topic`` and its people as
   skeleton markers and TF (:mod:`sk_tracking.ros.people_viz`), all in the frame's frame_id;
-- :func:`open_configured_source`: the frame source of the ``source`` parameter, an image
-  topic included;
+- :func:`open_configured_source`: the frame source of the ``source`` parameter, with the
+  ROS openers (``topic:``, ``compressed:``, ``bag:``) registered (sk_tracking.ros.source_openers);
 - :class:`AnnotatedImagePublisher`: a drawn frame out as sensor_msgs/Image and as a JPEG
   sensor_msgs/CompressedImage on ``<topic>/compressed``, each converted only when someone
   listens to it;
@@ -19,39 +19,13 @@ import rospy
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
 from sk_tracking.core import health
-from sk_tracking.core.params import ParameterError
 from sk_tracking.msg import Holistic
 from sk_tracking.perception.camera_model import camera_info_topic_for
 from sk_tracking.perception.image_messages import JPEG_FORMAT, encode_jpeg
-from sk_tracking.perception.publisher_config import COMPRESSED_PREFIX, TOPIC_PREFIX  # declared beside its check
-from sk_tracking.perception.sources import is_camera_spec, open_source
 from sk_tracking.ros.camera_info import FrameCamera, camera_info_message
 from sk_tracking.ros.convert import to_holistic
 from sk_tracking.ros.people_viz import PeopleViz
-
-
-def open_configured_source(config, video_time=False):
-    """The frame source the configuration names (an image topic or sources.open_source).
-
-    In video time a recorded source is read as fast as the lockstep asks (never paced);
-    a camera or an image topic runs on its own clock and is refused.
-
-    Raises:
-        SourceError: the source does not open.
-        ParameterError: video time was asked for a live source.
-    """
-    if isinstance(config.source, str) and config.source.startswith((TOPIC_PREFIX, COMPRESSED_PREFIX)):
-        if video_time:
-            raise ParameterError('parameter video_time: an image topic runs on its own clock; replay a bag '
-                                 'with rosbag play --clock instead')
-        from sk_tracking.ros.image_source import ImageTopicSource
-        prefix, topic = config.source.split(':', 1)
-        return ImageTopicSource(topic, roi=config.roi, compressed=prefix + ':' == COMPRESSED_PREFIX)
-    if video_time and is_camera_spec(config.source):
-        raise ParameterError('parameter video_time: camera %s runs in wall-clock time; video time needs a '
-                             'video, a performance or an image folder' % config.source)
-    return open_source(config.source, realtime=config.realtime and not video_time, loop=config.loop,
-                       roi=config.roi, rate_hz=0.0 if video_time else config.rate_hz)
+from sk_tracking.ros.source_openers import open_configured_source  # noqa: F401 (the nodes' import)
 
 
 def frame_id_of(frame, default):
@@ -102,6 +76,18 @@ class HolisticOutputs:
         if self.people is not None:
             camera = self.camera_model = self.camera.for_frame(frame)
             self.people.publish(stamp, self.frame_id, people if camera is not None else {}, camera)
+        return msg
+
+    def republish(self, msg, stamp):
+        """Sends a recorded Holistic message on again, stamped ``stamp`` (a bag's replay).
+
+        Its own frame_id, parts, size and Name are kept; no people are shown.
+        """
+        msg.header.stamp = stamp
+        self.frame_id = msg.header.frame_id or self.default_frame_id
+        msg.header.frame_id = self.frame_id
+        self.pub.publish(msg)
+        self._last_size = (msg.width, msg.height)
         return msg
 
     def publish_nobody(self, stamp):

@@ -3,6 +3,10 @@
 Per frame: ``before_process`` moves /clock to the frame's stamp (so the simulator steps
 while MediaPipe runs), ``stamp_s`` waits for the clock-sync topics and gives the frame's
 stamp, ``acknowledged`` waits for the sync topics. See sk_tracking.perception.video_time.
+
+A frame's stamp is ``clock_start_s + index / fps``, except for a source with
+``recorded_clock`` (a bag): its frames keep the ROS time they were recorded at, so a
+replay of a recorded run is that run's /clock, frame for frame.
 """
 
 import rospy
@@ -27,19 +31,30 @@ class VideoReplay:
         fps = rate_hz if rate_hz > 0 and isinstance(source, ImageFolderSource) else source.fps
         self.clock = VideoClock(fps, video_time.clock_start_s)
         self.lockstep = Lockstep(video_time, rospy.is_shutdown)
+        self.recorded = bool(getattr(source, 'recorded_clock', False))
+        # The start-up probes come one period before the first frame.
+        self._first_s = source.first_stamp_s if self.recorded else self.clock.stamp_s(0)
+        self._last_s = None
+        if self.recorded:
+            rospy.loginfo('video time: %s keeps its recorded times (first frame at %.3f s); clock_start_s '
+                          'is not used', source.description, self._first_s)
+
+    def frame_stamp_s(self, frame):
+        """The ROS time of ``frame``: its recorded time, or its index on the video clock."""
+        return frame.source_time_s if self.recorded else self.clock.stamp_s(frame.index)
 
     def start(self, publish_nobody):
         """Before the first frame: waits (with "nobody" probes) for the chain to answer."""
         rospy.loginfo('video time: every frame at %.3g frames/s of ROS time; waiting on %s',
                       self.clock.fps, ', '.join(self.config.clock_sync_topics + self.config.sync_topics) or 'nothing')
-        self.lockstep.prime(self.clock.stamp_s(-1), publish_nobody, 6 * self.config.sync_timeout_s)
+        self.lockstep.prime(self._first_s - self.clock.period_s, publish_nobody, 6 * self.config.sync_timeout_s)
 
     def before_process(self, frame):
-        self.lockstep.advance(self.clock.stamp_s(frame.index))
+        self.lockstep.advance(self.frame_stamp_s(frame))
 
     def stamp_s(self, frame):
         """The frame's stamp, once the clock-sync topics reached it."""
-        stamp_s = self.clock.stamp_s(frame.index)
+        stamp_s = self._last_s = self.frame_stamp_s(frame)
         self.lockstep.wait_clock_sync(stamp_s)
         return stamp_s
 
@@ -49,7 +64,10 @@ class VideoReplay:
 
     def finish(self, frames, publish_nobody):
         """After the last of ``frames`` frames: the closing "nobody", acknowledged, one period on."""
-        end_s = self.clock.stamp_s(frames)
+        if self.recorded:
+            end_s = (self._last_s if self._last_s is not None else self._first_s) + self.clock.period_s
+        else:
+            end_s = self.clock.stamp_s(frames)
         self.lockstep.advance(end_s)
         publish_nobody(end_s)
         self.lockstep.wait_sync(end_s)

@@ -1,0 +1,107 @@
+"""The one reader of rosbags: the offline commands (``record``, ``evaluate``) and the
+publisher's ``bag:`` source (sk_tracking.ros.bag_source) all read bags through it.
+
+It uses rosbag as a file reader only (no master, no node); every other module of the
+library stays free of ROS (test_layering checks that this is rosbag's only importer).
+Errors are :class:`BagError` (a SourceError: a bag is a source of frames or landmarks);
+a topic the bag does not have, or several where one is needed, is also a
+ConfigurationError (:class:`BagTopicError`): the user fixes it in the parameter or
+option that names the topic.
+"""
+
+from sk_tracking.core.errors import ConfigurationError
+from sk_tracking.perception.sources import SourceError
+
+HOLISTIC_TYPE = 'sk_tracking/Holistic'
+IMAGE_TYPES = ('sensor_msgs/Image', 'sensor_msgs/CompressedImage')
+
+
+class BagError(SourceError):
+    """A bag that cannot be read (missing, not a regular file, not a bag); the message names it."""
+
+
+class BagTopicError(BagError, ConfigurationError):
+    """The bag has no such topic, or several where one is needed; the message lists its topics."""
+
+
+def choose_topic(path, topics, topic, kinds, choose_hint='choose one with --topic'):
+    """The (topic, type) to read from a bag's ``{topic: type}``.
+
+    Args:
+        path: the bag (for messages).
+        topics: every topic of the bag -> its message type.
+        topic: the topic asked for (either spelling: ``rosbag record`` keeps a relative
+            topic as given, "H_Topic"), or None for the only topic of the first group of
+            ``kinds`` that the bag has.
+        kinds: groups of message types, in order of preference.
+        choose_hint: how the user names a topic, for the "several topics" message.
+
+    Raises:
+        BagTopicError: no such topic, a topic of another type, or several where one is needed.
+    """
+    wanted = [kind for group in kinds for kind in group]
+    usable = {t: kind for t, kind in topics.items() if kind in wanted}
+    what = ' or '.join(wanted)
+    if topic is not None:
+        same = [t for t in usable if t.lstrip('/') == topic.lstrip('/')]
+        if len(same) == 1:
+            return same[0], usable[same[0]]
+        other = [t for t in topics if t.lstrip('/') == topic.lstrip('/')]
+        if other:
+            raise BagTopicError('%s: topic %s holds %s, not %s' % (path, other[0], topics[other[0]], what))
+        raise BagTopicError('%s has no %s topic %s (it has: %s)'
+                            % (path, what, topic, ', '.join(sorted(usable)) or 'none'))
+    for group in kinds:
+        found = sorted(t for t, kind in usable.items() if kind in group)
+        if len(found) == 1:
+            return found[0], usable[found[0]]
+        if len(found) > 1:
+            raise BagTopicError('%s has several %s topics (%s): %s'
+                                % (path, ' or '.join(group), ', '.join(found), choose_hint))
+    raise BagTopicError('%s has no %s topic (it has: %s)' % (path, what, ', '.join(sorted(topics)) or 'nothing'))
+
+
+def open_bag(path):
+    """An open rosbag.Bag of a regular file (a FIFO or a device is refused by name, never read).
+
+    Raises:
+        BagError: naming the file when it is missing or not a readable bag.
+    """
+    import rosbag
+    from sk_tracking.core import files
+    try:
+        return rosbag.Bag(files.open_regular(path))
+    except FileNotFoundError:
+        raise BagError('%s: no such bag' % path) from None
+    except OSError as exc:
+        raise BagError('%s: not a readable bag: %s' % (path, exc.strerror or exc)) from None
+    except Exception as exc:  # rosbag raises ROSBagException, ValueError, OSError alike
+        raise BagError('%s: not a readable bag: %s' % (path, exc)) from None
+
+
+def bag_topics(bag):
+    """{topic: message type} of an open bag."""
+    return {t: i.msg_type for t, i in bag.get_type_and_topic_info().topics.items()}
+
+
+def message_time_s(msg, received):
+    """A message's header stamp (s), or the bag's receive time when the stamp is zero."""
+    stamp = msg.header.stamp
+    return stamp.to_sec() if not stamp.is_zero() else received.to_sec()
+
+
+def read_bag(path, topic=None, kinds=((HOLISTIC_TYPE,),), choose_hint='choose one with --topic'):
+    """Yields (message type, t_s, msg) of one topic of a bag, in the bag's order; t_s is the
+    header stamp (the bag's receive time when the stamp is zero).
+
+    Args:
+        path: the .bag file.
+        topic, kinds, choose_hint: see :func:`choose_topic`.
+
+    Raises:
+        BagError: when the bag cannot be read; BagTopicError: it has no such topic.
+    """
+    with open_bag(path) as bag:
+        topic, kind = choose_topic(path, bag_topics(bag), topic, kinds, choose_hint)
+        for _, msg, t in bag.read_messages(topics=[topic]):
+            yield kind, message_time_s(msg, t), msg
