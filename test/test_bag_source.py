@@ -118,14 +118,21 @@ def test_a_holistic_bag_gives_the_recorded_messages_at_their_recorded_times(run_
     source = open_source('bag:' + run_bag)  # the one Holistic topic, odom beside it
     assert isinstance(source, BagHolisticSource) and source.landmark_messages and source.recorded_clock
     frames = list(source)
-    # The repeated probes count once (not later than the one before: left out).
-    assert [round(f.source_time_s, 6) for f in frames] == [0.9, 1.0, 1.1, 1.2, 1.3]
-    assert source.skipped == 2 and source.n_frames == 5 and abs(source.fps - 10.0) < 1e-6
+    # The repeated probes count once (not later than the one before: left out), and that
+    # leading "nobody" is where the replay's own probes go: not a frame.
+    assert [round(f.source_time_s, 6) for f in frames] == [1.0, 1.1, 1.2, 1.3]
+    assert source.skipped == 2 and source.n_frames == 4 and abs(source.fps - 10.0) < 1e-6
+    assert source.start_s == pytest.approx(0.9) and source.first_stamp_s == pytest.approx(1.0)
     assert all(f.image is None and isinstance(f.message, Holistic) for f in frames)
-    assert [f.index for f in frames] == list(range(5))
-    assert list(frames[1].message.H_Key) == list(holistic(1.0).H_Key) and frames[1].frame_id == 'camera'
+    assert [f.index for f in frames] == list(range(4))
+    assert list(frames[0].message.H_Key) == list(holistic(1.0).H_Key) and frames[0].frame_id == 'camera'
     assert source.layout.parts == ('pose',) and source.frame_size == (64, 48)
-    assert source.first_stamp_s == pytest.approx(0.9)
+
+
+def test_a_bag_that_starts_with_a_person_probes_one_period_before_it(tmp_path):
+    path = write(tmp_path / 'p.bag', [('/H_Topic', holistic(2.0 + 0.05 * k)) for k in range(3)])
+    source = open_source('bag:' + path)
+    assert source.start_s == pytest.approx(1.95) and len(list(source)) == 3
 
 
 def test_a_malformed_holistic_message_is_dropped(tmp_path):
@@ -167,8 +174,9 @@ def test_looping_goes_on_in_time_never_back(run_bag):
     source = open_source('bag:' + run_bag, loop=True)
     stamps = [next(iter(source)).source_time_s for _ in range(12)]
     assert all(b > a for a, b in zip(stamps, stamps[1:])), stamps
-    # A pass lasts its span plus one period: the second pass starts at 0.9 + 0.5.
-    assert stamps[5] == pytest.approx(1.4)
+    # A pass lasts its span plus one period: the second pass starts at 0.9 + 0.5, with
+    # the leading "nobody" (a frame like any other after the start).
+    assert stamps[4] == pytest.approx(1.4) and stamps[5] == pytest.approx(1.5)
 
 
 def test_real_time_plays_at_the_recorded_pace(tmp_path):

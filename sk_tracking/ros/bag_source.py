@@ -80,6 +80,8 @@ class BagSource(FrameSource):
 
     Attributes:
         first_stamp_s: the recorded time of the first frame played.
+        start_s: the time of the replay's start-up probes, before the first frame: one
+            period before it, or a recorded run's own probe time (:class:`BagHolisticSource`).
         n_frames: frames one pass plays (messages later than the one before).
         skipped: messages left out at opening (not later than the one before).
     """
@@ -106,7 +108,11 @@ class BagSource(FrameSource):
         self.first_stamp_s = stamps[0]
         periods = [b - a for a, b in zip(stamps, stamps[1:])]
         self.fps = 1.0 / statistics.median(periods) if periods else DEFAULT_FPS
+        self.start_s = self.first_stamp_s - 1.0 / self.fps
         self._span_s = stamps[-1] - stamps[0] + 1.0 / self.fps
+        self._stamps = stamps
+        #: The number of a message that stands for the start-up probes (not played in the first pass).
+        self._leading = None
         self._pacer = Pacer(self.live)
         self._passes = 0
         self._messages = None
@@ -140,6 +146,8 @@ class BagSource(FrameSource):
                 self._passes += 1
                 continue
             number, (_, msg, t) = item
+            if number == self._leading and self._passes == 0:
+                continue
             if number < len(self._keep) and self._keep[number]:
                 stamp = msg.header.stamp
                 return (stamp.to_sec() if not stamp.is_zero() else t.to_sec()) + self._passes * self._span_s, msg
@@ -217,6 +225,11 @@ class BagImageSource(BagSource):
 class BagHolisticSource(BagImageSource):
     """A bag's Holistic topic: each frame's ``message`` is the recorded message, ``image`` None.
 
+    A first message with nobody in it stands for a video-time run's start-up probes: the
+    replay's probes go out at its time (so /clock starts where the recorded run's did,
+    and the simulator steps the same physics) and it is not played as a frame; its
+    content is what a probe carries, nobody, so nothing is lost.
+
     Attributes:
         layout: the Layout of the first well-formed message (the parts the replay's
             "nobody" messages carry).
@@ -224,6 +237,17 @@ class BagHolisticSource(BagImageSource):
 
     landmark_messages = True
     layout = None
+
+    def __init__(self, path, topic, realtime=False, loop=False, roi=None):
+        super().__init__(path, topic, realtime, loop, roi)
+        first = self._keep.index(True)
+        for number, (_, msg, _) in enumerate(self._bag.read_messages(topics=[self.topic])):
+            if number == first:
+                if not any(msg.present) and len(self._stamps) > 1:
+                    self._leading = number
+                    self.start_s, self.first_stamp_s = self._stamps[0], self._stamps[1]
+                    self.n_frames -= 1
+                break
 
     def _first_usable(self):
         """(width, height) of the first well-formed message (its layout kept), or None."""

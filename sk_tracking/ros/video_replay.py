@@ -32,12 +32,13 @@ class VideoReplay:
         self.clock = VideoClock(fps, video_time.clock_start_s)
         self.lockstep = Lockstep(video_time, rospy.is_shutdown)
         self.recorded = bool(getattr(source, 'recorded_clock', False))
-        # The start-up probes come one period before the first frame.
-        self._first_s = source.first_stamp_s if self.recorded else self.clock.stamp_s(0)
+        # The start-up probes come one period before the first frame (a bag: where its
+        # recorded run's came, see sk_tracking.ros.bag_source).
+        self._start_s = source.start_s if self.recorded else self.clock.stamp_s(-1)
         self._last_s = None
         if self.recorded:
-            rospy.loginfo('video time: %s keeps its recorded times (first frame at %.3f s); clock_start_s '
-                          'is not used', source.description, self._first_s)
+            rospy.loginfo('video time: %s keeps its recorded times (start at %.3f s, first frame at %.3f s); '
+                          'clock_start_s is not used', source.description, self._start_s, source.first_stamp_s)
 
     def frame_stamp_s(self, frame):
         """The ROS time of ``frame``: its recorded time, or its index on the video clock."""
@@ -47,7 +48,7 @@ class VideoReplay:
         """Before the first frame: waits (with "nobody" probes) for the chain to answer."""
         rospy.loginfo('video time: every frame at %.3g frames/s of ROS time; waiting on %s',
                       self.clock.fps, ', '.join(self.config.clock_sync_topics + self.config.sync_topics) or 'nothing')
-        self.lockstep.prime(self._first_s - self.clock.period_s, publish_nobody, 6 * self.config.sync_timeout_s)
+        self.lockstep.prime(self._start_s, publish_nobody, 6 * self.config.sync_timeout_s)
 
     def before_process(self, frame):
         self.lockstep.advance(self.frame_stamp_s(frame))
@@ -65,7 +66,7 @@ class VideoReplay:
     def finish(self, frames, publish_nobody):
         """After the last of ``frames`` frames: the closing "nobody", acknowledged, one period on."""
         if self.recorded:
-            end_s = (self._last_s if self._last_s is not None else self._first_s) + self.clock.period_s
+            end_s = (self._last_s if self._last_s is not None else self._start_s) + self.clock.period_s
         else:
             end_s = self.clock.stamp_s(frames)
         self.lockstep.advance(end_s)
