@@ -19,7 +19,7 @@
        rviz:=true opens RViz on the run (launch/rviz.launch, rviz/sk_tracking.rviz): the
        Husky, TF, its path, the skeleton seen by the camera and the annotated image. -->
   <arg name="performance" default="$(find sk_tracking)/config/demo_performance.yaml" doc="performance file: spans of a video's real frames, played as the input"/>
-  <arg name="source" default="performance:$(arg performance)" doc="the input: performance:FILE, or a camera index, video, folder or topic:NAME"/>
+  <arg name="source" default="performance:$(arg performance)" doc="the input: performance:FILE, or a camera index, video, folder, topic:NAME or bag:FILE[:TOPIC] (a recorded run, replayed exactly in video time)"/>
   <arg name="roi" default="none" doc="crop x,y,w,h after the source's own (the performance crops to the person itself); none: no further crop"/>
   <arg name="video_time" default="true" doc="false for a camera (wall-clock time)"/>
   <arg name="camera_info_url" default="none" doc="calibration file of the camera (camera_calibration YAML) for the skeleton in RViz; none: 60 degrees across the video's full width"/>

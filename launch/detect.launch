@@ -6,7 +6,7 @@
        STOP); robot control publishes Twist on cmd_vel and /summit_xl_control/cmd_vel (robot
        config) and stops on timeout, when nobody is seen and on shutdown. -->
   <arg name="webcam" default="0" doc="camera index or /dev/videoN: the default source"/>
-  <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video, folder, topic:NAME or performance:FILE"/>
+  <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video, folder, topic:NAME, performance:FILE or bag:FILE[:TOPIC] (a recorded image or H_Topic topic; exact in video time)"/>
   <arg name="roi" default="none" doc="crop x,y,w,h in pixels before MediaPipe; none: the whole frame"/>
   <arg name="camera_info_url" default="none" doc="calibration file of the camera (camera_calibration YAML) for the skeleton in RViz; none: see mediapipe.launch"/>
   <arg name="solution" default="holistic" doc="holistic, hands or pose (as the model was trained)"/>

@@ -18,6 +18,10 @@
                         (every frame processed, /clock from the frames; set /use_sim_time for
                         the other nodes, and sync_topics so the publisher waits for them)
          performance:   source:=performance:$(find sk_tracking)/config/demo_performance.yaml
+         bag:           source:=bag:/path/run.bag[:TOPIC] video_time:=true
+                        (a recorded image or H_Topic topic at its recorded times: a
+                        video-time run's bag replays that run exactly; H_Topic is sent on
+                        as recorded, without MediaPipe)
   -->
   <arg name="webcam" default="0" doc="camera index or /dev/videoN: the default source"/>
   <arg name="enable_right_hand" default="enable" doc="enable or disable: the right hand in every message"/>
@@ -25,7 +29,7 @@
   <arg name="enable_pose" default="enable" doc="enable or disable: the body pose in every message"/>
   <arg name="enable_face_mesh" default="disable" doc="enable or disable: the 468-point face mesh (holistic only)"/>
 
-  <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video file, image or folder, topic:NAME (Image or CompressedImage), compressed:NAME or performance:FILE"/>
+  <arg name="source" default="$(arg webcam)" doc="camera index, /dev/videoN, video file, image or folder, topic:NAME (Image or CompressedImage), compressed:NAME, performance:FILE or bag:FILE[:TOPIC] (a recorded image or H_Topic topic; exact in video time)"/>
   <arg name="solution" default="holistic" doc="holistic, hands or pose"/>
   <arg name="topic" default="H_Topic" doc="Holistic landmark topic"/>
   <arg name="image_topic" default="annotated_image" doc="landmarks drawn on the frame (published when subscribed; as JPEG on IMAGE_TOPIC/compressed)"/>
