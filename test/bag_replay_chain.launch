@@ -4,6 +4,7 @@
        rule -> robot control -> the simulator following /clock, each frame in lockstep.
        The launch ends when the publisher does (its source is over). -->
   <arg name="source" doc="the publisher's source: performance:FILE or bag:FILE[:TOPIC]"/>
+  <arg name="clock_start_s" default="1.0" doc="the video clock's first frame (a bag keeps its recorded times instead)"/>
   <param name="/use_sim_time" value="true"/>
   <node pkg="sk_tracking" type="holistic_publisher.py" name="mediapipe" output="log" required="true"
         clear_params="true">
@@ -13,6 +14,7 @@
     <param name="clock_sync_topics" value="odom"/>
     <param name="sync_topics" value="/simulator/commanded"/>
     <param name="sync_timeout_s" value="30"/>
+    <param name="clock_start_s" value="$(arg clock_start_s)"/>
   </node>
   <node pkg="sk_tracking" type="lockstep_gesture_node.py" name="lockstep_gesture" output="log" clear_params="true">
     <param name="max_delay_s" value="0.0"/>

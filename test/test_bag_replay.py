@@ -75,7 +75,7 @@ def wait_subscribed(master, node, topics):
         time.sleep(0.2)
 
 
-def run_chain(env, master, source, bag_path, topics):
+def run_chain(env, master, source, bag_path, topics, clock_start_s=DEFAULT_CLOCK_START_S):
     """One run of the chain on ``source`` with ``rosbag record`` of ``topics`` into ``bag_path``."""
     name = '/bag_replay_recorder_%d' % os.getpid()
     recorder = subprocess.Popen(['rosbag', 'record', '-O', str(bag_path), '__name:=' + name[1:]] + list(topics),
@@ -83,7 +83,7 @@ def run_chain(env, master, source, bag_path, topics):
                                 start_new_session=True)
     try:
         wait_subscribed(master, name, topics)
-        out = subprocess.run(['roslaunch', CHAIN, 'source:=' + source], env=env, capture_output=True, text=True,
+        out = subprocess.run(['roslaunch', CHAIN, 'source:=' + source, 'clock_start_s:=%g' % clock_start_s], env=env, capture_output=True, text=True,
                              timeout=RUN_DEADLINE_S, stdin=subprocess.DEVNULL)
     finally:
         os.killpg(recorder.pid, signal.SIGINT)
@@ -148,7 +148,8 @@ def test_a_bag_of_holistic_messages_replays_the_same_path(recorded_run, master, 
     env, graph = master
     bag, _ = recorded_run
     replay = tmp_path / 'replay.bag'
-    log = run_chain(env, graph, 'bag:%s' % bag, replay, ['/H_Topic', '/odom'])
+    # A bag keeps its recorded times: another clock_start_s changes nothing.
+    log = run_chain(env, graph, 'bag:%s' % bag, replay, ['/H_Topic', '/odom'], clock_start_s=7.0)
     stamps = frame_stamps()
     worst_m, worst_deg = compare_paths(poses(bag), poses(replay), stamps)
     assert worst_m < TOLERANCE_M and worst_deg < TOLERANCE_DEG, (worst_m, worst_deg, log[-2000:])
@@ -182,7 +183,7 @@ def test_a_bag_of_images_replays_the_same_path_through_mediapipe(recorded_run, m
     images = tmp_path / 'images.bag'
     write_image_bag(images)
     replay = tmp_path / 'replay.bag'
-    log = run_chain(env, graph, 'bag:%s:/camera/image' % images, replay, ['/odom'])
+    log = run_chain(env, graph, 'bag:%s:/camera/image' % images, replay, ['/odom'], clock_start_s=7.0)
     worst_m, worst_deg = compare_paths(poses(bag), poses(replay), frame_stamps())
     assert worst_m < TOLERANCE_M and worst_deg < TOLERANCE_DEG, (worst_m, worst_deg, log[-2000:])
     print('image bag replay: worst %.2g m, %.2g deg' % (worst_m, worst_deg))

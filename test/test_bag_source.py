@@ -192,6 +192,16 @@ def test_real_time_plays_at_the_recorded_pace(tmp_path):
     assert time.monotonic() - t0 < 0.5
 
 
+def test_a_node_that_needs_images_refuses_a_bag_of_landmarks(run_bag):
+    from sk_tracking.core.params import MISSING, ParameterError
+    from sk_tracking.perception.publisher_config import publisher_config
+    from sk_tracking.ros.source_openers import open_configured_source
+    config = publisher_config(lambda name: {'source': 'bag:' + run_bag}.get(name, MISSING))
+    with pytest.raises(ParameterError, match='^parameter source: bag .* holds landmark messages, not images'):
+        open_configured_source(config, video_time=True, images_only=True)
+    assert open_configured_source(config, video_time=True).landmark_messages  # the holistic publisher takes it
+
+
 def test_a_file_named_like_file_colon_topic_is_the_file(tmp_path):
     odd = tmp_path / 'a:b.bag'
     odd.write_bytes(b'')
