@@ -77,19 +77,32 @@ def wait_subscribed(master, node, topics):
 
 def run_chain(env, master, source, bag_path, topics, clock_start_s=DEFAULT_CLOCK_START_S):
     """One run of the chain on ``source`` with ``rosbag record`` of ``topics`` into ``bag_path``."""
+    return recorded_launch(env, master, [CHAIN, 'source:=' + source, 'clock_start_s:=%g' % clock_start_s],
+                           bag_path, topics)
+
+
+def recorded_launch(env, master, launch_args, bag_path, topics, timeout_s=RUN_DEADLINE_S):
+    """``roslaunch launch_args`` (it must end by itself) with ``rosbag record`` of ``topics`` into
+    ``bag_path``, the recorder subscribed before the launch starts; returns the launch's output."""
     name = '/bag_replay_recorder_%d' % os.getpid()
+    # The recorder on the wall clock (the last run left /use_sim_time set): it records
+    # header stamps, and never waits for a /clock that may not come.
+    if master.hasParam('/use_sim_time'):
+        master.deleteParam('/use_sim_time')
     recorder = subprocess.Popen(['rosbag', 'record', '-O', str(bag_path), '__name:=' + name[1:]] + list(topics),
                                 env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                                 start_new_session=True)
+    out = None
     try:
         wait_subscribed(master, name, topics)
-        out = subprocess.run(['roslaunch', CHAIN, 'source:=' + source, 'clock_start_s:=%g' % clock_start_s], env=env, capture_output=True, text=True,
-                             timeout=RUN_DEADLINE_S, stdin=subprocess.DEVNULL)
+        out = subprocess.run(['roslaunch'] + list(launch_args), env=env, capture_output=True, text=True,
+                             timeout=timeout_s, stdin=subprocess.DEVNULL)
     finally:
         os.killpg(recorder.pid, signal.SIGINT)
         _, err = recorder.communicate(timeout=DEADLINE_S)
-    assert os.path.exists(str(bag_path)), 'rosbag record wrote no %s: %s' % (bag_path, err[-2000:])
-    return out.stdout + out.stderr
+    log = (out.stdout + out.stderr) if out is not None else ''
+    assert os.path.exists(str(bag_path)), 'rosbag record wrote no %s: %s\n%s' % (bag_path, err[-2000:], log[-3000:])
+    return log
 
 
 def read_topic(path, topic):
@@ -153,10 +166,13 @@ def test_a_bag_of_holistic_messages_replays_the_same_path(recorded_run, master, 
     stamps = frame_stamps()
     worst_m, worst_deg = compare_paths(poses(bag), poses(replay), stamps)
     assert worst_m < TOLERANCE_M and worst_deg < TOLERANCE_DEG, (worst_m, worst_deg, log[-2000:])
-    # The very messages, at the very times (the recorded run's probes before frame 0 aside).
-    first = {round(m.header.stamp.to_sec(), 6): list(m.H_Key) for m in read_topic(bag, '/H_Topic')}
-    again = {round(m.header.stamp.to_sec(), 6): list(m.H_Key) for m in read_topic(replay, '/H_Topic')}
-    assert all(first[t] == again[t] for t in stamps), 'a replayed message differs from the recorded one'
+    # The very messages, one for one, at the very times (the start-up probes before frame 0 aside).
+    def messages(path):
+        return [(round(m.header.stamp.to_sec(), 6), list(m.H_Key), list(m.present))
+                for m in read_topic(path, '/H_Topic') if m.header.stamp.to_sec() >= stamps[0] - 1e-6]
+    first, again = messages(bag), messages(replay)
+    assert [m[0] for m in again] == [m[0] for m in first] == stamps
+    assert again == first, 'a replayed message differs from the recorded one'
     print('holistic bag replay: %d frames, worst %.2g m, %.2g deg' % (len(stamps), worst_m, worst_deg))
 
 

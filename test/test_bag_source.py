@@ -129,10 +129,21 @@ def test_a_holistic_bag_gives_the_recorded_messages_at_their_recorded_times(run_
     assert source.layout.parts == ('pose',) and source.frame_size == (64, 48)
 
 
-def test_a_bag_that_starts_with_a_person_probes_one_period_before_it(tmp_path):
+def test_a_bag_that_starts_and_ends_with_a_person_probes_and_closes_one_period_apart(tmp_path):
     path = write(tmp_path / 'p.bag', [('/H_Topic', holistic(2.0 + 0.05 * k)) for k in range(3)])
     source = open_source('bag:' + path)
-    assert source.start_s == pytest.approx(1.95) and len(list(source)) == 3
+    assert source.start_s == pytest.approx(1.95) and source.end_s == pytest.approx(2.15)
+    assert len(list(source)) == 3
+
+
+def test_a_last_nobody_is_the_recorded_runs_closing_message(tmp_path):
+    messages = [('/H_Topic', holistic(1.0 + 0.1 * k)) for k in range(3)] + [('/H_Topic', holistic(1.3, False))]
+    path = write(tmp_path / 'closed.bag', messages)
+    source = open_source('bag:' + path)
+    assert [round(f.source_time_s, 6) for f in source] == [1.0, 1.1, 1.2]
+    assert source.end_s == pytest.approx(1.3) and source.n_frames == 3
+    looping = open_source('bag:' + path, loop=True)  # a loop never closes: the nobody is a frame
+    assert [round(next(iter(looping)).source_time_s, 6) for _ in range(5)] == [1.0, 1.1, 1.2, 1.3, 1.4]
 
 
 def test_a_malformed_holistic_message_is_dropped(tmp_path):

@@ -82,6 +82,8 @@ class BagSource(FrameSource):
         first_stamp_s: the recorded time of the first frame played.
         start_s: the time of the replay's start-up probes, before the first frame: one
             period before it, or a recorded run's own probe time (:class:`BagHolisticSource`).
+        end_s: the time of the replay's closing "nobody", after the last frame: one period
+            after it, or a recorded run's own (:class:`BagHolisticSource`).
         n_frames: frames one pass plays (messages later than the one before).
         skipped: messages left out at opening (not later than the one before).
     """
@@ -109,10 +111,12 @@ class BagSource(FrameSource):
         periods = [b - a for a, b in zip(stamps, stamps[1:])]
         self.fps = 1.0 / statistics.median(periods) if periods else DEFAULT_FPS
         self.start_s = self.first_stamp_s - 1.0 / self.fps
+        self.end_s = stamps[-1] + 1.0 / self.fps
         self._span_s = stamps[-1] - stamps[0] + 1.0 / self.fps
         self._stamps = stamps
-        #: The number of a message that stands for the start-up probes (not played in the first pass).
-        self._leading = None
+        #: The numbers of the messages that stand for the start-up probes (not played in the
+        #: first pass) and for the closing "nobody" (not played when not looping).
+        self._leading = self._trailing = None
         self._pacer = Pacer(self.live)
         self._passes = 0
         self._messages = None
@@ -146,7 +150,7 @@ class BagSource(FrameSource):
                 self._passes += 1
                 continue
             number, (_, msg, t) = item
-            if number == self._leading and self._passes == 0:
+            if (number == self._leading and self._passes == 0) or number == self._trailing:
                 continue
             if number < len(self._keep) and self._keep[number]:
                 stamp = msg.header.stamp
@@ -227,8 +231,10 @@ class BagHolisticSource(BagImageSource):
 
     A first message with nobody in it stands for a video-time run's start-up probes: the
     replay's probes go out at its time (so /clock starts where the recorded run's did,
-    and the simulator steps the same physics) and it is not played as a frame; its
-    content is what a probe carries, nobody, so nothing is lost.
+    and the simulator steps the same physics) and it is not played as a frame; so does a
+    last one for the run's closing "nobody" (when not looping): the replay's own goes out
+    at its time. Their content is what a probe and the closing message carry, nobody, so
+    nothing is lost, and the replay sends the recorded run's messages, one for one.
 
     Attributes:
         layout: the Layout of the first well-formed message (the parts the replay's
@@ -240,14 +246,19 @@ class BagHolisticSource(BagImageSource):
 
     def __init__(self, path, topic, realtime=False, loop=False, roi=None):
         super().__init__(path, topic, realtime, loop, roi)
-        first = self._keep.index(True)
+        kept = [number for number, keep in enumerate(self._keep) if keep]
+        nobody = {}
         for number, (_, msg, _) in enumerate(self._bag.read_messages(topics=[self.topic])):
-            if number == first:
-                if not any(msg.present) and len(self._stamps) > 1:
-                    self._leading = number
-                    self.start_s, self.first_stamp_s = self._stamps[0], self._stamps[1]
-                    self.n_frames -= 1
-                break
+            if number in (kept[0], kept[-1]):
+                nobody[number] = not any(msg.present)
+        if nobody[kept[0]] and len(kept) > 1:
+            self._leading = kept[0]
+            self.start_s, self.first_stamp_s = self._stamps[0], self._stamps[1]
+            self.n_frames -= 1
+        if nobody[kept[-1]] and not self.loop and self.n_frames > 1:
+            self._trailing = kept[-1]
+            self.end_s = self._stamps[-1]
+            self.n_frames -= 1
 
     def _first_usable(self):
         """(width, height) of the first well-formed message (its layout kept), or None."""

@@ -31,11 +31,11 @@ class VideoReplay:
         fps = rate_hz if rate_hz > 0 and isinstance(source, ImageFolderSource) else source.fps
         self.clock = VideoClock(fps, video_time.clock_start_s)
         self.lockstep = Lockstep(video_time, rospy.is_shutdown)
+        self.source = source
         self.recorded = bool(getattr(source, 'recorded_clock', False))
         # The start-up probes come one period before the first frame (a bag: where its
         # recorded run's came, see sk_tracking.ros.bag_source).
         self._start_s = source.start_s if self.recorded else self.clock.stamp_s(-1)
-        self._last_s = None
         if self.recorded:
             rospy.loginfo('video time: %s keeps its recorded times (start at %.3f s, first frame at %.3f s); '
                           'clock_start_s is not used', source.description, self._start_s, source.first_stamp_s)
@@ -55,7 +55,7 @@ class VideoReplay:
 
     def stamp_s(self, frame):
         """The frame's stamp, once the clock-sync topics reached it."""
-        stamp_s = self._last_s = self.frame_stamp_s(frame)
+        stamp_s = self.frame_stamp_s(frame)
         self.lockstep.wait_clock_sync(stamp_s)
         return stamp_s
 
@@ -66,7 +66,7 @@ class VideoReplay:
     def finish(self, frames, publish_nobody):
         """After the last of ``frames`` frames: the closing "nobody", acknowledged, one period on."""
         if self.recorded:
-            end_s = (self._last_s if self._last_s is not None else self._start_s) + self.clock.period_s
+            end_s = self.source.end_s
         else:
             end_s = self.clock.stamp_s(frames)
         self.lockstep.advance(end_s)
