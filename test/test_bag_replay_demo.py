@@ -52,6 +52,7 @@ def demo_run(env, graph, data, out_dir, bag, source_args):
     return json.loads(summary.read_text()), log
 
 
+@pytest.mark.timeout(2 * RUN_DEADLINE_S + 600)  # two demo runs and a training, on a busy machine
 def test_a_bag_of_the_demo_drive_replays_the_same_path_through_demo_launch(master, model, tmp_path):  # noqa: F811
     env, graph = master
     first, log = demo_run(env, graph, model, tmp_path / 'run1', tmp_path / 'run1.bag',
