@@ -56,7 +56,7 @@ def test_an_existing_file_whose_name_looks_like_a_prefix_is_the_file(tmp_path, m
 
 
 def test_a_prefix_is_registered_once(probe):
-    register_source('probe:', source_registry._OPENERS['probe:'].open, 'again')  # the same opener: fine
+    register_source('probe:', source_registry._OPENERS['probe:'].function, 'again')  # the same opener: fine
     with pytest.raises(ValueError, match='already registered'):
         register_source('probe:', lambda rest, options: None, 'another')
     for bad in ('probe', ':x', 'two words:', 7):

@@ -45,7 +45,7 @@ Attributes:
 #: What looks like a prefix: a letter, then letters, digits or ``+-._``, then ``:``.
 PREFIX_PATTERN = re.compile(r'^([A-Za-z][A-Za-z0-9+._-]*:)')
 
-Opener = collections.namedtuple('Opener', ['prefix', 'open', 'what'])
+Opener = collections.namedtuple('Opener', ['prefix', 'function', 'what'])
 
 _OPENERS = {}
 
@@ -72,7 +72,7 @@ def register_source(prefix, opener, what):
     if not isinstance(prefix, str) or PREFIX_PATTERN.match(prefix) is None or PREFIX_PATTERN.match(prefix).group(1) != prefix:
         raise ValueError('a source prefix is a name and a colon, got %r' % (prefix,))
     known = _OPENERS.get(prefix)
-    if known is not None and known.open is not opener:
+    if known is not None and known.function is not opener:
         raise ValueError('source prefix %s is already registered (%s)' % (prefix, known.what))
     _OPENERS[prefix] = Opener(prefix, opener, what)
 
@@ -111,7 +111,7 @@ def open_source(spec, realtime=False, loop=False, roi=None, rate_hz=0.0, video_t
         rest = text[len(prefix):].strip()
         if not rest:
             raise SourceParameterError('parameter source: %s must be followed by %s' % (prefix, opener.what))
-        return opener.open(rest, options)
+        return opener.function(rest, options)
     return open_path(text, options)
 
 
