@@ -35,7 +35,8 @@ import numpy as np
 
 # head_box (and its constants) lives in finder, which joins faces with bodies by it: a
 # late import of it from here made the two modules import each other.
-from sk_tracking.people.finder import FACE_PER_UPPER, HEAD_ALONG_UPPER, Box, PeopleError, head_box, iou, square_tiles  # noqa: F401
+from sk_tracking.people.finder import (FACE_PER_UPPER, HEAD_ALONG_UPPER, Box, PeopleError, head_box,  # noqa: F401
+                                      iou, square_tiles)
 
 #: The network's input side in pixels.
 INPUT_SIZE = 224

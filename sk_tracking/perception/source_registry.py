@@ -69,7 +69,8 @@ def register_source(prefix, opener, what):
         ValueError: a malformed prefix, or one already registered to another opener
             (registering the same opener again is a no-op).
     """
-    if not isinstance(prefix, str) or PREFIX_PATTERN.match(prefix) is None or PREFIX_PATTERN.match(prefix).group(1) != prefix:
+    match = PREFIX_PATTERN.match(prefix) if isinstance(prefix, str) else None
+    if match is None or match.group(1) != prefix:
         raise ValueError('a source prefix is a name and a colon, got %r' % (prefix,))
     known = _OPENERS.get(prefix)
     if known is not None and known.function is not opener:

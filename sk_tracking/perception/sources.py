@@ -9,7 +9,8 @@ Sources are opened by name through the registry, :func:`sk_tracking.perception.s
   ``get(timeout_s)`` returns the newest, ``ended`` says the stream is over), ``live``
   (frames come on their own clock: the pipeline keeps only the newest), ``still_images``,
   ``recorded_clock`` (each frame's ``source_time_s`` is the ROS time it was recorded at:
-  a bag), ``landmark_messages`` (frames carry recorded landmark messages, no image), ``fps``, ``frame_size`` ((width, height) after the crop; may be None when unknown)
+  a bag), ``landmark_messages`` (frames carry recorded landmark messages, no image),
+  ``fps``, ``frame_size`` ((width, height) after the crop; may be None when unknown)
   and ``description``;
 - :class:`Pacer`, the one pacing helper: a frame at position t s of its source comes t s
   after the first (videos, performances, folders and bags in real time, the pipeline's
