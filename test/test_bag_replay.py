@@ -29,6 +29,8 @@ from sk_tracking.perception.video_time import DEFAULT_CLOCK_START_S, VideoClock
 rosbag = pytest.importorskip('rosbag')
 rosgraph = pytest.importorskip('rosgraph')
 
+pytestmark = pytest.mark.system  # starts programs (roscore, roslaunch, rosbag): make test only, not make test-fast
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 PERFORMANCE = os.path.join(HERE, 'video_time_performance.yaml')
 CHAIN = os.path.join(HERE, 'bag_replay_chain.launch')

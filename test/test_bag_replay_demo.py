@@ -23,6 +23,8 @@ from test_bag_replay import (TOLERANCE_DEG, TOLERANCE_M, compare_paths, master, 
 from sk_tracking.perception.performance import load_performance
 from sk_tracking.perception.video_time import DEFAULT_CLOCK_START_S, VideoClock
 
+pytestmark = pytest.mark.system  # starts programs (roscore, roslaunch, rosbag, training): make test only
+
 ROOT = media.ROOT
 PERFORMANCE = os.path.join(ROOT, 'config', 'demo_performance.yaml')
 RUN_DEADLINE_S = 900

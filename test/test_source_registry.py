@@ -70,6 +70,7 @@ def test_a_camera_in_video_time_is_refused_naming_video_time():
             open_source(spec, video_time=True)
 
 
+@pytest.mark.system  # a Python of its own, so the registry starts empty of ROS openers
 def test_the_library_alone_knows_no_ros_source_and_ros_registers_topic_and_bag():
     code = ('from sk_tracking.perception.source_registry import registered_sources as r\n'
             'print(sorted(o.prefix for o in r()))\n'
@@ -79,12 +80,13 @@ def test_the_library_alone_knows_no_ros_source_and_ros_registers_topic_and_bag()
     assert out.returncode == 0, out.stderr
     alone, with_ros = out.stdout.splitlines()[-2:]
     assert alone == "['camera:', 'performance:']"
-    assert with_ros == "['bag:', 'camera:', 'performance:', 'topic:']"
+    assert with_ros == "['bag:', 'camera:', 'compressed:', 'performance:', 'topic:']"
 
 
 def test_an_image_topic_in_video_time_is_refused_before_subscribing():
     pytest.importorskip('rospy')
     import sk_tracking.ros.source_openers  # noqa: F401  (registers topic: and bag:)
-    with pytest.raises(ParameterError, match='^parameter video_time: image topic image_raw runs in wall-clock time'):
-        open_source('topic:image_raw', video_time=True)
-    assert {'bag:', 'topic:'} <= {o.prefix for o in registered_sources()}
+    for prefix in ('topic:', 'compressed:'):
+        with pytest.raises(ParameterError, match='^parameter video_time: image topic image_raw runs in wall-clock'):
+            open_source(prefix + 'image_raw', video_time=True)
+    assert {'bag:', 'compressed:', 'topic:'} <= {o.prefix for o in registered_sources()}
