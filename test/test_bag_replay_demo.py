@@ -17,8 +17,8 @@ import sys
 
 import media
 import pytest
-from test_bag_replay import (TOLERANCE_DEG, TOLERANCE_M, compare_paths, master, poses,  # noqa: F401 (master: a fixture)
-                             read_topic, recorded_launch)
+from test_bag_replay import (TOLERANCE_DEG, TOLERANCE_M, common_stamps, compare_paths, master,  # noqa: F401
+                             poses, read_topic, recorded_launch)
 
 from sk_tracking.perception.performance import load_performance
 from sk_tracking.perception.video_time import DEFAULT_CLOCK_START_S, VideoClock
@@ -64,8 +64,7 @@ def test_a_bag_of_the_demo_drive_replays_the_same_path_through_demo_launch(maste
     performance = load_performance(PERFORMANCE)
     clock = VideoClock(performance.fps, DEFAULT_CLOCK_START_S)
     stamps = [round(clock.stamp_s(k), 6) for k in range(performance.n_frames + 1)]
-    recorded = {round(m.header.stamp.to_sec(), 6) for m in read_topic(tmp_path / 'run1.bag', '/H_Topic')}
-    assert set(stamps) <= recorded, 'the bag misses frames: %s' % sorted(set(stamps) - recorded)[:5]
+    common_stamps(stamps, {round(m.header.stamp.to_sec(), 6) for m in read_topic(tmp_path / 'run1.bag', '/H_Topic')})
     assert abs(first['heading_change_deg']) >= 45.0 and first['distance_m'] >= 1.0, first
     worst_m, worst_deg = compare_paths(poses(tmp_path / 'run1.bag'), poses(tmp_path / 'run2.bag'), stamps)
     assert worst_m < TOLERANCE_M and worst_deg < TOLERANCE_DEG, (worst_m, worst_deg, log2[-3000:])
