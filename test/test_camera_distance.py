@@ -20,7 +20,8 @@ from sk_tracking.perception.landmark_detector import LandmarkDetector
 from sk_tracking.perception.landmarks import Pose
 from sk_tracking.perception.performance import load_performance
 from sk_tracking.perception.skeleton import SkeletonBuilder
-from sk_tracking.perception.sources import crop, crop_region, open_source
+from sk_tracking.perception.source_registry import open_source
+from sk_tracking.perception.sources import crop, crop_region
 
 #: Every how many frames of the video a frame is looked at.
 STRIDE = 5

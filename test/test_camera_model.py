@@ -156,7 +156,7 @@ def test_undistort_gives_the_ideal_pinhole_pixels(model_name, d):
 
 def test_frames_say_where_they_were_cut():
     import media
-    from sk_tracking.perception.sources import open_source
+    from sk_tracking.perception.source_registry import open_source
     video = media.registry('sports2d_demo.mp4')
     with open_source(video) as source:
         assert source.read().region is None                      # the full picture

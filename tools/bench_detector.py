@@ -69,7 +69,7 @@ def detector_frame_s(bundle, layout, frames, source):
 def pose_inference_s(video, roi, n_frames):
     """Median seconds of MediaPipe Pose's inference per frame on the video's crop (tracking on)."""
     from sk_tracking.perception.landmark_detector import LandmarkDetector
-    from sk_tracking.perception.sources import open_source
+    from sk_tracking.perception.source_registry import open_source
     times = []
     with LandmarkDetector('pose', parts=('pose',)) as model, open_source(video, roi=roi) as source:
         for frame in source:
