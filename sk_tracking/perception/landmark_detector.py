@@ -130,6 +130,26 @@ def assign_hand_sides(hands, mirrored=False):
     return {side: arr for side, (_, _, arr) in zip(sides, hands)}
 
 
+def detector_layout(solution, parts=DEFAULT_PARTS, min_detection_confidence=0.5, min_tracking_confidence=0.5):
+    """Checks a detector's settings without building a graph; returns its Layout.
+
+    Raises:
+        PerceptionError: on an unknown solution, a part it cannot provide or a threshold outside [0, 1].
+    """
+    if solution not in SOLUTIONS:
+        raise PerceptionError('unknown solution %r: choose from %s' % (solution, ', '.join(SOLUTIONS)))
+    layout = Layout(parts)
+    missing = [p for p in layout.parts if p not in SOLUTION_PARTS[solution]]
+    if missing:
+        raise PerceptionError('solution %s cannot provide %s (it gives %s)'
+                              % (solution, ', '.join(missing), ', '.join(SOLUTION_PARTS[solution])))
+    for name, value in (('min_detection_confidence', min_detection_confidence),
+                        ('min_tracking_confidence', min_tracking_confidence)):
+        if not 0.0 <= float(value) <= 1.0:
+            raise PerceptionError('%s must be within [0, 1], got %r' % (name, value))
+    return layout
+
+
 class LandmarkDetector:
     """Finds landmarks in BGR frames with one of MediaPipe's legacy solutions.
 
@@ -149,17 +169,7 @@ class LandmarkDetector:
     def __init__(self, solution='holistic', parts=DEFAULT_PARTS, static_image_mode=False,
                  min_detection_confidence=0.5, min_tracking_confidence=0.5,
                  max_num_hands=2, mirrored=False):
-        if solution not in SOLUTIONS:
-            raise PerceptionError('unknown solution %r: choose from %s' % (solution, ', '.join(SOLUTIONS)))
-        self.layout = Layout(parts)
-        missing = [p for p in self.layout.parts if p not in SOLUTION_PARTS[solution]]
-        if missing:
-            raise PerceptionError('solution %s cannot provide %s (it gives %s)'
-                                  % (solution, ', '.join(missing), ', '.join(SOLUTION_PARTS[solution])))
-        for name, value in (('min_detection_confidence', min_detection_confidence),
-                            ('min_tracking_confidence', min_tracking_confidence)):
-            if not 0.0 <= float(value) <= 1.0:
-                raise PerceptionError('%s must be within [0, 1], got %r' % (name, value))
+        self.layout = detector_layout(solution, parts, min_detection_confidence, min_tracking_confidence)
         self.solution = solution
         self.mirrored = bool(mirrored)
         import mediapipe as mp  # deferred: about a second to import

@@ -24,6 +24,10 @@ Attributes:
 """
 
 
+#: Seconds a pooled live loop waits for a result before it looks for a new frame again.
+LIVE_POLL_S = 0.003
+
+
 class RateLimiter:
     """Keeps a loop at or below ``rate_hz`` (0 means no limit) without drifting.
 
@@ -41,6 +45,16 @@ class RateLimiter:
         slept = self._pacer.wait(self._calls * self.period_s)
         self._calls += 1
         return slept
+
+    def ready(self):
+        """Without sleeping: True (and the slot taken) when the next slot has come."""
+        if not self.period_s:
+            return True
+        now = self._clock()
+        if self._next is not None and now < self._next:
+            return False
+        self.wait()  # due now: takes the slot without sleeping
+        return True
 
 
 class RunningStats:
@@ -128,6 +142,8 @@ class LandmarkPipeline:
         Returns:
             The seconds the warm-up inference took.
         """
+        if hasattr(self.detector, 'warm_up'):
+            return self.detector.warm_up(frame_size)  # a pool: every worker once
         import numpy as np
         width, height = frame_size
         t0 = time.monotonic()
@@ -153,6 +169,12 @@ class LandmarkPipeline:
         """
         if self._needs_grabber and self._grabber is None:
             self._grabber = LatestFrameGrabber(self.source)
+        if getattr(self.detector, 'workers', 1) > 1:
+            try:
+                return self._run_pooled(on_result, should_stop, on_idle, max_frames, before_process)
+            finally:
+                if self._grabber is not None:
+                    self._grabber.close()
         last_frame_t = time.monotonic()
         poll_s = min(0.1, self.frame_timeout_s)
         try:
@@ -180,3 +202,66 @@ class LandmarkPipeline:
         finally:
             if self._grabber is not None:
                 self._grabber.close()
+
+    def _run_pooled(self, on_result, should_stop, on_idle, max_frames, before_process):
+        """:meth:`run` over a DetectorPool: up to one frame per worker in flight, results in order.
+
+        A live source is asked for a frame only when a worker is free, so its newest-frame
+        slot still holds at most one frame and nothing queues: the workers only shorten the
+        wait. A recorded source is read ahead by one frame per worker. ``before_process``
+        is called for each frame, in order, when it becomes the oldest in flight (just
+        before its result is waited for), so in video time /clock still moves frame by
+        frame while the next frames' inference runs.
+        """
+        pool = self.detector
+        live = self._grabber is not None or hasattr(self.source, 'get')
+        poll_s = min(0.1, self.frame_timeout_s)
+        last_frame_t = time.monotonic()
+        in_flight = collections.deque()  # frames submitted, oldest first
+        announced = None  # the oldest frame before_process was called for
+        ended = False
+        submitted = 0
+        while not should_stop():
+            if max_frames is not None and self.stats.frames >= max_frames:
+                return 'stopped'
+            if ended and not in_flight:
+                return 'ended'
+            took = False
+            if not ended and not pool.full and (max_frames is None or submitted < max_frames) \
+                    and (not in_flight or self.rate.ready()):
+                if not in_flight:
+                    self.rate.wait()
+                frame, ended = self._next_frame(poll_s if not in_flight else 0.0)
+                if frame is not None:
+                    last_frame_t = time.monotonic()
+                    pool.submit(frame.image)
+                    in_flight.append(frame)
+                    submitted += 1
+                    took = True
+                elif not in_flight:
+                    if ended:
+                        return 'ended'
+                    silent_s = time.monotonic() - last_frame_t
+                    if on_idle is not None and silent_s >= self.frame_timeout_s:
+                        on_idle(silent_s)
+                        last_frame_t = time.monotonic()
+                    continue
+            if not in_flight:
+                continue
+            if took and not pool.full and not live:
+                continue  # read ahead: one frame per worker
+            head = in_flight[0]
+            if announced is not head:
+                announced = head
+                if before_process is not None:
+                    before_process(head)
+            # A live source may bring a frame for a free worker meanwhile: look again soon.
+            taken = pool.take(LIVE_POLL_S if live and not pool.full and not ended else poll_s)
+            if taken is None:
+                continue
+            in_flight.popleft()
+            detection = taken[2]
+            latency_s = max(0.0, time.time() - head.stamp_s)
+            self.stats.add(time.monotonic(), latency_s, detection.inference_s)
+            on_result(Result(head, detection, latency_s))
+        return 'stopped'

@@ -7,11 +7,12 @@ from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS
 from sk_tracking.perception.layout import LayoutError, parse_parts
 from sk_tracking.perception.sources import SourceError, parse_roi
+from sk_tracking.perception.worker_pool import MAX_WORKERS, MIN_WORKERS
 
 PublisherConfig = collections.namedtuple('PublisherConfig', [
     'source', 'solution', 'parts', 'topic', 'image_topic', 'rate_hz', 'realtime', 'loop',
     'roi', 'display', 'mirrored', 'static_image_mode', 'min_detection_confidence',
-    'min_tracking_confidence', 'frame_timeout_s', 'name', 'frame_id'])
+    'min_tracking_confidence', 'frame_timeout_s', 'name', 'frame_id', 'workers'], defaults=(1,))
 
 #: The original project's parameters that its launch file set globally (``/webcam``, ...);
 #: the perception nodes read them as ``~name``, else ``/name``; every other parameter is
@@ -43,7 +44,8 @@ def publisher_config(lookup):
     Raises:
         ParameterError: naming the first parameter with a bad value.
     """
-    get = Params(lookup).raw
+    params = Params(lookup)
+    get = params.raw
 
     solution = str(get('solution', 'holistic'))
     if solution not in SOLUTIONS:
@@ -111,4 +113,7 @@ def publisher_config(lookup):
         frame_timeout_s=parse_float(get('frame_timeout_s', 2.0), 'frame_timeout_s', minimum=0.1),
         name=str(get('name', '')),
         frame_id=parse_frame_id(get('frame_id', 'camera'), 'frame_id'),
+        # MediaPipe processes (sk_tracking.perception.worker_pool); a launch file's choice,
+        # never the machine's core count, so a replay takes the same path everywhere.
+        workers=params.integer('workers', 1, MIN_WORKERS, MAX_WORKERS),
     )
