@@ -29,13 +29,13 @@ import time
 import rospy
 
 from sk_tracking.data.recording import schedule_from_params
-from sk_tracking.perception.drawing import DisplayWindow, draw_landmarks, draw_text_box
-from sk_tracking.perception.landmark_detector import LandmarkDetector
+from sk_tracking.perception.drawing import DisplayWindow, connections, draw_landmarks, draw_text_box
 from sk_tracking.perception.pipeline import LandmarkPipeline
 from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher_config
 from sk_tracking.perception.skeleton import skeleton_config
 from sk_tracking.perception.sources import SourceError
 from sk_tracking.perception.video_time import video_time_config
+from sk_tracking.perception.worker_pool import StartCancelled, WorkerError, build_detector
 from sk_tracking.ros.params import build_or_exit, init_node, lookup_with_globals
 from sk_tracking.ros.perception_node import (AnnotatedImagePublisher, HolisticOutputs, open_configured_source,
                                              start_perception_diagnostics)
@@ -50,10 +50,16 @@ class HolisticPublisherNode:
         self.schedule = schedule
         self.label_fn = label_fn or (schedule.label_frame if schedule
                                      else (lambda frame, detection, layout: config.name))
-        self.detector = LandmarkDetector(
-            config.solution, config.parts, static_image_mode=config.static_image_mode,
+        # One worker: MediaPipe in this process; more: a pool of processes fed in turn.
+        self.detector = build_detector(
+            config.workers, should_stop=rospy.is_shutdown, solution=config.solution, parts=config.parts,
+            static_image_mode=config.static_image_mode,
             min_detection_confidence=config.min_detection_confidence,
             min_tracking_confidence=config.min_tracking_confidence, mirrored=config.mirrored)
+        # With workers MediaPipe is imported only inside them, but the skeleton markers and the
+        # annotated image draw its connection tables: import them now, not at the first person.
+        for part in self.detector.layout.parts:
+            connections(part)
         self.replay = None
         if video_time is not None and video_time.enabled:
             from sk_tracking.ros.video_replay import VideoReplay
@@ -65,12 +71,33 @@ class HolisticPublisherNode:
         self.body_id = skeleton.body_id if skeleton is not None else ''
         self.image_pub = AnnotatedImagePublisher(config.image_topic, self.outputs)
         self._display = None
-        self.diagnostics = start_perception_diagnostics(self.pipeline, source)
+        self.failure = ''  # why the node ends, for /diagnostics (a dead worker)
+        self.diagnostics = start_perception_diagnostics(self.pipeline, source, config.workers,
+                                                        failure=lambda: self.failure)
 
     def spin(self):
-        rospy.loginfo('publishing %s landmarks (%s) from %s on %s', self.config.solution,
+        """Runs until the source ends or shutdown; returns the exit code (1: a worker died)."""
+        try:
+            self._spin()
+        except WorkerError as exc:
+            # Reported on /diagnostics and in the log; the launch file decides on a respawn.
+            self.failure = str(exc)
+            self.diagnostics.update_now()
+            rospy.logfatal('%s: %s; exiting', rospy.get_name(), exc)
+            time.sleep(0.3)  # let the ERROR status leave
+            return 1
+        finally:
+            self.diagnostics.stop()
+            self.detector.close()
+            if self._display is not None:
+                self._display.close()
+        return 0
+
+    def _spin(self):
+        rospy.loginfo('publishing %s landmarks (%s) from %s on %s with %d detector worker%s', self.config.solution,
                       ','.join(self.config.parts), self.source.description,
-                      rospy.resolve_name(self.config.topic))
+                      rospy.resolve_name(self.config.topic), self.config.workers,
+                      '' if self.config.workers == 1 else 's')
         size = getattr(self.source, 'frame_size', None) or (640, 480)
         rospy.loginfo('MediaPipe warmed up in %.2f s on a blank %dx%d frame',
                       self.pipeline.warm_up(size), size[0], size[1])
@@ -88,10 +115,6 @@ class HolisticPublisherNode:
                 self._publish_nobody()
             self.outputs.end()
             time.sleep(0.3)  # let the last message leave (wall time: /clock no longer moves)
-        self.diagnostics.stop()
-        self.detector.close()
-        if self._display is not None:
-            self._display.close()
 
     def _on_result(self, result):
         stamp_s = self.replay.stamp_s(result.frame) if self.replay is not None else result.frame.stamp_s
@@ -154,8 +177,16 @@ def main():
         from sk_tracking.ros.holistic_replay import HolisticRepublisher
         HolisticRepublisher(config, source, video_time).spin()
         return 0
-    HolisticPublisherNode(config, source, skeleton, schedule=schedule, video_time=video_time).spin()
-    return 0
+    try:
+        node = HolisticPublisherNode(config, source, skeleton, schedule=schedule, video_time=video_time)
+    except WorkerError as exc:  # a worker that could not build its MediaPipe graph
+        rospy.logfatal('%s: %s', rospy.get_name(), exc)
+        source.close()
+        return 1
+    except StartCancelled:  # SIGINT while the workers loaded MediaPipe
+        source.close()
+        return 0
+    return node.spin()
 
 
 if __name__ == '__main__':

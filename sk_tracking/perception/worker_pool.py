@@ -22,6 +22,7 @@ ignore SIGINT (a Ctrl-C reaches the whole process group): the parent ends them i
 
 import collections
 import multiprocessing
+import os
 import signal
 import time
 
@@ -32,8 +33,9 @@ MIN_WORKERS = 1
 MAX_WORKERS = 8
 #: Wall seconds a worker may take to import MediaPipe and build its graph.
 START_TIMEOUT_S = 120.0
-#: Wall seconds :meth:`DetectorPool.close` waits for a worker before terminating it.
-CLOSE_TIMEOUT_S = 3.0
+#: Wall seconds :meth:`DetectorPool.close` gives the workers to end by themselves (finish a
+#: frame, close the graph) before terminating them: shutdown stays prompt on a busy machine.
+CLOSE_TIMEOUT_S = 1.0
 #: How often a wait for a result looks whether the worker is still alive.
 ALIVE_POLL_S = 0.05
 
@@ -77,8 +79,20 @@ def check_worker_count(workers, name='workers'):
 
 
 def _worker_main(conn, factory, kwargs, index):
-    """A worker process: builds its detector, then answers (seq, image) until None or EOF."""
+    """A worker process: builds its detector, then answers (seq, image) until None or EOF.
+
+    It ends with ``os._exit`` once its detector is closed: the interpreter's own teardown
+    after MediaPipe took over a second on a busy machine, which a shutdown should not wait for.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent ends us, not a Ctrl-C
+    try:
+        _serve(conn, factory, kwargs, index)
+    finally:
+        conn.close()
+        os._exit(0)
+
+
+def _serve(conn, factory, kwargs, index):
     try:
         detector = factory(**kwargs)
     except Exception as exc:  # sent to the parent, which raises it with the worker's name

@@ -102,6 +102,13 @@ class Diagnostics:
         """No more updates (the node's work is over)."""
         self._stopped.set()
 
+    def update_now(self):
+        """Publishes every status at once (a node about to exit on an error says so first)."""
+        try:
+            self.updater.force_update()
+        except rospy.ROSException:
+            pass  # shutting down: the publisher is closed
+
     def _loop(self):
         while not rospy.core.is_shutdown_requested():
             if self._stopped.wait(self.period_s) or rospy.core.is_shutdown_requested():

@@ -165,7 +165,7 @@ class AnnotatedImagePublisher:
 REJECTED_RECENT_S = 5.0
 
 
-def perception_status(stats, dropped, source=None):
+def perception_status(stats, dropped, source=None, workers=1, failure=''):
     """The perception loop's frame rate, latency and dropped frames, as a health.Status.
 
     Args:
@@ -173,6 +173,8 @@ def perception_status(stats, dropped, source=None):
         dropped: frames a live source delivered that were replaced unprocessed.
         source: the frame source; an image topic's refused images (``rejections``, an
             EventRate, and ``last_rejection``) are counted, and WARN while they come.
+        workers: the detector's worker processes (sk_tracking.perception.worker_pool).
+        failure: why the node is ending (a dead worker): the status is ERROR with it.
     """
     rejections = getattr(source, 'rejections', None)
     level, message = health.OK, '%.1f frames/s' % stats.fps
@@ -181,11 +183,14 @@ def perception_status(stats, dropped, source=None):
         if age_s is not None and age_s < REJECTED_RECENT_S:
             level = health.WARN
             message += '; dropping unusable images: %s' % source.last_rejection
+    if failure:
+        level, message = health.ERROR, failure
     values = [('frames', str(stats.frames)),
               ('frames_per_s', '%.2f' % stats.fps),
               ('mean_latency_ms', '%.1f' % (1000 * stats.mean_latency_s)),
               ('mean_inference_ms', '%.1f' % (1000 * stats.mean_inference_s)),
-              ('dropped_stale_frames', str(dropped))]
+              ('dropped_stale_frames', str(dropped)),
+              ('workers', str(workers))]
     if rejections is not None:
         values.append(('rejected_images', str(rejections.count)))
     return health.Status(level, message, values)
@@ -205,8 +210,12 @@ def source_hardware_id(description):
     return description
 
 
-def start_perception_diagnostics(pipeline, source):
-    """``<node>: perception`` on /diagnostics, about ``source``, from a wall-clock thread."""
+def start_perception_diagnostics(pipeline, source, workers=1, failure=lambda: ''):
+    """``<node>: perception`` on /diagnostics, about ``source``, from a wall-clock thread.
+
+    ``failure()`` says why the node is ending ('' while it runs): the status is then ERROR.
+    """
     from sk_tracking.ros.diagnostics import Diagnostics
-    return Diagnostics([('perception', lambda: perception_status(pipeline.stats, pipeline.dropped, source))],
+    return Diagnostics([('perception', lambda: perception_status(pipeline.stats, pipeline.dropped, source,
+                                                                   workers, failure()))],
                        hardware_id=source_hardware_id(source.description))
