@@ -33,6 +33,10 @@
   <arg name="out_dir" default="demo_results" doc="where the summary, path plot and annotated frames go (relative: to ROS_HOME)"/>
   <arg name="max_duration_s" default="300" doc="the run ends after this many wall-clock seconds at the latest (inf: no limit; it still ends when landmarks stop)"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wait for one node's acknowledgement"/>
+  <!-- Two MediaPipe workers: the next frame's landmarks are found while the chain acts on this
+       one. Fixed here (not the machine's core count): the run, and run_log.json, are the same
+       on every machine. -->
+  <arg name="workers" default="2" doc="the publisher's MediaPipe worker processes, 1-8"/>
   <arg name="train_report" default="none" doc="train --report-json of the model, for the summary (none: not reported)"/>
   <arg name="held_back" default="none" doc="evaluate --json of the model on frames held back from training, for the summary (none: not reported)"/>
   <arg name="rviz" default="false" doc="open RViz on the run (robot model, TF, path, skeleton, annotated image)"/>
@@ -52,6 +56,7 @@
     <arg name="clock_sync_topics" value="odom"/>
     <arg name="sync_topics" value="/simulator/commanded,/demo_monitor/seen"/>
     <arg name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
+    <arg name="workers" value="$(arg workers)"/>
   </include>
 
   <include file="$(find sk_tracking)/launch/sim.launch">

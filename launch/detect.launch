@@ -30,6 +30,7 @@
   <arg name="sync_topics" default="/robot_control/acted" doc="video time: topics acknowledging each frame"/>
   <arg name="clock_sync_topics" default="none" doc="video time: topics that must reach each /clock first; none: wait for nothing"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wall-clock wait for one acknowledgement"/>
+  <arg name="workers" default="1" doc="the publisher's MediaPipe worker processes, 1-8 (see mediapipe.launch)"/>
 
   <!-- video time: every node of this launch follows the publisher's /clock -->
   <param name="/use_sim_time" value="true" if="$(arg video_time)"/>
@@ -52,6 +53,7 @@
     <arg name="sync_topics" value="$(arg sync_topics)" if="$(arg video_time)"/>
     <arg name="clock_sync_topics" value="$(arg clock_sync_topics)" if="$(arg video_time)"/>
     <arg name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
+    <arg name="workers" value="$(arg workers)"/>
   </include>
 
   <include file="$(find sk_tracking)/launch/detector.launch">

@@ -45,6 +45,12 @@
   <arg name="sync_topics" default="none" doc="video time: comma list of topics (any message with a Header) that must acknowledge each frame's stamp before the next; none: wait for nothing"/>
   <arg name="clock_sync_topics" default="none" doc="video time: topics that must reach each /clock before the frame's landmarks go out (the simulator's odom); none: wait for nothing"/>
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wall-clock wait for one acknowledgement"/>
+  <!-- workers: MediaPipe processes fed frames in turn (frame i to worker i mod N), results in
+       frame order. A camera's newest frame then waits for the first free worker instead of a
+       whole inference; a replay overlaps the next frames' inference with the current frame's
+       wait. Fixed here, never taken from the core count, so a replay takes the same path on
+       every machine (each worker tracks its own frames: the count changes the landmarks slightly). -->
+  <arg name="workers" default="1" doc="MediaPipe worker processes, 1-8 (1: in the node itself)"/>
   <!-- People in RViz: the skeleton markers and TF camera -> body_<id> (README, "People in RViz") -->
   <arg name="frame_id" default="camera" doc="frame of the messages for cameras, videos and folders (an image topic's own frame_id wins)"/>
   <arg name="publish_markers" default="true" doc="publish each person's skeleton as a MarkerArray on marker_topic"/>
@@ -85,6 +91,7 @@
     <param name="clock_sync_topics" value="$(arg clock_sync_topics)" type="str"
            unless="$(eval clock_sync_topics in ('', 'none'))"/>
     <param name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
+    <param name="workers" value="$(arg workers)"/>
     <param name="frame_id" value="$(arg frame_id)" type="str"/>
     <param name="publish_markers" value="$(arg publish_markers)"/>
     <param name="marker_topic" value="$(arg marker_topic)"/>

@@ -44,6 +44,21 @@ def test_worker_count_is_bounded(bad):
         check_worker_count(bad)
 
 
+@pytest.mark.parametrize('bad', [0, 9, 2.5, 'two', True])
+def test_publisher_refuses_a_bad_workers_parameter(bad):
+    from sk_tracking.core.params import MISSING, ParameterError
+    from sk_tracking.perception.publisher_config import publisher_config
+    with pytest.raises(ParameterError, match='^parameter workers '):
+        publisher_config(lambda name: bad if name == 'workers' else MISSING)
+
+
+def test_publisher_workers_default_to_one():
+    from sk_tracking.core.params import MISSING
+    from sk_tracking.perception.publisher_config import publisher_config
+    assert publisher_config(lambda name: MISSING).workers == 1
+    assert publisher_config(lambda name: 3 if name == 'workers' else MISSING).workers == 3
+
+
 def test_worker_count_accepts_whole_numbers():
     assert check_worker_count(2) == 2 and check_worker_count(8.0) == 8
 
@@ -94,8 +109,10 @@ def test_a_worker_that_exits_is_reported_with_its_exit_code(pool2):
 def test_a_killed_worker_is_reported_not_waited_for(pool2):
     pool2.submit(frame(0, delay_ms=250))
     os.kill(pool2.pids[0], signal.SIGKILL)
+    t0 = time.monotonic()
     with pytest.raises(WorkerDiedError, match='worker 0 died') as info:
-        pool2.take(None)  # no timeout: the death itself must end the wait
+        pool2.take(DEADLINE_S)  # the death itself must end the wait, not the deadline
+    assert time.monotonic() - t0 < DEADLINE_S / 2
     assert info.value.exitcode == -signal.SIGKILL
 
 

@@ -14,7 +14,9 @@ numbers move with the load) and reported as a ratio or a distribution (median, p
 6. training time of the four pipelines against rows and feature sets (capped);
 7. operator (multi-person) tracking per frame against the single-person publisher's
    Holistic on the same frames, with 1, 2 and 3 people (sk_tracking/bench/people.py).
-8. robot control's stops (gesture timeout, nobody, shutdown) and cmd_vel rate in wall
+8. the publisher with 1 and 2 MediaPipe worker processes, throughput and latency as shares
+   of the same run's raw inference (tools/bench_workers.py);
+9. robot control's stops (gesture timeout, nobody, shutdown) and cmd_vel rate in wall
    time (tools/bench_stops.py): the rostests only bound them generously.
 
     python tools/bench.py [--quick] [--out results/bench] [--only throughput,latency,...]
@@ -40,7 +42,7 @@ from sk_tracking.bench.media import load_frames  # noqa: E402
 from sk_tracking.bench.stats import summarize  # noqa: E402
 from sk_tracking.bench.training_grid import run_grid  # noqa: E402
 
-SECTIONS = ('throughput', 'latency', 'overload', 'logger', 'detector', 'training', 'people', 'stops')
+SECTIONS = ('throughput', 'latency', 'workers', 'overload', 'logger', 'detector', 'training', 'people', 'stops')
 DEFAULT_VIDEO = os.path.join(os.environ.get('SK_TRACKING_MEDIA', os.path.join(ROOT, '.cache', 'media')),
                              'sports2d_demo.mp4')
 # sports2d_demo.mp4: the person walks in at about frame 60, and from frame 100 on for 25
@@ -52,10 +54,12 @@ THROUGHPUT_GOAL = 0.9
 
 FULL = dict(frames=120, solutions=('holistic', 'hands', 'pose'), rounds=4, consumers=(0, 1, 2, 4), latency_fps=15.0, latency_s=20.0, overload_fps=60.0,
             overload_s=20.0, warmup_s=4.0, logger_messages=20000, detector_rows=2000, detector_frames=300,
-            grid_rows=(1000, 5000, 20000), grid_cap_s=150.0, people_repeats=30, stops_trials=10)
+            grid_rows=(1000, 5000, 20000), grid_cap_s=150.0, people_repeats=30, stops_trials=10,
+            workers=(1, 2), workers_rounds=3)
 QUICK = dict(frames=14, solutions=('holistic',), rounds=1, consumers=(1,), latency_fps=10.0, latency_s=3.0, overload_fps=30.0,
              overload_s=2.0, warmup_s=3.0, logger_messages=50, detector_rows=60, detector_frames=5,
-             grid_rows=(40,), grid_cap_s=60.0, people_repeats=3, stops_trials=1)
+             grid_rows=(40,), grid_cap_s=60.0, people_repeats=3, stops_trials=1,
+             workers=(1, 2), workers_rounds=1)
 
 
 def run_tool(argv):
@@ -74,13 +78,19 @@ def ros_sections(sections, sizes, video, start_frame, out_dir, results, progress
                 results['throughput'] = bench_ros.measure_throughput(
                     master, probe, frames, solutions=sizes['solutions'], rounds=sizes['rounds'], warmup=min(10, len(frames) // 3),
                     tmp_dir=tmp, progress=progress)
-            if 'latency' in sections or 'overload' in sections:
+            if 'latency' in sections or 'overload' in sections or 'workers' in sections:
                 os.makedirs(os.path.join(master.log_dir, 'data'), exist_ok=True)
                 bench_ros._latency_bundle(os.path.join(master.log_dir, 'data'), frames, progress)
             if 'latency' in sections:
                 results['latency'] = bench_ros.measure_latency(
                     master, probe, video, sizes['frames'], start_frame, consumer_counts=sizes['consumers'],
                     fps=sizes['latency_fps'], duration_s=sizes['latency_s'], warmup_s=sizes['warmup_s'],
+                    progress=progress)
+            if 'workers' in sections:
+                import bench_workers
+                results['workers'] = bench_workers.measure(
+                    master, probe, frames, video, start_frame, counts=sizes['workers'], rounds=sizes['workers_rounds'],
+                    fps=sizes['latency_fps'], duration_s=sizes['latency_s'], warmup_s=sizes['warmup_s'], tmp_dir=tmp,
                     progress=progress)
             if 'overload' in sections:
                 results['overload'] = bench_ros.measure_overload(
@@ -155,6 +165,11 @@ def write_reports(results, out_dir):
                            fmt(summarize(twist).median if twist else None),
                            fmt(summarize(twist).p95 if twist else None), fmt(raw_p95)))
         report.plot_latency_boxes(os.path.join(out_dir, 'latency.png'), runs, raw_p95)
+    if 'workers' in results:
+        import bench_workers
+        workers_md, workers_txt = bench_workers.report_lines(results['workers'], fmt)
+        md += workers_md
+        txt += workers_txt
     if 'overload' in results:
         o = results['overload']
         from sk_tracking.bench.stats import slope_per_s
@@ -275,7 +290,7 @@ def main(argv=None):
     def progress(line):
         print('[%5.0f s] %s' % (time.monotonic() - t0, line), flush=True)
 
-    if any(s in sections for s in ('throughput', 'latency', 'overload')):
+    if any(s in sections for s in ('throughput', 'latency', 'workers', 'overload')):
         ros_sections(sections, sizes, args.video, args.start_frame, args.out, results, progress)
     if 'logger' in sections:
         results['logger'] = run_tool([os.path.join(ROOT, 'tools', 'bench_logger.py'), '-n',

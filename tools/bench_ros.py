@@ -250,12 +250,13 @@ def raw_pass(solution, rgb_frames, warmup):
     return rate_per_s(ends[warmup:]), per_frame_ms[warmup:]
 
 
-def publisher_pass(master, probe, solution, video_path, n_frames, warmup, timeout_s=120):
+def publisher_pass(master, probe, solution, video_path, n_frames, warmup, timeout_s=120, workers=1):
     """Frames/s of the publisher node on the video, from arrival times and header.seq on H_Topic."""
     probe.clear()
-    proc = master.start('publisher_%s' % solution, [
+    proc = master.start('publisher_%s_w%d' % (solution, workers), [
         script('holistic_publisher.py'), '__name:=bench_publisher', '_source:=' + video_path,
-        '_realtime:=false', '_solution:=' + solution, '_parts:=' + SOLUTION_PARTS[solution]])
+        '_realtime:=false', '_solution:=' + solution, '_parts:=' + SOLUTION_PARTS[solution],
+        '_workers:=%d' % workers])
     try:
         proc.wait(timeout_s)
     except subprocess.TimeoutExpired:
@@ -269,7 +270,7 @@ def publisher_pass(master, probe, solution, video_path, n_frames, warmup, timeou
     got = [(t, seq) for t, seq, _, _ in holistic if warmup < seq <= n_frames]
     if len(got) < 2:
         raise RuntimeError('publisher (%s) delivered %d frame messages; see %s' % (
-            solution, len(got), os.path.join(master.log_dir, 'publisher_%s.log' % solution)))
+            solution, len(got), os.path.join(master.log_dir, 'publisher_%s_w%d.log' % (solution, workers))))
     return rate_per_s([t for t, _ in got], [s for _, s in got]), len(got)
 
 
@@ -338,13 +339,13 @@ def _latency_bundle(data_dir, frames, progress):
 
 
 def latency_run(master, probe, video_path, n_frames, start_frame, fps, duration_s, warmup_s, phase_s, consumers, tag,
-                solution='holistic'):
+                solution='holistic', workers=1):
     """One feeder -> publisher -> detector -> robot control run; returns the raw samples."""
     probe.clear()
     data_dir = os.path.join(master.log_dir, 'data')
     master.start('publisher_' + tag, [script('holistic_publisher.py'), '__name:=bench_publisher',
                                       '_source:=topic:' + IMAGE_TOPIC, '_solution:=' + solution,
-                                      '_parts:=' + SOLUTION_PARTS[solution]])
+                                      '_parts:=' + SOLUTION_PARTS[solution], '_workers:=%d' % workers])
     master.start('detector_' + tag, [script('detector.py'), '__name:=bench_detector', '_model:=bench',
                                      '_data_dir:=' + data_dir, '_threshold:=0.0', '_smoothing_frames:=1',
                                      '_actions:=' + os.path.join(data_dir, 'actions.yaml')])
@@ -352,6 +353,7 @@ def latency_run(master, probe, video_path, n_frames, start_frame, fps, duration_
                                           '_cmd_vel_topics:=[cmd_vel]'])
     for i in range(consumers):
         master.start('consumer%d_%s' % (i, tag), [os.path.abspath(__file__), 'consume'])
+    wait_warmed_up(os.path.join(master.log_dir, 'publisher_%s.log' % tag))
     sent_log = os.path.join(master.log_dir, 'sent_%s.json' % tag)
     feeder = master.start('feeder_' + tag, [os.path.abspath(__file__), 'feed', '--video', video_path,
                                             '--frames', str(n_frames), '--start-frame', str(start_frame), '--fps', str(fps), '--duration-s',
@@ -372,6 +374,17 @@ def latency_run(master, probe, video_path, n_frames, start_frame, fps, duration_
     holistic = [h for h in holistic if round(h[2], 6) in stamps]
     gestures = [g for g in gestures if round(g[1], 6) in stamps]
     return sent, holistic, gestures, twists
+
+
+def wait_warmed_up(log_path, timeout_s=180.0):
+    """Waits until the publisher's log says MediaPipe is warmed up (workers take seconds to start)."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        with open(log_path) as f:
+            if 'warmed up' in f.read():
+                return
+        time.sleep(0.2)
+    raise RuntimeError('the publisher did not warm up within %.0f s; see %s' % (timeout_s, log_path))
 
 
 def latency_figures(sent, holistic, gestures, twists):

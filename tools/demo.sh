@@ -66,10 +66,14 @@ fi
 # The monitor ends the launch as Ctrl-C would once it has written the summary: exit 0.
 # (The filter only drops PyBullet's and MediaPipe's start-up chatter.)
 set +e
+# WORKERS=N: the publisher's MediaPipe workers (demo.launch's default otherwise)
+[ -z "${WORKERS:-}" ] || DRIVE+=(workers:="$WORKERS")
+DRIVE_START=$(date +%s.%N)
 roslaunch -p "$PORT" --screen sk_tracking demo.launch "${DRIVE[@]}" \
   model:=demo data_dir:="$DATA" out_dir:="$OUT" "${MODEL_FIGURES[@]}" 2>&1 \
   | grep -vE 'b3Warning|inertial|^W0000|^I0000|XNNPACK|absl::InitializeLog'
 launch_status=${PIPESTATUS[0]}
+python -c "import sys, time; print('demo: the drive took %.1f s of wall time' % (time.time() - float(sys.argv[1])))" "$DRIVE_START"
 set -e
 [ "$launch_status" -eq 0 ] || { echo "demo: roslaunch exited with $launch_status" >&2; exit 1; }
 test -f "$OUT/summary.txt" || { echo "demo: no summary was written" >&2; exit 1; }

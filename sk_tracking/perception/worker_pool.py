@@ -18,6 +18,10 @@ needs it raise :class:`WorkerDiedError`, naming the worker and its exit code; an
 exception inside a worker's detector comes back as :class:`WorkerFailedError`. Workers
 ignore SIGINT (a Ctrl-C reaches the whole process group): the parent ends them in
 :meth:`close`, and a worker whose parent is gone ends at the closed pipe.
+
+``spawn`` runs the parent's main script again in each worker (as ``__mp_main__``): a
+script that builds a pool keeps its work under ``if __name__ == '__main__':``, as every
+node in scripts/ does.
 """
 
 import collections
