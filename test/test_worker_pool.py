@@ -12,8 +12,8 @@ import time
 import pytest
 
 from pool_fakes import DIE_CODE, FakeDetector, frame
-from sk_tracking.perception.worker_pool import (DetectorPool, OrderBook, WorkerCountError, WorkerDiedError,
-                                                WorkerError, WorkerFailedError, check_worker_count)
+from sk_tracking.perception.worker_pool import (DetectorPool, OrderBook, StartCancelled, WorkerCountError,
+                                                WorkerDiedError, WorkerError, WorkerFailedError, check_worker_count)
 
 DEADLINE_S = 30.0
 
@@ -148,3 +148,26 @@ def test_workers_ignore_sigint_and_close_ends_them_promptly(pool2):
     pool2.close()
     assert time.monotonic() - t0 < 10.0
     assert not any(p.is_alive() for p in procs)
+
+
+def test_a_stop_during_the_start_ends_it_at_once_and_the_workers_too():
+    procs = []
+
+    def should_stop():
+        return True  # a SIGINT right after the workers were started
+
+    real = DetectorPool.close
+
+    def spy_close(pool):
+        procs.extend(pool._procs)
+        real(pool)
+
+    DetectorPool.close = spy_close
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(StartCancelled):
+            DetectorPool(FakeDetector, {'solution': 'fake'}, workers=2, should_stop=should_stop)
+        assert time.monotonic() - t0 < 10.0
+    finally:
+        DetectorPool.close = real
+    assert procs and not any(p.is_alive() for p in procs)

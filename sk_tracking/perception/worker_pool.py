@@ -65,6 +65,10 @@ class WorkerFailedError(WorkerError):
     """The detector inside a worker raised; the message carries its error."""
 
 
+class StartCancelled(Exception):
+    """``should_stop()`` became true while the workers were starting (a shutdown): not an error."""
+
+
 def check_worker_count(workers, name='workers'):
     """The worker count as an int, or :class:`WorkerCountError` naming ``name``."""
     if isinstance(workers, bool) or not isinstance(workers, int):
@@ -187,14 +191,17 @@ class DetectorPool:
         layout: the detectors' Layout (the parent needs it without a graph of its own).
         start_method: 'spawn' or 'forkserver' (fork would copy the parent's threads).
         start_timeout_s: wall seconds every worker may take to become ready.
+        should_stop: polled while the workers start (rospy.is_shutdown): a SIGINT then
+            ends the start at once instead of after every worker has loaded MediaPipe.
 
     Raises:
         WorkerCountError: on a bad worker count.
         WorkerError: when a worker cannot build its detector or does not start in time.
+        StartCancelled: ``should_stop()`` became true first (the workers are ended).
     """
 
     def __init__(self, factory, kwargs, workers=1, layout=None, start_method='spawn',
-                 start_timeout_s=START_TIMEOUT_S):
+                 start_timeout_s=START_TIMEOUT_S, should_stop=None):
         self.workers = check_worker_count(workers)
         if start_method not in ('spawn', 'forkserver'):
             raise ValueError('start_method must be spawn or forkserver, got %r' % (start_method,))
@@ -202,6 +209,7 @@ class DetectorPool:
         self.book = OrderBook(self.workers)
         self.transfer_s = collections.deque(maxlen=100)  # seconds per conn.send of a frame
         self.closed = False
+        self._should_stop = should_stop
         ctx = multiprocessing.get_context(start_method)
         self._conns, self._procs = [], []
         try:
@@ -246,6 +254,8 @@ class DetectorPool:
                     return conn.recv()
             except (EOFError, OSError):
                 raise self._dead(index) from None
+            if what == 'start' and self._should_stop is not None and self._should_stop():
+                raise StartCancelled('stopped while detector worker %d was starting' % index)
             if not proc.is_alive():
                 # Its last message may still be in the pipe: read it before calling it dead.
                 try:
@@ -364,15 +374,17 @@ class DetectorPool:
         self.close()
 
 
-def build_detector(workers=1, **settings):
+def build_detector(workers=1, should_stop=None, **settings):
     """A LandmarkDetector (one worker: in this process) or a DetectorPool of ``workers``.
 
     Args:
         workers: MIN_WORKERS..MAX_WORKERS.
+        should_stop: for a pool, polled while its workers start (see DetectorPool).
         settings: LandmarkDetector's keyword arguments (solution, parts, ...).
 
     Raises:
         WorkerCountError, PerceptionError: on a bad setting (checked before any worker starts).
+        WorkerError, StartCancelled: as DetectorPool.
     """
     from sk_tracking.perception.landmark_detector import LandmarkDetector, detector_layout
     workers = check_worker_count(workers)
@@ -382,4 +394,4 @@ def build_detector(workers=1, **settings):
                              min_tracking_confidence=settings.get('min_tracking_confidence', 0.5))
     if workers == 1:
         return LandmarkDetector(**settings)
-    return DetectorPool(LandmarkDetector, settings, workers, layout=layout)
+    return DetectorPool(LandmarkDetector, settings, workers, layout=layout, should_stop=should_stop)
