@@ -18,7 +18,10 @@ from sk_tracking.bench.stats import summarize
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-pytestmark = pytest.mark.system  # starts programs (ROS, Xvfb, commands): make test only, not make test-fast
+# system: starts programs (ROS, Xvfb, commands): make test only, not make test-fast. The
+# timeout is the quick run's own bound (900 s, below) rather than pytest.ini's 300 s: on a
+# busy 2-core machine the quick run with the workers section took longer than 300 s.
+pytestmark = [pytest.mark.system, pytest.mark.timeout(960)]
 
 
 @pytest.fixture(scope='module')
@@ -34,12 +37,13 @@ def quick_run(tmp_path_factory):
 
 def test_every_section_is_measured_and_written(quick_run):
     out, results = quick_run
-    for section in ('throughput', 'latency', 'overload', 'logger', 'detector', 'training', 'stops'):
+    for section in ('throughput', 'latency', 'workers', 'overload', 'logger', 'detector', 'training', 'stops'):
         assert section in results, section
     for png in ('throughput.png', 'latency.png', 'overload.png', 'training.png'):
         assert (out / png).stat().st_size > 1000, png
     md = (out / 'summary.md').read_text()
     assert 'Publisher throughput' in md and 'End-to-end latency' in md and 'Training time' in md
+    assert 'MediaPipe workers' in md
     txt = (out / 'summary.txt').read_text()
     assert '%d cores' % os.cpu_count() in txt.splitlines()[0]
 
@@ -92,3 +96,14 @@ def test_stops_are_timed_in_wall_time_by_the_bench_not_the_rostests(quick_run):
     assert min(stops['samples']['watchdog_s']) >= stops['timeout_s'] - 0.06
     assert all(v > 0 for v in stops['samples']['rate_hz'])
     assert 'Robot control stops and rate' in (out / 'summary.md').read_text()
+
+
+def test_workers_section_measures_one_and_two_workers_against_raw(quick_run):
+    _, results = quick_run
+    w = results['workers']
+    assert [t['workers'] for t in w['throughput']] == [1, 2]
+    for t in w['throughput']:
+        assert t['fps'] > 0 and t['ratio'] == pytest.approx(t['fps_rounds'][0] / w['raw_fps_rounds'][0])
+    assert [r['workers'] for r in w['latency']] == [1, 2]
+    assert all(r['samples_ms']['frame -> H_Topic'] for r in w['latency'])
+    assert 0 < w['transfer']['transfer_ms'] < w['raw_frame_ms_p50']
