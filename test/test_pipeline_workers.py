@@ -17,6 +17,8 @@ from sk_tracking.perception.sources import Frame
 from sk_tracking.perception.worker_pool import DetectorPool, WorkerDiedError
 
 DEADLINE_S = 60.0
+# system: starts worker processes (make test only, not make test-fast)
+pytestmark = pytest.mark.system
 
 
 class ListSource:

@@ -25,6 +25,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PERFORMANCE = os.path.join(ROOT, 'test', 'video_time_performance.yaml')
 DEADLINE_S = 240.0  # a whole replay on a busy 2-core machine
 STOP_DEADLINE_S = 20.0
+# system: starts worker processes and a roscore (make test only, not make test-fast)
+pytestmark = pytest.mark.system
 #: Bound on the 90th percentile over frames of the largest difference of a visible pose
 #: landmark's x or y (normalised image units) between workers:=1 and workers:=2; the
 #: median must stay under half of it. The performance cuts between takes, where the two

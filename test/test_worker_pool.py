@@ -16,6 +16,8 @@ from sk_tracking.perception.worker_pool import (DetectorPool, OrderBook, StartCa
                                                 WorkerDiedError, WorkerError, WorkerFailedError, check_worker_count)
 
 DEADLINE_S = 30.0
+# system: starts worker processes (make test only, not make test-fast)
+pytestmark = pytest.mark.system
 
 
 @pytest.fixture
