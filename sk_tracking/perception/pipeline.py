@@ -214,7 +214,7 @@ class LandmarkPipeline:
         frame while the next frames' inference runs.
         """
         pool = self.detector
-        live = self._grabber is not None or hasattr(self.source, 'get')
+        live = self._grabber is not None or self._pushes
         poll_s = min(0.1, self.frame_timeout_s)
         last_frame_t = time.monotonic()
         in_flight = collections.deque()  # frames submitted, oldest first
