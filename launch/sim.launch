@@ -8,13 +8,14 @@
        publishes /clock and the simulator steps its physics to each one.
        TF (REP 105): the simulator publishes odom_frame -> base_frame with its odometry and the
        arm's link_base in odom_frame (static); robot_state_publisher (robot_state_publisher:=true)
-       adds the Husky's links from robot_description and the arm's from arm_description, both
-       pybullet_data's URDFs read at launch time (scripts/robot_description.py).
+       adds the Husky's links from husky/robot_description and the arm's from
+       xarm/robot_description, both pybullet_data's URDFs read at launch time
+       (scripts/robot_description.py).
        rviz:=true opens RViz on it (launch/rviz.launch: robot model, TF, the base's path). -->
   <arg name="cmd_vel_topic" default="cmd_vel" doc="Twist the base follows"/>
   <arg name="arm_command_topic" default="arm/command" doc="JointTrajectory the arm follows"/>
   <arg name="odom_topic" default="odom" doc="nav_msgs/Odometry of the base"/>
-  <arg name="joint_states_topic" default="joint_states" doc="sensor_msgs/JointState of the Husky's wheels and the arm (each robot's alone: base_joint_states, arm_joint_states)"/>
+  <arg name="joint_states_topic" default="joint_states" doc="sensor_msgs/JointState of the Husky's wheels and the arm (each robot's alone: husky/joint_states, xarm/joint_states)"/>
   <arg name="use_sim_time" default="false" doc="publish /clock and let every node use simulated time"/>
   <arg name="real_time_factor" default="1.0" doc="1 real time, 4 four times faster, 0 as fast as possible"/>
   <arg name="rate_hz" default="50.0" doc="odom and joint_states rate (simulated time)"/>
@@ -28,7 +29,7 @@
   <arg name="publish_tf" default="true" doc="publish odom_frame -> base_frame on /tf (and the arm's place on /tf_static)"/>
   <arg name="odom_frame" default="odom" doc="the odometry frame (odom's header.frame_id, the TF parent)"/>
   <arg name="base_frame" default="base_link" doc="the base's frame (odom's child_frame_id, the root link of robot_description)"/>
-  <arg name="robot_state_publisher" default="true" doc="load robot_description (base) and arm_description (arm) and publish their links with robot_state_publisher"/>
+  <arg name="robot_state_publisher" default="true" doc="load husky/robot_description (base) and xarm/robot_description (arm) and publish their links with husky/robot_state_publisher and xarm/robot_state_publisher"/>
   <arg name="rviz" default="false" doc="open RViz (rviz/sk_tracking.rviz) with the base's path"/>
 
   <param name="/use_sim_time" value="$(eval use_sim_time or follow_clock)"/>
@@ -52,22 +53,20 @@
     <remap from="joint_states" to="$(arg joint_states_topic)"/>
   </node>
 
-  <!-- The robots' links on /tf from each robot's own joint states (joint_states holds both
-       robots' joints, and robot_state_publisher warns about joints its URDF lacks), fixed
-       joints on /tf_static. -->
+  <!-- Each robot in a namespace of its own (husky/, xarm/): its robot_description, its
+       robot_state_publisher and its joint states alone (the simulator's husky/joint_states,
+       xarm/joint_states), so another launch's robot (hand_follower.launch's pan_tilt/) starts
+       beside them without replacing a description or killing a state publisher of the same
+       name. The robots' link names differ, so their TF frames need no prefix. Links on /tf,
+       fixed joints on /tf_static. -->
   <group if="$(arg robot_state_publisher)">
-    <group if="$(arg base)">
+    <group if="$(arg base)" ns="husky">
       <param name="robot_description" command="rosrun sk_tracking robot_description.py husky --base-frame $(arg base_frame)"/>
-      <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" clear_params="true">
-        <remap from="joint_states" to="base_joint_states"/>
-      </node>
+      <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" clear_params="true"/>
     </group>
-    <group if="$(arg arm)">
-      <param name="arm_description" command="rosrun sk_tracking robot_description.py xarm6"/>
-      <node pkg="robot_state_publisher" type="robot_state_publisher" name="arm_state_publisher" clear_params="true">
-        <remap from="robot_description" to="arm_description"/>
-        <remap from="joint_states" to="arm_joint_states"/>
-      </node>
+    <group if="$(arg arm)" ns="xarm">
+      <param name="robot_description" command="rosrun sk_tracking robot_description.py xarm6"/>
+      <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" clear_params="true"/>
     </group>
   </group>
 

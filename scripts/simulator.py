@@ -5,8 +5,8 @@ Publishes nav_msgs/Odometry on ``odom`` (ground truth of ``base_frame`` in ``odo
 with small covariances), the same pose as the ``odom_frame -> base_frame`` transform on
 /tf (``publish_tf``; the arm's ``link_base`` in ``odom_frame`` on /tf_static) and
 sensor_msgs/JointState of the Husky's four wheels and the arm's six joints on
-``joint_states`` (each robot's alone on ``base_joint_states`` and ``arm_joint_states``,
-for its robot_state_publisher, which warns about joints its URDF lacks), all at
+``joint_states`` (each robot's alone on ``husky/joint_states`` and ``xarm/joint_states``,
+beside its description and robot_state_publisher in that namespace), all at
 ``rate_hz`` with one stamp; with ``publish_clock`` it also
 publishes the simulated time on /clock (for nodes run with use_sim_time). Runs at ``real_time_factor`` times real time (0: as fast as
 possible). The base stops when cmd_vel is silent for ``cmd_timeout_s`` (wall time, at
@@ -79,8 +79,11 @@ class SimulatorNode:
         if config.arm:
             rospy.Subscriber('arm/command', JointTrajectory, self._on_trajectory, queue_size=1)
         self.joint_pub = rospy.Publisher('joint_states', JointState, queue_size=10)
-        self.robot_joint_pubs = {name: rospy.Publisher(name + '_joint_states', JointState, queue_size=10)
-                                 for name, on in (('base', config.base), ('arm', config.arm)) if on}
+        # Each robot's joints alone in its own namespace, where its robot_state_publisher
+        # listens (one that hears another robot's joints warns about each).
+        self.robot_joint_pubs = {name: rospy.Publisher(ns + '/joint_states', JointState, queue_size=10)
+                                 for name, ns, on in (('base', 'husky', config.base), ('arm', 'xarm', config.arm))
+                                 if on}
         self.tf_pub = tf2_ros.TransformBroadcaster() if config.publish_tf and config.base else None
         if config.publish_tf and config.arm:
             # The arm stands still in the world (a reset puts it back in the same place), so

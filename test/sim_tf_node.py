@@ -35,7 +35,7 @@ class SimTf(unittest.TestCase):
         cls.odom = Collector('odom', Odometry)
         cls.joints = Collector('joint_states', JointState)
         cls.cmd_pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)
-        cls.head_joints_pub = rospy.Publisher('head/joint_states', JointState, queue_size=1)
+        cls.head_joints_pub = rospy.Publisher('head/pan_tilt/joint_states', JointState, queue_size=1)
         wait_for_connections(cls.cmd_pub)
         cls.lock = threading.Lock()
         cls.speed_mps = 0.0
@@ -64,15 +64,15 @@ class SimTf(unittest.TestCase):
         return wait_for(observe, what='a transform %s -> %s' % (parent, child)).transform
 
     def test_robot_descriptions_are_set(self):
-        for param, root in (('/robot_description', 'base_link'), ('/arm_description', 'link_base'),
-                            ('/head/robot_description', 'pan_tilt_base')):
+        for param, root in (('/husky/robot_description', 'base_link'), ('/xarm/robot_description', 'link_base'),
+                            ('/head/pan_tilt/robot_description', 'pan_tilt_base')):
             self.assertTrue(rospy.has_param(param), param)
             robot = ET.fromstring(rospy.get_param(param))
             children = {j.find('child').get('link') for j in robot.findall('joint')}
             self.assertEqual([l.get('name') for l in robot.findall('link') if l.get('name') not in children], [root])
 
     def test_pan_tilt_sim_publishes_the_joints_of_the_pan_tilt_urdf(self):
-        robot = ET.fromstring(rospy.get_param('/head/robot_description'))
+        robot = ET.fromstring(rospy.get_param('/head/pan_tilt/robot_description'))
         movable = sorted(j.get('name') for j in robot.findall('joint') if j.get('type') != 'fixed')
         msg = rospy.wait_for_message('head_sim/joint_states', JointState, timeout=30.0)
         self.assertEqual(sorted(msg.name), movable)
@@ -124,7 +124,7 @@ class SimTf(unittest.TestCase):
         self.assertAlmostEqual(arm.translation.x, -2.0, places=3)  # the simulator's arm placement
         self.assertAlmostEqual(arm.translation.y, 2.0, places=3)
         self.lookup('odom', 'link6')
-        self.lookup('pan_tilt_base', 'camera')
+        self.lookup('pan_tilt_base', 'pan_tilt_camera_optical_frame')
 
     def test_wheel_links_turn_with_the_joint_states(self):
         def pitch_of(q):
@@ -145,13 +145,13 @@ class SimTf(unittest.TestCase):
         def head():
             state.header.stamp = rospy.Time.now()
             self.head_joints_pub.publish(state)
-            pan = yaw_of(self.lookup('pan_tilt_base', 'pan_link').rotation)
-            camera = self.lookup('pan_link', 'camera_link')  # x along the view
+            pan = yaw_of(self.lookup('pan_tilt_base', 'pan_tilt_pan_link').rotation)
+            camera = self.lookup('pan_tilt_pan_link', 'pan_tilt_camera_link')  # x along the view
             q = camera.rotation
-            view_z = 2 * (q.x * q.z - q.w * q.y)  # z of the camera's x axis in pan_link
+            view_z = 2 * (q.x * q.z - q.w * q.y)  # z of the camera's x axis in pan_tilt_pan_link
             return round(pan, 3), round(view_z, 3)
         wait_for(head, lambda got: got == (0.5, round(math.sin(0.3), 3)),
-                 what='pan_link turned 0.5 rad left and the camera looking 0.3 rad up in TF')
+                 what='pan_tilt_pan_link turned 0.5 rad left and the camera looking 0.3 rad up in TF')
 
 
 if __name__ == '__main__':

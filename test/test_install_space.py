@@ -122,19 +122,19 @@ def test_every_node_script_imports_from_the_install_space(install_space):
 
 
 def test_robot_descriptions_work_from_the_install_space(install_space):
-    """sim.launch's robot_description command and hand_follower.launch's urdf/pan_tilt.urdf,
+    """sim.launch's husky/ and xarm/robot_description commands and hand_follower.launch's urdf/pan_tilt.urdf,
     with only the install space sourced (meshes found through the installed pybullet_data)."""
     tmp, prefix = install_space
     out = in_install_space(tmp, prefix, 'roslaunch --dump-params sk_tracking sim.launch')
     assert out.returncode == 0, out.stderr[-3000:]
     params = yaml.safe_load(out.stdout)
-    for name, root in (('/robot_description', 'base_link'), ('/arm_description', 'link_base')):
+    for name, root in (('/husky/robot_description', 'base_link'), ('/xarm/robot_description', 'link_base')):
         robot = ET.fromstring(params[name])
         meshes = [m.get('filename') for m in robot.iter('mesh')]
         assert meshes and all(os.path.isfile(m[len('file://'):]) for m in meshes), name
     out = in_install_space(tmp, prefix, 'roslaunch --dump-params sk_tracking hand_follower.launch')
     assert out.returncode == 0, out.stderr[-3000:]
-    assert yaml.safe_load(out.stdout)['/robot_description'].count('<joint ') == 4
+    assert yaml.safe_load(out.stdout)['/pan_tilt/robot_description'].count('<joint ') == 4
     out = in_install_space(tmp, prefix, 'rospack find sk_tracking')
     assert out.stdout.strip().startswith(str(prefix))
 

@@ -135,5 +135,34 @@ def test_pan_tilt_urdf_joints_match_pan_tilt_sim():
     # REP 103 pan (left positive, about +z); tilt up positive: about -y for a camera looking along +x.
     assert movable['pan_joint'].find('axis').get('xyz') == '0 0 1'
     assert movable['tilt_joint'].find('axis').get('xyz') == '0 -1 0'
-    assert parent_of(robot, 'camera') == 'camera_link'  # the optical frame, the publisher's frame_id
+    # the optical frame, the frame_id hand_follower.launch gives the publisher
+    assert parent_of(robot, 'pan_tilt_camera_optical_frame') == 'pan_tilt_camera_link'
+
+
+# --- robots started together -------------------------------------------------------------------
+
+def launch_arg_default(launch, arg):
+    tree = ET.parse(os.path.join(ROOT, 'launch', launch)).getroot()
+    return next(a.get('default') for a in tree.iter('arg') if a.get('name') == arg)
+
+
+def test_the_robots_links_are_distinct_and_no_other_nodes_frame():
+    """sim.launch's Husky and xarm6 and hand_follower.launch's pan-tilt share one TF tree
+    without tf_prefix: no link name of one robot is another's, nor a frame the package's
+    other nodes publish by default (the odometry frame, the demo's and the perception node's
+    `camera`, the fingertip path's image frame, the drone's frames)."""
+    robots = {'husky': husky_description(), 'xarm6': xarm6_description(), 'pan_tilt': open(PAN_TILT_URDF).read()}
+    links = {name: {l.get('name') for l in ET.fromstring(text).findall('link')} for name, text in robots.items()}
+    names = sorted(links)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            assert not links[a] & links[b], (a, b, links[a] & links[b])
+    others = {launch_arg_default('sim.launch', 'odom_frame'), launch_arg_default('rviz.launch', 'camera_frame'),
+              launch_arg_default('rviz.launch', 'camera_parent'), launch_arg_default('mediapipe.launch', 'frame_id'),
+              launch_arg_default('operator.launch', 'frame_id'),
+              launch_arg_default('fingertip_trajectory.launch', 'frame_id'), 'drone/odom', 'drone/base_link'}
+    assert others == {'odom', 'camera', 'camera_image', 'drone/odom', 'drone/base_link'}
+    for name, robot_links in links.items():
+        assert not robot_links & others, (name, robot_links & others)
+    assert all(l.startswith('pan_tilt_') for l in links['pan_tilt']), links['pan_tilt']
 

@@ -4,10 +4,14 @@
        pan_joint   about +z, positive left (counter-clockwise seen from above, REP 103), -1.57..1.57 rad
        tilt_joint  about -y, positive up (the camera looks along +x),                   -0.5..0.8 rad
      (robot_state_publisher does not enforce limits; the nodes do.)
-     Frames: pan_tilt_base (the root, on the mounting surface) -> pan_link -> tilt_link
-     -> camera_link (x forward, z up) -> camera, the optical frame (z forward, x right,
-     y down), named like the holistic publisher's default frame_id, so the images and
-     hand_centre/camera_info hang on the head. Dimensions are made up: about 10 cm tall. -->
+     Frames: pan_tilt_base (the root, on the mounting surface) -> pan_tilt_pan_link
+     -> pan_tilt_tilt_link -> pan_tilt_camera_link (x forward, z up)
+     -> pan_tilt_camera_optical_frame (z forward, x right, y down). Every link carries the
+     robot's name, so the head's frames never collide with another robot's or another
+     node's (the demo's `camera` frame, a camera driver's `camera_link`) when launches are
+     started together; hand_follower.launch gives the holistic publisher the optical frame
+     as frame_id, so the images and hand_centre/camera_info hang on the head. Dimensions
+     are made up: about 10 cm tall. -->
 <robot name="pan_tilt">
   <material name="dark"><color rgba="0.2 0.2 0.2 1.0"/></material>
   <material name="grey"><color rgba="0.6 0.6 0.6 1.0"/></material>
@@ -23,13 +27,13 @@
 
   <joint name="pan_joint" type="revolute">
     <parent link="pan_tilt_base"/>
-    <child link="pan_link"/>
+    <child link="pan_tilt_pan_link"/>
     <origin xyz="0 0 0.04" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-1.57" upper="1.57" effort="1.0" velocity="2.0"/>
   </joint>
 
-  <link name="pan_link">
+  <link name="pan_tilt_pan_link">
     <visual>
       <origin xyz="0 0 0.025" rpy="0 0 0"/>
       <geometry><box size="0.03 0.07 0.05"/></geometry>
@@ -38,14 +42,14 @@
   </link>
 
   <joint name="tilt_joint" type="revolute">
-    <parent link="pan_link"/>
-    <child link="tilt_link"/>
+    <parent link="pan_tilt_pan_link"/>
+    <child link="pan_tilt_tilt_link"/>
     <origin xyz="0 0 0.045" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
     <limit lower="-0.5" upper="0.8" effort="1.0" velocity="2.0"/>
   </joint>
 
-  <link name="tilt_link">
+  <link name="pan_tilt_tilt_link">
     <visual>
       <origin xyz="0.01 0 0.0" rpy="0 0 0"/>
       <geometry><box size="0.05 0.06 0.03"/></geometry>
@@ -54,12 +58,12 @@
   </link>
 
   <joint name="camera_joint" type="fixed">
-    <parent link="tilt_link"/>
-    <child link="camera_link"/>
+    <parent link="pan_tilt_tilt_link"/>
+    <child link="pan_tilt_camera_link"/>
     <origin xyz="0.035 0 0" rpy="0 0 0"/>
   </joint>
 
-  <link name="camera_link">
+  <link name="pan_tilt_camera_link">
     <visual>
       <origin xyz="0.005 0 0" rpy="0 1.5708 0"/>
       <geometry><cylinder radius="0.01" length="0.01"/></geometry>
@@ -68,10 +72,10 @@
   </link>
 
   <joint name="camera_optical_joint" type="fixed">
-    <parent link="camera_link"/>
-    <child link="camera"/>
+    <parent link="pan_tilt_camera_link"/>
+    <child link="pan_tilt_camera_optical_frame"/>
     <origin xyz="0 0 0" rpy="-1.5708 0 -1.5708"/>
   </joint>
 
-  <link name="camera"/>
+  <link name="pan_tilt_camera_optical_frame"/>
 </robot>
