@@ -32,8 +32,11 @@
   <arg name="sync_timeout_s" default="10.0" doc="video time: longest wall-clock wait for one acknowledgement"/>
   <arg name="workers" default="1" doc="the publisher's MediaPipe worker processes, 1-8 (see mediapipe.launch)"/>
 
-  <!-- video time: every node of this launch follows the publisher's /clock -->
-  <param name="/use_sim_time" value="true" if="$(arg video_time)"/>
+  <!-- video time: every node of this launch follows the publisher's /clock; /use_sim_time
+       is put back (deleted when it was not set) when the launch ends -->
+  <include if="$(arg video_time)" file="$(find sk_tracking)/launch/sim_time.launch">
+    <arg name="value" value="true"/>
+  </include>
 
   <include file="$(find sk_tracking)/launch/mediapipe.launch">
     <arg name="source" value="$(arg source)"/>

@@ -58,8 +58,11 @@
   <arg name="required" default="false" doc="end the whole launch when the publisher ends"/>
 
   <param name="webcam" value="$(arg webcam)"/>
-  <!-- video time: every node of this launch follows the publisher's /clock -->
-  <param name="/use_sim_time" value="true" if="$(arg video_time)"/>
+  <!-- video time: every node of this launch follows the publisher's /clock; /use_sim_time
+       is put back (deleted when it was not set) when the launch ends -->
+  <include if="$(arg video_time)" file="$(find sk_tracking)/launch/sim_time.launch">
+    <arg name="value" value="true"/>
+  </include>
 
   <node pkg="sk_tracking" type="operator_publisher.py" name="$(arg node_name)" output="screen"
         required="$(arg required)" clear_params="true">

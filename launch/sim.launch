@@ -32,7 +32,10 @@
   <arg name="robot_state_publisher" default="true" doc="load husky/robot_description (base) and xarm/robot_description (arm) and publish their links with husky/robot_state_publisher and xarm/robot_state_publisher"/>
   <arg name="rviz" default="false" doc="open RViz (rviz/sk_tracking.rviz) with the base's path"/>
 
-  <param name="/use_sim_time" value="$(eval use_sim_time or follow_clock)"/>
+  <!-- /use_sim_time while this runs; put back (deleted when it was not set) when it ends -->
+  <include file="$(find sk_tracking)/launch/sim_time.launch">
+    <arg name="value" value="$(eval use_sim_time or follow_clock)"/>
+  </include>
   <node pkg="sk_tracking" type="simulator.py" name="simulator" output="$(arg output)" clear_params="true">
     <param name="publish_clock" value="$(eval use_sim_time and not follow_clock)"/>
     <param name="follow_clock" value="$(arg follow_clock)"/>

@@ -81,6 +81,8 @@ def prepare(data_dir):
         'motion_detector.py': ['_data_dir:=' + data_dir, '_model:=none'],
         'drone_control.py': ['_data_dir:=' + data_dir],
         'simulator.py': ['_arm:=false'],
+        # What sim_time.launch gives it; it puts /use_sim_time back only while it holds `value`.
+        'sim_time_restore.py': ['_previous:=unset', '_value:=true'],
     }
     return {script: fixed.get(script, []) for script in node_scripts()}
 

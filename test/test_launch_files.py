@@ -138,6 +138,27 @@ def test_robot_yaml_is_read_by_the_nodes_not_loaded_by_roslaunch():
         assert '/%s/timeout_s' % node not in params and '/%s/robot/timeout_s' % node not in params
 
 
+def test_only_sim_time_launch_sets_use_sim_time_and_it_starts_the_restoring_node():
+    """Every launch that sets /use_sim_time includes launch/sim_time.launch, which records
+    the old value while roslaunch reads the file and starts the node that puts it back."""
+    setters = [n for n in ALL if any(p.get('name') == '/use_sim_time' for p in tree(n).iter('param'))]
+    assert setters == ['sim_time.launch']
+    node = next(tree('sim_time.launch').iter('node'))
+    assert node.get('type') == 'sim_time_restore.py' and node.get('name').startswith('$(anon ')
+    params = {p.get('name'): p for p in node.iter('param')}
+    assert params['previous'].get('command') == 'rosrun sk_tracking sim_time_restore.py --previous'
+    for name, args in [('sim.launch', []), ('sim.launch', ['use_sim_time:=true']),
+                       ('detect.launch', ['model:=m', 'video_time:=true']), ('operator.launch', ['video_time:=true']),
+                       ('demo.launch', ['model:=m'])]:
+        params = dumped_params(name, *args)
+        restorers = [k for k in params if re.match(r'/sim_time_restore_\w+/previous$', k)]
+        assert restorers, (name, args)
+        for key in restorers:
+            assert params[key].strip() in ('unset', 'unknown') or params[key].startswith('value:'), params[key]
+            assert params[key.replace('/previous', '/value')] == params['/use_sim_time'], (name, args)
+    assert '/use_sim_time' not in dumped_params('detect.launch', 'model:=m')  # wall-clock time: left alone
+
+
 def test_demo_monitor_ends_the_demo_launch_without_being_required():
     monitor = [n for n in tree('demo.launch').iter('node') if n.get('name') == 'demo_monitor'][0]
     assert monitor.get('required') in (None, 'false')
