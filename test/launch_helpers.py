@@ -80,24 +80,36 @@ class Master:
         state = self.api().getSystemState()
         return {node for kind in state for _topic, nodes in kind for node in nodes}
 
-    def alive(self, node):
-        """True when ``node`` is registered and answers its own XML-RPC API (getPid)."""
+    def pid_of(self, node):
+        """The pid of the process the master knows as ``node`` (it answers getPid), or None.
+
+        A node that registers a name another node holds takes it over: the master then
+        names the newer process, so a changed pid tells a clash without waiting for the
+        older one to die.
+        """
         try:
             uri = self.api().lookupNode(node)
-            code, _msg, _pid = xmlrpc.client.ServerProxy(uri).getPid('/launch_test')
-            return code == 1
+            code, _msg, pid = xmlrpc.client.ServerProxy(uri).getPid('/launch_test')
+            return pid if code == 1 else None
         except (OSError, xmlrpc.client.Error, rosgraph.MasterException):
-            return False
+            return None
+
+    def alive(self, node):
+        """True when ``node`` is registered and answers its own XML-RPC API (getPid)."""
+        return self.pid_of(node) is not None
 
 
 class Launch:
-    """One ``roslaunch`` on ``master``: ``Launch(master, log_path, 'sk_tracking', 'sim.launch', 'arm:=false')``."""
+    """One ``roslaunch`` on ``master``: ``Launch(master, log_path, 'sk_tracking', 'sim.launch', 'arm:=false')``.
 
-    def __init__(self, master, log_path, *args):
+    ``env``: its environment (default ``master.env``; a display's for RViz).
+    """
+
+    def __init__(self, master, log_path, *args, env=None):
         self.master = master
         self.args = args
         self.log_path = str(log_path)
-        self.proc = start_launch(['roslaunch', '--wait'] + list(args), master.env, self.log_path)
+        self.proc = start_launch(['roslaunch', '--wait'] + list(args), env or master.env, self.log_path)
         self._server = None
 
     def __repr__(self):
