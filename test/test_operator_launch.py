@@ -29,7 +29,8 @@ def dumped(*args):
 
 
 def test_every_arg_has_a_doc_and_every_operator_parameter_is_an_arg():
-    args = {a.get('name'): a for a in ET.parse(LAUNCH).getroot().iter('arg')}
+    # the launch's own args (an <arg value=...> inside an <include> passes one on)
+    args = {a.get('name'): a for a in ET.parse(LAUNCH).getroot().iter('arg') if a.get('value') is None}
     for name in OPERATOR_PARAMS + ('source', 'loop'):
         assert name in args, name
     undocumented = [n for n, a in args.items() if not a.get('doc') and n not in ('node_name', 'webcam')]
