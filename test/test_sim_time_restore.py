@@ -4,12 +4,14 @@ On a master of the test's own that outlives the launches (as a user's roscore do
 demo-like launch (test/sim_time_demo.launch: sim.launch in simulated time and the demo's
 monitor, which ends the launch as demo.launch's end does) runs to its end, or is ended
 with Ctrl-C; then /use_sim_time holds what it held before (deleted when it was unset),
-and ``rostopic echo`` of a wall-clock topic gets its message instead of waiting for a
-/clock that never comes.
+and ``rostopic echo -n 3`` of a wall-clock topic gets its messages: the topic of a node
+paced by rospy.Rate (test/rate_ticker_node.py), which under a stale /use_sim_time sends
+one and then waits for a /clock that never comes.
 """
 
 import os
 import subprocess
+import sys
 
 import pytest
 
@@ -17,6 +19,9 @@ from launch_helpers import Launch, Master, START_DEADLINE_S
 from ros_helpers import wait_for
 
 PARAM = '/use_sim_time'
+HERE = os.path.dirname(os.path.abspath(__file__))
+#: rospy's start and three messages at 5 Hz on a busy 2-core machine.
+ECHO_DEADLINE_S = 90
 
 
 @pytest.fixture(scope='module')
@@ -26,33 +31,33 @@ def master(tmp_path_factory):
 
 
 @pytest.fixture
-def ticker(master):
-    """A wall-clock publisher (std_msgs/String on /wall_tick), started while /use_sim_time is unset."""
+def unset(master):
     master.delete_param(PARAM)
-    proc = subprocess.Popen(['rostopic', 'pub', '-r', '5', '/wall_tick', 'std_msgs/String', 'data: tick'],
-                            env=master.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    yield proc
-    proc.terminate()
-    proc.wait(30)
 
 
 def sim_time_state(master):
     return (True, master.get_param(PARAM)) if master.has_param(PARAM) else (False, None)
 
 
-def echo_one(master):
-    """``rostopic echo -n 1 /wall_tick``: its output, or None when it did not end within the deadline."""
+def ticks_echoed(master):
+    """A node paced by rospy.Rate (test/rate_ticker_node.py), started now, and
+    ``rostopic echo -n 3`` of its topic: True when the three arrive within the deadline.
+    Under a stale /use_sim_time the node waits for a /clock after its first message."""
+    ticker = subprocess.Popen([sys.executable, os.path.join(HERE, 'rate_ticker_node.py')], env=master.env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
-        out = subprocess.run(['rostopic', 'echo', '-n', '1', '/wall_tick'], env=master.env, capture_output=True,
-                             text=True, timeout=60, stdin=subprocess.DEVNULL)
+        out = subprocess.run(['rostopic', 'echo', '-n', '3', '/wall_tick'], env=master.env, capture_output=True,
+                             text=True, timeout=ECHO_DEADLINE_S, stdin=subprocess.DEVNULL)
+        return out.stdout.count('data: "tick"') == 3
     except subprocess.TimeoutExpired:
-        return None
-    return out.stdout
+        return False
+    finally:
+        ticker.terminate()
+        ticker.wait(30)
 
 
 def run_demo_like(master, tmp_path, *args):
-    return Launch(master, tmp_path / 'roslaunch.log', os.path.join(os.path.dirname(__file__), 'sim_time_demo.launch'),
+    return Launch(master, tmp_path / 'roslaunch.log', os.path.join(HERE, 'sim_time_demo.launch'),
                   'out_dir:=%s' % (tmp_path / 'out'), *args)
 
 
@@ -60,7 +65,7 @@ def restore_node_running(launch):
     return any(name.startswith('sim_time_restore') for name in launch.processes()[0])
 
 
-def test_a_run_to_its_end_leaves_use_sim_time_unset_and_echo_works(master, ticker, tmp_path):
+def test_a_run_to_its_end_leaves_use_sim_time_unset_and_echo_works(master, unset, tmp_path):
     launch = run_demo_like(master, tmp_path)
     try:
         # while it runs, the launch's nodes follow /clock
@@ -71,11 +76,11 @@ def test_a_run_to_its_end_leaves_use_sim_time_unset_and_echo_works(master, ticke
         launch.kill()
     assert code == 0, launch.tail()
     assert 'demo run over' in launch.output(), 'the monitor did not end the launch:\n' + launch.tail()
-    assert sim_time_state(master) == (False, None), launch.tail()
-    assert 'data: "tick"' in (echo_one(master) or ''), 'rostopic echo waited for a /clock'
+    # (what /use_sim_time holds, whether a rate-paced node's topic could be echoed)
+    assert (sim_time_state(master), ticks_echoed(master)) == ((False, None), True), launch.tail()
 
 
-def test_ctrl_c_puts_back_the_old_value(master, ticker, tmp_path):
+def test_ctrl_c_puts_back_the_old_value(master, tmp_path):
     master.set_param(PARAM, False)
     launch = run_demo_like(master, tmp_path, 'max_duration_s:=600')
     try:
@@ -86,11 +91,10 @@ def test_ctrl_c_puts_back_the_old_value(master, ticker, tmp_path):
     finally:
         launch.kill()
     assert code == 0, launch.tail()
-    assert sim_time_state(master) == (True, False), launch.tail()
-    assert 'data: "tick"' in (echo_one(master) or '')
+    assert (sim_time_state(master), ticks_echoed(master)) == ((True, False), True), launch.tail()
 
 
-def test_a_launch_that_sets_it_false_puts_back_true(master, ticker, tmp_path):
+def test_a_launch_that_sets_it_false_puts_back_true(master, tmp_path):
     """sim.launch's default sets /use_sim_time false; a true before it (a bag played with --clock) comes back."""
     master.set_param(PARAM, True)
     launch = run_demo_like(master, tmp_path, 'use_sim_time:=false')
