@@ -159,12 +159,20 @@ def test_demo_launch_with_rviz_resolves_every_node_and_file_in_the_install_space
     assert files and all(f.startswith(str(prefix)) for f in files), files
     assert os.path.join(str(prefix), 'share', 'sk_tracking', 'launch', 'rviz.launch') in files
     assert {'/rviz', '/odom_path', '/camera_frame', '/simulator', '/mediapipe', '/demo_monitor'} <= set(nodes)
+    # sim_time.launch's restoring nodes have anonymous names, new in each roslaunch run (no
+    # --args NAME for them): their script, which the launch also runs as a command, is installed
+    anonymous = [n for n in nodes if n.startswith('/sim_time_restore_')]
+    assert anonymous
+    nodes = [n for n in nodes if n not in anonymous]
+    out = in_install_space(tmp, prefix, 'rosrun --prefix echo sk_tracking sim_time_restore.py')
+    assert out.returncode == 0 and out.stdout.split()[0].startswith(str(prefix)), (out.stdout, out.stderr[-2000:])
     commands = in_install_space(tmp, prefix, ' && '.join('roslaunch --args %s %s' % (n, args) for n in nodes))
     assert commands.returncode == 0, commands.stderr[-3000:]
     lines = commands.stdout.splitlines()
     assert len(lines) == len(nodes)
     for node, line in zip(nodes, lines):
-        executable = line.split()[0]
+        # a node in a namespace (husky/robot_state_publisher) starts with ROS_NAMESPACE=...
+        executable = next(word for word in line.split() if not word.startswith('ROS_NAMESPACE='))
         assert os.access(executable, os.X_OK), (node, line)
         assert executable.startswith((str(prefix), '/usr/lib/')), (node, line)  # Debian's rviz, not the source tree
         assert ROOT not in line, (node, line)
