@@ -22,8 +22,11 @@
   <arg name="arm" default="false" doc="simulate the xarm6 beside the Husky"/>
   <arg name="rviz" default="false" doc="open RViz on the simulated base (robot model, TF, path)"/>
 
-  <!-- sim.launch sets it too (follow_clock); set here so no node of this file can start on the wall clock -->
-  <param name="/use_sim_time" value="true"/>
+  <!-- sim.launch sets it too (follow_clock); set here so no node of this file can start on the
+       wall clock, and put back (deleted when it was not set) when the launch ends -->
+  <include file="$(find sk_tracking)/launch/sim_time.launch">
+    <arg name="value" value="true"/>
+  </include>
 
   <include file="$(find sk_tracking)/launch/detector.launch">
     <arg name="model" value="$(arg model)"/>

@@ -138,6 +138,7 @@ def test_robot_yaml_is_read_by_the_nodes_not_loaded_by_roslaunch():
         assert '/%s/timeout_s' % node not in params and '/%s/robot/timeout_s' % node not in params
 
 
+@pytest.mark.system
 def test_only_sim_time_launch_sets_use_sim_time_and_it_starts_the_restoring_node():
     """Every launch that sets /use_sim_time includes launch/sim_time.launch, which records
     the old value while roslaunch reads the file and starts the node that puts it back."""
@@ -149,7 +150,7 @@ def test_only_sim_time_launch_sets_use_sim_time_and_it_starts_the_restoring_node
     assert params['previous'].get('command') == 'rosrun sk_tracking sim_time_restore.py --previous'
     for name, args in [('sim.launch', []), ('sim.launch', ['use_sim_time:=true']),
                        ('detect.launch', ['model:=m', 'video_time:=true']), ('operator.launch', ['video_time:=true']),
-                       ('demo.launch', ['model:=m'])]:
+                       ('demo.launch', ['model:=m']), ('replay.launch', ['model:=m'])]:
         params = dumped_params(name, *args)
         restorers = [k for k in params if re.match(r'/sim_time_restore_\w+/previous$', k)]
         assert restorers, (name, args)

@@ -26,6 +26,9 @@ import media
 from launch_helpers import DUPLICATE_NAME, START_DEADLINE_S, Launch, Master
 from ros_helpers import wait_for
 
+#: roslaunch reads the files (and runs their commands); roscore and roslaunch processes.
+pytestmark = pytest.mark.system
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCH = os.path.join(ROOT, 'launch')
 

@@ -18,6 +18,9 @@ import pytest
 from launch_helpers import Launch, Master, START_DEADLINE_S
 from ros_helpers import wait_for
 
+#: roscore, roslaunch, rostopic processes.
+pytestmark = pytest.mark.system
+
 PARAM = '/use_sim_time'
 HERE = os.path.dirname(os.path.abspath(__file__))
 #: rospy's start and three messages at 5 Hz on a busy 2-core machine.
