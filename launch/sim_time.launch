@@ -6,7 +6,7 @@
        so two launches never clash) puts it back on its shutdown: the launch's normal end
        (launch_end: demo.launch's monitor, record, train) and Ctrl-C alike. A parameter
        that was not set is deleted again, so the next rostopic echo does not wait for a
-       /clock that never comes. Included by detect.launch, operator.launch and sim.launch
+       /clock that never comes. Included by detect.launch, operator.launch, replay.launch and sim.launch
        (which every video-time launch includes):
          <include file="$(find sk_tracking)/launch/sim_time.launch"><arg name="value" value="true"/></include> -->
   <arg name="value" default="true" doc="what /use_sim_time holds while the launch runs (true: every node follows /clock)"/>
