@@ -68,8 +68,12 @@ def test_a_bag_of_the_demo_drive_replays_the_same_path_through_demo_launch(maste
     assert abs(first['heading_change_deg']) >= 45.0 and first['distance_m'] >= 1.0, first
     worst_m, worst_deg = compare_paths(poses(tmp_path / 'run1.bag'), poses(tmp_path / 'run2.bag'), stamps)
     assert worst_m < TOLERANCE_M and worst_deg < TOLERANCE_DEG, (worst_m, worst_deg, log2[-3000:])
-    # The monitor saw the same run: every frame, the same gestures, distance and heading.
-    assert again['frames'] == first['frames'], (first['frames'], again['frames'])
+    # The monitor saw the same run: the same gestures, distance and heading. Its frame count
+    # is its own: in video time the monitor is not part of the lockstep, so on a busy machine
+    # it can miss a run's first frames before its subscription connects (the fresh-clone run
+    # beside two busy loops: 358 of 362 in the recorded run, 362 in the replay). The path
+    # above is compared at every frame's time.
+    assert abs(again['frames'] - first['frames']) <= max(2, 0.02 * first['frames']), (first['frames'], again['frames'])
     assert again['gestures_seen'] == first['gestures_seen']
     assert abs(again['distance_m'] - first['distance_m']) < TOLERANCE_M
     assert abs(again['heading_change_deg'] - first['heading_change_deg']) < TOLERANCE_DEG
