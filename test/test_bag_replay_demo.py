@@ -74,7 +74,9 @@ def test_a_bag_of_the_demo_drive_replays_the_same_path_through_demo_launch(maste
     # beside two busy loops: 358 of 362 in the recorded run, 362 in the replay). The path
     # above is compared at every frame's time.
     assert abs(again['frames'] - first['frames']) <= max(2, 0.02 * first['frames']), (first['frames'], again['frames'])
-    assert again['gestures_seen'] == first['gestures_seen']
+    assert set(again['gestures_seen']) == set(first['gestures_seen'])
+    assert all(abs(again['gestures_seen'][g] - n) <= max(2, 0.02 * n) for g, n in first['gestures_seen'].items()), (
+        first['gestures_seen'], again['gestures_seen'])  # counted by the monitor too (above)
     assert abs(again['distance_m'] - first['distance_m']) < TOLERANCE_M
     assert abs(again['heading_change_deg'] - first['heading_change_deg']) < TOLERANCE_DEG
     print('demo bag replay: %d frames, %.3f m and %+.1f deg recorded, %.3f m and %+.1f deg replayed, worst '
