@@ -186,10 +186,7 @@ class LandmarkPipeline:
                 if frame is None:
                     if ended:
                         return 'ended'
-                    silent_s = time.monotonic() - last_frame_t
-                    if on_idle is not None and silent_s >= self.frame_timeout_s:
-                        on_idle(silent_s)
-                        last_frame_t = time.monotonic()
+                    last_frame_t = self._report_idle(on_idle, last_frame_t)
                     continue
                 last_frame_t = time.monotonic()
                 if before_process is not None:
@@ -202,6 +199,14 @@ class LandmarkPipeline:
         finally:
             if self._grabber is not None:
                 self._grabber.close()
+
+    def _report_idle(self, on_idle, last_frame_t):
+        """Calls ``on_idle(silent_s)`` once no frame came for ``frame_timeout_s``; the new last-frame time."""
+        silent_s = time.monotonic() - last_frame_t
+        if on_idle is not None and silent_s >= self.frame_timeout_s:
+            on_idle(silent_s)
+            return time.monotonic()
+        return last_frame_t
 
     def _run_pooled(self, on_result, should_stop, on_idle, max_frames, before_process):
         """:meth:`run` over a DetectorPool: up to one frame per worker in flight, results in order.
@@ -241,10 +246,7 @@ class LandmarkPipeline:
                 elif not in_flight:
                     if ended:
                         return 'ended'
-                    silent_s = time.monotonic() - last_frame_t
-                    if on_idle is not None and silent_s >= self.frame_timeout_s:
-                        on_idle(silent_s)
-                        last_frame_t = time.monotonic()
+                    last_frame_t = self._report_idle(on_idle, last_frame_t)
                     continue
             if not in_flight:
                 continue
