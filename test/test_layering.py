@@ -4,7 +4,7 @@ The house (README, "Inside the library"): ``core`` at the bottom; ``perception``
 ``data``, ``rules`` and ``people`` on perception; ``learning`` on data; ``motion`` on
 learning; ``control`` on rules and learning; ``sim`` on control; ``viz`` (what viewers are
 fed) on core; ``ros``, ``commands`` and
-``bench`` on top. Every import is counted, also those inside functions, so a late import
+``bench`` on top, with ``nodes`` (the index of every node's parameter declaration). Every import is counted, also those inside functions, so a late import
 cannot hide an arrow running back up.
 """
 
@@ -32,6 +32,9 @@ ALLOWED = {
     'commands': {'core', 'perception', 'people', 'data', 'rules', 'learning', 'motion', 'control'},
     'bench': {'core', 'perception', 'people', 'data', 'rules', 'learning', 'motion', 'control'},
     'cli': {'commands'},
+    # The index of every node's parameter declaration (docs and launch-file checks).
+    'nodes': {'core', 'perception', 'people', 'data', 'rules', 'learning', 'motion', 'control', 'demo', 'sim',
+              'viz'},
     '__main__': {'cli'},
     '__init__': set(),
 }

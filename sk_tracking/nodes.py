@@ -1,0 +1,24 @@
+"""Every node's parameter declaration, by the program a launch file starts.
+
+The one index of :class:`sk_tracking.core.declarations.Declaration` objects: the docs'
+parameter tables are written from it (``tools/parameter_docs.py``) and the tests check
+every launch file's ``<param>`` against it (``test/test_declarations.py``). A node's
+declaration lives beside its config builder in the library; this module only collects
+them.
+"""
+
+from sk_tracking.core.declarations import Declaration
+from sk_tracking.perception.publisher_config import PUBLISHER_PARAMETERS
+from sk_tracking.perception.skeleton import SKELETON_PARAMETERS
+
+#: program -> its Declaration, in the order the docs list them.
+DECLARATIONS = {
+    'holistic_publisher.py': Declaration.combine(
+        'holistic_publisher.py', [PUBLISHER_PARAMETERS, SKELETON_PARAMETERS],
+        'MediaPipe landmarks of every frame on H_Topic, with the skeleton and TF of the person'),
+}
+
+
+def declaration(program):
+    """The Declaration of ``program`` (``detector.py``); KeyError for a program without one."""
+    return DECLARATIONS[program]
