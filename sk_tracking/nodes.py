@@ -16,6 +16,14 @@ DECLARATIONS = {
     'holistic_publisher.py': Declaration.combine(
         'holistic_publisher.py', [PUBLISHER_PARAMETERS, SKELETON_PARAMETERS],
         'MediaPipe landmarks of every frame on H_Topic, with the skeleton and TF of the person'),
+
+    # people: the operator publisher
+
+    # data and learning: the logger, the trainer, the detector, motion gestures
+
+    # robot control, the mux, the simulator, viewers and tools
+
+    # the demos: drone, pan-tilt, rc-car, body poses, fingertip
 }
 
 

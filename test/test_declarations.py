@@ -27,16 +27,46 @@ SCRIPTS = os.path.join(ROOT, 'scripts')
 #: Programs still reading their parameters by hand, each to move onto a declaration
 #: (issue #25); the list only shrinks.
 PENDING = {
-    'arm_poses.py', 'bag_recorder.py', 'cmd_vel_mux.py', 'demo_monitor.py', 'detector.py', 'drone_control.py',
-    'drone_sim.py', 'dynparam.py', 'fall_detector.py', 'fingertip_trajectory.py', 'hand_follower.py', 'listener.py',
-    'motion_detector.py', 'odom_path.py', 'operator_publisher.py', 'pan_tilt_sim.py', 'posture_control.py',
-    'rccar_command.py', 'rccar_movement.py', 'robot_control.py', 'robot_description.py', 'sim_time_restore.py',
-    'simulator.py', 'static_frame.py', 'trainer.py', 'user_tracking.py',
+    'arm_poses.py',
+    'bag_recorder.py',
+    'cmd_vel_mux.py',
+    'demo_monitor.py',
+    'detector.py',
+    'drone_control.py',
+    'drone_sim.py',
+    'dynparam.py',
+    'fall_detector.py',
+    'fingertip_trajectory.py',
+    'hand_follower.py',
+    'listener.py',
+    'motion_detector.py',
+    'odom_path.py',
+    'operator_publisher.py',
+    'pan_tilt_sim.py',
+    'posture_control.py',
+    'rccar_command.py',
+    'rccar_movement.py',
+    'robot_control.py',
+    'robot_description.py',
+    'sim_time_restore.py',
+    'simulator.py',
+    'static_frame.py',
+    'trainer.py',
+    'user_tracking.py',
 }
 #: Parameters of the holistic publisher its declaration does not hold yet (video time, the
 #: recording schedule); the list only shrinks.
-PENDING_PUBLISHER = {'video_time', 'sync_topics', 'clock_sync_topics', 'sync_timeout_s', 'clock_start_s',
-                     'classes', 'samples_per_class', 'countdown', 'queue_size'}
+PENDING_PUBLISHER = {
+    'classes',
+    'clock_start_s',
+    'clock_sync_topics',
+    'countdown',
+    'queue_size',
+    'samples_per_class',
+    'sync_timeout_s',
+    'sync_topics',
+    'video_time',
+}
 
 
 def lookup_of(values):
@@ -200,12 +230,21 @@ _HAND_READS = {'number', 'positive', 'integer', 'flag', 'topic', 'topics', 'fram
 _PARSERS = {'parse_float', 'parse_enable', 'parse_topic', 'parse_topics', 'parse_frame_id'}
 #: Modules that still read parameters by hand (issue #25: the list only shrinks).
 PENDING_MODULES = {
-    'sk_tracking/control/robot_control_config.py', 'sk_tracking/control/safety.py',
-    'sk_tracking/control/mux_config.py', 'sk_tracking/perception/video_time.py', 'sk_tracking/viz/trail.py',
-    'sk_tracking/viz/frames.py', 'sk_tracking/learning/detection.py', 'sk_tracking/core/param_restore.py',
-    'sk_tracking/people/arbiter.py', 'sk_tracking/people/hri.py', 'sk_tracking/sim/config.py',
-    'sk_tracking/data/dataset_writer.py', 'sk_tracking/learning/trainer.py', 'sk_tracking/motion/recogniser.py',
+    'sk_tracking/control/mux_config.py',
+    'sk_tracking/control/robot_control_config.py',
+    'sk_tracking/control/safety.py',
+    'sk_tracking/core/param_restore.py',
+    'sk_tracking/data/dataset_writer.py',
     'sk_tracking/data/recording.py',
+    'sk_tracking/learning/detection.py',
+    'sk_tracking/learning/trainer.py',
+    'sk_tracking/motion/recogniser.py',
+    'sk_tracking/people/arbiter.py',
+    'sk_tracking/people/hri.py',
+    'sk_tracking/perception/video_time.py',
+    'sk_tracking/sim/config.py',
+    'sk_tracking/viz/frames.py',
+    'sk_tracking/viz/trail.py',
 }
 
 
