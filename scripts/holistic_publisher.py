@@ -32,7 +32,7 @@ from sk_tracking.data.recording import schedule_from_params
 from sk_tracking.perception.drawing import DisplayWindow, connections, draw_landmarks, draw_text_box
 from sk_tracking.perception.pipeline import LandmarkPipeline
 from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher_config
-from sk_tracking.perception.skeleton import skeleton_config
+from sk_tracking.perception.skeleton_config import skeleton_config
 from sk_tracking.perception.sources import SourceError
 from sk_tracking.perception.video_time import video_time_config
 from sk_tracking.perception.worker_pool import StartCancelled, WorkerError, build_detector

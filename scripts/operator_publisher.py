@@ -38,7 +38,7 @@ from sk_tracking.people.operator_tracking import build_operator_tracker, draw_pe
 from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
 from sk_tracking.perception.pipeline import LandmarkPipeline
 from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher_config
-from sk_tracking.perception.skeleton import skeleton_config
+from sk_tracking.perception.skeleton_config import skeleton_config
 from sk_tracking.perception.sources import SourceError
 from sk_tracking.perception.video_time import video_time_config
 from sk_tracking.ros.params import build_or_exit, init_node, lookup_with_globals

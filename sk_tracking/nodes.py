@@ -9,7 +9,7 @@ them.
 
 from sk_tracking.core.declarations import Declaration
 from sk_tracking.perception.publisher_config import PUBLISHER_PARAMETERS
-from sk_tracking.perception.skeleton import SKELETON_PARAMETERS
+from sk_tracking.perception.skeleton_config import SKELETON_PARAMETERS
 
 #: program -> its Declaration, in the order the docs list them.
 DECLARATIONS = {

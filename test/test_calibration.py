@@ -7,7 +7,7 @@ import pytest
 from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.params import MISSING
 from sk_tracking.perception.calibration import CalibrationError, load_calibration
-from sk_tracking.perception.skeleton import skeleton_config
+from sk_tracking.perception.skeleton_config import skeleton_config
 
 #: As camera_calibration's cameracalibrator.py writes it (ost.yaml), for a 1768x994 camera.
 GOOD = """image_width: 1768

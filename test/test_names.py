@@ -15,7 +15,7 @@ from sk_tracking.core import names
 from sk_tracking.core.params import MISSING, ParameterError, Params
 from sk_tracking.learning.detection import detector_config
 from sk_tracking.perception.publisher_config import publisher_config
-from sk_tracking.perception.skeleton import skeleton_config
+from sk_tracking.perception.skeleton_config import skeleton_config
 from sk_tracking.perception.video_time import video_time_config
 from sk_tracking.sim.config import simulator_config
 from sk_tracking.viz.frames import static_frame_config

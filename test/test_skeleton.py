@@ -9,7 +9,8 @@ from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.perception.landmark_detector import Detection, LandmarkDetector
 from sk_tracking.perception.landmarks import Hand, Pose
 from sk_tracking.perception.skeleton import (OPTICAL_TO_BODY, SkeletonBuilder, SkeletonError, fit_translation,
-                                             pinhole_camera, quaternion_xyzw, resolve_convention, skeleton_config)
+                                             pinhole_camera, quaternion_xyzw, resolve_convention)
+from sk_tracking.perception.skeleton_config import skeleton_config
 
 BODY = ('right_hand', 'left_hand', 'pose')
 

@@ -96,7 +96,7 @@ class PeopleViz:
     Called from one thread (the node's perception loop).
 
     Args:
-        config: :class:`sk_tracking.perception.skeleton.SkeletonConfig`.
+        config: :class:`sk_tracking.perception.skeleton_config.SkeletonConfig`.
         mirrored: the images are mirrored selfie views.
     """
 
