@@ -126,13 +126,13 @@ class Parameter:
         kind = self.kind
         if kind == 'number':
             value = params.number(self.name, default, self.minimum, self.maximum, self.allow_inf)
-            if self.above and value <= self.minimum:
+            if self.above and self.minimum is not None and value <= self.minimum:
                 raise ParameterError('parameter %s must be > %g, got %g' % (self.name, self.minimum, value))
-            if self.below and value >= self.maximum:
+            if self.below and self.maximum is not None and value >= self.maximum:
                 raise ParameterError('parameter %s must be < %g, got %g' % (self.name, self.maximum, value))
         elif kind == 'integer':
             value = params.integer(self.name, default, self.minimum, self.maximum)
-            if self.above and value <= self.minimum:
+            if self.above and self.minimum is not None and value <= self.minimum:
                 raise ParameterError('parameter %s must be > %d, got %d' % (self.name, self.minimum, value))
         elif kind == 'flag':
             value = params.flag(self.name, default)

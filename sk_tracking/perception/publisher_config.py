@@ -2,7 +2,7 @@
 
 import collections
 
-from sk_tracking.core.declarations import Declaration, Parameter
+from sk_tracking.core.declarations import Declaration, Lookup, Parameter
 from sk_tracking.core.params import ParameterError
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS
 from sk_tracking.perception.layout import LayoutError, parse_parts
@@ -24,7 +24,7 @@ TOPIC_PREFIX = 'topic:'
 COMPRESSED_PREFIX = 'compressed:'
 
 
-def _rate_problem(rate_hz):
+def _rate_problem(rate_hz: float) -> str:
     return '' if rate_hz == 0 or rate_hz >= MIN_RATE_HZ else \
         'must be 0 (unpaced) or >= %g, got %g' % (MIN_RATE_HZ, rate_hz)
 
@@ -72,7 +72,7 @@ PUBLISHER_PARAMETERS = Declaration('publisher', [
 GLOBAL_PARAMETERS = PUBLISHER_PARAMETERS.global_names()
 
 
-def publisher_config(lookup):
+def publisher_config(lookup: Lookup) -> PublisherConfig:
     """Builds the holistic publisher's configuration from its parameters
     (:data:`PUBLISHER_PARAMETERS`).
 

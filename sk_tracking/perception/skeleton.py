@@ -40,11 +40,13 @@ camera would see them.
 
 import collections
 import math
+from typing import Optional
 
 import numpy as np
 
 from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.perception.camera_model import CameraModel
+from sk_tracking.perception.landmark_detector import Detection
 from sk_tracking.perception.landmarks import Hand, Pose
 
 CONVENTIONS = ('auto', 'body', 'optical')
@@ -79,7 +81,7 @@ class SkeletonError(ConfigurationError):
     """A skeleton setting that cannot work; the message names the parameter."""
 
 
-def resolve_convention(convention, frame_id):
+def resolve_convention(convention: str, frame_id: str) -> str:
     """'body' or 'optical' for a frame (see the module docstring for ``auto``).
 
     Raises:
@@ -93,12 +95,13 @@ def resolve_convention(convention, frame_id):
     return 'optical' if frame_id.endswith('_optical_frame') or frame_id.endswith('_optical') else 'body'
 
 
-def pinhole_camera(width, height, horizontal_fov_deg):
+def pinhole_camera(width: int, height: int, horizontal_fov_deg: float) -> CameraModel:
     """The ideal pinhole CameraModel of a ``width`` x ``height`` image spanning ``horizontal_fov_deg``."""
     return CameraModel.from_fov(width, height, horizontal_fov_deg)
 
 
-def fit_translation(world_xyz, pixels, weights, camera):
+def fit_translation(world_xyz: np.ndarray, pixels: np.ndarray, weights: np.ndarray,
+                    camera: CameraModel) -> Optional[np.ndarray]:
     """The translation (optical frame, metres) that projects ``world_xyz`` onto ``pixels``.
 
     Args:
@@ -137,7 +140,7 @@ def fit_translation(world_xyz, pixels, weights, camera):
     return solution
 
 
-def body_rotation(pose_world):
+def body_rotation(pose_world: np.ndarray) -> np.ndarray:
     """The person's axes (columns x facing, y left, z up) in optical coordinates.
 
     From the world pose: y along right hip -> left hip, z along hips -> shoulders made
@@ -160,7 +163,7 @@ def body_rotation(pose_world):
     return np.column_stack([x, y, z])
 
 
-def quaternion_xyzw(rotation):
+def quaternion_xyzw(rotation: np.ndarray) -> np.ndarray:
     """A unit quaternion (x, y, z, w) for a 3x3 rotation matrix."""
     m = np.asarray(rotation, np.float64)
     trace = m[0, 0] + m[1, 1] + m[2, 2]
@@ -176,8 +179,8 @@ def quaternion_xyzw(rotation):
     else:
         s = 2.0 * math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
         q = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, s / 4.0, (m[1, 0] - m[0, 1]) / s]
-    q = np.array(q)
-    return q / np.linalg.norm(q)
+    unit = np.array(q)
+    return unit / np.linalg.norm(unit)
 
 
 class SkeletonBuilder:
@@ -195,7 +198,8 @@ class SkeletonBuilder:
         sk_tracking.perception.camera_model.CameraModelError: on a bad field of view.
     """
 
-    def __init__(self, horizontal_fov_deg=60.0, convention='body', mirrored=False, min_visibility=MIN_VISIBILITY):
+    def __init__(self, horizontal_fov_deg: float = 60.0, convention: str = 'body', mirrored: bool = False,
+                 min_visibility: float = MIN_VISIBILITY) -> None:
         if convention not in ('body', 'optical'):
             raise SkeletonError("convention must be 'body' or 'optical', got %r" % (convention,))
         CameraModel.from_fov(640, 480, horizontal_fov_deg)  # refuses a bad field of view now
@@ -204,7 +208,7 @@ class SkeletonBuilder:
         self.mirrored = bool(mirrored)
         self.min_visibility = min_visibility
 
-    def build(self, detection, camera=None):
+    def build(self, detection: Detection, camera: Optional[CameraModel] = None) -> Optional[PersonSkeleton]:
         """The person of ``detection`` in the camera frame, or None when nobody can be placed.
 
         Parts without world landmarks and not attachable to a pose (a hand without a pose

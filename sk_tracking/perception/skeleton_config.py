@@ -6,7 +6,7 @@ The geometry they drive is :mod:`sk_tracking.perception.skeleton`.
 import collections
 import re
 
-from sk_tracking.core.declarations import Declaration, Parameter
+from sk_tracking.core.declarations import Declaration, Lookup, Parameter
 from sk_tracking.perception.calibration import PARAMETER as CALIBRATION_PARAMETER
 from sk_tracking.perception.calibration import load_calibration
 from sk_tracking.perception.skeleton import CONVENTIONS
@@ -19,7 +19,7 @@ SkeletonConfig = collections.namedtuple('SkeletonConfig', [
     defaults=(None, ''))
 
 
-def _body_id_problem(value):
+def _body_id_problem(value: str) -> str:
     return '' if _BODY_ID.match(value) else \
         'must be letters, digits and _ (it names the frame body_<id>), got %r' % value
 
@@ -46,7 +46,7 @@ SKELETON_PARAMETERS = Declaration('skeleton', [
 ])
 
 
-def skeleton_config(lookup):
+def skeleton_config(lookup: Lookup) -> SkeletonConfig:
     """The people-in-RViz parameters of a perception node (markers and TF).
 
     Args:
