@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The pose classifier node: Holistic landmarks on ``H_Topic`` in, ``Gesture`` on ``gesture`` out.
 
-Every frame is classified with a trained model bundle (``sk_tracking.learning.detection``):
+Every frame is classified with a trained model bundle (``sk_tracking.learning.detector``):
 per-class thresholds, N-frame smoothing, and the mapped action from the ``actions``
 YAML. A frame missing a part the model needs publishes an empty name. With
 ``image_topic`` set, the report's CLASS/PROB box is drawn beside the person's left ear
@@ -23,8 +23,10 @@ from sensor_msgs.msg import Image
 from sk_tracking.core.actions import check_mapped_classes
 from sk_tracking.core.health import EventRate
 from sk_tracking.learning.bundle import LayoutMismatchError, version_warnings
-from sk_tracking.learning.detection import build_detector, detector_config, detector_status, draw_overlay
+from sk_tracking.learning.detector_config import build_detector, detector_config
+from sk_tracking.learning.detector_health import detector_status
 from sk_tracking.msg import Gesture, Holistic
+from sk_tracking.perception.drawing import draw_overlay
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.diagnostics import Diagnostics
 from sk_tracking.ros.image_source import ImageMessageError, to_bgr

@@ -8,6 +8,7 @@ them.
 """
 
 from sk_tracking.core.declarations import Declaration
+from sk_tracking.learning.detector_parameters import DETECTOR_PARAMETERS
 from sk_tracking.perception.publisher_config import PUBLISHER_PARAMETERS
 from sk_tracking.perception.skeleton_config import SKELETON_PARAMETERS
 
@@ -20,6 +21,7 @@ DECLARATIONS = {
     # people: the operator publisher
 
     # data and learning: the logger, the trainer, the detector, motion gestures
+    'detector.py': DETECTOR_PARAMETERS,
 
     # robot control, the mux, the simulator, viewers and tools
 

@@ -440,3 +440,12 @@ def test_save_refuses_what_load_would_refuse_and_writes_nothing(result, data_dir
     with pytest.raises(BundleError, match=r'its model.skops would hold \d+ bytes, more than the 100'):
         b.save('models/big', data_dir)
     assert not os.path.exists(models_dir(data_dir)) or os.listdir(models_dir(data_dir)) == []
+
+
+def test_a_bad_metadata_value_is_quoted_as_every_other_message_quotes_it():
+    # bundle_format quotes values with core.config_files.brief, not a shorter copy of its own.
+    from sk_tracking.core.config_files import brief
+    value = 'x' * 500
+    with pytest.raises(BundleError) as err:
+        bundle_format.validate_meta({'format': value}, 'b.skbundle')
+    assert brief(value) in str(err.value)

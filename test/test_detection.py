@@ -8,9 +8,13 @@ import synthetic
 from sk_tracking.core.actions import ActionMap
 from sk_tracking.core.params import ParameterError
 from sk_tracking.learning.bundle import Bundle, LayoutMismatchError
-from sk_tracking.learning.detection import (Detector, Smoother, class_probabilities, draw_overlay,
-                                   overlay_anchor, overlay_lines, parse_thresholds, top_classes)
+from sk_tracking.learning.detector import Detector, FrameResult
+from sk_tracking.learning.detector_config import build_detector, detector_config
+from sk_tracking.learning.probabilities import class_probabilities, top_classes
+from sk_tracking.learning.smoothing import Smoother
+from sk_tracking.learning.thresholds import parse_thresholds
 from sk_tracking.learning.training import train
+from sk_tracking.perception.drawing import draw_overlay, overlay_anchor, overlay_lines
 from sk_tracking.perception.landmarks import Pose
 from sk_tracking.perception.layout import Layout
 
@@ -170,7 +174,6 @@ def test_overlay_box_sits_beside_the_left_ear():
     assert overlay_anchor(landmarks, 640, 480) == (160, 240)
     assert overlay_anchor({'pose': None}, 640, 480) == (10, 10)
     image = np.zeros((480, 640, 3), np.uint8)
-    from sk_tracking.learning.detection import FrameResult
     result = FrameResult('GO', 0.91, 'GO', 'GO', 0.91, '')
     assert overlay_lines(result) == ['CLASS GO', 'PROB 0.91']
     draw_overlay(image, result, landmarks)
@@ -185,7 +188,6 @@ def config_lookup(values):
 
 
 def test_detector_config_reads_defaults_and_names_bad_parameters(tmp_path):
-    from sk_tracking.learning.detection import detector_config
     config = detector_config(config_lookup({'model': 'arms', 'data_dir': str(tmp_path)}))
     assert (config.threshold, config.smoothing_frames, config.actions, config.image_topic) == (0.7, 1, '', '')
     assert config.data_dir == str(tmp_path) and config.required_parts is None
@@ -205,7 +207,6 @@ def test_detector_config_reads_defaults_and_names_bad_parameters(tmp_path):
 def test_build_detector_loads_bundle_thresholds_and_actions(bundles, tmp_path):
     import os
     from sk_tracking.learning.bundle import models_dir
-    from sk_tracking.learning.detection import build_detector, detector_config
     bundles['lr'].save(os.path.join(models_dir(str(tmp_path)), 'demo'))
     actions = tmp_path / 'actions.yaml'
     actions.write_text('mapping:\n  GO: {action: GO, min_probability: 0.5}\n')

@@ -5,7 +5,8 @@ import pytest
 
 from sk_tracking.control.robot_control import RobotControl
 from sk_tracking.core.health import OK, WARN, EventRate
-from sk_tracking.learning.detection import FrameResult, detector_status
+from sk_tracking.learning.detector import FrameResult
+from sk_tracking.learning.detector_health import detector_status
 
 
 class FakeClock:

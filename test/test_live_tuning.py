@@ -10,7 +10,8 @@ from sk_tracking.control.pan_tilt import GAIN_NAMES, MAX_TUNED_GAIN, JointLimits
 from sk_tracking.control.pid import PID, PIDError
 from sk_tracking.core.tuning import TuningError, finite_number, whole_number
 from sk_tracking.learning.bundle import Bundle
-from sk_tracking.learning.detection import MAX_TUNED_SMOOTHING_FRAMES, Detector
+from sk_tracking.learning.detector import MAX_TUNED_SMOOTHING_FRAMES, Detector
+from sk_tracking.learning.detector_parameters import DETECTOR_PARAMETERS
 from sk_tracking.learning.training import train
 
 POSE = synthetic.POSE
@@ -81,6 +82,17 @@ def test_detector_tunables_show_what_is_in_force(bundle):
     assert (by_name['threshold'].value, by_name['threshold'].minimum, by_name['threshold'].maximum) == (0.6, 0.0, 1.0)
     assert (by_name['smoothing_frames'].kind, by_name['smoothing_frames'].maximum) == ('int', 150)
     det.tune(smoothing_frames=150)  # a start value above the usual maximum stays reachable
+
+
+def test_detector_tunables_are_its_declared_parameters(bundle):
+    # dynamic_reconfigure shows what the declaration says: the same names, bounds and docs.
+    tunables = Detector(bundle).tunables()
+    assert [t.name for t in tunables] == list(DETECTOR_PARAMETERS.tunable_names()) == ['threshold', 'smoothing_frames']
+    for t in tunables:
+        declared = DETECTOR_PARAMETERS[t.name]
+        assert (t.description, t.minimum) == (declared.doc, declared.minimum)
+    assert tunables[0].maximum == DETECTOR_PARAMETERS['threshold'].maximum
+    assert tunables[1].maximum == MAX_TUNED_SMOOTHING_FRAMES
 
 
 # --- PID and the hand follower -----------------------------------------------------------------

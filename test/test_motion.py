@@ -13,7 +13,7 @@ import pytest
 
 from sk_tracking import motion
 from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.learning.detection import class_probabilities
+from sk_tracking.learning.probabilities import class_probabilities
 
 HELD_BACK = [  # (palm length, amplitude in palms, duration s, start)
     (0.06, 2.6, 0.5, (0.40, 0.45)),

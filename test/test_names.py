@@ -13,7 +13,7 @@ from sk_tracking.control.mux_config import mux_config
 from sk_tracking.control.robot_control_config import robot_control_config
 from sk_tracking.core import names
 from sk_tracking.core.params import MISSING, ParameterError, Params
-from sk_tracking.learning.detection import detector_config
+from sk_tracking.learning.detector_config import detector_config
 from sk_tracking.perception.publisher_config import publisher_config
 from sk_tracking.perception.skeleton_config import skeleton_config
 from sk_tracking.perception.video_time import video_time_config

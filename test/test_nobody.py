@@ -21,7 +21,7 @@ from sk_tracking.data import dataset_writer
 from sk_tracking.data.dataset import read_dataset
 from sk_tracking.learning.algorithms import TrainingError
 from sk_tracking.learning.bundle import Bundle, load, models_dir
-from sk_tracking.learning.detection import Detector
+from sk_tracking.learning.detector import Detector
 from sk_tracking.learning.trainer import train_to_bundle
 from sk_tracking.learning.training import nobody_rows, required_parts, train
 from sk_tracking.perception.layout import (ABSENT, ALL_ZERO, NOBODY, ONE_POINT, POINT_TOLERANCE, Layout,

@@ -7,7 +7,7 @@ import pytest
 from sk_tracking.control.robot_config import ROBOT_CONFIG_KEYS, RobotConfigError, robot_config_lookup
 from sk_tracking.control.robot_control_config import robot_control_config
 from sk_tracking.core.params import MAX_QUEUE_SIZE, MISSING, REPLAY_QUEUE_SIZE, ParameterError, Params, input_queue_size
-from sk_tracking.learning.detection import detector_config
+from sk_tracking.learning.detector_config import detector_config
 
 
 def lookup(values):

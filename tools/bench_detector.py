@@ -32,7 +32,7 @@ from sk_tracking.bench.training_grid import synthetic_rows  # noqa: E402
 from sk_tracking.data.dataset import Dataset  # noqa: E402
 from sk_tracking.learning.algorithms import DEFAULT_ALGORITHMS, parse_param_settings
 from sk_tracking.learning.bundle import Bundle  # noqa: E402
-from sk_tracking.learning.detection import Detector  # noqa: E402
+from sk_tracking.learning.detector import Detector  # noqa: E402
 from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import DEFAULT_PARTS, Layout  # noqa: E402
 

@@ -32,7 +32,7 @@ from sk_tracking.data import project
 from sk_tracking.data.recording import LabelsError, SpanLabels
 from sk_tracking.learning import bundle as bundles
 from sk_tracking.learning import evaluation
-from sk_tracking.learning.detection import DEFAULT_THRESHOLD
+from sk_tracking.learning.detector_parameters import DEFAULT_THRESHOLD
 from sk_tracking.perception.image_messages import ImageMessageError, image_from_message
 from sk_tracking.perception.landmark_detector import SOLUTIONS, LandmarkDetector, PerceptionError
 from sk_tracking.perception.layout import Layout, LayoutError

@@ -11,7 +11,8 @@ from sk_tracking.data import project
 from sk_tracking.data.dataset import read_dataset, scan
 from sk_tracking.data.project import DatasetError
 from sk_tracking.learning import bundle as bundles
-from sk_tracking.learning.detection import Detector, top_classes
+from sk_tracking.learning.detector import Detector
+from sk_tracking.learning.probabilities import top_classes
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS
 from sk_tracking.perception.layout import LayoutError, parse_parts
 

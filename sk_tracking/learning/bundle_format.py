@@ -13,6 +13,7 @@ import zipfile
 import zlib
 
 from sk_tracking.core import files
+from sk_tracking.core.config_files import brief
 from sk_tracking.data.project import BUNDLE_EXTENSION
 from sk_tracking.perception.layout import Layout, LayoutError
 
@@ -208,17 +209,12 @@ def _is_number(value):
 def _string_list(meta, field, path, allow_empty=False):
     value = meta.get(field)
     if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
-        _fail(path, field, 'must be a list of non-empty strings, got %s' % _brief(value))
+        _fail(path, field, 'must be a list of non-empty strings, got %s' % brief(value))
     if not value and not allow_empty:
         _fail(path, field, 'must not be empty')
     if len(set(value)) != len(value):
         _fail(path, field, 'lists a name twice')
     return value
-
-
-def _brief(value):
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + '...'
 
 
 def validate_meta(meta, path=''):
@@ -247,10 +243,10 @@ def validate_meta(meta, path=''):
     fmt = meta.get('format')
     if not _is_int(fmt) or fmt not in READABLE_FORMATS:
         raise BundleError('%s: bundle format %s, this version reads %s' % (
-            path, _brief(fmt), ' and '.join(str(f) for f in READABLE_FORMATS)))
+            path, brief(fmt), ' and '.join(str(f) for f in READABLE_FORMATS)))
     if fmt == 1 and not (isinstance(meta.get('sha256'), str) and _HEX64.match(meta['sha256'])):
         raise BundleError('%s: format 1 bundle without a model checksum (sha256 %s) in its metadata; '
-                          'it cannot be checked, so it is refused: retrain it' % (path, _brief(meta.get('sha256'))))
+                          'it cannot be checked, so it is refused: retrain it' % (path, brief(meta.get('sha256'))))
     _string_list(meta, 'classes', path)
     parts = _string_list(meta, 'parts', path)
     try:
@@ -259,45 +255,45 @@ def validate_meta(meta, path=''):
         _fail(path, 'parts', str(exc))
     if meta.get('n_values') != layout.n_values or not _is_int(meta.get('n_values')):
         _fail(path, 'n_values', 'must be %d for parts %s, got %s' % (layout.n_values, ','.join(parts),
-                                                                  _brief(meta.get('n_values'))))
+                                                                  brief(meta.get('n_values'))))
     if not isinstance(meta.get('features'), str) or not meta['features']:
-        _fail(path, 'features', 'must be a feature kind name, got %s' % _brief(meta.get('features')))
+        _fail(path, 'features', 'must be a feature kind name, got %s' % brief(meta.get('features')))
     required = _string_list(meta, 'required_parts', path, allow_empty=True)
     extra = [p for p in required if p not in parts]
     if extra:
         _fail(path, 'required_parts', 'names %s, which parts %s lacks' % (','.join(extra), ','.join(parts)))
     metrics = meta.get('metrics', {})
     if not isinstance(metrics, dict):
-        _fail(path, 'metrics', 'must be an object, got %s' % _brief(metrics))
+        _fail(path, 'metrics', 'must be an object, got %s' % brief(metrics))
     if metrics.get('algorithm') is not None and not isinstance(metrics['algorithm'], str):
-        _fail(path, 'metrics.algorithm', 'must be a string, got %s' % _brief(metrics['algorithm']))
+        _fail(path, 'metrics.algorithm', 'must be a string, got %s' % brief(metrics['algorithm']))
     if metrics.get('accuracy') is not None and not _is_number(metrics['accuracy']):
-        _fail(path, 'metrics.accuracy', 'must be a number, got %s' % _brief(metrics['accuracy']))
+        _fail(path, 'metrics.accuracy', 'must be a number, got %s' % brief(metrics['accuracy']))
     cost = metrics.get('predict_ms')
     if cost is not None and not (_is_number(cost) and cost >= 0):
-        _fail(path, 'metrics.predict_ms', 'must be a number >= 0, got %s' % _brief(cost))
+        _fail(path, 'metrics.predict_ms', 'must be a number >= 0, got %s' % brief(cost))
     reason = metrics.get('selection_reason')
     if reason is not None and not (isinstance(reason, str) and len(reason) <= MAX_REASON_CHARS
                                    and reason.isprintable()):
         _fail(path, 'metrics.selection_reason', 'must be one printable line of at most %d characters, got %s'
-              % (MAX_REASON_CHARS, _brief(reason)))
+              % (MAX_REASON_CHARS, brief(reason)))
     settings = metrics.get('settings', {})
     if not isinstance(settings, dict):
-        _fail(path, 'metrics.settings', 'must be an object, got %s' % _brief(settings))
+        _fail(path, 'metrics.settings', 'must be an object, got %s' % brief(settings))
     if 'motion' in settings:
         motion = settings['motion']
         if not isinstance(motion, dict):
-            _fail(path, 'metrics.settings.motion', 'must be an object, got %s' % _brief(motion))
+            _fail(path, 'metrics.settings.motion', 'must be an object, got %s' % brief(motion))
         if not _is_number(motion.get('window_s')) or motion['window_s'] <= 0:
             _fail(path, 'metrics.settings.motion.window_s', 'must be a number > 0, got %s'
-                  % _brief(motion.get('window_s')))
+                  % brief(motion.get('window_s')))
         if not _is_int(motion.get('n_frames')) or motion['n_frames'] < 4:
             _fail(path, 'metrics.settings.motion.n_frames', 'must be a whole number >= 4, got %s'
-                  % _brief(motion.get('n_frames')))
+                  % brief(motion.get('n_frames')))
     versions = meta.get('versions', {})
     if not isinstance(versions, dict) or not all(isinstance(v, str) for v in versions.values()):
-        _fail(path, 'versions', 'must be an object of version strings, got %s' % _brief(versions))
+        _fail(path, 'versions', 'must be an object of version strings, got %s' % brief(versions))
     for field in ('created', 'source'):
         if meta.get(field) is not None and not isinstance(meta[field], str):
-            _fail(path, field, 'must be a string, got %s' % _brief(meta[field]))
+            _fail(path, field, 'must be a string, got %s' % brief(meta[field]))
     return meta

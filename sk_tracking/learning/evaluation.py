@@ -28,7 +28,8 @@ import math
 
 import numpy as np
 
-from sk_tracking.learning.detection import DEFAULT_THRESHOLD, Detector
+from sk_tracking.learning.detector import Detector
+from sk_tracking.learning.detector_parameters import DEFAULT_THRESHOLD
 
 #: The confusion matrix's column (and a labels class) for "a person, but no class".
 NOTHING = 'nothing'

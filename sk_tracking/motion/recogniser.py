@@ -3,6 +3,7 @@
 import collections
 
 from sk_tracking.learning.motion_features import MotionError
+from sk_tracking.learning.probabilities import class_probabilities
 from sk_tracking.motion.training import load_motion_bundle
 from sk_tracking.motion.trigger import MotionTrigger
 from sk_tracking.motion.window import HAND_CHOICES, MotionWindow
@@ -49,7 +50,6 @@ class MotionRecogniser:
         Returns:
             a :class:`MotionResult`.
         """
-        from sk_tracking.learning.detection import class_probabilities
         if hand is None:
             self.window.clear()
             self.trigger.reset()

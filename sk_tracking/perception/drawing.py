@@ -1,9 +1,11 @@
-"""Drawing landmarks and text on frames for the annotated image topics."""
+"""Drawing landmarks, text and the detector's CLASS/PROB box on frames for the annotated image topics."""
 
 import threading
 
 import cv2
 import numpy as np
+
+from sk_tracking.perception.landmarks import Pose
 
 _CONNECTIONS = {}
 
@@ -69,6 +71,40 @@ def draw_text_box(image, lines, origin=(10, 10), scale=0.6, fg=(255, 255, 255), 
                     scale, fg, 1, cv2.LINE_AA)
     return image
 
+
+
+def overlay_anchor(landmarks, width, height):
+    """Where the original project's report drew its gesture box: beside the left ear, in
+    pixels; the top-left corner without a pose.
+
+    Args:
+        landmarks: dict part -> (n, 4) array of normalised landmarks, or None.
+        width, height: image size in pixels.
+    """
+    pose = landmarks.get('pose')
+    if pose is None:
+        return 10, 10
+    return int(pose[Pose.LEFT_EAR, 0] * width), int(pose[Pose.LEFT_EAR, 1] * height)
+
+
+def overlay_lines(result):
+    """The report's two lines, CLASS and PROB, of a detector's answer for a frame.
+
+    Args:
+        result: anything with ``name``, ``probability``, ``top_name`` and
+            ``top_probability`` (the detector's ``FrameResult``).
+    """
+    name = result.name or result.top_name or '-'
+    return ['CLASS %s' % name, 'PROB %.2f' % (result.probability if result.name else result.top_probability)]
+
+
+def draw_overlay(image, result, landmarks):
+    """Draws the CLASS/PROB box of ``result`` beside the person's left ear onto ``image``
+    (BGR, in place) and returns it; orange when a class is recognised, grey when not."""
+    height, width = image.shape[:2]
+    x, y = overlay_anchor(landmarks, width, height)
+    colour = (16, 117, 245) if result.name else (90, 90, 90)  # the report's orange when recognised
+    return draw_text_box(image, overlay_lines(result), origin=(x + 10, y - 30), bg=colour)
 
 class DisplayWindow:
     """An OpenCV window owned by one thread, as HighGUI requires."""
