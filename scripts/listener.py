@@ -25,7 +25,8 @@ import threading
 import rospy
 
 from sk_tracking.core.paths import PathError, make_parent
-from sk_tracking.data.dataset_writer import DatasetWriter, logger_config
+from sk_tracking.data.dataset_writer import DatasetWriter
+from sk_tracking.data.logger_config import logger_config
 from sk_tracking.data.project import DatasetError, WriteFailedError
 from sk_tracking.msg import Holistic
 from sk_tracking.perception.layout import LayoutError
@@ -143,9 +144,8 @@ def main():
         return 1
     # record.launch: the publisher's exit (its schedule done) ends the launch, without
     # roslaunch's REQUIRED-process banner; this node's shutdown then writes every row.
-    end_after = rospy.get_param('~end_launch_after', '')
-    if end_after:
-        EndAfterProcess(str(end_after))
+    if config.end_launch_after:
+        EndAfterProcess(config.end_launch_after)
     rospy.spin()
     node.close()
     return 1 if node.failed else 0

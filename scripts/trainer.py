@@ -2,7 +2,7 @@
 """The trainer node: trains the four pipelines on a dataset CSV, saves the best bundle, exits.
 
 A launch-file wrapper around ``python -m sk_tracking train`` (see
-``sk_tracking.learning.trainer.trainer_config`` for the parameters). It logs the accuracy table
+``sk_tracking.learning.trainer_config`` for the parameters). It logs the accuracy table
 and the chosen model, and ends with exit code 0; a bad parameter (an output path outside the data directory
 included) ends it with code 2 before any training, a dataset, training or write failure
 with code 1, leaving no new file behind.
@@ -12,11 +12,13 @@ import sys
 
 import rospy
 
+from sk_tracking.core.params import ParameterError
 from sk_tracking.core.paths import PathError
 from sk_tracking.data.project import DatasetError
 from sk_tracking.learning.algorithms import TrainingError
 from sk_tracking.learning.bundle import BundleError
-from sk_tracking.learning.trainer import train_to_bundle, trainer_config
+from sk_tracking.learning.trainer import train_to_bundle
+from sk_tracking.learning.trainer_config import TRAINER_PARAMETERS, trainer_config
 from sk_tracking.ros.launch_end import end_launch
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
@@ -28,8 +30,16 @@ def main():
     finally:
         # train.launch: training over (done, failed or refused) ends the launch as Ctrl-C
         # would, instead of a required node whose exit roslaunch reports as a death.
-        if rospy.get_param('~end_launch', False) is True:
+        if ends_launch():
             end_launch('training over')
+
+
+def ends_launch():
+    """The declared ``end_launch`` flag; false when it is not one (the node has said so already)."""
+    try:
+        return TRAINER_PARAMETERS['end_launch'].read(private_lookup)
+    except ParameterError:
+        return False
 
 
 def train():

@@ -8,20 +8,27 @@ them.
 """
 
 from sk_tracking.core.declarations import Declaration
+from sk_tracking.data.logger_config import LOGGER_PARAMETERS
+from sk_tracking.data.recording import SCHEDULE_PARAMETERS
 from sk_tracking.learning.detector_parameters import DETECTOR_PARAMETERS
+from sk_tracking.learning.trainer_config import TRAINER_PARAMETERS
+from sk_tracking.motion.detector_config import MOTION_PARAMETERS
 from sk_tracking.perception.publisher_config import PUBLISHER_PARAMETERS
 from sk_tracking.perception.skeleton_config import SKELETON_PARAMETERS
 
 #: program -> its Declaration, in the order the docs list them.
 DECLARATIONS = {
     'holistic_publisher.py': Declaration.combine(
-        'holistic_publisher.py', [PUBLISHER_PARAMETERS, SKELETON_PARAMETERS],
+        'holistic_publisher.py', [PUBLISHER_PARAMETERS, SKELETON_PARAMETERS, SCHEDULE_PARAMETERS],
         'MediaPipe landmarks of every frame on H_Topic, with the skeleton and TF of the person'),
 
     # people: the operator publisher
 
     # data and learning: the logger, the trainer, the detector, motion gestures
+    'listener.py': LOGGER_PARAMETERS,
+    'trainer.py': TRAINER_PARAMETERS,
     'detector.py': DETECTOR_PARAMETERS,
+    'motion_detector.py': MOTION_PARAMETERS,
 
     # robot control, the mux, the simulator, viewers and tools
 

@@ -7,7 +7,7 @@ import os
 import numpy as np
 import pytest
 
-from sk_tracking.data import dataset_writer
+from sk_tracking.data import dataset_writer, logger_config
 from sk_tracking.data import project
 from sk_tracking.data import validation
 from sk_tracking.perception.layout import PART_SIZES, Layout, LayoutError, candidate_layouts
@@ -279,12 +279,23 @@ def test_info_refuses_a_file_that_is_not_a_dataset(tmp_path):
 def test_logger_config_defaults_and_expands_data_dir(monkeypatch, tmp_path):
     from sk_tracking.core.params import MISSING
     monkeypatch.setenv('HOME', str(tmp_path))
-    config = dataset_writer.logger_config(lambda name: MISSING)
+    config = logger_config.logger_config(lambda name: MISSING)
     assert config.data_dir == str(tmp_path / '.ros' / 'sk_tracking')
     assert (config.project, config.required_parts, config.flush_period_s) == ('demo', (), 1.0)
     params = {'data_dir': '~/x', 'project': 'p', 'required_parts': 'pose,right_hand', 'flush_period_s': 0.2}
-    config = dataset_writer.logger_config(lambda name: params.get(name, MISSING))
+    config = logger_config.logger_config(lambda name: params.get(name, MISSING))
     assert config.data_dir == str(tmp_path / 'x') and config.required_parts == ('pose', 'right_hand')
+
+
+def test_logger_config_says_whose_exit_ends_the_launch(tmp_path):
+    # record.launch: the publisher's exit ends the launch once every row is written.
+    from sk_tracking.core.params import MISSING, ParameterError
+    params = {'data_dir': str(tmp_path), 'end_launch_after': ' /mediapipe '}
+    assert logger_config.logger_config(lambda name: params.get(name, MISSING)).end_launch_after == '/mediapipe'
+    assert logger_config.logger_config(lambda name: MISSING if name != 'data_dir' else str(tmp_path)) \
+        .end_launch_after == ''
+    with pytest.raises(ParameterError, match='parameter end_launch_after must be a string'):
+        logger_config.logger_config(lambda name: {'data_dir': str(tmp_path), 'end_launch_after': 3}.get(name, MISSING))
 
 
 @pytest.mark.parametrize('name, value', [
@@ -293,4 +304,4 @@ def test_logger_config_defaults_and_expands_data_dir(monkeypatch, tmp_path):
 def test_logger_config_names_the_bad_parameter(name, value):
     from sk_tracking.core.params import MISSING, ParameterError
     with pytest.raises(ParameterError, match='parameter %s' % name):
-        dataset_writer.logger_config(lambda n: value if n == name else MISSING)
+        logger_config.logger_config(lambda n: value if n == name else MISSING)

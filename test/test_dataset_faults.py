@@ -13,7 +13,7 @@ import pytest
 
 from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.data import dataset
-from sk_tracking.data import dataset_writer
+from sk_tracking.data import dataset_writer, logger_config
 from sk_tracking.data import metadata
 from sk_tracking.data import project
 from sk_tracking.data import validation
@@ -232,11 +232,11 @@ def test_logger_config_refuses_unwritable_project_files_before_subscribing(tmp_p
         data.write_text('')
     values = dict(params, data_dir=str(data))
     with pytest.raises(ParameterError, match=match):
-        dataset_writer.logger_config(lambda name: values.get(name, MISSING))
+        logger_config.logger_config(lambda name: values.get(name, MISSING))
 
 
 def test_logger_config_gives_the_checked_csv_path(tmp_path):
-    config = dataset_writer.logger_config(lambda name: {'data_dir': str(tmp_path), 'project': 'x'}.get(name, MISSING))
+    config = logger_config.logger_config(lambda name: {'data_dir': str(tmp_path), 'project': 'x'}.get(name, MISSING))
     assert config.csv_path == str(tmp_path / 'x.csv')
 
 

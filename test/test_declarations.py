@@ -37,8 +37,6 @@ PENDING = {
     'fall_detector.py',
     'fingertip_trajectory.py',
     'hand_follower.py',
-    'listener.py',
-    'motion_detector.py',
     'odom_path.py',
     'operator_publisher.py',
     'pan_tilt_sim.py',
@@ -50,18 +48,14 @@ PENDING = {
     'sim_time_restore.py',
     'simulator.py',
     'static_frame.py',
-    'trainer.py',
     'user_tracking.py',
 }
 #: Parameters of the holistic publisher its declaration does not hold yet (video time, the
 #: recording schedule); the list only shrinks.
 PENDING_PUBLISHER = {
-    'classes',
     'clock_start_s',
     'clock_sync_topics',
-    'countdown',
     'queue_size',
-    'samples_per_class',
     'sync_timeout_s',
     'sync_topics',
     'video_time',
@@ -233,10 +227,6 @@ PENDING_MODULES = {
     'sk_tracking/control/robot_control_config.py',
     'sk_tracking/control/safety.py',
     'sk_tracking/core/param_restore.py',
-    'sk_tracking/data/dataset_writer.py',
-    'sk_tracking/data/recording.py',
-    'sk_tracking/learning/trainer.py',
-    'sk_tracking/motion/recogniser.py',
     'sk_tracking/people/arbiter.py',
     'sk_tracking/people/hri.py',
     'sk_tracking/perception/video_time.py',

@@ -62,9 +62,9 @@ def test_train_random_state_at_the_top_of_the_range_trains(tmp_path, capsys):
 
 def test_trainer_node_random_state_is_bounded_too():
     from sk_tracking.core.params import MISSING, ParameterError
-    from sk_tracking.learning.trainer import trainer_config
+    from sk_tracking.learning.trainer_config import trainer_config
     values = {'csv': 'x.csv', 'random_state': 2 ** 32}
-    with pytest.raises(ParameterError, match='parameter random_state must be a whole number >= 0 and <= 4294967295'):
+    with pytest.raises(ParameterError, match='parameter random_state must be a whole number <= 4294967295, got 4294967296'):
         trainer_config(lambda name: values.get(name, MISSING))
 
 

@@ -17,7 +17,7 @@ import pytest
 import synthetic
 from sk_tracking import cli
 from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.data import dataset, dataset_writer, validation
+from sk_tracking.data import dataset, dataset_writer, logger_config, validation
 from sk_tracking.data.project import DatasetError
 from sk_tracking.data.recording import LabelsError, SpanLabels, parse_classes
 from sk_tracking.perception.layout import Layout
@@ -171,9 +171,9 @@ def test_max_frames_below_one_is_refused_in_one_line(tmp_path, capsys, argv, val
 def test_the_logger_refuses_a_flush_period_longer_than_the_promised_second(tmp_path, value):
     params = {'data_dir': str(tmp_path), 'flush_period_s': value}
     with pytest.raises(ParameterError, match='parameter flush_period_s must be'):
-        dataset_writer.logger_config(lambda name: params.get(name, MISSING))
+        logger_config.logger_config(lambda name: params.get(name, MISSING))
 
 
 def test_the_logger_takes_a_flush_period_up_to_a_second(tmp_path):
-    params = {'data_dir': str(tmp_path), 'flush_period_s': dataset_writer.MAX_FLUSH_PERIOD_S}
-    assert dataset_writer.logger_config(lambda name: params.get(name, MISSING)).flush_period_s == 1.0
+    params = {'data_dir': str(tmp_path), 'flush_period_s': logger_config.MAX_FLUSH_PERIOD_S}
+    assert logger_config.logger_config(lambda name: params.get(name, MISSING)).flush_period_s == 1.0

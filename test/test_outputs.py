@@ -17,7 +17,7 @@ import synthetic
 from sk_tracking import cli
 from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.data import project
-from sk_tracking.learning import trainer
+from sk_tracking.learning.trainer_config import trainer_config
 
 
 def snapshot(folder):
@@ -100,7 +100,7 @@ def test_a_report_written_before_is_replaced_by_the_next_run(data, capsys):
 
 def node_config(data, **params):
     params = dict({'csv': 'p.csv', 'data_dir': str(data)}, **params)
-    return trainer.trainer_config(lambda name: params.get(name, MISSING))
+    return trainer_config(lambda name: params.get(name, MISSING))
 
 
 @pytest.mark.parametrize('params, pattern', [

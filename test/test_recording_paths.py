@@ -19,7 +19,7 @@ from media import registry
 from sk_tracking import cli
 from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.data import dataset
-from sk_tracking.data import dataset_writer
+from sk_tracking.data import dataset_writer, logger_config
 from sk_tracking.data import project as projects
 from sk_tracking.data import validation
 from sk_tracking.perception.layout import Layout
@@ -86,17 +86,17 @@ def test_logger_config_refuses_a_link_out_naming_the_parameter_to_allow_it(linke
     data, _ = linked
     with pytest.raises(ParameterError, match='parameter project: .*outside the data directory.*'
                                              'allow_outside_data_dir'):
-        dataset_writer.logger_config(logger_values(data))
+        logger_config.logger_config(logger_values(data))
     with pytest.raises(ParameterError, match='outside the data directory'):
-        dataset_writer.logger_config(logger_values(data, allow_outside_data_dir=False))
-    config = dataset_writer.logger_config(logger_values(data, project='q'))  # no link: the default is off
+        logger_config.logger_config(logger_values(data, allow_outside_data_dir=False))
+    config = logger_config.logger_config(logger_values(data, project='q'))  # no link: the default is off
     assert config.allow_outside_data_dir is False and config.json_path == str(data / 'q.json')
 
 
 def test_logger_config_allow_outside_data_dir_passes_through(linked):
     data, elsewhere = linked
     for on in (True, 'enable'):
-        config = dataset_writer.logger_config(logger_values(data, allow_outside_data_dir=on))
+        config = logger_config.logger_config(logger_values(data, allow_outside_data_dir=on))
         assert config.allow_outside_data_dir is True
         assert (config.csv_path, config.json_path) == (str(elsewhere / 'take.csv'), str(data / 'p.json'))
 
@@ -104,7 +104,7 @@ def test_logger_config_allow_outside_data_dir_passes_through(linked):
 def test_logger_config_bad_allow_outside_data_dir_names_itself(linked):
     data, _ = linked
     with pytest.raises(ParameterError, match='allow_outside_data_dir'):
-        dataset_writer.logger_config(logger_values(data, allow_outside_data_dir='maybe'))
+        logger_config.logger_config(logger_values(data, allow_outside_data_dir='maybe'))
 
 
 # --- record on a real video -----------------------------------------------------------

@@ -12,7 +12,7 @@ import pytest
 from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.learning import selection, training
 from sk_tracking.learning.algorithms import TrainingError
-from sk_tracking.learning.trainer import trainer_config
+from sk_tracking.learning.trainer_config import trainer_config
 
 
 def scores(**kw):

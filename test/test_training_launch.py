@@ -6,7 +6,7 @@ import subprocess
 import pytest
 
 from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.learning.trainer import trainer_config
+from sk_tracking.learning.trainer_config import trainer_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

@@ -1,4 +1,4 @@
-"""Appending labelled rows to a project, and the CSV logger node's parameters.
+"""Appending labelled rows to a project (the logger's parameters: :mod:`sk_tracking.data.logger_config`).
 
 :class:`DatasetWriter` appends to a project: the file stays open and buffered, is
 flushed at least every ``flush_period_s`` and on :meth:`DatasetWriter.close`, and is
@@ -19,8 +19,7 @@ from sk_tracking.core import paths
 from sk_tracking.data.dataset import class_name_problem, describe_header, scan
 from sk_tracking.data.metadata import (metadata_path, mediapipe_version, utc_now_iso, read_metadata,
                                        write_metadata)
-from sk_tracking.data.project import (FORMAT_VERSION, DEFAULT_DATA_DIR, DatasetError, HeaderMismatchError,
-                                      WriteFailedError, expand_data_dir, check_project_name, project_paths)
+from sk_tracking.data.project import FORMAT_VERSION, DatasetError, HeaderMismatchError, WriteFailedError
 from sk_tracking.perception.layout import NOBODY, LayoutError
 
 
@@ -40,11 +39,6 @@ SKIP_BAD_CLASS = 'bad class name'
 #: Frames with a degenerate part are counted as ``degenerate PART``, frames missing a
 #: required part as ``missing PART``.
 SKIP_NOBODY = NOBODY
-
-#: Longest flush period the logger accepts, in seconds: a process killed with SIGKILL
-#: loses at most the rows of one period, and the README promises at most a second.
-MAX_FLUSH_PERIOD_S = 1.0
-
 
 class DatasetWriter:
     """Appends labelled rows of one layout to a project's CSV and keeps its metadata.
@@ -366,60 +360,6 @@ class DatasetWriter:
 
     def __exit__(self, *exc):
         self.close()
-
-
-LoggerConfig = collections.namedtuple('LoggerConfig', [
-    'data_dir', 'project', 'required_parts', 'flush_period_s', 'source_name', 'csv_path', 'json_path',
-    'allow_outside_data_dir'])
-
-
-def logger_config(lookup):
-    """The CSV logger node's configuration from its parameters.
-
-    Parameters: ``data_dir`` (default :data:`DEFAULT_DATA_DIR`, expanded here, at run
-    time), ``project`` (default ``demo``), ``required_parts`` (comma list, default none),
-    ``flush_period_s`` (default 1.0, at most :data:`MAX_FLUSH_PERIOD_S`: the rows a
-    SIGKILL can lose), ``source_name`` (default: the topic, as the node
-    passes it), ``allow_outside_data_dir`` (default false: project files that resolve,
-    through a symlink, outside ``data_dir`` are refused). The project files are checked
-    for writing here (see :func:`project_paths`), so the node refuses a bad one before
-    it subscribes.
-
-    Args:
-        lookup: callable name -> value or :data:`sk_tracking.core.params.MISSING`.
-
-    Raises:
-        ParameterError: naming the first bad parameter.
-    """
-    from sk_tracking.perception.layout import parse_parts
-    from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float
-
-    get = Params(lookup).raw
-
-    data_dir = get('data_dir', DEFAULT_DATA_DIR)
-    if not isinstance(data_dir, str) or not data_dir.strip():
-        raise ParameterError('parameter data_dir must be a folder path, got %r' % (data_dir,))
-    try:
-        paths.check_data_dir(expand_data_dir(data_dir))
-    except paths.PathError as exc:
-        raise ParameterError('parameter data_dir: %s' % exc) from None
-    allow_outside = parse_enable(get('allow_outside_data_dir', False), 'allow_outside_data_dir')
-    try:
-        project = check_project_name(get('project', 'demo'))
-        csv_path, json_path = project_paths(data_dir, project, allow_outside)
-    except DatasetError as exc:
-        raise ParameterError('parameter project: %s' % exc) from None
-    required = get('required_parts', '')
-    try:
-        required_parts = parse_parts(required) if required not in ('', None, []) else ()
-    except LayoutError as exc:
-        raise ParameterError('parameter required_parts: %s' % exc) from None
-    return LoggerConfig(
-        data_dir=expand_data_dir(data_dir), project=project, required_parts=required_parts,
-        flush_period_s=parse_float(get('flush_period_s', 1.0), 'flush_period_s', minimum=0.001,
-                                   maximum=MAX_FLUSH_PERIOD_S),
-        source_name=str(get('source_name', '')), csv_path=csv_path, json_path=json_path,
-        allow_outside_data_dir=allow_outside)
 
 
 def save_dataset(path, X, y, layout):

@@ -23,7 +23,8 @@ import os
 import time
 
 from sk_tracking.core import files, paths
-from sk_tracking.core.params import MISSING, ParameterError, parse_float
+from sk_tracking.core.declarations import Declaration, Parameter
+from sk_tracking.core.params import ParameterError
 from sk_tracking.data.dataset import CLASS_NAME_RULE, class_name_problem
 from sk_tracking.data.project import check_project_name, DatasetError, expand_data_dir
 
@@ -45,6 +46,16 @@ Attributes:
     remaining_s: seconds left in the countdown (0 outside it).
 """
 
+
+#: The holistic publisher's recording schedule (``record.launch``): one class after another,
+#: each after a countdown, without a keyboard. Read by :func:`schedule_from_params` and,
+#: for its numbers, by :class:`RecordingSchedule` itself (the ``record`` command's too).
+SCHEDULE_PARAMETERS = Declaration('recording schedule', [
+    Parameter('classes', 'value', '', 'comma list of the classes to record in turn ("": label every frame with name)'),
+    Parameter('samples_per_class', 'integer', 100, 'labelled frames per class', minimum=1),
+    Parameter('countdown', 'number', 3.0, 'unlabelled time before each class, to take the position', minimum=0.0,
+              unit='s'),
+])
 
 def parse_classes(value, name='classes'):
     """Reads a list of class names: a comma-separated string or a sequence.
@@ -74,7 +85,7 @@ def parse_classes(value, name='classes'):
 
 
 def parse_count(value, name, minimum=1):
-    """Reads a whole number >= ``minimum``, naming ``name`` when it is not one."""
+    """Reads a whole number >= ``minimum`` typed at a prompt, naming ``name`` when it is not one."""
     if isinstance(value, bool) or isinstance(value, float) and not value.is_integer():
         raise ParameterError('parameter %s must be a whole number, got %r' % (name, value))
     try:
@@ -107,8 +118,9 @@ class RecordingSchedule:
 
     def __init__(self, classes, samples_per_class, countdown_s, log=None):
         self.classes = parse_classes(classes)
-        self.samples_per_class = parse_count(samples_per_class, 'samples_per_class')
-        self.countdown_s = parse_float(countdown_s, 'countdown', minimum=0.0)
+        given = {'samples_per_class': samples_per_class, 'countdown': countdown_s}
+        numbers = SCHEDULE_PARAMETERS.read(lambda name: given[name], names=given)
+        self.samples_per_class, self.countdown_s = numbers.samples_per_class, numbers.countdown
         self._log = log or (lambda text: None)
         self._index = 0
         self._samples = 0
@@ -205,7 +217,8 @@ class RecordingSchedule:
 
 
 def schedule_from_params(lookup, log=None):
-    """The schedule the ``classes``, ``samples_per_class`` and ``countdown`` parameters ask for.
+    """The schedule the :data:`SCHEDULE_PARAMETERS` (``classes``, ``samples_per_class``,
+    ``countdown``) ask for.
 
     Args:
         lookup: callable name -> value or MISSING.
@@ -218,14 +231,10 @@ def schedule_from_params(lookup, log=None):
     Raises:
         ParameterError: naming the bad parameter.
     """
-    classes = lookup('classes')
-    if classes is MISSING or classes in ('', None, []):
+    v = SCHEDULE_PARAMETERS.read(lookup)
+    if v.classes in ('', None, []):
         return None
-    samples = lookup('samples_per_class')
-    countdown = lookup('countdown')
-    return RecordingSchedule(parse_classes(classes),
-                             100 if samples is MISSING else samples,
-                             3.0 if countdown is MISSING else countdown, log=log)
+    return RecordingSchedule(parse_classes(v.classes), v.samples_per_class, v.countdown, log=log)
 
 
 Span = collections.namedtuple('Span', ['start_s', 'end_s', 'label'])

@@ -10,17 +10,12 @@ from typing import Any
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.declarations import REQUIRED, Declaration, Parameter
 from sk_tracking.core.params import MAX_QUEUE_SIZE, REPLAY_QUEUE_SIZE
-from sk_tracking.data.project import DEFAULT_DATA_DIR
+from sk_tracking.data.project import DATA_DIR_PARAMETER
 
 #: The original project's probability threshold for every class but one.
 DEFAULT_THRESHOLD = 0.7
 #: The H_Topic queue in wall-clock time: a camera's newest frame wins (DESIGN.md, Time).
 LIVE_QUEUE_SIZE = 1
-
-
-def folder_problem(value: str) -> str:
-    """'' for a non-empty folder path, else the problem (the ``data_dir`` rule)."""
-    return '' if value else 'must be a folder path'
 
 
 def _thresholds_problem(value: Any) -> str:
@@ -29,8 +24,7 @@ def _thresholds_problem(value: Any) -> str:
 
 DETECTOR_PARAMETERS = Declaration('detector.py', [
     Parameter('model', 'text', REQUIRED, 'a bundle name in <data_dir>/models or a path'),
-    Parameter('data_dir', 'text', DEFAULT_DATA_DIR, 'the data directory (~ expanded at run time)',
-              check=folder_problem),
+    DATA_DIR_PARAMETER,
     Parameter('allow_outside_data_dir', 'flag', False, 'a model path may resolve outside data_dir'),
     Parameter('model_sha256', 'text', '', 'the SHA-256 the bundle must have ("": no extra check)'),
     Parameter('threshold', 'number', DEFAULT_THRESHOLD, 'minimum probability of classes without their own threshold',

@@ -7,13 +7,7 @@ import json
 import os
 
 from sk_tracking.data.dataset import read_dataset
-from sk_tracking.learning.algorithms import (DEFAULT_TEST_SIZE, DEFAULT_RANDOM_STATE, FEATURE_KINDS,
-                                             DEFAULT_ALGORITHMS, TrainingError, parse_algorithms)
-from sk_tracking.learning.algorithms import MAX_RANDOM_STATE  # seeds are 32-bit unsigned
-from sk_tracking.learning.selection import POLICIES
-from sk_tracking.learning.splits import SPLIT_MODES
 from sk_tracking.learning.training import drop_classes, nobody_rows, train
-from sk_tracking.perception.layout import LayoutError
 
 
 def confusion_png_bytes(result, name=None):
@@ -197,102 +191,3 @@ def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, 
             os.remove(bundle_path)  # every write completes, or the run leaves nothing new
         raise
     return TrainingRun(result, bundle_path, confusion_png, report_json, dropped_empty)
-
-
-TrainerConfig = collections.namedtuple('TrainerConfig', [
-    'csv', 'data_dir', 'out', 'parts', 'report_json', 'algorithms', 'features', 'test_size',
-    'random_state', 'split', 'cv_folds', 'confusion_png', 'allow_outside_data_dir', 'drop_empty', 'replace',
-    'selection'])
-
-
-def trainer_config(lookup):
-    """The trainer node's parameters, validated.
-
-    Parameters: ``csv`` (required; relative paths are taken in ``data_dir``), ``data_dir``
-    (default ``~/.ros/sk_tracking``), ``out`` ('' for ``<data_dir>/models/<csv name>``),
-    ``parts`` ('' for the metadata's or the width's), ``report_json`` (''),
-    ``confusion_png`` ('' for beside the bundle, ``none`` for no PNG),
-    ``allow_outside_data_dir`` (false: ``out``, ``report_json`` and ``confusion_png``
-    must resolve inside ``data_dir``), ``algorithms`` ('lr,rc,rf,gb'), ``features``
-    ('normalised'), ``test_size`` (0.3), ``random_state`` (1234), ``split`` ('auto'),
-    ``cv_folds`` (0), ``selection`` ('cheapest': the cheapest per frame of the models within
-    one standard error of the best; 'best': the best score), ``drop_empty`` (false: rows in which nobody was found refuse the
-    dataset, naming their lines; true: they are left out and counted, as ``train --drop-empty``),
-    ``replace`` (false: ``out`` may replace only a bundle trained on the same dataset;
-    true: any bundle, as ``train --replace``). No output may be the dataset, its
-    metadata, another project's file or (``report_json``, ``confusion_png``) a bundle
-    (:func:`sk_tracking.data.project.check_outputs`).
-
-    Raises:
-        sk_tracking.core.params.ParameterError: naming the first bad parameter.
-    """
-    from sk_tracking.data.project import DEFAULT_DATA_DIR, expand_data_dir
-    from sk_tracking.perception.layout import parse_parts
-    from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float
-    from sk_tracking.core.paths import PathError, check_data_dir
-
-    get = Params(lookup).raw
-
-    data_dir = expand_data_dir(str(get('data_dir', DEFAULT_DATA_DIR)))
-    try:
-        check_data_dir(data_dir)
-    except PathError as exc:
-        raise ParameterError('parameter data_dir: %s' % exc) from None
-    csv_path = str(get('csv', '')).strip()
-    if not csv_path:
-        raise ParameterError('parameter csv is required: the dataset CSV to train on')
-    csv_path = os.path.join(data_dir, os.path.expanduser(csv_path))
-    parts = get('parts', '')
-    try:
-        parts = parse_parts(parts) if parts not in ('', None, []) else None
-    except LayoutError as exc:
-        raise ParameterError('parameter parts: %s' % exc) from None
-    try:
-        algorithms = parse_algorithms(get('algorithms', ','.join(DEFAULT_ALGORITHMS)))
-    except TrainingError as exc:
-        raise ParameterError('parameter algorithms: %s' % exc) from None
-    features = get('features', 'normalised')
-    if features not in FEATURE_KINDS:
-        raise ParameterError('parameter features must be one of %s, got %r' % (', '.join(FEATURE_KINDS), features))
-    split = get('split', 'auto')
-    if split not in SPLIT_MODES:
-        raise ParameterError('parameter split must be one of %s, got %r' % (', '.join(SPLIT_MODES), split))
-    random_state = get('random_state', DEFAULT_RANDOM_STATE)
-    cv_folds = get('cv_folds', 0)
-    for name, value in (('random_state', random_state), ('cv_folds', cv_folds)):
-        if isinstance(value, bool) or not isinstance(value, int) or value < 0 or \
-                (name == 'random_state' and value > MAX_RANDOM_STATE):
-            raise ParameterError('parameter %s must be a whole number >= 0%s, got %r' % (
-                name, ' and <= %d' % MAX_RANDOM_STATE if name == 'random_state' else '', value))
-    if cv_folds == 1:
-        raise ParameterError('parameter cv_folds must be 0 (none) or >= 2, got 1')
-    selection = get('selection', 'cheapest')
-    if selection not in POLICIES:
-        raise ParameterError('parameter selection must be one of %s, got %r' % (', '.join(POLICIES), selection))
-    allow_outside = parse_enable(get('allow_outside_data_dir', False), 'allow_outside_data_dir')
-    replace = parse_enable(get('replace', False), 'replace')
-    out = str(get('out', '')).strip() or None
-    report = str(get('report_json', '')).strip() or None
-    png = str(get('confusion_png', '')).strip()
-    png = '' if png.lower() == 'none' else (png or None)
-    # Each output path is checked here, so a bad one is a bad parameter (exit 2) before
-    # any training, never a failure after the bundle is saved.
-    for name, given in (('out', {}), ('report_json', {'report_json': report}),
-                        ('confusion_png', {'confusion_png': png})):
-        try:
-            output_paths(csv_path, data_dir, allow_outside=allow_outside, replace=replace,
-                         replace_hint='replace:=true', **dict({'out': out, 'confusion_png': ''}, **given))
-        except PathError as exc:
-            raise ParameterError('parameter %s: %s' % (name, exc)) from None
-    try:
-        bundle_path, png_path, report_path = output_paths(csv_path, data_dir, out, report, png, allow_outside,
-                                                          replace, replace_hint='replace:=true')
-    except PathError as exc:
-        raise ParameterError('parameters out, report_json, confusion_png: %s' % exc) from None
-    return TrainerConfig(
-        csv=csv_path, data_dir=data_dir, out=bundle_path, parts=parts, report_json=report_path,
-        algorithms=algorithms, features=features,
-        test_size=parse_float(get('test_size', DEFAULT_TEST_SIZE), 'test_size', 0.01, 0.99),
-        random_state=random_state, split=split, cv_folds=cv_folds, confusion_png=png_path,
-        allow_outside_data_dir=allow_outside, drop_empty=parse_enable(get('drop_empty', False), 'drop_empty'),
-        replace=replace, selection=selection)

@@ -29,6 +29,8 @@ Modules, all ROS-free (their public names are also importable from this package)
 - ``trigger``: :class:`MotionTrigger`, the firing rule, documented there.
 - ``training``: :func:`train_motion`, :func:`load_motion_bundle`.
 - ``recogniser``: :class:`MotionRecogniser`, window + bundle + trigger + action map, one call per frame.
+- ``detector_config``: the motion detector node's declared parameters, its config and
+  :func:`build_recogniser`.
 
 Nothing here imports rospy.
 """
@@ -37,7 +39,8 @@ from sk_tracking.learning.motion_features import (DEFAULT_N_POINTS, FEATURE_KIND
                                                  MIN_PALM, TRACKED, VALUES_PER_FRAME, MotionError, MotionFeatures,
                                                  motion_header, palm_length, resample_in_time)
 from sk_tracking.motion.dataset import MOTION_FORMAT, load_motion_dataset, save_motion_dataset
-from sk_tracking.motion.recogniser import MotionConfig, MotionRecogniser, MotionResult, build_recogniser, motion_config
+from sk_tracking.motion.detector_config import MOTION_PARAMETERS, MotionConfig, build_recogniser, motion_config
+from sk_tracking.motion.recogniser import MotionRecogniser, MotionResult
 from sk_tracking.motion.training import load_motion_bundle, train_motion
 from sk_tracking.motion.trigger import MotionTrigger, TriggerState
 from sk_tracking.motion.window import (DEFAULT_N_FRAMES, DEFAULT_WINDOW_S, HAND_CHOICES, MOTION_CLASSES, STILL,
@@ -45,7 +48,7 @@ from sk_tracking.motion.window import (DEFAULT_N_FRAMES, DEFAULT_WINDOW_S, HAND_
 
 __all__ = [
     'DEFAULT_N_FRAMES', 'DEFAULT_N_POINTS', 'DEFAULT_WINDOW_S', 'FEATURE_KIND', 'FRAME_LAYOUT', 'HAND_CHOICES',
-    'HAND_LANDMARKS', 'MIN_PALM', 'MOTION_CLASSES', 'MOTION_FORMAT', 'STILL', 'TRACKED', 'VALUES_PER_FRAME',
+    'HAND_LANDMARKS', 'MIN_PALM', 'MOTION_CLASSES', 'MOTION_FORMAT', 'MOTION_PARAMETERS', 'STILL', 'TRACKED', 'VALUES_PER_FRAME',
     'MotionConfig', 'MotionError', 'MotionFeatures', 'MotionRecogniser', 'MotionResult', 'MotionTrigger',
     'MotionWindow', 'TriggerState', 'build_recogniser', 'load_motion_bundle', 'load_motion_dataset',
     'motion_config', 'motion_header', 'palm_length', 'pick_hand', 'resample_in_time', 'save_motion_dataset',
