@@ -12,6 +12,7 @@ import io
 import json
 import os
 import time
+from typing import Any, Callable, Counter, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -20,7 +21,7 @@ from sk_tracking.data.dataset import class_name_problem, describe_header, scan
 from sk_tracking.data.metadata import (metadata_path, mediapipe_version, utc_now_iso, read_metadata,
                                        write_metadata)
 from sk_tracking.data.project import FORMAT_VERSION, DatasetError, HeaderMismatchError, WriteFailedError
-from sk_tracking.perception.layout import NOBODY, LayoutError
+from sk_tracking.perception.layout import NOBODY, Layout, LayoutError
 
 
 #: Skip reason for a frame without a class label.
@@ -77,8 +78,9 @@ class DatasetWriter:
             metadata says, or a required part not in ``layout``.
     """
 
-    def __init__(self, csv_path, layout, source_name, required_parts=(), flush_period_s=1.0,
-                 clock=time.monotonic, json_path=None):
+    def __init__(self, csv_path: str, layout: Layout, source_name: str, required_parts: Sequence[str] = (),
+                 flush_period_s: float = 1.0, clock: Callable[[], float] = time.monotonic,
+                 json_path: Optional[str] = None):
         if not flush_period_s > 0:
             raise DatasetError('flush_period_s must be > 0, got %r' % (flush_period_s,))
         self.csv_path = os.path.abspath(csv_path)
@@ -93,8 +95,8 @@ class DatasetWriter:
         self._clock = clock
         self.header = layout.csv_header()
         self.rows_written = 0
-        self.classes = collections.Counter()
-        self.skipped = collections.Counter()
+        self.classes: Counter = collections.Counter()
+        self.skipped: Counter = collections.Counter()
         self.closed = False
         self.failed = None  # the WriteFailedError once a flush failed
         self.lost_rows = 0
@@ -141,7 +143,7 @@ class DatasetWriter:
         # fails, can be undone exactly (a library buffer would keep half a row to retry).
         self._file = open(self.csv_path, 'ab', buffering=0)
         self._committed_size = os.fstat(self._file.fileno()).st_size
-        self._committed_classes = collections.Counter()
+        self._committed_classes: Counter = collections.Counter()
         self._buffer = io.StringIO()
         self._csv = csv.writer(self._buffer, lineterminator='\n')
         if needs_newline:  # a complete last row without its newline must not swallow the next one
@@ -190,7 +192,8 @@ class DatasetWriter:
         meta['classes'] = dict(sorted(collections.Counter(rows).items()))
         return meta
 
-    def write(self, label, h_key, present=None, layout=None):
+    def write(self, label: str, h_key: Sequence[float], present: Optional[Sequence[bool]] = None,
+              layout: Optional[Layout] = None) -> bool:
         """Appends one frame, unless it is skipped.
 
         Args:
@@ -235,7 +238,7 @@ class DatasetWriter:
         if problem:  # nobody in the frame, or a broken part: never a row of a class
             self.skipped[problem] += 1
             return False
-        row = [label]
+        row: List[Any] = [label]
         row.extend(h_key)
         self._csv.writerow(row)
         self.rows_written += 1
@@ -244,12 +247,12 @@ class DatasetWriter:
             self.flush()
         return True
 
-    def flush_if_due(self):
+    def flush_if_due(self) -> None:
         """Flushes when ``flush_period_s`` has passed since the last flush (for timers)."""
         if not self.closed and self.failed is None and self._clock() - self._last_flush >= self.flush_period_s:
             self.flush()
 
-    def flush(self):
+    def flush(self) -> None:
         """Writes buffered rows to the file, rewrites the metadata, then syncs both.
 
         Raises:
@@ -294,10 +297,10 @@ class DatasetWriter:
             'rows are lost and recording stops' % (self.csv_path, exc.strerror or exc, self.rows_written, lost))
         raise self.failed
 
-    def metadata(self):
+    def metadata(self) -> Dict[str, Any]:
         """The metadata dict as it stands, this session's rows included."""
         meta = dict(self._meta)
-        classes = collections.Counter(meta['classes'])
+        classes: Counter = collections.Counter(meta['classes'])
         classes.update(self.classes)
         meta['classes'] = dict(sorted(classes.items()))
         meta['sources'] = list(meta['sources'])
@@ -308,13 +311,13 @@ class DatasetWriter:
         meta['updated'] = utc_now_iso()
         return meta
 
-    def summary(self):
+    def summary(self) -> Dict[str, Any]:
         """This session's counts: rows written per class and frames skipped per reason."""
         return {'csv': self.csv_path, 'source': self.source_name, 'rows_written': self.rows_written,
                 'first_row': self.first_row, 'classes': dict(sorted(self.classes.items())),
                 'skipped': dict(sorted(self.skipped.items()))}
 
-    def close(self):
+    def close(self) -> None:
         """Flushes and closes the file. Safe to call twice.
 
         Raises:
@@ -329,7 +332,7 @@ class DatasetWriter:
             self._file.close()
             self.closed = True
 
-    def discard_if_empty(self):
+    def discard_if_empty(self) -> bool:
         """Closes, then removes the project files this writer created if no row was written.
 
         A failed or empty session then leaves no header-only project behind; files that
@@ -355,14 +358,14 @@ class DatasetWriter:
                 removed = True
         return removed
 
-    def __enter__(self):
+    def __enter__(self) -> 'DatasetWriter':
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: Any) -> None:
         self.close()
 
 
-def save_dataset(path, X, y, layout):
+def save_dataset(path: str, X: Any, y: Sequence[str], layout: Layout) -> str:
     """Writes rows in the CSV format (header ``class,x1,...``, no metadata); for tests and tools.
 
     The recorder's :class:`DatasetWriter` is the normal writer; this one exists so

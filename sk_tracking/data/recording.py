@@ -21,6 +21,7 @@ import io
 import math
 import os
 import time
+from typing import Any, Callable, Optional
 
 from sk_tracking.core import files, paths
 from sk_tracking.core.declarations import Declaration, Parameter
@@ -216,7 +217,8 @@ class RecordingSchedule:
         return [head, 'recording %d/%d' % (p.samples, p.samples_per_class)]
 
 
-def schedule_from_params(lookup, log=None):
+def schedule_from_params(lookup: Callable[[str], Any],
+                         log: Optional[Callable[[str], None]] = None) -> Optional['RecordingSchedule']:
     """The schedule the :data:`SCHEDULE_PARAMETERS` (``classes``, ``samples_per_class``,
     ``countdown``) ask for.
 

@@ -1,7 +1,7 @@
 """The per-class probability a class must reach before the detector accepts it."""
 
 import dataclasses
-from typing import Any, Dict, Sequence
+from typing import Any, Callable, Dict, Sequence
 
 from sk_tracking.core.params import ParameterError
 from sk_tracking.learning.detector_parameters import DETECTOR_PARAMETERS
@@ -43,5 +43,9 @@ def parse_thresholds(value: Any, classes: Sequence[str], name: str = 'thresholds
             raise ParameterError('parameter %s: %r is not a class of the model (%s)'
                                  % (name, key, ', '.join(classes)))
         entry = dataclasses.replace(DETECTOR_PARAMETERS['threshold'], name='%s/%s' % (name, key), tunable=False)
-        out[key] = entry.read(lambda _name, number=number: number)
+        out[key] = entry.read(_constant(number))
     return out
+
+
+def _constant(value: Any) -> Callable[[str], Any]:
+    return lambda _name: value

@@ -5,12 +5,13 @@ import collections
 import io
 import json
 import os
+from typing import Any, Iterable, Optional, Sequence, Tuple
 
 from sk_tracking.data.dataset import read_dataset
 from sk_tracking.learning.training import drop_classes, nobody_rows, train
 
 
-def confusion_png_bytes(result, name=None):
+def confusion_png_bytes(result: Any, name: Optional[str] = None) -> bytes:
     """Draws a confusion matrix (rows true, columns predicted) as PNG bytes.
 
     Uses matplotlib's Agg canvas directly, so it works without a display and leaves the
@@ -48,7 +49,7 @@ def confusion_png_bytes(result, name=None):
     return buffer.getvalue()
 
 
-def save_confusion_png(result, path, name=None):
+def save_confusion_png(result: Any, path: str, name: Optional[str] = None) -> str:
     """Writes :func:`confusion_png_bytes` to ``path``, whole or not at all."""
     from sk_tracking.core.paths import atomic_write_bytes
     atomic_write_bytes(path, confusion_png_bytes(result, name))
@@ -59,13 +60,13 @@ TrainingRun = collections.namedtuple('TrainingRun', ['result', 'bundle_path', 'c
                                                    'dropped_empty'])
 
 
-def default_bundle_path(data_dir, csv_path):
+def default_bundle_path(data_dir: str, csv_path: str) -> str:
     """``<data_dir>/models/<csv name>.skbundle``."""
     from sk_tracking.learning.bundle import EXTENSION, models_dir
     return os.path.join(models_dir(data_dir), os.path.splitext(os.path.basename(csv_path))[0] + EXTENSION)
 
 
-def replaceable_bundle(bundle_path, csv_path, replace=False):
+def replaceable_bundle(bundle_path: str, csv_path: str, replace: bool = False) -> bool:
     """True when a training run on ``csv_path`` may write ``bundle_path``.
 
     A new path, or a bundle trained on the same dataset (its ``source``: the model
@@ -81,8 +82,9 @@ def replaceable_bundle(bundle_path, csv_path, replace=False):
     return bool(source) and os.path.realpath(source) == os.path.realpath(csv_path)
 
 
-def output_paths(csv_path, data_dir, out=None, report_json=None, confusion_png=None, allow_outside=False,
-                 replace=False, replace_hint='--replace'):
+def output_paths(csv_path: str, data_dir: str, out: Optional[str] = None, report_json: Optional[str] = None,
+                 confusion_png: Optional[str] = None, allow_outside: bool = False, replace: bool = False,
+                 replace_hint: str = '--replace') -> Tuple[str, str, Optional[str]]:
     """The checked (bundle, confusion PNG or '', report JSON or None) paths of a training run.
 
     Every path goes through :func:`sk_tracking.core.paths.writable_path` and then
@@ -125,7 +127,7 @@ def output_paths(csv_path, data_dir, out=None, report_json=None, confusion_png=N
     return bundle_path, confusion_png, report_json
 
 
-def write_outputs(files):
+def write_outputs(files: Iterable[Tuple[str, bytes]]) -> None:
     """Writes ``[(path, bytes), ...]`` in order; when one fails, removes the ones written before.
 
     Raises:
@@ -145,8 +147,10 @@ def write_outputs(files):
         raise
 
 
-def train_to_bundle(csv_path, data_dir, out=None, parts=None, report_json=None, confusion_png=None,
-                    allow_outside=False, drop=(), drop_empty=False, replace=False, **train_kwargs):
+def train_to_bundle(csv_path: str, data_dir: str, out: Optional[str] = None, parts: Optional[Sequence[str]] = None,
+                    report_json: Optional[str] = None, confusion_png: Optional[str] = None, allow_outside: bool = False,
+                    drop: Sequence[str] = (), drop_empty: bool = False, replace: bool = False,
+                    **train_kwargs: Any) -> 'TrainingRun':
     """Loads a CSV, trains, and writes the bundle, the confusion-matrix PNG and the report.
 
     The trainer command and the trainer node both call this. The output paths are

@@ -1,8 +1,13 @@
 """Window + model + trigger + action map, one call per frame."""
 
 import collections
+from typing import Any, Optional
+
+import numpy as np
 
 from sk_tracking.learning.probabilities import class_probabilities
+from sk_tracking.motion.trigger import MotionTrigger
+from sk_tracking.motion.window import MotionWindow
 
 
 MotionResult = collections.namedtuple('MotionResult', ['name', 'probability', 'action', 'hand_seen', 'state'])
@@ -28,7 +33,8 @@ class MotionRecogniser:
         speed_span_s: span of the speed estimate, seconds.
     """
 
-    def __init__(self, model, window, trigger, action_map=None, speed_span_s=0.2):
+    def __init__(self, model: Any, window: MotionWindow, trigger: MotionTrigger, action_map: Any = None,
+                 speed_span_s: float = 0.2):
         self.model = model
         self.window = window
         self.trigger = trigger
@@ -36,7 +42,7 @@ class MotionRecogniser:
         self.speed_span_s = float(speed_span_s)
         self.classes = [str(c) for c in model.classes_]
 
-    def update(self, stamp_s, hand):
+    def update(self, stamp_s: float, hand: Optional[np.ndarray]) -> MotionResult:
         """One frame of the tracked hand.
 
         Args:

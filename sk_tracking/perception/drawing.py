@@ -1,6 +1,7 @@
 """Drawing landmarks, text and the detector's CLASS/PROB box on frames for the annotated image topics."""
 
 import threading
+from typing import Any, List, Mapping, Optional, Tuple
 
 import cv2
 import numpy as np
@@ -73,7 +74,7 @@ def draw_text_box(image, lines, origin=(10, 10), scale=0.6, fg=(255, 255, 255), 
 
 
 
-def overlay_anchor(landmarks, width, height):
+def overlay_anchor(landmarks: Mapping[str, Optional[np.ndarray]], width: int, height: int) -> Tuple[int, int]:
     """Where the original project's report drew its gesture box: beside the left ear, in
     pixels; the top-left corner without a pose.
 
@@ -87,7 +88,7 @@ def overlay_anchor(landmarks, width, height):
     return int(pose[Pose.LEFT_EAR, 0] * width), int(pose[Pose.LEFT_EAR, 1] * height)
 
 
-def overlay_lines(result):
+def overlay_lines(result: Any) -> List[str]:
     """The report's two lines, CLASS and PROB, of a detector's answer for a frame.
 
     Args:
@@ -98,7 +99,7 @@ def overlay_lines(result):
     return ['CLASS %s' % name, 'PROB %.2f' % (result.probability if result.name else result.top_probability)]
 
 
-def draw_overlay(image, result, landmarks):
+def draw_overlay(image: np.ndarray, result: Any, landmarks: Mapping[str, Optional[np.ndarray]]) -> np.ndarray:
     """Draws the CLASS/PROB box of ``result`` beside the person's left ear onto ``image``
     (BGR, in place) and returns it; orange when a class is recognised, grey when not."""
     height, width = image.shape[:2]
