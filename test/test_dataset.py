@@ -287,6 +287,18 @@ def test_logger_config_defaults_and_expands_data_dir(monkeypatch, tmp_path):
     assert config.data_dir == str(tmp_path / 'x') and config.required_parts == ('pose', 'right_hand')
 
 
+def test_logger_config_names_the_first_bad_parameter_in_the_order_the_node_always_had(tmp_path):
+    # logger_bad_param.test runs one listener after another and the values stay on the
+    # parameter server: each run's new bad value must be the one named.
+    from sk_tracking.core.params import MISSING, ParameterError
+    values = {'data_dir': str(tmp_path), 'flush_period_s': 1e9, 'required_parts': 'tail'}
+    with pytest.raises(ParameterError, match="^parameter required_parts: unknown part 'tail'"):
+        logger_config.logger_config(lambda name: values.get(name, MISSING))
+    values['project'] = 'a/b'
+    with pytest.raises(ParameterError, match='^parameter project: project name .a/b. must be a plain file name'):
+        logger_config.logger_config(lambda name: values.get(name, MISSING))
+
+
 def test_logger_config_says_whose_exit_ends_the_launch(tmp_path):
     # record.launch: the publisher's exit ends the launch once every row is written.
     from sk_tracking.core.params import MISSING, ParameterError

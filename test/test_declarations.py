@@ -112,6 +112,12 @@ def test_an_extra_rule_names_the_parameter():
         p.read(lookup_of({'rate': 0.5}))
 
 
+def test_an_extra_rule_can_give_another_librarys_reason_after_a_colon():
+    p = Parameter('parts', 'value', '', 'parts', check=lambda v: ": unknown part 'tail'" if v == 'tail' else '')
+    with pytest.raises(ParameterError, match="^parameter parts: unknown part 'tail'$"):
+        p.read(lookup_of({'parts': 'tail'}))
+
+
 @pytest.mark.parametrize('kwargs, words', [
     (dict(kind='colour'), 'kind'),
     (dict(doc='two\nlines'), 'one line'),

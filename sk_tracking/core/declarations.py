@@ -62,7 +62,8 @@ class Parameter:
         allow_inf: a ``number`` may be infinite (the doc says what that means).
         original: the original project's global ``/name`` is read when ``~name`` is not set.
         check: a rule on the value read beyond type and bounds: callable value -> '' or
-            the problem (the message becomes ``parameter NAME <problem>``).
+            the problem (the message becomes ``parameter NAME <problem>``, or
+            ``parameter NAME: <why>`` for a problem ``': <why>'``).
     """
 
     name: str
@@ -153,7 +154,8 @@ class Parameter:
         if self.check is not None:
             problem = self.check(value)
             if problem:
-                raise ParameterError('parameter %s %s' % (self.name, problem))
+                # "must be ..." reads after the name; ": why" (another library's message) after a colon.
+                raise ParameterError('parameter %s%s%s' % (self.name, '' if problem.startswith(':') else ' ', problem))
         return value
 
     def bounds_text(self) -> str:

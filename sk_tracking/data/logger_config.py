@@ -2,23 +2,32 @@
 configuration: the project files checked for writing before it subscribes."""
 
 import collections
-from typing import Callable
+from typing import Any, Callable
 
 from sk_tracking.core import paths
 from sk_tracking.core.declarations import Declaration, Parameter
 from sk_tracking.core.params import ParameterError
-from sk_tracking.data.project import DATA_DIR_PARAMETER, DatasetError, check_project_name, expand_data_dir, \
-    project_paths
-from sk_tracking.perception.layout import LayoutError, parse_parts
+from sk_tracking.data.parameters import DATA_DIR_PARAMETER, optional_parts, parts_problem
+from sk_tracking.data.project import DatasetError, check_project_name, expand_data_dir, project_paths
 
 #: Longest flush period the logger accepts, in seconds: a process killed with SIGKILL
 #: loses at most the rows of one period, and the README promises at most a second.
 MAX_FLUSH_PERIOD_S = 1.0
 
+
+def _project_problem(name: Any) -> str:
+    try:
+        check_project_name(name)
+    except DatasetError as exc:
+        return ': %s' % exc
+    return ''
+
+
 LOGGER_PARAMETERS = Declaration('listener.py', [
     DATA_DIR_PARAMETER,
-    Parameter('project', 'text', 'demo', 'the project: <data_dir>/<project>.csv and .json'),
-    Parameter('required_parts', 'value', '', 'comma list of parts a frame must hold to be written ("": none)'),
+    Parameter('project', 'value', 'demo', 'the project: <data_dir>/<project>.csv and .json', check=_project_problem),
+    Parameter('required_parts', 'value', '', 'comma list of parts a frame must hold to be written ("": none)',
+              check=parts_problem),
     Parameter('flush_period_s', 'number', 1.0, 'rows are written at least this often (what a SIGKILL can lose)',
               minimum=0.001, maximum=MAX_FLUSH_PERIOD_S, unit='s'),
     Parameter('source_name', 'value', '', 'the source named in the metadata ("": the input topic)'),
@@ -50,16 +59,12 @@ def logger_config(lookup: Callable) -> LoggerConfig:
         paths.check_data_dir(expand_data_dir(v.data_dir))
     except paths.PathError as exc:
         raise ParameterError('parameter data_dir: %s' % exc) from None
+    project = check_project_name(v.project)  # a number from YAML (2024) is a name too
     try:
-        project = check_project_name(v.project)
         csv_path, json_path = project_paths(v.data_dir, project, v.allow_outside_data_dir)
     except DatasetError as exc:
         raise ParameterError('parameter project: %s' % exc) from None
-    try:
-        required_parts = parse_parts(v.required_parts) if v.required_parts not in ('', None, []) else ()
-    except LayoutError as exc:
-        raise ParameterError('parameter required_parts: %s' % exc) from None
     return LoggerConfig(
-        data_dir=expand_data_dir(v.data_dir), project=project, required_parts=required_parts,
+        data_dir=expand_data_dir(v.data_dir), project=project, required_parts=optional_parts(v.required_parts) or (),
         flush_period_s=v.flush_period_s, source_name=str(v.source_name), csv_path=csv_path, json_path=json_path,
         allow_outside_data_dir=v.allow_outside_data_dir, end_launch_after=v.end_launch_after)

@@ -6,7 +6,6 @@ or another model."""
 import os
 
 from sk_tracking.core import files, paths
-from sk_tracking.core.declarations import Parameter
 
 
 #: The metadata format this module writes.
@@ -23,16 +22,6 @@ _MAX_METADATA_PEEK_BYTES = 4 << 20
 
 #: Where user data goes when nothing else is said (expanded at run time).
 DEFAULT_DATA_DIR = '~/.ros/sk_tracking'
-
-
-def _folder_problem(value: str) -> str:
-    return '' if value else 'must be a folder path'
-
-
-#: The ``data_dir`` parameter of every node that reads or writes user data (the logger,
-#: the trainer, the detectors): declared once, in each node's Declaration.
-DATA_DIR_PARAMETER = Parameter('data_dir', 'text', DEFAULT_DATA_DIR, 'the data directory (~ expanded at run time)',
-                               check=_folder_problem)
 
 
 class DatasetError(ValueError):

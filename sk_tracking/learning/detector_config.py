@@ -5,12 +5,12 @@ from typing import Callable
 
 from sk_tracking.core.actions import action_map_parameter
 from sk_tracking.core.params import MISSING, REPLAY_QUEUE_SIZE, ParameterError
+from sk_tracking.data.parameters import optional_parts
 from sk_tracking.data.project import expand_data_dir
 from sk_tracking.learning.bundle import BundleError, load
 from sk_tracking.learning.detector import Detector
 from sk_tracking.learning.detector_parameters import DETECTOR_PARAMETERS
 from sk_tracking.learning.thresholds import parse_thresholds
-from sk_tracking.perception.layout import LayoutError, parse_parts
 
 DetectorConfig = collections.namedtuple('DetectorConfig', [
     'model', 'data_dir', 'allow_outside_data_dir', 'model_sha256', 'threshold', 'thresholds',
@@ -38,14 +38,10 @@ def detector_config(lookup: Callable, sim_time: bool = False) -> DetectorConfig:
         return REPLAY_QUEUE_SIZE if value is MISSING and name == 'queue_size' and sim_time else value
 
     v = DETECTOR_PARAMETERS.read(with_replay_queue)
-    try:
-        required = parse_parts(v.required_parts) if v.required_parts not in ('', None, []) else None
-    except LayoutError as exc:
-        raise ParameterError('parameter required_parts: %s' % exc) from None
     return DetectorConfig(
         model=v.model, data_dir=expand_data_dir(v.data_dir), allow_outside_data_dir=v.allow_outside_data_dir,
         model_sha256=v.model_sha256 or None, threshold=v.threshold, thresholds=v.thresholds,
-        smoothing_frames=v.smoothing_frames, actions=v.actions, required_parts=required,
+        smoothing_frames=v.smoothing_frames, actions=v.actions, required_parts=optional_parts(v.required_parts),
         image_topic=v.image_topic, source=v.source, input_timeout_s=v.input_timeout_s, queue_size=v.queue_size)
 
 

@@ -10,7 +10,7 @@ from typing import Any
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.declarations import REQUIRED, Declaration, Parameter
 from sk_tracking.core.params import MAX_QUEUE_SIZE, REPLAY_QUEUE_SIZE
-from sk_tracking.data.project import DATA_DIR_PARAMETER
+from sk_tracking.data.parameters import DATA_DIR_PARAMETER, parts_problem
 
 #: The original project's probability threshold for every class but one.
 DEFAULT_THRESHOLD = 0.7
@@ -35,7 +35,8 @@ DETECTOR_PARAMETERS = Declaration('detector.py', [
     Parameter('smoothing_frames', 'integer', 1, 'consecutive frames a class must hold before it is published',
               minimum=1, tunable=True),
     Parameter('actions', 'text', '', 'the action-map YAML ("": no actions)'),
-    Parameter('required_parts', 'value', '', 'comma list of parts a frame must hold ("": the model\'s own)'),
+    Parameter('required_parts', 'value', '', 'comma list of parts a frame must hold ("": the model\'s own)',
+              check=parts_problem),
     Parameter('image_topic', 'topic', '', 'images the CLASS/PROB box is drawn on, to gesture_image ("": none)',
               optional=True),
     Parameter('source', 'text', '', 'the Gesture source field ("": the model\'s name)'),

@@ -8,13 +8,13 @@ from typing import Callable
 from sk_tracking.core.declarations import REQUIRED, Declaration, Parameter
 from sk_tracking.core.params import ParameterError
 from sk_tracking.core.paths import PathError, check_data_dir
-from sk_tracking.data.project import DATA_DIR_PARAMETER, expand_data_dir
+from sk_tracking.data.parameters import DATA_DIR_PARAMETER, optional_parts, parts_problem
+from sk_tracking.data.project import expand_data_dir
 from sk_tracking.learning.algorithms import (DEFAULT_ALGORITHMS, DEFAULT_RANDOM_STATE, DEFAULT_TEST_SIZE,
                                              FEATURE_KINDS, MAX_RANDOM_STATE, TrainingError, parse_algorithms)
 from sk_tracking.learning.selection import POLICIES
 from sk_tracking.learning.splits import SPLIT_MODES
 from sk_tracking.learning.trainer import output_paths
-from sk_tracking.perception.layout import LayoutError, parse_parts
 
 #: What ``confusion_png`` says for "no PNG".
 NO_PNG = 'none'
@@ -23,7 +23,8 @@ TRAINER_PARAMETERS = Declaration('trainer.py', [
     Parameter('csv', 'text', REQUIRED, 'the dataset CSV to train on (relative: in data_dir)'),
     DATA_DIR_PARAMETER,
     Parameter('out', 'text', '', 'the bundle path ("": <data_dir>/models/<csv name>.skbundle)'),
-    Parameter('parts', 'value', '', 'comma list of a bare CSV\'s parts ("": the metadata\'s or the width\'s)'),
+    Parameter('parts', 'value', '', 'comma list of a bare CSV\'s parts ("": the metadata\'s or the width\'s)',
+              check=parts_problem),
     Parameter('report_json', 'text', '', 'the JSON report ("": none)'),
     Parameter('confusion_png', 'text', '', 'the confusion-matrix PNG ("": beside the bundle, "none": no PNG)'),
     Parameter('allow_outside_data_dir', 'flag', False, 'out, report_json and confusion_png may resolve outside data_dir'),
@@ -75,10 +76,6 @@ def trainer_config(lookup: Callable) -> TrainerConfig:
         raise ParameterError('parameter data_dir: %s' % exc) from None
     csv_path = os.path.join(data_dir, os.path.expanduser(v.csv))
     try:
-        parts = parse_parts(v.parts) if v.parts not in ('', None, []) else None
-    except LayoutError as exc:
-        raise ParameterError('parameter parts: %s' % exc) from None
-    try:
         algorithms = parse_algorithms(v.algorithms)
     except TrainingError as exc:
         raise ParameterError('parameter algorithms: %s' % exc) from None
@@ -98,7 +95,7 @@ def trainer_config(lookup: Callable) -> TrainerConfig:
     except PathError as exc:
         raise ParameterError('parameters out, report_json, confusion_png: %s' % exc) from None
     return TrainerConfig(
-        csv=csv_path, data_dir=data_dir, out=bundle_path, parts=parts, report_json=report_path,
+        csv=csv_path, data_dir=data_dir, out=bundle_path, parts=optional_parts(v.parts), report_json=report_path,
         algorithms=algorithms, features=v.features, test_size=v.test_size, random_state=v.random_state,
         split=v.split, cv_folds=v.cv_folds, confusion_png=png_path, allow_outside_data_dir=v.allow_outside_data_dir,
         drop_empty=v.drop_empty, replace=v.replace, selection=v.selection)

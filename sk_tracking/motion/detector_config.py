@@ -7,7 +7,8 @@ from typing import Any, Callable, Tuple
 from sk_tracking.core.actions import action_map_parameter
 from sk_tracking.core.declarations import REQUIRED, Declaration, Parameter
 from sk_tracking.core.params import ParameterError
-from sk_tracking.data.project import DATA_DIR_PARAMETER, expand_data_dir
+from sk_tracking.data.parameters import DATA_DIR_PARAMETER
+from sk_tracking.data.project import expand_data_dir
 from sk_tracking.learning.bundle import BundleError
 from sk_tracking.learning.motion_features import MotionError
 from sk_tracking.motion.recogniser import MotionRecogniser
