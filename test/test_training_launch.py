@@ -31,6 +31,8 @@ def test_trainer_config_defaults_are_the_reports(tmp_path):
 @pytest.mark.parametrize('values, text', [
     ({}, 'parameter csv is required'),
     ({'csv': 'a.csv', 'algorithms': 'lr,svm'}, 'parameter algorithms'),
+    ({'csv': 'a.csv', 'algorithms': 1}, 'parameter algorithms must be a comma list of algorithm names, got 1'),
+    ({'csv': 'a.csv', 'algorithms': None}, 'parameter algorithms must be a comma list'),
     ({'csv': 'a.csv', 'features': 'polar'}, 'parameter features'),
     ({'csv': 'a.csv', 'split': 'halves'}, 'parameter split'),
     ({'csv': 'a.csv', 'test_size': 1.5}, 'parameter test_size'),

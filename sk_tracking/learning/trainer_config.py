@@ -3,8 +3,9 @@ configuration: every output path checked before any training."""
 
 import collections
 import os
-from typing import Callable
+from typing import Any, Callable
 
+from sk_tracking.core.config_files import brief
 from sk_tracking.core.declarations import REQUIRED, Declaration, Parameter
 from sk_tracking.core.params import ParameterError
 from sk_tracking.core.paths import PathError, check_data_dir
@@ -19,6 +20,17 @@ from sk_tracking.learning.trainer import output_paths
 #: What ``confusion_png`` says for "no PNG".
 NO_PNG = 'none'
 
+
+def _algorithms_problem(value: Any) -> str:
+    if not isinstance(value, (str, list, tuple)):
+        return 'must be a comma list of algorithm names, got %s' % brief(value)
+    try:
+        parse_algorithms(value)
+    except TrainingError as exc:
+        return ': %s' % exc
+    return ''
+
+
 TRAINER_PARAMETERS = Declaration('trainer.py', [
     Parameter('csv', 'text', REQUIRED, 'the dataset CSV to train on (relative: in data_dir)'),
     DATA_DIR_PARAMETER,
@@ -28,7 +40,8 @@ TRAINER_PARAMETERS = Declaration('trainer.py', [
     Parameter('report_json', 'text', '', 'the JSON report ("": none)'),
     Parameter('confusion_png', 'text', '', 'the confusion-matrix PNG ("": beside the bundle, "none": no PNG)'),
     Parameter('allow_outside_data_dir', 'flag', False, 'out, report_json and confusion_png may resolve outside data_dir'),
-    Parameter('algorithms', 'value', ','.join(DEFAULT_ALGORITHMS), 'the pipelines to train and compare (comma list)'),
+    Parameter('algorithms', 'value', ','.join(DEFAULT_ALGORITHMS), 'the pipelines to train and compare (comma list)',
+              check=_algorithms_problem),
     Parameter('features', 'text', 'normalised', 'the landmark features', choices=tuple(FEATURE_KINDS)),
     Parameter('test_size', 'number', DEFAULT_TEST_SIZE, 'the share of rows held out for the test',
               minimum=0.01, maximum=0.99),
@@ -75,10 +88,6 @@ def trainer_config(lookup: Callable) -> TrainerConfig:
     except PathError as exc:
         raise ParameterError('parameter data_dir: %s' % exc) from None
     csv_path = os.path.join(data_dir, os.path.expanduser(v.csv))
-    try:
-        algorithms = parse_algorithms(v.algorithms)
-    except TrainingError as exc:
-        raise ParameterError('parameter algorithms: %s' % exc) from None
     out, report = v.out or None, v.report_json or None
     png = '' if v.confusion_png.lower() == NO_PNG else (v.confusion_png or None)
     for name, given in (('out', {}), ('report_json', {'report_json': report}),
@@ -96,6 +105,6 @@ def trainer_config(lookup: Callable) -> TrainerConfig:
         raise ParameterError('parameters out, report_json, confusion_png: %s' % exc) from None
     return TrainerConfig(
         csv=csv_path, data_dir=data_dir, out=bundle_path, parts=optional_parts(v.parts), report_json=report_path,
-        algorithms=algorithms, features=v.features, test_size=v.test_size, random_state=v.random_state,
+        algorithms=parse_algorithms(v.algorithms), features=v.features, test_size=v.test_size, random_state=v.random_state,
         split=v.split, cv_folds=v.cv_folds, confusion_png=png_path, allow_outside_data_dir=v.allow_outside_data_dir,
         drop_empty=v.drop_empty, replace=v.replace, selection=v.selection)
