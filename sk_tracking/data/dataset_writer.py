@@ -98,7 +98,7 @@ class DatasetWriter:
         self.classes: Counter = collections.Counter()
         self.skipped: Counter = collections.Counter()
         self.closed = False
-        self.failed = None  # the WriteFailedError once a flush failed
+        self.failed: Optional[WriteFailedError] = None  # once a flush failed
         self.lost_rows = 0
         self.repaired = None  # what was cut from a torn file on opening
         self.refused_class = None  # why the last write's class was refused (class_name_problem), or None
