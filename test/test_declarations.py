@@ -84,6 +84,7 @@ def test_open_bounds_refuse_the_bound_itself():
             p.read(lookup_of({'fov': bad}))
     assert p.read(lookup_of({'fov': 179.9})) == 179.9
     assert p.bounds_text() == '> 0, < 180'
+    assert Parameter('seed', 'integer', 1, 'seed', minimum=0, maximum=2 ** 32 - 1).bounds_text() == '≥ 0, ≤ 4294967295'
 
 
 def test_integers_flags_texts_topics_and_required_values():

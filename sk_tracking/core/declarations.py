@@ -162,8 +162,9 @@ class Parameter:
         """The bounds or choices as the docs show them ("" for none)."""
         if self.choices is not None:
             return ', '.join('`%s`' % c for c in self.choices)
-        low = '' if self.minimum is None else ('> %g' if self.above else '≥ %g') % self.minimum
-        high = '' if self.maximum is None else ('< %g' if self.below else '≤ %g') % self.maximum
+        number = '%d' if self.kind == 'integer' else '%g'  # a 32-bit seed in full, not 4.29497e+09
+        low = '' if self.minimum is None else ('> ' if self.above else '≥ ') + number % self.minimum
+        high = '' if self.maximum is None else ('< ' if self.below else '≤ ') + number % self.maximum
         return ', '.join(p for p in (low, high) if p)
 
 
