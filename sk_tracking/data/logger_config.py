@@ -31,7 +31,8 @@ LOGGER_PARAMETERS = Declaration('listener.py', [
     Parameter('flush_period_s', 'number', 1.0, 'rows are written at least this often (what a SIGKILL can lose)',
               minimum=0.001, maximum=MAX_FLUSH_PERIOD_S, unit='s'),
     Parameter('source_name', 'value', '', 'the source named in the metadata ("": the input topic)'),
-    Parameter('allow_outside_data_dir', 'flag', False, 'project files may resolve, through a symlink, outside data_dir'),
+    Parameter('allow_outside_data_dir', 'flag', False,
+              'project files may resolve, through a symlink, outside data_dir'),
     Parameter('end_launch_after', 'text', '', 'the node whose exit ends the launch, after every row is written '
               '(record.launch; "": none)'),
 ], 'appends every labelled H_Topic frame to a project CSV and its metadata')

@@ -58,6 +58,7 @@ SCHEDULE_PARAMETERS = Declaration('recording schedule', [
               unit='s'),
 ])
 
+
 def parse_classes(value, name='classes'):
     """Reads a list of class names: a comma-separated string or a sequence.
 
