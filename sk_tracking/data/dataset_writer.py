@@ -41,6 +41,7 @@ SKIP_BAD_CLASS = 'bad class name'
 #: required part as ``missing PART``.
 SKIP_NOBODY = NOBODY
 
+
 class DatasetWriter:
     """Appends labelled rows of one layout to a project's CSV and keeps its metadata.
 

@@ -73,7 +73,6 @@ def draw_text_box(image, lines, origin=(10, 10), scale=0.6, fg=(255, 255, 255), 
     return image
 
 
-
 def overlay_anchor(landmarks: Mapping[str, Optional[np.ndarray]], width: int, height: int) -> Tuple[int, int]:
     """Where the original project's report drew its gesture box: beside the left ear, in
     pixels; the top-left corner without a pose.
@@ -106,6 +105,7 @@ def draw_overlay(image: np.ndarray, result: Any, landmarks: Mapping[str, Optiona
     x, y = overlay_anchor(landmarks, width, height)
     colour = (16, 117, 245) if result.name else (90, 90, 90)  # the report's orange when recognised
     return draw_text_box(image, overlay_lines(result), origin=(x + 10, y - 30), bg=colour)
+
 
 class DisplayWindow:
     """An OpenCV window owned by one thread, as HighGUI requires."""
