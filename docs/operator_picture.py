@@ -16,7 +16,7 @@ sys.path.insert(0, os.path.join(ROOT, 'test'))
 import test_operator_media as t  # noqa: E402  (the test's tracker settings and photo loader)
 from media import REGISTRY_MEDIA  # noqa: E402
 
-from sk_tracking.people.operator_tracking import draw_people  # noqa: E402
+from sk_tracking.people.operator_view import draw_people  # noqa: E402
 from sk_tracking.perception.drawing import draw_text_box  # noqa: E402
 
 astronaut = t.load(os.path.join(REGISTRY_MEDIA, 'astronaut.png'), 400)

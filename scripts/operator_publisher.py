@@ -14,7 +14,7 @@ stopped. Control changes are logged and published, latched, on ``operator``
 skeleton markers on ``skeleton`` and the TF frame ``body_<body id>`` (body_kqzra1, ...),
 while they hold control and are found (only their landmarks are computed). Its frame rate
 and latency go to /diagnostics as ``<node>: perception``. Messages carry an
-image topic's own frame_id. Parameters: see launch/operator.launch. A bad parameter ends
+image topic's own frame_id. Parameters: sk_tracking.people.operator_config (docs/parameters.md). A bad parameter ends
 the node with exit code 2, a source that does not open with 1.
 
 With ``video_time: true`` a recorded source is replayed in video time, as by
@@ -30,36 +30,18 @@ import time
 import rospy
 from std_msgs.msg import String
 
-from sk_tracking.core.params import ParameterError, parse_topic
 from sk_tracking.msg import TrackedPeople, TrackedPerson
-from sk_tracking.people.arbiter import operator_config
-from sk_tracking.people.hri import hri_config
-from sk_tracking.people.operator_tracking import build_operator_tracker, draw_people
+from sk_tracking.people.operator_config import operator_node_config
+from sk_tracking.people.operator_factory import build_operator_tracker
+from sk_tracking.people.operator_view import draw_people
 from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
 from sk_tracking.perception.pipeline import LandmarkPipeline
-from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher_config
-from sk_tracking.perception.skeleton_config import skeleton_config
+from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS
 from sk_tracking.perception.sources import SourceError
-from sk_tracking.perception.video_time import video_time_config
-from sk_tracking.ros.params import build_or_exit, init_node, lookup_with_globals
 from sk_tracking.ros.hri_bodies import BodiesPublisher, roi_message
+from sk_tracking.ros.params import build_or_exit, init_node, lookup_with_globals
 from sk_tracking.ros.perception_node import (AnnotatedImagePublisher, HolisticOutputs, open_configured_source,
                                              start_perception_diagnostics)
-
-
-def configs(lookup_fn):
-    """The publisher's, operator's, REP 155 outputs', skeleton's and video time's configurations.
-
-    The operator publisher needs pose landmarks for its gestures.
-    """
-    config = publisher_config(lookup_fn)
-    if 'pose' not in config.parts:
-        raise ParameterError('parameter parts (or solution): the operator publisher needs pose '
-                             'landmarks for the claim and release gestures; got %s' % ','.join(config.parts))
-    op_config = operator_config(lookup_fn)
-    for name in ('people_topic', 'operator_topic'):  # issue #26; belongs in arbiter.operator_config
-        parse_topic(getattr(op_config, name), name)
-    return config, op_config, hri_config(lookup_fn), skeleton_config(lookup_fn), video_time_config(lookup_fn)
 
 
 def people_message(state, header, width, height):
@@ -164,15 +146,16 @@ class OperatorPublisherNode:
 def main():
     init_node('mediapipe')
     # Private parameters; the original project's /webcam and /enable_* also globally.
-    config, op_config, hri, skeleton, video_time = build_or_exit(
-        lambda: configs(lookup_with_globals(GLOBAL_PARAMETERS)))
+    node_config = build_or_exit(lambda: operator_node_config(lookup_with_globals(GLOBAL_PARAMETERS)))
+    config, video_time = node_config.publisher, node_config.video_time
     try:
         # A source its mode refuses (video time on a camera) is a bad parameter, exit 2.
         source = build_or_exit(lambda: open_configured_source(config, video_time.enabled, images_only=True))
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1
-    OperatorPublisherNode(config, op_config, hri, source, skeleton, video_time).spin()
+    OperatorPublisherNode(config, node_config.operator, node_config.hri, source, node_config.skeleton,
+                          video_time).spin()
     return 0
 
 

@@ -13,6 +13,8 @@ from sk_tracking.data.recording import SCHEDULE_PARAMETERS
 from sk_tracking.learning.detector_parameters import DETECTOR_PARAMETERS
 from sk_tracking.learning.trainer_config import TRAINER_PARAMETERS
 from sk_tracking.motion.detector_config import MOTION_PARAMETERS
+from sk_tracking.people.hri import HRI_PARAMETERS
+from sk_tracking.people.operator_config import OPERATOR_PARAMETERS, SHARED_PUBLISHER_PARAMETERS
 from sk_tracking.perception.publisher_config import PUBLISHER_PARAMETERS
 from sk_tracking.perception.skeleton_config import SKELETON_PARAMETERS
 
@@ -23,6 +25,10 @@ DECLARATIONS = {
         'MediaPipe landmarks of every frame on H_Topic, with the skeleton and TF of the person'),
 
     # people: the operator publisher
+    'operator_publisher.py': Declaration.combine(
+        'operator_publisher.py',
+        [SHARED_PUBLISHER_PARAMETERS, SKELETON_PARAMETERS, OPERATOR_PARAMETERS, HRI_PARAMETERS],
+        "the operator's landmarks on H_Topic (the person who claimed control), every tracked body on REP 155 topics"),
 
     # data and learning: the logger, the trainer, the detector, motion gestures
     'listener.py': LOGGER_PARAMETERS,

@@ -7,7 +7,7 @@ from media import registry
 
 from sk_tracking.people.body_detector import (INPUT_SIZE, PoseBodyDetector, body_box, decode, ssd_anchors, suppress,
                                               upright)
-from sk_tracking.people.finder import Box
+from sk_tracking.people.boxes import Box
 
 
 def test_anchors_match_the_models_2254_outputs_in_grid_order():

@@ -11,8 +11,8 @@ from sk_tracking.control.robot_config import RobotConfigError
 from sk_tracking.core.actions import ActionMapError
 from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.params import ParameterError
-from sk_tracking.people.arbiter import OperatorError
-from sk_tracking.people.finder import PeopleError
+from sk_tracking.people.boxes import PeopleError
+from sk_tracking.people.gestures import OperatorError
 from sk_tracking.perception.image_geometry import ImageGeometryError
 from sk_tracking.perception.landmark_detector import PerceptionError
 from sk_tracking.perception.skeleton import SkeletonError

@@ -38,7 +38,6 @@ PENDING = {
     'fingertip_trajectory.py',
     'hand_follower.py',
     'odom_path.py',
-    'operator_publisher.py',
     'pan_tilt_sim.py',
     'posture_control.py',
     'rccar_command.py',
@@ -50,8 +49,8 @@ PENDING = {
     'static_frame.py',
     'user_tracking.py',
 }
-#: Parameters of the holistic publisher its declaration does not hold yet (video time, the
-#: recording schedule); the list only shrinks.
+#: Parameters of the holistic publisher (and the operator publisher: video time) its
+#: declaration does not hold yet (video time, the recording schedule); the list only shrinks.
 PENDING_PUBLISHER = {
     'clock_start_s',
     'clock_sync_topics',
@@ -141,6 +140,15 @@ def test_a_name_declared_twice_is_refused():
         Declaration.combine('node', [a, a])
 
 
+def test_a_group_less_some_parameters_reads_only_the_rest():
+    group = Declaration('g', [Parameter('x', 'number', 0.0, 'x'), Parameter('y', 'flag', False, 'y')])
+    part = group.without(('y',), 'node')
+    assert (part.node, part.names()) == ('node', ('x',))
+    assert list(part.read(lookup_of({'y': 'not a flag'}))) == ['x'] and not part.declares('y')
+    with pytest.raises(ValueError, match='no parameter z'):
+        group.without(('z',))
+
+
 def test_tunables_carry_the_declared_bounds_and_doc():
     d = Declaration('n', [Parameter('gain', 'number', 1.0, 'the gain', minimum=0.0, maximum=5.0, tunable=True),
                           Parameter('speed', 'number', 1.0, 'max speed', minimum=0.0, tunable=True),
@@ -201,7 +209,7 @@ def test_launch_files_pass_only_declared_parameters():
     assert len(found) > 50, 'the launch files were not read'
     wrong = ['%s: %s has no parameter %s' % (path, program, name) for path, program, name in found
              if program in DECLARATIONS and not DECLARATIONS[program].declares(name)
-             and not (program == 'holistic_publisher.py' and name in PENDING_PUBLISHER)]
+             and not (program in ('holistic_publisher.py', 'operator_publisher.py') and name in PENDING_PUBLISHER)]
     assert not wrong, '\n'.join(wrong)
 
 
@@ -234,8 +242,6 @@ PENDING_MODULES = {
     'sk_tracking/control/robot_control_config.py',
     'sk_tracking/control/safety.py',
     'sk_tracking/core/param_restore.py',
-    'sk_tracking/people/arbiter.py',
-    'sk_tracking/people/hri.py',
     'sk_tracking/perception/video_time.py',
     'sk_tracking/sim/config.py',
     'sk_tracking/viz/frames.py',

@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.people.finder import Box, PeopleTracker, PersonDetection
+from sk_tracking.people.boxes import Box, PersonDetection
 from sk_tracking.people.hri import (COCO18, NECK, BodyIds, BodyTopicBook, HriError, coco18, hri_config,
                                     pixel_roi)
+from sk_tracking.people.tracker import PeopleTracker
 from sk_tracking.perception.landmarks import Pose
 
 ID = re.compile(r'^[a-z]{5}[1-9][0-9]*$')

@@ -1,13 +1,11 @@
-"""The claim/release state machine (sk_tracking.people.arbiter) on synthetic pose arrays."""
-
-import math
+"""The claim/release state machine (sk_tracking.people.arbiter) and the gestures
+(sk_tracking.people.gestures) on synthetic pose arrays."""
 
 import numpy as np
 import pytest
 
-from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.people.arbiter import (GESTURES, OperatorArbiter, OperatorError, both_hands_up, one_hand_up,
-                                  operator_config)
+from sk_tracking.people.arbiter import OperatorArbiter
+from sk_tracking.people.gestures import GESTURES, OperatorError, both_hands_up, one_hand_up
 from sk_tracking.perception.landmarks import Pose
 
 
@@ -139,71 +137,3 @@ def test_claim_in_progress_is_lost_when_the_person_leaves():
 def test_bad_arbiter_settings_name_themselves(kwargs, name):
     with pytest.raises(OperatorError, match=name):
         OperatorArbiter(**kwargs)
-
-
-def lookup_of(**values):
-    return lambda name: values.get(name, MISSING)
-
-
-def test_operator_config_defaults():
-    config = operator_config(lookup_of())
-    assert (config.claim_gesture, config.claim_duration_s, config.lost_timeout_s, config.max_people) == \
-        ('both_hands_up', 1.0, 2.0, 3)
-
-
-@pytest.mark.parametrize('values, name', [
-    (dict(max_people=0), 'max_people'),
-    (dict(max_people=-2), 'max_people'),
-    (dict(max_people=1.5), 'max_people'),
-    (dict(claim_duration_s=float('nan')), 'claim_duration_s'),
-    (dict(claim_duration_s='nan'), 'claim_duration_s'),
-    (dict(claim_duration_s=0), 'claim_duration_s'),
-    (dict(lost_timeout_s=math.inf), 'lost_timeout_s'),
-    (dict(claim_gesture='nod'), 'claim_gesture'),
-    (dict(release_gesture='both_hands_up'), 'release_gesture'),
-    (dict(min_face_confidence=2), 'min_face_confidence'),
-])
-def test_bad_operator_parameters_name_themselves(values, name):
-    with pytest.raises(ParameterError, match=name):
-        operator_config(lookup_of(**values))
-
-
-def write(tmp_path, text):
-    path = tmp_path / 'actions.yaml'
-    path.write_text(text)
-    return str(path)
-
-
-MAP = 'mapping:\n  GO: {action: GO, min_probability: 0.7}\n'
-
-
-def test_the_action_map_names_the_gestures_and_the_detector_still_reads_it(tmp_path):
-    from sk_tracking.core.actions import ActionMap
-    path = write(tmp_path, MAP + 'operator:\n  claim: right_hand_up\n  release: left_hand_up\n')
-    config = operator_config(lookup_of(actions=path))
-    assert (config.claim_gesture, config.release_gesture) == ('right_hand_up', 'left_hand_up')
-    assert list(ActionMap.from_yaml(path).classes) == ['GO']
-
-
-def test_parameters_win_over_the_action_map_and_empty_ones_do_not(tmp_path):
-    path = write(tmp_path, MAP + 'operator:\n  claim: right_hand_up\n')
-    config = operator_config(lookup_of(actions=path, claim_gesture='left_hand_up', release_gesture=''))
-    assert (config.claim_gesture, config.release_gesture) == ('left_hand_up', 'one_hand_up')
-    assert operator_config(lookup_of(actions=write(tmp_path, MAP))).claim_gesture == 'both_hands_up'
-
-
-@pytest.mark.parametrize('block, text', [
-    ('operator:\n  claim: nod\n', 'operator.claim'),
-    ('operator:\n  grab: both_hands_up\n', 'unknown key grab'),
-    ('operator: both_hands_up\n', '"operator" must be a dict'),
-])
-def test_bad_operator_block_names_the_file_and_key(tmp_path, block, text):
-    path = write(tmp_path, MAP + block)
-    with pytest.raises(ParameterError, match='actions') as err:
-        operator_config(lookup_of(actions=path))
-    assert path in str(err.value) and text in str(err.value)
-
-
-def test_missing_action_map_is_a_parameter_error(tmp_path):
-    with pytest.raises(ParameterError, match='actions'):
-        operator_config(lookup_of(actions=str(tmp_path / 'nope.yaml')))

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.people.arbiter import operator_config
+from sk_tracking.people.operator_config import operator_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCH = os.path.join(ROOT, 'launch', 'operator.launch')

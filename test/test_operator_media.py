@@ -12,8 +12,9 @@ import pytest
 from media import registry, shared
 
 from sk_tracking.people.arbiter import OperatorArbiter
-from sk_tracking.people.finder import FacePeopleDetector, PeopleTracker
+from sk_tracking.people.finder import FacePeopleDetector
 from sk_tracking.people.operator_tracking import OperatorTracker
+from sk_tracking.people.tracker import PeopleTracker
 from sk_tracking.perception.landmark_detector import LandmarkDetector
 from sk_tracking.perception.landmarks import Pose
 

@@ -20,8 +20,8 @@ import pytest
 from media import registry
 
 from sk_tracking.core.params import MISSING
-from sk_tracking.people.arbiter import OperatorConfig
-from sk_tracking.people.operator_tracking import build_operator_tracker
+from sk_tracking.people.operator_config import OperatorConfig
+from sk_tracking.people.operator_factory import build_operator_tracker
 from sk_tracking.perception.publisher_config import publisher_config
 
 FPS = 30.0

@@ -1,8 +1,9 @@
-"""People tracking (sk_tracking.people.finder): stable ids, timeouts, the body region."""
+"""People (sk_tracking.people.boxes, .finder, .tracker): stable ids, timeouts, the body region, faces joined with bodies."""
 
 import pytest
 
-from sk_tracking.people.finder import Box, PeopleError, PeopleTracker, PersonDetection, body_region, iou, square_tiles
+from sk_tracking.people.boxes import Box, PeopleError, PersonDetection, body_region, head_box, iou, square_tiles
+from sk_tracking.people.tracker import PeopleTracker
 
 
 def det(x, y, size=40, score=0.9):
@@ -72,7 +73,7 @@ def test_square_tiles_cover_wide_and_tall_images():
 
 def test_faces_and_bodies_join_into_one_person_each():
     import numpy as np
-    from sk_tracking.people.body_detector import BodyDetection, body_box, head_box
+    from sk_tracking.people.body_detector import BodyDetection, body_box
     from sk_tracking.people.finder import join_faces_and_bodies
     # A standing body: hips (300, 400), whole-body circle radius 200, shoulders 120 above
     # the hips, upper-body circle radius 150.

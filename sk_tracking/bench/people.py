@@ -44,7 +44,8 @@ def measure(photo_bgr, repeats=30, counts=(1, 2, 3), warmup=3):
     """Runs the comparison; returns a JSON-able dict (medians and p95 in ms, ratios)."""
     from sk_tracking.people.arbiter import OperatorArbiter
     from sk_tracking.people.operator_tracking import OperatorTracker
-    from sk_tracking.people.finder import FacePeopleDetector, PeopleTracker
+    from sk_tracking.people.finder import FacePeopleDetector
+    from sk_tracking.people.tracker import PeopleTracker
     from sk_tracking.perception.landmark_detector import LandmarkDetector
     parts = ('right_hand', 'left_hand', 'pose')
     rows = []

@@ -235,6 +235,21 @@ class Declaration:
         return cls(node, [p for g in groups for p in g.parameters], doc,
                    tuple(prefix for g in groups for prefix in g.prefixes))
 
+    def without(self, names: Iterable[str], node: str = '') -> 'Declaration':
+        """This declaration less the parameters ``names``: a node that reads a shared group but
+        a few of its parameters (the operator publisher: the holistic publisher's but its
+        window and workers) declares exactly what it reads.
+
+        Raises:
+            ValueError: a name this declaration does not hold.
+        """
+        names = tuple(names)
+        unknown = [n for n in names if n not in self._by_name]
+        if unknown:
+            raise ValueError('%s: no parameter %s to leave out' % (self.node, ', '.join(unknown)))
+        return Declaration(node or self.node, [p for p in self.parameters if p.name not in names], self.doc,
+                           self.prefixes)
+
     def __getitem__(self, name: str) -> Parameter:
         return self._by_name[name]
 

@@ -2,7 +2,7 @@
 
 MediaPipe's Pose and Holistic follow one person and jump to anyone else when that person
 is occluded or leaves. Here control belongs to one explicit *operator*, a track id of
-:class:`sk_tracking.people.finder.PeopleTracker`:
+:class:`sk_tracking.people.tracker.PeopleTracker`:
 
 - nobody holds control at first; a person claims it by holding the claim gesture for
   ``claim_duration_s`` (every observation of them in that time shows it, none further
@@ -11,64 +11,18 @@ is occluded or leaves. Here control belongs to one explicit *operator*, a track 
 - the operator releases it with the release gesture held for ``release_duration_s``,
   or loses it after being out of view for ``lost_timeout_s``.
 
-Gestures are rules on a person's own pose landmarks (:data:`GESTURES`), chosen by name
-in the action map the detector reads (an ``operator:`` block beside its ``mapping:``,
-see :func:`gestures_from_action_map`) or through the ``claim_gesture`` and
-``release_gesture`` parameters, which win over the file. Times are seconds of
-the caller's clock (ROS time in the node). Nothing here imports rospy.
+The gestures are rules of :mod:`sk_tracking.people.gestures`, chosen by name. Times are
+seconds of the caller's clock (ROS time in the node). Nothing here imports rospy.
 """
 
 import collections
 import math
+from typing import Dict, Iterable, Optional
 
 import numpy as np
 
-from sk_tracking.core.errors import ConfigurationError
-from sk_tracking.core.params import ParameterError, Params
-from sk_tracking.perception.landmarks import Pose
-
-#: Lowest pose visibility at which a wrist or the nose counts as seen.
-MIN_VISIBILITY = 0.5
-
-
-def _seen(pose, *landmarks):
-    return all(pose[lm, 3] >= MIN_VISIBILITY for lm in landmarks)
-
-
-def _above_head(pose, wrist):
-    # Image y grows downwards: above the head means a smaller y than the nose.
-    return _seen(pose, wrist, Pose.NOSE) and pose[wrist, 1] < pose[Pose.NOSE, 1]
-
-
-def both_hands_up(pose):
-    """Both wrists above the nose."""
-    return _above_head(pose, Pose.LEFT_WRIST) and _above_head(pose, Pose.RIGHT_WRIST)
-
-
-def one_hand_up(pose):
-    """Exactly one wrist above the nose (a raised hand or a wave)."""
-    return _above_head(pose, Pose.LEFT_WRIST) != _above_head(pose, Pose.RIGHT_WRIST)
-
-
-def left_hand_up(pose):
-    """The person's own left wrist above the nose, the right one not."""
-    return _above_head(pose, Pose.LEFT_WRIST) and not _above_head(pose, Pose.RIGHT_WRIST)
-
-
-def right_hand_up(pose):
-    """The person's own right wrist above the nose, the left one not."""
-    return _above_head(pose, Pose.RIGHT_WRIST) and not _above_head(pose, Pose.LEFT_WRIST)
-
-
-#: Gesture name -> rule on a (33, 4) pose array of normalised x, y, z, visibility.
-#: "none" never holds: as a release gesture it leaves only ``lost_timeout_s``.
-GESTURES = {
-    'both_hands_up': both_hands_up,
-    'one_hand_up': one_hand_up,
-    'left_hand_up': left_hand_up,
-    'right_hand_up': right_hand_up,
-    'none': lambda pose: False,
-}
+from sk_tracking.people.gestures import (DEFAULT_CLAIM_GESTURE, DEFAULT_RELEASE_GESTURE, OperatorError,
+                                         gesture_rule)
 
 Event = collections.namedtuple('Event', ['kind', 'track_id', 'reason', 'stamp_s'])
 Event.__doc__ = """A change of control.
@@ -81,31 +35,14 @@ Attributes:
 """
 
 
-class OperatorError(ConfigurationError):
-    """A bad arbiter setting; the message names it."""
-
-
-def gesture_rule(name, parameter='gesture'):
-    """The rule of :data:`GESTURES` called ``name``.
-
-    Raises:
-        OperatorError: naming ``parameter`` and the known gestures.
-    """
-    try:
-        return GESTURES[name]
-    except (KeyError, TypeError):
-        raise OperatorError('parameter %s must be one of %s, got %r'
-                            % (parameter, ', '.join(sorted(GESTURES)), name)) from None
-
-
 class _Hold:
     """How long one person has shown one gesture without a break."""
 
-    def __init__(self):
-        self.since_s = None
-        self.last_s = None
+    def __init__(self) -> None:
+        self.since_s: Optional[float] = None
+        self.last_s: Optional[float] = None
 
-    def update(self, shown, now_s, max_gap_s):
+    def update(self, shown: bool, now_s: float, max_gap_s: float) -> float:
         if not shown or (self.last_s is not None and now_s - self.last_s > max_gap_s):
             self.since_s = None
         if shown:
@@ -124,7 +61,8 @@ class OperatorArbiter:
     people per frame), and :meth:`update` once per frame with the ids in view.
 
     Args:
-        claim_gesture, release_gesture: names from :data:`GESTURES`; they must differ.
+        claim_gesture, release_gesture: names from
+            :data:`sk_tracking.people.gestures.GESTURES`; they must differ.
         claim_duration_s: the claim gesture must hold this long (> 0).
         release_duration_s: the release gesture must hold this long (> 0).
         lost_timeout_s: the operator out of view this long loses control (> 0).
@@ -134,8 +72,9 @@ class OperatorArbiter:
         OperatorError: naming a bad setting.
     """
 
-    def __init__(self, claim_gesture='both_hands_up', release_gesture='one_hand_up',
-                 claim_duration_s=1.0, release_duration_s=1.0, lost_timeout_s=2.0, max_gap_s=1.0):
+    def __init__(self, claim_gesture: str = DEFAULT_CLAIM_GESTURE, release_gesture: str = DEFAULT_RELEASE_GESTURE,
+                 claim_duration_s: float = 1.0, release_duration_s: float = 1.0, lost_timeout_s: float = 2.0,
+                 max_gap_s: float = 1.0):
         self.claim_rule = gesture_rule(claim_gesture, 'claim_gesture')
         self.release_rule = gesture_rule(release_gesture, 'release_gesture')
         if claim_gesture == release_gesture or claim_gesture == 'none':
@@ -151,19 +90,19 @@ class OperatorArbiter:
         self.release_duration_s = float(release_duration_s)
         self.lost_timeout_s = float(lost_timeout_s)
         self.max_gap_s = float(max_gap_s)
-        self.operator_id = None
-        self._operator_seen_s = None
-        self._claims = {}
+        self.operator_id: Optional[str] = None
+        self._operator_seen_s: Optional[float] = None
+        self._claims: Dict[str, _Hold] = {}
         self._release = _Hold()
 
-    def claim_progress(self, track_id, now_s):
+    def claim_progress(self, track_id: str, now_s: float) -> float:
         """Fraction 0..1 of the claim gesture's hold a person has reached (for display)."""
         hold = self._claims.get(track_id)
         if hold is None or hold.since_s is None or self.operator_id is not None:
             return 0.0
         return min(1.0, (now_s - hold.since_s) / self.claim_duration_s)
 
-    def observe(self, track_id, pose, now_s):
+    def observe(self, track_id: str, pose: Optional[np.ndarray], now_s: float) -> Optional[Event]:
         """Takes one person's pose landmarks and returns an :class:`Event` or None.
 
         Args:
@@ -185,7 +124,8 @@ class OperatorArbiter:
             return self._drop('gesture', now_s)
         return None
 
-    def update(self, visible_ids, now_s, tracked_ids=None):
+    def update(self, visible_ids: Iterable[str], now_s: float,
+               tracked_ids: Optional[Iterable[str]] = None) -> Optional[Event]:
         """Notes who is in view this frame; returns a 'lost' :class:`Event` or None.
 
         Args:
@@ -195,138 +135,31 @@ class OperatorArbiter:
                 progress survives a frame or two without a face only for these.
                 Defaults to ``visible_ids``.
         """
-        visible_ids = set(visible_ids)
-        tracked_ids = visible_ids if tracked_ids is None else set(tracked_ids) | visible_ids
+        visible = set(visible_ids)
+        tracked = visible if tracked_ids is None else set(tracked_ids) | visible
         for track_id in list(self._claims):
-            if track_id not in tracked_ids:
+            if track_id not in tracked:
                 del self._claims[track_id]  # out of view: a claim restarts from zero
         if self.operator_id is None:
             return None
-        if self.operator_id in visible_ids:
+        if self.operator_id in visible:
             self._operator_seen_s = now_s
             return None
-        if now_s - self._operator_seen_s >= self.lost_timeout_s:
+        if self._operator_seen_s is not None and now_s - self._operator_seen_s >= self.lost_timeout_s:
             return self._drop('lost', now_s)
         return None
 
-    def _claim(self, track_id, now_s):
+    def _claim(self, track_id: str, now_s: float) -> Event:
         self.operator_id = track_id
         self._operator_seen_s = now_s
         self._claims.clear()
         self._release = _Hold()
         return Event('claimed', track_id, 'gesture', now_s)
 
-    def _drop(self, reason, now_s):
+    def _drop(self, reason: str, now_s: float) -> Event:
         track_id = self.operator_id
         self.operator_id = None
         self._operator_seen_s = None
         self._claims.clear()
         self._release = _Hold()
         return Event('released', track_id, reason, now_s)
-
-
-#: Gestures used when neither a parameter nor the action map names one.
-DEFAULT_CLAIM_GESTURE = 'both_hands_up'
-DEFAULT_RELEASE_GESTURE = 'one_hand_up'
-_MAP_KEYS = {'claim': 'claim_gesture', 'release': 'release_gesture'}
-
-
-def gestures_from_action_map(path):
-    """The claim and release gestures an action map names in its ``operator:`` block.
-
-    The block sits beside the detector's ``mapping:`` (which ignores it)::
-
-        mapping:
-          GO: {action: GO, min_probability: 0.7}
-        operator:
-          claim: both_hands_up
-          release: one_hand_up
-
-    Args:
-        path: the action map YAML file.
-
-    Returns:
-        dict with 'claim_gesture' and/or 'release_gesture' (empty without a block).
-
-    Raises:
-        OperatorError: the file cannot be read, or the block is not a dict of known keys
-            naming known gestures; the message names the file and the key.
-    """
-    from sk_tracking.core.config_files import load_yaml
-    data = load_yaml(path, OperatorError, 'the action mapping')
-    block = data.get('operator') if isinstance(data, dict) else None
-    if block is None:
-        return {}
-    if not isinstance(block, dict):
-        raise OperatorError('%s: "operator" must be a dict with claim and release gestures, got %r' % (path, block))
-    unknown = sorted(str(k) for k in block if k not in _MAP_KEYS)
-    if unknown:
-        raise OperatorError('%s: operator: unknown key %s (use claim, release)' % (path, ', '.join(unknown)))
-    found = {}
-    for key, value in block.items():
-        if value not in GESTURES:
-            raise OperatorError('%s: operator.%s must be one of %s, got %r'
-                                % (path, key, ', '.join(sorted(GESTURES)), value))
-        found[_MAP_KEYS[key]] = value
-    return found
-
-
-OperatorConfig = collections.namedtuple('OperatorConfig', [
-    'claim_gesture', 'release_gesture', 'claim_duration_s', 'release_duration_s', 'lost_timeout_s',
-    'max_people', 'min_face_confidence', 'people_topic', 'operator_topic', 'body_cue', 'min_body_confidence'],
-    defaults=(True, 0.5))
-
-
-def operator_config(lookup):
-    """Reads the operator parameters (the publisher's own come from ``publisher_config``).
-
-    ``claim_gesture`` / ``release_gesture``: set and non-empty, they win; otherwise the
-    ``operator:`` block of the action map named by ``actions`` (the detector's file)
-    decides; otherwise both_hands_up / one_hand_up.
-
-    Raises:
-        ParameterError: naming the first bad parameter.
-    """
-    params = Params(lookup)
-    actions = params.text('actions', '')
-    from_map = {}
-    if actions:
-        import os
-        try:
-            from_map = gestures_from_action_map(os.path.expanduser(actions))
-        except OperatorError as exc:
-            raise ParameterError('parameter actions: %s' % exc) from None
-    gesture = {}
-    for name, default in (('claim_gesture', DEFAULT_CLAIM_GESTURE), ('release_gesture', DEFAULT_RELEASE_GESTURE)):
-        # An empty parameter (the launch file's default) leaves the choice to the action map.
-        gesture[name] = params.text(name, '') or from_map.get(name, default)
-        if gesture[name] not in GESTURES:
-            raise ParameterError('parameter %s must be one of %s, got %r'
-                                 % (name, ', '.join(sorted(GESTURES)), gesture[name]))
-    config = OperatorConfig(
-        claim_gesture=gesture['claim_gesture'],
-        release_gesture=gesture['release_gesture'],
-        claim_duration_s=params.positive('claim_duration_s', 1.0, maximum=60.0),
-        release_duration_s=params.positive('release_duration_s', 1.0, maximum=60.0),
-        lost_timeout_s=params.positive('lost_timeout_s', 2.0, maximum=600.0),
-        max_people=params.integer('max_people', 3, minimum=1),
-        min_face_confidence=params.number('min_face_confidence', 0.5, 0.0, 1.0),
-        people_topic=params.text('people_topic', 'tracked_people'),
-        operator_topic=params.text('operator_topic', 'operator'),
-        body_cue=params.flag('body_cue', True),
-        min_body_confidence=params.number('min_body_confidence', 0.5, 0.0, 1.0),
-    )
-    try:
-        config_arbiter(config)
-    except OperatorError as exc:
-        raise ParameterError(str(exc)) from None
-    for name in ('people_topic', 'operator_topic'):
-        if not getattr(config, name):
-            raise ParameterError('parameter %s must not be empty' % name)
-    return config
-
-
-def config_arbiter(config):
-    """An :class:`OperatorArbiter` built from an :class:`OperatorConfig`."""
-    return OperatorArbiter(config.claim_gesture, config.release_gesture, config.claim_duration_s,
-                           config.release_duration_s, config.lost_timeout_s)

@@ -21,7 +21,7 @@ not used: its size hardly varies) and four keypoints,
 3. a point on the circle that encloses the upper body, centred on the shoulders.
 
 The body box is the square around that first circle. Where no face was found, the head
-is put on the upper body's axis (:func:`head_box`), calibrated on the registry video's
+is put on the upper body's axis (:func:`sk_tracking.people.boxes.head_box`), calibrated on the registry video's
 frames where both detectors found the same person.
 
 Nothing here imports rospy.
@@ -33,10 +33,7 @@ import os
 
 import numpy as np
 
-# head_box (and its constants) lives in finder, which joins faces with bodies by it: a
-# late import of it from here made the two modules import each other.
-from sk_tracking.people.finder import (FACE_PER_UPPER, HEAD_ALONG_UPPER, Box, PeopleError, head_box,  # noqa: F401
-                                      iou, square_tiles)
+from sk_tracking.people.boxes import Box, PeopleError, iou, square_tiles
 
 #: The network's input side in pixels.
 INPUT_SIZE = 224
@@ -59,7 +56,7 @@ BodyDetection = collections.namedtuple('BodyDetection', ['body', 'score', 'keypo
 BodyDetection.__doc__ = """One person found by their body.
 
 Attributes:
-    body: square :class:`sk_tracking.people.finder.Box` (pixels) around the whole body.
+    body: square :class:`sk_tracking.people.boxes.Box` (pixels) around the whole body.
     score: the detector's score, 0..1.
     keypoints: (4, 2) array of pixels: hips, full-body circle point, shoulders,
         upper-body circle point.
@@ -180,7 +177,7 @@ class PoseBodyDetector:
         """Returns a list of :class:`BodyDetection`, best score first.
 
         Like the face detector, the network sees a square: the frame is cut into square
-        tiles of its shorter side (:func:`sk_tracking.people.finder.square_tiles`), each
+        tiles of its shorter side (:func:`sk_tracking.people.boxes.square_tiles`), each
         scaled to 224x224, and the people found in them merged.
         """
         height, width = image_bgr.shape[:2]

@@ -18,11 +18,12 @@ import collections
 import re
 import secrets
 import string
+from typing import Any, Callable, Dict, Iterable, List, Optional, Tuple
 
 import numpy as np
 
+from sk_tracking.core.declarations import Declaration, Parameter
 from sk_tracking.core.errors import ConfigurationError
-from sk_tracking.core.params import Params
 from sk_tracking.perception.landmarks import Pose
 
 #: Letters in a run's id prefix (as ROS4HRI's own ids).
@@ -34,7 +35,7 @@ class HriError(ConfigurationError):
     """A bad setting of the REP 155 outputs."""
 
 
-def random_prefix(letters=PREFIX_LETTERS):
+def random_prefix(letters: int = PREFIX_LETTERS) -> str:
     """``letters`` random lowercase letters from the operating system's entropy."""
     return ''.join(secrets.choice(string.ascii_lowercase) for _ in range(letters))
 
@@ -46,14 +47,14 @@ class BodyIds:
         prefix: five lowercase letters; None draws a random one (each run its own).
     """
 
-    def __init__(self, prefix=None):
+    def __init__(self, prefix: Optional[str] = None):
         prefix = random_prefix() if prefix is None else prefix
         if not PREFIX_PATTERN.match(prefix):
             raise HriError('body id prefix must be %d lowercase letters, got %r' % (PREFIX_LETTERS, prefix))
         self.prefix = prefix
         self._count = 0
 
-    def __call__(self):
+    def __call__(self) -> str:
         """The next id."""
         self._count += 1
         return '%s%d' % (self.prefix, self._count)
@@ -72,27 +73,28 @@ class BodyTopicBook:
             longest (then the oldest) loses them first, even before ``forget_after_s``.
     """
 
-    def __init__(self, forget_after_s=10.0, max_bodies=20):
+    def __init__(self, forget_after_s: float = 10.0, max_bodies: int = 20):
         if not forget_after_s > 0:
             raise HriError('forget_after_s must be > 0, got %r' % (forget_after_s,))
         if int(max_bodies) != max_bodies or max_bodies < 1:
             raise HriError('max_bodies must be a whole number >= 1, got %r' % (max_bodies,))
         self.forget_after_s = float(forget_after_s)
         self.max_bodies = int(max_bodies)
-        self._last_s = {}   # id -> clock seconds it was last tracked
-        self._order = {}    # id -> when its topics were created (a counter)
+        self._last_s: Dict[str, float] = {}   # id -> clock seconds it was last tracked
+        self._order: Dict[str, int] = {}      # id -> when its topics were created (a counter)
         self._created = 0
 
     @property
-    def ids(self):
+    def ids(self) -> List[str]:
         """Ids that have topics now, sorted."""
         return sorted(self._last_s)
 
-    def update(self, tracked_ids, now_s):
+    def update(self, tracked_ids: Iterable[str], now_s: float) -> Change:
         """Notes the ids tracked in this frame; returns the :class:`Change` to make.
 
         A clock that went backwards (a replay started again) counts as no time passing.
         """
+        tracked_ids = list(tracked_ids)
         added = []
         for body_id in tracked_ids:
             if body_id not in self._last_s:
@@ -115,14 +117,14 @@ class BodyTopicBook:
                     removed.append(body_id)
         return Change(sorted(added), sorted(removed))
 
-    def clear(self):
+    def clear(self) -> List[str]:
         """Every id loses its topics (the source ended); returns them, sorted."""
         gone = self.ids
         self._last_s.clear()
         self._order.clear()
         return gone
 
-    def _drop(self, body_id):
+    def _drop(self, body_id: str) -> None:
         del self._last_s[body_id]
         del self._order[body_id]
 
@@ -136,7 +138,7 @@ COCO18 = (Pose.NOSE, None, Pose.RIGHT_SHOULDER, Pose.RIGHT_ELBOW, Pose.RIGHT_WRI
 NECK = 1
 
 
-def coco18(pose):
+def coco18(pose: Any) -> np.ndarray:
     """The 18 Skeleton2D keypoints of one person.
 
     Args:
@@ -160,7 +162,7 @@ def coco18(pose):
     return np.clip(np.nan_to_num(out), 0.0, 1.0)
 
 
-def pixel_roi(box, width, height):
+def pixel_roi(box: Any, width: int, height: int) -> Tuple[int, int, int, int]:
     """(x_offset, y_offset, width, height) of ``box`` clipped to a ``width`` x ``height`` image.
 
     Whole pixels, always inside the image, width and height at least 1.
@@ -172,18 +174,24 @@ def pixel_roi(box, width, height):
     return x0, y0, x1 - x0, y1 - y0
 
 
+#: The REP 155 outputs' parameters.
+HRI_PARAMETERS = Declaration('hri', [
+    Parameter('bodies_ns', 'topic', 'humans/bodies', "REP 155's namespace of the bodies' topics"),
+    Parameter('body_topics_timeout_s', 'number', 10.0, "a body not tracked this long loses its own topics",
+              minimum=0.0, maximum=3600.0, above=True, unit='s'),
+    Parameter('max_body_topics', 'integer', 20, 'at most this many bodies have topics (the longest gone go first)',
+              minimum=1, maximum=1000),
+])
+
 HriConfig = collections.namedtuple('HriConfig', ['bodies_ns', 'forget_after_s', 'max_bodies'])
-HriConfig.__doc__ = """The REP 155 outputs' parameters (see :func:`hri_config`)."""
+HriConfig.__doc__ = """The REP 155 outputs' settings (see :data:`HRI_PARAMETERS`)."""
 
 
-def hri_config(lookup):
-    """Reads ``bodies_ns`` (default ``humans/bodies``), ``body_topics_timeout_s`` (10) and
-    ``max_body_topics`` (20).
+def hri_config(lookup: Callable[[str], Any]) -> HriConfig:
+    """Reads :data:`HRI_PARAMETERS`: ``bodies_ns``, ``body_topics_timeout_s`` and ``max_body_topics``.
 
     Raises:
         ParameterError: naming the bad parameter.
     """
-    params = Params(lookup)
-    return HriConfig(bodies_ns=params.topic('bodies_ns', 'humans/bodies'),
-                     forget_after_s=params.positive('body_topics_timeout_s', 10.0, maximum=3600.0),
-                     max_bodies=params.integer('max_body_topics', 20, minimum=1, maximum=1000))
+    v = HRI_PARAMETERS.read(lookup)
+    return HriConfig(bodies_ns=v.bodies_ns, forget_after_s=v.body_topics_timeout_s, max_bodies=v.max_body_topics)

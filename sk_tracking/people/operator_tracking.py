@@ -5,7 +5,7 @@
 :class:`sk_tracking.perception.pipeline.LandmarkPipeline` drives it unchanged. Per frame it
 
 1. finds every person by face and body (:class:`sk_tracking.people.finder.PeopleFinder`)
-   and updates the tracks (:class:`sk_tracking.people.finder.PeopleTracker`);
+   and updates the tracks (:class:`sk_tracking.people.tracker.PeopleTracker`);
 2. runs MediaPipe on *one* crop only, so the cost stays bounded whatever the number of
    people: the operator's body region while someone holds control (their landmarks,
    mapped back to full-frame coordinates, are the returned Detection), otherwise one
@@ -16,14 +16,19 @@ Inside a crop the other people's faces are painted over first, and landmarks who
 nose does not lie on the person's own face are discarded: MediaPipe's pose detector
 starts from a face, so a neighbour reaching into the crop is never taken for the person.
 While nobody holds control the returned Detection has every part absent ("nobody").
+The tracker with real models is built by :mod:`sk_tracking.people.operator_factory`; the
+people are drawn by :mod:`sk_tracking.people.operator_view`.
 """
 
 import collections
 import time
+from typing import Any, Callable, Dict, List, Optional
 
 import numpy as np
 
-from sk_tracking.people.finder import Box, body_region
+from sk_tracking.people.arbiter import Event, OperatorArbiter
+from sk_tracking.people.boxes import Box, body_region
+from sk_tracking.people.tracker import PeopleTracker
 from sk_tracking.perception.landmark_detector import Detection
 from sk_tracking.perception.landmarks import Pose
 
@@ -38,7 +43,7 @@ PersonState = collections.namedtuple('PersonState', [
 PersonState.__doc__ = """One tracked person in one frame (what the people topic carries).
 
 Attributes:
-    id: track id. face, body: :class:`sk_tracking.people.finder.Box` in pixels.
+    id: track id. face, body: :class:`sk_tracking.people.boxes.Box` in pixels.
     visible: detected in this frame (False: coasting within the track timeout).
     is_operator: holds control. first_seen_s: clock seconds when the track began.
     score: face score.
@@ -59,7 +64,8 @@ Attributes:
 """
 
 
-def map_to_frame(landmarks, region, width, height):
+def map_to_frame(landmarks: Dict[str, Optional[np.ndarray]], region: Box, width: int,
+                 height: int) -> Dict[str, Optional[np.ndarray]]:
     """Maps crop-normalised landmarks back to full-frame normalised coordinates.
 
     Args:
@@ -70,7 +76,7 @@ def map_to_frame(landmarks, region, width, height):
     Returns:
         A new dict of the same parts; z is rescaled with x (MediaPipe scales z like x).
     """
-    out = {}
+    out: Dict[str, Optional[np.ndarray]] = {}
     for part, arr in landmarks.items():
         if arr is None:
             out[part] = None
@@ -83,7 +89,7 @@ def map_to_frame(landmarks, region, width, height):
     return out
 
 
-def nose_on_face(pose, face, width, height):
+def nose_on_face(pose: Optional[np.ndarray], face: Box, width: int, height: int) -> bool:
     """True when a full-frame pose's nose lies on ``face`` (widened by NOSE_MARGIN_FACES)."""
     if pose is None:
         return False
@@ -92,7 +98,7 @@ def nose_on_face(pose, face, width, height):
     return face.x - mx <= nx <= face.x + face.w + mx and face.y - my <= ny <= face.y + face.h + my
 
 
-def masked_crop(image, region, other_faces):
+def masked_crop(image: np.ndarray, region: Box, other_faces: List[Box]) -> np.ndarray:
     """The region of ``image`` with ``other_faces`` painted over (a copy)."""
     import cv2
     crop = image[region.y:region.y + region.h, region.x:region.x + region.w].copy()
@@ -111,7 +117,7 @@ class OperatorTracker:
         people_detector: a :class:`sk_tracking.people.finder.PeopleFinder` (faces, and bodies
             with the body cue) or a :class:`sk_tracking.people.finder.FacePeopleDetector`:
             anything with ``detect(image) -> [PersonDetection]`` and ``close()``.
-        tracker: a :class:`sk_tracking.people.finder.PeopleTracker`.
+        tracker: a :class:`sk_tracking.people.tracker.PeopleTracker`.
         arbiter: a :class:`sk_tracking.people.arbiter.OperatorArbiter`.
         operator_detector_factory: callable () -> LandmarkDetector for the operator's
             crop (tracking mode); called again whenever the operator changes, so no
@@ -121,8 +127,9 @@ class OperatorTracker:
         clock: callable -> seconds (ROS time in the node).
     """
 
-    def __init__(self, people_detector, tracker, arbiter, operator_detector_factory, candidate_detector,
-                 clock=time.monotonic):
+    def __init__(self, people_detector: Any, tracker: PeopleTracker, arbiter: OperatorArbiter,
+                 operator_detector_factory: Callable[[], Any], candidate_detector: Any,
+                 clock: Callable[[], float] = time.monotonic):
         self.people_detector = people_detector
         self.tracker = tracker
         self.arbiter = arbiter
@@ -136,12 +143,12 @@ class OperatorTracker:
         self._world = None
         self.state = FrameState([], '', [], '', 0.0, 0.0)
 
-    def close(self):
+    def close(self) -> None:
         """Releases every MediaPipe graph."""
         for model in (self.people_detector, self._operator_detector, self.candidate_detector):
             model.close()
 
-    def process(self, image_bgr):
+    def process(self, image_bgr: np.ndarray) -> Detection:
         """Processes one BGR frame; returns the operator's full-frame Detection.
 
         Every part is absent when nobody holds control or the operator is not found. The
@@ -153,7 +160,7 @@ class OperatorTracker:
         detections = self.people_detector.detect(image_bgr)
         tracks = self.tracker.update(detections, now_s)
         people_s = time.perf_counter() - t0
-        events = []
+        events: List[Event] = []
         landmarks = {part: None for part in self.layout.parts}
         world = None
         checked = ''
@@ -194,7 +201,7 @@ class OperatorTracker:
         return Detection(landmarks, width, height, people_s + landmarks_s, world)
 
     @staticmethod
-    def _record(events, event):
+    def _record(events: List[Event], event: Optional[Event]) -> None:
         if event is not None:
             events.append(event)
 
@@ -227,82 +234,3 @@ class OperatorTracker:
             nx, ny = pose[Pose.NOSE, 0] * width, pose[Pose.NOSE, 1] * height
             self.tracker.confirm(person.id, Box(nx - f.w / 2.0, ny - f.h / 2.0, f.w, f.h), self.clock())
         return found
-
-
-def draw_people(image, state):
-    """Draws every tracked person's body box and id, the operator's in green.
-
-    Args:
-        image: BGR image, drawn on in place.
-        state: a :class:`FrameState`.
-    """
-    import cv2
-    for person in state.people:
-        if person.is_operator:
-            colour, label = (60, 200, 60), '%s OPERATOR' % person.id
-        else:
-            colour, label = (0, 165, 255), '%s bystander' % person.id
-            if not state.operator_id:
-                label = '%s no control' % person.id
-        if not person.visible:
-            colour, label = (160, 160, 160), '%s (out of view)' % person.id
-        b = person.body
-        thick = 3 if person.is_operator else 2
-        cv2.rectangle(image, (int(b.x), int(b.y)), (int(b.x + b.w - 1), int(b.y + b.h - 1)), colour, thick)
-        f = person.face
-        cv2.rectangle(image, (int(f.x), int(f.y)), (int(f.x + f.w), int(f.y + f.h)), colour, 1)
-        scale = max(0.5, min(1.2, image.shape[1] / 1000.0))
-        (tw, th), _ = cv2.getTextSize(label, cv2.FONT_HERSHEY_SIMPLEX, scale, 2)
-        ty = int(max(th + 4, f.y - 6))
-        tx = int(min(max(0, f.x), image.shape[1] - tw - 2))
-        cv2.rectangle(image, (tx - 2, ty - th - 4), (tx + tw + 2, ty + 4), colour, -1)
-        cv2.putText(image, label, (tx, ty), cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0), 2, cv2.LINE_AA)
-        if person.claim_progress > 0:
-            y = int(f.y + f.h + 6)
-            cv2.rectangle(image, (int(f.x), y), (int(f.x + f.w * person.claim_progress), y + 6), (60, 200, 60), -1)
-
-
-def build_operator_tracker(operator_config, publisher_config, clock):
-    """An :class:`OperatorTracker` with real MediaPipe models from the two configs.
-
-    Args:
-        operator_config: :class:`sk_tracking.people.arbiter.OperatorConfig`.
-        publisher_config: :class:`sk_tracking.perception.publisher_config.PublisherConfig` (solution, parts,
-            confidences, mirrored).
-        clock: callable -> seconds.
-    """
-    from sk_tracking.people.arbiter import config_arbiter
-    from sk_tracking.people.finder import PeopleTracker
-    from sk_tracking.people.hri import BodyIds
-    from sk_tracking.perception.landmark_detector import LandmarkDetector
-    pc = publisher_config
-
-    def operator_detector():
-        return LandmarkDetector(pc.solution, pc.parts, static_image_mode=pc.static_image_mode,
-                                min_detection_confidence=pc.min_detection_confidence,
-                                min_tracking_confidence=pc.min_tracking_confidence, mirrored=pc.mirrored)
-
-    candidate = LandmarkDetector('pose', ('pose',), static_image_mode=True,
-                                 min_detection_confidence=pc.min_detection_confidence, mirrored=pc.mirrored)
-    # A coasting track lives as long as the operator may be away and still keep control.
-    # Ids unique across runs (REP 155): a random prefix per tracker, then a counter.
-    tracker = PeopleTracker(operator_config.max_people, track_timeout_s=operator_config.lost_timeout_s,
-                            new_id=BodyIds())
-    return OperatorTracker(people_finder(operator_config), tracker, config_arbiter(operator_config),
-                           operator_detector, candidate, clock)
-
-
-def people_finder(operator_config):
-    """The :class:`sk_tracking.people.finder.PeopleFinder` an :class:`OperatorConfig` asks for:
-    faces, and bodies too unless ``body_cue`` is off."""
-    from sk_tracking.people.finder import FacePeopleDetector, PeopleFinder
-    body = None
-    if operator_config.body_cue:
-        from sk_tracking.people.body_detector import PoseBodyDetector
-        body = PoseBodyDetector(operator_config.min_body_confidence)
-    return PeopleFinder(FacePeopleDetector(operator_config.min_face_confidence), body)
-
-
-def region_of(person):
-    """The body :class:`Box` of a :class:`PersonState` as integers (x, y, w, h)."""
-    return Box(*(int(round(v)) for v in person.body))

@@ -2,7 +2,7 @@
 
 import collections
 
-from sk_tracking.core.declarations import Declaration, Lookup, Parameter
+from sk_tracking.core.declarations import Declaration, Lookup, Parameter, Values
 from sk_tracking.core.params import ParameterError
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS
 from sk_tracking.perception.layout import LayoutError, parse_parts
@@ -72,7 +72,7 @@ PUBLISHER_PARAMETERS = Declaration('publisher', [
 GLOBAL_PARAMETERS = PUBLISHER_PARAMETERS.global_names()
 
 
-def publisher_config(lookup: Lookup) -> PublisherConfig:
+def publisher_config(lookup: Lookup, parameters: Declaration = PUBLISHER_PARAMETERS) -> PublisherConfig:
     """Builds the holistic publisher's configuration from its parameters
     (:data:`PUBLISHER_PARAMETERS`).
 
@@ -81,11 +81,17 @@ def publisher_config(lookup: Lookup) -> PublisherConfig:
     Args:
         lookup: callable name -> value or MISSING (private; the nodes fall back to the
             global ``/name`` for :data:`GLOBAL_PARAMETERS` only).
+        parameters: the declaration to read, :data:`PUBLISHER_PARAMETERS` or a part of it
+            (``PUBLISHER_PARAMETERS.without(...)``: a parameter left out is not read and
+            takes its declared default).
 
     Raises:
         ParameterError: naming the first parameter with a bad value.
     """
-    v = PUBLISHER_PARAMETERS.read(lookup)
+    v = dict(parameters.read(lookup))
+    for p in PUBLISHER_PARAMETERS.parameters:
+        v.setdefault(p.name, p.default)
+    v = Values(v)
     solution = v.solution
     if v.parts not in ('', None, []):
         try:
