@@ -98,7 +98,7 @@ class HolisticPublisherNode:
                       ','.join(self.config.parts), self.source.description,
                       rospy.resolve_name(self.config.topic), self.config.workers,
                       '' if self.config.workers == 1 else 's')
-        size = getattr(self.source, 'frame_size', None) or (640, 480)
+        size = self.source.frame_size or (640, 480)
         rospy.loginfo('MediaPipe warmed up in %.2f s on a blank %dx%d frame',
                       self.pipeline.warm_up(size), size[0], size[1])
         if self.replay is not None:
@@ -173,7 +173,7 @@ def main():
     except SourceError as exc:
         rospy.logfatal('%s: cannot read frames: %s', rospy.get_name(), exc)
         return 1
-    if getattr(source, 'landmark_messages', False):  # a bag of Holistic messages: sent on as recorded
+    if source.landmark_messages:  # a bag of Holistic messages: sent on as recorded
         from sk_tracking.ros.holistic_replay import HolisticRepublisher
         HolisticRepublisher(config, source, video_time).spin()
         return 0

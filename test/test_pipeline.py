@@ -6,7 +6,7 @@ import numpy as np
 
 from sk_tracking.perception.landmark_detector import Detection
 from sk_tracking.perception.pipeline import LandmarkPipeline, RateLimiter, RunningStats
-from sk_tracking.perception.sources import PUSH, Frame
+from sk_tracking.perception.sources import PUSH, Frame, FrameSource
 
 
 class FakeClock:
@@ -62,7 +62,7 @@ class SlowDetector:
         return Detection({}, image.shape[1], image.shape[0], self.delay_s)
 
 
-class ListSource:
+class ListSource(FrameSource):
     def __init__(self, n, live, period_s=0.0):
         self.n, self.live, self.period_s, self.i = n, live, period_s, 0
         self.description = 'list'
@@ -107,7 +107,7 @@ def test_max_frames_and_should_stop():
         lambda r: calls.append(r), should_stop=lambda: len(calls) >= 3) == 'stopped'
 
 
-class SilentSource:
+class SilentSource(FrameSource):
     delivery = PUSH
     live = True
     description = 'silent'

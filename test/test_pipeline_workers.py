@@ -13,7 +13,7 @@ import pytest
 
 from pool_fakes import FakeDetector, frame
 from sk_tracking.perception.pipeline import LandmarkPipeline
-from sk_tracking.perception.sources import Frame
+from sk_tracking.perception.sources import Frame, FrameSource
 from sk_tracking.perception.worker_pool import DetectorPool, WorkerDiedError
 
 DEADLINE_S = 60.0
@@ -21,7 +21,7 @@ DEADLINE_S = 60.0
 pytestmark = pytest.mark.system
 
 
-class ListSource:
+class ListSource(FrameSource):
     """A recorded source: frames read one by one, none dropped."""
 
     live = False
@@ -41,7 +41,7 @@ class ListSource:
         pass
 
 
-class CameraSource:
+class CameraSource(FrameSource):
     """A live source: a new frame every ``period_s`` (the pipeline reads it through its grabber)."""
 
     live = True

@@ -1,4 +1,5 @@
-"""Frame sources on synthetic media written in a temporary folder."""
+"""Frame sources (sk_tracking.perception.sources, video_source, image_folder_source,
+frame_grabber, source_registry) on synthetic media written in a temporary folder."""
 
 import time
 
@@ -6,9 +7,11 @@ import cv2
 import numpy as np
 import pytest
 
+from sk_tracking.perception.frame_grabber import LatestFrameGrabber
+from sk_tracking.perception.image_folder_source import ImageFolderSource
 from sk_tracking.perception.source_registry import open_source
-from sk_tracking.perception.sources import (ImageFolderSource, LatestFrameGrabber, SourceError, VideoCaptureSource,
-                                            crop, parse_roi)
+from sk_tracking.perception.sources import SourceError, crop, parse_roi
+from sk_tracking.perception.video_source import VideoCaptureSource
 
 
 def write_video(path, n_frames=12, fps=20.0, size=(160, 120)):
@@ -36,6 +39,13 @@ def test_video_gives_every_frame_in_order(video):
     reds = [int(np.median(f.image[:, :, 2])) for f in frames]
     assert reds == sorted(reds) and reds[-1] > reds[0]
     assert frames[0].image.shape == (120, 160, 3)
+
+
+def test_a_closed_video_reads_as_ended(video):
+    source = open_source(video, realtime=False)
+    assert source.read() is not None and source.read() is not None
+    source.close()
+    assert source.read() is None
 
 
 def test_video_source_time_follows_its_frame_rate(video):
@@ -195,7 +205,7 @@ def test_frame_size_is_after_the_crop(video, tmp_path):
 
 
 def test_camera_specs_are_recognised_without_opening(tmp_path, monkeypatch):
-    from sk_tracking.perception.sources import is_camera_spec
+    from sk_tracking.perception.source_registry import is_camera_spec
     monkeypatch.chdir(tmp_path)
     assert is_camera_spec(0) and is_camera_spec('3') and is_camera_spec('camera:7') and is_camera_spec('/dev/video2')
     (tmp_path / '7').write_bytes(b'')

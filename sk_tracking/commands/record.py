@@ -31,7 +31,8 @@ from sk_tracking.data.recording import (LabelsError, RecordingSchedule, SpanLabe
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
 from sk_tracking.perception.layout import Layout, LayoutError, parse_parts
 from sk_tracking.perception.source_registry import open_source
-from sk_tracking.perception.sources import SourceError, open_video_file
+from sk_tracking.perception.sources import SourceError
+from sk_tracking.perception.video_source import open_video_file
 
 
 
@@ -310,13 +311,13 @@ def run(args):
             parts = parse_parts(args.parts) if args.parts else tuple(
                 p for p in SOLUTION_PARTS[args.solution] if p != 'face')
             source = open_source(args.source, realtime=False, roi=args.roi)
-            live = bool(getattr(source, 'is_camera', False))
+            live = source.live  # read with realtime off: only a camera runs on its own clock
             with source, LandmarkDetector(args.solution, parts, mirrored=args.mirrored) as detector:
                 writer = dataset_writer.DatasetWriter(csv_path, detector.layout, os.path.basename(str(args.source)),
                                                required, json_path=json_path)
                 warn_repaired(writer)
                 n_read = record_frames(source, detector, writer, spans or schedule, live, args.max_frames)
-            fps = getattr(source, 'fps', None)
+            fps = source.fps
             if spans is not None and fps and not live and n_read / fps < spans.end_s and \
                     (args.max_frames is None or n_read < args.max_frames):
                 for line in end_warnings(spans, n_read, fps, announced_frames(args.source)):

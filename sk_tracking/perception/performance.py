@@ -26,7 +26,8 @@ import collections
 import math
 import os
 
-from sk_tracking.perception.sources import FrameSource, Pacer, SourceError, crop, crop_region, open_video_file, parse_roi
+from sk_tracking.perception.sources import FrameSource, Pacer, SourceError, crop, crop_region, parse_roi
+from sk_tracking.perception.video_source import open_video_file
 
 MODES = ('pingpong', 'hold')
 SEGMENT_KEYS = {'name', 'class', 'from_s', 'to_s', 'play_s', 'mode', 'roi'}

@@ -12,7 +12,8 @@ The publisher node wraps this loop; the ``landmarks`` CLI uses it directly.
 import collections
 import time
 
-from sk_tracking.perception.sources import PULL, PUSH, LatestFrameGrabber, Pacer
+from sk_tracking.perception.frame_grabber import LatestFrameGrabber
+from sk_tracking.perception.sources import PUSH, Pacer
 
 Result = collections.namedtuple('Result', ['frame', 'detection', 'latency_s'])
 Result.__doc__ = """One processed frame.
@@ -91,10 +92,9 @@ class LandmarkPipeline:
     """Runs a detector over a frame source.
 
     Args:
-        source: a source of the sources.FrameSource protocol: ``delivery`` PULL
+        source: a :class:`sk_tracking.perception.sources.FrameSource`: ``delivery`` PULL
             (``read()``; read on a grabber thread when ``live``) or PUSH (``get(timeout_s)``
-            returning the newest frame and ``ended``: an image topic). Without
-            ``delivery`` a source is PULL.
+            returning the newest frame and ``ended``: an image topic).
         detector: a perception.LandmarkDetector (anything with ``process(image)``).
         rate_hz: upper bound on processed frames per second (0: as fast as possible).
         frame_timeout_s: a live source silent this long is reported through ``on_idle``.
@@ -108,14 +108,14 @@ class LandmarkPipeline:
         self.stats = RunningStats()
         self._grabber = None
         # The grabber (and with it a paced video's clock) starts in run(), after warm_up().
-        self._pushes = getattr(source, 'delivery', PULL) == PUSH
-        self._needs_grabber = getattr(source, 'live', False) and not self._pushes
+        self._pushes = source.delivery == PUSH
+        self._needs_grabber = source.live and not self._pushes
 
     @property
     def dropped(self):
         """Frames a live source delivered that were replaced by newer ones unprocessed."""
         holder = self._grabber if self._grabber is not None else self.source
-        return getattr(holder, 'dropped', 0)
+        return holder.dropped
 
     def _next_frame(self, timeout_s):
         if self._grabber is not None:
@@ -124,7 +124,7 @@ class LandmarkPipeline:
                 raise self._grabber.error
             return frame, self._grabber.ended
         if self._pushes:
-            return self.source.get(timeout_s), getattr(self.source, 'ended', False)
+            return self.source.get(timeout_s), self.source.ended
         frame = self.source.read()
         return frame, frame is None
 

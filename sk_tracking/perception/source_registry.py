@@ -23,11 +23,16 @@ value or the mode cannot work (a camera in video time).
 import collections
 import os
 import re
+from typing import Any, Callable, Dict, List
 
 from sk_tracking.core.params import ParameterError
+from sk_tracking.perception.image_folder_source import IMAGE_EXTENSIONS, ImageFolderSource
 from sk_tracking.perception.performance import PerformanceSource
-from sk_tracking.perception.sources import (CAMERA_PREFIX, IMAGE_EXTENSIONS, ImageFolderSource, SourceError,
-                                            VideoCaptureSource, is_camera_spec)
+from sk_tracking.perception.sources import FrameSource, SourceError
+from sk_tracking.perception.video_source import VideoCaptureSource
+
+#: ``camera:N``: camera index N, even when a file called N exists.
+CAMERA_PREFIX = 'camera:'
 
 SourceOptions = collections.namedtuple('SourceOptions', ['realtime', 'loop', 'roi', 'rate_hz', 'video_time'],
                                        defaults=(False, False, None, 0.0, False))
@@ -46,8 +51,11 @@ Attributes:
 PREFIX_PATTERN = re.compile(r'^([A-Za-z][A-Za-z0-9+._-]*:)')
 
 Opener = collections.namedtuple('Opener', ['prefix', 'function', 'what'])
+Opener.__doc__ = """A registered prefix: ``function(rest, options) -> source``, ``what`` it names."""
 
-_OPENERS = {}
+OpenerFunction = Callable[[str, SourceOptions], FrameSource]
+
+_OPENERS: Dict[str, Opener] = {}
 
 
 class SourceParameterError(SourceError, ParameterError):
@@ -57,7 +65,7 @@ class SourceParameterError(SourceError, ParameterError):
     """
 
 
-def register_source(prefix, opener, what):
+def register_source(prefix: str, opener: OpenerFunction, what: str) -> None:
     """Registers ``opener`` for values starting with ``prefix``.
 
     Args:
@@ -78,17 +86,18 @@ def register_source(prefix, opener, what):
     _OPENERS[prefix] = Opener(prefix, opener, what)
 
 
-def registered_sources():
+def registered_sources() -> List[Opener]:
     """The registered :class:`Opener` s, by prefix."""
     return [_OPENERS[p] for p in sorted(_OPENERS)]
 
 
-def describe_prefixes():
+def describe_prefixes() -> str:
     """'bag: (a recorded bag), camera: (...)...' for messages and help."""
     return ', '.join('%s (%s)' % (o.prefix, o.what) for o in registered_sources())
 
 
-def open_source(spec, realtime=False, loop=False, roi=None, rate_hz=0.0, video_time=False):
+def open_source(spec: Any, realtime: bool = False, loop: bool = False, roi: Any = None, rate_hz: float = 0.0,
+                video_time: bool = False) -> FrameSource:
     """Opens the frame source that ``spec`` names (see the module docstring).
 
     Raises:
@@ -116,14 +125,24 @@ def open_source(spec, realtime=False, loop=False, roi=None, rate_hz=0.0, video_t
     return open_path(text, options)
 
 
-def refuse_in_video_time(options, what):
+def refuse_in_video_time(options: SourceOptions, what: str) -> None:
     """Raises ParameterError naming video_time when ``options.video_time`` (``what`` runs on its own clock)."""
     if options.video_time:
         raise ParameterError('parameter video_time: %s runs in wall-clock time; video time needs a video, a '
                              'performance, an image folder or a bag (bag:FILE)' % what)
 
 
-def open_path(text, options):
+def is_camera_spec(spec: Any) -> bool:
+    """True when ``spec`` names a camera (see :func:`open_source`), without opening anything."""
+    if isinstance(spec, bool):
+        return False
+    text = str(spec).strip()
+    return (text.startswith(CAMERA_PREFIX) or text.startswith('/dev/video')
+            or (text.isdigit() and not os.path.isfile(text)))
+
+
+
+def open_path(text: str, options: SourceOptions) -> FrameSource:
     """A value without a prefix: a camera index or device, a folder, an image or a video."""
     if is_camera_spec(text):
         refuse_in_video_time(options, 'camera %s' % text)
@@ -142,14 +161,14 @@ def open_path(text, options):
     return VideoCaptureSource(path, realtime=options.realtime, loop=options.loop, roi=options.roi)
 
 
-def _open_camera(rest, options):
+def _open_camera(rest: str, options: SourceOptions) -> FrameSource:
     if not rest.isdigit():
         raise SourceError('source %r: camera: must be followed by a camera index' % (CAMERA_PREFIX + rest))
     refuse_in_video_time(options, 'camera %s' % rest)
     return VideoCaptureSource(int(rest), roi=options.roi)
 
 
-def _open_performance(rest, options):
+def _open_performance(rest: str, options: SourceOptions) -> FrameSource:
     return PerformanceSource(rest, realtime=options.realtime, loop=options.loop, roi=options.roi)
 
 

@@ -32,7 +32,7 @@ from sk_tracking.core.health import EventRate
 from sk_tracking.core.names import frame_id_problem
 from sk_tracking.perception import image_messages
 from sk_tracking.perception.image_message import COMPRESSED_TYPE, IMAGE_TYPE, image_message_problem, image_topic_type
-from sk_tracking.perception.sources import PUSH, Frame, SourceError, crop, crop_region, parse_roi
+from sk_tracking.perception.sources import PUSH, Frame, FrameSource, SourceError, crop, crop_region, parse_roi
 
 #: Seconds between two warnings about dropped images.
 WARN_PERIOD_S = 5.0
@@ -91,7 +91,7 @@ def advertised_type(topic):
     return dict(rospy.get_published_topics()).get(topic)
 
 
-class ImageTopicSource:
+class ImageTopicSource(FrameSource):
     """Subscribes to an image topic; ``get()`` returns the newest frame not yet taken.
 
     The subscription uses queue_size=1 and a large buff_size, so frames that arrive while
@@ -110,7 +110,7 @@ class ImageTopicSource:
     """
 
     live = True
-    delivery = PUSH  # the sources.FrameSource protocol: get(timeout_s), ended
+    delivery = PUSH  # get(timeout_s) returns the newest frame, ended says the stream is over
 
     def __init__(self, topic, roi=None, compressed=False, wait_s=ADVERTISE_WAIT_S):
         from cv_bridge import CvBridge

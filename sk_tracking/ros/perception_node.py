@@ -176,7 +176,7 @@ def perception_status(stats, dropped, source=None, workers=1, failure=''):
         workers: the detector's worker processes (sk_tracking.perception.worker_pool).
         failure: why the node is ending (a dead worker): the status is ERROR with it.
     """
-    rejections = getattr(source, 'rejections', None)
+    rejections = source.rejections
     level, message = health.OK, '%.1f frames/s' % stats.fps
     if rejections is not None:
         age_s = rejections.age_s()

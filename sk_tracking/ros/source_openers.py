@@ -9,20 +9,23 @@
 every opener registered.
 """
 
+from typing import Any
+
 from sk_tracking.core.params import ParameterError
 from sk_tracking.perception.publisher_config import COMPRESSED_PREFIX, TOPIC_PREFIX  # declared beside their check
-from sk_tracking.perception.source_registry import open_source, refuse_in_video_time, register_source
+from sk_tracking.perception.source_registry import SourceOptions, open_source, refuse_in_video_time, register_source
+from sk_tracking.perception.sources import FrameSource
 from sk_tracking.ros.bag_source import BAG_PREFIX, open_bag_source
+from sk_tracking.ros.image_source import ImageTopicSource
 
 
-def open_topic_source(rest, options, compressed=False):
+def open_topic_source(rest: str, options: SourceOptions, compressed: bool = False) -> FrameSource:
     """The opener of ``topic:``: an image topic (refused in video time: it runs on its own clock)."""
     refuse_in_video_time(options, 'image topic %s' % rest)
-    from sk_tracking.ros.image_source import ImageTopicSource
     return ImageTopicSource(rest, roi=options.roi, compressed=compressed)
 
 
-def open_compressed_source(rest, options):
+def open_compressed_source(rest: str, options: SourceOptions) -> FrameSource:
     """The opener of ``compressed:``: a CompressedImage topic (refused in video time)."""
     return open_topic_source(rest, options, compressed=True)
 
@@ -32,7 +35,7 @@ register_source(COMPRESSED_PREFIX, open_compressed_source, 'a CompressedImage to
 register_source(BAG_PREFIX, open_bag_source, 'a bag FILE or FILE:TOPIC')
 
 
-def open_configured_source(config, video_time=False, images_only=False):
+def open_configured_source(config: Any, video_time: bool = False, images_only: bool = False) -> FrameSource:
     """The frame source the perception node's configuration names.
 
     In video time a recorded source is read as fast as the lockstep asks (never paced);
@@ -47,7 +50,7 @@ def open_configured_source(config, video_time=False, images_only=False):
     """
     source = open_source(config.source, realtime=config.realtime, loop=config.loop, roi=config.roi,
                          rate_hz=config.rate_hz, video_time=video_time)
-    if images_only and getattr(source, 'landmark_messages', False):
+    if images_only and source.landmark_messages:
         source.close()
         raise ParameterError('parameter source: %s holds landmark messages, not images; this node needs an '
                              'image topic (bag:FILE:TOPIC)' % source.description)

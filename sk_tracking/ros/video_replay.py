@@ -11,7 +11,6 @@ replay of a recorded run is that run's /clock, frame for frame.
 
 import rospy
 
-from sk_tracking.perception.sources import ImageFolderSource
 from sk_tracking.perception.video_time import VideoClock
 from sk_tracking.ros.lockstep import Lockstep
 
@@ -28,11 +27,12 @@ class VideoReplay:
 
     def __init__(self, video_time, source, rate_hz):
         self.config = video_time
-        fps = rate_hz if rate_hz > 0 and isinstance(source, ImageFolderSource) else source.fps
+        # Still images (a folder) have no rate of their own: rate_hz gives them one.
+        fps = rate_hz if rate_hz > 0 and source.still_images else source.fps
         self.clock = VideoClock(fps, video_time.clock_start_s)
         self.lockstep = Lockstep(video_time, rospy.is_shutdown)
         self.source = source
-        self.recorded = bool(getattr(source, 'recorded_clock', False))
+        self.recorded = bool(source.recorded_clock)
         # The start-up probes come one period before the first frame (a bag: where its
         # recorded run's came, see sk_tracking.ros.bag_source).
         self._start_s = source.start_s if self.recorded else self.clock.stamp_s(-1)
