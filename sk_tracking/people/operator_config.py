@@ -78,7 +78,7 @@ Attributes:
         ``display`` and ``workers`` are not read: False and 1).
     operator: :class:`OperatorConfig`.
     hri: :class:`sk_tracking.people.hri.HriConfig`.
-    skeleton: :class:`sk_tracking.perception.skeleton.SkeletonConfig`.
+    skeleton: :class:`sk_tracking.perception.skeleton_config.SkeletonConfig`.
     video_time: :class:`sk_tracking.perception.video_time.VideoTimeConfig`.
 """
 

@@ -88,10 +88,8 @@ def publisher_config(lookup: Lookup, parameters: Declaration = PUBLISHER_PARAMET
     Raises:
         ParameterError: naming the first parameter with a bad value.
     """
-    v = dict(parameters.read(lookup))
-    for p in PUBLISHER_PARAMETERS.parameters:
-        v.setdefault(p.name, p.default)
-    v = Values(v)
+    read = dict(parameters.read(lookup))
+    v = Values({p.name: read.get(p.name, p.default) for p in PUBLISHER_PARAMETERS.parameters})
     solution = v.solution
     if v.parts not in ('', None, []):
         try:
