@@ -30,6 +30,7 @@ Nothing here imports rospy.
 import collections
 import math
 import os
+from typing import List, Sequence, Tuple
 
 import numpy as np
 
@@ -63,7 +64,8 @@ Attributes:
 """
 
 
-def ssd_anchors(input_size=INPUT_SIZE, strides=ANCHOR_STRIDES, per_layer_cell=ANCHORS_PER_LAYER_CELL):
+def ssd_anchors(input_size: int = INPUT_SIZE, strides: Sequence[int] = ANCHOR_STRIDES,
+                per_layer_cell: int = ANCHORS_PER_LAYER_CELL) -> np.ndarray:
     """Anchor centres (n, 2) in [0, 1] input coordinates, in the network's output order.
 
     Consecutive layers with the same stride share one grid: each of its cells holds the
@@ -85,7 +87,8 @@ def ssd_anchors(input_size=INPUT_SIZE, strides=ANCHOR_STRIDES, per_layer_cell=AN
     return np.concatenate(centres, axis=0)
 
 
-def decode(raw, logits, anchors, min_score, input_size=INPUT_SIZE):
+def decode(raw: np.ndarray, logits: np.ndarray, anchors: np.ndarray, min_score: float,
+           input_size: int = INPUT_SIZE) -> List[Tuple[float, np.ndarray]]:
     """Anchors above ``min_score`` as (score, keypoints (4, 2) in [0, 1] input coordinates).
 
     Args:
@@ -101,30 +104,30 @@ def decode(raw, logits, anchors, min_score, input_size=INPUT_SIZE):
     return out
 
 
-def body_box(keypoints):
+def body_box(keypoints: np.ndarray) -> Box:
     """The square :class:`Box` around the full-body circle (hips, circle point)."""
     hips = keypoints[0]
     radius = float(np.hypot(*(keypoints[1] - hips)))
     return Box(float(hips[0] - radius), float(hips[1] - radius), 2.0 * radius, 2.0 * radius)
 
 
-def upright(keypoints):
+def upright(keypoints: np.ndarray) -> bool:
     """False for a body whose hips -> circle-point axis points down by more than MAX_AXIS_DOWN."""
     axis = keypoints[1] - keypoints[0]
     length = float(np.hypot(*axis))
     return length > 0 and axis[1] / length <= MAX_AXIS_DOWN
 
 
-def suppress(detections, max_iou=NMS_IOU):
+def suppress(detections: List[BodyDetection], max_iou: float = NMS_IOU) -> List[BodyDetection]:
     """The best of every group of :class:`BodyDetection` whose body boxes overlap, best first."""
-    kept = []
+    kept: List[BodyDetection] = []
     for det in sorted(detections, key=lambda d: -d.score):
         if all(iou(det.body, k.body) <= max_iou for k in kept):
             kept.append(det)
     return kept
 
 
-def model_path():
+def model_path() -> str:
     """The pose detector inside the installed mediapipe wheel.
 
     Raises:
@@ -149,7 +152,7 @@ class PoseBodyDetector:
             installed (``make setup`` installs it).
     """
 
-    def __init__(self, min_confidence=0.5, num_threads=1):
+    def __init__(self, min_confidence: float = 0.5, num_threads: int = 1):
         if not 0.0 <= float(min_confidence) <= 1.0:
             raise PeopleError('min_body_confidence must be within [0, 1], got %r' % (min_confidence,))
         try:
@@ -169,11 +172,11 @@ class PoseBodyDetector:
             raise PeopleError('pose detector has %d anchors, the decoder expects %d'
                               % (int(outputs[0]['shape'][1]), len(self._anchors)))
 
-    def close(self):
+    def close(self) -> None:
         """Releases the interpreter."""
         self._interpreter = None
 
-    def detect(self, image_bgr):
+    def detect(self, image_bgr: np.ndarray) -> List[BodyDetection]:
         """Returns a list of :class:`BodyDetection`, best score first.
 
         Like the face detector, the network sees a square: the frame is cut into square

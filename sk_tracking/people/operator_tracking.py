@@ -227,7 +227,7 @@ class OperatorTracker:
         # World landmarks are metres about the person: the crop does not change them.
         self._world = detection.world_landmarks
         pose = found.get('pose')
-        if not nose_on_face(pose, person.face, width, height):
+        if pose is None or not nose_on_face(pose, person.face, width, height):
             return None
         if not person.visible:
             f = person.face
