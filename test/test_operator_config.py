@@ -63,6 +63,7 @@ def test_parameters_win_over_the_action_map_and_empty_ones_do_not(tmp_path):
 
 @pytest.mark.parametrize('block, text', [
     ('operator:\n  claim: nod\n', 'operator.claim'),
+    ('operator:\n  release: [one_hand_up]\n', 'operator.release'),
     ('operator:\n  grab: both_hands_up\n', 'unknown key grab'),
     ('operator: both_hands_up\n', '"operator" must be a dict'),
 ])

@@ -43,7 +43,7 @@ def gestures_from_action_map(path: str) -> Dict[str, str]:
         raise OperatorError('%s: operator: unknown key %s (use claim, release)' % (path, ', '.join(unknown)))
     found = {}
     for key, value in block.items():
-        if value not in GESTURES:
+        if not isinstance(value, str) or value not in GESTURES:  # a list is no name (and unhashable)
             raise OperatorError('%s: operator.%s must be one of %s, got %r' % (path, key, known_gestures(), value))
         found[MAP_KEYS[key]] = value
     return found
