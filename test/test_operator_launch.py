@@ -1,6 +1,7 @@
 """launch/operator.launch: every operator parameter is an arg with a doc, passed to the node,
 and what the launch file sets is what operator_config accepts (or refuses, naming it)."""
 
+import functools
 import os
 import subprocess
 import xml.etree.ElementTree as ET
@@ -20,6 +21,13 @@ VIDEO_TIME_PARAMS = ('video_time', 'sync_timeout_s')
 
 
 def dumped(*args):
+    """The node's parameters as the launch file sets them with ``args`` (one roslaunch per set of args)."""
+    return dict(_dump(args))
+
+
+@functools.lru_cache(maxsize=None)
+def _dump(args):
+    # roslaunch costs about a CPU second a run: each set of args is dumped once per file.
     out = subprocess.run(['roslaunch', '--dump-params', LAUNCH] + list(args), capture_output=True, text=True,
                          timeout=60, env=dict(os.environ, ROS_HOME=os.environ.get('ROS_HOME', '/tmp')))
     assert out.returncode == 0, out.stderr
