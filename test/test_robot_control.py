@@ -434,10 +434,11 @@ def test_config_at_every_hard_bound_is_accepted():
 
 
 @pytest.mark.parametrize('topics, text', [
-    (['bad topic!'], "parameter cmd_vel_topics: 'bad topic!' is not a legal ROS topic name"),
+    (['bad topic!'], "parameter cmd_vel_topics must name a topic: 'bad topic!' is not a legal ROS topic name"),
     (['cmd_vel', '2fast'], "'2fast' is not a legal"), (['a//b'], "'a//b' is not a legal"),
     (['cmd_vel/'], "'cmd_vel/' is not a legal"), (['cmd_vel', 'cmd_vel'], 'names cmd_vel twice'),
-    ([5], 'must be a non-empty list of topic names, got [5]')])
+    ([5], 'must name a topic: a topic name must be a string, got 5'), (5, 'must be a list of topic names, got 5'),
+    ([], 'must name at least one topic')])
 def test_config_refuses_topic_names_ros_would_refuse(topics, text):
     with pytest.raises(ParameterError, match='parameter cmd_vel_topics') as info:
         robot_control_config(lookup_from({'cmd_vel_topics': topics}))

@@ -7,6 +7,7 @@ import pytest
 
 from sk_tracking.control.limits import TUNABLE, tuned_values
 from sk_tracking.control.robot_control import RobotControl
+from sk_tracking.control.robot_control_config import ROBOT_CONTROL_PARAMETERS
 from sk_tracking.core.tuning import TuningError
 
 
@@ -119,6 +120,19 @@ def test_tunables_show_the_values_in_force_and_the_configured_maxima():
     assert by_name['linear_speed_mps'].maximum == 0.5  # the speed's bound: its limit's configured value
     assert by_name['max_angular_accel_radps2'].maximum == 6.0
     assert all(t.kind == 'double' and t.minimum == 0.0 and t.description for t in by_name.values())
+
+
+def test_the_tunables_are_the_declarations_live_parameters_bounded_by_the_robots_own_limits():
+    # One source of truth: what rqt_reconfigure shows is the declaration's tunable
+    # parameters with their docs; only the maxima come from the robot (the values it started with).
+    assert ROBOT_CONTROL_PARAMETERS.tunable_names() == TUNABLE
+    rc, _, _, _ = make(max_linear_mps=0.5, max_angular_radps=1.5, max_linear_accel_mps2=2.0, max_angular_accel_radps2=6.0)
+    for t in rc.tunables():
+        declared = ROBOT_CONTROL_PARAMETERS[t.name]
+        assert t.description == declared.doc
+        assert t.minimum == declared.minimum
+        assert t.maximum < declared.maximum  # the robot's own limit, not the hard bound
+    assert {t.name: t.maximum for t in rc.tunables()}['angular_speed_radps'] == 1.5
 
 
 def test_tuned_values_clamps_and_reports_each_clamp():

@@ -7,9 +7,10 @@ import pytest
 from sk_tracking.control import limits as robot_limits
 from sk_tracking.control.guards import TargetGuard, VelocityGuard
 from sk_tracking.control.safety import (DEVICE_LIMITS, Periodic, SafetyError, TIMING_LIMITS,
-                                        check_bounded, effective_stamp, guard_settings, joint_limits_setting, speed_setting)
+                                        check_bounded, effective_stamp, guard_settings, joint_limits_setting, speed_parameter,
+                                        speed_setting, timing_parameters)
 from sk_tracking.control.watchdog import BACKWARD_TOLERANCE_S, Watchdog
-from sk_tracking.core.params import MISSING, Params
+from sk_tracking.core.params import MISSING, ParameterError, Params
 
 
 class Clock:
@@ -60,9 +61,9 @@ def test_a_bounded_number_refuses_infinity_nan_negative_zero_and_past_its_maximu
 
 def test_speed_setting_is_bounded_by_its_devices_hard_maximum():
     assert speed_setting(params(velocity_speed=2.0), 'velocity_speed', 0.3, 'rccar', 'linear_mps') == 2.0
-    with pytest.raises(SafetyError, match='velocity_speed must be in \\(0, 2\\], got 2.5'):
+    with pytest.raises(SafetyError, match='velocity_speed must be <= 2, got 2.5'):
         speed_setting(params(velocity_speed=2.5), 'velocity_speed', 0.3, 'rccar', 'linear_mps')
-    with pytest.raises(SafetyError, match='max_linear_mps must be in \\(0, 2\\], got 1e\\+09'):
+    with pytest.raises(SafetyError, match='max_linear_mps must be <= 2, got 1e\\+09'):
         speed_setting(params(max_linear_mps=1e9), 'max_linear_mps', 1.0, 'drone', 'linear_mps')
 
 
@@ -81,9 +82,27 @@ def test_guard_settings_take_a_movers_defaults_and_prefix():
         guard_settings(params(base_timeout_s=9.0), prefix='base_')
 
 
+def test_the_timing_declaration_is_bounded_by_the_timing_limits_with_a_movers_defaults():
+    declaration = timing_parameters({'timeout_s': 1.0}, prefix='base_')
+    assert declaration.names() == ('base_timeout_s', 'base_rate_hz', 'base_stop_repeats', 'base_sync_timeout_s')
+    for name, (low, high) in TIMING_LIMITS.items():
+        p = declaration['base_' + name]
+        assert (p.minimum, p.maximum, p.above) == (low, high, low == 0) and p.doc
+    assert declaration['base_timeout_s'].default == 1.0 and declaration['base_stop_repeats'].kind == 'integer'
+    with pytest.raises(ParameterError, match='parameter base_timeout_s must be > 0, got 0'):
+        declaration.read(lambda name: 0.0 if name == 'base_timeout_s' else MISSING)
+
+
+def test_a_declared_speed_is_bounded_by_its_devices_hard_maximum():
+    p = speed_parameter('yaw_speed', 0.5, 'gimbal', 'angular_radps', 'yaw rate', 'rad/s')
+    assert (p.minimum, p.maximum, p.above) == (0.0, DEVICE_LIMITS['gimbal']['angular_radps'], True)
+    with pytest.raises(SafetyError, match='no hard limit linear_mps for a gimbal'):
+        speed_parameter('v', 0.5, 'gimbal', 'linear_mps', 'v')
+
+
 def test_joint_limits_stay_within_the_devices_reach_and_in_order():
     assert joint_limits_setting(params(), (('pan_min', -1.0), ('pan_max', 1.0)), 'pan_tilt') == (-1.0, 1.0)
-    with pytest.raises(SafetyError, match='parameter pan_max must be in'):
+    with pytest.raises(SafetyError, match='parameter pan_max must be <= 3.14159, got 4'):
         joint_limits_setting(params(pan_max=4.0), (('pan_min', -1.0), ('pan_max', 1.0)), 'pan_tilt')
     with pytest.raises(SafetyError, match='parameter pan_min must be < pan_max'):
         joint_limits_setting(params(pan_min=1.0), (('pan_min', -1.0), ('pan_max', 1.0)), 'pan_tilt')

@@ -17,15 +17,14 @@ can exceed (issue #17: ``timeout_s: .inf`` switched the watchdog off).
 import collections
 import time
 
-# LIMITS, Watchdog, the rate constants and the parameter builder live in limits.py,
-# watchdog.py and robot_control_config.py; imported here by name too, for the scripts,
-# tests and modules that import them from this module.
+# The bounds and tuning rules live in limits.py, the watchdog in watchdog.py, the
+# parameters' declaration (with the tunables' docs) in robot_control_config.py.
 from sk_tracking.control.limits import SPEED_LIMIT_OF, TUNABLE, TUNABLE_LIMITS, out_of_bounds, tuned_values
 from sk_tracking.control.guards import VelocityGuard
+from sk_tracking.control.robot_control_config import ROBOT_CONTROL_PARAMETERS
 from sk_tracking.core.actions import KNOWN_ACTIONS
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age
-from sk_tracking.core.tuning import Tunable
 
 #: A base command: forward speed in m/s (negative backwards) and yaw rate in rad/s
 #: (positive counter-clockwise, REP 103).
@@ -250,9 +249,9 @@ class RobotControl:
         configured maximum: a limit's own start value, a speed's limit's start value.
         """
         with self._lock:
-            return [Tunable(name, 'double', getattr(self, name), 0.0,
-                            self.ceilings[SPEED_LIMIT_OF.get(name, name)], TUNING_DESCRIPTIONS[name])
-                    for name in TUNABLE]
+            return ROBOT_CONTROL_PARAMETERS.tunables(
+                {name: getattr(self, name) for name in TUNABLE},
+                maximum={name: self.ceilings[SPEED_LIMIT_OF.get(name, name)] for name in TUNABLE})
 
     def tune(self, **changes):
         """Changes speeds and limits while it runs (the names of :data:`TUNABLE`).
@@ -327,17 +326,6 @@ class RobotControl:
             if velocity == ZERO:
                 self.guard.ensure_stop_sent()  # an explicit stop() always goes out
         self.publish_once_in_cmd_vel()
-
-
-#: One line per live-tunable setting, for rqt_reconfigure.
-TUNING_DESCRIPTIONS = {
-    'linear_speed_mps': 'GO/BACK speed, m/s (at most max_linear_mps)',
-    'angular_speed_radps': 'LEFT/RIGHT turn rate, rad/s (at most max_angular_radps)',
-    'max_linear_mps': 'limit on |linear.x| of every Twist, m/s (at most the configured maximum)',
-    'max_angular_radps': 'limit on |angular.z| of every Twist, rad/s (at most the configured maximum)',
-    'max_linear_accel_mps2': 'ramp limit when speeding up, m/s^2 (at most the configured value)',
-    'max_angular_accel_radps2': 'ramp limit when turning faster, rad/s^2 (at most the configured value)',
-}
 
 
 def _sign(value):

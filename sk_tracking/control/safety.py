@@ -6,8 +6,11 @@ Every node that commands motion builds its output through this module:
 * :data:`DEVICE_LIMITS` — per kind of device, the hard maxima (speeds, joint limits) that
   no configuration exceeds; :data:`TIMING_LIMITS` — the bounds of the timing settings
   every guard shares (watchdog timeout, rate, stop repeats, wall-clock backstop).
-  :func:`guard_settings` reads a mover's safety parameters against both, so a bad value
-  (NaN, infinity, a negative number, one past its hard maximum) ends the node naming it.
+  :func:`timing_parameters`, :func:`speed_parameter` and :func:`joint_limit_parameters`
+  declare a mover's safety parameters against both (:mod:`sk_tracking.core.declarations`),
+  so a bad value (NaN, infinity, a negative number, one past its hard maximum) ends the
+  node naming it; :func:`guard_settings`, :func:`speed_setting` and
+  :func:`joint_limits_setting` read them for a mover not on a declaration yet.
 The guards themselves are in :mod:`sk_tracking.control.guards`:
 
 * :class:`~sk_tracking.control.guards.VelocityGuard` — for velocity commands (a base, a fall sway, an rc-car, a
@@ -29,10 +32,12 @@ without waiting on ROS time.
 """
 
 import math
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from sk_tracking.control.watchdog import BACKWARD_TOLERANCE_S
 from sk_tracking.core.config_files import brief
-from sk_tracking.core.params import ParameterError
+from sk_tracking.core.declarations import Declaration, Parameter
+from sk_tracking.core.params import MISSING, ParameterError, Params
 
 #: Hard maxima per kind of device (exclusive lower bound 0), fixed in code with reasons.
 DEVICE_LIMITS = {
@@ -134,8 +139,80 @@ def check_timing(name, value):
     return number
 
 
-def guard_settings(params, defaults=None, prefix=''):
-    """The timing settings of a mover read through ``params`` (a :class:`Params`).
+#: One line on each timing setting, for the docs' tables.
+TIMING_DOCS = {
+    'timeout_s': 'no input this long: the device stops (the watchdog)',
+    'rate_hz': 'the highest command rate, and the rate of the repeats',
+    'stop_repeats': 'zero commands sent after a motion ends',
+    'sync_timeout_s': 'no input this long in wall time stops the device, whatever /clock does',
+}
+_TIMING_UNITS = {'timeout_s': 's', 'rate_hz': 'Hz', 'stop_repeats': '', 'sync_timeout_s': 's'}
+
+
+def timing_parameters(defaults: Optional[Mapping[str, float]] = None, prefix: str = '') -> Declaration:
+    """The declaration of a mover's timing settings, bounded by :data:`TIMING_LIMITS`.
+
+    A mover combines it into its own declaration (:meth:`Declaration.combine`).
+
+    Args:
+        defaults: overrides of :data:`DEFAULT_TIMING` for this mover.
+        prefix: prepended to each parameter name (for a node with two guards).
+    """
+    values = dict(DEFAULT_TIMING, **(defaults or {}))
+    parameters = []
+    for name, default in values.items():
+        low, high = TIMING_LIMITS[name]
+        kind = 'integer' if name == 'stop_repeats' else 'number'
+        parameters.append(Parameter(prefix + name, kind, default, TIMING_DOCS[name], minimum=low, maximum=high,
+                                    above=low == 0, unit=_TIMING_UNITS[name]))
+    return Declaration('timing', parameters)
+
+
+def speed_parameter(name: str, default: float, kind: str, quantity: str, doc: str, unit: str = '',
+                    tunable: bool = False) -> Parameter:
+    """A speed parameter in (0, its device's hard maximum] (:data:`DEVICE_LIMITS`).
+
+    Raises:
+        SafetyError: no such hard limit for the device.
+    """
+    return Parameter(name, 'number', default, doc, minimum=0.0, maximum=device_maximum(kind, quantity),
+                     above=True, unit=unit, tunable=tunable)
+
+
+def joint_limit_parameters(names_defaults: Sequence[Tuple[str, float]], kind: str) -> List[Parameter]:
+    """Joint limits, lower then upper of each joint, each within the device's hard
+    ``joint_position_rad`` (the order of a pair is :func:`check_joint_order`'s)."""
+    reach = device_maximum(kind, 'joint_position_rad')
+    return [Parameter(name, 'number', default, '%s limit of the %s joint' % (('lower', 'upper')[i % 2],
+                                                                          name.rsplit('_', 1)[0]),
+                      minimum=-reach, maximum=reach, unit='rad')
+            for i, (name, default) in enumerate(names_defaults)]
+
+
+def check_joint_order(values: Mapping[str, float], names: Sequence[str]) -> None:
+    """Each (lower, upper) pair of ``names`` in order.
+
+    Raises:
+        SafetyError: naming a pair whose lower is not < upper.
+    """
+    for low, high in zip(names[::2], names[1::2]):
+        if not values[low] < values[high]:
+            raise SafetyError('parameter %s must be < %s, got %g and %g' % (low, high, values[low], values[high]))
+
+
+def _read(parameters: Sequence[Parameter], params: Params) -> Dict[str, Any]:
+    """The values of ``parameters`` through ``params``, a bad one as a :class:`SafetyError`."""
+    try:
+        return dict(Declaration('safety', parameters).read(lambda name: params.raw(name, MISSING)))
+    except SafetyError:
+        raise
+    except ParameterError as exc:
+        raise SafetyError(str(exc)) from None
+
+
+def guard_settings(params: Params, defaults: Optional[Mapping[str, float]] = None,
+                   prefix: str = '') -> Dict[str, Any]:
+    """The timing settings of a mover read through ``params`` (:func:`timing_parameters`).
 
     Args:
         params: the node's typed parameter reader.
@@ -148,26 +225,23 @@ def guard_settings(params, defaults=None, prefix=''):
     Raises:
         SafetyError: a value outside :data:`TIMING_LIMITS`, naming the parameter.
     """
-    values = dict(DEFAULT_TIMING, **(defaults or {}))
-    out = {}
-    for name, default in values.items():
-        raw = params.raw(prefix + name, default)
-        low, high = TIMING_LIMITS[name]
-        message = _bound_message(prefix + name, raw, low, high)
-        if message:
-            raise SafetyError(message)
-        out[name] = check_timing(name, raw)
-    return out
+    values = _read(timing_parameters(defaults, prefix).parameters, params)
+    return {name[len(prefix):]: value for name, value in values.items()}
 
 
-def speed_setting(params, name, default, kind, quantity):
-    """A speed parameter bounded by its device's hard maximum: a finite number in (0, max]."""
-    return check_bounded(name, params.raw(name, default), 0.0, device_maximum(kind, quantity))
+def speed_setting(params: Params, name: str, default: float, kind: str, quantity: str) -> float:
+    """A speed parameter (:func:`speed_parameter`) read through ``params``.
+
+    Raises:
+        SafetyError: naming ``name``: not a finite number in (0, the device's maximum].
+    """
+    return _read([speed_parameter(name, default, kind, quantity, 'a speed')], params)[name]
 
 
-def joint_limits_setting(params, names_defaults, kind):
-    """Joint limits read as (lowest, highest) pairs, each finite and within the device's
-    hard ``joint_position_rad``; returns the flat tuple of values in ``names_defaults`` order.
+def joint_limits_setting(params: Params, names_defaults: Sequence[Tuple[str, float]],
+                         kind: str) -> Tuple[float, ...]:
+    """Joint limits (:func:`joint_limit_parameters`) read through ``params``, in order;
+    returns the flat tuple of values in ``names_defaults`` order.
 
     Args:
         params: the node's :class:`Params`.
@@ -177,13 +251,10 @@ def joint_limits_setting(params, names_defaults, kind):
     Raises:
         SafetyError: naming the limit out of bounds, or a pair whose lower is not < upper.
     """
-    reach = device_maximum(kind, 'joint_position_rad')
-    values = [check_bounded(name, params.raw(name, default), -reach, reach) for name, default in names_defaults]
-    for i in range(0, len(values), 2):
-        if not values[i] < values[i + 1]:
-            raise SafetyError('parameter %s must be < %s, got %g and %g'
-                              % (names_defaults[i][0], names_defaults[i + 1][0], values[i], values[i + 1]))
-    return tuple(values)
+    values = _read(joint_limit_parameters(names_defaults, kind), params)
+    names = [name for name, _ in names_defaults]
+    check_joint_order(values, names)
+    return tuple(values[name] for name in names)
 
 
 def effective_stamp(stamp_s, now_s, tolerance_s=FUTURE_TOLERANCE_S):
