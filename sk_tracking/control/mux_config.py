@@ -19,6 +19,7 @@ the key (``inputs[1].timeout_s``).
 import collections
 import math
 import re
+from typing import Any, Callable, Optional, Tuple
 
 import yaml
 
@@ -26,7 +27,8 @@ from sk_tracking.control.limits import LIMITS
 from sk_tracking.control.robot_control_config import check_topic_name
 from sk_tracking.core import files
 from sk_tracking.core.config_files import StrictLoader, brief, load_yaml
-from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.core.declarations import REQUIRED, Declaration, Lookup, Parameter
+from sk_tracking.core.params import MISSING, ParameterError
 
 MuxInput = collections.namedtuple('MuxInput', ['name', 'topic', 'priority', 'timeout_s'])
 MuxInput.__doc__ = """One velocity source: geometry_msgs/Twist on ``topic``.
@@ -205,8 +207,22 @@ def _check(section, key, value):
     return None, float(value)
 
 
-def mux_config(lookup, default_config, resolve_name=None):
-    """Reads and checks the mux node's parameters and its config file.
+#: The mux node's parameters; ``config`` is set to the package's file when the node is not
+#: given one (the node knows where the package is, the library does not).
+MUX_PARAMETERS = Declaration('cmd_vel_mux', [
+    Parameter('config', 'text', REQUIRED,
+              "the YAML of inputs and locks (unset: the package's config/cmd_vel_mux.yaml)"),
+    Parameter('output_topic', 'topic', DEFAULT_OUTPUT_TOPIC, "the base's Twist topic"),
+    Parameter('stop_repeats', 'integer', DEFAULT_STOP_REPEATS, 'zero Twists sent when every input went silent',
+              minimum=LIMITS['stop_repeats'][0], maximum=LIMITS['stop_repeats'][1]),
+    Parameter('rate_hz', 'number', DEFAULT_RATE_HZ, 'the highest Twist rate, and the rate of the repeats',
+              minimum=LIMITS['rate_hz'][0], maximum=LIMITS['rate_hz'][1], unit='Hz'),
+], 'several Twist inputs into one base: priorities, per-input timeouts, locks')
+
+
+def mux_config(lookup: Lookup, default_config: str,
+               resolve_name: Optional[Callable[[str], str]] = None) -> MuxConfig:
+    """Reads and checks the mux node's parameters (:data:`MUX_PARAMETERS`) and its config file.
 
     Args:
         lookup: callable name -> value or MISSING (the node's private parameters).
@@ -220,21 +236,15 @@ def mux_config(lookup, default_config, resolve_name=None):
         ParameterError: naming the parameter (MuxConfigError for the file, naming
             ``config``, the file, the line and the key).
     """
-    params = Params(lookup)
-    path = params.text('config', default_config)
-    if not path:
-        raise MuxConfigError('parameter config must name the mux config file, got ""')
-    output_topic = params.text('output_topic', DEFAULT_OUTPUT_TOPIC)
-    problem = check_topic_name(output_topic)
-    if problem:
-        raise ParameterError('parameter output_topic: %s' % problem)
-    stop_repeats = params.integer('stop_repeats', DEFAULT_STOP_REPEATS, *LIMITS['stop_repeats'])
-    rate_hz = params.number('rate_hz', DEFAULT_RATE_HZ, *LIMITS['rate_hz'])
-    inputs, locks = load_mux_config(path, resolve_name)
+    def with_default(name: str) -> Any:
+        value = lookup(name)
+        return default_config if name == 'config' and value is MISSING else value
+    v = MUX_PARAMETERS.read(with_default)
+    inputs, locks = load_mux_config(v.config, resolve_name)
     resolve = resolve_name or (lambda name: name)
     for entry in inputs + locks:
-        if resolve(entry.topic) == resolve(output_topic):
+        if resolve(entry.topic) == resolve(v.output_topic):
             # The mux would feed its own output back in.
             raise ParameterError('parameter output_topic: %s is also the topic of %s in %s'
-                                 % (resolve(output_topic), entry.name, path))
-    return MuxConfig(path, inputs, locks, output_topic, stop_repeats, rate_hz)
+                                 % (resolve(v.output_topic), entry.name, v.config))
+    return MuxConfig(v.config, inputs, locks, v.output_topic, v.stop_repeats, v.rate_hz)

@@ -24,10 +24,13 @@ import json
 import math
 from collections import namedtuple
 
-from sk_tracking.core.params import MISSING, ParameterError, Params
+from typing import Any, Optional, Tuple
+
+from sk_tracking.core.declarations import REQUIRED, Declaration, Lookup, Parameter
+from sk_tracking.core.params import ParameterError
 
 __all__ = ['UNSET', 'UNKNOWN', 'Saved', 'encode_saved', 'decode_saved', 'restore_action', 'restore_config',
-           'KEEP', 'DELETE', 'SET']
+           'KEEP', 'DELETE', 'SET', 'RESTORE_PARAMETERS']
 
 #: The text of a parameter that was not set.
 UNSET = 'unset'
@@ -43,7 +46,7 @@ KEEP, DELETE, SET = 'keep', 'delete', 'set'
 Saved = namedtuple('Saved', 'present value')
 
 
-def _finite(value):
+def _finite(value: Any) -> bool:
     """True when ``value`` is made of JSON's types only, with finite numbers."""
     if isinstance(value, bool) or value is None or isinstance(value, str):
         return True
@@ -56,7 +59,7 @@ def _finite(value):
     return False
 
 
-def encode_saved(present, value=None):
+def encode_saved(present: bool, value: Any = None) -> str:
     """One line of text for a parameter's value (``present`` false: it was not set;
     ``unknown`` for a value JSON cannot carry exactly: a date, bytes, a non-finite number)."""
     if not present:
@@ -66,7 +69,7 @@ def encode_saved(present, value=None):
     return _VALUE + json.dumps(value, separators=(',', ':'))
 
 
-def decode_saved(text, name='previous'):
+def decode_saved(text: Any, name: str = 'previous') -> Saved:
     """The :class:`Saved` value of :func:`encode_saved`'s text.
 
     Args:
@@ -94,16 +97,16 @@ def decode_saved(text, name='previous'):
     raise ParameterError("parameter %s must be 'unset', 'unknown' or 'value:' and JSON, got %r" % (name, line[:80]))
 
 
-def _refuse_constant(word):
+def _refuse_constant(word: str) -> None:
     raise ValueError('%s is not a finite number' % word)
 
 
-def _same(a, b):
+def _same(a: Any, b: Any) -> bool:
     """Equal values of equal JSON kinds (true is not 1 here)."""
     return type(a) is type(b) and a == b if isinstance(a, bool) or isinstance(b, bool) else a == b
 
 
-def restore_action(previous, launched, current):
+def restore_action(previous: Saved, launched: Any, current: Saved) -> Tuple[str, Optional[Any]]:
     """What to do with the parameter when the launch ends.
 
     Args:
@@ -123,8 +126,16 @@ def restore_action(previous, launched, current):
     return SET, previous.value
 
 
-def restore_config(lookup):
-    """The restoring node's parameters: ``(previous, value)``.
+#: The restoring node's parameters, both set by launch/sim_time.launch.
+RESTORE_PARAMETERS = Declaration('sim_time_restore', [
+    Parameter('previous', 'value', REQUIRED, 'what /use_sim_time held before the launch (unset or value:JSON), '
+              'recorded while roslaunch read the file'),
+    Parameter('value', 'flag', REQUIRED, 'what the launch set /use_sim_time to'),
+], 'puts /use_sim_time back when its launch ends (launch/sim_time.launch starts it)')
+
+
+def restore_config(lookup: Lookup) -> Tuple[Saved, bool]:
+    """The restoring node's parameters (:data:`RESTORE_PARAMETERS`): ``(previous, value)``.
 
     Args:
         lookup: ``name -> value or MISSING`` (the node's private parameters).
@@ -136,11 +147,5 @@ def restore_config(lookup):
     Raises:
         ParameterError: naming ``previous`` or ``value`` (both are needed).
     """
-    params = Params(lookup)
-    text = params.raw('previous', MISSING)
-    if text is MISSING:
-        raise ParameterError('parameter previous is needed (the launch records it: unset or value:JSON)')
-    value = params.raw('value', MISSING)
-    if value is MISSING:
-        raise ParameterError('parameter value is needed (what the launch set the parameter to)')
-    return decode_saved(text), params.flag('value', value)
+    v = RESTORE_PARAMETERS.read(lookup)
+    return decode_saved(v.previous), v.value

@@ -1,9 +1,10 @@
-"""The simulator node's parameters, read and validated without rospy."""
+"""The simulator node's parameters, declared once and read without rospy."""
 
 import collections
 
-from sk_tracking.control.safety import speed_setting
-from sk_tracking.core.params import ParameterError, Params, parse_enable, parse_float, parse_frame_id
+from sk_tracking.control.safety import speed_parameter
+from sk_tracking.core.declarations import Declaration, Lookup, Parameter
+from sk_tracking.core.params import ParameterError
 from sk_tracking.sim.world import DEFAULT_TIME_STEP_S
 
 SimulatorConfig = collections.namedtuple('SimulatorConfig', [
@@ -22,44 +23,44 @@ MIN_TIME_STEP_S = 1e-4
 MIN_RATE_HZ = 1.0
 
 
-def simulator_config(lookup):
-    """Builds the simulator configuration from its parameters.
+#: The simulator node's parameters. A simulated base is a base: the safety layer's hard
+#: maxima bound its speeds.
+SIMULATOR_PARAMETERS = Declaration('simulator', [
+    Parameter('rate_hz', 'number', 50.0, 'odometry and physics ticks per second', minimum=MIN_RATE_HZ,
+              maximum=1000.0, unit='Hz'),
+    Parameter('real_time_factor', 'number', 1.0, '1: real time; 4: four times faster; 0: as fast as it can',
+              minimum=0.0),
+    Parameter('publish_clock', 'flag', False, 'publish /clock (simulated time)'),
+    Parameter('time_step_s', 'number', DEFAULT_TIME_STEP_S, "PyBullet's physics step", minimum=MIN_TIME_STEP_S,
+              maximum=0.1, unit='s'),
+    Parameter('cmd_timeout_s', 'number', 0.5, 'no command this long: the base stops', minimum=0.0,
+              maximum=MAX_CMD_TIMEOUT_S, above=True, unit='s'),
+    speed_parameter('max_linear_mps', 1.0, 'base', 'linear_mps', "the base's speed limit", 'm/s'),
+    speed_parameter('max_angular_radps', 2.0, 'base', 'angular_radps', "the base's turn rate limit", 'rad/s'),
+    Parameter('base', 'flag', True, 'simulate the Husky base'),
+    Parameter('arm', 'flag', True, 'simulate the xArm6'),
+    Parameter('odom_frame', 'frame_id', 'odom', "the odometry's frame"),
+    Parameter('base_frame', 'frame_id', 'base_link', "the base's frame"),
+    Parameter('publish_tf', 'flag', True, 'odom -> base_frame on /tf (and odom -> link_base on /tf_static)'),
+    Parameter('follow_clock', 'flag', False, 'step the physics to each /clock another node publishes (replays)'),
+    Parameter('wait_for_command', 'flag', False,
+              'with follow_clock: no odometry (no clock acknowledged) until a node publishes on cmd_vel'),
+    Parameter('stamped_cmd_topic', 'topic', '',
+              "with follow_clock: commands stamped with their frame's time (robot control's ~acted)",
+              optional=True),
+], 'PyBullet Husky and xArm6: odometry, TF, joint states, optionally /clock')
+
+
+def simulator_config(lookup: Lookup) -> SimulatorConfig:
+    """Builds the simulator configuration from its parameters (:data:`SIMULATOR_PARAMETERS`).
 
     Args:
         lookup: callable name -> value or MISSING.
 
     Raises:
-        ParameterError: naming the first bad parameter.
+        ParameterError: naming the first bad parameter, or the two that contradict each other.
     """
-    get = Params(lookup).raw
-
-    positive = Params(lookup).positive
-
-    config = SimulatorConfig(
-        rate_hz=Params(lookup).number('rate_hz', 50.0, minimum=MIN_RATE_HZ, maximum=1000.0),
-        # 1: real time; 4: four times faster; 0: as fast as the machine allows.
-        real_time_factor=parse_float(get('real_time_factor', 1.0), 'real_time_factor', minimum=0.0),
-        publish_clock=parse_enable(get('publish_clock', False), 'publish_clock'),
-        time_step_s=Params(lookup).number('time_step_s', DEFAULT_TIME_STEP_S, minimum=MIN_TIME_STEP_S, maximum=0.1),
-        cmd_timeout_s=positive('cmd_timeout_s', 0.5, maximum=MAX_CMD_TIMEOUT_S),
-        # A simulated base is a base: the safety layer's hard maxima bound its speeds.
-        max_linear_mps=speed_setting(Params(lookup), 'max_linear_mps', 1.0, 'base', 'linear_mps'),
-        max_angular_radps=speed_setting(Params(lookup), 'max_angular_radps', 2.0, 'base', 'angular_radps'),
-        base=parse_enable(get('base', True), 'base'),
-        arm=parse_enable(get('arm', True), 'arm'),
-        odom_frame=parse_frame_id(get('odom_frame', 'odom'), 'odom_frame'),
-        base_frame=parse_frame_id(get('base_frame', 'base_link'), 'base_frame'),
-        # odom -> base_frame on /tf (and odom -> the arm's link_base on /tf_static).
-        publish_tf=parse_enable(get('publish_tf', True), 'publish_tf'),
-        # Step the physics to each /clock another node publishes (video-time replays).
-        follow_clock=parse_enable(get('follow_clock', False), 'follow_clock'),
-        # With follow_clock: publish no odometry (so acknowledge no clock) until a node
-        # publishes on cmd_vel, so a replay cannot start before its commands can arrive.
-        wait_for_command=parse_enable(get('wait_for_command', False), 'wait_for_command'),
-        # With follow_clock: take commands, stamped with their frame's time, from here
-        # (robot control's ~acted) instead of cmd_vel.
-        stamped_cmd_topic=Params(lookup).topic('stamped_cmd_topic', '', optional=True),
-    )
+    config = SimulatorConfig(**SIMULATOR_PARAMETERS.read(lookup))
     if config.stamped_cmd_topic and not config.follow_clock:
         raise ParameterError('parameter stamped_cmd_topic needs follow_clock: true')
     if config.follow_clock and config.publish_clock:

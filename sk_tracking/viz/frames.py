@@ -11,7 +11,10 @@ into the quaternion a geometry_msgs/Transform carries. Plain Python: no ROS.
 import collections
 import math
 
-from sk_tracking.core.params import ParameterError, Params
+from typing import Tuple
+
+from sk_tracking.core.declarations import Declaration, Lookup, Parameter
+from sk_tracking.core.params import ParameterError
 
 StaticFrame = collections.namedtuple('StaticFrame', ['parent_frame', 'child_frame', 'x', 'y', 'z',
                                                      'roll_deg', 'pitch_deg', 'yaw_deg'])
@@ -20,7 +23,7 @@ StaticFrame = collections.namedtuple('StaticFrame', ['parent_frame', 'child_fram
 MAX_OFFSET_M = 1000.0
 
 
-def quaternion_from_rpy(roll_rad, pitch_rad, yaw_rad):
+def quaternion_from_rpy(roll_rad: float, pitch_rad: float, yaw_rad: float) -> Tuple[float, float, float, float]:
     """(x, y, z, w) of the rotation Rz(yaw) * Ry(pitch) * Rx(roll): roll first, about fixed axes."""
     cr, sr = math.cos(roll_rad / 2), math.sin(roll_rad / 2)
     cp, sp = math.cos(pitch_rad / 2), math.sin(pitch_rad / 2)
@@ -31,41 +34,42 @@ def quaternion_from_rpy(roll_rad, pitch_rad, yaw_rad):
             cr * cp * cy + sr * sp * sy)
 
 
-def frame_id(params, name, default):
-    """A TF frame id: non-empty, no spaces, no leading '/' (tf2 refuses those)."""
-    return params.frame_id(name, default)
+def _offset(name: str, doc: str) -> Parameter:
+    return Parameter(name, 'number', 0.0, doc, minimum=-MAX_OFFSET_M, maximum=MAX_OFFSET_M, unit='m')
 
 
-def static_frame_config(lookup):
-    """The ``static_frame`` node's parameters.
+def _angle(name: str, doc: str) -> Parameter:
+    return Parameter(name, 'number', 0.0, doc, minimum=-360.0, maximum=360.0, unit='deg')
+
+
+#: The ``static_frame`` node's parameters.
+STATIC_FRAME_PARAMETERS = Declaration('static_frame', [
+    Parameter('parent_frame', 'frame_id', 'odom', 'the frame it is placed in'),
+    Parameter('child_frame', 'frame_id', 'camera', 'the frame placed'),
+    _offset('x', "position along the parent's x"),
+    _offset('y', "position along the parent's y"),
+    _offset('z', "position along the parent's z"),
+    _angle('roll_deg', "rotation about the parent's x, first"),
+    _angle('pitch_deg', "then about the parent's y"),
+    _angle('yaw_deg', "then about the parent's z"),
+], 'one fixed transform on /tf_static (the camera in the robot\'s world)')
+
+
+def static_frame_config(lookup: Lookup) -> StaticFrame:
+    """The ``static_frame`` node's parameters (:data:`STATIC_FRAME_PARAMETERS`).
 
     Args:
         lookup: callable name -> value or MISSING.
 
-    Returns:
-        StaticFrame: ``parent_frame`` (default odom), ``child_frame`` (camera), ``x``, ``y``,
-        ``z`` (metres, default 0, at most 1000 from the parent), ``roll_deg``,
-        ``pitch_deg``, ``yaw_deg`` (degrees, default 0, within +-360).
-
     Raises:
         ParameterError: naming the first bad parameter, or both frames when they are the same.
     """
-    params = Params(lookup)
-    config = StaticFrame(
-        parent_frame=frame_id(params, 'parent_frame', 'odom'),
-        child_frame=frame_id(params, 'child_frame', 'camera'),
-        x=params.number('x', 0.0, -MAX_OFFSET_M, MAX_OFFSET_M),
-        y=params.number('y', 0.0, -MAX_OFFSET_M, MAX_OFFSET_M),
-        z=params.number('z', 0.0, -MAX_OFFSET_M, MAX_OFFSET_M),
-        roll_deg=params.number('roll_deg', 0.0, -360.0, 360.0),
-        pitch_deg=params.number('pitch_deg', 0.0, -360.0, 360.0),
-        yaw_deg=params.number('yaw_deg', 0.0, -360.0, 360.0),
-    )
+    config = StaticFrame(**STATIC_FRAME_PARAMETERS.read(lookup))
     if config.parent_frame == config.child_frame:
         raise ParameterError('parameters parent_frame and child_frame must differ, both are %r' % config.parent_frame)
     return config
 
 
-def frame_quaternion(config):
+def frame_quaternion(config: StaticFrame) -> Tuple[float, float, float, float]:
     """The quaternion (x, y, z, w) of a :class:`StaticFrame`'s rotation."""
     return quaternion_from_rpy(*(math.radians(a) for a in (config.roll_deg, config.pitch_deg, config.yaw_deg)))

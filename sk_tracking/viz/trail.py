@@ -12,7 +12,10 @@ Plain Python: no ROS.
 import collections
 import math
 
-from sk_tracking.core.params import ParameterError, Params
+from typing import List, Optional, Sequence
+
+from sk_tracking.core.declarations import Declaration, Lookup, Parameter
+from sk_tracking.core.params import ParameterError
 
 #: One pose: time (s), position (m) and orientation quaternion (x, y, z, w).
 Pose = collections.namedtuple('Pose', ['t', 'x', 'y', 'z', 'qx', 'qy', 'qz', 'qw'])
@@ -21,30 +24,37 @@ TrailConfig = collections.namedtuple('TrailConfig', ['min_step_m', 'min_turn_deg
                                                      'publish_period_s'])
 
 
-def trail_config(lookup):
-    """The ``odom_path`` node's parameters.
+#: The ``odom_path`` node's parameters.
+TRAIL_PARAMETERS = Declaration('odom_path', [
+    Parameter('min_step_m', 'number', 0.05, 'a pose is kept once the base moved this far', minimum=0.0,
+              maximum=10.0, above=True, unit='m'),
+    Parameter('min_turn_deg', 'number', 5.0, '... or turned this much', minimum=0.0, maximum=180.0, above=True,
+              unit='deg'),
+    Parameter('max_poses', 'integer', 2000, 'the longest path (the oldest poses go first)', minimum=2,
+              maximum=100000),
+    Parameter('publish_rate_hz', 'number', 5.0, "the path goes out at most this often (odometry's time)",
+              minimum=0.0, maximum=100.0, above=True, unit='Hz'),
+], "the base's path for viewers: odom in, a bounded nav_msgs/Path out")
+
+
+def trail_config(lookup: Lookup) -> TrailConfig:
+    """The ``odom_path`` node's parameters (:data:`TRAIL_PARAMETERS`).
 
     Args:
         lookup: callable name -> value or MISSING.
 
     Returns:
-        TrailConfig: ``min_step_m`` (default 0.05 m, at most 10), ``min_turn_deg`` (5 deg,
-        at most 180), ``max_poses`` (2000, from 2 to 100000) and ``publish_period_s`` (the
-        inverse of ``publish_rate_hz``, default 5 Hz, at most 100 Hz).
+        TrailConfig; ``publish_period_s`` is the inverse of ``publish_rate_hz``.
 
     Raises:
         ParameterError: naming the first bad parameter.
     """
-    params = Params(lookup)
-    return TrailConfig(
-        min_step_m=params.positive('min_step_m', 0.05, maximum=10.0),
-        min_turn_deg=params.positive('min_turn_deg', 5.0, maximum=180.0),
-        max_poses=params.integer('max_poses', 2000, minimum=2, maximum=100000),
-        publish_period_s=1.0 / params.positive('publish_rate_hz', 5.0, maximum=100.0),
-    )
+    v = TRAIL_PARAMETERS.read(lookup)
+    return TrailConfig(min_step_m=v.min_step_m, min_turn_deg=v.min_turn_deg, max_poses=v.max_poses,
+                       publish_period_s=1.0 / v.publish_rate_hz)
 
 
-def turn_rad(a, b):
+def turn_rad(a: Pose, b: Pose) -> float:
     """The angle in radians (0..pi) of the rotation from pose ``a``'s orientation to ``b``'s."""
     dot = abs(a.qx * b.qx + a.qy * b.qy + a.qz * b.qz + a.qw * b.qw)
     norms = math.sqrt((a.qx ** 2 + a.qy ** 2 + a.qz ** 2 + a.qw ** 2) * (b.qx ** 2 + b.qy ** 2 + b.qz ** 2 + b.qw ** 2))
@@ -58,9 +68,9 @@ class PathTrail:
         config: a :class:`TrailConfig`.
     """
 
-    def __init__(self, config):
+    def __init__(self, config: TrailConfig):
         self.config = config
-        self.frame_id = None
+        self.frame_id: Optional[str] = None
         # The newest pose is always the last one here; it stays as a kept pose once the base
         # has moved min_step_m or turned min_turn_deg from the one before it, else the next
         # pose replaces it.
@@ -70,7 +80,7 @@ class PathTrail:
         self._changed = False
         self._published_t = None
 
-    def update(self, t, frame_id, pose):
+    def update(self, t: float, frame_id: str, pose: Sequence[float]) -> bool:
         """Takes one odometry pose; says whether the trail should be published now.
 
         Args:
@@ -112,7 +122,7 @@ class PathTrail:
             return True
         return False
 
-    def poses(self):
+    def poses(self) -> List[Pose]:
         """The trail, oldest first, ending at the newest pose taken (at most ``max_poses``)."""
         return list(self._kept)
 
