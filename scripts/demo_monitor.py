@@ -25,7 +25,6 @@ frames held back from training), the summary also says how the model did on its 
 training split and on frames it never saw (``sk_tracking.demo.report.model_figures``).
 """
 
-import collections
 import math
 import os
 import sys
@@ -38,25 +37,15 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
 from std_msgs.msg import Header
 
-from sk_tracking.control.robot_config import robot_config_lookup
-from sk_tracking.core import files, paths
-from sk_tracking.core.actions import ActionMap, ActionMapError
-from sk_tracking.core.params import ParameterError, Params, parse_float
-from sk_tracking.demo.report import RunLog, model_figures, yaw_from_quaternion
+from sk_tracking.control.planned_path import planned_path_config
+from sk_tracking.core import paths
+from sk_tracking.core.params import ParameterError
+from sk_tracking.demo.monitor_config import MONITOR_PARAMETERS, monitor_config
+from sk_tracking.demo.report import RunLog, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
-from sk_tracking.perception.performance import PerformanceError, load_performance, plan_path
 from sk_tracking.ros.image_source import ImageMessageError, to_bgr
 from sk_tracking.ros.launch_end import end_launch
-from sk_tracking.ros.params import MISSING, build_or_exit, init_node, private_lookup
-
-
-#: This node's private parameters (typed reads that name the parameter on a bad value).
-PARAMS = Params(private_lookup)
-
-
-MonitorConfig = collections.namedtuple('MonitorConfig', [
-    'out_dir', 'idle_end_s', 'max_duration_s', 'max_frames_saved', 'ignore_before_s', 'plan', 'intro_lines',
-    'model'])
+from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 SNAPSHOT_AFTER_FRAMES = 5  # an action held this many frames gets its annotated frame saved
 PUBLISHER_GONE_S = 0.5  # the publisher's last messages are in once it has disconnected
@@ -171,33 +160,6 @@ class DemoMonitor:
               '%d annotated frames in frames/)\n' % (text, self.out_dir, len(self.saved)), flush=True)
 
 
-def read_plan():
-    """The planned path of the ``performance`` parameter's file, or None when it is not set."""
-    path = PARAMS.text('performance', '')
-    if not path:
-        return None
-    try:
-        performance = load_performance(path)
-        actions = ActionMap.from_yaml(PARAMS.text('actions', ''))
-    except PerformanceError as exc:
-        raise ParameterError('parameter performance: %s' % exc) from None
-    except ActionMapError as exc:
-        raise ParameterError('parameter actions: %s' % exc) from None
-    robot = robot_config_lookup(lambda name: private_lookup(name if name == 'robot_config' else 'robot/' + name))
-
-    def speed(name):
-        value = robot(name)
-        return parse_float(0.1 if value is MISSING else value, 'robot/' + name, minimum=0.0)
-    linear, angular = speed('linear_speed_mps'), speed('angular_speed_radps')
-
-    def action_of(label):
-        try:
-            return actions.entry(label)[0]
-        except KeyError:
-            return ''
-    return plan_path(performance, action_of, linear, angular)
-
-
 def main():
     init_node('demo_monitor')
     try:
@@ -206,56 +168,22 @@ def main():
         # demo.launch: the run's end (written, or refused at start) ends the launch as Ctrl-C
         # would; a required node's normal exit is reported by roslaunch as a death. Once
         # shutdown is under way (Ctrl-C, rosnode kill) the launch is ending already.
-        if rospy.get_param('~end_launch', False) is True and not rospy.core.is_shutdown_requested():
+        if wants_end_launch() and not rospy.core.is_shutdown_requested():
             end_launch('demo run over')
 
 
-def read_json_parameter(name):
-    """The JSON document at the path of parameter ``name``, or None when it is unset."""
-    path = PARAMS.text(name, '')
-    if not path:
-        return None
-    try:  # a regular file only (a FIFO would block the monitor), bounded in size and nesting
-        return files.loads_json(files.read_bytes(os.path.expanduser(path), files.MAX_METADATA_BYTES))
-    except OSError as exc:
-        raise ParameterError('parameter %s: %s cannot be read as JSON: %s' % (name, path, exc.strerror or exc)) from None
-    except ValueError as exc:
-        raise ParameterError('parameter %s: %s cannot be read as JSON: %s' % (name, path, exc)) from None
-
-
-def read_model_figures():
-    """The model's figures from the ``train_report`` and ``held_back`` parameters' files."""
+def wants_end_launch():
+    """The ``end_launch`` parameter; False when it is bad (the node has refused it already)."""
     try:
-        return model_figures(read_json_parameter('train_report'), read_json_parameter('held_back'))
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ParameterError('parameters train_report/held_back: not a train report and an evaluate '
-                             'JSON: %r missing or wrong' % (exc,)) from None
-
-
-def out_dir_of(value):
-    """``out_dir`` as an absolute path: a relative one is taken in ROS_HOME (~/.ros), not the cwd."""
-    folder = os.path.expanduser(value)
-    return os.path.abspath(folder if os.path.isabs(folder) else os.path.join(rospkg.get_ros_home(), folder))
-
-
-def monitor_config():
-    """The monitor's parameters, read and checked once."""
-    return MonitorConfig(
-        out_dir=out_dir_of(PARAMS.text('out_dir', 'demo_results')),
-        idle_end_s=PARAMS.number('idle_end_s', 2.5, minimum=0.1),
-        # The one number that may be infinite: .inf is "no wall-clock limit" (the run
-        # still ends when landmarks stop or the publisher goes).
-        max_duration_s=PARAMS.number('max_duration_s', 300.0, minimum=1.0, allow_inf=True),
-        max_frames_saved=PARAMS.integer('max_frames_saved', 8, minimum=0),
-        ignore_before_s=PARAMS.number('ignore_before_s', 0.0, minimum=0.0),
-        plan=read_plan(),
-        intro_lines=[str(line) for line in PARAMS.raw('intro_lines', [])],
-        model=read_model_figures())
+        return MONITOR_PARAMETERS.read(private_lookup, ['end_launch']).end_launch
+    except ParameterError:
+        return False
 
 
 def run():
-    config = build_or_exit(monitor_config)
-    monitor = DemoMonitor(config.out_dir, config.idle_end_s, config.max_frames_saved, config.plan,
+    config, plan = build_or_exit(lambda: (monitor_config(private_lookup, rospkg.get_ros_home()),
+                                          planned_path_config(private_lookup)))
+    monitor = DemoMonitor(config.out_dir, config.idle_end_s, config.max_frames_saved, plan,
                           config.ignore_before_s, config.model)
     # Wall clock: in a replay /clock stands still once the publisher has ended.
     start = time.monotonic()

@@ -86,7 +86,7 @@ def test_empty_log_summarises_to_zeros(tmp_path):
 
 
 def square_plan():
-    from sk_tracking.perception.performance import PlannedSegment
+    from sk_tracking.control.planned_path import PlannedSegment
     return [PlannedSegment('go', 'UP', 'GO', 0.0, 1.1, 1.0, 0.0, (1.0, 0.0, 0.0)),
             PlannedSegment('turn', 'OUT', 'LEFT', 1.1, 2.1, 0.0, 90.0, (1.0, 0.0, math.pi / 2)),
             PlannedSegment('go', 'UP', 'GO', 2.1, 3.1, 1.0, 0.0, (1.0, 1.0, math.pi / 2))]

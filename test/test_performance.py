@@ -1,14 +1,12 @@
-"""Performances: spans of a video's real frames, validated, played in order, and their planned path."""
+"""Performances: spans of a video's real frames, validated and played in order (their planned path: test_planned_path.py)."""
 
-import math
 
 import cv2
-import media
 import numpy as np
 import pytest
 import yaml
 
-from sk_tracking.perception.performance import PerformanceError, PerformanceSource, load_performance, plan_path
+from sk_tracking.perception.performance import PerformanceError, PerformanceSource, load_performance
 from sk_tracking.perception.source_registry import open_source
 
 FPS = 10.0
@@ -93,30 +91,3 @@ def test_not_yaml_and_missing_file(tmp_path):
         load_performance(str(bad))
     with pytest.raises(PerformanceError, match='cannot read'):
         load_performance(str(tmp_path / 'absent.yaml'))
-
-
-def test_planned_path_drives_each_action_for_its_segment(tmp_path, video):
-    path = write_perf(tmp_path, {'video': 'clip.avi', 'segments': [
-        {'name': 'go', 'class': 'UP', 'from_s': 0, 'play_s': 1.0},
-        {'name': 'turn', 'class': 'OUT', 'from_s': 0, 'play_s': 0.5},
-        {'name': 'go', 'class': 'UP', 'from_s': 0, 'play_s': 2.0},
-        {'name': 'stop', 'class': 'DOWN', 'from_s': 0, 'play_s': 1.0},
-        {'name': 'nobody', 'class': '', 'from_s': 0, 'play_s': 1.0}]})
-    plan = plan_path(load_performance(path), {'UP': 'GO', 'OUT': 'LEFT', 'DOWN': 'STOP'}.get, 0.5, math.pi)
-    assert [p.action for p in plan] == ['GO', 'LEFT', 'GO', 'STOP', '']
-    assert [p.distance_m for p in plan] == pytest.approx([0.5, 0.0, 1.0, 0.0, 0.0])
-    assert [p.heading_deg for p in plan] == pytest.approx([0.0, 90.0, 0.0, 0.0, 0.0])
-    x, y, yaw = plan[-1].end_pose
-    assert (x, y, yaw) == pytest.approx((0.5, 1.0, math.pi / 2))
-    assert plan[2].start_s == pytest.approx(1.5) and plan[2].end_s == pytest.approx(3.5)
-
-
-def test_the_demo_performance_is_valid_and_drives_far():
-    media.registry('sports2d_demo.mp4')
-    perf = load_performance(media.ROOT + '/config/demo_performance.yaml')
-    labels = {s.label for s in perf.segments}
-    assert labels == {'UP', 'OUT', 'DOWN', ''}
-    plan = plan_path(perf, {'UP': 'GO', 'OUT': 'LEFT', 'DOWN': 'STOP'}.get, 0.5, 1.5)
-    assert sum(p.distance_m for p in plan) >= 2.0
-    assert sum(p.heading_deg for p in plan) >= 60.0
-    assert plan[-1].action == ''  # the person leaves at the end

@@ -18,8 +18,9 @@ video's pixels. A YAML file (``config/demo_performance.yaml``)::
 
 :func:`load_performance` reads and validates it (:class:`PerformanceError` names the
 file and the segment); :class:`PerformanceSource` plays it like a video at the video's
-frame rate (``source: performance:PATH``); :func:`plan_path` says where the base should
-go if every segment drove its class's action for its whole duration. Plain Python: no ROS.
+frame rate (``source: performance:PATH``). Where the base should go if every segment
+drove its class's action is robot control's to say
+(:func:`sk_tracking.control.planned_path.plan_path`). Plain Python: no ROS.
 """
 
 import collections
@@ -272,50 +273,3 @@ class PerformanceSource(FrameSource):
         source_time = self.frames_read / self.fps
         self._pacer.wait(source_time)
         return self._frame(self._images[key], source_time, self._regions[key[1]])
-
-
-PlannedSegment = collections.namedtuple('PlannedSegment', [
-    'name', 'label', 'action', 'start_s', 'end_s', 'distance_m', 'heading_deg', 'end_pose'])
-PlannedSegment.__doc__ = """Where one segment should take the base.
-
-Attributes:
-    name, label: the segment's.
-    action: the mapped action ('' for none).
-    start_s, end_s: its time span in the performance, s.
-    distance_m: path length it should drive (>= 0).
-    heading_deg: heading change it should make (counter-clockwise positive).
-    end_pose: (x_m, y_m, yaw_rad) at its end, from the start pose (0, 0, 0).
-"""
-
-
-def plan_path(performance, action_of, linear_speed_mps, angular_speed_radps):
-    """The path of an ideal base that does each segment's action for the segment's whole length.
-
-    Ideal: no acceleration ramp, no detection delay, no smoothing; the driven path lags it
-    by a few frames at every change.
-
-    Args:
-        performance: a :class:`Performance`.
-        action_of: callable class name -> action ('' or anything not GO/BACK/LEFT/RIGHT stops).
-        linear_speed_mps: speed of GO and BACK.
-        angular_speed_radps: yaw rate of LEFT and RIGHT.
-
-    Returns:
-        A list of :class:`PlannedSegment`.
-    """
-    motions = {'GO': (1, 0), 'BACK': (-1, 0), 'LEFT': (0, 1), 'RIGHT': (0, -1)}
-    x = y = yaw = 0.0
-    out = []
-    for s in performance.segments:
-        action = action_of(s.label) if s.label else ''
-        lin, ang = motions.get(action, (0, 0))
-        duration_s = s.n_frames / performance.fps
-        v, w = lin * linear_speed_mps, ang * angular_speed_radps
-        if w:
-            yaw += w * duration_s
-        else:
-            x += v * duration_s * math.cos(yaw)
-            y += v * duration_s * math.sin(yaw)
-        out.append(PlannedSegment(s.name, s.label, action, s.start_s, s.start_s + duration_s,
-                                  abs(v) * duration_s, math.degrees(w * duration_s), (x, y, yaw)))
-    return out
