@@ -7,9 +7,14 @@ declaration lives beside its config builder in the library; this module only col
 them.
 """
 
+from sk_tracking.control.mux_config import MUX_PARAMETERS
+from sk_tracking.control.planned_path import PLAN_PARAMETERS
+from sk_tracking.control.robot_control_config import ROBOT_CONTROL_PARAMETERS
 from sk_tracking.core.declarations import Declaration
+from sk_tracking.core.param_restore import RESTORE_PARAMETERS
 from sk_tracking.data.logger_config import LOGGER_PARAMETERS
 from sk_tracking.data.recording import SCHEDULE_PARAMETERS
+from sk_tracking.demo.monitor_config import MONITOR_PARAMETERS
 from sk_tracking.learning.detector_parameters import DETECTOR_PARAMETERS
 from sk_tracking.learning.trainer_config import TRAINER_PARAMETERS
 from sk_tracking.motion.detector_config import MOTION_PARAMETERS
@@ -17,6 +22,9 @@ from sk_tracking.people.hri import HRI_PARAMETERS
 from sk_tracking.people.operator_config import OPERATOR_PARAMETERS, SHARED_PUBLISHER_PARAMETERS
 from sk_tracking.perception.publisher_config import PUBLISHER_PARAMETERS
 from sk_tracking.perception.skeleton_config import SKELETON_PARAMETERS
+from sk_tracking.sim.config import SIMULATOR_PARAMETERS
+from sk_tracking.viz.frames import STATIC_FRAME_PARAMETERS
+from sk_tracking.viz.trail import TRAIL_PARAMETERS
 
 #: program -> its Declaration, in the order the docs list them.
 DECLARATIONS = {
@@ -37,6 +45,20 @@ DECLARATIONS = {
     'motion_detector.py': MOTION_PARAMETERS,
 
     # robot control, the mux, the simulator, viewers and tools
+    'robot_control.py': Declaration.combine('robot_control.py', [ROBOT_CONTROL_PARAMETERS],
+                                            ROBOT_CONTROL_PARAMETERS.doc),
+    'cmd_vel_mux.py': Declaration.combine('cmd_vel_mux.py', [MUX_PARAMETERS], MUX_PARAMETERS.doc),
+    'simulator.py': Declaration.combine('simulator.py', [SIMULATOR_PARAMETERS], SIMULATOR_PARAMETERS.doc),
+    'sim_time_restore.py': Declaration.combine('sim_time_restore.py', [RESTORE_PARAMETERS], RESTORE_PARAMETERS.doc),
+    'static_frame.py': Declaration.combine('static_frame.py', [STATIC_FRAME_PARAMETERS],
+                                           STATIC_FRAME_PARAMETERS.doc),
+    'odom_path.py': Declaration.combine('odom_path.py', [TRAIL_PARAMETERS], TRAIL_PARAMETERS.doc),
+    'demo_monitor.py': Declaration.combine('demo_monitor.py', [MONITOR_PARAMETERS, PLAN_PARAMETERS],
+                                           MONITOR_PARAMETERS.doc),
+    # Not nodes: they take command-line arguments and read no parameter.
+    'robot_description.py': Declaration('robot_description.py', [],
+                                        "prints a robot's URDF for robot_state_publisher (arguments, no parameters)"),
+    'dynparam.py': Declaration('dynparam.py', [], "dynamic_reconfigure's dynparam tool (arguments, no parameters)"),
 
     # the demos: drone, pan-tilt, rc-car, body poses, fingertip
 }

@@ -29,24 +29,15 @@ SCRIPTS = os.path.join(ROOT, 'scripts')
 PENDING = {
     'arm_poses.py',
     'bag_recorder.py',
-    'cmd_vel_mux.py',
-    'demo_monitor.py',
     'drone_control.py',
     'drone_sim.py',
-    'dynparam.py',
     'fall_detector.py',
     'fingertip_trajectory.py',
     'hand_follower.py',
-    'odom_path.py',
     'pan_tilt_sim.py',
     'posture_control.py',
     'rccar_command.py',
     'rccar_movement.py',
-    'robot_control.py',
-    'robot_description.py',
-    'sim_time_restore.py',
-    'simulator.py',
-    'static_frame.py',
     'user_tracking.py',
 }
 #: Parameters of the holistic publisher (and the operator publisher: video time) its
@@ -182,7 +173,9 @@ def test_every_node_program_has_a_declaration_or_is_pending():
 @pytest.mark.parametrize('program', sorted(DECLARATIONS))
 def test_each_declared_default_passes_its_own_checks(program):
     declaration = DECLARATIONS[program]
-    values = {p.name: ('x' if p.default is REQUIRED else p.default) for p in declaration.parameters}
+    # A required parameter gets a value of its kind (a required flag: sim_time_restore's value).
+    values = {p.name: ((True if p.kind == 'flag' else 'x') if p.default is REQUIRED else p.default)
+              for p in declaration.parameters}
     read = declaration.read(lookup_of(values))
     for p in declaration.parameters:
         if p.kind == 'number' and p.default is not REQUIRED:
@@ -238,14 +231,7 @@ _HAND_READS = {'number', 'positive', 'integer', 'flag', 'topic', 'topics', 'fram
 _PARSERS = {'parse_float', 'parse_enable', 'parse_topic', 'parse_topics', 'parse_frame_id'}
 #: Modules that still read parameters by hand (issue #25: the list only shrinks).
 PENDING_MODULES = {
-    'sk_tracking/control/mux_config.py',
-    'sk_tracking/control/robot_control_config.py',
-    'sk_tracking/control/safety.py',
-    'sk_tracking/core/param_restore.py',
     'sk_tracking/perception/video_time.py',
-    'sk_tracking/sim/config.py',
-    'sk_tracking/viz/frames.py',
-    'sk_tracking/viz/trail.py',
 }
 
 
