@@ -13,13 +13,17 @@ thread and sends its last word on shutdown.
 import math
 import threading
 import time
+from typing import Any, Callable, Optional, Sequence, Tuple
 
 from sk_tracking.control.safety import (PERIOD_TOLERANCE, URGENT_STOP_INTERVAL_S, SafetyError, check_bounded,
                                         check_timing, clock_went_back)
-from sk_tracking.control.watchdog import Backstop, Watchdog
+from sk_tracking.control.watchdog import Backstop, Clock, Watchdog
+
+#: A command or target: one float per axis or joint.
+Values = Tuple[float, ...]
 
 
-def _step(current, target, max_delta):
+def _step(current: float, target: float, max_delta: float) -> float:
     delta = target - current
     if delta > max_delta:
         return current + max_delta
@@ -28,7 +32,7 @@ def _step(current, target, max_delta):
     return target
 
 
-def _clamp(value, limit):
+def _clamp(value: float, limit: float) -> float:
     return max(-limit, min(limit, value))
 
 
@@ -68,9 +72,11 @@ class VelocityGuard:
         SafetyError: a limit or timing setting out of its bounds.
     """
 
-    def __init__(self, publish, limits, timeout_s=0.5, rate_hz=20.0, stop_repeats=3, sync_timeout_s=2.0,
-                 accel_limits=None, clock=time.monotonic, wall_clock=time.monotonic, warn=None,
-                 input_name='input'):
+    def __init__(self, publish: Callable[[Values], Any], limits: Sequence[float], timeout_s: float = 0.5,
+                 rate_hz: float = 20.0, stop_repeats: int = 3, sync_timeout_s: float = 2.0,
+                 accel_limits: Optional[Sequence[float]] = None, clock: Clock = time.monotonic,
+                 wall_clock: Clock = time.monotonic, warn: Optional[Callable[[str], Any]] = None,
+                 input_name: str = 'input'):
         self.input_name = input_name
         self.limits = [check_bounded('limit', value, 0.0, 1e9) for value in limits]
         self.axes = len(self.limits)
@@ -87,8 +93,8 @@ class VelocityGuard:
         self.lock = threading.RLock()
         self._target = self.zero
         self._output = self.zero
-        self._last_publish_s = None
-        self._last_urgent_stop_s = None
+        self._last_publish_s: Optional[float] = None
+        self._last_urgent_stop_s: Optional[float] = None
         self._zeros_left = 0
         self.halted = False
         self.published = 0  # commands handed to publish, for health and tests
@@ -96,13 +102,13 @@ class VelocityGuard:
 
     # --- input -------------------------------------------------------------------------
 
-    def feed(self, now=None):
+    def feed(self, now: Optional[float] = None) -> None:
         """A sign of life from the input at ``now`` (default: the clock)."""
         with self.lock:
             self.watchdog.feed(self._clock() if now is None else now)
             self.backstop.feed()
 
-    def set_target(self, values, reason='zero', now=None):
+    def set_target(self, values: Sequence[float], reason: str = 'zero', now: Optional[float] = None) -> bool:
         """Sets the command (before limits) without feeding the watchdog or publishing.
 
         Returns:
@@ -111,7 +117,7 @@ class VelocityGuard:
         with self.lock:
             return self._set_target_locked(values, reason, now)
 
-    def command(self, values, reason='zero', now=None):
+    def command(self, values: Sequence[float], reason: str = 'zero', now: Optional[float] = None) -> None:
         """An input's command: feeds the watchdog, sets the target, publishes a change at once.
 
         Args:
@@ -127,14 +133,14 @@ class VelocityGuard:
         if changed:
             self.tick(now)
 
-    def stop(self, reason, now=None):
+    def stop(self, reason: str, now: Optional[float] = None) -> None:
         """Stops now (zero target, published at once within the rules); feeds nothing."""
         with self.lock:
             changed = self._set_target_locked(self.zero, reason, now)
         if changed:
             self.tick(now)
 
-    def _set_target_locked(self, values, reason, now):
+    def _set_target_locked(self, values: Sequence[float], reason: str, now: Optional[float]) -> bool:
         values = tuple(float(v) for v in values)
         if len(values) != self.axes:
             raise ValueError('expected %d values, got %d' % (self.axes, len(values)))
@@ -149,14 +155,14 @@ class VelocityGuard:
         self._target = values
         return self._target != before
 
-    def ensure_stop_sent(self):
+    def ensure_stop_sent(self) -> None:
         """Makes sure at least one zero goes out at the next tick (an explicit stop)."""
         with self.lock:
             self._zeros_left = max(self._zeros_left, 1)
 
     # --- output ------------------------------------------------------------------------
 
-    def tick(self, now=None):
+    def tick(self, now: Optional[float] = None) -> Optional[Values]:
         """Publishes the command if one is due (see the class docstring).
 
         Returns:
@@ -168,7 +174,7 @@ class VelocityGuard:
             now = self._clock() if now is None else now
             if self.halted:
                 return None
-            if clock_went_back(now, self._last_publish_s):
+            if self._last_publish_s is not None and clock_went_back(now, self._last_publish_s):
                 # The clock ran backwards (a bag looped, a replay restarted): stop, and let
                 # the rate cap count from the new time instead of the old one.
                 if self._target != self.zero:
@@ -205,7 +211,7 @@ class VelocityGuard:
             self.published += 1
             return out
 
-    def _urgent_stop_locked(self, now):
+    def _urgent_stop_locked(self, now: float) -> bool:
         if self._target != self.zero or self._output == self.zero:
             return False
         if self._last_urgent_stop_s is not None and 0 <= now - self._last_urgent_stop_s < URGENT_STOP_INTERVAL_S:
@@ -213,7 +219,7 @@ class VelocityGuard:
         self._last_urgent_stop_s = now
         return True
 
-    def seconds_to_next_tick(self, now=None):
+    def seconds_to_next_tick(self, now: Optional[float] = None) -> float:
         """How long the caller may wait before the next :meth:`tick` (at most one period)."""
         with self.lock:
             now = self._clock() if now is None else now
@@ -225,7 +231,7 @@ class VelocityGuard:
                 wait_s = min(wait_s, deadline - now)
             return min(max(wait_s, 0.0), self.period_s)
 
-    def check_backstop(self, wall_now=None):
+    def check_backstop(self, wall_now: Optional[float] = None) -> bool:
         """Stops when nothing fed the guard for ``sync_timeout_s`` of wall time.
 
         Call it from a wall-clock loop at least once per period: it publishes a zero at
@@ -246,7 +252,7 @@ class VelocityGuard:
             self.published += 1
             return True
 
-    def shutdown(self):
+    def shutdown(self) -> None:
         """Stops for good: the target becomes zero and one zero is published now."""
         with self.lock:
             self.halted = True
@@ -256,29 +262,30 @@ class VelocityGuard:
             self._publish(self.zero)  # outside the rate cap: the last word must go out
             self.published += 1
 
-    def fresh(self, now=None):
+    def fresh(self, now: Optional[float] = None) -> bool:
         """True while the input is alive: fed within ``timeout_s`` on the clock (which has
         not gone back) and within ``sync_timeout_s`` of wall time."""
         with self.lock:
             now = self._clock() if now is None else now
+            age_s = self.backstop.age_s()
             return not self.halted and not self.watchdog.expired(now) and \
-                (self.backstop.age_s() is not None and self.backstop.age_s() <= self.backstop.timeout_s)
+                (age_s is not None and age_s <= self.backstop.timeout_s)
 
     # --- state -------------------------------------------------------------------------
 
     @property
-    def moving(self):
+    def moving(self) -> bool:
         """True while the target, or the last command published, is not zero."""
         with self.lock:
             return self._target != self.zero or self._output != self.zero
 
     @property
-    def target(self):
+    def target(self) -> Values:
         with self.lock:
             return self._target
 
     @property
-    def output(self):
+    def output(self) -> Values:
         with self.lock:
             return self._output
 
@@ -303,8 +310,9 @@ class TargetGuard:
         SafetyError: a bad bound, speed or timeout.
     """
 
-    def __init__(self, bounds, max_speed_radps, timeout_s=0.5, sync_timeout_s=2.0, rate_hz=20.0,
-                 clock=time.monotonic, wall_clock=time.monotonic):
+    def __init__(self, bounds: Sequence[Tuple[float, float]], max_speed_radps: float, timeout_s: float = 0.5,
+                 sync_timeout_s: float = 2.0, rate_hz: float = 20.0, clock: Clock = time.monotonic,
+                 wall_clock: Clock = time.monotonic):
         self.bounds = []
         for i, (low, high) in enumerate(bounds):
             low = check_bounded('joint %d lower limit' % i, low, -1e9, 1e9)
@@ -318,45 +326,45 @@ class TargetGuard:
         self.period_s = 1.0 / check_timing('rate_hz', rate_hz)
         self._clock = clock
         self.lock = threading.RLock()
-        self._last = None  # (time s, targets) of the last target let through
+        self._last: Optional[Tuple[float, Values]] = None  # (time s, targets) of the last target let through
         self.halted = False
 
     # What GuardLoop asks of a guard: a target device is ticked at its own rate, its
     # backstop is part of fresh(), and after shutdown it lets no new target through.
 
-    def seconds_to_next_tick(self, now=None):
+    def seconds_to_next_tick(self, now: Optional[float] = None) -> float:
         return self.period_s
 
-    def check_backstop(self, wall_now=None):
+    def check_backstop(self, wall_now: Optional[float] = None) -> bool:
         return False
 
-    def tick(self, now=None):
+    def tick(self, now: Optional[float] = None) -> None:
         return None
 
-    def shutdown(self):
+    def shutdown(self) -> None:
         with self.lock:
             self.halted = True
 
-    def feed(self, now=None):
+    def feed(self, now: Optional[float] = None) -> None:
         """A sign of life from the input."""
         with self.lock:
             self.watchdog.feed(self._clock() if now is None else now)
             self.backstop.feed()
 
-    def fresh(self, now=None):
+    def fresh(self, now: Optional[float] = None) -> bool:
         """True while the input is alive (fed within both timeouts, the clock not gone back)."""
         with self.lock:
             now = self._clock() if now is None else now
             return not self.watchdog.expired(now) and not self.backstop.expired()
 
-    def clamp(self, targets):
+    def clamp(self, targets: Sequence[float]) -> Optional[Values]:
         """``targets`` inside the joint limits (a non-finite one becomes None: refuse)."""
         targets = [float(t) for t in targets]
         if len(targets) != len(self.bounds) or not all(math.isfinite(t) for t in targets):
             return None
         return tuple(min(max(t, low), high) for t, (low, high) in zip(targets, self.bounds))
 
-    def limit(self, targets, now=None):
+    def limit(self, targets: Sequence[float], now: Optional[float] = None) -> Optional[Values]:
         """The next target to send: ``targets`` clamped, then at most ``max_speed_radps`` x
         the time since the last one away from it (the clock going back restarts the count).
 
@@ -379,7 +387,7 @@ class TargetGuard:
             self._last = (now, wanted)
             return wanted
 
-    def move_time_s(self, start, goal, move_s):
+    def move_time_s(self, start: Optional[Sequence[float]], goal: Sequence[float], move_s: float) -> float:
         """A trajectory's duration: ``move_s``, stretched so no joint of ``start`` -> ``goal``
         moves faster than ``max_speed_radps`` (``start`` None: the goal alone is checked)."""
         if start is None:

@@ -8,6 +8,7 @@ never above them (:func:`tuned_values`).
 """
 
 import math
+from typing import Any, Dict, Mapping, Optional, Tuple
 
 from sk_tracking.control.safety import DEVICE_LIMITS, TIMING_LIMITS
 from sk_tracking.core.config_files import brief
@@ -39,12 +40,12 @@ TUNABLE_LIMITS = ('max_linear_mps', 'max_angular_radps', 'max_linear_accel_mps2'
 TUNABLE = tuple(SPEED_LIMIT_OF) + TUNABLE_LIMITS
 
 
-def bounds_of(name):
+def bounds_of(name: str) -> Tuple[float, float]:
     """The hard (lowest, highest) bound of a setting."""
     return SPEED_BOUNDS.get(name) or LIMITS[name]
 
 
-def out_of_bounds(name, value):
+def out_of_bounds(name: str, value: Any) -> Optional[str]:
     """Why ``value`` is not a valid ``name`` (see :data:`LIMITS`), or None when it is."""
     low, high = bounds_of(name)
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
@@ -56,7 +57,8 @@ def out_of_bounds(name, value):
     return None
 
 
-def tuned_values(current, ceilings, changes):
+def tuned_values(current: Mapping[str, float], ceilings: Mapping[str, float],
+                 changes: Mapping[str, Any]) -> Tuple[Dict[str, float], Dict[str, Tuple[float, float]]]:
     """The speeds and limits in force after a live change, and which values were clamped.
 
     Args:
@@ -76,13 +78,14 @@ def tuned_values(current, ceilings, changes):
             (nothing is changed).
     """
     check_names(changes, TUNABLE)
-    requested = {}
+    requested: Dict[str, float] = {}
     for name, value in changes.items():
         number = finite_number(name, value)
         if number <= 0:
             raise TuningError('%s must be > 0, got %g' % (name, number))
         requested[name] = number
-    values, clamped = dict(current), {}
+    values: Dict[str, float] = dict(current)
+    clamped: Dict[str, Tuple[float, float]] = {}
     for name in TUNABLE_LIMITS:
         if name in requested:
             values[name] = min(requested[name], ceilings[name])

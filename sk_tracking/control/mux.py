@@ -35,12 +35,13 @@ Every time is on ``clock`` (the node passes the wall clock, so a stalled or back
 import math
 import threading
 import time
+from typing import Any, Callable, Optional, Sequence, Tuple
 
 from sk_tracking.control.limits import out_of_bounds
 from sk_tracking.control.mux_config import MuxInput, MuxLock  # noqa: F401 - the specs, importable from here
 from sk_tracking.control.guards import VelocityGuard
 from sk_tracking.control.safety import DEVICE_LIMITS, TIMING_LIMITS
-from sk_tracking.control.watchdog import Watchdog
+from sk_tracking.control.watchdog import Clock, Watchdog
 from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age
 
 #: A Twist as six numbers: linear x, y, z (m/s), angular x, y, z (rad/s).
@@ -50,31 +51,31 @@ ZERO = (0.0,) * 6
 class _Source:
     """An input's state: its watchdog, last value and when it last became fresh."""
 
-    def __init__(self, spec, clock):
+    def __init__(self, spec: MuxInput, clock: Clock):
         self.spec = spec
         self.watchdog = Watchdog(spec.timeout_s, clock)
-        self.value = ZERO
-        self.fresh_since_s = None
+        self.value: Tuple[float, ...] = ZERO
+        self.fresh_since_s: Optional[float] = None
         self.rate = EventRate(clock=clock)
 
 
 class _LockState:
     """A lock's state: held by message, or by a timed-out heartbeat."""
 
-    def __init__(self, spec, clock):
+    def __init__(self, spec: MuxLock, clock: Clock):
         self.spec = spec
         self.watchdog = None if spec.timeout_s is None else Watchdog(spec.timeout_s, clock)
         self.locked = False
         self.heard = False
 
-    def held(self, now):
+    def held(self, now: float) -> bool:
         if self.watchdog is not None and self.watchdog.expired(now):
             return True
         return self.locked
 
-    def describe(self, now):
+    def describe(self, now: float) -> str:
         if self.watchdog is not None and self.watchdog.expired(now):
-            return 'held (%s)' % ('never heard' if not self.heard else 'silent for %.2f s' % self.watchdog.age_s(now))
+            return 'held (%s)' % ('never heard' if not self.heard else 'silent for %.2f s' % (self.watchdog.age_s(now) or 0.0))
         if not self.heard:
             return 'free (never heard)'
         return 'held' if self.locked else 'free'
@@ -107,8 +108,10 @@ class CmdVelMux:
             that is not a finite number > 0, or stop_repeats/rate_hz beyond their bounds.
     """
 
-    def __init__(self, publish, inputs, locks=(), stop_repeats=3, rate_hz=50.0, clock=time.monotonic, warn=None,
-                 on_select=None):
+    def __init__(self, publish: Callable[[Tuple[float, ...]], Any], inputs: Sequence[MuxInput],
+                 locks: Sequence[MuxLock] = (), stop_repeats: int = 3, rate_hz: float = 50.0,
+                 clock: Clock = time.monotonic, warn: Optional[Callable[[str], Any]] = None,
+                 on_select: Optional[Callable[[str], Any]] = None):
         for name, value in (('stop_repeats', stop_repeats), ('rate_hz', rate_hz)):
             message = out_of_bounds(name, value)
             if message:
@@ -143,13 +146,13 @@ class CmdVelMux:
                                    stop_repeats=stop_repeats, sync_timeout_s=TIMING_LIMITS['timeout_s'][1],
                                    clock=clock, wall_clock=clock, warn=self._warn, input_name='selected input')
 
-    def _send(self, values):
+    def _send(self, values: Tuple[float, ...]) -> None:
         self._publish(values)
         self.outputs.tick()
 
     # --- input ---------------------------------------------------------------------------
 
-    def on_input(self, name, values, now=None):
+    def on_input(self, name: str, values: Sequence[float], now: Optional[float] = None) -> bool:
         """Takes one Twist of input ``name`` (six numbers, see :data:`ZERO`).
 
         Returns:
@@ -175,7 +178,7 @@ class CmdVelMux:
             self._update_locked(now, arrival=name)
         return True
 
-    def on_lock(self, name, locked, now=None):
+    def on_lock(self, name: str, locked: bool, now: Optional[float] = None) -> None:
         """Takes one message of lock ``name``: ``locked`` true holds it.
 
         Raises:
@@ -190,18 +193,18 @@ class CmdVelMux:
             lock.heard = True
             self._update_locked(now)
 
-    def tick(self, now=None):
+    def tick(self, now: Optional[float] = None) -> None:
         """Applies the timeouts, then the guard's tick (repeats, deferred changes, zeros)."""
         with self._mutex:
             now = self._clock() if now is None else now
             self._update_locked(now)
             self.guard.tick(now)
 
-    def check_backstop(self, wall_now=None):
+    def check_backstop(self, wall_now: Optional[float] = None) -> bool:
         """The guard's wall-clock backstop (see :class:`VelocityGuard`)."""
         return self.guard.check_backstop(wall_now)
 
-    def seconds_to_next_tick(self, now=None):
+    def seconds_to_next_tick(self, now: Optional[float] = None) -> float:
         """How long the caller may sleep before the next :meth:`tick`: at most one period,
         less when an input's or a lock's timeout or the guard's next send falls due sooner."""
         with self._mutex:
@@ -210,12 +213,12 @@ class CmdVelMux:
             deadlines = [s.watchdog.deadline() for s in self._sources.values() if not s.watchdog.expired(now)]
             deadlines += [lock.watchdog.deadline() for lock in self._locks.values()
                           if lock.watchdog is not None and not lock.watchdog.expired(now)]
-            for deadline in deadlines:
+            for deadline in (d for d in deadlines if d is not None):
                 # Just past the deadline: the watchdogs expire strictly after it.
                 wait_s = min(wait_s, deadline - now + 1e-4)
             return max(wait_s, 0.0)
 
-    def shutdown(self):
+    def shutdown(self) -> None:
         """Stops for good: one zero now, outside the rate limit; nothing after it."""
         with self._mutex:
             self.reason = 'shutdown'
@@ -223,7 +226,7 @@ class CmdVelMux:
 
     # --- the decision ----------------------------------------------------------------------
 
-    def _decide_locked(self, now):
+    def _decide_locked(self, now: float) -> Tuple[Optional[_Source], Optional[_LockState]]:
         """(the best fresh input or None, the lock holding it or None)."""
         fresh = [s for s in self._sources.values() if not s.watchdog.expired(now)]
         if not fresh:
@@ -232,7 +235,7 @@ class CmdVelMux:
         holding = [lock for lock in self._locks.values() if lock.held(now) and lock.spec.priority >= best.spec.priority]
         return best, (max(holding, key=lambda lock: lock.spec.priority) if holding else None)
 
-    def _update_locked(self, now, arrival=None):
+    def _update_locked(self, now: float, arrival: Optional[str] = None) -> None:
         if self.guard.halted:
             return
         best, lock = self._decide_locked(now)
@@ -255,12 +258,12 @@ class CmdVelMux:
     # --- state, health ---------------------------------------------------------------------
 
     @property
-    def selected(self):
+    def selected(self) -> str:
         """The input whose commands go out, "" for none."""
         with self._mutex:
             return self._selected
 
-    def status(self, now=None):
+    def status(self, now: Optional[float] = None) -> Status:
         """The mux's health (:class:`sk_tracking.core.health.Status`) for /diagnostics.
 
         OK while an input is selected, and while every input is silent (idle: the base

@@ -19,7 +19,7 @@ the key (``inputs[1].timeout_s``).
 import collections
 import math
 import re
-from typing import Any, Callable, Optional, Tuple
+from typing import Any, Callable, Dict, NoReturn, Optional, Tuple
 
 import yaml
 
@@ -80,7 +80,7 @@ class MuxConfigError(ParameterError):
     """A mux config file or parameter that cannot be used; the message names it (file, line, key)."""
 
 
-def _lines(path):
+def _lines(path: str) -> Optional[yaml.Node]:
     """The composed YAML tree of ``path`` (for line numbers), or None."""
     try:
         # Read as load_yaml read it (a regular file within its bound), not opened a second way.
@@ -89,7 +89,8 @@ def _lines(path):
         return None
 
 
-def _line_of(tree, section, index=None, key=None):
+def _line_of(tree: Optional[yaml.Node], section: str, index: Optional[int] = None,
+             key: Optional[str] = None) -> Optional[int]:
     """1-based line of ``section[index].key`` (as far down as it exists) in the composed tree."""
     node, line = tree, None
     for step in (section, index, key):
@@ -108,7 +109,8 @@ def _line_of(tree, section, index=None, key=None):
     return line
 
 
-def load_mux_config(path, resolve_name=None):
+def load_mux_config(path: str, resolve_name: Optional[Callable[[str], str]] = None
+                    ) -> Tuple[Tuple[MuxInput, ...], Tuple[MuxLock, ...]]:
     """Reads and checks the mux's YAML file.
 
     Args:
@@ -129,7 +131,8 @@ def load_mux_config(path, resolve_name=None):
         raise MuxConfigError(prefix + str(exc)) from None
     tree = _lines(path)
 
-    def fail(message, section=None, index=None, key=None):
+    def fail(message: str, section: Optional[str] = None, index: Optional[int] = None,
+             key: Optional[str] = None) -> NoReturn:
         line = _line_of(tree, section, index, key) if section else None
         raise MuxConfigError('%s%s: %s%s' % (prefix, path, 'line %d: ' % line if line else '', message))
 
@@ -145,7 +148,8 @@ def load_mux_config(path, resolve_name=None):
     if not isinstance(locks, list):
         fail('locks must be a list of {name, topic, priority, kind, timeout_s}, got %s' % brief(locks), 'locks')
 
-    names, topics = {}, {}
+    names: Dict[str, str] = {}
+    topics: Dict[str, str] = {}
     entries = []
     for section, items, keys, required in (('inputs', content['inputs'], INPUT_KEYS, INPUT_KEYS),
                                            ('locks', locks, LOCK_KEYS, LOCK_REQUIRED)):
@@ -180,7 +184,7 @@ def load_mux_config(path, resolve_name=None):
     return inputs, tuple(MuxLock(**v) for s, v in entries if s == 'locks')
 
 
-def _check(section, key, value):
+def _check(section: str, key: str, value: Any) -> Tuple[Optional[str], Any]:
     """(problem or None, the value to keep) for one entry's ``key``."""
     if key == 'name':
         if not isinstance(value, str) or not _NAME.match(value):
@@ -200,10 +204,10 @@ def _check(section, key, value):
     # timeout_s: required for inputs, optional (None: no timeout) for locks.
     if value is None and section == 'locks':
         return None, None
-    high = INPUT_TIMEOUT_MAX_S if section == 'inputs' else LOCK_TIMEOUT_MAX_S
+    longest = INPUT_TIMEOUT_MAX_S if section == 'inputs' else LOCK_TIMEOUT_MAX_S
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or not 0 < value <= high:
-        return 'must be a finite number of seconds in (0, %g], got %s' % (high, brief(value)), None
+            or not 0 < value <= longest:
+        return 'must be a finite number of seconds in (0, %g], got %s' % (longest, brief(value)), None
     return None, float(value)
 
 

@@ -7,6 +7,7 @@ and the integral does not wind up beyond them (simple-pid clamps its integral te
 """
 
 import math
+from typing import Any, Dict, Mapping, Optional, Tuple, cast
 
 from simple_pid import PID as _SimplePID
 
@@ -29,7 +30,8 @@ class PID:
         PIDError: on a negative or non-finite gain, or limits in the wrong order.
     """
 
-    def __init__(self, kp, ki=0.0, kd=0.0, output_min=-1.0, output_max=1.0):
+    def __init__(self, kp: float, ki: float = 0.0, kd: float = 0.0, output_min: float = -1.0,
+                 output_max: float = 1.0):
         gains = check_gains({'kp': kp, 'ki': ki, 'kd': kd})
         if not float(output_min) < float(output_max):
             raise PIDError('output_min (%r) must be below output_max (%r)' % (output_min, output_max))
@@ -39,11 +41,12 @@ class PID:
                                output_limits=self.output_limits)
 
     @property
-    def gains(self):
+    def gains(self) -> Tuple[float, ...]:
         """(kp, ki, kd) in force."""
         return tuple(float(g) for g in self._pid.tunings)
 
-    def tune(self, kp=None, ki=None, kd=None):
+    def tune(self, kp: Optional[float] = None, ki: Optional[float] = None,
+             kd: Optional[float] = None) -> Tuple[float, ...]:
         """Changes gains while it runs (None keeps one); returns (kp, ki, kd) in force.
 
         The integral memory is kept: simple-pid sums ``ki * error * dt``, so a new ki
@@ -58,7 +61,7 @@ class PID:
         self._pid.tunings = (gains['kp'], gains['ki'], gains['kd'])
         return self.gains
 
-    def update(self, error, dt_s):
+    def update(self, error: float, dt_s: float) -> float:
         """The control output for ``error`` after ``dt_s`` seconds (> 0).
 
         Raises:
@@ -68,14 +71,15 @@ class PID:
             raise PIDError('dt_s must be > 0, got %r' % (dt_s,))
         if not math.isfinite(error):
             raise PIDError('error must be finite, got %r' % (error,))
-        return float(self._pid(-float(error), dt=float(dt_s)))
+        # With sample_time None simple-pid computes on every call: never its None.
+        return float(cast(float, self._pid(-float(error), dt=float(dt_s))))
 
-    def reset(self):
+    def reset(self) -> None:
         """Clears the integral and derivative memory (after the target was lost)."""
         self._pid.reset()
 
 
-def check_gains(gains):
+def check_gains(gains: Mapping[str, Any]) -> Dict[str, float]:
     """The gains as floats, if each is a finite number >= 0 (raises PIDError naming the first that is not)."""
     out = {}
     for name, value in gains.items():

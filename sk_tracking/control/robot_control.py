@@ -16,15 +16,18 @@ can exceed (issue #17: ``timeout_s: .inf`` switched the watchdog off).
 
 import collections
 import time
+from typing import Any, Callable, Dict, List, Optional, Sequence
 
 # The bounds and tuning rules live in limits.py, the watchdog in watchdog.py, the
 # parameters' declaration (with the tunables' docs) in robot_control_config.py.
 from sk_tracking.control.limits import SPEED_LIMIT_OF, TUNABLE, TUNABLE_LIMITS, out_of_bounds, tuned_values
 from sk_tracking.control.guards import VelocityGuard
+from sk_tracking.control.watchdog import Clock
 from sk_tracking.control.robot_control_config import ROBOT_CONTROL_PARAMETERS
 from sk_tracking.core.actions import KNOWN_ACTIONS
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.health import OK, WARN, EventRate, Status, format_age
+from sk_tracking.core.tuning import Tunable
 
 #: A base command: forward speed in m/s (negative backwards) and yaw rate in rad/s
 #: (positive counter-clockwise, REP 103).
@@ -85,10 +88,12 @@ class RobotControl:
             exceeds its limit.
     """
 
-    def __init__(self, publish, linear_speed_mps=0.1, angular_speed_radps=0.1,
-                 max_linear_mps=0.5, max_angular_radps=1.0, max_linear_accel_mps2=0.5,
-                 max_angular_accel_radps2=1.0, timeout_s=0.5, rate_hz=20.0, stop_repeats=3,
-                 sync_timeout_s=10.0, clock=time.monotonic, wall_clock=time.monotonic, warn=None):
+    def __init__(self, publish: Callable[[Velocity], Any], linear_speed_mps: float = 0.1,
+                 angular_speed_radps: float = 0.1, max_linear_mps: float = 0.5, max_angular_radps: float = 1.0,
+                 max_linear_accel_mps2: float = 0.5, max_angular_accel_radps2: float = 1.0, timeout_s: float = 0.5,
+                 rate_hz: float = 20.0, stop_repeats: int = 3, sync_timeout_s: float = 10.0,
+                 clock: Clock = time.monotonic, wall_clock: Clock = time.monotonic,
+                 warn: Optional[Callable[[str], Any]] = None):
         settings = {'linear_speed_mps': linear_speed_mps, 'angular_speed_radps': angular_speed_radps,
                     'max_linear_mps': max_linear_mps, 'max_angular_radps': max_angular_radps,
                     'max_linear_accel_mps2': max_linear_accel_mps2,
@@ -130,38 +135,38 @@ class RobotControl:
         self.ceilings = {name: getattr(self, name) for name in TUNABLE_LIMITS}
         self._lock = self.guard.lock
 
-    def _send(self, values):
+    def _send(self, values: Sequence[float]) -> None:
         self._publish(Velocity(*values))
         self.commands.tick()
 
     @property
-    def stop_reason(self):
+    def stop_reason(self) -> str:
         """Why the base stopped last ('not started' before the first motion)."""
         return self.guard.stop_reason
 
     # --- the original project's API ------------------------------------------------------
 
-    def move_straight(self):
+    def move_straight(self) -> None:
         """Forward at linear_speed_mps, published at once (or one period after the last)."""
         self._set_and_publish(Velocity(self.linear_speed_mps, 0.0), 'GO')
 
-    def move_back(self):
+    def move_back(self) -> None:
         """Backwards at linear_speed_mps, published at once (or one period after the last)."""
         self._set_and_publish(Velocity(-self.linear_speed_mps, 0.0), 'BACK')
 
-    def turn_left(self):
+    def turn_left(self) -> None:
         """Counter-clockwise (positive angular z, REP 103) at angular_speed_radps."""
         self._set_and_publish(Velocity(0.0, self.angular_speed_radps), 'LEFT')
 
-    def turn_right(self):
+    def turn_right(self) -> None:
         """Clockwise (negative angular z) at angular_speed_radps."""
         self._set_and_publish(Velocity(0.0, -self.angular_speed_radps), 'RIGHT')
 
-    def stop(self):
+    def stop(self) -> None:
         """Zero velocity, published at once (or one period after the last command)."""
         self._set_and_publish(ZERO, 'STOP')
 
-    def publish_once_in_cmd_vel(self, now=None):
+    def publish_once_in_cmd_vel(self, now: Optional[float] = None) -> Optional[Velocity]:
         """Publishes the current command if one is due: call it at least at rate_hz.
 
         Applies the watchdog, the rate limit (nothing when the last command is less than
@@ -176,7 +181,7 @@ class RobotControl:
         out = self.guard.tick(now)
         return None if out is None else Velocity(*out)
 
-    def seconds_to_next_tick(self, now=None):
+    def seconds_to_next_tick(self, now: Optional[float] = None) -> float:
         """How long the caller may wait before the next :meth:`publish_once_in_cmd_vel`.
 
         That is when the next repeat, a deferred change or the watchdog's expiry is due,
@@ -186,7 +191,7 @@ class RobotControl:
 
     # --- gesture input ---------------------------------------------------------------------
 
-    def apply_gesture(self, name, action, now=None):
+    def apply_gesture(self, name: str, action: str, now: Optional[float] = None) -> None:
         """Takes one Gesture message's ``name`` and ``action``; feeds the watchdog.
 
         A gesture that changes the command is published at once rather than at the next
@@ -202,7 +207,7 @@ class RobotControl:
         if changed:
             self.publish_once_in_cmd_vel(now)
 
-    def _apply_gesture_locked(self, name, action, now):
+    def _apply_gesture_locked(self, name: str, action: str, now: Optional[float]) -> bool:
         """apply_gesture's decision; the caller holds the lock. True when the target changed."""
         self.guard.feed(now)
         self.gestures.tick()
@@ -218,18 +223,18 @@ class RobotControl:
         self._warn('gesture %s has unknown action %s: stopping' % (brief(name, 60), brief(action, 60)))
         return self.guard.set_target(ZERO, 'unknown action %s' % brief(action, 60))
 
-    def shutdown(self):
+    def shutdown(self) -> None:
         """Stops for good: the target becomes zero and one zero is published now."""
         self.guard.shutdown()
 
     # --- the wall-clock backstop, live tuning, health ----------------------------------------
 
     @property
-    def moving(self):
+    def moving(self) -> bool:
         """True while the command, or the last one published, is not zero."""
         return self.guard.moving
 
-    def check_backstop(self, wall_now=None):
+    def check_backstop(self, wall_now: Optional[float] = None) -> bool:
         """Stops the base when no gesture came for ``sync_timeout_s`` of wall time.
 
         Call it from a loop on the wall clock at least once per period (the node's tick
@@ -242,7 +247,7 @@ class RobotControl:
         """
         return self.guard.check_backstop(wall_now)
 
-    def tunables(self):
+    def tunables(self) -> List[Tunable]:
         """What :meth:`tune` changes, as :class:`sk_tracking.core.tuning.Tunable` values.
 
         Each is in force now, with bounds 0 (exclusive: the library refuses 0) to its
@@ -253,7 +258,7 @@ class RobotControl:
                 {name: getattr(self, name) for name in TUNABLE},
                 maximum={name: self.ceilings[SPEED_LIMIT_OF.get(name, name)] for name in TUNABLE})
 
-    def tune(self, **changes):
+    def tune(self, **changes: Any) -> Dict[str, float]:
         """Changes speeds and limits while it runs (the names of :data:`TUNABLE`).
 
         A limit above its configured maximum (:attr:`ceilings`: the value robot control
@@ -287,7 +292,7 @@ class RobotControl:
             self._warn('%s %g is above its maximum: %g in force' % (name, wanted, applied))
         return values
 
-    def status(self):
+    def status(self) -> Status:
         """Robot control's health (:class:`sk_tracking.core.health.Status`) for /diagnostics.
 
         OK while gestures arrive; WARN when none came for ``timeout_s`` (wall clock) or
@@ -313,13 +318,13 @@ class RobotControl:
         return Status(level, message, values)
 
     @property
-    def target(self):
+    def target(self) -> Velocity:
         """The commanded Velocity before limits."""
         return Velocity(*self.guard.target)
 
     # --- internals -------------------------------------------------------------------------
 
-    def _set_and_publish(self, velocity, reason):
+    def _set_and_publish(self, velocity: Velocity, reason: str) -> None:
         with self._lock:
             self.guard.feed()
             self.guard.set_target(velocity, reason)
@@ -328,5 +333,5 @@ class RobotControl:
         self.publish_once_in_cmd_vel()
 
 
-def _sign(value):
+def _sign(value: float) -> int:
     return (value > 0) - (value < 0)

@@ -100,7 +100,7 @@ class SafetyError(ParameterError):
     """A safety setting is out of its hard bounds. The message names the setting."""
 
 
-def _bound_message(name, value, low, high):
+def _bound_message(name: str, value: Any, low: float, high: float) -> Optional[str]:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         return 'parameter %s must be a finite number, got %s' % (name, brief(value))
     if value > high or (value <= low if low == 0 else value < low):
@@ -108,7 +108,7 @@ def _bound_message(name, value, low, high):
     return None
 
 
-def check_bounded(name, value, low, high):
+def check_bounded(name: str, value: Any, low: float, high: float) -> float:
     """``value`` as a float when it is a finite number in the bounds (a ``low`` of 0 is exclusive).
 
     Raises:
@@ -120,7 +120,7 @@ def check_bounded(name, value, low, high):
     return float(value)
 
 
-def device_maximum(kind, quantity):
+def device_maximum(kind: str, quantity: str) -> float:
     """The hard maximum of ``quantity`` (e.g. 'linear_mps') for a device ``kind``."""
     try:
         return DEVICE_LIMITS[kind][quantity]
@@ -128,7 +128,7 @@ def device_maximum(kind, quantity):
         raise SafetyError('no hard limit %s for a %s' % (quantity, kind)) from None
 
 
-def check_timing(name, value):
+def check_timing(name: str, value: Any) -> Any:
     """A timing setting (:data:`TIMING_LIMITS`) checked; ``stop_repeats`` as an int."""
     low, high = TIMING_LIMITS[name]
     number = check_bounded(name, value, low, high)
@@ -257,7 +257,7 @@ def joint_limits_setting(params: Params, names_defaults: Sequence[Tuple[str, flo
     return tuple(values[name] for name in names)
 
 
-def effective_stamp(stamp_s, now_s, tolerance_s=FUTURE_TOLERANCE_S):
+def effective_stamp(stamp_s: float, now_s: float, tolerance_s: float = FUTURE_TOLERANCE_S) -> float:
     """The time an input counts at: its stamp, or ``now_s`` when it has none (0) or is in
     the future by more than ``tolerance_s`` (a GO stamped an hour ahead would otherwise
     feed the watchdog for an hour)."""
@@ -266,7 +266,7 @@ def effective_stamp(stamp_s, now_s, tolerance_s=FUTURE_TOLERANCE_S):
     return stamp_s
 
 
-def clock_went_back(now_s, last_s, tolerance_s=BACKWARD_TOLERANCE_S):
+def clock_went_back(now_s: float, last_s: Optional[float], tolerance_s: float = BACKWARD_TOLERANCE_S) -> bool:
     """True when ``now_s`` is earlier than ``last_s`` by more than the tolerance."""
     return last_s is not None and now_s < last_s - tolerance_s
 
@@ -278,11 +278,11 @@ class Periodic:
         period_s: the period (> 0).
     """
 
-    def __init__(self, period_s):
+    def __init__(self, period_s: float):
         self.period_s = float(period_s)
-        self._start_s = None
+        self._start_s: Optional[float] = None
 
-    def due(self, now_s):
+    def due(self, now_s: float) -> bool:
         """True once per period (the first call starts it); a clock that went back
         starts a new period at ``now_s`` instead of waiting for the old time."""
         if self._start_s is None or now_s < self._start_s:

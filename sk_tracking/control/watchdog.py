@@ -2,6 +2,7 @@
 
 import math
 import time
+from typing import Callable, Optional
 
 from sk_tracking.core.config_files import brief
 
@@ -10,6 +11,9 @@ from sk_tracking.core.config_files import brief
 #: and an input travel on different connections, so an input stamped with its frame's
 #: time may arrive a little before that frame's /clock message.
 BACKWARD_TOLERANCE_S = 0.25
+
+#: A clock: callable returning seconds (monotonic, or ROS time in video time).
+Clock = Callable[[], float]
 
 
 class Watchdog:
@@ -24,19 +28,19 @@ class Watchdog:
         ValueError: ``timeout_s`` is not a finite number > 0.
     """
 
-    def __init__(self, timeout_s, clock=time.monotonic):
+    def __init__(self, timeout_s: float, clock: Clock = time.monotonic):
         if isinstance(timeout_s, bool) or not isinstance(timeout_s, (int, float)) \
                 or not (math.isfinite(timeout_s) and timeout_s > 0):
             raise ValueError('timeout_s must be a finite number > 0, got %s' % brief(timeout_s))
         self.timeout_s = timeout_s
         self._clock = clock
-        self._last = None
+        self._last: Optional[float] = None
 
-    def feed(self, now=None):
+    def feed(self, now: Optional[float] = None) -> None:
         """Records a sign of life at ``now`` (default: the clock)."""
         self._last = self._clock() if now is None else now
 
-    def expired(self, now=None):
+    def expired(self, now: Optional[float] = None) -> bool:
         """True when never fed, fed more than ``timeout_s`` ago, or when the clock reads
         more than :data:`BACKWARD_TOLERANCE_S` before the last feed (it went back: the
         sign of life belongs to a time that is gone)."""
@@ -46,18 +50,18 @@ class Watchdog:
         age_s = now - self._last
         return age_s > self.timeout_s or age_s < -BACKWARD_TOLERANCE_S
 
-    def went_back(self, now=None):
+    def went_back(self, now: Optional[float] = None) -> bool:
         """True when the clock reads more than :data:`BACKWARD_TOLERANCE_S` before the last feed."""
         if self._last is None:
             return False
         now = self._clock() if now is None else now
         return now - self._last < -BACKWARD_TOLERANCE_S
 
-    def deadline(self):
+    def deadline(self) -> Optional[float]:
         """The clock time after which it is expired (None when never fed)."""
         return None if self._last is None else self._last + self.timeout_s
 
-    def age_s(self, now=None):
+    def age_s(self, now: Optional[float] = None) -> Optional[float]:
         """Seconds since the last feed on this watchdog's clock (None when never fed)."""
         if self._last is None:
             return None
@@ -84,23 +88,23 @@ class Backstop:
         ValueError: on a timeout that is not a finite number > 0.
     """
 
-    def __init__(self, timeout_s, repeats=1, period_s=0.05, clock=time.monotonic):
+    def __init__(self, timeout_s: float, repeats: int = 1, period_s: float = 0.05, clock: Clock = time.monotonic):
         self._dog = Watchdog(timeout_s, clock)
         self.timeout_s = self._dog.timeout_s
         self.repeats = max(int(repeats), 1)
         self.period_s = float(period_s)
         self._clock = clock
         self._zeros_left = 0
-        self._last_zero_s = None
+        self._last_zero_s: Optional[float] = None
         self.fired = False  # a stop of the backstop's is in force (until the next feed)
 
-    def feed(self, now=None):
+    def feed(self, now: Optional[float] = None) -> None:
         """A command arrived (a gesture): the backstop is armed again."""
         self._dog.feed(now)
         self.fired = False
         self._zeros_left = 0
 
-    def due(self, moving, now=None):
+    def due(self, moving: bool, now: Optional[float] = None) -> bool:
         """True when a zero must be sent now.
 
         Args:
@@ -114,12 +118,13 @@ class Backstop:
             self._zeros_left = self.repeats - 1
             self._last_zero_s = now
             return True
-        if self.fired and self._zeros_left > 0 and now - self._last_zero_s >= self.period_s:
+        if self.fired and self._zeros_left > 0 and self._last_zero_s is not None and \
+                now - self._last_zero_s >= self.period_s:
             self._zeros_left -= 1
             self._last_zero_s = now
             return True
         return False
 
-    def age_s(self, now=None):
+    def age_s(self, now: Optional[float] = None) -> Optional[float]:
         """Wall seconds since the last feed (None when never fed)."""
         return self._dog.age_s(now)

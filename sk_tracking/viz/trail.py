@@ -12,7 +12,7 @@ Plain Python: no ROS.
 import collections
 import math
 
-from typing import List, Optional, Sequence
+from typing import Deque, List, Optional, Sequence
 
 from sk_tracking.core.declarations import Declaration, Lookup, Parameter
 from sk_tracking.core.params import ParameterError
@@ -74,7 +74,7 @@ class PathTrail:
         # The newest pose is always the last one here; it stays as a kept pose once the base
         # has moved min_step_m or turned min_turn_deg from the one before it, else the next
         # pose replaces it.
-        self._kept = collections.deque(maxlen=config.max_poses)
+        self._kept: Deque[Pose] = collections.deque(maxlen=config.max_poses)
         self._head_kept = False
         self._last_t = None      # the newest stamp taken
         self._changed = False
