@@ -393,6 +393,14 @@ def test_config_errors_name_the_parameter(params, name):
         robot_control_config(lookup_from(params))
 
 
+def test_config_gesture_queue_is_a_replays_under_sim_time_unless_set():
+    assert robot_control_config(lookup_from({})).queue_size == 10
+    assert robot_control_config(lookup_from({}), sim_time=True).queue_size == 100  # every gesture of a bag
+    assert robot_control_config(lookup_from({'queue_size': 5}), sim_time=True).queue_size == 5
+    with pytest.raises(ParameterError, match='parameter queue_size must be a whole number <= 1000'):
+        robot_control_config(lookup_from({'queue_size': 1001}), sim_time=True)
+
+
 def test_config_comma_string_topics():
     config = robot_control_config(lookup_from({'cmd_vel_topics': 'a, b'}))
     assert config.cmd_vel_topics == ('a', 'b')

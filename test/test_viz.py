@@ -165,7 +165,7 @@ def test_static_frame_config_defaults_and_each_bad_parameter_named():
         ('odom', 'camera', 1.5, 0.0, 2.0, 45.0)
     for name, value in [('parent_frame', ''), ('parent_frame', '/odom'), ('child_frame', 'my camera'),
                         ('child_frame', 3), ('x', 'left'), ('x', -1001), ('y', 1001), ('z', math.nan), ('roll_deg', 361),
-                        ('pitch_deg', -361), ('yaw_deg', True)]:
+                        ('pitch_deg', -361), ('yaw_deg', True), ('yaw_deg', 361)]:
         with pytest.raises(ParameterError, match='parameter %s' % name):
             static_frame_config(lookup_of({name: value}))
     with pytest.raises(ParameterError, match='parent_frame and child_frame must differ'):
