@@ -6,7 +6,7 @@ import math
 import media
 import pytest
 import yaml
-from test_performance import video, write_perf  # noqa: F401 (a fixture)
+from test_performance import write_perf, write_video
 
 from sk_tracking.control.planned_path import PLAN_PARAMETERS, plan_path, planned_path_config
 from sk_tracking.core.params import MISSING, ParameterError
@@ -15,7 +15,12 @@ from sk_tracking.perception.performance import load_performance
 ACTIONS = {'UP': 'GO', 'OUT': 'LEFT', 'DOWN': 'STOP'}
 
 
-def test_planned_path_drives_each_action_for_its_segment(tmp_path, video):  # noqa: F811
+@pytest.fixture
+def video(tmp_path):
+    return write_video(tmp_path / 'clip.avi')
+
+
+def test_planned_path_drives_each_action_for_its_segment(tmp_path, video):
     path = write_perf(tmp_path, {'video': 'clip.avi', 'segments': [
         {'name': 'go', 'class': 'UP', 'from_s': 0, 'play_s': 1.0},
         {'name': 'turn', 'class': 'OUT', 'from_s': 0, 'play_s': 0.5},
@@ -42,7 +47,7 @@ def test_the_demo_performance_is_valid_and_drives_far():
     assert plan[-1].action == ''  # the person leaves at the end
 
 
-def test_back_and_right_drive_as_robot_control_does(tmp_path, video):  # noqa: F811
+def test_back_and_right_drive_as_robot_control_does(tmp_path, video):
     # REP 103: RIGHT turns clockwise (negative yaw), BACK drives backwards.
     path = write_perf(tmp_path, {'video': 'clip.avi', 'segments': [
         {'name': 'right', 'class': 'IN', 'from_s': 0, 'play_s': 1.0},
@@ -56,7 +61,7 @@ def lookup_of(values):
     return lambda name: values.get(name, MISSING)
 
 
-def demo_plan_params(tmp_path, video, **extra):  # noqa: F811
+def demo_plan_params(tmp_path, video, **extra):
     path = write_perf(tmp_path, {'video': 'clip.avi', 'segments': [
         {'name': 'go', 'class': 'UP', 'from_s': 0, 'play_s': 1.0},
         {'name': 'turn', 'class': 'OUT', 'from_s': 0, 'play_s': 1.0}]})
@@ -69,7 +74,7 @@ def test_no_performance_no_plan_and_no_robot_config_read():
     assert planned_path_config(lookup_of({'robot_config': '/nonexistent/robot.yaml'})) is None
 
 
-def test_the_plan_drives_at_the_robot_configs_speeds_unless_set_on_the_node(tmp_path, video):  # noqa: F811
+def test_the_plan_drives_at_the_robot_configs_speeds_unless_set_on_the_node(tmp_path, video):
     robot = tmp_path / 'robot.yaml'
     robot.write_text('linear_speed_mps: 0.5\nangular_speed_radps: 1.5\n')
     params = demo_plan_params(tmp_path, video, robot_config=str(robot))
@@ -87,7 +92,7 @@ def test_the_plan_drives_at_the_robot_configs_speeds_unless_set_on_the_node(tmp_
     ({'robot/linear_speed_mps': -1}, 'robot/linear_speed_mps'), ({'robot/angular_speed_radps': 'fast'},
                                                                    'robot/angular_speed_radps'),
     ({'robot_config': '/nonexistent/robot.yaml'}, 'robot_config')])
-def test_a_bad_plan_parameter_is_named(tmp_path, video, extra, name):  # noqa: F811
+def test_a_bad_plan_parameter_is_named(tmp_path, video, extra, name):
     params = demo_plan_params(tmp_path, video)
     params.update(extra)
     with pytest.raises(ParameterError, match='^parameter %s' % name):

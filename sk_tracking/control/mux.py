@@ -38,7 +38,7 @@ import time
 from typing import Any, Callable, Optional, Sequence, Tuple
 
 from sk_tracking.control.limits import out_of_bounds
-from sk_tracking.control.mux_config import MuxInput, MuxLock  # noqa: F401 - the specs, importable from here
+from sk_tracking.control.mux_config import MuxInput, MuxLock
 from sk_tracking.control.guards import VelocityGuard
 from sk_tracking.control.safety import DEVICE_LIMITS, TIMING_LIMITS
 from sk_tracking.control.watchdog import Clock, Watchdog
