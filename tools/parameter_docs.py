@@ -41,7 +41,7 @@ def render():
         if declaration.prefixes:
             out += ['Also read: every parameter under %s.' % ', '.join('`%s`' % p for p in declaration.prefixes),
                     '']
-        out += [declaration.markdown(), '']
+        out += [declaration.markdown() if declaration.parameters else 'No parameters.', '']
     return '\n'.join(line for line in out) .rstrip('\n') + '\n'
 
 
