@@ -1,5 +1,6 @@
 """The velocity multiplexer's arbitration and its config file (sk_tracking.control.mux*), no ROS."""
 
+import inspect
 import math
 import os
 import subprocess
@@ -7,7 +8,7 @@ import subprocess
 import pytest
 
 from sk_tracking.control.mux import ZERO, CmdVelMux
-from sk_tracking.control.mux_config import MuxConfigError, MuxInput, MuxLock, load_mux_config, mux_config
+from sk_tracking.control.mux_config import MUX_PARAMETERS, MuxConfigError, MuxInput, MuxLock, load_mux_config, mux_config
 from sk_tracking.core.params import MISSING, ParameterError
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -271,6 +272,12 @@ def test_a_missing_file_is_refused_naming_it():
 
 def lookup(values):
     return lambda name: values.get(name, MISSING)
+
+
+def test_the_mux_constructors_defaults_are_the_declared_ones():
+    signature = inspect.signature(CmdVelMux).parameters
+    for name in ('stop_repeats', 'rate_hz'):
+        assert signature[name].default == MUX_PARAMETERS.default(name)
 
 
 def test_parameters_default_and_are_checked(tmp_path):

@@ -1,6 +1,7 @@
 """RobotControl.tune: speeds and limits change live, never above the configured maxima; NaN,
 inf, 0 and unknown names are refused without changing anything."""
 
+import inspect
 import math
 
 import pytest
@@ -133,6 +134,14 @@ def test_the_tunables_are_the_declarations_live_parameters_bounded_by_the_robots
         assert t.minimum == declared.minimum
         assert t.maximum < declared.maximum  # the robot's own limit, not the hard bound
     assert {t.name: t.maximum for t in rc.tunables()}['angular_speed_radps'] == 1.5
+
+
+def test_the_constructors_defaults_are_the_declared_ones():
+    # A library user gets the node's defaults: they are written once, in the declaration.
+    shared = [(name, p.default) for name, p in inspect.signature(RobotControl).parameters.items()
+              if name in ROBOT_CONTROL_PARAMETERS]
+    assert len(shared) == 10
+    assert shared == [(name, ROBOT_CONTROL_PARAMETERS.default(name)) for name, _ in shared]
 
 
 def test_tuned_values_clamps_and_reports_each_clamp():
