@@ -71,7 +71,7 @@ class RunLog:
     """Accumulates one run's events. Times are seconds on any common clock.
 
     Args:
-        plan: performance.PlannedSegment list, or None.
+        plan: sk_tracking.control.planned_path.PlannedSegment list, or None.
         model: :func:`model_figures` of the run's model, or None.
     """
 
@@ -79,7 +79,7 @@ class RunLog:
         self.frames = []          # (t, person_seen)
         self.gestures = []        # (t, name, action, probability)
         self.poses = []           # (t, x, y, yaw)
-        #: performance.PlannedSegment list, times from the first frame; None without one.
+        #: planned_path.PlannedSegment list, times from the first frame; None without one.
         self.plan = plan
         self.model = dict(model or {})
 
