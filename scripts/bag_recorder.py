@@ -23,8 +23,7 @@ import rospy
 
 from sk_tracking.core.params import ParameterError
 from sk_tracking.core.paths import PathError, check_data_dir, make_parent
-from sk_tracking.data.project import DatasetError
-from sk_tracking.data.recording import bag_prefix
+from sk_tracking.data.project import DatasetError, bag_prefix
 from sk_tracking.ros.params import build_or_exit
 
 

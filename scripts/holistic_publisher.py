@@ -11,7 +11,7 @@ person found is also shown in RViz: skeleton markers on ``skeleton`` and the TF 
 absent, so consumers can tell "no person" from "no frames". When the source ends the
 node publishes one more all-absent message and exits 0, and so it does when the
 recording schedule (parameters ``classes``, ``samples_per_class``, ``countdown``; see
-sk_tracking.data.recording) has labelled every class; a source that does not open
+sk_tracking.data.recording_schedule) has labelled every class; a source that does not open
 ends the node with exit code 1 and a message naming it; a bad parameter, exit 2.
 
 MediaPipe is warmed up (one inference on a blank frame of the source's size) before
@@ -28,7 +28,7 @@ import time
 
 import rospy
 
-from sk_tracking.data.recording import schedule_from_params
+from sk_tracking.data.recording_schedule import schedule_from_params
 from sk_tracking.perception.drawing import DisplayWindow, connections, draw_landmarks, draw_text_box
 from sk_tracking.perception.pipeline import LandmarkPipeline
 from sk_tracking.perception.publisher_config import GLOBAL_PARAMETERS, publisher_config

@@ -13,7 +13,7 @@ from sk_tracking.control.robot_control_config import ROBOT_CONTROL_PARAMETERS
 from sk_tracking.core.declarations import Declaration
 from sk_tracking.core.param_restore import RESTORE_PARAMETERS
 from sk_tracking.data.logger_config import LOGGER_PARAMETERS
-from sk_tracking.data.recording import SCHEDULE_PARAMETERS
+from sk_tracking.data.recording_schedule import SCHEDULE_PARAMETERS
 from sk_tracking.demo.monitor_config import MONITOR_PARAMETERS
 from sk_tracking.learning.detector_parameters import DETECTOR_PARAMETERS
 from sk_tracking.learning.trainer_config import TRAINER_PARAMETERS

@@ -14,7 +14,7 @@ import collections
 import functools
 import os
 
-from sk_tracking.data.recording import SpanLabels
+from sk_tracking.data.span_labels import SpanLabels
 from sk_tracking.rules.hand import NO_GESTURE, select_hand
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -241,7 +241,7 @@ def test_logger_config_gives_the_checked_csv_path(tmp_path):
 
 
 def test_a_device_or_fifo_is_refused_not_read_forever(tmp_path):
-    from sk_tracking.data.recording import LabelsError, SpanLabels
+    from sk_tracking.data.span_labels import LabelsError, SpanLabels
     fifo = str(tmp_path / 'fifo.csv')
     os.mkfifo(fifo)
     for path in ('/dev/zero', fifo):

@@ -19,11 +19,10 @@ import shutil
 
 import cv2
 import media
-import numpy as np
 import pytest
 
 from sk_tracking import cli
-from sk_tracking.learning import evaluation
+from sk_tracking.learning import contact_sheet
 
 DEMO_LABELS = os.path.join(media.ROOT, 'config', 'demo_labels.csv')
 
@@ -115,13 +114,13 @@ def sheet_tiles(png, n_expected):
     """Opens a contact sheet and counts its filled cells; checks its size for ``n_expected`` tiles."""
     sheet = cv2.imread(png)
     assert sheet is not None, png
-    assert sheet.shape[1::-1] == evaluation.sheet_size(n_expected)
-    rows, cols = evaluation.sheet_grid(n_expected)
+    assert sheet.shape[1::-1] == contact_sheet.sheet_size(n_expected)
+    rows, cols = contact_sheet.sheet_grid(n_expected)
     filled = 0
     for cell in range(rows * cols):
-        x, y = evaluation.tile_origin(cell, cols)
-        patch = sheet[y:y + evaluation.TILE_SIZE[1], x:x + evaluation.TILE_SIZE[0]]
-        filled += not (patch == evaluation.SHEET_BACKGROUND).all()
+        x, y = contact_sheet.tile_origin(cell, cols)
+        patch = sheet[y:y + contact_sheet.TILE_SIZE[1], x:x + contact_sheet.TILE_SIZE[0]]
+        filled += not (patch == contact_sheet.SHEET_BACKGROUND).all()
         # the expected/found box (red) is drawn on every tile
         if cell < n_expected:
             assert ((patch[..., 2] > 120) & (patch[..., 0] < 60)).sum() > 200, cell

@@ -1,11 +1,11 @@
-"""learning/evaluation: frames labelled from spans, scored per class, nobody counted apart, the sheet."""
+"""learning/evaluation: frames labelled from spans, scored per class, nobody counted apart."""
 
 import numpy as np
 import pytest
 
-from sk_tracking.data.recording import Span, SpanLabels
+from sk_tracking.data.span_labels import Span, SpanLabels
 from sk_tracking.learning import evaluation
-from sk_tracking.learning.evaluation import NOTHING, Evaluation, FrameInput, Observation
+from sk_tracking.learning.evaluation import NOTHING, FrameInput, Observation
 from sk_tracking.perception.layout import Layout
 from sk_tracking.rules.frame_rules import FRAME_RULES
 
@@ -112,28 +112,3 @@ def test_frame_rules_say_nobody_for_a_missing_or_degenerate_part():
     assert arm.classify({'pose': np.full((33, 4), 0.5)}, 640, 480) == ('', 'degenerate pose')
     hand = FRAME_RULES['hand']
     assert hand.classify({'right_hand': None, 'left_hand': None}, 640, 480) == ('', 'nobody found')
-
-
-@pytest.mark.parametrize('n', [1, 4, 5, 6, 12])
-def test_contact_sheet_has_one_tile_per_misread_frame(n):
-    tiles = [np.full((evaluation.TILE_SIZE[1], evaluation.TILE_SIZE[0], 3), 100 + i, np.uint8) for i in range(n)]
-    sheet = evaluation.contact_sheet(tiles)
-    rows, cols = evaluation.sheet_grid(n)
-    assert (rows, cols) == ((n + 4) // 5, min(n, 5))
-    assert sheet.shape[1::-1] == evaluation.sheet_size(n)
-    for cell in range(rows * cols):
-        x, y = evaluation.tile_origin(cell, cols)
-        patch = sheet[y:y + evaluation.TILE_SIZE[1], x:x + evaluation.TILE_SIZE[0]]
-        if cell < n:
-            assert (patch == 100 + cell).all()
-        else:
-            assert (patch == evaluation.SHEET_BACKGROUND).all()
-
-
-def test_a_tile_without_pixels_draws_the_landmarks_on_grey():
-    outcome = evaluation.Outcome(3, 0.3, 'GO', '', '')
-    pose = np.zeros((33, 4))
-    pose[:, 0], pose[:, 1], pose[:, 3] = np.linspace(0.2, 0.8, 33), 0.5, 1.0
-    tile = evaluation.misread_tile(outcome, Observation(POSE, {'pose': pose}, 640, 480, None))
-    assert tile.shape == (evaluation.TILE_SIZE[1], evaluation.TILE_SIZE[0], 3)
-    assert len(np.unique(tile.reshape(-1, 3), axis=0)) > 10  # text, landmarks, grey

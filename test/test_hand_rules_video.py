@@ -24,7 +24,7 @@ import labelled_video
 import media
 import pytest
 
-from sk_tracking.data.recording import SpanLabels
+from sk_tracking.data.span_labels import SpanLabels
 from sk_tracking.rules.hand import ANGLE_GESTURES, EXTENSION_GESTURES, AngleRules, ExtensionRules
 
 RULES = {'hand': (AngleRules(), ANGLE_GESTURES), 'drone': (ExtensionRules(), EXTENSION_GESTURES)}

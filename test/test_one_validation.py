@@ -19,7 +19,8 @@ from sk_tracking import cli
 from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.data import dataset, dataset_writer, logger_config, validation
 from sk_tracking.data.project import DatasetError
-from sk_tracking.data.recording import LabelsError, SpanLabels, parse_classes
+from sk_tracking.data.recording_schedule import parse_classes
+from sk_tracking.data.span_labels import LabelsError, SpanLabels
 from sk_tracking.perception.layout import Layout
 
 #: The hostile-input trial's class names, each refused everywhere.

@@ -2,9 +2,12 @@
 
 import pytest
 
+from sk_tracking import cli
 from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.data.recording import (DONE, RECORDING, LabelsError, RecordingSchedule, Span, SpanLabels,
-                                   ask_interactively, parse_classes, schedule_from_params)
+from sk_tracking.data.interactive_prompts import ask_interactively
+from sk_tracking.data.recording_schedule import (DONE, RECORDING, SCHEDULE_PARAMETERS, RecordingSchedule, parse_classes,
+                                                 schedule_from_params)
+from sk_tracking.data.span_labels import LabelsError, Span, SpanLabels
 
 
 def run(schedule, times):
@@ -168,3 +171,9 @@ def test_interactive_prompts_ask_project_count_and_names_with_retries():
     assert asked[0] == 'What is your project name ? '
     assert 'How many positions do you want to set up ? ' in asked
     assert len(said) == 2  # "two" and the repeated GO
+
+
+def test_record_command_defaults_are_the_declared_schedule_defaults():
+    args = cli.build_parser().parse_args(['record', '--source', 'video.mp4'])
+    assert args.samples_per_class == SCHEDULE_PARAMETERS.default('samples_per_class')
+    assert args.countdown == SCHEDULE_PARAMETERS.default('countdown')

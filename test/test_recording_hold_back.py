@@ -3,7 +3,7 @@
 import pytest
 
 from sk_tracking import cli
-from sk_tracking.data.recording import LabelsError, Span, SpanLabels
+from sk_tracking.data.span_labels import LabelsError, Span, SpanLabels
 
 
 def test_the_last_fraction_of_each_class_is_held_back_cutting_one_span():

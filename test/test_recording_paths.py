@@ -171,7 +171,7 @@ def test_record_from_a_bag_allow_outside_writes_through_the_link(tmp_path, linke
 # --- the session's bag (record.launch bag:=true) ----------------------------------------
 
 def test_bag_prefix_is_checked_like_the_project_files(tmp_path):
-    from sk_tracking.data.recording import bag_prefix
+    from sk_tracking.data.project import bag_prefix
     data = tmp_path / 'data'
     assert bag_prefix(str(data), 'p') == str(data / 'p')
     with pytest.raises(projects.DatasetError, match='plain file name'):

@@ -8,7 +8,7 @@ import pytest
 from media import registry, shared
 
 from sk_tracking import cli
-from sk_tracking.data.recording import SpanLabels
+from sk_tracking.data.span_labels import SpanLabels
 from sk_tracking.perception.landmarks import Pose
 from sk_tracking.perception.layout import NOBODY, Layout
 from sk_tracking.perception.source_registry import open_source

@@ -29,9 +29,9 @@ from sk_tracking.commands import bags
 from sk_tracking.commands.bags import HOLISTIC_TYPE, IMAGE_TYPES
 from sk_tracking.core import paths
 from sk_tracking.data import project
-from sk_tracking.data.recording import LabelsError, SpanLabels
+from sk_tracking.data.span_labels import LabelsError, SpanLabels
 from sk_tracking.learning import bundle as bundles
-from sk_tracking.learning import evaluation
+from sk_tracking.learning import contact_sheet, evaluation
 from sk_tracking.learning.detector_parameters import DEFAULT_THRESHOLD
 from sk_tracking.perception.image_messages import ImageMessageError, image_from_message
 from sk_tracking.perception.landmark_detector import SOLUTIONS, LandmarkDetector, PerceptionError
@@ -194,7 +194,7 @@ def run(args):
 
     def on_misread(outcome, seen):
         if sheet_path and len(tiles) < args.max_tiles:
-            tiles.append(evaluation.misread_tile(outcome, seen))
+            tiles.append(contact_sheet.misread_tile(outcome, seen))
 
     def detector(still=False):
         return LandmarkDetector(solution, parts, static_image_mode=still, mirrored=args.mirrored)
@@ -221,7 +221,7 @@ def run(args):
         if json_path:
             paths.atomic_write_text(json_path, json.dumps(summary, indent=1) + '\n')
         if sheet_path:
-            paths.atomic_write_bytes(sheet_path, evaluation.png_bytes(evaluation.contact_sheet(tiles)))
+            paths.atomic_write_bytes(sheet_path, contact_sheet.png_bytes(contact_sheet.contact_sheet(tiles)))
     except paths.WriteError as exc:
         raise CommandError(str(exc), status=1) from None
     print('%s on %s' % (what, args.source))

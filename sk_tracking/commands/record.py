@@ -6,7 +6,7 @@ Labels come from one of:
   class, the others are not written; video time for videos, message time since the
   bag's first message for bags;
 - ``--classes A,B --samples-per-class N --countdown S``: the class-by-class schedule of
-  ``sk_tracking.data.recording`` (for a camera: a person takes each position in turn);
+  ``sk_tracking.data.recording_schedule`` (for a camera: a person takes each position in turn);
 - for a bag without either: the class each message already carries (``Name``).
 
 ``--interactive`` asks the original project's questions (project name, positions)
@@ -26,8 +26,9 @@ from sk_tracking.core import paths
 from sk_tracking.core.params import ParameterError
 from sk_tracking.data import dataset_writer
 from sk_tracking.data import project as projects
-from sk_tracking.data.recording import (LabelsError, RecordingSchedule, SpanLabels, ask_interactively,
-                                   parse_classes)
+from sk_tracking.data.interactive_prompts import ask_interactively
+from sk_tracking.data.recording_schedule import SCHEDULE_PARAMETERS, RecordingSchedule, parse_classes
+from sk_tracking.data.span_labels import LabelsError, SpanLabels
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
 from sk_tracking.perception.layout import Layout, LayoutError, parse_parts
 from sk_tracking.perception.source_registry import open_source
@@ -53,8 +54,10 @@ def register(subparsers):
     p.add_argument('--held-back-labels', metavar='FILE',
                    help='where --hold-back writes the held-back spans (a LABELS.csv; relative to DATA_DIR)')
     p.add_argument('--classes', help='comma list of classes to record in turn (schedule mode)')
-    p.add_argument('--samples-per-class', type=int, default=100, help='schedule mode (default %(default)s)')
-    p.add_argument('--countdown', type=float, default=3.0, help='schedule mode, seconds (default %(default)s)')
+    p.add_argument('--samples-per-class', type=int, default=SCHEDULE_PARAMETERS.default('samples_per_class'),
+                   help='schedule mode (default %(default)s)')
+    p.add_argument('--countdown', type=float, default=SCHEDULE_PARAMETERS.default('countdown'),
+                   help='schedule mode, seconds (default %(default)s)')
     p.add_argument('--interactive', action='store_true',
                    help="ask for the project and positions at the terminal (the original project's prompts)")
     p.add_argument('--solution', choices=SOLUTIONS, default='holistic', help='videos and cameras')

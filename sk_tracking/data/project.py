@@ -1,7 +1,7 @@
-"""A project in the data directory: the data directory itself, the project's name and its
-two files (``NAME.csv`` and ``NAME.json``), the errors of datasets on disk, and
-:func:`check_outputs`, the one check that no output replaces an input, a project's file
-or another model."""
+"""A project in the data directory: the data directory itself, the project's name, its
+two files (``NAME.csv`` and ``NAME.json``) and its session bag's prefix (:func:`bag_prefix`),
+the errors of datasets on disk, and :func:`check_outputs`, the one check that no output
+replaces an input, a project's file or another model."""
 
 import os
 
@@ -92,6 +92,39 @@ def project_paths(data_dir, project, allow_outside=False):
                      for ext in ('.csv', '.json'))
     except paths.PathError as exc:
         raise DatasetError(str(exc)) from None
+
+
+#: What ``rosbag record -o PREFIX`` adds to the prefix: ``_YYYY-MM-DD-HH-MM-SS.bag``
+#: (and ``.active`` while recording); the checked name has the same length.
+BAG_SUFFIX_EXAMPLE = '_2000-01-01-00-00-00.bag.active'
+
+
+def bag_prefix(data_dir: str, project: str, allow_outside: bool = False) -> str:
+    """The checked ``rosbag record -o`` prefix of a session's bag: ``<data_dir>/<project>``.
+
+    The bag is user data like the CSV, so its name goes through the same checks before
+    the recorder starts: a plain project name (no ``/``: ``../x`` would put the bag
+    beside the data directory), a data directory that is (or can become) a folder, a
+    bag name the file system can hold, write permission.
+
+    Args:
+        data_dir: the data directory (``~`` and variables are expanded).
+        project: the project name.
+        allow_outside: passed to :func:`sk_tracking.core.paths.writable_path`.
+
+    Returns:
+        str: the prefix, in the symlink-resolved data directory.
+
+    Raises:
+        DatasetError: naming the project or the path.
+    """
+    name = check_project_name(project)
+    try:
+        path = paths.writable_path(name + BAG_SUFFIX_EXAMPLE, expand_data_dir(data_dir), allow_outside,
+                                   what='bag')
+    except paths.PathError as exc:
+        raise DatasetError(str(exc)) from None
+    return os.path.join(os.path.dirname(path), name)
 
 
 def _same_file(a, b):

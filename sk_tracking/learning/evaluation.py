@@ -15,7 +15,7 @@ The way to check a model or a rule set on a new person before it drives a robot
   found, with a :data:`NOTHING` column for frames where a person was seen but no class
   given) and the frames in which nobody was found, which are counted apart: they are
   neither right nor wrong (DESIGN.md: "nobody" is never a class, and a robot stops then);
-- :func:`contact_sheet`: a grid of misread frames, expected and found drawn on each.
+- the contact sheet of misread frames is :mod:`sk_tracking.learning.contact_sheet`.
 
 A labels span whose class is :data:`NOTHING` says that no class is expected there (a
 person standing idle); a frame there is right when the judge finds nothing.
@@ -24,9 +24,7 @@ This module never imports rospy.
 """
 
 import collections
-import math
-
-import numpy as np
+from typing import Any, Callable, Counter, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple
 
 from sk_tracking.learning.detector import Detector
 from sk_tracking.learning.detector_parameters import DEFAULT_THRESHOLD
@@ -69,7 +67,7 @@ Attributes:
 """
 
 
-def is_right(expected, found):
+def is_right(expected: str, found: str) -> bool:
     """Whether a frame found as ``found`` ('' for none) is right for the label ``expected``."""
     return found == expected or (expected == NOTHING and found == '')
 
@@ -81,13 +79,13 @@ class Evaluation:
         classes: the labels' classes, in the order the tables list them.
     """
 
-    def __init__(self, classes=()):
+    def __init__(self, classes: Sequence[str] = ()):
         self.classes = list(classes)
-        self.outcomes = []
+        self.outcomes: List[Outcome] = []
         self.frames_read = 0
         self.unlabelled = 0
 
-    def add(self, index, time_s, expected, found, problem=''):
+    def add(self, index: int, time_s: float, expected: str, found: str, problem: str = '') -> Outcome:
         """Records one labelled frame and returns its :class:`Outcome`."""
         if expected not in self.classes:
             self.classes.append(expected)
@@ -96,21 +94,21 @@ class Evaluation:
         return outcome
 
     @staticmethod
-    def misread(outcome):
+    def misread(outcome: Outcome) -> bool:
         """True for a frame with a person whose class is wrong (nobody frames are not misreads)."""
         return not outcome.problem and not is_right(outcome.expected, outcome.found)
 
     @property
-    def labelled(self):
+    def labelled(self) -> int:
         return len(self.outcomes)
 
-    def columns(self):
+    def columns(self) -> List[str]:
         """The confusion matrix's columns: the expected classes, then other classes found, then nothing."""
         found = [o.found for o in self.outcomes if not o.problem and o.found]
         extra = sorted(set(found) - set(self.classes) - {NOTHING})
         return [c for c in self.classes if c != NOTHING] + extra + [NOTHING]
 
-    def summary(self):
+    def summary(self) -> Dict[str, Any]:
         """The figures as a JSON-able dict.
 
         Returns:
@@ -127,10 +125,10 @@ class Evaluation:
         columns = self.columns()
         col = {c: i for i, c in enumerate(columns)}
         counts = {c: [0] * len(columns) for c in self.classes}
-        per_class = collections.OrderedDict(
+        per_class: Dict[str, Dict[str, Any]] = collections.OrderedDict(
             (c, {'labelled': 0, 'nobody': 0, 'scored': 0, 'right': 0, 'wrong': 0, 'accuracy': None})
             for c in self.classes)
-        reasons = collections.Counter()
+        reasons: Counter[str] = collections.Counter()
         for o in self.outcomes:
             row = per_class[o.expected]
             row['labelled'] += 1
@@ -163,11 +161,11 @@ class Evaluation:
         }
 
 
-def _fmt_accuracy(value):
+def _fmt_accuracy(value: Optional[float]) -> str:
     return '-' if value is None else '%.3f' % value
 
 
-def format_report(summary):
+def format_report(summary: Mapping[str, Any]) -> str:
     """The summary as the lines ``evaluate`` prints: the per-class table, the overall line,
     the nobody count and the confusion matrix (rows expected, columns found)."""
     names = list(summary['classes'])
@@ -199,7 +197,8 @@ def format_report(summary):
     return '\n'.join(lines)
 
 
-def evaluate_frames(frames, spans, judge, evaluation=None, on_misread=None):
+def evaluate_frames(frames: Iterable[FrameInput], spans: Any, judge: Any, evaluation: Optional['Evaluation'] = None,
+                    on_misread: Optional[Callable[[Outcome, Observation], Any]] = None) -> 'Evaluation':
     """Labels, judges and counts the frames of a source.
 
     Frames outside every span are counted as unlabelled and never looked at (no
@@ -207,7 +206,7 @@ def evaluate_frames(frames, spans, judge, evaluation=None, on_misread=None):
 
     Args:
         frames: iterable of :class:`FrameInput`, in time order.
-        spans: a ``sk_tracking.data.recording.SpanLabels``.
+        spans: a ``sk_tracking.data.span_labels.SpanLabels``.
         judge: anything with ``classify(landmarks, width, height) -> (found, problem)``.
         evaluation: the :class:`Evaluation` to fill (a new one when None).
         on_misread: optional callable ``(outcome, observation)`` for each misread frame
@@ -252,12 +251,12 @@ class ModelJudge:
         ValueError: on a threshold outside [0, 1].
     """
 
-    def __init__(self, bundle, threshold=DEFAULT_THRESHOLD):
+    def __init__(self, bundle: Any, threshold: float = DEFAULT_THRESHOLD):
         self.bundle = bundle
         self.detector = Detector(bundle, default_threshold=threshold, smoothing_frames=1)
         self.parts = tuple(bundle.layout.parts)
 
-    def classify(self, landmarks, width, height):
+    def classify(self, landmarks: Mapping[str, Any], width: int, height: int) -> Tuple[str, str]:
         """(found, problem) of one frame (see the class doc); width and height are unused."""
         present = {p: landmarks.get(p) for p in self.parts}
         problem = self.bundle.layout.frame_problem(present, self.detector.required_parts)
@@ -266,7 +265,7 @@ class ModelJudge:
         return self.detector.update(self.bundle.layout, present).name, ''
 
 
-def media_frames(source, detector, fps=None):
+def media_frames(source: Iterable[Any], detector: Any, fps: Optional[float] = None) -> Iterator[FrameInput]:
     """The :class:`FrameInput` stream of a video or image folder.
 
     Args:
@@ -282,97 +281,3 @@ def media_frames(source, detector, fps=None):
             detection = detector.process(image)
             return Observation(detector.layout, detection.landmarks, detection.width, detection.height, image)
         yield FrameInput(frame.index, time_s, observe)
-
-
-# --- the contact sheet -------------------------------------------------------------------
-
-#: Tile size of the contact sheet, pixels (width, height).
-TILE_SIZE = (240, 180)
-#: Gap between tiles and around the sheet, pixels.
-TILE_GAP = 4
-#: Background colour (BGR) of the sheet; tiles are never this flat colour.
-SHEET_BACKGROUND = (24, 24, 24)
-#: Tiles per row.
-SHEET_COLUMNS = 5
-
-
-def sheet_grid(n_tiles, columns=SHEET_COLUMNS):
-    """(rows, columns) of a sheet of ``n_tiles`` tiles (at least one cell)."""
-    n = max(1, int(n_tiles))
-    cols = max(1, min(int(columns), n))
-    return int(math.ceil(n / float(cols))), cols
-
-
-def sheet_size(n_tiles, columns=SHEET_COLUMNS, tile_size=TILE_SIZE):
-    """(width, height) in pixels of the sheet of ``n_tiles`` tiles."""
-    rows, cols = sheet_grid(n_tiles, columns)
-    return (cols * (tile_size[0] + TILE_GAP) + TILE_GAP, rows * (tile_size[1] + TILE_GAP) + TILE_GAP)
-
-
-def tile_origin(i, columns=SHEET_COLUMNS, tile_size=TILE_SIZE):
-    """(x, y) pixel of the top-left corner of tile ``i`` (row by row)."""
-    row, col = divmod(int(i), int(columns))
-    return TILE_GAP + col * (tile_size[0] + TILE_GAP), TILE_GAP + row * (tile_size[1] + TILE_GAP)
-
-
-def misread_tile(outcome, observation, tile_size=TILE_SIZE):
-    """One tile: the frame (or, without pixels, its landmarks on grey) with expected and found on it.
-
-    Args:
-        outcome: the frame's :class:`Outcome`.
-        observation: its :class:`Observation`.
-        tile_size: (width, height) of the tile in pixels.
-
-    Returns:
-        BGR uint8 array of ``tile_size``, the frame letterboxed into it.
-    """
-    import cv2
-    from sk_tracking.perception.drawing import draw_landmarks, draw_text_box
-    tw, th = tile_size
-    if observation.image is not None:
-        image = observation.image.copy()
-    else:
-        w, h = max(1, int(observation.width or tw)), max(1, int(observation.height or th))
-        image = np.full((h, w, 3), 96, np.uint8)
-    draw_landmarks(image, {p: v for p, v in observation.landmarks.items() if v is not None})
-    h, w = image.shape[:2]
-    scale = min(tw / float(w), th / float(h))
-    small = cv2.resize(image, (max(1, int(round(w * scale))), max(1, int(round(h * scale)))),
-                       interpolation=cv2.INTER_AREA)
-    tile = np.full((th, tw, 3), 64, np.uint8)
-    y0, x0 = (th - small.shape[0]) // 2, (tw - small.shape[1]) // 2
-    tile[y0:y0 + small.shape[0], x0:x0 + small.shape[1]] = small
-    draw_text_box(tile, ['expected %s' % outcome.expected, 'found %s' % (outcome.found or NOTHING)],
-                  origin=(2, 2), scale=0.45, bg=(30, 30, 150))
-    draw_text_box(tile, ['frame %d  %.2f s' % (outcome.index, outcome.time_s)], origin=(2, th), scale=0.4)
-    return tile
-
-
-def contact_sheet(tiles, columns=SHEET_COLUMNS, tile_size=TILE_SIZE):
-    """The tiles in a grid, row by row (:func:`sheet_size`, :func:`tile_origin`).
-
-    Without tiles the sheet is one cell saying that no frame was misread.
-
-    Returns:
-        BGR uint8 array.
-    """
-    from sk_tracking.perception.drawing import draw_text_box
-    width, height = sheet_size(len(tiles), columns, tile_size)
-    _, cols = sheet_grid(len(tiles), columns)
-    sheet = np.empty((height, width, 3), np.uint8)
-    sheet[:] = SHEET_BACKGROUND
-    for i, tile in enumerate(tiles):
-        x, y = tile_origin(i, cols, tile_size)
-        sheet[y:y + tile_size[1], x:x + tile_size[0]] = tile
-    if not tiles:
-        draw_text_box(sheet, ['no misread frame'], origin=(TILE_GAP + 8, TILE_GAP + 8))
-    return sheet
-
-
-def png_bytes(image):
-    """``image`` (BGR) encoded as PNG bytes."""
-    import cv2
-    ok, data = cv2.imencode('.png', image)
-    if not ok:
-        raise ValueError('the contact sheet could not be encoded as PNG')
-    return data.tobytes()
