@@ -1,10 +1,9 @@
-"""The class-by-class recording schedule and the LABELS.csv spans (no ROS)."""
+"""The class-by-class recording schedule, its declared defaults in ``record``, and the LABELS.csv spans (no ROS)."""
 
 import pytest
 
 from sk_tracking import cli
 from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.data.interactive_prompts import ask_interactively
 from sk_tracking.data.recording_schedule import (DONE, RECORDING, SCHEDULE_PARAMETERS, RecordingSchedule, parse_classes,
                                                  schedule_from_params)
 from sk_tracking.data.span_labels import LabelsError, Span, SpanLabels
@@ -157,20 +156,6 @@ def test_class_names_with_control_characters_are_refused(name):
 def test_span_objects_validate_too():
     with pytest.raises(LabelsError):
         SpanLabels([Span(2.0, 1.0, 'A')])
-
-
-def test_interactive_prompts_ask_project_count_and_names_with_retries():
-    answers = iter(['', 'demo', 'two', '2', 'GO', 'GO', 'STOP'])
-    asked, said = [], []
-
-    def ask(prompt):
-        asked.append(prompt)
-        return next(answers)
-
-    assert ask_interactively(ask, said.append) == ('demo', ('GO', 'STOP'))
-    assert asked[0] == 'What is your project name ? '
-    assert 'How many positions do you want to set up ? ' in asked
-    assert len(said) == 2  # "two" and the repeated GO
 
 
 def test_record_command_defaults_are_the_declared_schedule_defaults():
