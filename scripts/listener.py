@@ -3,7 +3,7 @@
 
 One row per message with a non-empty ``Name``; unlabelled frames, frames missing a
 ``required_parts`` part, frames of another layout than the file's and frames whose class
-``record`` and ``train`` would refuse (``sk_tracking.data.dataset.class_name_problem``,
+``record`` and ``train`` would refuse (``sk_tracking.data.class_names.class_name_problem``,
 logged with the reason) are skipped and counted. The project files are checked before
 subscribing: a project name too long for a file, a folder or a symlink out of the data directory in their place (unless
 ``allow_outside_data_dir`` is true), or a data directory that is a file ends the node

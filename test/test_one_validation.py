@@ -1,6 +1,6 @@
 """One validation for every way in (issue #26, part 4 for data).
 
-Class names are checked by one function, ``sk_tracking.data.dataset.class_name_problem``,
+Class names are checked by one function, ``sk_tracking.data.class_names.class_name_problem``,
 whichever way they come in: ``record --classes`` and labels files, the logger (the
 writer), ``train`` and ``dataset validate`` (the reader). Metadata is checked against its
 rows by one function, ``dataset.metadata_problems``: what ``dataset validate`` rejects,
@@ -17,7 +17,7 @@ import pytest
 import synthetic
 from sk_tracking import cli
 from sk_tracking.core.params import MISSING, ParameterError
-from sk_tracking.data import dataset, dataset_writer, logger_config, validation
+from sk_tracking.data import class_names, dataset, dataset_writer, logger_config, validation
 from sk_tracking.data.project import DatasetError
 from sk_tracking.data.recording_schedule import parse_classes
 from sk_tracking.data.span_labels import LabelsError, SpanLabels
@@ -31,12 +31,13 @@ POSE = Layout(('pose',))
 
 @pytest.mark.parametrize('name', HOSTILE)
 def test_the_one_check_refuses_every_hostile_class_name(name):
-    assert dataset.class_name_problem(name)
+    assert class_names.class_name_problem(name)
 
 
-@pytest.mark.parametrize('name', ['GO', 'STOP', 'thumbs up', 'swipe_left', 'Ü', 'x' * dataset.MAX_CLASS_NAME_CHARS])
+@pytest.mark.parametrize('name', ['GO', 'STOP', 'thumbs up', 'swipe_left', 'Ü',
+                                  'x' * class_names.MAX_CLASS_NAME_CHARS])
 def test_plain_class_names_pass(name):
-    assert dataset.class_name_problem(name) is None
+    assert class_names.class_name_problem(name) is None
 
 
 @pytest.mark.parametrize('name', [n for n in HOSTILE if n == n.strip() and ',' not in n])
@@ -62,7 +63,7 @@ def test_the_logger_skips_them_and_says_why(tmp_path, name):
     with dataset_writer.DatasetWriter(path, POSE, 'topic') as w:
         assert w.write('GO', values[0].tolist())
         assert not w.write(name, values[1].tolist())
-        assert w.refused_class == dataset.class_name_problem(name)
+        assert w.refused_class == class_names.class_name_problem(name)
     assert w.summary()['skipped'] == {dataset_writer.SKIP_BAD_CLASS: 1}
     assert validation.validate(path) == ([], 1)
 

@@ -4,7 +4,8 @@ A project ``NAME`` (:mod:`sk_tracking.data.project`) is ``NAME.csv``, the header
 ``class,x1,y1,z1,v1,...,xN,yN,zN,vN`` (the original project's format,
 :meth:`sk_tracking.perception.layout.Layout.csv_header`) and one row per labelled frame, and
 ``NAME.json`` (:mod:`sk_tracking.data.metadata`). :func:`scan` and :func:`read_dataset`
-parse a CSV once, every row checked; the writer, the trainer, ``dataset validate``,
+parse a CSV once, every row checked (its header by :mod:`sk_tracking.data.dataset_header`,
+class names by :mod:`sk_tracking.data.class_names`); the writer, the trainer, ``dataset validate``,
 motion training and augmentation all read through them.
 
 This module is plain Python; it never imports rospy or mediapipe."""
@@ -19,35 +20,10 @@ import warnings
 import numpy as np
 
 from sk_tracking.core import files
+from sk_tracking.data.class_names import class_name_problem
+from sk_tracking.data.dataset_header import check_header
 from sk_tracking.data.metadata import metadata_path, read_metadata
 from sk_tracking.data.project import DatasetError
-from sk_tracking.perception.layout import Layout, LayoutError
-
-
-def header_layout(header, parts=None):
-    """The layout a CSV header row describes, or None when the header is not a dataset's.
-
-    Args:
-        header: the first row, split into fields.
-        parts: the parts from the metadata, when known (84 values fit either hand).
-    """
-    if not header or header[0] != 'class':
-        return None
-    try:
-        layout = Layout.from_width(len(header) - 1, parts)
-    except LayoutError:
-        return None
-    return layout if header == layout.csv_header() else None
-
-
-def describe_header(header, parts=None):
-    """A human-readable description of a header row, for refusal messages."""
-    layout = header_layout(header, parts)
-    if layout is not None:
-        return layout.describe()
-    if not header:
-        return 'an empty header'
-    return 'a header of %d columns starting %s' % (len(header), ','.join(header[:3]))
 
 
 #: Largest magnitude a landmark value may have. MediaPipe's normalised coordinates lie
@@ -81,50 +57,6 @@ Attributes:
     metadata: the metadata dict (empty for a bare CSV).
     path: the CSV path ('' when built in memory).
 """
-
-
-#: Longest class name, in characters: a class is a label on a screen, a key of an action
-#: map and a CSV field; 5,000 characters is a broken or hostile input, not a gesture.
-MAX_CLASS_NAME_CHARS = 64
-
-#: First characters a spreadsheet takes for a formula (CSV injection: ``=cmd|calc``).
-FORMULA_PREFIXES = ('=', '+', '-', '@')
-
-#: What a class name may be, for messages.
-CLASS_NAME_RULE = ('a class name is 1 to %d characters, without commas, quotes, control characters, '
-                   'spaces at either end or a first %s' % (MAX_CLASS_NAME_CHARS, ' '.join(FORMULA_PREFIXES)))
-
-
-def class_name_problem(name):
-    """Why ``name`` cannot be a class, or None when it can.
-
-    The one check of class names: ``record`` (``--classes``, labels files, bag messages),
-    the logger, the publisher's schedule, ``train``, ``dataset validate`` and every reader
-    ask it, so a name one of them refuses is refused by all. A class is one plain CSV
-    field that reads back as itself: not empty; no control character (a NUL or a line
-    break is cut or split by CSV readers, which merges classes); no comma or double
-    quote (the field would need quoting, and ``--classes`` lists split on commas); no
-    space at either end (``"GO "`` and ``"GO"`` would be two classes that look like one);
-    at most :data:`MAX_CLASS_NAME_CHARS` characters; not starting with one of
-    :data:`FORMULA_PREFIXES` (a spreadsheet opening the CSV would run it as a formula).
-    """
-    if not isinstance(name, str):
-        return 'class %r is not text' % (name,)
-    if not name:
-        return 'empty class'
-    shown = name if len(name) <= 40 else name[:40] + '...'
-    bad = [ch for ch in name if ord(ch) < 32 or ord(ch) == 127]
-    if bad:
-        return 'class %r has a control character (%r)' % (shown, bad[0])
-    if len(name) > MAX_CLASS_NAME_CHARS:
-        return 'class %r is %d characters long; a class name has at most %d' % (shown, len(name), MAX_CLASS_NAME_CHARS)
-    if ',' in name or '"' in name:
-        return 'class %r has a comma or a quote (a class name is one plain CSV field)' % (shown,)
-    if name != name.strip():
-        return 'class %r has a space at its start or end (it would be another class than %r)' % (shown, name.strip())
-    if name.startswith(FORMULA_PREFIXES):
-        return 'class %r starts with %r, which spreadsheets run as a formula' % (shown, name[0])
-    return None
 
 
 def _read_bytes(csv_path):
@@ -166,63 +98,6 @@ def _torn_last_line(text, width):
     if len(fields) == width:
         return None
     return text.count('\n') + 1, len(last.encode('utf-8'))
-
-
-def _meta_parts(meta):
-    """The metadata's parts as a tuple, or None; DatasetError when they are not a list of names."""
-    parts = meta.get('parts') if meta else None
-    if parts in (None, []):
-        return None
-    if not isinstance(parts, list) or not all(isinstance(p, str) for p in parts):
-        raise DatasetError('metadata parts must be a list of part names, got %r' % (parts,))
-    return tuple(parts)
-
-
-def _motion_frames(meta):
-    """Frames per row of a motion dataset (metadata ``kind: motion``), 0 otherwise."""
-    if not meta or meta.get('kind') != 'motion':
-        return 0
-    n_frames = meta.get('n_frames')
-    if isinstance(n_frames, bool) or not isinstance(n_frames, int) or n_frames < 1:
-        raise DatasetError('a motion dataset needs n_frames >= 1 in its metadata, got %r' % (n_frames,))
-    return n_frames
-
-
-def _column_names(n_landmarks):
-    return ['%s%d' % (c, i) for i in range(1, n_landmarks + 1) for c in 'xyzv']
-
-
-def _header_layout(header, meta, parts):
-    """(layout, expected header) for a header row, or raises DatasetError saying what is wrong."""
-    if not header:
-        raise DatasetError('the file is empty (no header)')
-    if header[0] != 'class':
-        raise DatasetError('the first column must be "class", got %r' % header[0])
-    n_values = len(header) - 1
-    meta_parts = _meta_parts(meta)
-    n_frames = _motion_frames(meta)
-    try:
-        if n_frames:
-            layout = Layout(meta_parts or ('right_hand',))
-            expected = ['class'] + _column_names(n_frames * layout.n_landmarks)
-            if n_values != n_frames * layout.n_values:
-                raise DatasetError('%d values per row, but n_frames %d of %s needs %d'
-                                   % (n_values, n_frames, ','.join(layout.parts), n_frames * layout.n_values))
-        else:
-            if meta_parts:
-                layout = Layout.from_width(n_values, meta_parts)
-                if parts is not None and Layout(parts) != layout:
-                    raise DatasetError('--parts %s disagree with the metadata, which says %s'
-                                       % (','.join(Layout(parts).parts), ','.join(layout.parts)))
-            else:
-                layout = Layout.from_width(n_values, parts)
-            expected = layout.csv_header()
-    except LayoutError as exc:
-        raise DatasetError('header: %s' % exc) from None
-    if header != expected:
-        bad = next(i for i, (a, b) in enumerate(zip(header, expected)) if a != b)
-        raise DatasetError('column %d is %r, expected %r' % (bad + 1, header[bad], expected[bad]))
-    return layout
 
 
 class Scan:
@@ -297,7 +172,7 @@ def scan(csv_path, parts=None, values=True):
     reader = csv.reader(io.StringIO(text))
     try:
         result.header = next(reader, [])
-        result.layout = _header_layout(result.header, result.metadata, parts)
+        result.layout = check_header(result.header, result.metadata, parts)
     except (DatasetError, csv.Error) as exc:
         result.header_error = str(exc)
         result.problems.append(Problem(1, str(exc)))

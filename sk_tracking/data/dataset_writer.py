@@ -17,7 +17,9 @@ from typing import Any, Callable, Counter, Dict, List, Optional, Sequence
 import numpy as np
 
 from sk_tracking.core import paths
-from sk_tracking.data.dataset import class_name_problem, describe_header, scan
+from sk_tracking.data.class_names import class_name_problem
+from sk_tracking.data.dataset import scan
+from sk_tracking.data.dataset_header import describe_header
 from sk_tracking.data.metadata import (metadata_path, mediapipe_version, utc_now_iso, read_metadata,
                                        write_metadata)
 from sk_tracking.data.project import FORMAT_VERSION, DatasetError, HeaderMismatchError, WriteFailedError

@@ -15,7 +15,7 @@ from typing import Any, Callable, List, Optional, Sequence, Tuple, Union
 
 from sk_tracking.core.declarations import Declaration, Parameter
 from sk_tracking.core.params import ParameterError
-from sk_tracking.data.dataset import CLASS_NAME_RULE, class_name_problem
+from sk_tracking.data.class_names import CLASS_NAME_RULE, class_name_problem
 
 COUNTDOWN = 'countdown'
 RECORDING = 'recording'
@@ -52,7 +52,7 @@ def parse_classes(value: Any, name: str = 'classes') -> Tuple[str, ...]:
 
     Raises:
         ParameterError: naming ``name`` for an empty list, a repeated name, or a name
-            :func:`sk_tracking.data.dataset.class_name_problem` refuses (the one check of
+            :func:`sk_tracking.data.class_names.class_name_problem` refuses (the one check of
             class names: spaces around the commas of a list are the list's, not the names').
     """
     if isinstance(value, str):

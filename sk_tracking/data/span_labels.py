@@ -15,7 +15,7 @@ import math
 from typing import Iterable, List, Tuple
 
 from sk_tracking.core import files
-from sk_tracking.data.dataset import class_name_problem
+from sk_tracking.data.class_names import class_name_problem
 
 Span = collections.namedtuple('Span', ['start_s', 'end_s', 'label'])
 
