@@ -23,7 +23,8 @@ from sk_tracking.learning.algorithms import TrainingError
 from sk_tracking.learning.bundle import Bundle, load, models_dir
 from sk_tracking.learning.detector import Detector
 from sk_tracking.learning.trainer import train_to_bundle
-from sk_tracking.learning.training import nobody_rows, required_parts, train
+from sk_tracking.learning.training import train
+from sk_tracking.learning.training_rows import nobody_rows, required_parts
 from sk_tracking.perception.layout import (ABSENT, ALL_ZERO, NOBODY, ONE_POINT, POINT_TOLERANCE, Layout,
                                            part_problem)
 

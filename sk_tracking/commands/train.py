@@ -10,7 +10,7 @@ from sk_tracking.learning import algorithms as registry
 from sk_tracking.learning import splits
 from sk_tracking.learning import selection
 from sk_tracking.learning import trainer
-from sk_tracking.learning import training
+from sk_tracking.learning import training_rows
 from sk_tracking.learning.bundle import BundleError
 from sk_tracking.perception.layout import LayoutError, parse_parts
 
@@ -49,7 +49,7 @@ def register(subparsers):
                    help='classifier parameter, e.g. gb.n_estimators=50 (repeatable)')
     p.add_argument('--drop-class', action='append', default=[], metavar='NAME',
                    help='leave the rows of this class out (repeatable); a class with fewer than %d rows '
-                        'is refused otherwise' % training.MIN_ROWS_PER_CLASS)
+                        'is refused otherwise' % training_rows.MIN_ROWS_PER_CLASS)
     p.add_argument('--drop-empty', action='store_true',
                    help='leave out rows in which nobody was found (every part all zero, or a part with all '
                         'its landmarks in one point); without it such rows are refused, naming their lines')

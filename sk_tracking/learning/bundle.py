@@ -180,7 +180,7 @@ class Bundle:
 
     @classmethod
     def from_training(cls, result, source=''):
-        """A bundle of a ``training.TrainingResult``'s chosen model."""
+        """A bundle of a ``training_result.TrainingResult``'s chosen model."""
         return cls(model=result.model, classes=[str(c) for c in result.model.classes_],
                    layout=result.layout, features=result.features,
                    required_parts=result.required_parts, metrics=result.metrics(), source=source)

@@ -8,7 +8,8 @@ import os
 from typing import Any, Iterable, Optional, Sequence, Tuple
 
 from sk_tracking.data.dataset import read_dataset
-from sk_tracking.learning.training import drop_classes, nobody_rows, train
+from sk_tracking.learning.training import train
+from sk_tracking.learning.training_rows import drop_classes, nobody_rows
 
 
 def confusion_png_bytes(result: Any, name: Optional[str] = None) -> bytes:

@@ -3,253 +3,27 @@
 The original project always kept the random forest; :func:`train` scores each pipeline
 on held-out rows (split by :mod:`sk_tracking.learning.splits`), optionally cross-validates,
 reports per-class precision and recall and a confusion matrix, times each model on one row
-at a time, and keeps the cheapest of the equally good (:mod:`sk_tracking.learning.selection`)."""
+at a time, and keeps the cheapest of the equally good (:mod:`sk_tracking.learning.selection`).
+The rows it refuses are :mod:`sk_tracking.learning.training_rows`'s; what it returns is a
+:class:`sk_tracking.learning.training_result.TrainingResult`."""
 
 import collections
 import time
-
-import numpy as np
+from typing import Any, Dict, Mapping, Optional, Sequence
 
 from sk_tracking.learning.algorithms import (DEFAULT_TEST_SIZE, DEFAULT_RANDOM_STATE, DEFAULT_ALGORITHMS,
                                              TrainingError, ALGORITHM_NAMES, parse_algorithms, make_pipeline,
                                              check_params, check_random_state)
 from sk_tracking.learning.selection import POLICIES, choose, noise_margin, predict_cost_ms, score_of
 from sk_tracking.learning.splits import split_dataset
-from sk_tracking.perception.layout import VALUES_PER_LANDMARK, part_problem
+from sk_tracking.learning.training_result import AlgorithmResult, TrainingResult
+from sk_tracking.learning.training_rows import check_class_counts, nobody_rows, required_parts
 
 
-#: Fewest rows a class needs to be trained on: one for the training rows, one to test.
-MIN_ROWS_PER_CLASS = 2
-
-
-AlgorithmResult = collections.namedtuple('AlgorithmResult', [
-    'name', 'model', 'accuracy', 'precision', 'recall', 'confusion', 'fit_s', 'cv_accuracy', 'predict_ms'])
-AlgorithmResult.__doc__ = """One fitted pipeline and its scores on the test rows.
-
-Attributes:
-    precision, recall: dict class -> score in [0, 1].
-    confusion: int array (n_classes, n_classes), rows true, columns predicted, in
-        ``TrainingResult.classes`` order.
-    fit_s: wall time of the fit, seconds.
-    cv_accuracy: list of per-fold accuracies, or None without cross-validation.
-    predict_ms: median wall time of classifying one row (the detector's per-frame cost).
-"""
-
-
-class TrainingResult:
-    """Everything one training run found; see :func:`train`.
-
-    Attributes:
-        results: OrderedDict name -> :class:`AlgorithmResult`.
-        chosen: the name of the algorithm kept (see ``selection``).
-        selection: the :class:`~sk_tracking.learning.selection.Selection` that chose it.
-        classes: sorted class names.
-        split: the :class:`Split` used.
-        layout, features: the input layout and feature kind.
-        required_parts: parts present in every training row, or every part of the
-            layout when none is (see :func:`required_parts`; a live frame without one of
-            them cannot be classified like the training data).
-    """
-
-    def __init__(self, results, selection, classes, split, layout, features, required_parts, settings):
-        self.results = results
-        self.selection = selection
-        self.chosen = selection.chosen
-        self.classes = classes
-        self.split = split
-        self.layout = layout
-        self.features = features
-        self.required_parts = required_parts
-        self.settings = settings
-
-    @property
-    def model(self):
-        """The chosen fitted pipeline."""
-        return self.results[self.chosen].model
-
-    @property
-    def n_train(self):
-        return len(self.split.train)
-
-    @property
-    def n_test(self):
-        return len(self.split.test)
-
-    def report(self):
-        """The ``--report-json`` document.
-
-        ``{"algorithms": {name: {"accuracy": ..., ...}}, "chosen": ..., "classes": [...],
-        "n_train": ..., "n_test": ..., "selection": {"policy", "best", "margin", "candidates",
-        "reason"}}``; each algorithm also carries its per-class precision and recall, fit
-        time, per-frame cost (``predict_ms``) and, with cross-validation, its fold accuracies.
-        """
-        algorithms = collections.OrderedDict()
-        for name, r in self.results.items():
-            entry = collections.OrderedDict([
-                ('accuracy', r.accuracy),
-                ('precision', r.precision),
-                ('recall', r.recall),
-                ('fit_s', round(r.fit_s, 4)),
-                ('predict_ms', round(r.predict_ms, 4)),
-            ])
-            if r.cv_accuracy is not None:
-                entry['cv_accuracy'] = r.cv_accuracy
-            algorithms[name] = entry
-        return collections.OrderedDict([
-            ('algorithms', algorithms),
-            ('chosen', self.chosen),
-            ('classes', list(self.classes)),
-            ('n_train', self.n_train),
-            ('n_test', self.n_test),
-            ('selection', collections.OrderedDict([
-                ('policy', self.selection.policy), ('best', self.selection.best),
-                ('margin', round(self.selection.margin, 4)), ('candidates', list(self.selection.candidates)),
-                ('reason', self.selection.reason)])),
-        ])
-
-    def metrics(self):
-        """The chosen model's scores and the run's settings, for the bundle."""
-        r = self.results[self.chosen]
-        return {
-            'algorithm': self.chosen,
-            'accuracy': r.accuracy,
-            'precision': r.precision,
-            'recall': r.recall,
-            'cv_accuracy': r.cv_accuracy,
-            'predict_ms': round(r.predict_ms, 4),
-            'selection_reason': self.selection.reason,
-            'split': self.split.kind,
-            'split_note': self.split.note,
-            'n_train': self.n_train,
-            'n_test': self.n_test,
-            'all_accuracy': {name: res.accuracy for name, res in self.results.items()},
-            'settings': self.settings,
-        }
-
-    def table(self):
-        """The accuracies and per-frame costs as a text table, the kept one marked with '*'."""
-        lines = ['algo  pipeline                     accuracy  cv_mean  fit_s  ms/frame']
-        for name, r in self.results.items():
-            cv = '%.3f' % np.mean(r.cv_accuracy) if r.cv_accuracy else '-'
-            lines.append('%-4s  %-27s  %8.3f  %7s  %5.2f  %8.2f%s' % (
-                name, ALGORITHM_NAMES.get(name, name), r.accuracy, cv, r.fit_s, r.predict_ms,
-                '  *' if name == self.chosen else ''))
-        lines.append('split: %s, %d train / %d test rows%s' % (
-            self.split.kind, self.n_train, self.n_test, (' (%s)' % self.split.note) if self.split.note else ''))
-        lines.append('kept: %s' % self.selection.reason)
-        return '\n'.join(lines)
-
-    def per_class_table(self):
-        """Per-class precision and recall of the chosen model."""
-        r = self.results[self.chosen]
-        lines = ['class                 precision  recall']
-        for c in self.classes:
-            lines.append('%-20s  %9.3f  %6.3f' % (c, r.precision[c], r.recall[c]))
-        return '\n'.join(lines)
-
-
-def required_parts(X, layout):
-    """The parts a frame must carry to be classified like the rows ``X``.
-
-    The parts that are a detection (:func:`sk_tracking.perception.layout.part_problem`
-    finds nothing wrong) in every row; when no part is in every row, every part of
-    ``layout``: a model always knows what it needs, and a frame without its parts is
-    never classified (DESIGN.md: "nobody" is never a class).
-    """
-    X = np.asarray(X, dtype=np.float64)
-    out = []
-    for part, size in zip(layout.parts, layout.sizes):
-        problems = part_problem(X[:, layout.slice_of(part)].reshape(len(X), size, VALUES_PER_LANDMARK))
-        if len(X) and (problems == '').all():
-            out.append(part)
-    return tuple(out) or tuple(layout.parts)
-
-
-#: CSV lines named in a refusal of rows that hold nobody (the rest are counted).
-SHOWN_LINES = 10
-
-
-def nobody_rows(dataset, lines=True, drop=False):
-    """Refuses (or drops) the rows in which nobody was found; "nobody" is never a class.
-
-    A row holds nobody when no part is a detection (every part all zero or with all
-    its landmarks in one point) or when a part is degenerate (see
-    :meth:`sk_tracking.perception.layout.Layout.frame_problems`, the check the recorder
-    and the detector use too).
-
-    Args:
-        dataset: a per-frame :class:`sk_tracking.data.dataset.Dataset`.
-        lines: name CSV lines (row ``i`` is line ``i + 2`` of a file
-            :func:`sk_tracking.data.dataset.read_dataset` read, before any row was
-            left out); False names 0-based rows.
-        drop: leave such rows out instead of refusing them.
-
-    Returns:
-        (dataset without those rows, number of rows dropped).
-
-    Raises:
-        TrainingError: naming the file, the lines and why, when such rows exist and
-            ``drop`` is false.
-    """
-    if dataset.X.shape[1] != dataset.layout.n_values:
-        return dataset, 0  # a motion dataset (several frames per row) is checked by its own trainer
-    problems = dataset.layout.frame_problems(dataset.X) if len(dataset.X) else np.array([], dtype=str)
-    bad = np.flatnonzero(problems != '')
-    if not len(bad):
-        return dataset, 0
-    if not drop:
-        where = ('line %d' if lines else 'row %d')
-        offset = 2 if lines else 0
-        shown = '; '.join((where + ': %s (class %s)') % (i + offset, problems[i], dataset.y[i])
-                          for i in bad[:SHOWN_LINES])
-        more = ' (and %d more)' % (len(bad) - SHOWN_LINES) if len(bad) > SHOWN_LINES else ''
-        raise TrainingError('%s: %d of %d rows hold nobody, refusing to train on them ("nobody" is never a '
-                            'class): %s%s; leave them out with --drop-empty, or record again'
-                            % (dataset.path or 'the dataset', len(bad), len(problems), shown, more))
-    keep = problems == ''
-    groups = dataset.groups[keep] if dataset.groups is not None else None
-    return dataset._replace(X=dataset.X[keep], y=dataset.y[keep], groups=groups), len(bad)
-
-
-def drop_classes(dataset, names):
-    """``dataset`` without the rows of the classes ``names`` (an explicit user choice).
-
-    Raises:
-        TrainingError: for a name that is not a class of the dataset.
-    """
-    names = [str(n) for n in names or ()]
-    if not names:
-        return dataset
-    unknown = sorted(set(names) - set(dataset.y))
-    if unknown:
-        raise TrainingError('cannot drop class %s: the dataset has classes %s'
-                            % (', '.join(unknown), ', '.join(sorted(set(dataset.y)))))
-    keep = ~np.isin(dataset.y, names)
-    groups = dataset.groups[keep] if dataset.groups is not None else None
-    return dataset._replace(X=dataset.X[keep], y=dataset.y[keep], groups=groups)
-
-
-def check_class_counts(y, minimum=MIN_ROWS_PER_CLASS):
-    """Refuses classes with fewer than ``minimum`` rows, naming each with its count.
-
-    A class with one row cannot be both trained on and tested; left in, it ends up on
-    one side only and the saved model silently lacks it.
-
-    Raises:
-        TrainingError: naming the classes and their counts.
-    """
-    counts = collections.Counter(y)
-    small = sorted((c, n) for c, n in counts.items() if n < minimum)
-    if small:
-        raise TrainingError('class %s: each class needs at least %d rows to be trained and tested; record '
-                            'more, or leave it out explicitly with --drop-class NAME'
-                            % (', '.join('%s has %d row%s' % (c, n, '' if n == 1 else 's') for c, n in small),
-                               minimum))
-
-
-def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_size=DEFAULT_TEST_SIZE,
-          random_state=DEFAULT_RANDOM_STATE, split='auto', cv_folds=0, params=None, progress=False,
-          selection='cheapest'):
+def train(dataset: Any, algorithms: Sequence[str] = DEFAULT_ALGORITHMS, features: str = 'normalised',
+          test_size: float = DEFAULT_TEST_SIZE, random_state: int = DEFAULT_RANDOM_STATE, split: str = 'auto',
+          cv_folds: int = 0, params: Optional[Mapping[str, Dict[str, Any]]] = None, progress: bool = False,
+          selection: str = 'cheapest') -> TrainingResult:
     """Fits every algorithm on the training rows, scores it on the test rows and times it.
 
     The score is the cross-validated mean accuracy when ``cv_folds`` is given, else the
@@ -273,9 +47,9 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
         a :class:`TrainingResult`.
 
     Raises:
-        TrainingError: on rows that hold nobody (:func:`nobody_rows`), fewer than two
-            classes, a class with fewer than
-            :data:`MIN_ROWS_PER_CLASS` rows, a class missing from the training rows,
+        TrainingError: on rows that hold nobody (:func:`~sk_tracking.learning.training_rows.nobody_rows`),
+            fewer than two classes, a class with fewer than
+            :data:`~sk_tracking.learning.training_rows.MIN_ROWS_PER_CLASS` rows, a class missing from the training rows,
             an unknown algorithm, parameters the classifier refuses, a bad split, or an
             unknown selection policy.
     """
@@ -304,7 +78,7 @@ def train(dataset, algorithms=DEFAULT_ALGORITHMS, features='normalised', test_si
                             'rows of it, or leave it out explicitly with --drop-class NAME'
                             % (the_split.kind, ', '.join(missing),
                                ', '.join('%s %d' % (c, int((dataset.y == c).sum())) for c in missing)))
-    results = collections.OrderedDict()
+    results: Dict[str, AlgorithmResult] = collections.OrderedDict()
     bar = tqdm(algorithms, desc='training', unit='model', disable=not progress, leave=False)
     for name in bar:
         bar.set_postfix_str(ALGORITHM_NAMES.get(name, name))
