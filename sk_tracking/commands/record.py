@@ -15,13 +15,17 @@ records which rows came from which source.
 
 The project files must resolve (symlinks followed) inside ``--data-dir``;
 ``--allow-outside`` accepts a ``PROJECT.csv`` or ``.json`` that is a symlink to elsewhere.
+
+The loops that read the frames or messages and write the rows are
+:mod:`sk_tracking.commands.recording_loops`; this module is the command: its options,
+the checks before anything is read, and what it says at the end.
 """
 
 import json
 import os
 import sys
 
-from sk_tracking.commands import bags
+from sk_tracking.commands.recording_loops import record_bag, record_frames
 from sk_tracking.core import paths
 from sk_tracking.core.params import ParameterError
 from sk_tracking.data import dataset_writer
@@ -30,7 +34,7 @@ from sk_tracking.data.interactive_prompts import ask_interactively
 from sk_tracking.data.recording_schedule import SCHEDULE_PARAMETERS, RecordingSchedule, parse_classes
 from sk_tracking.data.span_labels import LabelsError, SpanLabels
 from sk_tracking.perception.landmark_detector import SOLUTION_PARTS, SOLUTIONS, LandmarkDetector, PerceptionError
-from sk_tracking.perception.layout import Layout, LayoutError, parse_parts
+from sk_tracking.perception.layout import LayoutError, parse_parts
 from sk_tracking.perception.source_registry import open_source
 from sk_tracking.perception.sources import SourceError
 from sk_tracking.perception.video_source import open_video_file
@@ -77,50 +81,6 @@ def is_bag(path):
     return str(path).lower().endswith('.bag') and os.path.isfile(path)
 
 
-def record_frames(source, detector, writer, labeller, live=False, max_frames=None):
-    """Runs MediaPipe on the frames that get a label and writes them.
-
-    Args:
-        source: a sources.FrameSource.
-        detector: a perception.LandmarkDetector (anything with ``process`` and ``layout``).
-        writer: a dataset_writer.DatasetWriter of ``detector.layout``.
-        labeller: a SpanLabels (video time) or a RecordingSchedule (frame time).
-        live: take a frame's wall-clock stamp as its time (cameras), not its video time.
-        max_frames: stop after this many frames.
-
-    Returns:
-        the number of frames read.
-    """
-    frames = 0
-    for frame in source:
-        if max_frames is not None and frames >= max_frames:
-            break
-        frames += 1
-        t_s = frame.stamp_s if live else frame.source_time_s
-        if isinstance(labeller, RecordingSchedule):
-            if labeller.recording_at(t_s):
-                # Look first: a frame in which nobody was found must not count as a sample.
-                h_key, present = detector.layout.pack(detector.process(frame.image).landmarks)
-                label = labeller.label(t_s, usable=not detector.layout.frame_problems(h_key, present))
-                writer.write(label, h_key.tolist() if label else (), present if label else None)
-                if labeller.done:
-                    break
-                continue
-            label = labeller.label(t_s)
-        else:
-            if t_s >= labeller.end_s:
-                break  # nothing labelled after the last span
-            label = labeller.label_at(t_s)
-        if not label:
-            writer.write('', ())  # counted as unlabelled; no need to run MediaPipe
-        else:
-            h_key, present = detector.layout.pack(detector.process(frame.image).landmarks)
-            writer.write(label, h_key.tolist(), present)
-        if isinstance(labeller, RecordingSchedule) and labeller.done:
-            break
-    return frames
-
-
 def announced_frames(path):
     """The frame count a video file's container announces, or None (cameras, folders, unknown)."""
     import cv2
@@ -163,54 +123,6 @@ def end_warnings(spans, frames_read, fps, announced=None):
             out.append('span %g-%g s (%s) runs past the video\'s end at %.2f s: only %g-%.2f s labelled'
                        % (span.start_s, span.end_s, span.label, end_s, span.start_s, end_s))
     return out
-
-
-def bag_messages(path, topic=None):
-    """Yields (t_s, msg) of the Holistic messages in a bag (:func:`sk_tracking.commands.bags.read_bag`).
-
-    Raises:
-        CommandError: when the bag cannot be read, or the topic is absent or ambiguous.
-    """
-    for _, t_s, msg in bags.read_bag(path, topic, ((bags.HOLISTIC_TYPE,),)):
-        yield t_s, msg
-
-
-def record_bag(path, csv_path, required_parts, spans=None, topic=None, max_frames=None, json_path=None):
-    """Writes the labelled messages of a bag (relabelled by ``spans`` when given).
-
-    ``csv_path`` and ``json_path`` are the checked project files (``projects.project_paths``).
-
-    Returns:
-        (writer or None when nothing was labelled, messages read, malformed messages).
-    """
-    writer = None
-    layouts = {}
-    messages = malformed = 0
-    t0 = None
-    for t_s, msg in bag_messages(path, topic):
-        if max_frames is not None and messages >= max_frames:
-            break
-        messages += 1
-        t0 = t_s if t0 is None else t0
-        try:
-            parts = tuple(msg.parts)
-            layout = layouts.get(parts) or layouts.setdefault(parts, Layout(parts))
-            layout.unpack(msg.H_Key, list(msg.present))  # the listener's checks: length, NaN, flags
-        except LayoutError:
-            malformed += 1
-            continue
-        label = spans.label_at(t_s - t0) if spans is not None else msg.Name
-        if writer is None:
-            if not label:
-                continue
-            writer = dataset_writer.DatasetWriter(csv_path, layout, os.path.basename(path), required_parts,
-                                           json_path=json_path)
-        try:
-            writer.write(label, msg.H_Key, msg.present, layout)
-        except BaseException:
-            writer.discard_if_empty()  # a failed recording leaves no header-only project
-            raise
-    return writer, messages, malformed
 
 
 def nothing_written(writer, n_read, unit):
