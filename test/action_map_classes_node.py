@@ -24,7 +24,8 @@ import motion_synthetic as ms  # noqa: E402
 from faults_replay_node import MODEL, SCRIPTS, train_bundle  # noqa: E402
 
 from sk_tracking import motion  # noqa: E402
-from sk_tracking.learning.bundle import Bundle, models_dir  # noqa: E402
+from sk_tracking.learning.bundle import Bundle  # noqa: E402
+from sk_tracking.learning.models_folder import models_dir  # noqa: E402
 
 START_TIMEOUT_S = 90  # generous: the machine is shared; a good map never ends the node
 

@@ -34,7 +34,8 @@ from media import SHARED_MEDIA, REGISTRY_MEDIA  # noqa: E402
 from ros_helpers import messages_taken, wait_for  # noqa: E402
 
 from sk_tracking.data.dataset import Dataset  # noqa: E402
-from sk_tracking.learning.bundle import Bundle, models_dir  # noqa: E402
+from sk_tracking.learning.bundle import Bundle  # noqa: E402
+from sk_tracking.learning.models_folder import models_dir  # noqa: E402
 from sk_tracking.learning.training import train
 from sk_tracking.msg import Gesture, Holistic  # noqa: E402
 from sk_tracking.perception.landmarks import Pose  # noqa: E402

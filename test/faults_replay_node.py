@@ -56,7 +56,8 @@ def go_frame(seq, name='', stamp=None):
 
 def train_bundle(data_dir):
     """Trains the GO/STOP bundle on synthetic poses into ``data_dir``; returns the actions YAML path."""
-    from sk_tracking.learning.bundle import Bundle, models_dir
+    from sk_tracking.learning.bundle import Bundle
+    from sk_tracking.learning.models_folder import models_dir
     from sk_tracking.learning.training import train
     result = train(synthetic.dataset(classes=CLASSES, per_class=30), algorithms='lr', cv_folds=0)
     Bundle.from_training(result).save(os.path.join(models_dir(data_dir), MODEL))

@@ -32,7 +32,8 @@ import motion_synthetic as ms  # noqa: E402
 from ros_helpers import publish_taken, wait_for  # noqa: E402
 
 from sk_tracking import motion  # noqa: E402
-from sk_tracking.learning.bundle import Bundle, models_dir  # noqa: E402
+from sk_tracking.learning.bundle import Bundle  # noqa: E402
+from sk_tracking.learning.models_folder import models_dir  # noqa: E402
 from sk_tracking.msg import Gesture, Holistic  # noqa: E402
 from sk_tracking.perception.layout import Layout  # noqa: E402
 

@@ -12,7 +12,8 @@ import rospkg
 import rospy
 
 import synthetic
-from sk_tracking.learning.bundle import Bundle, models_dir
+from sk_tracking.learning.bundle import Bundle
+from sk_tracking.learning.models_folder import models_dir
 from sk_tracking.learning.training import train
 from sk_tracking.msg import Holistic
 from sk_tracking.perception.landmark_detector import Detection

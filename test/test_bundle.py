@@ -10,8 +10,8 @@ import pytest
 import synthetic
 
 from sk_tracking.learning import bundle_format
-from sk_tracking.learning.bundle import (Bundle, BundleError, LayoutMismatchError, list_bundles, load,
-                                         models_dir, resolve, version_warnings)
+from sk_tracking.learning.bundle import Bundle, BundleError, LayoutMismatchError, load, version_warnings
+from sk_tracking.learning.models_folder import list_bundles, models_dir, resolve
 from sk_tracking.learning.bundle_format import read_meta
 from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import Layout, LayoutError

@@ -13,7 +13,8 @@ import synthetic
 from sk_tracking import cli
 from sk_tracking.data.dataset import Dataset
 from sk_tracking.data.dataset_writer import save_dataset
-from sk_tracking.learning.bundle import Bundle, models_dir
+from sk_tracking.learning.bundle import Bundle
+from sk_tracking.learning.models_folder import models_dir
 from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import Layout
 

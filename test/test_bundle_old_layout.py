@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from sk_tracking.learning import class_paths
-from sk_tracking.learning.bundle import BundleError, load, models_dir
+from sk_tracking.learning.bundle import BundleError, load
+from sk_tracking.learning.models_folder import models_dir
 from sk_tracking.learning.features import NormalisedFeatures, RawFeatures
 from sk_tracking.learning.motion_features import MotionFeatures
 

@@ -22,6 +22,7 @@ from sk_tracking import motion
 from sk_tracking.data import dataset
 from sk_tracking.learning import algorithms
 from sk_tracking.learning import bundle
+from sk_tracking.learning import models_folder
 from sk_tracking.learning import features
 from sk_tracking.learning import training
 from sk_tracking.perception.layout import Layout
@@ -52,18 +53,18 @@ def every_bundle(tmp_path_factory):
         for kind in algorithms.FEATURE_KINDS:
             result = _quiet_train(pose, algorithm, kind)
             saved['%s-%s' % (algorithm, kind)] = bundle.Bundle.from_training(result).save(
-                os.path.join(bundle.models_dir(data_dir), '%s-%s' % (algorithm, kind)))
+                os.path.join(models_folder.models_dir(data_dir), '%s-%s' % (algorithm, kind)))
     # The drone's learned interpreter: an MLP on one hand, with each optimiser.
     for solver in ('adam', 'sgd'):
         result = _quiet_train(hand, 'mlp', 'normalised', {'mlp': {'solver': solver, 'max_iter': 50}})
         saved['drone-' + solver] = bundle.Bundle.from_training(result).save(
-            os.path.join(bundle.models_dir(data_dir), 'drone-' + solver))
+            os.path.join(models_folder.models_dir(data_dir), 'drone-' + solver))
     recordings = mm.seed_recordings(ms.synthetic_hand())
     for algorithm in ('lr', 'rf', 'mlp'):
         result, _, _ = mm.train_on(recordings, samples=5, algorithms=(algorithm,))
         result.settings['motion'] = {'window_s': motion.DEFAULT_WINDOW_S, 'n_frames': motion.DEFAULT_N_FRAMES}
         saved['motion-' + algorithm] = bundle.Bundle.from_training(result).save(
-            os.path.join(bundle.models_dir(data_dir), 'motion-' + algorithm))
+            os.path.join(models_folder.models_dir(data_dir), 'motion-' + algorithm))
     return data_dir, saved
 
 

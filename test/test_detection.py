@@ -206,7 +206,7 @@ def test_detector_config_reads_defaults_and_names_bad_parameters(tmp_path):
 
 def test_build_detector_loads_bundle_thresholds_and_actions(bundles, tmp_path):
     import os
-    from sk_tracking.learning.bundle import models_dir
+    from sk_tracking.learning.models_folder import models_dir
     bundles['lr'].save(os.path.join(models_dir(str(tmp_path)), 'demo'))
     actions = tmp_path / 'actions.yaml'
     actions.write_text('mapping:\n  GO: {action: GO, min_probability: 0.5}\n')

@@ -10,6 +10,7 @@ import pytest
 from sk_tracking.control.drone import DroneCommander, DroneConfig, DroneConfigError, LearnedInterpreter, as_right_hand
 from sk_tracking.data import dataset as datasets
 from sk_tracking.learning import bundle
+from sk_tracking.learning import models_folder
 from sk_tracking.learning import training
 from sk_tracking.perception.layout import Layout
 from sk_tracking.rules.hand import ExtensionRules
@@ -49,7 +50,7 @@ def trained(recorded, tmp_path_factory):
     dataset = datasets.Dataset(X[keep], y[keep], LAYOUT, groups[keep], {}, '')
     result = training.train(dataset, algorithms=('mlp',), split='stratified')
     data_dir = tmp_path_factory.mktemp('data')
-    path = os.path.join(bundle.models_dir(str(data_dir)), 'drone_hands' + bundle.EXTENSION)
+    path = os.path.join(models_folder.models_dir(str(data_dir)), 'drone_hands' + bundle.EXTENSION)
     bundle.Bundle.from_training(result, source='asl video').save(path)
     return result, str(data_dir)
 

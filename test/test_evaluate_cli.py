@@ -355,7 +355,8 @@ def test_a_model_on_a_holistic_bag(tmp_path, capsys):
     """--model: a bundle trained on synthetic poses, judged on other rows of the same poses
     (1 s each: GO, LEFT, STOP), and one message with nobody in it inside the GO span."""
     import synthetic
-    from sk_tracking.learning.bundle import Bundle, models_dir
+    from sk_tracking.learning.bundle import Bundle
+    from sk_tracking.learning.models_folder import models_dir
     from sk_tracking.learning.training import train
     result = train(synthetic.dataset(), algorithms='lr')
     Bundle.from_training(result).save(os.path.join(models_dir(str(tmp_path)), 'poses'))

@@ -25,6 +25,7 @@ from sk_tracking.data import validation
 from sk_tracking.data.dataset import DatasetWarning, read_dataset  # noqa: E402
 from sk_tracking.data.project import DatasetError
 from sk_tracking.learning import bundle as bundles  # noqa: E402
+from sk_tracking.learning import models_folder  # noqa: E402
 from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import Layout, LayoutError  # noqa: E402
 
@@ -153,7 +154,7 @@ def test_one_class_only_is_refused_by_the_train_command(tmp_path):
                           '--algorithms', 'lr'], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert out.returncode != 0
     assert 'need at least two classes to train' in out.stderr + out.stdout
-    assert not os.path.isdir(bundles.models_dir(str(tmp_path))) or not os.listdir(bundles.models_dir(str(tmp_path)))
+    assert not os.path.isdir(models_folder.models_dir(str(tmp_path))) or not os.listdir(models_folder.models_dir(str(tmp_path)))
 
 
 def test_a_torn_last_line_is_dropped_with_a_warning_naming_it(good_csv):
@@ -200,7 +201,7 @@ def trained():
 
 
 def test_a_truncated_bundle_is_refused(trained, tmp_path):
-    path = bundles.Bundle.from_training(trained).save(os.path.join(bundles.models_dir(str(tmp_path)), 'm'))
+    path = bundles.Bundle.from_training(trained).save(os.path.join(models_folder.models_dir(str(tmp_path)), 'm'))
     data = open(path, 'rb').read()
     with open(path, 'wb') as f:
         f.write(data[:len(data) // 2])
@@ -209,7 +210,7 @@ def test_a_truncated_bundle_is_refused(trained, tmp_path):
 
 
 def test_a_bundle_with_a_flipped_model_byte_is_refused(trained, tmp_path):
-    path = bundles.Bundle.from_training(trained).save(os.path.join(bundles.models_dir(str(tmp_path)), 'm'))
+    path = bundles.Bundle.from_training(trained).save(os.path.join(models_folder.models_dir(str(tmp_path)), 'm'))
     with zipfile.ZipFile(path) as z:
         members = {n: z.read(n) for n in z.namelist()}
     name = next(n for n in members if not n.endswith('.json'))
@@ -224,7 +225,7 @@ def test_a_bundle_with_a_flipped_model_byte_is_refused(trained, tmp_path):
 
 
 def test_a_bundle_for_other_parts_is_refused_naming_both(trained, tmp_path):
-    path = bundles.Bundle.from_training(trained).save(os.path.join(bundles.models_dir(str(tmp_path)), 'm'))
+    path = bundles.Bundle.from_training(trained).save(os.path.join(models_folder.models_dir(str(tmp_path)), 'm'))
     loaded = bundles.load(path, str(tmp_path))
     with pytest.raises(bundles.LayoutMismatchError,
                        match='trained on pose .* but the data carries right_hand,left_hand .*missing pose'):

@@ -26,6 +26,7 @@ import synthetic
 from sk_tracking import cli
 from sk_tracking.data.dataset_writer import save_dataset
 from sk_tracking.learning import bundle
+from sk_tracking.learning import models_folder
 from sk_tracking.learning import bundle_format
 from sk_tracking.learning.training import train
 from sk_tracking.perception.layout import Layout
@@ -137,7 +138,7 @@ def make_case(rng, members):
 def cases(good, tmp_path_factory):
     members, _ = good
     data_dir = str(tmp_path_factory.mktemp('fuzz'))
-    os.makedirs(bundle.models_dir(data_dir))
+    os.makedirs(models_folder.models_dir(data_dir))
     import warnings
     rng = random.Random(SEED)
     out = []
@@ -146,7 +147,7 @@ def cases(good, tmp_path_factory):
             warnings.simplefilter('ignore')  # zipfile warns about the duplicate names asked for
             description, data = make_case(rng, members)
         name = 'case_%03d' % i
-        with open(os.path.join(bundle.models_dir(data_dir), name + bundle.EXTENSION), 'wb') as f:
+        with open(os.path.join(models_folder.models_dir(data_dir), name + bundle.EXTENSION), 'wb') as f:
             f.write(data)
         out.append((name, description))
     return data_dir, out
@@ -182,7 +183,7 @@ def test_load_gives_a_bundle_or_one_bundle_error(cases):
 
 def test_list_bundles_lists_every_file_without_raising(cases):
     data_dir, named = cases
-    entries = bundle.list_bundles(data_dir)
+    entries = models_folder.list_bundles(data_dir)
     assert len(entries) == len(named)
     for entry in entries:
         assert (entry.meta is None) == bool(entry.error)

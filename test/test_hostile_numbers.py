@@ -95,7 +95,8 @@ def deep_project(tmp_path):
 
 @pytest.fixture(scope='module')
 def pose_bundle(tmp_path_factory):
-    from sk_tracking.learning.bundle import Bundle, models_dir
+    from sk_tracking.learning.bundle import Bundle
+    from sk_tracking.learning.models_folder import models_dir
     from sk_tracking.learning.training import train
     data_dir = str(tmp_path_factory.mktemp('models_data'))
     Bundle.from_training(train(synthetic.dataset(), algorithms='lr')).save(os.path.join(models_dir(data_dir), 'pose'))

@@ -20,7 +20,8 @@ from sk_tracking import cli
 from sk_tracking.data import dataset_writer
 from sk_tracking.data.dataset import read_dataset
 from sk_tracking.learning.algorithms import TrainingError
-from sk_tracking.learning.bundle import Bundle, load, models_dir
+from sk_tracking.learning.bundle import Bundle, load
+from sk_tracking.learning.models_folder import models_dir
 from sk_tracking.learning.detector import Detector
 from sk_tracking.learning.trainer import train_to_bundle
 from sk_tracking.learning.training import train

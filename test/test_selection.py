@@ -189,7 +189,8 @@ def test_the_trainer_node_passes_its_selection_on(tmp_path):
 
 def test_models_list_shows_the_cost_and_why_the_model_was_kept(tmp_path, capsys):
     from sk_tracking import cli
-    from sk_tracking.learning.bundle import Bundle, models_dir
+    from sk_tracking.learning.bundle import Bundle
+    from sk_tracking.learning.models_folder import models_dir
     result = training.train(separable_dataset(), algorithms=['rf', 'lr'], params={'rf': {'n_estimators': 100}})
     Bundle.from_training(result).save(os.path.join(models_dir(str(tmp_path)), 'pose'))
     assert cli.main(['models', 'list', '--data-dir', str(tmp_path)]) == 0

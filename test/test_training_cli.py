@@ -10,7 +10,8 @@ import synthetic
 from media import SHARED_MEDIA, shared
 
 from sk_tracking.cli import main
-from sk_tracking.learning.bundle import load, models_dir
+from sk_tracking.learning.bundle import load
+from sk_tracking.learning.models_folder import models_dir
 
 FAST = ['--set', 'rf.n_estimators=5', '--set', 'gb.n_estimators=5', '--no-progress']
 

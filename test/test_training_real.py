@@ -8,7 +8,8 @@ import numpy as np
 from media import SHARED_MEDIA, registry, shared
 
 from sk_tracking.data.dataset import Dataset
-from sk_tracking.learning.bundle import Bundle, load, models_dir
+from sk_tracking.learning.bundle import Bundle, load
+from sk_tracking.learning.models_folder import models_dir
 from sk_tracking.learning.training import train
 
 

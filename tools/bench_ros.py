@@ -313,7 +313,8 @@ def _latency_bundle(data_dir, frames, progress):
     (pose) is absent on a blank frame, so robot control moves and stops with the frames.
     """
     import numpy as np
-    from sk_tracking.learning.bundle import Bundle, models_dir
+    from sk_tracking.learning.bundle import Bundle
+    from sk_tracking.learning.models_folder import models_dir
     from sk_tracking.perception.layout import Layout
     from sk_tracking.perception.landmark_detector import LandmarkDetector
     from sk_tracking.data.dataset import Dataset

@@ -5,6 +5,7 @@ import os
 
 from sk_tracking.data import project
 from sk_tracking.learning import bundle as bundles
+from sk_tracking.learning import models_folder
 
 
 def register(subparsers):
@@ -23,7 +24,7 @@ def register(subparsers):
 
 
 def summary(entry):
-    """One bundle's listing entry (a ``bundle.BundleEntry``) as a dict."""
+    """One bundle's listing entry (a ``models_folder.BundleEntry``) as a dict."""
     path, meta = entry.path, entry.meta
     name = os.path.basename(path)[:-len(bundles.EXTENSION)]
     if meta is None:
@@ -42,12 +43,12 @@ def _is_number(value):
 
 
 def run_list(args):
-    entries = [summary(e) for e in bundles.list_bundles(args.data_dir)]
+    entries = [summary(e) for e in models_folder.list_bundles(args.data_dir)]
     if args.json:
         print(json.dumps(entries, indent=1))
         return 0
     if not entries:
-        print('no bundles in %s' % bundles.models_dir(args.data_dir))
+        print('no bundles in %s' % models_folder.models_dir(args.data_dir))
         return 0
     for e in entries:
         if 'error' in e:

@@ -13,9 +13,10 @@ from sk_tracking.core import paths
 from sk_tracking.data import project
 from sk_tracking.learning import algorithms
 from sk_tracking.learning import splits
-from sk_tracking.learning import bundle
+from sk_tracking.learning import models_folder
 from sk_tracking.learning import trainer
-from sk_tracking.learning.bundle import BundleError, models_dir
+from sk_tracking.learning.bundle import BundleError
+from sk_tracking.learning.models_folder import models_dir
 
 
 def register(subparsers):
@@ -45,7 +46,7 @@ def run(args):
     try:
         # Checked before training: a bad --out costs no fit and leaves nothing, and the
         # bundle never replaces the dataset, a project's file or another model.
-        out = bundle.output_path(out, data_dir, args.allow_outside)
+        out = models_folder.output_path(out, data_dir, args.allow_outside)
         project.check_outputs([('bundle', out)], data_dir, inputs=[args.csv], replace_hint='--replace',
                               own=[out] if trainer.replaceable_bundle(out, args.csv, args.replace) else [])
     except paths.PathError as exc:

@@ -63,7 +63,8 @@ TrainingRun = collections.namedtuple('TrainingRun', ['result', 'bundle_path', 'c
 
 def default_bundle_path(data_dir: str, csv_path: str) -> str:
     """``<data_dir>/models/<csv name>.skbundle``."""
-    from sk_tracking.learning.bundle import EXTENSION, models_dir
+    from sk_tracking.learning.bundle import EXTENSION
+    from sk_tracking.learning.models_folder import models_dir
     return os.path.join(models_dir(data_dir), os.path.splitext(os.path.basename(csv_path))[0] + EXTENSION)
 
 
@@ -97,7 +98,7 @@ def output_paths(csv_path: str, data_dir: str, out: Optional[str] = None, report
         csv_path: the dataset CSV (names the default bundle; an input).
         data_dir: the data directory; relative paths are taken in it.
         out: bundle path; default :func:`default_bundle_path`; ``.skbundle`` is added
-            when missing (see :func:`sk_tracking.learning.bundle.output_path`).
+            when missing (see :func:`sk_tracking.learning.models_folder.output_path`).
         report_json: path of the report, or None.
         confusion_png: PNG path; None for beside the bundle (``NAME.confusion.png``), ''
             for none.
@@ -113,7 +114,8 @@ def output_paths(csv_path: str, data_dir: str, out: Optional[str] = None, report
     """
     from sk_tracking.core.paths import writable_path
     from sk_tracking.data.project import check_outputs
-    from sk_tracking.learning.bundle import EXTENSION, output_path
+    from sk_tracking.learning.bundle import EXTENSION
+    from sk_tracking.learning.models_folder import output_path
     bundle_path = output_path(out or default_bundle_path(data_dir, csv_path), data_dir, allow_outside)
     if confusion_png is None:
         confusion_png = bundle_path[:-len(EXTENSION)] + '.confusion.png'
