@@ -17,7 +17,14 @@
          roslaunch sk_tracking demo.launch model:=/path/demo.skbundle data_dir:=/path/data
          roslaunch sk_tracking demo.launch model:=demo source:=0 video_time:=false
        rviz:=true opens RViz on the run (launch/rviz.launch, rviz/sk_tracking.rviz): the
-       Husky, TF, its path, the skeleton seen by the camera and the annotated image. -->
+       Husky, TF, its path, the skeleton seen by the camera and the annotated image.
+       bag:=true records the run's landmarks and odometry into DATA_DIR/BAG_NAME_<date>.bag
+       (scripts/bag_recorder.py). In video time the recorder is in the lockstep: the
+       publisher waits for it before the first frame and at every frame, so the bag holds
+       the whole run, and source:=bag:THAT.bag replays it to the same path:
+         roslaunch sk_tracking demo.launch model:=demo bag:=true
+         roslaunch sk_tracking demo.launch model:=demo source:=bag:$HOME/.ros/sk_tracking/demo_run_DATE.bag
+       (wall-clock time: rosbag record, which may miss the first frames). -->
   <arg name="performance" default="$(find sk_tracking)/config/demo_performance.yaml" doc="performance file: spans of a video's real frames, played as the input"/>
   <arg name="source" default="performance:$(arg performance)" doc="the input: performance:FILE, or a camera index, video, folder, topic:NAME or bag:FILE[:TOPIC] (a recorded run, replayed exactly in video time)"/>
   <arg name="roi" default="none" doc="crop x,y,w,h after the source's own (the performance crops to the person itself); none: no further crop"/>
@@ -40,6 +47,12 @@
   <arg name="train_report" default="none" doc="train --report-json of the model, for the summary (none: not reported)"/>
   <arg name="held_back" default="none" doc="evaluate --json of the model on frames held back from training, for the summary (none: not reported)"/>
   <arg name="rviz" default="false" doc="open RViz on the run (robot model, TF, path, skeleton, annotated image)"/>
+  <arg name="bag" default="false" doc="record H_Topic and odom into DATA_DIR/BAG_NAME_date.bag (in video time: every frame, the recorder in the lockstep)"/>
+  <arg name="bag_name" default="demo_run" doc="the recorded bag's name before its date"/>
+  <arg name="bag_dir" default="$(arg data_dir)" doc="where the recorded bag goes"/>
+  <!-- video time and a bag: the recorder acknowledges every frame too -->
+  <arg name="recorder_in_lockstep" value="$(eval str(bag).lower() == 'true' and str(video_time).lower() == 'true')"/>
+  <arg name="lockstep_topics" value="$(eval '/simulator/commanded,/demo_monitor/seen' + (',/bag_recorder/recorded' if recorder_in_lockstep else ''))"/>
 
   <include file="$(find sk_tracking)/launch/detect.launch">
     <arg name="source" value="$(arg source)"/>
@@ -54,7 +67,7 @@
     <arg name="smoothing_frames" value="$(arg smoothing_frames)"/>
     <arg name="video_time" value="$(arg video_time)"/>
     <arg name="clock_sync_topics" value="odom"/>
-    <arg name="sync_topics" value="/simulator/commanded,/demo_monitor/seen"/>
+    <arg name="sync_topics" value="$(arg lockstep_topics)"/>
     <arg name="sync_timeout_s" value="$(arg sync_timeout_s)"/>
     <arg name="workers" value="$(arg workers)"/>
   </include>
@@ -87,4 +100,7 @@
     <param name="held_back" value="$(arg held_back)" unless="$(eval held_back in ('', 'none'))"/>
     <param name="robot_config" value="$(arg robot)" type="str"/>
   </node>
+
+  <node if="$(arg bag)" pkg="sk_tracking" type="bag_recorder.py" name="bag_recorder" output="screen"
+        clear_params="true" args="$(eval ('--video-time ' if recorder_in_lockstep else '') + bag_dir + ' ' + bag_name + ' H_Topic odom')"/>
 </launch>

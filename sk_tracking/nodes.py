@@ -22,6 +22,7 @@ from sk_tracking.people.hri import HRI_PARAMETERS
 from sk_tracking.people.operator_config import OPERATOR_PARAMETERS, SHARED_PUBLISHER_PARAMETERS
 from sk_tracking.perception.publisher_config import PUBLISHER_PARAMETERS
 from sk_tracking.perception.skeleton_config import SKELETON_PARAMETERS
+from sk_tracking.perception.video_time import VIDEO_TIME_PARAMETERS
 from sk_tracking.sim.config import SIMULATOR_PARAMETERS
 from sk_tracking.viz.frames import STATIC_FRAME_PARAMETERS
 from sk_tracking.viz.trail import TRAIL_PARAMETERS
@@ -29,13 +30,15 @@ from sk_tracking.viz.trail import TRAIL_PARAMETERS
 #: program -> its Declaration, in the order the docs list them.
 DECLARATIONS = {
     'holistic_publisher.py': Declaration.combine(
-        'holistic_publisher.py', [PUBLISHER_PARAMETERS, SKELETON_PARAMETERS, SCHEDULE_PARAMETERS],
+        'holistic_publisher.py', [PUBLISHER_PARAMETERS, SKELETON_PARAMETERS, SCHEDULE_PARAMETERS,
+                                  VIDEO_TIME_PARAMETERS],
         'MediaPipe landmarks of every frame on H_Topic, with the skeleton and TF of the person'),
 
     # people: the operator publisher
     'operator_publisher.py': Declaration.combine(
         'operator_publisher.py',
-        [SHARED_PUBLISHER_PARAMETERS, SKELETON_PARAMETERS, OPERATOR_PARAMETERS, HRI_PARAMETERS],
+        [SHARED_PUBLISHER_PARAMETERS, SKELETON_PARAMETERS, OPERATOR_PARAMETERS, HRI_PARAMETERS,
+         VIDEO_TIME_PARAMETERS],
         "the operator's landmarks on H_Topic (the person who claimed control), every tracked body on REP 155 topics"),
 
     # data and learning: the logger, the trainer, the detector, motion gestures

@@ -3,13 +3,14 @@ same path as the run it recorded (issue #24 item 3, #25 item 2).
 
 Run 1 plays a performance of the registry video's real frames through the video-time
 chain of the video_time rostests (publisher -> gesture rule -> robot control -> the
-simulator following /clock; test/bag_replay_chain.launch) while ``rosbag record`` keeps
-``H_Topic`` and ``odom``. Run 2 replays that bag's Holistic messages (``bag:FILE``, its
-one Holistic topic) through the same chain, and run 3 a bag of the performance's frames
-as PNG CompressedImages (``bag:FILE:/camera/image``) through MediaPipe. Each run's base
-path (odometry at every frame's time) must match run 1's within 1 cm and 1 degree.
-Bad ``bag:`` values end the publisher with one line: exit 1 for a missing file, 2 for a
-topic the bag does not have.
+simulator following /clock; test/bag_replay_chain.launch) while the package's recorder
+(``bag_recorder.py --video-time``, inside the lockstep) keeps ``H_Topic`` and ``odom``:
+the bag holds the whole run, start-up probes and every frame. Run 2 replays that bag's
+Holistic messages (``bag:FILE``, its one Holistic topic) through the same chain, and run 3
+a bag of the performance's frames as PNG CompressedImages (``bag:FILE:/camera/image``)
+through MediaPipe. Each run's base path (odometry at every frame's time, every frame)
+must match run 1's within 1 cm and 1 degree. Bad ``bag:`` values end the publisher with
+one line: exit 1 for a missing file, 2 for a topic the bag does not have.
 """
 
 import math
@@ -29,19 +30,17 @@ from sk_tracking.perception.video_time import DEFAULT_CLOCK_START_S, VideoClock
 rosbag = pytest.importorskip('rosbag')
 rosgraph = pytest.importorskip('rosgraph')
 
-pytestmark = pytest.mark.system  # starts programs (roscore, roslaunch, rosbag): make test only, not make test-fast
+pytestmark = pytest.mark.system  # starts programs (roscore, roslaunch): make test only, not make test-fast
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PERFORMANCE = os.path.join(HERE, 'video_time_performance.yaml')
 CHAIN = os.path.join(HERE, 'bag_replay_chain.launch')
 RUN_DEADLINE_S = 400
 DEADLINE_S = 60
-#: The replay is exact (0.0 mm) when the recorded bag holds the run's first frames; rosbag
-#: record connects on its own time and sometimes misses them, and the replay then starts a
-#: frame late: 14.5 mm and 0.43 deg off in a fresh-clone run. The issue's 1 cm needs a
-#: recorder inside the lockstep (not built); 3 cm still fails a replay that classifies or
-#: steps differently (rosbag play --clock: degrees apart).
-TOLERANCE_M = 0.03
+#: The issue's bound, at every frame. A bag that holds the whole run (the recorder in the
+#: lockstep makes sure of it) replays exactly (0.0 mm); one that missed the run's first
+#: frame (rosbag record connecting late) replayed 14.5 mm and 0.43 deg off.
+TOLERANCE_M = 0.01
 TOLERANCE_DEG = 1.0
 
 
@@ -70,46 +69,24 @@ def master(tmp_path_factory):
     core.wait(30)
 
 
-def wait_subscribed(master, node, topics):
-    """Waits until ``node`` subscribes to every one of ``topics`` (the master's view)."""
-    deadline = time.monotonic() + DEADLINE_S
-    while True:
-        _, subscribers, _ = master.getSystemState()
-        have = {topic for topic, nodes in subscribers if node in nodes}
-        if set(topics) <= have:
-            return
-        assert time.monotonic() < deadline, '%s subscribed only to %s of %s' % (node, sorted(have), topics)
-        time.sleep(0.2)
+def run_chain(env, source, bag_dir, clock_start_s=DEFAULT_CLOCK_START_S):
+    """One run of the chain on ``source``, H_Topic and odom recorded in the lockstep; (bag, log)."""
+    return recorded_launch(env, [CHAIN, 'source:=' + source, 'clock_start_s:=%g' % clock_start_s,
+                                 'record_dir:=%s' % bag_dir], bag_dir)
 
 
-def run_chain(env, master, source, bag_path, topics, clock_start_s=DEFAULT_CLOCK_START_S):
-    """One run of the chain on ``source`` with ``rosbag record`` of ``topics`` into ``bag_path``."""
-    return recorded_launch(env, master, [CHAIN, 'source:=' + source, 'clock_start_s:=%g' % clock_start_s],
-                           bag_path, topics)
-
-
-def recorded_launch(env, master, launch_args, bag_path, topics, timeout_s=RUN_DEADLINE_S):
-    """``roslaunch launch_args`` (it must end by itself) with ``rosbag record`` of ``topics`` into
-    ``bag_path``, the recorder subscribed before the launch starts; returns the launch's output."""
-    name = '/bag_replay_recorder_%d' % os.getpid()
-    # The recorder on the wall clock (the last run left /use_sim_time set): it records
-    # header stamps, and never waits for a /clock that may not come.
-    if master.hasParam('/use_sim_time'):
-        master.deleteParam('/use_sim_time')
-    recorder = subprocess.Popen(['rosbag', 'record', '-O', str(bag_path), '__name:=' + name[1:]] + list(topics),
-                                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                                start_new_session=True)
-    out = None
-    try:
-        wait_subscribed(master, name, topics)
-        out = subprocess.run(['roslaunch'] + list(launch_args), env=env, capture_output=True, text=True,
-                             timeout=timeout_s, stdin=subprocess.DEVNULL)
-    finally:
-        os.killpg(recorder.pid, signal.SIGINT)
-        _, err = recorder.communicate(timeout=DEADLINE_S)
-    log = (out.stdout + out.stderr) if out is not None else ''
-    assert os.path.exists(str(bag_path)), 'rosbag record wrote no %s: %s\n%s' % (bag_path, err[-2000:], log[-3000:])
-    return log
+def recorded_launch(env, launch_args, bag_dir, timeout_s=RUN_DEADLINE_S):
+    """``roslaunch launch_args``, which must end by itself with its recorder's one bag closed
+    in ``bag_dir``; returns (the bag's path, the launch's output)."""
+    os.makedirs(str(bag_dir), exist_ok=True)
+    out = subprocess.run(['roslaunch'] + list(launch_args), env=env, capture_output=True, text=True,
+                         timeout=timeout_s, stdin=subprocess.DEVNULL)
+    log = out.stdout + out.stderr
+    names = sorted(os.listdir(str(bag_dir)))
+    bags = [n for n in names if n.endswith('.bag')]
+    assert len(bags) == 1 and not any(n.endswith('.active') for n in names), (
+        'the recorder should leave one closed bag in %s, found %s\n%s' % (bag_dir, names, log[-3000:]))
+    return os.path.join(str(bag_dir), bags[0]), log
 
 
 def read_topic(path, topic):
@@ -134,54 +111,55 @@ def frame_stamps():
     return [round(clock.stamp_s(k), 6) for k in range(source.performance.n_frames + 1)]
 
 
-#: rosbag record connects to a publisher on its own time: on a busy machine it can miss a
-#: run's first frames (once 25 of 103 at load 15). The runs are compared where both bags
-#: have them, which must be most frames and the last.
-MIN_COVERAGE = 0.7
+def every_stamp(stamps, *recorded):
+    """``stamps`` (a run's frame times), checked to be in each of ``recorded`` (collections of stamps).
 
-
-def common_stamps(stamps, *recorded):
-    """The frame times every one of ``recorded`` (collections of stamps) holds, checked to be most and the last."""
-    common = [t for t in stamps if all(t in r for r in recorded)]
-    assert len(common) >= MIN_COVERAGE * len(stamps) and common and common[-1] == stamps[-1], (
-        'the bags hold only %d of %d frame times (first missing %s)'
-        % (len(common), len(stamps), [t for t in stamps if t not in common][:5]))
-    return common
+    With the recorder in the lockstep no frame is missing; ``rosbag record`` beside the
+    chain once lost a run's first 25 of 103 frames (load 15), which fails here.
+    """
+    for held in recorded:
+        missing = [t for t in stamps if t not in held]
+        assert not missing, 'a bag lacks %d of %d frame times: %s' % (len(missing), len(stamps), missing[:5])
+    return stamps
 
 
 def compare_paths(recorded, replayed, stamps):
-    """The worst (position m, heading deg) difference of two runs at the frame times both bags hold."""
+    """The worst (position m, heading deg) difference of two runs at every frame time (both bags hold each)."""
     worst_m = worst_deg = 0.0
-    for t in common_stamps(stamps, recorded, replayed):
+    for t in every_stamp(stamps, recorded, replayed):
         (x, y, yaw), (rx, ry, ryaw) = recorded[t], replayed[t]
         worst_m = max(worst_m, math.hypot(rx - x, ry - y))
         worst_deg = max(worst_deg, abs(math.degrees(math.atan2(math.sin(ryaw - yaw), math.cos(ryaw - yaw)))))
     return worst_m, worst_deg
 
 
+def landmark_stamps(path):
+    return [round(m.header.stamp.to_sec(), 6) for m in read_topic(path, '/H_Topic')]
+
+
 @pytest.fixture(scope='module')
 def recorded_run(master, tmp_path_factory):
-    """Run 1: the performance through the chain, H_Topic and odom recorded."""
-    env, graph = master
-    bag = tmp_path_factory.mktemp('run1') / 'run.bag'
-    log = run_chain(env, graph, 'performance:' + PERFORMANCE, bag, ['/H_Topic', '/odom'])
-    return bag, log
+    """Run 1: the performance through the chain, H_Topic and odom recorded; (bag, log)."""
+    env, _ = master
+    return run_chain(env, 'performance:' + PERFORMANCE, tmp_path_factory.mktemp('run1'))
 
 
 def test_the_recorded_run_drove_somewhere_and_its_bag_holds_every_frame(recorded_run):
     bag, log = recorded_run
     stamps = frame_stamps()
-    common_stamps(stamps, {round(m.header.stamp.to_sec(), 6) for m in read_topic(bag, '/H_Topic')})
+    held = landmark_stamps(bag)
+    every_stamp(stamps, set(held), set(poses(bag)))
+    # ... and the start-up probes before frame 0: the recorder answered them before the run began.
+    assert held[0] < stamps[0], 'the bag starts at %.3f s, not with the probes before %.3f s' % (held[0], stamps[0])
     end = poses(bag)[stamps[-1]]
     assert math.hypot(end[0], end[1]) > 0.3, 'the performance should drive the base somewhere: %s' % (end,)
 
 
 def test_a_bag_of_holistic_messages_replays_the_same_path(recorded_run, master, tmp_path):
-    env, graph = master
+    env, _ = master
     bag, _ = recorded_run
-    replay = tmp_path / 'replay.bag'
     # A bag keeps its recorded times: another clock_start_s changes nothing.
-    log = run_chain(env, graph, 'bag:%s' % bag, replay, ['/H_Topic', '/odom'], clock_start_s=7.0)
+    replay, log = run_chain(env, 'bag:%s' % bag, tmp_path / 'replay', clock_start_s=7.0)
     stamps = frame_stamps()
     worst_m, worst_deg = compare_paths(poses(bag), poses(replay), stamps)
     assert worst_m < TOLERANCE_M and worst_deg < TOLERANCE_DEG, (worst_m, worst_deg, log[-2000:])
@@ -195,9 +173,9 @@ def test_a_bag_of_holistic_messages_replays_the_same_path(recorded_run, master, 
                 found[t] = (list(m.H_Key), list(m.present))
         return found
     first, again = messages(bag), messages(replay)
-    assert set(again) <= set(stamps), 'the replay sent messages the run did not: %s' % sorted(set(again) - set(stamps))
-    common = common_stamps(stamps, first, again)
-    assert all(again[t] == first[t] for t in common), 'a replayed message differs from the recorded one'
+    assert set(again) == set(first) == set(stamps), (
+        'the runs sent other messages: %s' % sorted(set(again) ^ set(first) ^ set(stamps))[:5])
+    assert all(again[t] == first[t] for t in stamps), 'a replayed message differs from the recorded one'
     print('holistic bag replay: %d frames, worst %.2g m, %.2g deg' % (len(stamps), worst_m, worst_deg))
 
 
@@ -219,12 +197,11 @@ def write_image_bag(path, topic='/camera/image'):
 
 
 def test_a_bag_of_images_replays_the_same_path_through_mediapipe(recorded_run, master, tmp_path):
-    env, graph = master
+    env, _ = master
     bag, _ = recorded_run
     images = tmp_path / 'images.bag'
     write_image_bag(images)
-    replay = tmp_path / 'replay.bag'
-    log = run_chain(env, graph, 'bag:%s:/camera/image' % images, replay, ['/odom'], clock_start_s=7.0)
+    replay, log = run_chain(env, 'bag:%s:/camera/image' % images, tmp_path / 'replay', clock_start_s=7.0)
     worst_m, worst_deg = compare_paths(poses(bag), poses(replay), frame_stamps())
     assert worst_m < TOLERANCE_M and worst_deg < TOLERANCE_DEG, (worst_m, worst_deg, log[-2000:])
     print('image bag replay: worst %.2g m, %.2g deg' % (worst_m, worst_deg))

@@ -40,16 +40,9 @@ PENDING = {
     'rccar_movement.py',
     'user_tracking.py',
 }
-#: Parameters of the holistic publisher (and the operator publisher: video time) its
-#: declaration does not hold yet (video time, the recording schedule); the list only shrinks.
-PENDING_PUBLISHER = {
-    'clock_start_s',
-    'clock_sync_topics',
-    'queue_size',
-    'sync_timeout_s',
-    'sync_topics',
-    'video_time',
-}
+#: Parameters of the holistic publisher (and the operator publisher) its declaration does
+#: not hold yet; the list only shrinks (empty: video time and the recording schedule are declared).
+PENDING_PUBLISHER = set()
 
 
 def lookup_of(values):
@@ -230,9 +223,7 @@ def test_docs_parameters_md_is_the_declarations():
 _HAND_READS = {'number', 'positive', 'integer', 'flag', 'topic', 'topics', 'frame_id', 'text'}
 _PARSERS = {'parse_float', 'parse_enable', 'parse_topic', 'parse_topics', 'parse_frame_id'}
 #: Modules that still read parameters by hand (issue #25: the list only shrinks).
-PENDING_MODULES = {
-    'sk_tracking/perception/video_time.py',
-}
+PENDING_MODULES = set()
 
 
 def hand_reads(path):

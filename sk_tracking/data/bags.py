@@ -1,5 +1,6 @@
 """The one reader of rosbags: the offline commands (``record``, ``evaluate``) and the
-publisher's ``bag:`` source (sk_tracking.ros.bag_source) all read bags through it.
+publisher's ``bag:`` source (sk_tracking.ros.bag_source) all read bags through it; and
+the video-time recorder's writer (:class:`BagWriter`, scripts/bag_recorder.py).
 
 It uses rosbag as a file reader only (no master, no node); every other module of the
 library stays free of ROS (test_layering checks that this is rosbag's only importer).
@@ -8,6 +9,10 @@ a topic the bag does not have, or several where one is needed, is also a
 ConfigurationError (:class:`BagTopicError`): the user fixes it in the parameter or
 option that names the topic.
 """
+
+import os
+import time
+from typing import Mapping, Optional
 
 from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.perception.sources import SourceError
@@ -105,3 +110,60 @@ def read_bag(path, topic=None, kinds=((HOLISTIC_TYPE,),), choose_hint='choose on
         topic, kind = choose_topic(path, bag_topics(bag), topic, kinds, choose_hint)
         for _, msg, t in bag.read_messages(topics=[topic]):
             yield kind, message_time_s(msg, t), msg
+
+
+class BagWriter:
+    """Writes serialized messages of any type into ``PREFIX_<date>.bag``, as ``rosbag record -o``
+    names it: ``.bag.active`` while open, renamed to ``.bag`` by :meth:`close`.
+
+    Messages are written as received (serialized bytes and their connection header), so
+    no message class is needed, as with ``rosbag record``.
+
+    Args:
+        prefix: the checked prefix (sk_tracking.data.recording.bag_prefix), its folder made.
+        now: wall-clock seconds, for the date in the name.
+
+    Raises:
+        BagError: the bag cannot be created (a file of that name exists, no permission).
+    """
+
+    def __init__(self, prefix: str, now: Optional[float] = None):
+        import rosbag
+        stamp = time.strftime('_%Y-%m-%d-%H-%M-%S', time.localtime(time.time() if now is None else now))
+        self.path = prefix + stamp + '.bag'
+        self.active_path = self.path + '.active'
+        for path in (self.path, self.active_path):
+            if os.path.lexists(path):
+                raise BagError('%s exists already: not overwritten' % path)
+        try:
+            self._bag = rosbag.Bag(self.active_path, 'w')
+        except Exception as exc:  # rosbag raises OSError, ROSBagException, ValueError alike
+            raise BagError('%s: cannot create the bag: %s' % (self.active_path, exc)) from None
+        self.messages = 0
+
+    def write(self, topic: str, data: bytes, stamp_s: float, connection: Mapping[str, str]) -> None:
+        """Appends one serialized message.
+
+        Args:
+            topic: the topic (resolved name).
+            data: the serialized message.
+            stamp_s: its time in the bag (s, > 0).
+            connection: its connection header (``type``, ``md5sum``, ``message_definition``, ...).
+        """
+        import genpy
+        msg_type, md5sum = connection['type'], connection['md5sum']
+        # The class rosbag would otherwise import: only its checksum and definition are used.
+        pytype = type('RecordedType', (), {'_md5sum': md5sum, '_full_text': connection.get('message_definition', ''),
+                                           '_type': msg_type})
+        header = dict(connection, topic=topic)
+        self._bag.write(topic, (msg_type, data, md5sum, pytype), genpy.Time.from_sec(stamp_s), raw=True,
+                        connection_header=header)
+        self.messages += 1
+
+    def close(self) -> str:
+        """Closes the bag and renames it to its final name (returned); a second call does nothing."""
+        if self._bag is not None:
+            self._bag.close()
+            self._bag = None
+            os.rename(self.active_path, self.path)
+        return self.path

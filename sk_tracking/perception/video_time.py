@@ -29,16 +29,19 @@ import math
 import struct
 import threading
 import time
+from typing import Any, Callable, Dict, Iterable, Optional
 
-from sk_tracking.core.params import ParameterError, Params
+from sk_tracking.core.declarations import Declaration, Parameter
+from sk_tracking.core.params import ParameterError
 
 #: ROS time of a replay's first frame. Not 0: rospy treats time 0 as "no clock yet".
 DEFAULT_CLOCK_START_S = 1.0
 MAX_SYNC_TIMEOUT_S = 600.0
+MAX_CLOCK_START_S = 1e9
 
 VideoTimeConfig = collections.namedtuple('VideoTimeConfig', [
     'enabled', 'sync_topics', 'clock_sync_topics', 'sync_timeout_s', 'clock_start_s'])
-VideoTimeConfig.__doc__ = """The publisher's video-time parameters.
+VideoTimeConfig.__doc__ = """The publisher's video-time parameters (:data:`VIDEO_TIME_PARAMETERS`).
 
 Attributes:
     enabled: ``video_time`` parameter: replay in video time (see the module docstring).
@@ -48,9 +51,27 @@ Attributes:
     clock_start_s: ROS time of the first frame.
 """
 
+#: The publisher's video-time parameters, a group of its declaration (sk_tracking.nodes).
+VIDEO_TIME_PARAMETERS = Declaration('video time', [
+    Parameter('video_time', 'flag', False,
+              'replay a recorded source in video time: every frame, /clock from the frames, a lockstep per frame'),
+    Parameter('sync_topics', 'topics', '',
+              'video time: topics (any message with a Header) that acknowledge each frame\'s stamp before the '
+              'next frame', optional=True),
+    Parameter('clock_sync_topics', 'topics', '',
+              'video time: topics that must reach each /clock before the frame\'s landmarks go out (odom)',
+              optional=True),
+    Parameter('sync_timeout_s', 'number', 10.0,
+              'video time: the longest wall-clock wait for one topic\'s acknowledgement; then it is dropped',
+              minimum=0.0, above=True, maximum=MAX_SYNC_TIMEOUT_S, unit='s'),
+    Parameter('clock_start_s', 'number', DEFAULT_CLOCK_START_S,
+              'video time: the ROS time of the first frame (a bag keeps its recorded times)',
+              minimum=0.0, above=True, maximum=MAX_CLOCK_START_S, unit='s'),
+])
 
-def video_time_config(lookup):
-    """Reads and validates the video-time parameters.
+
+def video_time_config(lookup: Callable[[str], Any]) -> VideoTimeConfig:
+    """Reads the video-time parameters (:data:`VIDEO_TIME_PARAMETERS`).
 
     Args:
         lookup: callable name -> value or MISSING.
@@ -59,15 +80,10 @@ def video_time_config(lookup):
         ParameterError: naming the bad parameter (sync topics given without video_time,
             a timeout that is not a number in (0, 600] s, ...).
     """
-    params = Params(lookup)
-    enabled = params.flag('video_time', False)
-    sync_topics = params.topics('sync_topics', '', optional=True)
-    clock_sync_topics = params.topics('clock_sync_topics', '', optional=True)
-    sync_timeout_s = params.positive('sync_timeout_s', 10.0, maximum=MAX_SYNC_TIMEOUT_S)
-    clock_start_s = params.positive('clock_start_s', DEFAULT_CLOCK_START_S, maximum=1e9)
-    if (sync_topics or clock_sync_topics) and not enabled:
+    v = VIDEO_TIME_PARAMETERS.read(lookup)
+    if (v.sync_topics or v.clock_sync_topics) and not v.video_time:
         raise ParameterError('parameters sync_topics/clock_sync_topics need video_time: true')
-    return VideoTimeConfig(enabled, sync_topics, clock_sync_topics, sync_timeout_s, clock_start_s)
+    return VideoTimeConfig(v.video_time, v.sync_topics, v.clock_sync_topics, v.sync_timeout_s, v.clock_start_s)
 
 
 class VideoClock:
@@ -112,6 +128,19 @@ def header_stamp_s(buffer):
         raise ValueError('message of %d bytes is too short for a std_msgs/Header' % len(buffer))
     _, secs, nsecs = _HEADER_STAMP.unpack_from(buffer, 0)
     return secs + nsecs * 1e-9
+
+
+def starts_with_header(definition: str) -> bool:
+    """Whether a message definition's first field is a std_msgs/Header (see :func:`header_stamp_s`).
+
+    Args:
+        definition: the ``message_definition`` of a connection header (gendeps' full text).
+    """
+    for line in definition.splitlines():
+        line = line.split('#', 1)[0].strip()
+        if line:
+            return line.split()[0] in ('Header', 'std_msgs/Header')
+    return False
 
 
 class AckTracker:
@@ -186,3 +215,50 @@ class AckTracker:
                         self.dropped.update(lagging)
                     return lagging
                 self._cond.wait(min(left, 0.1))
+
+
+class RecordingAck:
+    """What a bag recorder inside the lockstep acknowledges (scripts/bag_recorder.py in video time).
+
+    The recorder acknowledges time t once every recorded topic has had a message stamped
+    >= t written to the bag. So a publisher that lists the recorder's acknowledgement among
+    its ``sync_topics`` starts frame 0 only after the recorder is connected to every
+    recorded topic and has written the start-up probes, and goes on to frame k+1 only
+    after frame k is in the bag: the bag holds the whole run by construction, however late
+    the recorder connected and however busy the machine is.
+
+    A topic whose messages carry no std_msgs/Header (no stamp to compare) is recorded but
+    left out of the rule once :meth:`unstamped` says so. Not thread-safe: the recorder calls
+    it under the lock it writes the bag with.
+
+    Args:
+        topics: the recorded topics (resolved names).
+    """
+
+    def __init__(self, topics: Iterable[str]):
+        self._latest: Dict[str, Optional[float]] = {t: None for t in topics}
+        self.acknowledged_s: Optional[float] = None
+
+    def unstamped(self, topic: str) -> None:
+        """Leaves ``topic`` out of the rule: its messages have no header stamp."""
+        self._latest.pop(topic, None)
+
+    def recorded(self, topic: str, stamp_s: float) -> Optional[float]:
+        """Notes that a message of ``topic`` stamped ``stamp_s`` (s) is in the bag.
+
+        Returns:
+            The new acknowledged time (s) when it moved forward, else None.
+        """
+        if topic not in self._latest:
+            return None
+        latest = self._latest[topic]
+        if latest is None or stamp_s > latest:
+            self._latest[topic] = stamp_s
+        stamps = list(self._latest.values())
+        if not stamps or any(s is None for s in stamps):
+            return None
+        reached = min(stamps)
+        if self.acknowledged_s is not None and reached <= self.acknowledged_s:
+            return None
+        self.acknowledged_s = reached
+        return reached
