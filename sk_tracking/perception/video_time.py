@@ -130,12 +130,16 @@ def header_stamp_s(buffer):
     return secs + nsecs * 1e-9
 
 
-def starts_with_header(definition: str) -> bool:
-    """Whether a message definition's first field is a std_msgs/Header (see :func:`header_stamp_s`).
+def starts_with_header(definition: str, msg_type: str = '') -> bool:
+    """Whether a message starts with a std_msgs/Header (see :func:`header_stamp_s`): its
+    type is std_msgs/Header, or its definition's first field is one.
 
     Args:
         definition: the ``message_definition`` of a connection header (gendeps' full text).
+        msg_type: the message type (``std_msgs/Header``, ``nav_msgs/Odometry``).
     """
+    if msg_type == 'std_msgs/Header':
+        return True
     for line in definition.splitlines():
         line = line.split('#', 1)[0].strip()
         if line:

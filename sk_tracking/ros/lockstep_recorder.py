@@ -52,8 +52,9 @@ class LockstepRecorder:
         """The message's header stamp (s), or None when its type has none."""
         stamped = self._stamped.get(topic)
         if stamped is None:
-            stamped = self._stamped[topic] = starts_with_header(
-                msg._connection_header.get('message_definition', ''))
+            connection = msg._connection_header
+            stamped = self._stamped[topic] = starts_with_header(connection.get('message_definition', ''),
+                                                                connection.get('type', ''))
             if not stamped:
                 self.ack.unstamped(topic)
                 rospy.logwarn('bag_recorder: %s (%s) has no header stamp: recorded, but not waited for',
