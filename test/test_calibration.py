@@ -119,12 +119,54 @@ def test_a_fifo_or_another_scheme_is_refused(tmp_path):
     os.mkfifo(fifo)
     with pytest.raises(CalibrationError, match='camera_info_url: .*fifo.yaml: cannot read'):
         load_calibration(fifo)
-    for url in ('package://my_camera/calibration.yaml', 'http://example.com/c.yaml'):
-        with pytest.raises(CalibrationError, match='only file:// URLs and plain paths'):
+    for url in ('http://example.com/c.yaml', 'ftp://example.com/c.yaml'):
+        with pytest.raises(CalibrationError, match='only file://, package:// URLs and plain paths'):
             load_calibration(url)
     for url in ('', 3, None, 'a\0b', str(tmp_path)):
         with pytest.raises(CalibrationError, match='parameter camera_info_url'):
             load_calibration(url)
+
+
+def a_package(tmp_path, monkeypatch, name='my_camera'):
+    """A ROS package ``name`` on ROS_PACKAGE_PATH (a package.xml is what rospkg looks for)."""
+    root = tmp_path / 'src' / name
+    (root / 'calibration').mkdir(parents=True)
+    (root / 'package.xml').write_text('<package format="2"><name>%s</name><version>0.0.1</version>'
+                                      '<description>x</description><maintainer email="a@b.c">a</maintainer>'
+                                      '<license>MIT</license></package>' % name)
+    monkeypatch.setenv('ROS_PACKAGE_PATH', str(tmp_path / 'src'))
+    return root
+
+
+def test_a_package_url_is_read_from_the_package_as_camera_info_manager_finds_it(tmp_path, monkeypatch):
+    pytest.importorskip('rospkg')
+    root = a_package(tmp_path, monkeypatch)
+    (root / 'calibration' / 'front.yaml').write_text(GOOD)
+    model = load_calibration('package://my_camera/calibration/front.yaml')
+    assert (model.width, model.fx, model.cy) == (1768, 1500.5, 500.0)
+    assert str(root / 'calibration' / 'front.yaml') in model.origin
+
+
+def test_this_packages_own_calibration_by_package_url():
+    pytest.importorskip('rospkg')
+    model = load_calibration('package://sk_tracking/test/data/camera_half_res.yaml')
+    assert model.width > 0 and model.fx > 0
+
+
+@pytest.mark.parametrize('url, words', [
+    ('package://no_such_package_here/c.yaml', 'no ROS package no_such_package_here on ROS_PACKAGE_PATH'),
+    ('package://my_camera', 'package://PKG/path/in/it'),
+    ('package://my_camera/', 'package://PKG/path/in/it'),
+    ('package:///c.yaml', 'package://PKG/path/in/it'),
+    ('package://my_camera/calibration/missing.yaml', 'missing.yaml: cannot read the camera calibration'),
+])
+def test_a_package_url_that_does_not_resolve_is_one_line_naming_the_parameter(tmp_path, monkeypatch, url, words):
+    pytest.importorskip('rospkg')
+    a_package(tmp_path, monkeypatch)
+    with pytest.raises(CalibrationError, match='parameter camera_info_url: ') as error:
+        load_calibration(url)
+    assert words in str(error.value) and '\n' not in str(error.value), str(error.value)
+    assert isinstance(error.value, ConfigurationError)  # build_or_exit: exit 2
 
 
 def test_the_skeleton_parameters_load_the_calibration(tmp_path):

@@ -1,4 +1,6 @@
-"""Camera calibration files (camera_calibration / camera_info_manager YAML), read strictly. No ROS.
+"""Camera calibration files (camera_calibration / camera_info_manager YAML), read strictly.
+
+No ROS, but for rospkg (a file lookup, no master) when a URL names a package.
 
 The format camera_calibration's ``cameracalibrator.py`` writes and camera_info_manager
 reads (``camera_info_url``)::
@@ -18,9 +20,14 @@ otherwise be ignored silently). The file is read through ``core.config_files.loa
 (a regular file, bounded, no duplicate keys or aliases); every problem is one line that
 names the parameter, the file and the key. The skeleton uses K and the distortion; R and P
 (a stereo pair's rectification) are checked but not used.
+
+The file is named as camera_info_manager takes it: ``file:///abs/path``,
+``package://PKG/path`` (``path`` inside ROS package PKG, found by rospkg on
+``ROS_PACKAGE_PATH``, as camera_info_manager resolves it) or a plain path.
 """
 
 import math
+import os
 
 from sk_tracking.core.config_files import brief, load_yaml
 from sk_tracking.perception.camera_model import DISTORTION_MODELS, CameraModel, CameraModelError
@@ -34,17 +41,44 @@ OPTIONAL_KEYS = ('camera_name', 'distortion_model', 'distortion_coefficients', '
 MATRIX_SHAPES = {'camera_matrix': (3, 3), 'distortion_coefficients': None, 'rectification_matrix': (3, 3),
                  'projection_matrix': (3, 4)}
 FILE_PREFIX = 'file://'
+PACKAGE_PREFIX = 'package://'
 
 
 class CalibrationError(CameraModelError):
     """A calibration file that cannot be used; the message names the parameter, file and key."""
 
 
-def calibration_path(url, parameter=PARAMETER):
-    """The path of a ``camera_info_url``: ``file:///abs/path`` or a plain path.
+def package_file(url, parameter=PARAMETER):
+    """The path of ``package://PKG/path``: ``path`` in ROS package PKG (rospkg's lookup).
 
     Raises:
-        CalibrationError: another scheme (``package://``, ``http://``: not read here).
+        CalibrationError: naming the parameter: no package or no file in the URL, a package
+            rospkg does not find on ROS_PACKAGE_PATH, or no rospkg at all.
+    """
+    package, _, inside = url[len(PACKAGE_PREFIX):].partition('/')
+    if not package or not inside.strip('/'):
+        raise CalibrationError('parameter %s: a package URL is package://PKG/path/in/it, got %s'
+                               % (parameter, brief(url)))
+    try:
+        import rospkg
+    except ImportError:
+        raise CalibrationError('parameter %s: %s needs rospkg to find package %s (not installed)'
+                               % (parameter, brief(url), package)) from None
+    try:
+        root = rospkg.RosPack().get_path(package)
+    except rospkg.ResourceNotFound:
+        raise CalibrationError('parameter %s: no ROS package %s on ROS_PACKAGE_PATH (%s), in %s'
+                               % (parameter, package, os.environ.get('ROS_PACKAGE_PATH') or 'not set',
+                                  brief(url))) from None
+    return os.path.join(root, inside.lstrip('/'))
+
+
+def calibration_path(url, parameter=PARAMETER):
+    """The path of a ``camera_info_url``: ``file:///abs/path``, ``package://PKG/path`` or a plain path.
+
+    Raises:
+        CalibrationError: another scheme (``http://``: not read here), or a package URL
+            that does not resolve (:func:`package_file`).
     """
     if not isinstance(url, str) or not url.strip():
         raise CalibrationError('parameter %s must name a calibration file, got %s' % (parameter, brief(url)))
@@ -53,8 +87,10 @@ def calibration_path(url, parameter=PARAMETER):
         raise CalibrationError('parameter %s: a path cannot hold a NUL character, got %s' % (parameter, brief(url)))
     if url.startswith(FILE_PREFIX):
         return url[len(FILE_PREFIX):]
+    if url.startswith(PACKAGE_PREFIX):
+        return package_file(url, parameter)
     if '://' in url:
-        raise CalibrationError('parameter %s: only file:// URLs and plain paths are read, got %s'
+        raise CalibrationError('parameter %s: only file://, package:// URLs and plain paths are read, got %s'
                                % (parameter, brief(url)))
     return url
 
@@ -146,7 +182,7 @@ def calibration_from_data(data, where, parameter=PARAMETER):
 
 
 def load_calibration(url, parameter=PARAMETER):
-    """The :class:`CameraModel` of a calibration file (``file://`` URL or path).
+    """The :class:`CameraModel` of a calibration file (``file://``, ``package://`` URL or path).
 
     Raises:
         CalibrationError: one line naming the parameter, the file and what is wrong

@@ -36,7 +36,8 @@ SKELETON_PARAMETERS = Declaration('skeleton', [
               'horizontal field of view of the full input image (before roi), used without a calibration',
               minimum=0.0, maximum=180.0, above=True, below=True, unit='deg'),
     Parameter(CALIBRATION_PARAMETER, 'value', '',
-              'a calibration YAML of the full input image (camera_calibration format; a path or file:///path)'),
+              'a calibration YAML of the full input image (camera_calibration format; a path, file:///path or '
+              'package://PKG/path)'),
     Parameter('camera_info_topic', 'topic', '',
               'a CameraInfo topic of the input images ("": the one beside a topic: source)', optional=True),
     Parameter('camera_convention', 'text', 'auto', 'axes of frame_id: REP 103 body, optical, or auto by name',
