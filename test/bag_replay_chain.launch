@@ -5,9 +5,12 @@
        The launch ends when the publisher does (its source is over).
        record_dir:=DIR records H_Topic and odom into DIR/run_<date>.bag with the package's
        recorder inside the lockstep (bag_recorder.py - -video-time): the publisher waits for
-       it before frame 0 and at every frame, so the bag holds the whole run. -->
+       it before frame 0 and at every frame, so the bag holds the whole run, even when the
+       recorder comes up late (recorder_delay_s: it starts that many seconds after the chain;
+       without the lockstep it then misses the run's start). -->
   <arg name="source" doc="the publisher's source: performance:FILE or bag:FILE[:TOPIC]"/>
   <arg name="record_dir" default="none" doc="where the run's bag goes (none: no bag)"/>
+  <arg name="recorder_delay_s" default="0" doc="wall seconds the recorder starts after the chain"/>
   <arg name="clock_start_s" default="1.0" doc="the video clock's first frame (a bag keeps its recorded times instead)"/>
   <!-- A gesture node slow by a random 0-100 ms per frame: in video time that changes no path
        (video_time_lockstep.test), which the replays then show on every run. -->
@@ -37,5 +40,6 @@
     <param name="stamped_cmd_topic" value="/robot_control/acted"/>
   </node>
   <node unless="$(eval record_dir == 'none')" pkg="sk_tracking" type="bag_recorder.py" name="bag_recorder"
-        output="log" clear_params="true" args="--video-time $(arg record_dir) run H_Topic odom"/>
+        output="log" clear_params="true" args="--video-time $(arg record_dir) run H_Topic odom"
+        launch-prefix="bash -c 'sleep $(arg recorder_delay_s); exec &quot;$0&quot; &quot;$@&quot;'"/>
 </launch>

@@ -4,8 +4,8 @@ same path as the run it recorded (issue #24 item 3, #25 item 2).
 Run 1 plays a performance of the registry video's real frames through the video-time
 chain of the video_time rostests (publisher -> gesture rule -> robot control -> the
 simulator following /clock; test/bag_replay_chain.launch) while the package's recorder
-(``bag_recorder.py --video-time``, inside the lockstep) keeps ``H_Topic`` and ``odom``:
-the bag holds the whole run, start-up probes and every frame. Run 2 replays that bag's
+(``bag_recorder.py --video-time``, inside the lockstep, started late on purpose) keeps
+``H_Topic`` and ``odom``: the bag holds the whole run, start-up probes and every frame. Run 2 replays that bag's
 Holistic messages (``bag:FILE``, its one Holistic topic) through the same chain, and run 3
 a bag of the performance's frames as PNG CompressedImages (``bag:FILE:/camera/image``)
 through MediaPipe. Each run's base path (odometry at every frame's time, every frame)
@@ -42,6 +42,9 @@ DEADLINE_S = 60
 #: frame (rosbag record connecting late) replayed 14.5 mm and 0.43 deg off.
 TOLERANCE_M = 0.01
 TOLERANCE_DEG = 1.0
+#: Every run's recorder starts this long after the chain (wall seconds), later than a
+#: recorder beside the chain could afford: the lockstep holds the run until it is there.
+RECORDER_DELAY_S = 3
 
 
 @pytest.fixture(scope='module')
@@ -72,7 +75,7 @@ def master(tmp_path_factory):
 def run_chain(env, source, bag_dir, clock_start_s=DEFAULT_CLOCK_START_S):
     """One run of the chain on ``source``, H_Topic and odom recorded in the lockstep; (bag, log)."""
     return recorded_launch(env, [CHAIN, 'source:=' + source, 'clock_start_s:=%g' % clock_start_s,
-                                 'record_dir:=%s' % bag_dir], bag_dir)
+                                 'record_dir:=%s' % bag_dir, 'recorder_delay_s:=%g' % RECORDER_DELAY_S], bag_dir)
 
 
 def recorded_launch(env, launch_args, bag_dir, timeout_s=RUN_DEADLINE_S):

@@ -76,5 +76,7 @@ def test_a_bag_of_the_demo_drive_replays_the_same_path_through_demo_launch(maste
     assert abs(again['distance_m'] - first['distance_m']) < TOLERANCE_M
     assert abs(again['heading_change_deg'] - first['heading_change_deg']) < TOLERANCE_DEG
     print('demo bag replay: %d frames, %.3f m and %+.1f deg recorded, %.3f m and %+.1f deg replayed, worst '
-          'pose difference %.2g m, %.2g deg' % (len(stamps), first['distance_m'], first['heading_change_deg'],
-                                                 again['distance_m'], again['heading_change_deg'], worst_m, worst_deg))
+          'pose difference %.2g m, %.2g deg; the monitor counted %d and %d frames, gestures %s and %s'
+          % (len(stamps), first['distance_m'], first['heading_change_deg'], again['distance_m'],
+             again['heading_change_deg'], worst_m, worst_deg, first['frames'], again['frames'],
+             first['gestures_seen'], again['gestures_seen']))
