@@ -27,6 +27,7 @@ line and exit code 1.
 
 import os
 import sys
+from typing import List
 
 import rospy
 
@@ -58,7 +59,7 @@ def bag_path_prefix(data_dir, project):
     return prefix
 
 
-def record_in_lockstep(prefix, topics):
+def record_in_lockstep(prefix: str, topics: List[str]) -> int:
     """Records ``topics`` under ``prefix`` inside the video-time lockstep until shutdown; the exit code."""
     from sk_tracking.data.bags import BagError, BagWriter
     from sk_tracking.ros.lockstep_recorder import LockstepRecorder

@@ -48,7 +48,7 @@ class CalibrationError(CameraModelError):
     """A calibration file that cannot be used; the message names the parameter, file and key."""
 
 
-def package_file(url, parameter=PARAMETER):
+def package_file(url: str, parameter: str = PARAMETER) -> str:
     """The path of ``package://PKG/path``: ``path`` in ROS package PKG (rospkg's lookup).
 
     Raises:

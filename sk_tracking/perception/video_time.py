@@ -258,9 +258,9 @@ class RecordingAck:
         latest = self._latest[topic]
         if latest is None or stamp_s > latest:
             self._latest[topic] = stamp_s
-        stamps = list(self._latest.values())
-        if not stamps or any(s is None for s in stamps):
-            return None
+        stamps = [s for s in self._latest.values() if s is not None]
+        if not stamps or len(stamps) < len(self._latest):
+            return None  # a topic has not reached the bag yet (not connected)
         reached = min(stamps)
         if self.acknowledged_s is not None and reached <= self.acknowledged_s:
             return None

@@ -12,10 +12,12 @@ last one is written: the bag holds the whole run, whatever the machine's load.
 
 import threading
 import time
+from typing import Dict, Iterable, Optional
 
 import rospy
 from std_msgs.msg import Header
 
+from sk_tracking.data.bags import BagWriter
 from sk_tracking.perception.video_time import RecordingAck, header_stamp_s, starts_with_header
 
 #: Messages a topic may have waiting; the lockstep keeps about one frame in flight.
@@ -34,12 +36,12 @@ class LockstepRecorder:
         topics: the topics to record (relative names resolve in the node's namespace).
     """
 
-    def __init__(self, writer, topics):
+    def __init__(self, writer: BagWriter, topics: Iterable[str]):
         self.writer = writer
         self.topics = [rospy.resolve_name(t) for t in topics]
         self.ack = RecordingAck(self.topics)
         self._lock = threading.Lock()
-        self._stamped = {}  # topic -> whether its messages start with a Header
+        self._stamped: Dict[str, bool] = {}  # topic -> whether its messages start with a Header
         self._closed = False
         self.ack_pub = rospy.Publisher(ACK_TOPIC, Header, queue_size=100, latch=True)
         self._subs = [rospy.Subscriber(t, rospy.AnyMsg, self._on_message, callback_args=t, queue_size=QUEUE_SIZE)
@@ -48,7 +50,7 @@ class LockstepRecorder:
                       '(list it in the publisher\'s sync_topics)', ', '.join(self.topics), writer.active_path,
                       rospy.resolve_name(ACK_TOPIC))
 
-    def _stamp_s(self, topic, msg):
+    def _stamp_s(self, topic: str, msg: rospy.AnyMsg) -> Optional[float]:
         """The message's header stamp (s), or None when its type has none."""
         stamped = self._stamped.get(topic)
         if stamped is None:
@@ -66,7 +68,7 @@ class LockstepRecorder:
         except ValueError:
             return None
 
-    def _on_message(self, msg, topic):
+    def _on_message(self, msg: rospy.AnyMsg, topic: str) -> None:
         with self._lock:
             if self._closed:
                 return
@@ -77,7 +79,7 @@ class LockstepRecorder:
             if reached_s is not None:
                 self.ack_pub.publish(Header(stamp=rospy.Time.from_sec(reached_s)))
 
-    def close(self):
+    def close(self) -> str:
         """Stops recording and closes the bag (renamed from .bag.active to .bag); returns its path."""
         with self._lock:
             if self._closed:
