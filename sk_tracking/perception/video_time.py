@@ -165,7 +165,7 @@ class AckTracker:
         self._clock = clock
         self._cond = threading.Condition()
         self._latest = {t: None for t in self.topics}
-        self.timeouts = collections.Counter()
+        self.timeouts: collections.Counter = collections.Counter()
         #: Topics that timed out and are no longer waited for.
         self.dropped = set()
 
