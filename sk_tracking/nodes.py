@@ -33,6 +33,9 @@ DECLARATIONS = {
         'holistic_publisher.py', [PUBLISHER_PARAMETERS, SKELETON_PARAMETERS, SCHEDULE_PARAMETERS,
                                   VIDEO_TIME_PARAMETERS],
         'MediaPipe landmarks of every frame on H_Topic, with the skeleton and TF of the person'),
+    'bag_recorder.py': Declaration('bag_recorder.py', [],
+                                   'records topics into DATA_DIR/PROJECT_DATE.bag; with --video-time inside the '
+                                   'lockstep (arguments, no parameters)'),
 
     # people: the operator publisher
     'operator_publisher.py': Declaration.combine(

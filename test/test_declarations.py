@@ -28,7 +28,6 @@ SCRIPTS = os.path.join(ROOT, 'scripts')
 #: (issue #25); the list only shrinks.
 PENDING = {
     'arm_poses.py',
-    'bag_recorder.py',
     'drone_control.py',
     'drone_sim.py',
     'fall_detector.py',
