@@ -114,8 +114,7 @@ def test_the_operator_publisher_reads_exactly_its_declaration():
     lookup, asked = recording()
     config = operator_node_config(lookup)
     declared = set(DECLARATIONS['operator_publisher.py'].names())
-    video_time = {'video_time', 'sync_topics', 'clock_sync_topics', 'sync_timeout_s', 'clock_start_s'}
-    assert set(asked) - video_time == declared
+    assert set(asked) == declared  # video time too: its group is in the declaration
     assert not {'display', 'workers'} & set(asked)
     assert (config.publisher.display, config.publisher.workers) == (False, 1)
     assert config.operator.people_topic == 'tracked_people' and config.hri.bodies_ns == 'humans/bodies'
