@@ -120,7 +120,7 @@ class BagWriter:
     no message class is needed, as with ``rosbag record``.
 
     Args:
-        prefix: the checked prefix (sk_tracking.data.recording.bag_prefix), its folder made.
+        prefix: the checked prefix (sk_tracking.data.project.bag_prefix), its folder made.
         now: wall-clock seconds, for the date in the name.
 
     Raises:
