@@ -43,7 +43,7 @@ from sk_tracking.core.params import ParameterError
 from sk_tracking.demo.monitor_config import MONITOR_PARAMETERS, monitor_config
 from sk_tracking.demo.report import RunLog, yaw_from_quaternion
 from sk_tracking.msg import Gesture, Holistic
-from sk_tracking.ros.image_source import ImageMessageError, to_bgr
+from sk_tracking.ros.image_source import TopicImageError, to_bgr
 from sk_tracking.ros.launch_end import end_launch
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
@@ -130,7 +130,7 @@ class DemoMonitor:
             self.bridge = CvBridge()
         try:
             image = to_bgr(self.bridge, msg)
-        except ImageMessageError as exc:
+        except TopicImageError as exc:
             rospy.logwarn_throttle(5.0, 'no snapshot: the gesture image is unusable: %s' % exc)
             return
         path = os.path.join(self.out_dir, 'frames', 'frame_%02d_%s.png' % (len(self.saved), action))

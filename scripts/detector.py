@@ -29,7 +29,7 @@ from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.perception.drawing import draw_overlay
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.diagnostics import Diagnostics
-from sk_tracking.ros.image_source import ImageMessageError, to_bgr
+from sk_tracking.ros.image_source import TopicImageError, to_bgr
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.ros.perception_node import AnnotatedImagePublisher
 from sk_tracking.ros.reconfigure import ReconfigureServer
@@ -106,7 +106,7 @@ class DetectorNode:
             return
         try:
             image = to_bgr(self.bridge, msg)
-        except ImageMessageError as exc:
+        except TopicImageError as exc:
             rospy.logwarn_throttle(5.0, 'dropping image on the overlay input: %s' % exc)
             return
         draw_overlay(image, last[0], last[1])

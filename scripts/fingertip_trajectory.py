@@ -25,7 +25,7 @@ from sk_tracking.perception.drawing import draw_text_box
 from sk_tracking.perception.image_geometry import normalised_points
 from sk_tracking.perception.landmarks import Hand
 from sk_tracking.ros.convert import HolisticReader
-from sk_tracking.ros.image_source import ImageMessageError, to_bgr
+from sk_tracking.ros.image_source import TopicImageError, to_bgr
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.rules.fingertip import FingertipTrajectory, draw_trajectory
 from sk_tracking.rules.hand import HAND_CHOICES, AngleRules, select_hand, to_pixels
@@ -91,7 +91,7 @@ class TrajectoryNode:
         if image_msg is not None:
             try:
                 canvas = to_bgr(self.bridge, image_msg).copy()
-            except ImageMessageError as exc:
+            except TopicImageError as exc:
                 rospy.logwarn_throttle(5.0, 'drawing on a blank canvas: the input image is unusable: %s' % exc)
         if canvas is None:
             canvas = np.zeros((max(msg.height, 1), max(msg.width, 1), 3), np.uint8)

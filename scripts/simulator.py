@@ -45,7 +45,7 @@ from trajectory_msgs.msg import JointTrajectory
 from sk_tracking.ros.diagnostics import Diagnostics
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.ros.sim_msgs import joint_state_msg, odometry_msg, transform_msg
-from sk_tracking.sim import ArmError, TrajectoryError
+from sk_tracking.sim import ArmError, JointTrajectoryError
 from sk_tracking.sim.arm import ARM_ROOT_LINK
 from sk_tracking.sim.clock_follower import HOLD, RESET
 from sk_tracking.sim.config import simulator_config
@@ -115,7 +115,7 @@ class SimulatorNode:
         try:
             with self.lock:
                 self.scene.arm.follow(msg.joint_names, points)
-        except (ArmError, TrajectoryError) as exc:
+        except (ArmError, JointTrajectoryError) as exc:
             rospy.logwarn_throttle(2.0, 'arm/command dropped: %s' % exc)
 
     def _on_clock(self, msg):

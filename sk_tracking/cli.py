@@ -3,14 +3,15 @@
 Each subcommand lives in its own module under ``sk_tracking.commands`` and exposes
 ``register(subparsers)``, which adds its parser and sets ``func``; ``func(args)``
 returns the exit status. Errors the user can fix are raised as :class:`sk_tracking.commands.CommandError`
-and printed without a traceback.
+(a ConfigurationError) and printed without a traceback, as is any other ConfigurationError that reaches
+here (a ``source`` value with an unknown prefix: ``SourceParameterError``).
 """
 
 import argparse
 import importlib
 import sys
 
-from sk_tracking.commands import CommandError, check_common
+from sk_tracking.commands import USER_ERRORS, check_common
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMAND_MODULES = (
@@ -40,8 +41,8 @@ def main(argv=None):
     try:
         check_common(args)
         return args.func(args) or 0
-    except CommandError as exc:
+    except USER_ERRORS as exc:
         print('sk_tracking %s: %s' % (args.command, exc), file=sys.stderr)
-        return exc.status
+        return getattr(exc, 'status', 2)
     except BrokenPipeError:  # e.g. piped into head
         return 0

@@ -34,7 +34,7 @@ class BodyParamsTest(unittest.TestCase):
         self.assertNotIn('Traceback', out)
 
     def test_fingertip_negative_start_frames(self):
-        # The library's TrajectoryError, not a ParameterError: build_or_exit's default takes it.
+        # The library's FingertipConfigError, not a ParameterError: build_or_exit's default takes it.
         code, out = self.run_node('fingertip_trajectory.py', 'start_frames', -1)
         self.assertEqual(code, 2, out)
         self.assert_one_fatal_line(out, 'start_frames must be >= 0')

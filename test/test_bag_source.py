@@ -14,7 +14,7 @@ from nav_msgs.msg import Odometry  # noqa: E402
 from sensor_msgs.msg import CompressedImage, Image  # noqa: E402
 
 from sk_tracking.core.errors import ConfigurationError  # noqa: E402
-from sk_tracking.data.bags import BagError, BagTopicError  # noqa: E402
+from sk_tracking.data.bags import BagTopicError  # noqa: E402
 from sk_tracking.msg import Holistic  # noqa: E402
 from sk_tracking.perception.layout import Layout  # noqa: E402
 from sk_tracking.perception.source_registry import open_source  # noqa: E402
@@ -73,7 +73,7 @@ def run_bag(tmp_path):
 
 def test_a_missing_bag_is_a_source_error_naming_it(tmp_path):
     path = str(tmp_path / 'none.bag')
-    with pytest.raises(BagError, match='none.bag: no such bag') as err:
+    with pytest.raises(SourceError, match='none.bag: no such bag') as err:
         open_source('bag:' + path)
     assert not isinstance(err.value, ConfigurationError)  # a missing file, like a missing video: exit 1
 

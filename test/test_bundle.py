@@ -14,7 +14,7 @@ from sk_tracking.learning.bundle import Bundle, BundleError, LayoutMismatchError
 from sk_tracking.learning.models_folder import list_bundles, models_dir, resolve
 from sk_tracking.learning.bundle_format import read_meta
 from sk_tracking.learning.training import train
-from sk_tracking.perception.layout import Layout, LayoutError
+from sk_tracking.perception.layout import Layout
 
 
 @pytest.fixture(scope='module')
@@ -195,7 +195,7 @@ def test_layout_mismatch_is_refused_naming_both_layouts(result, data_dir):
     text = str(info.value)
     assert 'pose (33 landmarks, 132 values)' in text
     assert 'right_hand,left_hand (42 landmarks, 168 values)' in text
-    assert isinstance(info.value, LayoutError)
+    assert isinstance(info.value, BundleError)  # a model that cannot be used here (one family: test_errors)
 
 
 def test_a_wider_layout_is_accepted_and_its_columns_selected(result, data_dir):

@@ -22,7 +22,7 @@ from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.perception import image_message
 from sk_tracking.perception.image_message import (COMPRESSED_TYPE, IMAGE_TYPE, MAX_SIDE_PX, compressed_image_problem,
                                                   compressed_size, image_topic_type)
-from sk_tracking.perception.image_messages import (JPEG_FORMAT, ImageMessageError, encode_jpeg,
+from sk_tracking.perception.image_messages import (JPEG_FORMAT, ImageConversionError, encode_jpeg,
                                                    image_from_message)
 
 
@@ -118,7 +118,7 @@ SOF_AFTER_SCAN = b'\xff\xd8\xff\xda\x00\x02\xff\xc0\x00\x11\x08\x00\x10\x00\x10\
 def test_unusable_compressed_images_are_named(jpeg, png, fmt, data, words):
     data = {'jpeg': jpeg, 'png': png}.get(data, data)
     assert words in compressed_image_problem(fmt, data)
-    with pytest.raises(ImageMessageError, match='compressed image'):
+    with pytest.raises(ImageConversionError, match='compressed image'):
         image_from_message(Compressed(fmt, data))
 
 
@@ -131,7 +131,7 @@ def test_a_declared_size_out_of_bounds_is_refused_before_decoding(png, jpeg, wid
 def test_a_real_jpeg_too_wide_is_refused_though_opencv_would_decode_it():
     wide = encode_jpeg(np.zeros((1, MAX_SIDE_PX + 1, 3), np.uint8))
     assert cv2.imdecode(np.frombuffer(wide, np.uint8), cv2.IMREAD_COLOR) is not None
-    with pytest.raises(ImageMessageError, match='larger than'):
+    with pytest.raises(ImageConversionError, match='larger than'):
         image_from_message(Compressed('jpeg', wide))
 
 
@@ -143,7 +143,7 @@ def test_too_many_bytes_are_refused(monkeypatch, jpeg):
 def test_bytes_that_look_right_but_do_not_decode_are_refused(png):
     broken = png[:33] + bytes(len(png) - 33)  # the header, then zeros where the pixels were
     assert compressed_image_problem('png', broken) == ''
-    with pytest.raises(ImageMessageError, match='does not decode'):
+    with pytest.raises(ImageConversionError, match='does not decode'):
         image_from_message(Compressed('png', broken))
 
 
@@ -181,9 +181,9 @@ def test_compressed_needs_a_topic_name(source):
 
 def test_compressed_to_bgr_reads_a_sensor_msgs_compressed_image(photo, jpeg):
     from sensor_msgs.msg import CompressedImage
-    from sk_tracking.ros.image_source import ImageMessageError as RosImageMessageError, compressed_to_bgr
+    from sk_tracking.ros.image_source import TopicImageError, compressed_to_bgr
     assert compressed_to_bgr(CompressedImage(format='jpeg', data=jpeg)).shape == photo.shape
-    with pytest.raises(RosImageMessageError, match='neither a JPEG nor a PNG'):
+    with pytest.raises(TopicImageError, match='neither a JPEG nor a PNG'):
         compressed_to_bgr(CompressedImage(format='jpeg', data=b'\x00' * 64))
 
 

@@ -19,13 +19,13 @@ from sk_tracking.perception.skeleton import SkeletonError
 from sk_tracking.ros import params as ros_params
 from sk_tracking.rules.arm_poses import ArmConfigError
 from sk_tracking.rules.body import BodyRuleError
-from sk_tracking.rules.fingertip import TrajectoryError
+from sk_tracking.rules.fingertip import FingertipConfigError
 from sk_tracking.rules.hand import HandRuleError
 from sk_tracking.sim.description import DescriptionError
 
 CONFIGURATION_ERRORS = [ParameterError, RobotConfigError, BodyRuleError, HandRuleError, PIDError, PanTiltError,
                         DroneConfigError, ArmConfigError, ImageGeometryError, SkeletonError, ActionMapError,
-                        TrajectoryError, OperatorError, PeopleError, PerceptionError, DescriptionError]
+                        FingertipConfigError, OperatorError, PeopleError, PerceptionError, DescriptionError]
 
 
 @pytest.mark.parametrize('error', CONFIGURATION_ERRORS, ids=lambda e: e.__name__)

@@ -68,6 +68,6 @@ def test_to_bgr_gives_a_bgr8_image_for_every_supported_encoding(bridge, encoding
     dict(width=8, height=8, data=b''), dict(width=8, height=8, step=20),
 ])
 def test_to_bgr_refuses_with_one_message(bridge, msg_args):
-    from sk_tracking.ros.image_source import ImageMessageError, to_bgr
-    with pytest.raises(ImageMessageError):
+    from sk_tracking.ros.image_source import TopicImageError, to_bgr
+    with pytest.raises(TopicImageError):
         to_bgr(bridge, message(**msg_args))

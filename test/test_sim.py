@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from sk_tracking.sim import Arm, ArmError, DiffDriveBase, JointTrajectory, SimWorld, TrajectoryError
+from sk_tracking.sim import Arm, ArmError, DiffDriveBase, JointTrajectory, JointTrajectoryError, SimWorld
 from sk_tracking.sim.base import POSE_COVARIANCE, TWIST_COVARIANCE, WHEEL_JOINTS
 
 XARM6_JOINTS = ('joint1', 'joint2', 'joint3', 'joint4', 'joint5', 'joint6')
@@ -248,7 +248,7 @@ def test_trajectory_with_zero_time_jumps_to_point():
     (['a'], [((float('nan'),), 1.0)], 'point 0 has a position that is not a finite number'),
     (['a'], [((1.0,), 2.0), ((1.0,), 1.0)], 'point 1: time_from_start 1 s is before')])
 def test_trajectory_validation(names, points, message):
-    with pytest.raises(TrajectoryError, match=message):
+    with pytest.raises(JointTrajectoryError, match=message):
         JointTrajectory(names, points, [0.0] * len(names), 0.0)
 
 

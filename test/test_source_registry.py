@@ -26,9 +26,10 @@ def test_an_unknown_prefix_names_the_parameter_and_the_known_prefixes():
     text = str(err.value)
     assert text.startswith('parameter source: unknown prefix rtsp:'), text
     assert 'camera:' in text and 'performance:' in text
-    # A node's build_or_exit takes it as a bad parameter (exit 2); the offline commands as a bad source.
+    # A node's build_or_exit takes it as a bad parameter (exit 2), the offline commands' cli as a
+    # ConfigurationError (one line); one family only: not a SourceError (test_errors).
     assert isinstance(err.value, ParameterError) and isinstance(err.value, ConfigurationError)
-    assert isinstance(err.value, SourceError)
+    assert not isinstance(err.value, SourceError)
 
 
 def test_a_prefix_with_nothing_after_it_names_the_parameter():

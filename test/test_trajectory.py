@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sk_tracking.perception.landmarks import Hand
-from sk_tracking.rules.fingertip import IDLE, TRACKING, FingertipTrajectory, TrajectoryError, draw_trajectory
+from sk_tracking.rules.fingertip import IDLE, TRACKING, FingertipConfigError, FingertipTrajectory, draw_trajectory
 from sk_tracking.rules.hand import AngleRules
 
 
@@ -89,7 +89,7 @@ def test_max_points_drops_the_oldest():
 
 @pytest.mark.parametrize('kwargs', [dict(start_frames=-1), dict(min_step_px=-2), dict(max_points=1)])
 def test_bad_parameters_are_refused(kwargs):
-    with pytest.raises(TrajectoryError):
+    with pytest.raises(FingertipConfigError):
         FingertipTrajectory(**kwargs)
 
 

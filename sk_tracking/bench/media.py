@@ -2,11 +2,13 @@
 
 import os
 
+from sk_tracking.core.errors import RuntimeFailure
+
 #: The frame size every throughput and latency figure is measured on.
 FRAME_SIZE = (640, 480)
 
 
-class BenchMediaError(RuntimeError):
+class BenchMediaError(RuntimeFailure):
     """Raised when a benchmark video is missing or gives too few frames."""
 
 

@@ -9,8 +9,10 @@ import math
 
 import numpy as np
 
+from sk_tracking.core.errors import DataError
 
-class BenchStatsError(ValueError):
+
+class BenchStatsError(DataError):
     """Raised when a statistic is asked of data that cannot give it (empty, too short)."""
 
 

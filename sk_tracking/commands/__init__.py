@@ -1,8 +1,13 @@
 """Subcommands of ``python -m sk_tracking`` (see sk_tracking.cli), one module each."""
 
+from sk_tracking.core.errors import ConfigurationError
 
-class CommandError(Exception):
+
+class CommandError(ConfigurationError):
     """A user-facing error: printed as ``sk_tracking <cmd>: message``, no traceback.
+
+    A ConfigurationError (what the user gave the command cannot be used), so the command
+    line prints it as it prints the library's (:data:`USER_ERRORS`).
 
     Args:
         message: the one line to print.
@@ -13,6 +18,12 @@ class CommandError(Exception):
     def __init__(self, message, status=2):
         super().__init__(message)
         self.status = status
+
+
+#: What the command line prints as one line, without a traceback: a CommandError, and any
+#: other ConfigurationError a library raises for what the user gave (a ``source`` value
+#: with an unknown prefix: ``SourceParameterError``), with exit status 2.
+USER_ERRORS = (ConfigurationError,)
 
 
 def check_common(args):

@@ -33,7 +33,7 @@ from sk_tracking.data.span_labels import LabelsError, SpanLabels
 from sk_tracking.learning import bundle as bundles
 from sk_tracking.learning import contact_sheet, evaluation
 from sk_tracking.learning.detector_parameters import DEFAULT_THRESHOLD
-from sk_tracking.perception.image_messages import ImageMessageError, image_from_message
+from sk_tracking.perception.image_messages import ImageConversionError, image_from_message
 from sk_tracking.perception.landmark_detector import SOLUTIONS, LandmarkDetector, PerceptionError
 from sk_tracking.perception.layout import Layout, LayoutError
 from sk_tracking.perception.source_registry import open_source
@@ -210,7 +210,7 @@ def run(args):
                 result = evaluation.evaluate_frames(
                     evaluation.media_frames(source, mp, args.fps if still else None), spans, judge,
                     on_misread=on_misread)
-    except (SourceError, PerceptionError, LayoutError, ImageMessageError, bundles.BundleError) as exc:
+    except (SourceError, PerceptionError, LayoutError, ImageConversionError, bundles.BundleError) as exc:
         raise CommandError(str(exc)) from None
     if result.labelled == 0:
         raise CommandError('%s: no frame of %s lies inside a labelled span (%d frames read, labels %g-%g s)'

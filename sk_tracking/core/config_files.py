@@ -20,6 +20,7 @@ Values in messages go through :func:`brief`, so an error never formats an unboun
 import yaml
 
 from sk_tracking.core import files
+from sk_tracking.core.errors import ConfigurationError
 
 #: Longest rendering of a user value inside an error message, in characters.
 BRIEF_CHARS = 80
@@ -70,7 +71,7 @@ def _brief_into(value, parts, budget, seen):
         parts.append(text[:budget])
 
 
-class ConfigSyntaxError(yaml.YAMLError):
+class ConfigSyntaxError(ConfigurationError, yaml.YAMLError):
     """The file is YAML, but uses a construct this project refuses (see the module doc)."""
 
 

@@ -28,6 +28,8 @@ import os
 import re
 import stat
 
+from sk_tracking.core.errors import DataError
+
 #: Largest configuration file read (YAML: action maps, robot, arm, drone, performance).
 MAX_CONFIG_BYTES = 1 << 20
 #: Largest metadata file (``<project>.json``) or labels CSV read.
@@ -41,15 +43,15 @@ _KINDS = ((stat.S_ISFIFO, 'a FIFO (named pipe)'), (stat.S_ISCHR, 'a character de
           (stat.S_ISBLK, 'a block device'), (stat.S_ISSOCK, 'a socket'))
 
 
-class NotRegularFileError(OSError):
+class NotRegularFileError(OSError, DataError):
     """The path names a FIFO, a device or a socket (``strerror`` says which)."""
 
 
-class FileTooLargeError(OSError):
+class FileTooLargeError(OSError, DataError):
     """The file is larger than its reader's bound (``strerror`` gives both sizes)."""
 
 
-class JSONDepthError(ValueError):
+class JSONDepthError(DataError):
     """A JSON document nests arrays and objects deeper than allowed."""
 
 

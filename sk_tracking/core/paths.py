@@ -25,6 +25,8 @@ import json
 import os
 import tempfile
 
+from sk_tracking.core.errors import DataError
+
 #: Longest file name (one path component, in bytes) assumed when the file system
 #: cannot say; 255 is the limit of ext4, xfs, btrfs and tmpfs.
 DEFAULT_NAME_MAX = 255
@@ -45,7 +47,7 @@ UMASK = _read_umask()
 FILE_MODE = 0o666 & ~UMASK
 
 
-class PathError(ValueError):
+class PathError(DataError):
     """A path cannot be written. The message names the path and what it was for."""
 
 

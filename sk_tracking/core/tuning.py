@@ -12,6 +12,7 @@ import collections
 import math
 
 from sk_tracking.core.config_files import brief
+from sk_tracking.core.errors import ConfigurationError
 
 #: The kinds dynamic_reconfigure knows that the nodes use.
 KINDS = ('double', 'int')
@@ -29,7 +30,7 @@ Attributes:
 """
 
 
-class TuningError(ValueError):
+class TuningError(ConfigurationError):
     """A live change that cannot be applied; nothing was changed. The message names the setting."""
 
 

@@ -4,28 +4,27 @@ the video-time recorder's writer (:class:`BagWriter`, scripts/bag_recorder.py).
 
 It uses rosbag as a file reader only (no master, no node); every other module of the
 library stays free of ROS (test_layering checks that this is rosbag's only importer).
-Errors are :class:`BagError` (a SourceError: a bag is a source of frames or landmarks);
-a topic the bag does not have, or several where one is needed, is also a
-ConfigurationError (:class:`BagTopicError`): the user fixes it in the parameter or
-option that names the topic.
+Errors are :class:`BagError` (a DataError: the file is not a bag that can be read; the
+``bag:`` source raises it on as a SourceError); a topic the bag does not have, or several
+where one is needed, is a ConfigurationError (:class:`BagTopicError`): the user fixes it
+in the parameter or option that names the topic.
 """
 
 import os
 import time
 from typing import Mapping, Optional
 
-from sk_tracking.core.errors import ConfigurationError
-from sk_tracking.perception.sources import SourceError
+from sk_tracking.core.errors import ConfigurationError, DataError
 
 HOLISTIC_TYPE = 'sk_tracking/Holistic'
 IMAGE_TYPES = ('sensor_msgs/Image', 'sensor_msgs/CompressedImage')
 
 
-class BagError(SourceError):
-    """A bag that cannot be read (missing, not a regular file, not a bag); the message names it."""
+class BagError(DataError):
+    """A bag that cannot be read (missing, not a regular file, not a bag) or written; the message names it."""
 
 
-class BagTopicError(BagError, ConfigurationError):
+class BagTopicError(ConfigurationError):
     """The bag has no such topic, or several where one is needed; the message lists its topics."""
 
 

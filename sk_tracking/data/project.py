@@ -6,7 +6,7 @@ replaces an input, a project's file or another model."""
 import os
 
 from sk_tracking.core import files, paths
-
+from sk_tracking.core.errors import DataError
 
 #: The metadata format this module writes.
 FORMAT_VERSION = 1
@@ -24,7 +24,7 @@ _MAX_METADATA_PEEK_BYTES = 4 << 20
 DEFAULT_DATA_DIR = '~/.ros/sk_tracking'
 
 
-class DatasetError(ValueError):
+class DatasetError(DataError):
     """A dataset file cannot be used as asked. The message names the file."""
 
 

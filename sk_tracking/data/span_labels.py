@@ -15,12 +15,13 @@ import math
 from typing import Iterable, List, Tuple
 
 from sk_tracking.core import files
+from sk_tracking.core.errors import DataError
 from sk_tracking.data.class_names import class_name_problem
 
 Span = collections.namedtuple('Span', ['start_s', 'end_s', 'label'])
 
 
-class LabelsError(ValueError):
+class LabelsError(DataError):
     """A labels file cannot be used. The message names the file and line."""
 
 

@@ -7,7 +7,7 @@ default, with an MLP beside them. :data:`ALGORITHMS` is complete at import."""
 
 import collections
 
-
+from sk_tracking.core.errors import ModelError
 
 #: The original project's split.
 DEFAULT_TEST_SIZE = 0.3
@@ -21,7 +21,7 @@ FEATURE_KINDS = ('normalised', 'raw')
 DEFAULT_ALGORITHMS = ('lr', 'rc', 'rf', 'gb')
 
 
-class TrainingError(ValueError):
+class TrainingError(ModelError):
     """Training cannot go ahead (too few rows or classes, unknown algorithm)."""
 
 

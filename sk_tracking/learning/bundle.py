@@ -46,7 +46,7 @@ from sk_tracking.learning.bundle_format import (FORMAT, EXTENSION, MODEL_MEMBER,
                                                 META_MEMBER, SUMS_MEMBER, MAX_MODEL_BYTES, MEMBER_LIMITS,
                                                 BundleError, sums_text, short_error, verify, validate_meta)
 from sk_tracking.learning.models_folder import output_path, resolve
-from sk_tracking.perception.layout import Layout, LayoutError
+from sk_tracking.perception.layout import Layout
 
 
 #: Types outside skops' defaults that bundles may hold (skops already trusts
@@ -65,7 +65,7 @@ TRUSTED_TYPES = (
 )
 
 
-class LayoutMismatchError(BundleError, LayoutError):
+class LayoutMismatchError(BundleError):
     """The data does not carry the parts the bundle's model was trained on."""
 
 

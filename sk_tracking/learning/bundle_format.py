@@ -14,6 +14,7 @@ import zlib
 
 from sk_tracking.core import files
 from sk_tracking.core.config_files import brief
+from sk_tracking.core.errors import ModelError
 from sk_tracking.data.project import BUNDLE_EXTENSION
 from sk_tracking.perception.layout import Layout, LayoutError
 
@@ -49,7 +50,7 @@ LEGACY_NOTE = ('bundle format 1: its metadata is not covered by the checksum; re
                '(python -m sk_tracking train, or train-motion) for a fully checked bundle')
 
 
-class BundleError(ValueError):
+class BundleError(ModelError):
     """A bundle cannot be written, found, trusted or used. The message says why."""
 
 

@@ -6,6 +6,7 @@ import numpy as np
 from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils.validation import check_array, check_is_fitted
 
+from sk_tracking.core.errors import DataError
 from sk_tracking.perception.landmarks import Hand
 from sk_tracking.perception.layout import PART_SIZES, VALUES_PER_LANDMARK, Layout
 
@@ -32,7 +33,7 @@ FRAME_LAYOUT = Layout(('right_hand',))
 MIN_PALM = 1e-4
 
 
-class MotionError(ValueError):
+class MotionError(DataError):
     """Motion data or settings cannot be used. The message says why."""
 
 

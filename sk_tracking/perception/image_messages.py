@@ -10,6 +10,7 @@ bytes of the CompressedImage the nodes send.
 
 import numpy as np
 
+from sk_tracking.core.errors import DataError
 from sk_tracking.perception.image_message import compressed_image_problem
 
 #: The ``format`` of the CompressedImage messages sent (image_transport's compressed plugin's).
@@ -21,7 +22,7 @@ JPEG_QUALITY = 80
 ENCODINGS = {'bgr8': 3, 'rgb8': 3, 'bgra8': 4, 'rgba8': 4, 'mono8': 1, '8UC1': 1, '8UC3': 3}
 
 
-class ImageMessageError(ValueError):
+class ImageConversionError(DataError):
     """A message does not hold an image this module can read; the message says why."""
 
 
@@ -36,7 +37,7 @@ def image_from_message(msg):
         numpy uint8 array (height, width, 3).
 
     Raises:
-        ImageMessageError: on an encoding other than :data:`ENCODINGS`, a data size that
+        ImageConversionError: on an encoding other than :data:`ENCODINGS`, a data size that
             does not match the image size, compressed bytes that
             :func:`~sk_tracking.perception.image_message.compressed_image_problem` refuses
             (no JPEG or PNG, a size out of bounds) or that do not decode.
@@ -46,19 +47,19 @@ def image_from_message(msg):
     if hasattr(msg, 'format') and not hasattr(msg, 'encoding'):
         problem = compressed_image_problem(msg.format, data)
         if problem:
-            raise ImageMessageError('compressed image: %s' % problem)
+            raise ImageConversionError('compressed image: %s' % problem)
         image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
         if image is None or image.ndim != 3 or not image.size:
-            raise ImageMessageError('compressed image (format %r, %d bytes) does not decode'
+            raise ImageConversionError('compressed image (format %r, %d bytes) does not decode'
                                     % (msg.format[:60], len(data)))
         return image
     encoding = msg.encoding
     if encoding not in ENCODINGS:
-        raise ImageMessageError('image encoding %r is not read (only %s)' % (encoding, ', '.join(ENCODINGS)))
+        raise ImageConversionError('image encoding %r is not read (only %s)' % (encoding, ', '.join(ENCODINGS)))
     channels = ENCODINGS[encoding]
     height, width, step = int(msg.height), int(msg.width), int(msg.step)
     if step < width * channels or len(data) < step * height or height < 1 or width < 1:
-        raise ImageMessageError('a %dx%d %s image needs %d bytes in rows of %d, got %d bytes in rows of %d'
+        raise ImageConversionError('a %dx%d %s image needs %d bytes in rows of %d, got %d bytes in rows of %d'
                                 % (width, height, encoding, width * channels * height, width * channels,
                                    len(data), step))
     rows = np.frombuffer(data, np.uint8)[:step * height].reshape(height, step)
@@ -78,10 +79,10 @@ def encode_jpeg(image, quality=JPEG_QUALITY):
     """The JPEG bytes of a BGR uint8 image (a CompressedImage's ``data``, format :data:`JPEG_FORMAT`).
 
     Raises:
-        ImageMessageError: OpenCV could not encode it.
+        ImageConversionError: OpenCV could not encode it.
     """
     import cv2
     ok, data = cv2.imencode('.jpg', image, [int(cv2.IMWRITE_JPEG_QUALITY), int(quality)])
     if not ok:
-        raise ImageMessageError('OpenCV could not encode a %s image as JPEG' % (getattr(image, 'shape', None),))
+        raise ImageConversionError('OpenCV could not encode a %s image as JPEG' % (getattr(image, 'shape', None),))
     return data.tobytes()

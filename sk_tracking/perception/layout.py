@@ -10,6 +10,8 @@ This module is plain numpy; it never imports rospy or mediapipe.
 
 import numpy as np
 
+from sk_tracking.core.errors import DataError
+
 #: Landmarks per part, as MediaPipe's legacy solutions return them.
 PART_SIZES = {
     'right_hand': 21,
@@ -50,7 +52,7 @@ Z_ABS_MAX = {'right_hand': 1.0, 'left_hand': 1.0, 'face': 1.0, 'pose': 5.0}
 VISIBILITY_RANGE = (0.0, 1.0)
 
 
-class LayoutError(ValueError):
+class LayoutError(DataError):
     """Raised when parts or values do not fit a layout."""
 
 

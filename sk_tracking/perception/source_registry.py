@@ -58,10 +58,11 @@ OpenerFunction = Callable[[str, SourceOptions], FrameSource]
 _OPENERS: Dict[str, Opener] = {}
 
 
-class SourceParameterError(SourceError, ParameterError):
+class SourceParameterError(ParameterError):
     """The ``source`` value cannot name a source (an unknown prefix, a prefix with nothing after it).
 
-    A SourceError for the offline commands, a ParameterError (exit 2) for the nodes.
+    A ParameterError: exit 2 for the nodes (build_or_exit), one line for the offline
+    commands (sk_tracking.cli takes every ConfigurationError).
     """
 
 
@@ -102,7 +103,7 @@ def open_source(spec: Any, realtime: bool = False, loop: bool = False, roi: Any 
 
     Raises:
         SourceError: naming the source, if it does not exist or does not open.
-        SourceParameterError: an unknown prefix (a SourceError and a ParameterError).
+        SourceParameterError: an unknown prefix (a ParameterError).
         ParameterError: the mode refuses the source (video time on a camera or a topic).
     """
     if isinstance(spec, bool):

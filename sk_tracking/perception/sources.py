@@ -33,6 +33,8 @@ from typing import Any, Callable, Iterator, Optional, Tuple
 
 import numpy as np
 
+from sk_tracking.core.errors import RuntimeFailure
+
 Roi = Tuple[int, int, int, int]
 
 Frame = collections.namedtuple('Frame', ['image', 'index', 'stamp_s', 'source_time_s', 'frame_id', 'region',
@@ -70,7 +72,7 @@ def crop_region(full_shape: Tuple[int, ...], *rois: Optional[Roi]) -> Optional[R
     return Region(sum(r[0] for r in given), sum(r[1] for r in given), full_shape[1], full_shape[0])
 
 
-class SourceError(RuntimeError):
+class SourceError(RuntimeFailure):
     """Raised when a source cannot be opened or fails while reading."""
 
 

@@ -30,7 +30,7 @@ import os
 import signal
 import time
 
-from sk_tracking.core.errors import ConfigurationError
+from sk_tracking.core.errors import ConfigurationError, RuntimeFailure
 
 #: Bounds of the ``workers`` parameter.
 MIN_WORKERS = 1
@@ -48,7 +48,7 @@ class WorkerCountError(ConfigurationError):
     """A worker count outside MIN_WORKERS..MAX_WORKERS."""
 
 
-class WorkerError(RuntimeError):
+class WorkerError(RuntimeFailure):
     """A worker of the pool cannot go on; the message names it."""
 
 
@@ -65,7 +65,7 @@ class WorkerFailedError(WorkerError):
     """The detector inside a worker raised; the message carries its error."""
 
 
-class StartCancelled(Exception):
+class StartCancelled(RuntimeFailure):
     """``should_stop()`` became true while the workers were starting (a shutdown): not an error."""
 
 

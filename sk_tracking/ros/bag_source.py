@@ -29,7 +29,7 @@ import rospy
 from sk_tracking.core.names import frame_id_problem
 from sk_tracking.data.bags import HOLISTIC_TYPE, IMAGE_TYPES, BagError, bag_topics, choose_topic, open_bag
 from sk_tracking.msg import Holistic
-from sk_tracking.perception.image_messages import ImageMessageError, image_from_message
+from sk_tracking.perception.image_messages import ImageConversionError, image_from_message
 from sk_tracking.perception.layout import LayoutError
 from sk_tracking.perception.sources import Frame, FrameSource, Pacer, SourceError, crop, crop_region
 from sk_tracking.perception.video_time import header_stamp_s
@@ -58,14 +58,18 @@ def open_bag_source(rest, options):
     """The opener of ``bag:`` (see sk_tracking.ros.source_openers): an image or a Holistic bag source.
 
     Raises:
-        BagError: the bag does not open; BagTopicError: no usable topic, or several.
+        SourceError: the bag does not open (the data layer's BagError, raised on as the
+            source protocol's error); BagTopicError: no usable topic, or several.
     """
     path, topic = split_bag_spec(rest)
-    with open_bag(path) as bag:
-        topic, kind = choose_topic('parameter source: bag %s' % path, bag_topics(bag), topic,
-                                   ((HOLISTIC_TYPE,) + IMAGE_TYPES,), 'give one as bag:FILE:TOPIC')
-    cls = BagHolisticSource if kind == HOLISTIC_TYPE else BagImageSource
-    return cls(path, topic, realtime=options.realtime, loop=options.loop, roi=options.roi)
+    try:
+        with open_bag(path) as bag:
+            topic, kind = choose_topic('parameter source: bag %s' % path, bag_topics(bag), topic,
+                                       ((HOLISTIC_TYPE,) + IMAGE_TYPES,), 'give one as bag:FILE:TOPIC')
+        cls = BagHolisticSource if kind == HOLISTIC_TYPE else BagImageSource
+        return cls(path, topic, realtime=options.realtime, loop=options.loop, roi=options.roi)
+    except BagError as exc:
+        raise SourceError(str(exc)) from None
 
 
 class BagSource(FrameSource):
@@ -203,7 +207,7 @@ class BagImageSource(BagSource):
         for _, msg, _ in self._bag.read_messages(topics=[self.topic]):
             try:
                 image = crop(image_from_message(msg), self.roi)
-            except (ImageMessageError, SourceError):
+            except (ImageConversionError, SourceError):
                 continue
             return image.shape[1], image.shape[0]
         return None
@@ -217,7 +221,7 @@ class BagImageSource(BagSource):
         try:
             full = image_from_message(msg)
             image = crop(full, self.roi)
-        except (ImageMessageError, SourceError) as exc:
+        except (ImageConversionError, SourceError) as exc:
             self._drop(str(exc))
             return None
         return self._make(image, stamp_s, self._frame_id(msg), crop_region(full.shape, self.roi))

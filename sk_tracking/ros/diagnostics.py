@@ -23,6 +23,8 @@ import diagnostic_updater
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 
+from sk_tracking.core.errors import ConfigurationError
+
 #: diagnostic_updater's default publishing period.
 PERIOD_S = 1.0
 #: What a status is about: lower-case words (letters and digits) separated by one space.
@@ -33,7 +35,7 @@ NAME_PATTERN = re.compile(r'^[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*: [a-
 EMPTY_HARDWARE_IDS = ('', 'none')
 
 
-class DiagnosticsError(ValueError):
+class DiagnosticsError(ConfigurationError):
     """A status name or hardware id that does not follow the one convention (a bug in a node)."""
 
 

@@ -28,6 +28,7 @@ import xmlrpc.client
 import rospy
 from sensor_msgs.msg import CompressedImage, Image
 
+from sk_tracking.core.errors import DataError
 from sk_tracking.core.health import EventRate
 from sk_tracking.core.names import frame_id_problem
 from sk_tracking.perception import image_messages
@@ -44,7 +45,7 @@ LOOK_PERIOD_S = 0.5
 WAITING_LOG_PERIOD_S = 10.0
 
 
-class ImageMessageError(ValueError):
+class TopicImageError(DataError):
     """An Image message that cannot be used; the message says why."""
 
 
@@ -56,17 +57,17 @@ def to_bgr(bridge, msg):
         msg: a sensor_msgs/Image (any fields: it comes from the network).
 
     Raises:
-        ImageMessageError: naming what is wrong with the message.
+        TopicImageError: naming what is wrong with the message.
     """
     problem = image_message_problem(msg.width, msg.height, msg.encoding, msg.step, len(msg.data))
     if problem:
-        raise ImageMessageError(problem)
+        raise TopicImageError(problem)
     try:
         image = bridge.imgmsg_to_cv2(msg, desired_encoding='bgr8')
     except Exception as exc:  # cv_bridge raises CvBridgeError, TypeError, ValueError alike
-        raise ImageMessageError('cv_bridge: %s' % exc) from None
+        raise TopicImageError('cv_bridge: %s' % exc) from None
     if getattr(image, 'ndim', 0) != 3 or image.shape[2] != 3 or image.dtype.name != 'uint8' or not image.size:
-        raise ImageMessageError('cv_bridge gave %r, not a bgr8 image' % (getattr(image, 'shape', None),))
+        raise TopicImageError('cv_bridge gave %r, not a bgr8 image' % (getattr(image, 'shape', None),))
     return image
 
 
@@ -74,12 +75,12 @@ def compressed_to_bgr(msg):
     """A sensor_msgs/CompressedImage's pixels as an (h, w, 3) uint8 BGR array.
 
     Raises:
-        ImageMessageError: naming what is wrong with the message.
+        TopicImageError: naming what is wrong with the message.
     """
     try:
         return image_messages.image_from_message(msg)
-    except image_messages.ImageMessageError as exc:
-        raise ImageMessageError(str(exc)) from None
+    except image_messages.ImageConversionError as exc:
+        raise TopicImageError(str(exc)) from None
 
 
 def advertised_type(topic):
@@ -197,7 +198,7 @@ class ImageTopicSource(FrameSource):
         try:
             full = compressed_to_bgr(msg) if isinstance(msg, CompressedImage) else to_bgr(self._bridge, msg)
             image = crop(full, self.roi)
-        except (ImageMessageError, SourceError) as exc:
+        except (TopicImageError, SourceError) as exc:
             self._reject(str(exc))
             return
         frame_id = msg.header.frame_id or None

@@ -17,7 +17,7 @@ IDLE = 'IDLE'
 TRACKING = 'TRACKING'
 
 
-class TrajectoryError(ConfigurationError):
+class FingertipConfigError(ConfigurationError):
     """Raised on a bad tracker parameter."""
 
 
@@ -32,17 +32,17 @@ class FingertipTrajectory:
         max_points: oldest points are dropped beyond this many (bounded memory).
 
     Raises:
-        TrajectoryError: on a negative count or distance, or max_points < 2.
+        FingertipConfigError: on a negative count or distance, or max_points < 2.
     """
 
     def __init__(self, start_frames=5, min_step_px=5.0, start_gesture='one', clear_gesture='five',
                  pause_gesture='two', max_points=5000):
         if int(start_frames) < 0:
-            raise TrajectoryError('start_frames must be >= 0, got %r' % (start_frames,))
+            raise FingertipConfigError('start_frames must be >= 0, got %r' % (start_frames,))
         if not float(min_step_px) >= 0.0:
-            raise TrajectoryError('min_step_px must be >= 0, got %r' % (min_step_px,))
+            raise FingertipConfigError('min_step_px must be >= 0, got %r' % (min_step_px,))
         if int(max_points) < 2:
-            raise TrajectoryError('max_points must be >= 2, got %r' % (max_points,))
+            raise FingertipConfigError('max_points must be >= 2, got %r' % (max_points,))
         self.start_frames = int(start_frames)
         self.min_step_px = float(min_step_px)
         self.start_gesture = start_gesture

@@ -18,7 +18,7 @@ stderr, which would land in every ``roslaunch`` that runs robot_description.py).
 import importlib
 
 _WHERE = {'Arm': 'arm', 'ArmError': 'arm', 'JointState': 'arm', 'DiffDriveBase': 'base', 'Odometry': 'base',
-          'BaseState': 'base', 'JointTrajectory': 'trajectory', 'TrajectoryError': 'trajectory',
+          'BaseState': 'base', 'JointTrajectory': 'trajectory', 'JointTrajectoryError': 'trajectory',
           'SimWorld': 'world', 'SimScene': 'scene', 'ClockFollower': 'clock_follower'}
 
 __all__ = sorted(_WHERE)

@@ -5,7 +5,8 @@ import math
 
 import pybullet
 
-from sk_tracking.sim.trajectory import JointTrajectory, TrajectoryError
+from sk_tracking.core.errors import DataError
+from sk_tracking.sim.trajectory import JointTrajectory, JointTrajectoryError
 
 XARM6_URDF = 'xarm/xarm6_robot.urdf'
 #: The xarm6's base link: the root of its robot description (sk_tracking.sim.description).
@@ -15,7 +16,7 @@ ARM_ROOT_LINK = 'link_base'
 JointState = collections.namedtuple('JointState', ['names', 'positions', 'velocities', 'efforts'])
 
 
-class ArmError(ValueError):
+class ArmError(DataError):
     """A joint command names an unknown joint or a position outside the joint's limits."""
 
 
@@ -86,12 +87,12 @@ class Arm:
 
         Raises:
             ArmError: unknown joints or positions outside the limits.
-            TrajectoryError: a malformed trajectory; nothing changes.
+            JointTrajectoryError: a malformed trajectory; nothing changes.
         """
         joint_names = list(joint_names)
         for positions, _ in points:
             if len(positions) != len(joint_names):
-                raise TrajectoryError('a point has %d positions for %d joints' % (len(positions), len(joint_names)))
+                raise JointTrajectoryError('a point has %d positions for %d joints' % (len(positions), len(joint_names)))
             self._check(joint_names, [float(v) for v in positions])
         self._check(joint_names, [0.0] * len(joint_names))
         start = [self._targets[self.joint_names.index(n)] for n in joint_names]

@@ -2,8 +2,10 @@
 
 import math
 
+from sk_tracking.core.errors import DataError
 
-class TrajectoryError(ValueError):
+
+class JointTrajectoryError(DataError):
     """A trajectory cannot be followed. The message says which part is wrong."""
 
 
@@ -18,32 +20,32 @@ class JointTrajectory:
         start_s: the time the trajectory starts, in the caller's clock.
 
     Raises:
-        TrajectoryError: no joints or points, repeated names, a point of the wrong
+        JointTrajectoryError: no joints or points, repeated names, a point of the wrong
             length or with a value that is not finite, times decreasing or negative.
     """
 
     def __init__(self, joint_names, points, start_positions, start_s):
         self.joint_names = tuple(joint_names)
         if not self.joint_names:
-            raise TrajectoryError('trajectory has no joint_names')
+            raise JointTrajectoryError('trajectory has no joint_names')
         if len(set(self.joint_names)) != len(self.joint_names):
-            raise TrajectoryError('trajectory repeats a joint name: %s' % ', '.join(self.joint_names))
+            raise JointTrajectoryError('trajectory repeats a joint name: %s' % ', '.join(self.joint_names))
         if not points:
-            raise TrajectoryError('trajectory has no points')
+            raise JointTrajectoryError('trajectory has no points')
         n = len(self.joint_names)
         if len(start_positions) != n:
-            raise TrajectoryError('start_positions has %d values for %d joints' % (len(start_positions), n))
+            raise JointTrajectoryError('start_positions has %d values for %d joints' % (len(start_positions), n))
         self.points = []
         previous_s = 0.0
         for i, (positions, time_s) in enumerate(points):
             positions = tuple(float(v) for v in positions)
             if len(positions) != n:
-                raise TrajectoryError('point %d has %d positions for %d joints' % (i, len(positions), n))
+                raise JointTrajectoryError('point %d has %d positions for %d joints' % (i, len(positions), n))
             if not all(math.isfinite(v) for v in positions):
-                raise TrajectoryError('point %d has a position that is not a finite number' % i)
+                raise JointTrajectoryError('point %d has a position that is not a finite number' % i)
             time_s = float(time_s)
             if not math.isfinite(time_s) or time_s < previous_s:
-                raise TrajectoryError('point %d: time_from_start %g s is before the previous point (%g s)'
+                raise JointTrajectoryError('point %d: time_from_start %g s is before the previous point (%g s)'
                                       % (i, time_s, previous_s))
             previous_s = time_s
             self.points.append((positions, time_s))
