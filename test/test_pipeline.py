@@ -43,6 +43,19 @@ def test_no_rate_means_no_waiting():
     assert RateLimiter(0).wait() == 0.0
 
 
+def test_rate_limiter_ready_takes_a_due_slot_without_sleeping():
+    # The pooled loop asks ready() while frames are in flight: it must never sleep there.
+    clock = FakeClock()
+    limiter = RateLimiter(10.0, clock=clock, sleep=clock.sleep)
+    assert limiter.ready()  # the first slot is due at once
+    assert not limiter.ready() and clock.t == 0.0  # the next is 0.1 s away: no, and no sleep
+    clock.t = 0.05
+    assert not limiter.ready() and clock.t == 0.05
+    clock.t = 0.1
+    assert limiter.ready() and clock.t == 0.1
+    assert RateLimiter(0).ready()
+
+
 def test_running_stats_fps():
     stats = RunningStats()
     for i in range(11):

@@ -12,10 +12,11 @@ Every action any node understands is listed once, in :data:`KNOWN_ACTIONS`.
 """
 
 import math
+from typing import Any, Dict, Iterable, Mapping, Optional, Tuple
 
-from sk_tracking.core.config_files import brief, cut
+from sk_tracking.core.config_files import brief, cut, load_yaml
 from sk_tracking.core.errors import ConfigurationError
-
+from sk_tracking.core.params import ParameterError
 #: Every action a gesture can map to. Mobile base: GO, BACK, LEFT, RIGHT, STOP. Drone:
 #: TAKEOFF, LAND, EMERGENCY, FLIP_L/R/F/B, UP, DOWN, FORWARD, BACKWARD. Body demos: SWAY.
 #: NONE maps a class on purpose to nothing (a "rest" pose), so it is not an error.
@@ -43,11 +44,11 @@ class ActionMap:
             :meth:`from_dict` or :meth:`from_yaml` to build one from user data.
     """
 
-    def __init__(self, entries):
+    def __init__(self, entries: Mapping[str, Tuple[str, float]]) -> None:
         self._entries = dict(entries)
 
     @classmethod
-    def from_dict(cls, data, origin='mapping'):
+    def from_dict(cls, data: Any, origin: str = 'mapping') -> 'ActionMap':
         """Builds a map from ``{'mapping': {class: {action, min_probability}}}``.
 
         Args:
@@ -66,32 +67,31 @@ class ActionMap:
         if not isinstance(mapping, dict) or not mapping:
             raise ActionMapError('%s: "mapping" must be a non-empty dict of class -> '
                                  '{action, min_probability}, got %s' % (origin, brief(mapping)))
-        entries = {}
+        entries: Dict[str, Tuple[str, float]] = {}
         for name, entry in mapping.items():
             entries[str(name)] = _parse_entry(origin, str(name), entry)
         return cls(entries)
 
     @classmethod
-    def from_yaml(cls, path):
+    def from_yaml(cls, path: str) -> 'ActionMap':
         """Reads and validates a mapping file.
 
         Raises:
             ActionMapError: the file cannot be read or parsed, or an entry is bad (see
                 :meth:`from_dict`).
         """
-        from sk_tracking.core.config_files import load_yaml
         return cls.from_dict(load_yaml(path, ActionMapError, 'the action mapping'), origin=str(path))
 
     @property
-    def classes(self):
+    def classes(self) -> Tuple[str, ...]:
         """The mapped class names, in file order."""
         return tuple(self._entries)
 
-    def entry(self, class_name):
+    def entry(self, class_name: str) -> Tuple[str, float]:
         """(action, min_probability) of ``class_name``; raises KeyError when unmapped."""
         return self._entries[class_name]
 
-    def lookup(self, class_name, probability):
+    def lookup(self, class_name: str, probability: Any) -> str:
         """The action of ``class_name`` at ``probability``.
 
         Args:
@@ -114,16 +114,16 @@ class ActionMap:
             return ''
         return action
 
-    def unknown_classes(self, classes):
+    def unknown_classes(self, classes: Iterable[str]) -> Tuple[str, ...]:
         """The mapped class names that are not in ``classes`` (a model's), in file order."""
         known = set(classes)
         return tuple(name for name in self._entries if name not in known)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return 'ActionMap(%s)' % brief(self._entries)
 
 
-def _parse_entry(origin, name, entry):
+def _parse_entry(origin: str, name: str, entry: Any) -> Tuple[str, float]:
     where = '%s: entry %s' % (origin, cut(name, 60))
     if not isinstance(entry, dict):
         raise ActionMapError('%s must be a dict {action: ..., min_probability: ...}, got %s'
@@ -147,7 +147,7 @@ def _parse_entry(origin, name, entry):
     return action, float(min_probability)
 
 
-def action_map_parameter(path, name='actions'):
+def action_map_parameter(path: Optional[str], name: str = 'actions') -> Optional[ActionMap]:
     """The ActionMap a node's YAML-path parameter names; None for "" (no mapping).
 
     Raises:
@@ -155,14 +155,13 @@ def action_map_parameter(path, name='actions'):
     """
     if not path:
         return None
-    from sk_tracking.core.params import ParameterError
     try:
         return ActionMap.from_yaml(path)
     except ActionMapError as exc:
         raise ParameterError('parameter %s: %s' % (name, exc)) from None
 
 
-def check_mapped_classes(action_map, classes, name='actions'):
+def check_mapped_classes(action_map: Optional[ActionMap], classes: Iterable[str], name: str = 'actions') -> None:
     """Refuses an action map with keys the model cannot output (a typo maps nothing).
 
     Classes the model has but the map lacks are fine: they map to no action.
@@ -180,7 +179,6 @@ def check_mapped_classes(action_map, classes, name='actions'):
         return
     unknown = action_map.unknown_classes(classes)
     if unknown:
-        from sk_tracking.core.params import ParameterError
         raise ParameterError('parameter %s: the map has class(es) %s that the model does not have; '
                              'the model\'s classes: %s'
                              % (name, cut(', '.join(unknown), 200), cut(', '.join(map(str, classes)), 200)))

@@ -17,6 +17,8 @@ reader for good, ``/dev/zero`` would fill the memory).
 Values in messages go through :func:`brief`, so an error never formats an unbounded value.
 """
 
+from typing import Any, Callable, Dict, List, Optional, Set
+
 import yaml
 
 from sk_tracking.core import files
@@ -26,25 +28,25 @@ from sk_tracking.core.errors import ConfigurationError
 BRIEF_CHARS = 80
 
 
-def brief(value, limit=BRIEF_CHARS):
+def brief(value: Any, limit: int = BRIEF_CHARS) -> str:
     """``repr(value)``, cut to ``limit`` characters, for error messages.
 
     The repr of a container is built piece by piece and abandoned once it is long enough,
     so a huge (or self-referencing) value costs no more than a short one.
     """
-    parts = []
+    parts: List[str] = []
     _brief_into(value, parts, limit + 1, set())
     text = ''.join(parts)
     return text if len(text) <= limit else text[:limit - 3] + '...'
 
 
-def cut(text, limit=BRIEF_CHARS):
+def cut(text: Any, limit: int = BRIEF_CHARS) -> str:
     """``text`` itself when short, else its first ``limit`` - 3 characters and "..."."""
     text = str(text)
     return text if len(text) <= limit else text[:limit - 3] + '...'
 
 
-def _brief_into(value, parts, budget, seen):
+def _brief_into(value: Any, parts: List[str], budget: int, seen: Set[int]) -> None:
     """Appends pieces of value's repr to ``parts`` until ``budget`` characters are there."""
     if sum(len(p) for p in parts) >= budget:
         return
@@ -82,7 +84,7 @@ class StrictLoader(yaml.SafeLoader):
     #: nested 100,000 deep would end in a RecursionError).
     MAX_DEPTH = 64
 
-    def compose_node(self, parent, index):
+    def compose_node(self, parent: Optional[yaml.Node], index: Any) -> Optional[yaml.Node]:
         depth = getattr(self, '_depth', 0)
         if depth >= self.MAX_DEPTH:
             raise ConfigSyntaxError('line %d: nested more than %d deep' % (self.peek_event().start_mark.line + 1,
@@ -93,20 +95,21 @@ class StrictLoader(yaml.SafeLoader):
         finally:
             self._depth = depth
 
-    def _compose_node(self, parent, index):
+    def _compose_node(self, parent: Optional[yaml.Node], index: Any) -> Optional[yaml.Node]:
         event = self.peek_event()
+        line = event.start_mark.line + 1 if event.start_mark is not None else 0
         if isinstance(event, yaml.AliasEvent):
             raise ConfigSyntaxError('line %d: alias *%s: anchors and aliases are not allowed '
-                                    '(write each value out)' % (event.start_mark.line + 1, event.anchor))
+                                    '(write each value out)' % (line, event.anchor))
         if getattr(event, 'anchor', None) is not None:
             raise ConfigSyntaxError('line %d: anchor &%s: anchors and aliases are not allowed '
-                                    '(write each value out)' % (event.start_mark.line + 1, event.anchor))
+                                    '(write each value out)' % (line, getattr(event, 'anchor')))
         return super().compose_node(parent, index)
 
-    def construct_mapping(self, node, deep=False):
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> Dict[Any, Any]:
         if not isinstance(node, yaml.MappingNode):
             return super().construct_mapping(node, deep=deep)
-        seen = {}
+        seen: Dict[Any, int] = {}
         for key_node, _ in node.value:
             line = key_node.start_mark.line + 1
             if key_node.tag == 'tag:yaml.org,2002:merge':
@@ -128,7 +131,7 @@ class StrictLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-def loads(text):
+def loads(text: str) -> Any:
     """Parses YAML text with :class:`StrictLoader`.
 
     Raises:
@@ -137,7 +140,7 @@ def loads(text):
     return yaml.load(text, Loader=StrictLoader)  # noqa: S506 - StrictLoader is a SafeLoader
 
 
-def load_yaml(path, error_cls, what=''):
+def load_yaml(path: str, error_cls: Callable[[str], Exception], what: str = '') -> Any:
     """The parsed content of a YAML file, read strictly (see the module docstring).
 
     Args:

@@ -27,9 +27,12 @@ import json
 import os
 import re
 import stat
+from typing import Any, BinaryIO, Optional, Union
 
 from sk_tracking.core.errors import DataError
 
+#: What names a file here: a str path, or an os.PathLike such as pathlib.Path.
+PathLike = Union[str, 'os.PathLike[str]']
 #: Largest configuration file read (YAML: action maps, robot, arm, drone, performance).
 MAX_CONFIG_BYTES = 1 << 20
 #: Largest metadata file (``<project>.json``) or labels CSV read.
@@ -55,7 +58,7 @@ class JSONDepthError(DataError):
     """A JSON document nests arrays and objects deeper than allowed."""
 
 
-def file_kind(mode):
+def file_kind(mode: int) -> str:
     """What a ``st_mode`` that is not a regular file is ('a FIFO (named pipe)', ...)."""
     for test, kind in _KINDS:
         if test(mode):
@@ -63,7 +66,7 @@ def file_kind(mode):
     return 'not a regular file'
 
 
-def check_regular(path, st, max_bytes=None):
+def check_regular(path: PathLike, st: os.stat_result, max_bytes: Optional[int] = None) -> None:
     """Raises when ``st`` (the stat of ``path``) is not a regular file or is too large.
 
     Raises:
@@ -81,7 +84,7 @@ def check_regular(path, st, max_bytes=None):
                                 % (st.st_size, max_bytes), str(path))
 
 
-def is_regular(path):
+def is_regular(path: PathLike) -> bool:
     """True when ``path`` resolves to a regular file (False for a missing path, a FIFO, ...)."""
     try:
         return stat.S_ISREG(os.stat(path).st_mode)
@@ -89,7 +92,7 @@ def is_regular(path):
         return False
 
 
-def open_regular(path, max_bytes=None):
+def open_regular(path: PathLike, max_bytes: Optional[int] = None) -> BinaryIO:
     """Opens ``path`` for reading in binary mode, only when it is a regular file.
 
     Args:
@@ -117,7 +120,7 @@ def open_regular(path, max_bytes=None):
         raise
 
 
-def read_bytes(path, max_bytes):
+def read_bytes(path: PathLike, max_bytes: int) -> bytes:
     """The whole content of a regular file of at most ``max_bytes`` bytes.
 
     Raises:
@@ -132,7 +135,7 @@ def read_bytes(path, max_bytes):
     return data
 
 
-def read_text(path, max_bytes, encoding='utf-8'):
+def read_text(path: PathLike, max_bytes: int, encoding: str = 'utf-8') -> str:
     """The whole content of a regular file as text (see :func:`read_bytes`).
 
     Raises:
@@ -148,7 +151,7 @@ _JSON_STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"', re.S)
 _NOT_BRACKET = re.compile(r'[^\[\]{}]+')
 
 
-def json_depth(text):
+def json_depth(text: str) -> int:
     """How deep arrays and objects nest in JSON ``text`` (0 for a scalar), in linear time.
 
     Counted without parsing, so it is right for valid JSON and an upper bound of no
@@ -158,7 +161,7 @@ def json_depth(text):
     return max(itertools.accumulate(1 if c in '[{' else -1 for c in brackets), default=0)
 
 
-def loads_json(text, max_depth=MAX_JSON_DEPTH):
+def loads_json(text: Union[str, bytes, bytearray], max_depth: int = MAX_JSON_DEPTH) -> Any:
     """``json.loads(text)``, refusing a document nested deeper than ``max_depth``.
 
     Raises:

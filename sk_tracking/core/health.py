@@ -8,6 +8,7 @@ diagnostic_updater. The levels are diagnostic_msgs/DiagnosticStatus's numbers.
 import collections
 import threading
 import time
+from typing import Callable, Deque, Optional
 
 OK, WARN, ERROR = 0, 1, 2
 
@@ -35,28 +36,28 @@ class EventRate:
     Thread-safe: a subscriber thread may ``tick`` while a diagnostics thread reads.
     """
 
-    def __init__(self, window_s=5.0, clock=time.monotonic):
+    def __init__(self, window_s: float = 5.0, clock: Callable[[], float] = time.monotonic) -> None:
         if not window_s > 0:
             raise ValueError('window_s must be > 0, got %r' % (window_s,))
         self.window_s = float(window_s)
         self._clock = clock
-        self._times = collections.deque(maxlen=MAX_EVENTS)
+        self._times: Deque[float] = collections.deque(maxlen=MAX_EVENTS)
         self._lock = threading.Lock()
-        self._newest = None
+        self._newest: Optional[float] = None
         self.count = 0
 
-    def tick(self, now=None):
+    def tick(self, now: Optional[float] = None) -> None:
         """Records one event at ``now`` (default: the clock)."""
         with self._lock:
             self._newest = self._clock() if now is None else now
             self._times.append(self._newest)
             self.count += 1
 
-    def _trim_locked(self, now):
+    def _trim_locked(self, now: float) -> None:
         while self._times and self._times[0] < now - self.window_s:
             self._times.popleft()
 
-    def rate_hz(self, now=None):
+    def rate_hz(self, now: Optional[float] = None) -> float:
         """Events per second between the oldest and newest event of the window; 0 with fewer than 2."""
         with self._lock:
             now = self._clock() if now is None else now
@@ -65,7 +66,7 @@ class EventRate:
                 return 0.0
             return (len(self._times) - 1) / (self._times[-1] - self._times[0])
 
-    def age_s(self, now=None):
+    def age_s(self, now: Optional[float] = None) -> Optional[float]:
         """Seconds since the newest event, or None when there was none."""
         with self._lock:
             if self._newest is None:
@@ -74,6 +75,6 @@ class EventRate:
             return max(now - self._newest, 0.0)
 
 
-def format_age(age_s):
+def format_age(age_s: Optional[float]) -> str:
     """An age for a status value: seconds with two decimals, "never" for None."""
     return 'never' if age_s is None else '%.2f' % age_s

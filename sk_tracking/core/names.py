@@ -24,6 +24,7 @@ Twist on ``/clock`` (``cmd_vel_topics: [/clock]``) is a legal name and a broken 
 """
 
 import re
+from typing import Any, Optional, Sequence
 
 from sk_tracking.core.config_files import brief
 
@@ -42,7 +43,7 @@ SYSTEM_TOPICS = ('/clock', '/rosout', '/rosout_agg', '/tf', '/tf_static', '/diag
                  '/diagnostics_toplevel_state')
 
 
-def topic_name_problem(name):
+def topic_name_problem(name: Any) -> Optional[str]:
     """Why ``name`` is not a legal ROS topic name for a node's parameter, or None when it is
     (:func:`legal_topic_problem`, and not one of ROS's own topics).
 
@@ -55,7 +56,7 @@ def topic_name_problem(name):
     return legal_topic_problem(name) or system_topic_problem(name)
 
 
-def legal_topic_problem(name):
+def legal_topic_problem(name: Any) -> Optional[str]:
     """Why ``name`` is not a legal ROS topic name, or None when it is (the name's spelling
     alone: a remap may name ROS's own topics, as ``/clock:=/simulator_clock`` does)."""
     if not isinstance(name, str):
@@ -69,14 +70,14 @@ def legal_topic_problem(name):
     return None
 
 
-def system_topic_problem(resolved):
+def system_topic_problem(resolved: Any) -> Optional[str]:
     """Why the (resolved, global) topic ``resolved`` may not be used, or None."""
     if resolved in SYSTEM_TOPICS:
         return '%s is a topic of ROS itself (%s), not one for this node' % (brief(resolved), ', '.join(SYSTEM_TOPICS))
     return None
 
 
-def frame_id_problem(frame_id):
+def frame_id_problem(frame_id: Any) -> Optional[str]:
     """Why ``frame_id`` is not a legal TF frame id, or None when it is."""
     if not isinstance(frame_id, str):
         return 'a frame id must be a string, got %s' % brief(frame_id)
@@ -85,7 +86,7 @@ def frame_id_problem(frame_id):
     return None
 
 
-def node_name_problem(name):
+def node_name_problem(name: Any) -> Optional[str]:
     """Why ``name`` is not a legal ROS node (base) name, or None when it is."""
     if not isinstance(name, str):
         return 'a node name must be a string, got %s' % brief(name)
@@ -94,7 +95,7 @@ def node_name_problem(name):
     return None
 
 
-def command_line_problem(args, ros_namespace=''):
+def command_line_problem(args: Sequence[str], ros_namespace: str = '') -> str:
     """The first bad name a node's command line (or ``ROS_NAMESPACE``) gives it, or ''.
 
     rospy takes ``__name:=bad name`` (a launch file's ``<node name="bad name">``) or a
@@ -132,7 +133,7 @@ def command_line_problem(args, ros_namespace=''):
     return ''
 
 
-def _namespace_problem(namespace):
+def _namespace_problem(namespace: str) -> Optional[str]:
     namespace = namespace.rstrip('/') if namespace != '/' else namespace
     if namespace in ('', '/'):
         return None

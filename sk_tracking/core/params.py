@@ -7,6 +7,7 @@ then plain Python and unit-tested.
 
 import math
 import re
+from typing import Any, Callable, Optional, Sequence, Tuple
 
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.errors import ConfigurationError
@@ -14,6 +15,8 @@ from sk_tracking.core.names import frame_id_problem, topic_name_problem
 
 MISSING = object()
 
+#: A node's parameters: name -> the value, or :data:`MISSING` when it is not set.
+Lookup = Callable[[str], Any]
 
 class ParameterError(ConfigurationError):
     """A parameter has a value it cannot take. The message names the parameter."""
@@ -23,7 +26,7 @@ _TRUE = ('enable', 'enabled', 'true', 'yes', 'on', '1')
 _FALSE = ('disable', 'disabled', 'false', 'no', 'off', '0')
 
 
-def parse_enable(value, name):
+def parse_enable(value: Any, name: str) -> bool:
     """Reads an on/off parameter: "enable"/"disable" as in the original launch file, or a bool.
 
     Raises:
@@ -42,7 +45,8 @@ def parse_enable(value, name):
     raise ParameterError('parameter %s must be "enable", "disable", true or false; got %s' % (name, brief(value)))
 
 
-def parse_float(value, name, minimum=None, maximum=None, allow_inf=False):
+def parse_float(value: Any, name: str, minimum: Optional[float] = None, maximum: Optional[float] = None,
+                allow_inf: bool = False) -> float:
     """Reads a finite number within optional bounds, naming ``name`` when it is not one.
 
     Args:
@@ -77,7 +81,7 @@ def parse_float(value, name, minimum=None, maximum=None, allow_inf=False):
     return number
 
 
-def parse_topic(value, name, optional=False):
+def parse_topic(value: Any, name: str, optional: bool = False) -> str:
     """Reads a ROS topic name (:func:`sk_tracking.core.names.topic_name_problem`), stripped.
 
     Args:
@@ -98,7 +102,7 @@ def parse_topic(value, name, optional=False):
     return value
 
 
-def parse_topics(value, name, optional=False):
+def parse_topics(value: Any, name: str, optional: bool = False) -> Tuple[str, ...]:
     """Reads a list of topic names (a YAML list or a comma-separated string) as a tuple.
 
     Args:
@@ -116,7 +120,7 @@ def parse_topics(value, name, optional=False):
     return tuple(parse_topic(t, name) for t in value)
 
 
-def parse_frame_id(value, name):
+def parse_frame_id(value: Any, name: str) -> str:
     """Reads a TF frame id (:func:`sk_tracking.core.names.frame_id_problem`), stripped.
 
     Raises:
@@ -137,7 +141,7 @@ XMLRPC_INT_RANGE = (-2 ** 31, 2 ** 31 - 1)
 _XML_ILLEGAL = re.compile('[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]')
 
 
-def parameter_value_problem(value):
+def parameter_value_problem(value: Any) -> str:
     """Why ``value`` (a parameter as YAML read it) cannot reach the parameter server, or ''.
 
     rospy sets a node's ``_name:=value`` arguments through XML-RPC, which has no null and
@@ -171,26 +175,27 @@ class Params:
         lookup: callable name -> value or :data:`MISSING`.
     """
 
-    def __init__(self, lookup):
+    def __init__(self, lookup: Lookup) -> None:
         self._lookup = lookup
 
-    def raw(self, name, default):
+    def raw(self, name: str, default: Any) -> Any:
         """The value as given, or ``default`` when the parameter is not set."""
         value = self._lookup(name)
         return default if value is MISSING else value
 
-    def number(self, name, default, minimum=None, maximum=None, allow_inf=False):
+    def number(self, name: str, default: Any, minimum: Optional[float] = None, maximum: Optional[float] = None,
+               allow_inf: bool = False) -> float:
         """A finite float within the optional bounds (infinity too with ``allow_inf``)."""
         return parse_float(self.raw(name, default), name, minimum, maximum, allow_inf)
 
-    def positive(self, name, default, maximum=None, allow_inf=False):
+    def positive(self, name: str, default: Any, maximum: Optional[float] = None, allow_inf: bool = False) -> float:
         """A finite float > 0 (and <= ``maximum``; infinity too with ``allow_inf``)."""
         value = self.number(name, default, 0.0, maximum, allow_inf)
         if value <= 0:
             raise ParameterError('parameter %s must be > 0, got %g' % (name, value))
         return value
 
-    def integer(self, name, default, minimum=None, maximum=None):
+    def integer(self, name: str, default: Any, minimum: Optional[float] = None, maximum: Optional[float] = None) -> int:
         """A whole number (2 or 2.0, not 2.5, true, NaN or infinity) in [minimum, maximum]."""
         value = self.raw(name, default)
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
@@ -202,23 +207,23 @@ class Params:
             raise ParameterError('parameter %s must be a whole number <= %d, got %r' % (name, maximum, value))
         return int(value)
 
-    def flag(self, name, default):
+    def flag(self, name: str, default: Any) -> bool:
         """An on/off value (see :func:`parse_enable`)."""
         return parse_enable(self.raw(name, default), name)
 
-    def topic(self, name, default, optional=False):
+    def topic(self, name: str, default: Any, optional: bool = False) -> str:
         """A legal ROS topic name (see :func:`parse_topic`; "" allowed with ``optional``)."""
         return parse_topic(self.raw(name, default), name, optional)
 
-    def topics(self, name, default, optional=False):
+    def topics(self, name: str, default: Any, optional: bool = False) -> Tuple[str, ...]:
         """A tuple of legal ROS topic names (see :func:`parse_topics`)."""
         return parse_topics(self.raw(name, default), name, optional)
 
-    def frame_id(self, name, default):
+    def frame_id(self, name: str, default: Any) -> str:
         """A legal TF frame id (see :func:`parse_frame_id`)."""
         return parse_frame_id(self.raw(name, default), name)
 
-    def text(self, name, default='', choices=None):
+    def text(self, name: str, default: Any = '', choices: Optional[Sequence[str]] = None) -> str:
         """A string, stripped, optionally one of ``choices``."""
         value = self.raw(name, default)
         if not isinstance(value, str):
@@ -239,7 +244,7 @@ REPLAY_QUEUE_SIZE = 100
 MAX_QUEUE_SIZE = 1000
 
 
-def input_queue_size(params, sim_time, live_default, name='queue_size'):
+def input_queue_size(params: Params, sim_time: bool, live_default: int, name: str = 'queue_size') -> int:
     """The subscriber queue of a node's input (one message per frame), read as ``name``.
 
     Live (wall-clock time) the newest frame wins: a short queue, ``live_default``. In a

@@ -24,6 +24,7 @@ import contextlib
 import json
 import os
 import tempfile
+from typing import IO, Any, Iterator, Optional
 
 from sk_tracking.core.errors import DataError
 
@@ -32,7 +33,7 @@ from sk_tracking.core.errors import DataError
 DEFAULT_NAME_MAX = 255
 
 
-def _read_umask():
+def _read_umask() -> int:
     # os.umask can only be read by setting it: done once, at import, before any node starts
     # threads (setting it later, in a threaded node, would race with every file being created).
     mask = os.umask(0o022)
@@ -59,7 +60,7 @@ class WriteError(PathError):
     """A checked path could not be written (disk full, I/O error); nothing was left behind."""
 
 
-def _name_max(folder):
+def _name_max(folder: str) -> int:
     """The longest file name ``folder``'s file system accepts, in bytes."""
     try:
         return os.pathconf(folder, 'PC_NAME_MAX')
@@ -67,7 +68,7 @@ def _name_max(folder):
         return DEFAULT_NAME_MAX
 
 
-def _existing_ancestor(path):
+def _existing_ancestor(path: str) -> str:
     """The nearest ancestor of ``path`` (or ``path`` itself) that exists."""
     current = path
     while not os.path.lexists(current):
@@ -78,7 +79,7 @@ def _existing_ancestor(path):
     return current
 
 
-def check_data_dir(data_dir, what='data directory'):
+def check_data_dir(data_dir: Any, what: str = 'data directory') -> str:
     """Returns the absolute, symlink-resolved data directory, checked to be usable.
 
     The folder need not exist yet (writers create it), but whatever part of it
@@ -105,7 +106,7 @@ def check_data_dir(data_dir, what='data directory'):
     return root
 
 
-def writable_path(path, data_dir, allow_outside=False, what='file'):
+def writable_path(path: Any, data_dir: Any, allow_outside: bool = False, what: str = 'file') -> str:
     """The resolved path to write ``path`` to, checked before anything is written.
 
     Args:
@@ -157,7 +158,7 @@ def writable_path(path, data_dir, allow_outside=False, what='file'):
     return real
 
 
-def make_parent(path):
+def make_parent(path: str) -> None:
     """Creates the folder ``path`` goes in (and its parents) if missing.
 
     Raises:
@@ -171,7 +172,7 @@ def make_parent(path):
 
 
 @contextlib.contextmanager
-def atomic_write(path, mode='w', encoding='utf-8', newline=None):
+def atomic_write(path: str, mode: str = 'w', encoding: str = 'utf-8', newline: Optional[str] = None) -> Iterator[IO[Any]]:
     """Opens a temporary file beside ``path`` and renames it onto ``path`` when the block ends.
 
     If the block raises (or the rename fails) the temporary file is removed and an
@@ -200,8 +201,9 @@ def atomic_write(path, mode='w', encoding='utf-8', newline=None):
     except OSError as exc:
         raise WriteError('cannot write %s: %s' % (path, exc.strerror or exc)) from exc
     try:
-        kwargs = {} if 'b' in mode else {'encoding': encoding, 'newline': newline}
-        with os.fdopen(fd, mode, **kwargs) as handle:
+        opened: IO[Any] = os.fdopen(fd, mode) if 'b' in mode else \
+            os.fdopen(fd, mode, encoding=encoding, newline=newline)
+        with opened as handle:
             yield handle
             handle.flush()
             os.fsync(handle.fileno())
@@ -215,30 +217,30 @@ def atomic_write(path, mode='w', encoding='utf-8', newline=None):
         raise
 
 
-def atomic_write_bytes(path, data):
+def atomic_write_bytes(path: str, data: bytes) -> None:
     """Writes ``data`` (bytes) to ``path`` whole or not at all (see :func:`atomic_write`)."""
     with atomic_write(path, 'wb') as handle:
         handle.write(data)
 
 
-def atomic_write_text(path, text):
+def atomic_write_text(path: str, text: str) -> None:
     """Writes ``text`` (UTF-8) to ``path`` whole or not at all (see :func:`atomic_write`)."""
     with atomic_write(path, 'w') as handle:
         handle.write(text)
 
 
-def atomic_write_json(path, document, **dump_kwargs):
+def atomic_write_json(path: str, document: Any, **dump_kwargs: Any) -> None:
     """Writes ``document`` as JSON to ``path`` whole or not at all (``dump_kwargs`` as ``json.dumps``)."""
     atomic_write_text(path, json.dumps(document, **dump_kwargs))
 
 
-def atomic_write_figure(path, figure, **savefig_kwargs):
+def atomic_write_figure(path: str, figure: Any, **savefig_kwargs: Any) -> None:
     """Saves a matplotlib ``figure`` to ``path`` whole or not at all (format from the extension)."""
     with atomic_write(path, 'wb') as handle:
         figure.savefig(handle, format=os.path.splitext(path)[1][1:] or 'png', **savefig_kwargs)
 
 
-def _remove_quietly(path):
+def _remove_quietly(path: str) -> None:
     """Removes ``path``; a file that is already gone (or cannot go) is no further error."""
     with contextlib.suppress(OSError):
         os.unlink(path)

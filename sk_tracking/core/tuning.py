@@ -10,6 +10,7 @@ The library objects (robot control, the detector, the PID) check every change ag
 
 import collections
 import math
+from typing import Any, Collection, Mapping
 
 from sk_tracking.core.config_files import brief
 from sk_tracking.core.errors import ConfigurationError
@@ -34,7 +35,7 @@ class TuningError(ConfigurationError):
     """A live change that cannot be applied; nothing was changed. The message names the setting."""
 
 
-def finite_number(name, value):
+def finite_number(name: str, value: Any) -> float:
     """``value`` as a float, if it is a finite number (not a bool, a string, NaN or infinity).
 
     Raises:
@@ -51,7 +52,7 @@ def finite_number(name, value):
     return number
 
 
-def whole_number(name, value, minimum, maximum):
+def whole_number(name: str, value: Any, minimum: int, maximum: int) -> int:
     """``value`` as an int within [minimum, maximum] (2 or 2.0, not 2.5, True, NaN or inf).
 
     Raises:
@@ -65,7 +66,7 @@ def whole_number(name, value, minimum, maximum):
     return int(number)
 
 
-def check_names(changes, known):
+def check_names(changes: Mapping[str, Any], known: Collection[str]) -> None:
     """Raises TuningError when ``changes`` (a dict) names a setting not in ``known``."""
     unknown = sorted(str(name) for name in changes if name not in known)
     if unknown:

@@ -34,6 +34,7 @@ normalised coordinates, ``(u - cx) / fx``).
 
 import math
 import threading
+from typing import Any, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -55,7 +56,7 @@ class CameraModelError(ConfigurationError):
     """Intrinsics that cannot describe the frames (a bad calibration, a size that does not fit)."""
 
 
-def _finite(*values):
+def _finite(*values: Any) -> bool:
     return all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in values)
 
 
@@ -74,7 +75,8 @@ class CameraModel:
         CameraModelError: a size, focal length or distortion that cannot be used.
     """
 
-    def __init__(self, width, height, fx, fy, cx, cy, distortion_model='plumb_bob', distortion=(), origin=''):
+    def __init__(self, width: float, height: float, fx: float, fy: float, cx: float, cy: float,
+                 distortion_model: str = 'plumb_bob', distortion: Sequence[float] = (), origin: str = '') -> None:
         if not (_finite(width, height) and 0 < width <= MAX_SIZE_PX and 0 < height <= MAX_SIZE_PX):
             raise CameraModelError('camera image size must be positive and at most %d px, got %rx%r'
                                    % (MAX_SIZE_PX, width, height))
@@ -100,7 +102,8 @@ class CameraModel:
         self.origin = origin
 
     @classmethod
-    def from_fov(cls, width, height, horizontal_fov_deg, origin=None):
+    def from_fov(cls, width: float, height: float, horizontal_fov_deg: float,
+                 origin: Optional[str] = None) -> 'CameraModel':
         """The ideal pinhole whose ``width`` spans ``horizontal_fov_deg`` (square pixels, centred).
 
         Raises:
@@ -117,32 +120,33 @@ class CameraModel:
                                                                                        height))
 
     @property
-    def size(self):
+    def size(self) -> Tuple[Any, Any]:
+        """(width, height) in pixels."""
         return self.width, self.height
 
     @property
-    def k(self):
+    def k(self) -> List[float]:
         """The camera matrix, row-major (CameraInfo's K)."""
         return [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
 
     @property
-    def p(self):
+    def p(self) -> List[float]:
         """The projection matrix of a monocular camera, row-major (CameraInfo's P)."""
         return [self.fx, 0.0, self.cx, 0.0, 0.0, self.fy, self.cy, 0.0, 0.0, 0.0, 1.0, 0.0]
 
-    def _with(self, width, height, fx, fy, cx, cy):
+    def _with(self, width: float, height: float, fx: float, fy: float, cx: float, cy: float) -> 'CameraModel':
         return CameraModel(width, height, fx, fy, cx, cy, self.distortion_model, self.distortion, self.origin)
 
-    def cropped(self, x, y, width, height):
+    def cropped(self, x: float, y: float, width: float, height: float) -> 'CameraModel':
         """The model of the ``width`` x ``height`` crop whose top-left pixel is (x, y)."""
         return self._with(width, height, self.fx, self.fy, self.cx - x, self.cy - y)
 
-    def resized(self, width, height):
+    def resized(self, width: float, height: float) -> 'CameraModel':
         """The model of the same picture resized to ``width`` x ``height``."""
         sx, sy = width / self.width, height / self.height
         return self._with(width, height, self.fx * sx, self.fy * sy, self.cx * sx, self.cy * sy)
 
-    def fitted_to(self, width, height):
+    def fitted_to(self, width: float, height: float) -> 'CameraModel':
         """The model of full frames of ``width`` x ``height`` (the size rule of the module docstring).
 
         Raises:
@@ -157,7 +161,7 @@ class CameraModel:
                 'which no resize explains' % (self.origin or 'calibration', self.width, self.height, width, height))
         return self.resized(width, height)
 
-    def for_frame(self, width, height, region=None):
+    def for_frame(self, width: float, height: float, region: Any = None) -> 'CameraModel':
         """The model of a frame of ``width`` x ``height`` cut from the full image at ``region``.
 
         Args:
@@ -172,7 +176,7 @@ class CameraModel:
             return self.fitted_to(width, height)
         return self.fitted_to(region.full_width, region.full_height).cropped(region.x, region.y, width, height)
 
-    def undistort(self, pixels):
+    def undistort(self, pixels: Any) -> np.ndarray:
         """Pixels (n, 2) as an ideal pinhole with the same fx, fy, cx, cy would see them."""
         pixels = np.asarray(pixels, np.float64)
         if not self.distortion or not len(pixels):
@@ -186,31 +190,32 @@ class CameraModel:
         if self.distortion_model == 'equidistant':
             out = cv2.fisheye.undistortPoints(points, k, d, P=k, criteria=criteria)
         else:
-            out = cv2.undistortPointsIter(points, k, d, None, k, criteria)
+            out = cv2.undistortPointsIter(points, k, d, np.eye(3), k, criteria)  # R: no rectification
         return out.reshape(-1, 2)
 
-    def describe(self):
+    def describe(self) -> str:
         """One line for logs: size, focal lengths, principal point, origin."""
         return '%dx%d fx %.1f fy %.1f cx %.1f cy %.1f%s (%s)' % (
             self.width, self.height, self.fx, self.fy, self.cx, self.cy,
             ' %s %d coefficients' % (self.distortion_model, len(self.distortion)) if self.distortion else '',
             self.origin or 'given')
 
-    def __eq__(self, other):
+    def __eq__(self, other: object) -> bool:
         return isinstance(other, CameraModel) and self._key() == other._key()
 
-    def __hash__(self):
+    def __hash__(self) -> int:
         return hash(self._key())
 
-    def _key(self):
+    def _key(self) -> Tuple[Any, ...]:
         return (self.width, self.height, self.fx, self.fy, self.cx, self.cy, self.distortion_model, self.distortion)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return 'CameraModel(%s)' % self.describe()
 
 
-def model_from_camera_info(width, height, distortion_model, d, k, binning_x=0, binning_y=0, roi=(0, 0, 0, 0),
-                           origin='camera_info'):
+def model_from_camera_info(width: int, height: int, distortion_model: str, d: Sequence[float], k: Sequence[float],
+                           binning_x: int = 0, binning_y: int = 0, roi: Sequence[int] = (0, 0, 0, 0),
+                           origin: str = 'camera_info') -> Optional[CameraModel]:
     """The model of the images a sensor_msgs/CameraInfo describes, or None when it is uncalibrated.
 
     CameraInfo's K is for the full ``width`` x ``height`` picture; the images published
@@ -253,7 +258,7 @@ def model_from_camera_info(width, height, distortion_model, d, k, binning_x=0, b
 COMPRESSED_SUFFIX = '/compressed'
 
 
-def camera_info_topic_for(image_topic):
+def camera_info_topic_for(image_topic: str) -> str:
     """The CameraInfo topic beside a (resolved) image topic: its namespace + ``camera_info``.
 
     A compressed transport's topic (``.../image_raw/compressed``) counts as its base topic.
@@ -277,23 +282,24 @@ class FrameIntrinsics:
         CameraModelError: on a field of view out of range.
     """
 
-    def __init__(self, horizontal_fov_deg=60.0, calibration=None):
+    def __init__(self, horizontal_fov_deg: float = 60.0, calibration: Optional[CameraModel] = None) -> None:
         CameraModel.from_fov(640, 480, horizontal_fov_deg)  # refuses a bad field of view now
         self.horizontal_fov_deg = horizontal_fov_deg
         self._lock = threading.Lock()
         self._calibration = calibration
 
     @property
-    def calibration(self):
+    def calibration(self) -> Optional[CameraModel]:
+        """The model of the full input image from a calibration, or None (the field of view)."""
         with self._lock:
             return self._calibration
 
-    def set_calibration(self, model):
+    def set_calibration(self, model: Optional[CameraModel]) -> None:
         """A new model of the full input image (a CameraInfo message); None: back to the field of view."""
         with self._lock:
             self._calibration = model
 
-    def for_frame(self, width, height, region=None):
+    def for_frame(self, width: float, height: float, region: Any = None) -> CameraModel:
         """The :class:`CameraModel` of a ``width`` x ``height`` frame cut at ``region`` (see CameraModel.for_frame).
 
         Raises:

@@ -1,14 +1,15 @@
 """Drawing landmarks, text and the detector's CLASS/PROB box on frames for the annotated image topics."""
 
 import threading
-from typing import Any, List, Mapping, Optional, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import cv2
 import numpy as np
 
 from sk_tracking.perception.landmarks import Pose
 
-_CONNECTIONS = {}
+#: part -> MediaPipe's (start, end) landmark pairs, read once per part.
+_CONNECTIONS: Dict[str, Tuple[Tuple[int, int], ...]] = {}
 
 #: BGR colours per part.
 PART_COLOURS = {
@@ -19,7 +20,7 @@ PART_COLOURS = {
 }
 
 
-def connections(part):
+def connections(part: str) -> Tuple[Tuple[int, int], ...]:
     """MediaPipe's landmark connections for a part (pairs of indices)."""
     if part not in _CONNECTIONS:
         if part in ('right_hand', 'left_hand'):
@@ -32,7 +33,8 @@ def connections(part):
     return _CONNECTIONS[part]
 
 
-def draw_landmarks(image, landmarks, min_visibility=0.3):
+def draw_landmarks(image: np.ndarray, landmarks: Mapping[str, Optional[np.ndarray]],
+                   min_visibility: float = 0.3) -> np.ndarray:
     """Draws every present part onto ``image`` (in place) and returns it.
 
     Args:
@@ -57,7 +59,8 @@ def draw_landmarks(image, landmarks, min_visibility=0.3):
     return image
 
 
-def draw_text_box(image, lines, origin=(10, 10), scale=0.6, fg=(255, 255, 255), bg=(40, 40, 40)):
+def draw_text_box(image: np.ndarray, lines: Sequence[str], origin: Tuple[float, float] = (10, 10), scale: float = 0.6,
+                  fg: Tuple[int, int, int] = (255, 255, 255), bg: Tuple[int, int, int] = (40, 40, 40)) -> Any:
     """Draws lines of text on a filled box whose top-left corner is ``origin`` (pixels)."""
     x, y = int(origin[0]), int(origin[1])
     sizes = [cv2.getTextSize(line, cv2.FONT_HERSHEY_SIMPLEX, scale, 1)[0] for line in lines]
@@ -110,20 +113,21 @@ def draw_overlay(image: np.ndarray, result: Any, landmarks: Mapping[str, Optiona
 class DisplayWindow:
     """An OpenCV window owned by one thread, as HighGUI requires."""
 
-    def __init__(self, title):
+    def __init__(self, title: str) -> None:
         self._cv2 = cv2
         self._title = title
         self._lock = threading.Lock()
-        self._image = None
+        self._image: Optional[np.ndarray] = None
         self._stop = False
         self._thread = threading.Thread(target=self._run, daemon=True)
         self._thread.start()
 
-    def show(self, image):
+    def show(self, image: np.ndarray) -> None:
+        """Hands ``image`` to the window's thread (the newest one wins)."""
         with self._lock:
             self._image = image
 
-    def _run(self):
+    def _run(self) -> None:
         while not self._stop:
             with self._lock:
                 image, self._image = self._image, None
@@ -132,6 +136,7 @@ class DisplayWindow:
             self._cv2.waitKey(15)
         self._cv2.destroyWindow(self._title)
 
-    def close(self):
+    def close(self) -> None:
+        """Ends the window's thread (and the window)."""
         self._stop = True
         self._thread.join(timeout=1.0)

@@ -6,6 +6,7 @@ from the image size and a stated field of view (not a calibration).
 """
 
 import math
+from typing import Iterable, List, Sequence, Tuple
 
 from sk_tracking.core.errors import ConfigurationError
 
@@ -16,7 +17,7 @@ class ImageGeometryError(ConfigurationError):
     """A field of view or an image size that cannot describe a camera."""
 
 
-def normalised_points(points_px, width, height):
+def normalised_points(points_px: Iterable[Sequence[float]], width: float, height: float) -> List[Tuple[float, float]]:
     """Pixel points -> normalised image coordinates.
 
     Args:
@@ -35,7 +36,7 @@ def normalised_points(points_px, width, height):
     return [(float(x) / width, float(y) / height) for x, y in points_px]
 
 
-def pinhole_matrices(width, height, horizontal_fov_deg):
+def pinhole_matrices(width: float, height: float, horizontal_fov_deg: float) -> Tuple[List[float], List[float]]:
     """Camera matrix K and projection P of an ideal pinhole camera (square pixels).
 
     fx = fy = (width / 2) / tan(horizontal_fov / 2), principal point at the image centre.

@@ -11,6 +11,8 @@ a few bytes can declare a gigapixel image), and :func:`image_topic_type` says wh
 two types an image topic is read as.
 """
 
+from typing import Optional, Tuple, Union
+
 #: encoding -> (channels, bytes per channel) of the encodings cv_bridge converts to bgr8.
 ENCODINGS = {
     'mono8': (1, 1), 'mono16': (1, 2),
@@ -26,7 +28,7 @@ MAX_SIDE_PX = 8192
 MAX_PIXELS = 4096 * 4096
 
 
-def image_message_problem(width, height, encoding, step, n_bytes):
+def image_message_problem(width: int, height: int, encoding: str, step: int, n_bytes: int) -> str:
     """Why an Image message with these fields cannot be used, or '' when it can.
 
     Args:
@@ -68,7 +70,7 @@ _PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
 _JPEG_SOF = frozenset(range(0xC0, 0xD0)) - {0xC4, 0xC8, 0xCC}
 
 
-def compressed_codec(data):
+def compressed_codec(data: Union[bytes, bytearray]) -> str:
     """'jpeg', 'png' or '' for bytes that begin as neither."""
     if data[:3] == b'\xff\xd8\xff':
         return 'jpeg'
@@ -77,7 +79,7 @@ def compressed_codec(data):
     return ''
 
 
-def compressed_size(data):
+def compressed_size(data: Union[bytes, bytearray]) -> Optional[Tuple[int, int]]:
     """(width, height) a JPEG or PNG declares in its header, or None when it declares none.
 
     Read before decoding, so that a few bytes declaring a gigapixel image are refused
@@ -114,7 +116,7 @@ def compressed_size(data):
     return None
 
 
-def compressed_image_problem(fmt, data):
+def compressed_image_problem(fmt: str, data: Union[bytes, bytearray]) -> str:
     """Why a CompressedImage with this ``format`` and ``data`` cannot be used, or '' when it can.
 
     Used: a JPEG or PNG colour (or mono) image, as image_transport's ``compressed``
@@ -166,7 +168,7 @@ IMAGE_TYPE = 'sensor_msgs/Image'
 COMPRESSED_TYPE = 'sensor_msgs/CompressedImage'
 
 
-def image_topic_type(advertised, forced_compressed=False):
+def image_topic_type(advertised: Optional[str], forced_compressed: bool = False) -> Optional[str]:
     """Which message type to subscribe an image topic with.
 
     Args:

@@ -8,6 +8,8 @@ image topics decode CompressedImage messages here too, and :func:`encode_jpeg` m
 bytes of the CompressedImage the nodes send.
 """
 
+from typing import Any
+
 import numpy as np
 
 from sk_tracking.core.errors import DataError
@@ -26,7 +28,7 @@ class ImageConversionError(DataError):
     """A message does not hold an image this module can read; the message says why."""
 
 
-def image_from_message(msg):
+def image_from_message(msg: Any) -> np.ndarray:
     """The BGR uint8 image of an Image or CompressedImage message.
 
     Args:
@@ -75,7 +77,7 @@ def image_from_message(msg):
     return image.copy()
 
 
-def encode_jpeg(image, quality=JPEG_QUALITY):
+def encode_jpeg(image: np.ndarray, quality: int = JPEG_QUALITY) -> bytes:
     """The JPEG bytes of a BGR uint8 image (a CompressedImage's ``data``, format :data:`JPEG_FORMAT`).
 
     Raises:

@@ -13,12 +13,13 @@ the layout does not pay for it.
 
 import collections
 import time
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from sk_tracking.core.errors import ConfigurationError
+from sk_tracking.perception.landmarks import Pose
 from sk_tracking.perception.layout import DEFAULT_PARTS, Layout
-
 SOLUTIONS = ('holistic', 'hands', 'pose')
 
 #: Parts each solution can fill.
@@ -54,14 +55,13 @@ Attributes:
         when the detection was made without them (a "nobody" message, an older caller).
 """
 
-_POSE_SWAP = None
+_POSE_SWAP: Optional[np.ndarray] = None
 
 
-def _pose_swap_index():
+def _pose_swap_index() -> np.ndarray:
     """Index permutation that exchanges every LEFT_* pose landmark with its RIGHT_* twin."""
     global _POSE_SWAP  # computed once; a pure function of the enum
     if _POSE_SWAP is None:
-        from sk_tracking.perception.landmarks import Pose
         index = list(range(len(Pose)))
         for lm in Pose:
             if lm.name.startswith('LEFT_'):
@@ -73,9 +73,13 @@ def _pose_swap_index():
     return _POSE_SWAP
 
 
-def _to_array(landmark_list, with_visibility=True):
-    if landmark_list is None:
-        return None
+def _to_array(landmark_list: Any, with_visibility: bool = True) -> Optional[np.ndarray]:
+    """A MediaPipe landmark list as an (n, 4) array, None for None (a part not found)."""
+    return None if landmark_list is None else _landmark_array(landmark_list, with_visibility)
+
+
+def _landmark_array(landmark_list: Any, with_visibility: bool = True) -> np.ndarray:
+    """A MediaPipe landmark list as an (n, 4) array of x, y, z and visibility (0 without it)."""
     lms = landmark_list.landmark
     arr = np.empty((len(lms), 4), dtype=np.float64)
     for i, lm in enumerate(lms):
@@ -87,7 +91,7 @@ def _to_array(landmark_list, with_visibility=True):
     return arr
 
 
-def hands_side(label, wrist_x, mirrored=False):
+def hands_side(label: str, wrist_x: float, mirrored: bool = False) -> str:
     """The project's part name for a hand found by the Hands solution.
 
     Args:
@@ -105,7 +109,7 @@ def hands_side(label, wrist_x, mirrored=False):
     return 'left_hand' if is_right_label else 'right_hand'
 
 
-def assign_hand_sides(hands, mirrored=False):
+def assign_hand_sides(hands: Sequence[Tuple[str, float, np.ndarray]], mirrored: bool = False) -> Dict[str, np.ndarray]:
     """Gives each detected hand a side, resolving the case where both get the same label.
 
     MediaPipe's handedness classifier sometimes labels both hands of one image alike.
@@ -130,7 +134,8 @@ def assign_hand_sides(hands, mirrored=False):
     return {side: arr for side, (_, _, arr) in zip(sides, hands)}
 
 
-def detector_layout(solution, parts=DEFAULT_PARTS, min_detection_confidence=0.5, min_tracking_confidence=0.5):
+def detector_layout(solution: str, parts: Union[str, Sequence[str]] = DEFAULT_PARTS, min_detection_confidence: float = 0.5,
+                    min_tracking_confidence: float = 0.5) -> Layout:
     """Checks a detector's settings without building a graph; returns its Layout.
 
     Raises:
@@ -166,9 +171,9 @@ class LandmarkDetector:
         PerceptionError: on an unknown solution or a part it cannot provide.
     """
 
-    def __init__(self, solution='holistic', parts=DEFAULT_PARTS, static_image_mode=False,
-                 min_detection_confidence=0.5, min_tracking_confidence=0.5,
-                 max_num_hands=2, mirrored=False):
+    def __init__(self, solution: str = 'holistic', parts: Union[str, Sequence[str]] = DEFAULT_PARTS,
+                 static_image_mode: bool = False, min_detection_confidence: float = 0.5,
+                 min_tracking_confidence: float = 0.5, max_num_hands: int = 2, mirrored: bool = False) -> None:
         self.layout = detector_layout(solution, parts, min_detection_confidence, min_tracking_confidence)
         self.solution = solution
         self.mirrored = bool(mirrored)
@@ -187,19 +192,19 @@ class LandmarkDetector:
             self._model = mp.solutions.pose.Pose(
                 model_complexity=BUNDLED_MODEL_COMPLEXITY, smooth_landmarks=True, **common)
 
-    def close(self):
+    def close(self) -> None:
         """Releases MediaPipe's graph."""
         if self._model is not None:
             self._model.close()
             self._model = None
 
-    def __enter__(self):
+    def __enter__(self) -> 'LandmarkDetector':
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: Any) -> None:
         self.close()
 
-    def process(self, image_bgr):
+    def process(self, image_bgr: np.ndarray) -> Detection:
         """Finds landmarks in one BGR frame (as OpenCV reads it).
 
         Raises:
@@ -220,9 +225,10 @@ class LandmarkDetector:
         world = {part: world[part] for part in self.layout.parts if world.get(part) is not None}
         return Detection(landmarks, width, height, inference_s, world)
 
-    def _extract(self, results):
+    def _extract(self, results: Any) -> Tuple[Dict[str, Optional[np.ndarray]], Dict[str, Optional[np.ndarray]]]:
         """(image landmarks, world landmarks): dicts part -> array or None."""
-        found, world = {}, {}
+        found: Dict[str, Optional[np.ndarray]] = {}
+        world: Dict[str, Optional[np.ndarray]] = {}
         if self.solution == 'hands':
             hands = []
             world_lists = results.multi_hand_world_landmarks or [None] * len(results.multi_hand_landmarks or [])
@@ -230,8 +236,8 @@ class LandmarkDetector:
                                                   results.multi_handedness or [], world_lists):
                 cls = handedness.classification[0]
                 # The world array rides along in the image array's row so that both get the same side.
-                both = np.hstack([_to_array(lms, with_visibility=False),
-                                  _to_array(world_lms, with_visibility=False)
+                both = np.hstack([_landmark_array(lms, with_visibility=False),
+                                  _landmark_array(world_lms, with_visibility=False)
                                   if world_lms is not None else np.full((len(lms.landmark), 4), np.nan)])
                 hands.append((cls.label, cls.score, both))
             for side, both in assign_hand_sides(hands, self.mirrored).items():

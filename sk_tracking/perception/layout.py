@@ -8,6 +8,8 @@ skipped and never left over from an earlier frame.
 This module is plain numpy; it never imports rospy or mediapipe.
 """
 
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
 import numpy as np
 
 from sk_tracking.core.errors import DataError
@@ -77,7 +79,7 @@ ONE_POINT = 'one point'
 NOBODY = 'nobody found'
 
 
-def part_problem(values):
+def part_problem(values: Optional[np.ndarray]) -> Union[str, np.ndarray]:
     """Why one part's landmarks are no detection of a person, '' when they are one.
 
     The one check of "is this part empty or degenerate" that the recorder, the trainer
@@ -105,7 +107,7 @@ def part_problem(values):
     return str(out) if out.ndim == 0 else out
 
 
-def parse_parts(parts):
+def parse_parts(parts: Union[str, Sequence[str]]) -> Tuple[str, ...]:
     """Returns a validated tuple of part names.
 
     Args:
@@ -137,32 +139,32 @@ class Layout:
         parts: part names (see :data:`PART_SIZES`), in the order they appear in H_Key.
     """
 
-    def __init__(self, parts=DEFAULT_PARTS):
+    def __init__(self, parts: Union[str, Sequence[str]] = DEFAULT_PARTS) -> None:
         self.parts = parse_parts(parts)
         self.sizes = tuple(PART_SIZES[p] for p in self.parts)
         self.n_landmarks = sum(self.sizes)
         self.n_values = self.n_landmarks * VALUES_PER_LANDMARK
-        self._slices = {}
+        self._slices: Dict[str, slice] = {}
         start = 0
         for part, size in zip(self.parts, self.sizes):
             stop = start + size * VALUES_PER_LANDMARK
             self._slices[part] = slice(start, stop)
             start = stop
 
-    def __eq__(self, other):
+    def __eq__(self, other: object) -> bool:
         return isinstance(other, Layout) and self.parts == other.parts
 
-    def __hash__(self):
+    def __hash__(self) -> int:
         return hash(self.parts)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return 'Layout(%s)' % ','.join(self.parts)
 
-    def describe(self):
+    def describe(self) -> str:
         """A short human-readable description, e.g. 'right_hand,pose (54 landmarks, 216 values)'."""
         return '%s (%d landmarks, %d values)' % (','.join(self.parts), self.n_landmarks, self.n_values)
 
-    def slice_of(self, part):
+    def slice_of(self, part: str) -> slice:
         """The slice of H_Key that holds ``part``.
 
         Raises:
@@ -173,18 +175,18 @@ class Layout:
         except KeyError:
             raise LayoutError('layout %s has no part %r' % (','.join(self.parts), part)) from None
 
-    def column_names(self):
+    def column_names(self) -> List[str]:
         """The CSV value columns: x1, y1, z1, v1, ..., xN, yN, zN, vN."""
-        names = []
+        names: List[str] = []
         for i in range(1, self.n_landmarks + 1):
             names.extend(('x%d' % i, 'y%d' % i, 'z%d' % i, 'v%d' % i))
         return names
 
-    def csv_header(self):
+    def csv_header(self) -> List[str]:
         """The full CSV header row of the original project: class, x1, y1, ..."""
         return ['class'] + self.column_names()
 
-    def pack(self, landmarks):
+    def pack(self, landmarks: Mapping[str, Any]) -> Tuple[np.ndarray, List[bool]]:
         """Builds the flat H_Key vector and the presence flags.
 
         Args:
@@ -212,7 +214,7 @@ class Layout:
             present.append(True)
         return h_key, present
 
-    def unpack(self, h_key, present=None):
+    def unpack(self, h_key: Any, present: Optional[Sequence[Any]] = None) -> Dict[str, Optional[np.ndarray]]:
         """Splits a flat H_Key into per-part (n, 4) arrays, None for absent parts.
 
         Args:
@@ -228,7 +230,7 @@ class Layout:
         if present is not None and len(present) != len(self.parts):
             raise LayoutError('present has %d flags for %d parts (%s)'
                               % (len(present), len(self.parts), ','.join(self.parts)))
-        out = {}
+        out: Dict[str, Optional[np.ndarray]] = {}
         for i, (part, size) in enumerate(zip(self.parts, self.sizes)):
             if present is not None and not present[i]:
                 if arr[self._slices[part]].any():
@@ -238,7 +240,8 @@ class Layout:
                 out[part] = arr[self._slices[part]].reshape(size, VALUES_PER_LANDMARK)
         return out
 
-    def frame_problems(self, rows, present=None, required_parts=()):
+    def frame_problems(self, rows: Any, present: Optional[Sequence[Any]] = None,
+                       required_parts: Sequence[str] = ()) -> Union[str, np.ndarray]:
         """Why each frame holds nobody to record, train on or classify; '' for a person.
 
         A frame holds nobody when a required part is missing (``missing PART``) or
@@ -289,12 +292,12 @@ class Layout:
         out = np.where((out == '') & ~anyone, NOBODY, out)
         return str(out[0]) if single else out.astype(str)
 
-    def frame_problem(self, landmarks, required_parts=()):
+    def frame_problem(self, landmarks: Mapping[str, Any], required_parts: Sequence[str] = ()) -> str:
         """:meth:`frame_problems` of one frame given as a dict part -> (n, 4) array or None."""
         h_key, present = self.pack(landmarks)
-        return self.frame_problems(h_key, present, required_parts)
+        return str(self.frame_problems(h_key, present, required_parts))  # one H_Key: one str
 
-    def check_values(self, h_key):
+    def check_values(self, h_key: Any) -> np.ndarray:
         """Returns ``h_key`` as a float64 array after checking its length and finiteness.
 
         Raises:
@@ -310,7 +313,7 @@ class Layout:
             raise LayoutError('H_Key value %d is %r (not finite)' % (bad, float(arr[bad])))
         return arr
 
-    def check_ranges(self, landmarks):
+    def check_ranges(self, landmarks: Mapping[str, Any]) -> None:
         """Refuses parts whose values no real detection has (see :data:`XY_RANGE`).
 
         A part that is present but has every x and y exactly 0 is refused too: that is a
@@ -342,7 +345,7 @@ class Layout:
                                       % (part, name, i, values[i], low, high))
 
     @classmethod
-    def from_width(cls, n_values, parts=None):
+    def from_width(cls, n_values: int, parts: Optional[Union[str, Sequence[str]]] = None) -> 'Layout':
         """The layout for a CSV or message of ``n_values`` numbers.
 
         Args:
@@ -369,7 +372,7 @@ class Layout:
         return candidates[0]
 
 
-def candidate_layouts():
+def candidate_layouts() -> List['Layout']:
     """Every layout whose parts keep the canonical order (15 of them)."""
     out = []
     for mask in range(1, 2 ** len(PART_ORDER)):

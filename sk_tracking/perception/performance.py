@@ -26,7 +26,9 @@ drove its class's action is robot control's to say
 import collections
 import math
 import os
+from typing import Any, Dict, Set
 
+from sk_tracking.core.config_files import load_yaml
 from sk_tracking.perception.sources import FrameSource, Pacer, SourceError, crop, crop_region, parse_roi
 from sk_tracking.perception.video_source import open_video_file
 
@@ -151,7 +153,6 @@ def load_performance(path):
             valid YAML, has unknown keys, a span outside the video, a bad mode, duration or
             roi, or the video does not open.
     """
-    from sk_tracking.core.config_files import load_yaml
     path = os.path.abspath(os.path.expanduser(str(path)))
     data = load_yaml(path, PerformanceError, 'the performance')
     if not isinstance(data, dict):
@@ -234,9 +235,9 @@ class PerformanceSource(FrameSource):
         self.live = bool(realtime)
         self.loop = bool(loop)
         self._plan = self.performance.frame_plan()
-        self._images = {}
+        self._images: Dict[Any, Any] = {}  # (frame index, segment roi) -> its image
         self._regions = {}  # segment roi -> where its frames lie in the video's picture
-        wanted = {}
+        wanted: Dict[int, Set[Any]] = {}
         for index, roi_of in self._plan:
             wanted.setdefault(index, set()).add(roi_of)
         cap = open_video_file(self.performance.video, 'video %s' % self.performance.video)

@@ -11,6 +11,7 @@ The publisher node wraps this loop; the ``landmarks`` CLI uses it directly.
 
 import collections
 import time
+from typing import Any, Callable, Deque, Optional, Tuple
 
 from sk_tracking.perception.frame_grabber import LatestFrameGrabber
 from sk_tracking.perception.sources import PUSH, Pacer
@@ -36,23 +37,28 @@ class RateLimiter:
     behind, the schedule starts again (no burst of catch-up calls).
     """
 
-    def __init__(self, rate_hz, clock=time.monotonic, sleep=time.sleep):
+    def __init__(self, rate_hz: float, clock: Callable[[], float] = time.monotonic,
+                 sleep: Callable[[float], Any] = time.sleep) -> None:
         self.period_s = 1.0 / rate_hz if rate_hz and rate_hz > 0 else 0.0
         self._pacer = Pacer(bool(self.period_s), max_lag_s=self.period_s, clock=clock, sleep=sleep)
+        self._clock = clock
         self._calls = 0
+        #: The earliest clock time the next slot can come (a period after the last one was
+        #: taken; the pacer's own schedule is never later), None before the first.
+        self._next_s: Optional[float] = None
 
-    def wait(self):
+    def wait(self) -> float:
         """Sleeps until the next slot; returns the seconds slept."""
         slept = self._pacer.wait(self._calls * self.period_s)
         self._calls += 1
+        self._next_s = self._clock() + self.period_s
         return slept
 
-    def ready(self):
+    def ready(self) -> bool:
         """Without sleeping: True (and the slot taken) when the next slot has come."""
         if not self.period_s:
             return True
-        now = self._clock()
-        if self._next is not None and now < self._next:
+        if self._next_s is not None and self._clock() < self._next_s:
             return False
         self.wait()  # due now: takes the slot without sleeping
         return True
@@ -61,30 +67,34 @@ class RateLimiter:
 class RunningStats:
     """Frame rate and mean latency over the last ``window`` frames."""
 
-    def __init__(self, window=60):
-        self._times = collections.deque(maxlen=window)
-        self._latencies = collections.deque(maxlen=window)
-        self._inference = collections.deque(maxlen=window)
+    def __init__(self, window: int = 60) -> None:
+        self._times: Deque[float] = collections.deque(maxlen=window)
+        self._latencies: Deque[float] = collections.deque(maxlen=window)
+        self._inference: Deque[float] = collections.deque(maxlen=window)
         self.frames = 0
 
-    def add(self, t_s, latency_s, inference_s):
+    def add(self, t_s: float, latency_s: float, inference_s: float) -> None:
+        """Counts one processed frame: its end time, latency and inference seconds."""
         self._times.append(t_s)
         self._latencies.append(latency_s)
         self._inference.append(inference_s)
         self.frames += 1
 
     @property
-    def fps(self):
+    def fps(self) -> float:
+        """Frames per second between the first and last frame of the window (0 with fewer than 2)."""
         if len(self._times) < 2 or self._times[-1] <= self._times[0]:
             return 0.0
         return (len(self._times) - 1) / (self._times[-1] - self._times[0])
 
     @property
-    def mean_latency_s(self):
+    def mean_latency_s(self) -> float:
+        """Mean seconds from capture to the end of inference over the window."""
         return sum(self._latencies) / len(self._latencies) if self._latencies else 0.0
 
     @property
-    def mean_inference_s(self):
+    def mean_inference_s(self) -> float:
+        """Mean seconds of inference over the window."""
         return sum(self._inference) / len(self._inference) if self._inference else 0.0
 
 
@@ -100,24 +110,24 @@ class LandmarkPipeline:
         frame_timeout_s: a live source silent this long is reported through ``on_idle``.
     """
 
-    def __init__(self, source, detector, rate_hz=0.0, frame_timeout_s=2.0):
+    def __init__(self, source: Any, detector: Any, rate_hz: float = 0.0, frame_timeout_s: float = 2.0) -> None:
         self.source = source
         self.detector = detector
         self.rate = RateLimiter(rate_hz)
         self.frame_timeout_s = frame_timeout_s
         self.stats = RunningStats()
-        self._grabber = None
+        self._grabber: Optional[LatestFrameGrabber] = None
         # The grabber (and with it a paced video's clock) starts in run(), after warm_up().
         self._pushes = source.delivery == PUSH
         self._needs_grabber = source.live and not self._pushes
 
     @property
-    def dropped(self):
+    def dropped(self) -> int:
         """Frames a live source delivered that were replaced by newer ones unprocessed."""
         holder = self._grabber if self._grabber is not None else self.source
         return holder.dropped
 
-    def _next_frame(self, timeout_s):
+    def _next_frame(self, timeout_s: float) -> Tuple[Any, bool]:
         if self._grabber is not None:
             frame = self._grabber.get(timeout_s)
             if frame is None and self._grabber.error is not None:
@@ -128,7 +138,7 @@ class LandmarkPipeline:
         frame = self.source.read()
         return frame, frame is None
 
-    def warm_up(self, frame_size):
+    def warm_up(self, frame_size: Tuple[int, int]) -> float:
         """Runs the detector once on a blank frame, so that the first real frame is not slow.
 
         MediaPipe loads its models at the first inference (about a second here). A live
@@ -150,8 +160,9 @@ class LandmarkPipeline:
         self.detector.process(np.zeros((int(height), int(width), 3), np.uint8))
         return time.monotonic() - t0
 
-    def run(self, on_result, should_stop=lambda: False, on_idle=None, max_frames=None,
-            before_process=None):
+    def run(self, on_result: Callable[[Result], Any], should_stop: Callable[[], bool] = lambda: False,
+            on_idle: Optional[Callable[[float], Any]] = None, max_frames: Optional[int] = None,
+            before_process: Optional[Callable[[Any], Any]] = None) -> str:
         """Processes frames until the source ends, ``should_stop()`` or ``max_frames``.
 
         Args:
@@ -200,7 +211,7 @@ class LandmarkPipeline:
             if self._grabber is not None:
                 self._grabber.close()
 
-    def _report_idle(self, on_idle, last_frame_t):
+    def _report_idle(self, on_idle: Optional[Callable[[float], Any]], last_frame_t: float) -> float:
         """Calls ``on_idle(silent_s)`` once no frame came for ``frame_timeout_s``; the new last-frame time."""
         silent_s = time.monotonic() - last_frame_t
         if on_idle is not None and silent_s >= self.frame_timeout_s:
@@ -208,7 +219,9 @@ class LandmarkPipeline:
             return time.monotonic()
         return last_frame_t
 
-    def _run_pooled(self, on_result, should_stop, on_idle, max_frames, before_process):
+    def _run_pooled(self, on_result: Callable[[Result], Any], should_stop: Callable[[], bool],
+                    on_idle: Optional[Callable[[float], Any]], max_frames: Optional[int],
+                    before_process: Optional[Callable[[Any], Any]]) -> str:
         """:meth:`run` over a DetectorPool: up to one frame per worker in flight, results in order.
 
         A live source is asked for a frame only when a worker is free, so its newest-frame
@@ -222,7 +235,7 @@ class LandmarkPipeline:
         live = self._grabber is not None or self._pushes
         poll_s = min(0.1, self.frame_timeout_s)
         last_frame_t = time.monotonic()
-        in_flight = collections.deque()  # frames submitted, oldest first
+        in_flight: Deque[Any] = collections.deque()  # frames submitted, oldest first
         announced = None  # the oldest frame before_process was called for
         ended = False
         submitted = 0

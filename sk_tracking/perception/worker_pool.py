@@ -29,9 +29,11 @@ import multiprocessing
 import os
 import signal
 import time
+from typing import Any, Callable, Deque, List, Optional, Tuple, Union, cast
 
 from sk_tracking.core.errors import ConfigurationError, RuntimeFailure
-
+from sk_tracking.perception.landmark_detector import LandmarkDetector, detector_layout
+from sk_tracking.perception.layout import DEFAULT_PARTS
 #: Bounds of the ``workers`` parameter.
 MIN_WORKERS = 1
 MAX_WORKERS = 8
@@ -55,7 +57,7 @@ class WorkerError(RuntimeFailure):
 class WorkerDiedError(WorkerError):
     """A worker process ended (killed or crashed) while the pool needed it."""
 
-    def __init__(self, index, exitcode):
+    def __init__(self, index: int, exitcode: Optional[int]) -> None:
         self.index = index
         self.exitcode = exitcode
         super().__init__('detector worker %d died (exit code %s)' % (index, exitcode))
@@ -69,7 +71,7 @@ class StartCancelled(RuntimeFailure):
     """``should_stop()`` became true while the workers were starting (a shutdown): not an error."""
 
 
-def check_worker_count(workers, name='workers'):
+def check_worker_count(workers: Any, name: str = 'workers') -> int:
     """The worker count as an int, or :class:`WorkerCountError` naming ``name``."""
     if isinstance(workers, bool) or not isinstance(workers, int):
         try:
@@ -86,7 +88,7 @@ def check_worker_count(workers, name='workers'):
     return workers
 
 
-def _worker_main(conn, factory, kwargs, index):
+def _worker_main(conn: Any, factory: Callable[..., Any], kwargs: dict, index: int) -> None:
     """A worker process: builds its detector, then answers (seq, image) until None or EOF.
 
     It ends with ``os._exit`` once its detector is closed: the interpreter's own teardown
@@ -100,7 +102,7 @@ def _worker_main(conn, factory, kwargs, index):
         os._exit(0)
 
 
-def _serve(conn, factory, kwargs, index):
+def _serve(conn: Any, factory: Callable[..., Any], kwargs: dict, index: int) -> None:
     try:
         detector = factory(**kwargs)
     except Exception as exc:  # sent to the parent, which raises it with the worker's name
@@ -138,12 +140,12 @@ class OrderBook:
         workers: the number of workers.
     """
 
-    def __init__(self, workers):
+    def __init__(self, workers: int) -> None:
         self.workers = workers
         self.next_seq = 0
-        self._pending = collections.deque()  # (seq, tag), oldest first
+        self._pending: Deque[Tuple[int, Any]] = collections.deque()  # (seq, tag), oldest first
 
-    def submit(self, tag=None):
+    def submit(self, tag: Any = None) -> Tuple[int, int]:
         """Books the next frame; returns (seq, worker index)."""
         if self.full:
             raise WorkerError('every worker already has a frame: take the oldest result first')
@@ -153,22 +155,23 @@ class OrderBook:
         return seq, seq % self.workers
 
     @property
-    def full(self):
+    def full(self) -> bool:
         """True when every worker has a frame not yet taken back."""
         return len(self._pending) >= self.workers
 
     @property
-    def outstanding(self):
+    def outstanding(self) -> int:
+        """Frames booked and not taken back."""
         return len(self._pending)
 
-    def oldest(self):
+    def oldest(self) -> Optional[Tuple[int, int, Any]]:
         """(seq, worker index, tag) of the oldest frame not taken back, or None."""
         if not self._pending:
             return None
         seq, tag = self._pending[0]
         return seq, seq % self.workers, tag
 
-    def taken(self, seq):
+    def taken(self, seq: int) -> None:
         """Marks the oldest frame taken back; ``seq`` must be it (results come in order)."""
         oldest = self.oldest()
         if oldest is None or oldest[0] != seq:
@@ -176,7 +179,8 @@ class OrderBook:
                               % (seq, None if oldest is None else oldest[0]))
         self._pending.popleft()
 
-    def clear(self):
+    def clear(self) -> None:
+        """Forgets every booked frame (the pool is closing or starting over)."""
         self._pending.clear()
 
 
@@ -200,17 +204,18 @@ class DetectorPool:
         StartCancelled: ``should_stop()`` became true first (the workers are ended).
     """
 
-    def __init__(self, factory, kwargs, workers=1, layout=None, start_method='spawn',
-                 start_timeout_s=START_TIMEOUT_S, should_stop=None):
+    def __init__(self, factory: Callable[..., Any], kwargs: dict, workers: int = 1, layout: Any = None,
+                 start_method: str = 'spawn', start_timeout_s: float = START_TIMEOUT_S,
+                 should_stop: Optional[Callable[[], bool]] = None) -> None:
         self.workers = check_worker_count(workers)
         if start_method not in ('spawn', 'forkserver'):
             raise ValueError('start_method must be spawn or forkserver, got %r' % (start_method,))
         self.layout = layout
         self.book = OrderBook(self.workers)
-        self.transfer_s = collections.deque(maxlen=100)  # seconds per conn.send of a frame
+        self.transfer_s: Deque[float] = collections.deque(maxlen=100)  # seconds per conn.send of a frame
         self.closed = False
         self._should_stop = should_stop
-        ctx = multiprocessing.get_context(start_method)
+        ctx: Any = multiprocessing.get_context(start_method)  # a spawn or forkserver context (typeshed: BaseContext)
         self._conns, self._procs = [], []
         try:
             for index in range(self.workers):
@@ -231,16 +236,16 @@ class DetectorPool:
             raise
 
     @property
-    def pids(self):
+    def pids(self) -> List[Optional[int]]:
         """The workers' process ids, worker 0 first."""
         return [p.pid for p in self._procs]
 
-    def _dead(self, index):
+    def _dead(self, index: int) -> WorkerDiedError:
         proc = self._procs[index]
         proc.join(timeout=1.0)
         return WorkerDiedError(index, proc.exitcode)
 
-    def _receive(self, index, deadline, what):
+    def _receive(self, index: int, deadline: Optional[float], what: str) -> Any:
         """The next message of worker ``index``; None when ``deadline`` passes first."""
         conn, proc = self._conns[index], self._procs[index]
         while True:
@@ -266,16 +271,16 @@ class DetectorPool:
                 raise self._dead(index)
 
     @property
-    def full(self):
+    def full(self) -> bool:
         """True when every worker has a frame whose result was not taken yet."""
         return self.book.full
 
     @property
-    def outstanding(self):
+    def outstanding(self) -> int:
         """Frames submitted and not taken back."""
         return self.book.outstanding
 
-    def submit(self, image, tag=None):
+    def submit(self, image: Any, tag: Any = None) -> int:
         """Hands ``image`` to the next worker in turn; returns its sequence number.
 
         Raises:
@@ -291,12 +296,12 @@ class DetectorPool:
         self.transfer_s.append(time.perf_counter() - t0)
         return seq
 
-    def oldest_tag(self):
+    def oldest_tag(self) -> Any:
         """The ``tag`` given with the oldest outstanding frame (KeyError-free: None if none)."""
         oldest = self.book.oldest()
         return None if oldest is None else oldest[2]
 
-    def take(self, timeout_s=None):
+    def take(self, timeout_s: Optional[float] = None) -> Optional[Tuple[int, Any, Any]]:
         """The oldest outstanding frame's (seq, tag, detection); None if not ready in ``timeout_s``.
 
         Raises:
@@ -317,14 +322,14 @@ class DetectorPool:
             raise WorkerFailedError('detector worker %d failed on frame %d: %s' % (index, seq, payload))
         return seq, tag, payload
 
-    def process(self, image):
+    def process(self, image: Any) -> Any:
         """One frame through the pool, waited for (the detector interface; no overlap)."""
         while self.outstanding:
             self.take()
         self.submit(image)
-        return self.take()[2]
+        return cast(Tuple[int, Any, Any], self.take())[2]  # without a timeout take waits: never None
 
-    def warm_up(self, frame_size):
+    def warm_up(self, frame_size: Tuple[int, int]) -> float:
         """One blank frame through every worker (MediaPipe loads its models at the first one).
 
         A blank frame finds nobody, so no tracking state is left behind. Returns the wall seconds.
@@ -343,7 +348,7 @@ class DetectorPool:
         self.book = OrderBook(self.workers)
         return time.monotonic() - t0
 
-    def close(self):
+    def close(self) -> None:
         """Ends every worker: asks, waits CLOSE_TIMEOUT_S, then terminates and kills."""
         if self.closed:
             return
@@ -367,14 +372,15 @@ class DetectorPool:
             conn.close()
         self.book.clear()
 
-    def __enter__(self):
+    def __enter__(self) -> 'DetectorPool':
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: Any) -> None:
         self.close()
 
 
-def build_detector(workers=1, should_stop=None, **settings):
+def build_detector(workers: int = 1, should_stop: Optional[Callable[[], bool]] = None,
+                   **settings: Any) -> Union[LandmarkDetector, 'DetectorPool']:
     """A LandmarkDetector (one worker: in this process) or a DetectorPool of ``workers``.
 
     Args:
@@ -386,10 +392,8 @@ def build_detector(workers=1, should_stop=None, **settings):
         WorkerCountError, PerceptionError: on a bad setting (checked before any worker starts).
         WorkerError, StartCancelled: as DetectorPool.
     """
-    from sk_tracking.perception.landmark_detector import LandmarkDetector, detector_layout
     workers = check_worker_count(workers)
-    layout = detector_layout(settings.get('solution', 'holistic'),
-                             *[settings[k] for k in ('parts',) if k in settings],
+    layout = detector_layout(settings.get('solution', 'holistic'), settings.get('parts', DEFAULT_PARTS),
                              min_detection_confidence=settings.get('min_detection_confidence', 0.5),
                              min_tracking_confidence=settings.get('min_tracking_confidence', 0.5))
     if workers == 1:
