@@ -4,19 +4,25 @@ build_or_exit turns any of them into one line naming the node and exit code 2.""
 import pytest
 import rospy
 
+from sk_tracking.commands import CommandError
 from sk_tracking.control.drone import DroneConfigError
 from sk_tracking.control.pan_tilt import PanTiltError
 from sk_tracking.control.pid import PIDError
 from sk_tracking.control.robot_config import RobotConfigError
 from sk_tracking.core.actions import ActionMapError
+from sk_tracking.core.config_files import ConfigSyntaxError
 from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.params import ParameterError
+from sk_tracking.core.tuning import TuningError
+from sk_tracking.data.bags import BagTopicError
 from sk_tracking.people.boxes import PeopleError
 from sk_tracking.people.gestures import OperatorError
 from sk_tracking.perception.image_geometry import ImageGeometryError
 from sk_tracking.perception.landmark_detector import PerceptionError
 from sk_tracking.perception.skeleton import SkeletonError
+from sk_tracking.perception.source_registry import SourceParameterError
 from sk_tracking.ros import params as ros_params
+from sk_tracking.ros.diagnostics import DiagnosticsError
 from sk_tracking.rules.arm_poses import ArmConfigError
 from sk_tracking.rules.body import BodyRuleError
 from sk_tracking.rules.fingertip import FingertipConfigError
@@ -25,7 +31,10 @@ from sk_tracking.sim.description import DescriptionError
 
 CONFIGURATION_ERRORS = [ParameterError, RobotConfigError, BodyRuleError, HandRuleError, PIDError, PanTiltError,
                         DroneConfigError, ArmConfigError, ImageGeometryError, SkeletonError, ActionMapError,
-                        FingertipConfigError, OperatorError, PeopleError, PerceptionError, DescriptionError]
+                        FingertipConfigError, OperatorError, PeopleError, PerceptionError, DescriptionError,
+                        # configuration errors since the families (#25): core/errors
+                        TuningError, DiagnosticsError, ConfigSyntaxError, BagTopicError, SourceParameterError,
+                        CommandError]
 
 
 @pytest.mark.parametrize('error', CONFIGURATION_ERRORS, ids=lambda e: e.__name__)

@@ -15,6 +15,8 @@ as it did when the file was loaded into the node's namespace and a ``<param>`` a
 replaced one of its values.
 """
 
+from typing import Any, Callable, Dict, Mapping
+
 import yaml
 
 from sk_tracking.control.robot_control_config import NODE_ONLY, RobotControlConfig
@@ -35,7 +37,7 @@ class RobotConfigError(ParameterError):
     """A robot config file that cannot be used; the message names the parameter, file and line."""
 
 
-def _key_lines(path):
+def _key_lines(path: str) -> Dict[Any, int]:
     """Line (1-based) of each top-level key, for messages about a file that has loaded."""
     # Read as load_yaml read it (a regular file within its bound), not opened a second way.
     node = yaml.compose(files.read_text(path, files.MAX_CONFIG_BYTES), Loader=StrictLoader)  # noqa: S506
@@ -43,7 +45,7 @@ def _key_lines(path):
             if isinstance(key, yaml.ScalarNode)}
 
 
-def load_robot_config(path):
+def load_robot_config(path: str) -> Dict[str, Any]:
     """The settings of one robot config file, as a dict of robot control parameters.
 
     Args:
@@ -77,20 +79,20 @@ def load_robot_config(path):
     return dict(content)
 
 
-def layered_lookup(explicit, file_values):
+def layered_lookup(explicit: Callable[[str], Any], file_values: Mapping[str, Any]) -> Callable[[str], Any]:
     """A lookup that answers from ``explicit`` first, then from ``file_values``.
 
     Args:
         explicit: callable name -> value or MISSING (the node's own parameters).
         file_values: dict of a robot config file's settings.
     """
-    def lookup(name):
+    def lookup(name: str) -> Any:
         value = explicit(name)
         return file_values.get(name, MISSING) if value is MISSING else value
     return lookup
 
 
-def robot_config_lookup(explicit):
+def robot_config_lookup(explicit: Callable[[str], Any]) -> Callable[[str], Any]:
     """Robot control's parameter lookup: explicit parameters over the ``robot_config`` file.
 
     Args:
