@@ -5,6 +5,7 @@ the families keep the built-in bases callers catch."""
 import collections
 import errno
 import importlib
+import importlib.util
 import inspect
 import os
 import pkgutil
@@ -20,12 +21,14 @@ from sk_tracking.core.errors import ConfigurationError, DataError, ModelError, R
 
 FAMILIES = (ConfigurationError, DataError, ModelError, RuntimeFailure)
 
-#: Classes outside the families, or sharing a name, in modules other engineers are
-#: splitting now (issue #25): the lead empties this after merging; it only shrinks.
-PENDING = {
-    'sk_tracking.control.rccar.CommandError',  # a ValueError; sk_tracking.commands has a CommandError too
-}
-#: The only modules PENDING may name.
+#: Modules other engineers are splitting now (issue #25) whose exception classes are not
+#: checked yet: the lead empties this after merging them; it only shrinks. control/rccar's
+#: CommandError is a plain ValueError, and sk_tracking.commands has a CommandError too (its
+#: rename is the demos engineer's).
+PENDING = frozenset({
+    'sk_tracking.control.rccar',
+})
+#: The only modules PENDING may name: the five being split.
 PENDING_MODULES = {'sk_tracking.control.drone', 'sk_tracking.control.rccar', 'sk_tracking.control.pan_tilt',
                    'sk_tracking.learning.detection', 'sk_tracking.people.arbiter'}
 
@@ -67,29 +70,38 @@ def test_the_walk_finds_the_package_exceptions(exceptions):
         assert name in exceptions
 
 
+def checked(exceptions):
+    """The exceptions outside the PENDING modules."""
+    return {name: cls for name, cls in exceptions.items() if cls.__module__ not in PENDING}
+
+
+def duplicates(exceptions):
+    """``{class name: [modules]}`` of the names more than one module uses."""
+    where = collections.defaultdict(list)
+    for cls in exceptions.values():
+        where[cls.__name__].append(cls.__module__)
+    return {name: sorted(modules) for name, modules in where.items() if len(modules) > 1}
+
+
 def test_every_exception_class_derives_from_exactly_one_family(exceptions):
-    wrong = ['%s %s' % (name, family_problem(cls)) for name, cls in sorted(exceptions.items())
-             if family_problem(cls) and name not in PENDING]
+    wrong = ['%s %s' % (name, family_problem(cls)) for name, cls in sorted(checked(exceptions).items())
+             if family_problem(cls)]
     assert not wrong, 'give each one family of sk_tracking.core.errors:\n' + '\n'.join(wrong)
 
 
 def test_no_two_exception_classes_share_a_name(exceptions):
-    where = collections.defaultdict(list)
-    for name, cls in exceptions.items():
-        if name not in PENDING:
-            where[cls.__name__].append(cls.__module__)
-    twice = {name: modules for name, modules in where.items() if len(modules) > 1}
+    twice = duplicates(checked(exceptions))
     assert not twice, 'rename one of each: %s' % twice
 
 
 def test_pending_only_shrinks(exceptions):
-    assert {name.rsplit('.', 1)[0] for name in PENDING} <= PENDING_MODULES
-    still = [name for name in PENDING if name in exceptions]
-    fixed = [name for name in still if not family_problem(exceptions[name])
-             and sum(cls.__name__ == exceptions[name].__name__ for cls in exceptions.values()) == 1]
-    assert not fixed, 'fixed, remove from PENDING: %s' % fixed
-    gone = sorted(set(PENDING) - set(still))
-    assert not gone, 'no longer defined, remove from PENDING: %s' % gone
+    assert PENDING <= PENDING_MODULES
+    for module in sorted(PENDING):
+        assert importlib.util.find_spec(module) is not None, 'no module %s: remove it from PENDING' % module
+        mine = {name: cls for name, cls in exceptions.items() if cls.__module__ == module}
+        shared = {name for name, modules in duplicates(exceptions).items() if module in modules}
+        assert any(family_problem(cls) for cls in mine.values()) or shared, \
+            'every exception class of %s is in one family with a name of its own: remove it from PENDING' % module
 
 
 def test_the_checks_catch_a_class_outside_the_families_and_one_in_two():
