@@ -26,10 +26,10 @@ drove its class's action is robot control's to say
 import collections
 import math
 import os
-from typing import Any, Dict, Set
+from typing import Any, Dict, List, Optional, Set, Tuple
 
 from sk_tracking.core.config_files import load_yaml
-from sk_tracking.perception.sources import FrameSource, Pacer, SourceError, crop, crop_region, parse_roi
+from sk_tracking.perception.sources import Frame, FrameSource, Pacer, SourceError, crop, crop_region, parse_roi
 from sk_tracking.perception.video_source import open_video_file
 
 MODES = ('pingpong', 'hold')
@@ -74,25 +74,27 @@ class Performance:
         segments: the :class:`Segment` list.
     """
 
-    def __init__(self, path, video, fps, segments):
+    def __init__(self, path: str, video: str, fps: float, segments: List[Any]) -> None:
         self.path = path
         self.video = video
         self.fps = fps
         self.segments = segments
 
     @property
-    def n_frames(self):
+    def n_frames(self) -> int:
+        """Frames the performance plays, every segment's together."""
         return sum(s.n_frames for s in self.segments)
 
     @property
-    def duration_s(self):
+    def duration_s(self) -> float:
+        """Seconds the performance lasts at the video's frame rate."""
         return self.n_frames / self.fps
 
-    def frame_plan(self):
+    def frame_plan(self) -> List[Tuple[int, Any]]:
         """[(video frame index, roi)] for every frame of the performance, in order."""
         return [(index, s.roi) for s in self.segments for index in s.video_frames]
 
-    def describe(self):
+    def describe(self) -> List[str]:
         """One line per segment: what it plays and for how long."""
         return ['%-16s %-5s video %.2f-%.2f s %-8s %5.2f s (%d frames)'
                 % (s.name, s.label or '-', s.from_s, s.to_s, s.mode, s.n_frames / self.fps, s.n_frames)
@@ -145,7 +147,7 @@ def _video_frames(mode, first, last, n_frames):
     return [cycle[i % len(cycle)] for i in range(n_frames)]
 
 
-def load_performance(path):
+def load_performance(path: Any) -> Performance:
     """Reads and validates a performance file.
 
     Raises:
@@ -227,7 +229,7 @@ class PerformanceSource(FrameSource):
         PerformanceError: the file is invalid or the video does not deliver a frame it names.
     """
 
-    def __init__(self, path, realtime=False, loop=False, roi=None):
+    def __init__(self, path: Any, realtime: bool = False, loop: bool = False, roi: Any = None) -> None:
         super().__init__(roi)
         self.performance = load_performance(path)
         self.description = 'performance %s' % self.performance.path
@@ -259,12 +261,13 @@ class PerformanceSource(FrameSource):
         self._pacer = Pacer(self.live)
 
     @property
-    def frame_size(self):
+    def frame_size(self) -> Tuple[int, int]:
         """(width, height) of the frames it delivers (after every crop)."""
         image = crop(self._images[self._plan[0]], self.roi)
         return image.shape[1], image.shape[0]
 
-    def read(self):
+    def read(self) -> Optional[Frame]:
+        """The next frame of the plan (paced when live), None at the end unless looping."""
         if self._next >= len(self._plan):
             if not self.loop:
                 return None
