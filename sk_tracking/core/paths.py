@@ -172,7 +172,8 @@ def make_parent(path: str) -> None:
 
 
 @contextlib.contextmanager
-def atomic_write(path: str, mode: str = 'w', encoding: str = 'utf-8', newline: Optional[str] = None) -> Iterator[IO[Any]]:
+def atomic_write(path: str, mode: str = 'w', encoding: str = 'utf-8',
+                 newline: Optional[str] = None) -> Iterator[IO[Any]]:
     """Opens a temporary file beside ``path`` and renames it onto ``path`` when the block ends.
 
     If the block raises (or the rename fails) the temporary file is removed and an

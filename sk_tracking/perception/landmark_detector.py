@@ -134,8 +134,8 @@ def assign_hand_sides(hands: Sequence[Tuple[str, float, np.ndarray]], mirrored: 
     return {side: arr for side, (_, _, arr) in zip(sides, hands)}
 
 
-def detector_layout(solution: str, parts: Union[str, Sequence[str]] = DEFAULT_PARTS, min_detection_confidence: float = 0.5,
-                    min_tracking_confidence: float = 0.5) -> Layout:
+def detector_layout(solution: str, parts: Union[str, Sequence[str]] = DEFAULT_PARTS,
+                    min_detection_confidence: float = 0.5, min_tracking_confidence: float = 0.5) -> Layout:
     """Checks a detector's settings without building a graph; returns its Layout.
 
     Raises:

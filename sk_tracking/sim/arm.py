@@ -92,7 +92,8 @@ class Arm:
         joint_names = list(joint_names)
         for positions, _ in points:
             if len(positions) != len(joint_names):
-                raise JointTrajectoryError('a point has %d positions for %d joints' % (len(positions), len(joint_names)))
+                raise JointTrajectoryError('a point has %d positions for %d joints'
+                                           % (len(positions), len(joint_names)))
             self._check(joint_names, [float(v) for v in positions])
         self._check(joint_names, [0.0] * len(joint_names))
         start = [self._targets[self.joint_names.index(n)] for n in joint_names]
