@@ -233,7 +233,7 @@ class PerformanceSource(FrameSource):
         super().__init__(roi)
         self.performance = load_performance(path)
         self.description = 'performance %s' % self.performance.path
-        self.fps = self.performance.fps
+        self.fps: float = self.performance.fps
         self.live = bool(realtime)
         self.loop = bool(loop)
         self._plan = self.performance.frame_plan()
@@ -261,7 +261,7 @@ class PerformanceSource(FrameSource):
         self._pacer = Pacer(self.live)
 
     @property
-    def frame_size(self) -> Tuple[int, int]:
+    def frame_size(self) -> Tuple[int, int]:  # type: ignore[override]
         """(width, height) of the frames it delivers (after every crop)."""
         image = crop(self._images[self._plan[0]], self.roi)
         return image.shape[1], image.shape[0]
