@@ -34,7 +34,7 @@ def test_the_configuration_checks_core_control_and_perception():
     config.read(CONFIG)
     files = [f.strip() for f in config['mypy']['files'].split(',')]
     assert files == ['sk_tracking/core', 'sk_tracking/control', 'sk_tracking/perception']
-    for part in ('core', 'perception'):
+    for part in ('core', 'perception', 'control'):
         assert config['mypy-sk_tracking.%s.*' % part].getboolean('check_untyped_defs')
 
 

@@ -101,7 +101,7 @@ class Performance:
                 for s in self.segments]
 
 
-def _video_info(path):
+def _video_info(path: str) -> Tuple[float, int, int, int]:
     import cv2
     try:
         cap = open_video_file(path, 'video %s' % path)
@@ -122,7 +122,7 @@ def _video_info(path):
     return fps, count, width, height
 
 
-def _number(where, key, value, minimum, maximum):
+def _number(where: str, key: str, value: Any, minimum: float, maximum: float) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise PerformanceError('%s: %s must be a number, got %r' % (where, key, value))
     if not minimum <= value <= maximum:
@@ -130,7 +130,7 @@ def _number(where, key, value, minimum, maximum):
     return float(value)
 
 
-def _roi(where, value, width, height):
+def _roi(where: str, value: Any, width: int, height: int) -> Any:
     try:
         roi = parse_roi(value)
     except SourceError as exc:
@@ -140,7 +140,7 @@ def _roi(where, value, width, height):
     return roi
 
 
-def _video_frames(mode, first, last, n_frames):
+def _video_frames(mode: str, first: int, last: int, n_frames: int) -> List[int]:
     if mode == 'hold' or first == last:
         return [first] * n_frames
     cycle = list(range(first, last + 1)) + list(range(last - 1, first, -1))
