@@ -19,7 +19,9 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
-from sk_tracking.control.drone import DroneCommander, DroneConfig, RulesInterpreter
+from sk_tracking.control.drone_commander import DroneCommander
+from sk_tracking.control.drone_commands import DroneConfig
+from sk_tracking.control.drone_interpreters import LearnedInterpreter, RulesInterpreter
 from sk_tracking.control.guards import VelocityGuard
 from sk_tracking.control.safety import guard_settings, speed_setting
 from sk_tracking.core.params import Params
@@ -38,7 +40,6 @@ def make_interpreter(p):
     kind = p.text('interpreter', 'rules', ('rules', 'learned'))
     if kind == 'rules':
         return RulesInterpreter(ExtensionRules(p.number('finger_margin', 0.2), p.number('thumb_margin', 0.1)))
-    from sk_tracking.control.drone import LearnedInterpreter
     return LearnedInterpreter.load(p.text('model', ''), p.text('data_dir', '~/.ros/sk_tracking'))
 
 

@@ -22,10 +22,11 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Empty, String
 
-from sk_tracking.control.drone import DroneConfigError, SimulatedDrone
+from sk_tracking.control.drone_commands import DroneConfigError
 from sk_tracking.control.safety import TIMING_LIMITS, check_bounded, device_maximum, speed_setting
 from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
+from sk_tracking.sim.drone import SimulatedDrone
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'
 ODOM_TOPIC = 'drone/odom'

@@ -13,10 +13,11 @@ import time
 import rospy
 from sensor_msgs.msg import JointState
 
-from sk_tracking.control.pan_tilt import JointLimits, SimulatedPanTilt
+from sk_tracking.control.pan_tilt import JointLimits
 from sk_tracking.control.safety import joint_limits_setting, speed_setting
 from sk_tracking.core.params import Params
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
+from sk_tracking.sim.pan_tilt import SimulatedPanTilt
 
 
 class PanTiltSimNode:

@@ -17,7 +17,7 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
-from sk_tracking.control.rccar import CommandAverager, CommandError, parse_command
+from sk_tracking.control.rccar import CommandAverager, RcCommandFormatError, parse_command
 from sk_tracking.control.guards import VelocityGuard
 from sk_tracking.control.safety import Periodic, check_bounded, device_maximum, guard_settings, speed_setting
 from sk_tracking.core.params import Params
@@ -62,7 +62,7 @@ class RcCarMovementNode:
     def _on_command(self, msg):
         try:
             d, m = parse_command(msg.data)
-        except CommandError as exc:
+        except RcCommandFormatError as exc:
             rospy.logwarn_throttle(5.0, 'dropping %s: %s' % (self.topic, exc))
             return
         with self.lock:

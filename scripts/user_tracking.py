@@ -17,7 +17,7 @@ import rospy
 from geometry_msgs.msg import Vector3
 from sensor_msgs.msg import JointState
 
-from sk_tracking.control.rccar import UserTracker
+from sk_tracking.control.user_tracker import UserTracker
 from sk_tracking.control.guards import VelocityGuard
 from sk_tracking.control.safety import device_maximum, guard_settings, speed_setting
 from sk_tracking.core.params import Params

@@ -85,7 +85,7 @@ def test_a_fresh_interpreter_importing_only_the_bundle_module_loads_every_bundle
     code = '''
 import json, sys
 from sk_tracking.learning import bundle
-before = sorted(m for m in sys.modules if m in ('sk_tracking.control.drone', 'sk_tracking.motion',
+before = sorted(m for m in sys.modules if m in ('sk_tracking.control.drone_interpreters', 'sk_tracking.motion',
                                                 'sk_tracking.learning.training', 'sk_tracking.learning.features'))
 loaded = {}
 for name in json.loads(sys.argv[2]):
@@ -112,15 +112,15 @@ from sk_tracking.learning import algorithms
 snap = lambda: [list(bundle.TRUSTED_TYPES), sorted(features.FEATURES), list(algorithms.ALGORITHMS)]
 before = snap()
 from sk_tracking import motion
-from sk_tracking.control import drone
+from sk_tracking.control import drone_commands, drone_interpreters
 from sk_tracking.commands import train_motion
 try:
-    drone.LearnedInterpreter.load('missing', '/nonexistent')
-except drone.DroneConfigError:
+    drone_interpreters.LearnedInterpreter.load('missing', '/nonexistent')
+except drone_commands.DroneConfigError:
     pass
 print(json.dumps({'same': snap() == before, 'before': before,
                   'hooks': [n for n in ('register_mlp', 'register_motion', 'trust_type')
-                            if hasattr(drone, n) or hasattr(motion, n) or hasattr(bundle, n)]}))
+                            if hasattr(drone_interpreters, n) or hasattr(motion, n) or hasattr(bundle, n)]}))
 '''
     out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr[-3000:]
@@ -133,7 +133,7 @@ print(json.dumps({'same': snap() == before, 'before': before,
 
 
 def test_the_drone_interpreter_and_the_motion_loader_take_their_bundles_directly(every_bundle):
-    from sk_tracking.control.drone import LearnedInterpreter
+    from sk_tracking.control.drone_interpreters import LearnedInterpreter
     data_dir, _ = every_bundle
     interp = LearnedInterpreter.load('drone-adam', data_dir)
     gesture, probability = interp.interpret(np.full((21, 4), 0.5), 640, 480)

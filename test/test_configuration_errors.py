@@ -5,7 +5,7 @@ import pytest
 import rospy
 
 from sk_tracking.commands import CommandError
-from sk_tracking.control.drone import DroneConfigError
+from sk_tracking.control.drone_commands import DroneConfigError
 from sk_tracking.control.pan_tilt import PanTiltError
 from sk_tracking.control.pid import PIDError
 from sk_tracking.control.robot_config import RobotConfigError

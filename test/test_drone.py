@@ -6,8 +6,9 @@ import os
 import pytest
 import yaml
 
-from sk_tracking.control.drone import (FLYING, LANDED, ZERO_TWIST, DroneCommander, DroneConfig, DroneConfigError,
-                               SimulatedDrone)
+from sk_tracking.control.drone_commander import DroneCommander
+from sk_tracking.control.drone_commands import ZERO_TWIST, DroneConfig, DroneConfigError
+from sk_tracking.sim.drone import FLYING, LANDED, SimulatedDrone
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, 'config', 'drone_gestures.yaml')

@@ -7,7 +7,9 @@ import media
 import numpy as np
 import pytest
 
-from sk_tracking.control.drone import DroneCommander, DroneConfig, DroneConfigError, LearnedInterpreter, as_right_hand
+from sk_tracking.control.drone_commander import DroneCommander
+from sk_tracking.control.drone_commands import DroneConfig, DroneConfigError
+from sk_tracking.control.drone_interpreters import LearnedInterpreter, as_right_hand
 from sk_tracking.data import dataset as datasets
 from sk_tracking.learning import bundle
 from sk_tracking.learning import models_folder

@@ -146,7 +146,7 @@ CONFIG_READERS = {
     'arm poses': 'from sk_tracking.rules.arm_poses import load_arm_config as load, ArmConfigError as Error',
     'action map': ('from sk_tracking.core.actions import ActionMap, ActionMapError as Error; '
                    'load = ActionMap.from_yaml'),
-    'drone commands': ('from sk_tracking.control.drone import DroneConfigError as Error, DroneConfig; '
+    'drone commands': ('from sk_tracking.control.drone_commands import DroneConfigError as Error, DroneConfig; '
                        'load = DroneConfig.from_yaml'),
     'performance': 'from sk_tracking.perception.performance import load_performance as load, '
                    'PerformanceError as Error',

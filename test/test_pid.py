@@ -5,8 +5,8 @@ import math
 import hand_media
 import pytest
 
-from sk_tracking.control.pan_tilt import (JointLimits, PanTiltError, PanTiltFollower, PinholeView, SimulatedPanTilt,
-                                  hand_centre_px)
+from sk_tracking.control.pan_tilt import JointLimits, PanTiltError, PanTiltFollower, hand_centre_px
+from sk_tracking.sim.pan_tilt import PinholeView, SimulatedPanTilt
 from sk_tracking.control.pid import PID, PIDError
 
 LIMITS = JointLimits(-1.0, 1.0, -0.5, 0.6)

@@ -4,8 +4,9 @@ and the user-tracking gimbal's sweep."""
 import pytest
 from body_synthetic import H, W, figure
 
-from sk_tracking.control.rccar import (COMMAND_TABLE, CommandAverager, CommandError, UserTracker, WristStates,
-                               parse_command, rc_command)
+from sk_tracking.control.rccar import (COMMAND_TABLE, CommandAverager, RcCommandFormatError, WristStates,
+                                       parse_command, rc_command)
+from sk_tracking.control.user_tracker import UserTracker
 from sk_tracking.perception.landmarks import Pose
 
 STATES = WristStates()
@@ -45,7 +46,7 @@ def test_low_visibility_gives_no_command():
 def test_parse_command():
     assert parse_command('-1,1') == (-1, 1)
     for bad in ('1', '2,0', 'a,b', '1,0,1'):
-        with pytest.raises(CommandError):
+        with pytest.raises(RcCommandFormatError):
             parse_command(bad)
 
 

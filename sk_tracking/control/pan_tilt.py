@@ -1,4 +1,4 @@
-"""Hand following with a pan-tilt camera: hand centre -> joint targets, and a simulated pan-tilt.
+"""Hand following with a pan-tilt camera: hand centre -> joint targets.
 
 Conventions: pan is positive to the left (counter-clockwise seen from above, REP 103),
 tilt positive upwards, both in radians. A hand right of the image centre therefore
@@ -7,15 +7,16 @@ needs a smaller pan, a hand above the centre a larger tilt.
 The follower turns the hand's offset from the image centre (in half-image units, -1..1)
 into joint *speeds* with one :class:`sk_tracking.control.pid.PID` per axis (output limited to
 ``max_speed_rps``) and integrates them into targets clamped to the joint limits, so the
-targets never leave the limits whatever the gains.
+targets never leave the limits whatever the gains. The simulated pan-tilt is
+:mod:`sk_tracking.sim.pan_tilt`.
 """
 
 import collections
-import math
+from typing import Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-from sk_tracking.control.pid import check_gains
+from sk_tracking.control.pid import PID, check_gains
 from sk_tracking.core.errors import ConfigurationError
 from sk_tracking.core.tuning import Tunable, check_names
 from sk_tracking.perception.landmarks import Hand
@@ -41,13 +42,13 @@ class PanTiltError(ConfigurationError):
     """Raised on bad limits or follower settings."""
 
 
-def hand_centre_px(hand, width, height):
+def hand_centre_px(hand: Any, width: float, height: float) -> Tuple[float, float]:
     """The palm centre of a (21, >=2) normalised hand, in pixels (x, y)."""
     pts = np.asarray(hand, dtype=np.float64)[list(PALM), :2]
     return float(pts[:, 0].mean() * width), float(pts[:, 1].mean() * height)
 
 
-def check_limits(limits):
+def check_limits(limits: Sequence[float]) -> JointLimits:
     """Returns ``limits`` as JointLimits after checking min < max (raises PanTiltError)."""
     limits = JointLimits(*[float(v) for v in limits])
     if not (limits.pan_min < limits.pan_max and limits.tilt_min < limits.tilt_max):
@@ -55,7 +56,8 @@ def check_limits(limits):
     return limits
 
 
-def clamp(value, low, high):
+def clamp(value: float, low: float, high: float) -> float:
+    """``value`` within [low, high]."""
     return max(low, min(high, value))
 
 
@@ -72,7 +74,8 @@ class PanTiltFollower:
         PanTiltError: on bad limits or a home outside them.
     """
 
-    def __init__(self, pan_pid, tilt_pid, limits, home=(0.0, 0.0), deadband=0.02):
+    def __init__(self, pan_pid: PID, tilt_pid: PID, limits: Sequence[float], home: Tuple[float, float] = (0.0, 0.0),
+                 deadband: float = 0.02):
         self.limits = check_limits(limits)
         if not (self.limits.pan_min <= home[0] <= self.limits.pan_max
                 and self.limits.tilt_min <= home[1] <= self.limits.tilt_max):
@@ -84,7 +87,7 @@ class PanTiltFollower:
         self.target = [float(home[0]), float(home[1])]
         self._start_gains = self.gains()
 
-    def gains(self):
+    def gains(self) -> Dict[str, float]:
         """dict ``pan_kp`` ... ``tilt_kd`` -> the gain in force."""
         out = {}
         for axis, pid in (('pan', self.pan_pid), ('tilt', self.tilt_pid)):
@@ -99,7 +102,7 @@ class PanTiltFollower:
                         '%s PID gain (%s)' % (name.replace('_', ' '), units[name[-2:]]))
                 for name, value in self.gains().items()]
 
-    def tune(self, **changes):
+    def tune(self, **changes: float) -> Dict[str, float]:
         """Changes PID gains while it runs (names of :data:`GAIN_NAMES`); returns :meth:`gains`.
 
         The targets stay inside the joint limits and the speeds inside max_speed_rps
@@ -117,7 +120,8 @@ class PanTiltFollower:
             pid.tune(*[wanted['%s_%s' % (axis, g)] for g in ('kp', 'ki', 'kd')])
         return self.gains()
 
-    def update(self, centre_px, width, height, dt_s):
+    def update(self, centre_px: Optional[Tuple[float, float]], width: float, height: float,
+               dt_s: float) -> Tuple[float, float]:
         """New (pan, tilt) targets after seeing the hand at ``centre_px`` for ``dt_s`` seconds.
 
         Args:
@@ -128,7 +132,7 @@ class PanTiltFollower:
         if centre_px is None:
             self.pan_pid.reset()
             self.tilt_pid.reset()
-            return tuple(self.target)
+            return self.target[0], self.target[1]
         # Offsets in half-image units: +x is the hand right of centre, +y above it.
         dx = (centre_px[0] - width / 2.0) / (width / 2.0)
         dy = (height / 2.0 - centre_px[1]) / (height / 2.0)
@@ -139,56 +143,4 @@ class PanTiltFollower:
         lim = self.limits
         self.target[0] = clamp(self.target[0] + pan_speed * dt_s, lim.pan_min, lim.pan_max)
         self.target[1] = clamp(self.target[1] + tilt_speed * dt_s, lim.tilt_min, lim.tilt_max)
-        return tuple(self.target)
-
-
-class SimulatedPanTilt:
-    """Two joints that move towards their targets at a bounded speed, inside their limits.
-
-    Args:
-        limits: JointLimits (rad).
-        max_speed_rps: joint speed limit, rad/s (> 0).
-    """
-
-    def __init__(self, limits, max_speed_rps=2.0):
-        self.limits = check_limits(limits)
-        if not max_speed_rps > 0.0:
-            raise PanTiltError('max_speed_rps must be > 0, got %r' % (max_speed_rps,))
-        self.max_speed_rps = float(max_speed_rps)
-        self.position = [0.0, 0.0]
-        self.target = [0.0, 0.0]
-
-    def command(self, pan, tilt):
-        """Sets targets, clamped to the limits."""
-        lim = self.limits
-        self.target = [clamp(pan, lim.pan_min, lim.pan_max), clamp(tilt, lim.tilt_min, lim.tilt_max)]
-
-    def step(self, dt_s):
-        step = self.max_speed_rps * dt_s
-        for i in (0, 1):
-            self.position[i] += clamp(self.target[i] - self.position[i], -step, step)
-        return tuple(self.position)
-
-
-class PinholeView:
-    """Where a hand at given world angles appears for a camera at given pan/tilt (for tests/sims).
-
-    Args:
-        width, height: image size, pixels.
-        hfov_rad: horizontal field of view (the vertical one follows from the aspect).
-    """
-
-    def __init__(self, width=640, height=480, hfov_rad=math.radians(60.0)):
-        self.width, self.height = width, height
-        self.f_px = (width / 2.0) / math.tan(hfov_rad / 2.0)
-
-    def project(self, hand_azimuth_rad, hand_elevation_rad, pan, tilt):
-        """(x, y) pixels of the hand, or None when it is behind or outside the image."""
-        a, e = hand_azimuth_rad - pan, hand_elevation_rad - tilt
-        if abs(a) >= math.pi / 2 or abs(e) >= math.pi / 2:
-            return None
-        x = self.width / 2.0 - self.f_px * math.tan(a)  # a hand to the left is at small x
-        y = self.height / 2.0 - self.f_px * math.tan(e)
-        if not (0 <= x < self.width and 0 <= y < self.height):
-            return None
-        return x, y
+        return self.target[0], self.target[1]

@@ -1,5 +1,4 @@
-"""Driving like an rc car with the arms, and a gimbal that keeps the user in view
-(the Robomaster report).
+"""Driving like an rc car with the arms (the Robomaster report).
 
 - :class:`WristStates`: each wrist against its shoulder gives In/Out (sideways) and
   Up/Down (height), only when shoulders and wrists are visible enough.
@@ -7,14 +6,14 @@
   (1, 0, -1 each), as the report's "direction,movement" string (its 9-command table).
 - :class:`CommandAverager`: the movement node's 0.5 s window: the mean of the commands
   received in the window, scaled into (linear x, angular z); zero for an empty window.
-- :class:`UserTracker`: gimbal yaw and pitch speeds from the shoulder midpoint against
-  the image centre; a sweep between the yaw limits when nobody is seen.
 
+The report's gimbal that keeps the user in view is :mod:`sk_tracking.control.user_tracker`.
 Sides are the person's own (pose LEFT_*/RIGHT_* on an unmirrored image). Offsets are
 measured in shoulder widths so that the thresholds hold at any distance from the camera.
 """
 
 import collections
+from typing import Any, List, Optional, Tuple
 
 import numpy as np
 
@@ -39,7 +38,7 @@ class WristStates:
         BodyRuleError: on a threshold out of range.
     """
 
-    def __init__(self, out_threshold=1.0, vertical_threshold=0.25, min_visibility=0.5):
+    def __init__(self, out_threshold: float = 1.0, vertical_threshold: float = 0.25, min_visibility: float = 0.5):
         if not out_threshold >= 0:
             raise BodyRuleError('out_threshold must be >= 0, got %r' % out_threshold)
         if not vertical_threshold >= 0:
@@ -50,7 +49,7 @@ class WristStates:
         self.vertical_threshold = float(vertical_threshold)
         self.min_visibility = float(min_visibility)
 
-    def states(self, pose, width, height):
+    def states(self, pose: Any, width: float, height: float) -> Optional[Tuple[ArmState, ArmState]]:
         """(left ArmState, right ArmState), or None when nobody or not visible enough.
 
         Args:
@@ -68,7 +67,7 @@ class WristStates:
         if shoulder_width <= 0 or not facing_camera(p):
             return None
         # Facing the camera the person's left side is on the image's right (+x).
-        result = []
+        result: List[ArmState] = []
         for side, shoulder, wrist, outward in (('left', Pose.LEFT_SHOULDER, Pose.LEFT_WRIST, 1.0),
                                                ('right', Pose.RIGHT_SHOULDER, Pose.RIGHT_WRIST, -1.0)):
             out = outward * (p[wrist, 0] - p[shoulder, 0]) / shoulder_width
@@ -76,17 +75,17 @@ class WristStates:
             horizontal = 'Out' if out > self.out_threshold else 'In'
             vertical = 'Up' if up > self.vertical_threshold else ('Down' if up < -self.vertical_threshold else '')
             result.append(ArmState(side, horizontal, vertical))
-        return tuple(result)
+        return result[0], result[1]
 
 
-def arm_value(state):
+def arm_value(state: ArmState) -> int:
     """1 for Out+Up, -1 for Out+Down, 0 for In or a level arm."""
     if state.horizontal != 'Out':
         return 0
     return {'Up': 1, 'Down': -1}.get(state.vertical, 0)
 
 
-def rc_command(states):
+def rc_command(states: Optional[Tuple[ArmState, ArmState]]) -> str:
     """The "direction,movement" string: left arm direction (1 left, -1 right), right arm
     movement (1 forward, -1 backward); "" when ``states`` is None."""
     if states is None:
@@ -101,25 +100,25 @@ COMMAND_TABLE = collections.OrderedDict(
     for d in (1, 0, -1) for m in (1, 0, -1))
 
 
-class CommandError(ValueError):
+class RcCommandFormatError(ValueError):
     """A /cmd_command string that is not "direction,movement" with values in {1, 0, -1}."""
 
 
-def parse_command(text):
+def parse_command(text: Any) -> Tuple[int, int]:
     """(direction, movement) ints from "d,m".
 
     Raises:
-        CommandError: for anything but two of 1, 0, -1 separated by a comma.
+        RcCommandFormatError: for anything but two of 1, 0, -1 separated by a comma.
     """
     parts = str(text).split(',')
     if len(parts) != 2:
-        raise CommandError('expected "direction,movement", got %r' % text)
+        raise RcCommandFormatError('expected "direction,movement", got %r' % text)
     try:
         d, m = (int(p.strip()) for p in parts)
     except ValueError:
-        raise CommandError('expected integers in "direction,movement", got %r' % text) from None
+        raise RcCommandFormatError('expected integers in "direction,movement", got %r' % text) from None
     if d not in (1, 0, -1) or m not in (1, 0, -1):
-        raise CommandError('direction and movement must be 1, 0 or -1, got %r' % text)
+        raise RcCommandFormatError('direction and movement must be 1, 0 or -1, got %r' % text)
     return d, m
 
 
@@ -134,21 +133,22 @@ class CommandAverager:
         BodyRuleError: on a negative speed.
     """
 
-    def __init__(self, velocity_speed=0.3, direction_speed=0.8):
+    def __init__(self, velocity_speed: float = 0.3, direction_speed: float = 0.8):
         if velocity_speed < 0:
             raise BodyRuleError('velocity_speed must be >= 0, got %r' % velocity_speed)
         if direction_speed < 0:
             raise BodyRuleError('direction_speed must be >= 0, got %r' % direction_speed)
         self.velocity_speed = float(velocity_speed)
         self.direction_speed = float(direction_speed)
-        self._directions = []
-        self._movements = []
+        self._directions: List[int] = []
+        self._movements: List[int] = []
 
-    def add(self, direction, movement):
+    def add(self, direction: int, movement: int) -> None:
+        """One command of the window (each of 1, 0, -1)."""
         self._directions.append(int(direction))
         self._movements.append(int(movement))
 
-    def flush(self):
+    def flush(self) -> Tuple[float, float]:
         """Ends the window: (linear_x_mps, angular_z_radps), (0, 0) when it was empty."""
         if not self._directions or not self._movements:
             return 0.0, 0.0
@@ -156,81 +156,3 @@ class CommandAverager:
         turn = float(np.mean(self._directions)) * self.direction_speed
         self._directions, self._movements = [], []
         return speed, turn
-
-
-class UserTracker:
-    """Gimbal speeds that centre the user, or sweep to find them.
-
-    Image convention: x to the right, y downwards, normalised to [0, 1]. Positive yaw
-    turns the gimbal left (REP 103), so a user right of centre gives negative yaw;
-    positive pitch tilts it up (a user above centre).
-
-    Args:
-        epsilon: dead band around the centre (fraction of the image, 0..0.5).
-        yaw_speed: gimbal yaw speed (rad/s) used to centre and to sweep.
-        pitch_speed: gimbal pitch speed (rad/s).
-        yaw_min, yaw_max: yaw limits (rad); the sweep reverses when it reaches one.
-        min_visibility: both shoulders must be at least this visible to count as seen.
-
-    Raises:
-        BodyRuleError: on a bad parameter.
-    """
-
-    def __init__(self, epsilon=0.1, yaw_speed=0.5, pitch_speed=0.3, yaw_min=-4.0, yaw_max=4.0,
-                 min_visibility=0.5):
-        if not 0.0 <= epsilon < 0.5:
-            raise BodyRuleError('epsilon must be within [0, 0.5), got %r' % epsilon)
-        if not yaw_speed > 0 or not pitch_speed >= 0:
-            raise BodyRuleError('yaw_speed must be > 0 and pitch_speed >= 0')
-        if not yaw_min < yaw_max:
-            raise BodyRuleError('yaw_min must be < yaw_max, got %r and %r' % (yaw_min, yaw_max))
-        if not 0.0 <= min_visibility <= 1.0:
-            raise BodyRuleError('min_visibility must be within [0, 1], got %r' % min_visibility)
-        self.epsilon = float(epsilon)
-        self.yaw_speed = float(yaw_speed)
-        self.pitch_speed = float(pitch_speed)
-        self.yaw_min = float(yaw_min)
-        self.yaw_max = float(yaw_max)
-        self.min_visibility = float(min_visibility)
-        self.sweep_sign = -1.0  # the report starts by turning right
-        self.yaw_rad = None
-
-    def set_yaw(self, yaw_rad):
-        """The gimbal's current yaw from joint states (rad)."""
-        self.yaw_rad = float(yaw_rad)
-
-    def shoulder_midpoint(self, pose):
-        """Normalised (x, y) of the shoulder midpoint, or None when not seen."""
-        if pose is None:
-            return None
-        pose = np.asarray(pose, dtype=np.float64)
-        if min(pose[Pose.LEFT_SHOULDER, 3], pose[Pose.RIGHT_SHOULDER, 3]) < self.min_visibility:
-            return None
-        mid = (pose[Pose.LEFT_SHOULDER, :2] + pose[Pose.RIGHT_SHOULDER, :2]) / 2.0
-        return float(mid[0]), float(mid[1])
-
-    def position(self, midpoint):
-        """'left'/'right'/'center' horizontally and 'up'/'down'/'center' vertically."""
-        x, y = midpoint
-        horizontal = 'right' if x > 0.5 + self.epsilon else ('left' if x < 0.5 - self.epsilon else 'center')
-        vertical = 'down' if y > 0.5 + self.epsilon else ('up' if y < 0.5 - self.epsilon else 'center')
-        return horizontal, vertical
-
-    def command(self, pose):
-        """(yaw_radps, pitch_radps) for one frame (pose None: nobody seen, sweep)."""
-        midpoint = self.shoulder_midpoint(pose)
-        if midpoint is None:
-            return self.sweep(), 0.0
-        horizontal, vertical = self.position(midpoint)
-        yaw = {'right': -self.yaw_speed, 'left': self.yaw_speed}.get(horizontal, 0.0)
-        pitch = {'up': self.pitch_speed, 'down': -self.pitch_speed}.get(vertical, 0.0)
-        return yaw, pitch
-
-    def sweep(self):
-        """Yaw speed of the search: keep turning, reverse at a limit."""
-        if self.yaw_rad is not None:
-            if self.yaw_rad <= self.yaw_min:
-                self.sweep_sign = 1.0
-            elif self.yaw_rad >= self.yaw_max:
-                self.sweep_sign = -1.0
-        return self.sweep_sign * self.yaw_speed
