@@ -10,54 +10,30 @@ arm's hard maximum) and never faster than ``max_joint_speed_radps`` (a trajector
 ``move_s`` is stretched when a joint would go faster). Back to reset on shutdown.
 """
 
-import math
 import threading
 
 import rospy
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from sk_tracking.control.arm_poses_config import arm_config
 from sk_tracking.control.guards import TargetGuard
-from sk_tracking.control.safety import check_bounded, device_maximum, speed_setting
-from sk_tracking.core.params import MISSING, ParameterError, Params
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
-from sk_tracking.rules.arm_poses import ArmPoseCommander, load_arm_config
-from sk_tracking.rules.body import ArmPoseRules
+from sk_tracking.rules.arm_poses import ArmPoseCommander
 
 TICK_HZ = 10.0  # how often the hold time is checked
 
 
-def arm_config(p):
-    """The node's settings from a :class:`Params` (raises ParameterError/ArmConfigError naming one)."""
-    path = p.raw('config', MISSING)
-    if path is MISSING or not path:
-        raise ParameterError('parameter config (path of arm_poses.yaml) is required')
-    config = load_arm_config(p.text('config'))
-    if p.raw('hold_s', MISSING) is not MISSING:  # overrides the YAML's hold_s
-        config = config._replace(hold_s=check_bounded('hold_s', p.raw('hold_s', None), 0.0, 600.0))
-    reach = device_maximum('arm', 'joint_position_rad')
-    for name, degrees in [('reset', config.reset_deg)] + sorted(config.poses_deg.items()):
-        if any(abs(math.radians(d)) > reach for d in degrees):
-            raise ParameterError('parameter config: %s has a joint beyond the arm\'s hard limit of %g deg'
-                                 % (name, math.degrees(reach)))
-    return {
-        'arm': config,
-        'rules': ArmPoseRules(min_visibility=p.number('min_visibility', 0.5, 0.0, 1.0)),
-        'max_joint_speed_radps': speed_setting(p, 'max_joint_speed_radps', 1.5, 'arm', 'joint_speed_radps'),
-        'reach_rad': reach,
-    }
-
-
 class ArmPosesNode:
     def __init__(self, config):
-        self.config = config['arm']
-        self.rules = config['rules']
+        self.config = config.arm
+        self.rules = config.rules
         self.commander = ArmPoseCommander(self.config)
-        reach = config['reach_rad']
+        reach = config.reach_rad
         self.clock = ros_clock()
-        self.guard = TargetGuard([(-reach, reach)] * len(self.config.joint_names), config['max_joint_speed_radps'],
+        self.guard = TargetGuard([(-reach, reach)] * len(self.config.joint_names), config.max_joint_speed_radps,
                                  rate_hz=TICK_HZ, clock=self.clock)
         self.reader = HolisticReader(('pose',))
         self.lock = threading.Lock()
@@ -113,7 +89,7 @@ class ArmPosesNode:
 
 def main():
     init_node('arm_poses')
-    config = build_or_exit(lambda: arm_config(Params(private_lookup)))
+    config = build_or_exit(lambda: arm_config(private_lookup))
     ArmPosesNode(config)
     rospy.spin()
 

@@ -20,48 +20,24 @@ from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
 from sk_tracking.control.drone_commander import DroneCommander
-from sk_tracking.control.drone_commands import DroneConfig
-from sk_tracking.control.drone_interpreters import LearnedInterpreter, RulesInterpreter
+from sk_tracking.control.drone_control_config import drone_control_config
 from sk_tracking.control.guards import VelocityGuard
-from sk_tracking.control.safety import guard_settings, speed_setting
-from sk_tracking.core.params import Params
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
-from sk_tracking.rules.hand import HAND_CHOICES, ExtensionRules, select_hand
+from sk_tracking.rules.hand import select_hand
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'
 MESSAGE_TYPES = {'empty': Empty, 'string': String}
 DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'config', 'drone_gestures.yaml')
 
 
-def make_interpreter(p):
-    kind = p.text('interpreter', 'rules', ('rules', 'learned'))
-    if kind == 'rules':
-        return RulesInterpreter(ExtensionRules(p.number('finger_margin', 0.2), p.number('thumb_margin', 0.1)))
-    return LearnedInterpreter.load(p.text('model', ''), p.text('data_dir', '~/.ros/sk_tracking'))
-
-
-def drone_control_config(p):
-    """The node's settings from a :class:`Params` (raises ParameterError and friends naming one)."""
-    max_linear = speed_setting(p, 'max_linear_mps', 1.0, 'drone', 'linear_mps')
-    max_angular = speed_setting(p, 'max_angular_rps', 1.5, 'drone', 'angular_radps')
-    return {
-        'drone': DroneConfig.from_yaml(p.text('config', DEFAULT_CONFIG), max_linear_mps=max_linear,
-                                       max_angular_rps=max_angular),
-        'limits': (max_linear,) * 3 + (max_angular,) * 3,
-        'hand': p.text('hand', 'any', HAND_CHOICES),
-        'interpreter': make_interpreter(p),
-        'timing': guard_settings(p),
-    }
-
-
 class DroneControlNode:
     def __init__(self, config):
-        self.config = config['drone']
-        self.hand = config['hand']
-        self.interpreter = config['interpreter']
+        self.config = config.drone
+        self.hand = config.hand
+        self.interpreter = config.interpreter
         self.commander = DroneCommander(self.config)
         self.reader = HolisticReader()
         self.lock = threading.Lock()
@@ -71,8 +47,8 @@ class DroneControlNode:
                      for topic, kind in self.config.topics().items()}
         if 'land' not in self.pubs:
             self.pubs['land'] = rospy.Publisher('land', Empty, queue_size=5)
-        self.guard = VelocityGuard(self._send, config['limits'], clock=ros_clock(), warn=throttled_warn(),
-                                   input_name='landmarks', **config['timing'])
+        self.guard = VelocityGuard(self._send, config.limits, clock=ros_clock(), warn=throttled_warn(),
+                                   input_name='landmarks', **config.timing)
         self.loop = GuardLoop(self.guard, tick=self._tick, on_shutdown=self._land, name='drone_control').start()
         rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
 
@@ -111,7 +87,7 @@ class DroneControlNode:
 
 def main():
     init_node('drone_control')
-    config = build_or_exit(lambda: drone_control_config(Params(private_lookup)))
+    config = build_or_exit(lambda: drone_control_config(private_lookup, DEFAULT_CONFIG))
     DroneControlNode(config)
     rospy.spin()
 

@@ -23,28 +23,18 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Empty, String
 
 from sk_tracking.control.drone_commands import DroneConfigError
-from sk_tracking.control.safety import TIMING_LIMITS, check_bounded, device_maximum, speed_setting
-from sk_tracking.core.params import ParameterError, Params
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
-from sk_tracking.sim.drone import SimulatedDrone
+from sk_tracking.sim.device_config import drone_sim_config
 
 CMD_VEL_TOPIC = 'drone/cmd_vel'
 ODOM_TOPIC = 'drone/odom'
 
 
 class DroneSimNode:
-    def __init__(self, p):
-        self.drone = SimulatedDrone(
-            check_bounded('takeoff_height_m', p.raw('takeoff_height_m', 1.0), 0.0, device_maximum('drone', 'height_m')),
-            speed_setting(p, 'max_linear_mps', 1.0, 'drone', 'linear_mps'),
-            speed_setting(p, 'max_angular_rps', 1.5, 'drone', 'angular_radps'),
-            check_bounded('cmd_timeout_s', p.raw('cmd_timeout_s', 0.5), *TIMING_LIMITS['timeout_s']))
-        self.rate_hz = p.number('rate_hz', 30.0, 1.0, 1000.0)
-        self.odom_frame = p.frame_id('odom_frame', 'drone/odom')
-        self.base_frame = p.frame_id('base_frame', 'drone/base_link')
-        for name, frame in (('odom_frame', self.odom_frame), ('base_frame', self.base_frame)):
-            if not frame or frame.startswith('/'):
-                raise ParameterError('parameter %s must be a frame id without a leading /, got %r' % (name, frame))
+    def __init__(self, config):
+        self.drone = config.drone
+        self.rate_hz = config.rate_hz
+        self.odom_frame, self.base_frame = config.odom_frame, config.base_frame
         self.lock = threading.Lock()
         self.n_events = 0
         self.state_pub = rospy.Publisher('drone_state', String, queue_size=1, latch=True)
@@ -105,7 +95,7 @@ class DroneSimNode:
 
 def main():
     init_node('drone_sim')
-    build_or_exit(lambda: DroneSimNode(Params(private_lookup))).spin()
+    DroneSimNode(build_or_exit(lambda: drone_sim_config(private_lookup))).spin()
 
 
 if __name__ == '__main__':

@@ -20,19 +20,16 @@ import threading
 import rospy
 from geometry_msgs.msg import Twist
 
+from sk_tracking.control.fall_config import fall_config
 from sk_tracking.control.guards import VelocityGuard
-from sk_tracking.control.safety import check_bounded, device_maximum, guard_settings
-from sk_tracking.core.params import Params
 from sk_tracking.msg import Alarm, Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
-from sk_tracking.rules.fall import CLEAR_BEEP, FALL_ALARM, FallDetector, Sway
+from sk_tracking.rules.fall import CLEAR_BEEP, FALL_ALARM
 
 CMD_VEL_TOPIC = 'fall/cmd_vel'
 SILENT = (0.0, 0.0, 0.0, 0)  # no tone: the state before the first fall
-#: The sway's timing defaults (control/safety.TIMING_LIMITS bounds them).
-TIMING_DEFAULTS = {'timeout_s': 1.0}
 
 
 def alarm_msg(pattern, active):
@@ -43,25 +40,10 @@ def alarm_msg(pattern, active):
     return msg
 
 
-def fall_config(p):
-    """The node's settings from a :class:`Params` (raises ParameterError/BodyRuleError naming one)."""
-    sway_speed = check_bounded('sway_speed_mps', p.raw('sway_speed_mps', 0.2), 0.0,
-                               device_maximum('base', 'linear_mps'))
-    half_period = check_bounded('sway_half_period_s', p.raw('sway_half_period_s', 0.2), 0.0, 10.0)
-    return {
-        'detector': FallDetector(margin_px=p.number('margin_px', 120.0, 0.0),
-                                 tilted_deg=p.number('tilted_deg', 35.0, 0.0, 180.0),
-                                 lying_deg=p.number('lying_deg', 60.0, 0.0, 180.0),
-                                 min_visibility=p.number('min_visibility', 0.5, 0.0, 1.0)),
-        'sway': Sway(sway_speed, half_period),
-        'timing': guard_settings(p, TIMING_DEFAULTS),
-    }
-
-
 class FallDetectorNode:
     def __init__(self, config):
-        self.detector = config['detector']
-        self.sway = config['sway']
+        self.detector = config.detector
+        self.sway = config.sway
         self.reader = HolisticReader(('pose',))
         self.lock = threading.Lock()
         self.fallen = False
@@ -69,7 +51,7 @@ class FallDetectorNode:
         self.cmd_pub = rospy.Publisher(CMD_VEL_TOPIC, Twist, queue_size=1)
         self.clock = ros_clock()
         self.guard = VelocityGuard(self._send, (self.sway.speed_mps,), clock=self.clock, warn=throttled_warn(),
-                                   input_name='landmarks', **config['timing'])
+                                   input_name='landmarks', **config.timing)
         self.alarm_pub.publish(alarm_msg(SILENT, False))
         self.loop = GuardLoop(self.guard, tick=self._tick, name='fall_sway').start()
         rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
@@ -105,7 +87,7 @@ class FallDetectorNode:
 
 def main():
     init_node('fall_detector')
-    config = build_or_exit(lambda: fall_config(Params(private_lookup)))
+    config = build_or_exit(lambda: fall_config(private_lookup))
     FallDetectorNode(config)
     rospy.spin()
 

@@ -19,7 +19,6 @@ from nav_msgs.msg import Path
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
 
-from sk_tracking.core.params import Params
 from sk_tracking.msg import Holistic
 from sk_tracking.perception.drawing import draw_text_box
 from sk_tracking.perception.image_geometry import normalised_points
@@ -27,20 +26,15 @@ from sk_tracking.perception.landmarks import Hand
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.image_source import TopicImageError, to_bgr
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
-from sk_tracking.rules.fingertip import FingertipTrajectory, draw_trajectory
-from sk_tracking.rules.hand import HAND_CHOICES, AngleRules, select_hand, to_pixels
+from sk_tracking.rules.fingertip import draw_trajectory
+from sk_tracking.rules.fingertip_config import fingertip_config
+from sk_tracking.rules.hand import select_hand, to_pixels
 
 
 class TrajectoryNode:
-    def __init__(self, p):
-        self.hand = p.text('hand', 'any', HAND_CHOICES)
-        self.frame_id = p.frame_id('frame_id', 'camera_image')
-        manual = AngleRules()  # the manual's thresholds, kept in one place
-        self.rules = AngleRules(p.number('bent_deg', manual.bent_deg),
-                                p.number('thumb_bent_deg', manual.thumb_bent_deg),
-                                p.number('straight_deg', manual.straight_deg))
-        self.tracker = FingertipTrajectory(p.integer('start_frames', 5), p.number('min_step_px', 5.0),
-                                           pause_gesture=p.text('pause_gesture', 'two'))
+    def __init__(self, config):
+        self.hand, self.frame_id = config.hand, config.frame_id
+        self.rules, self.tracker = config.rules, config.tracker
         self.reader = HolisticReader(('right_hand', 'left_hand') if self.hand == 'any' else (self.hand,))
         self.bridge = CvBridge()
         self.lock = threading.Lock()
@@ -104,7 +98,7 @@ class TrajectoryNode:
 
 def main():
     init_node('fingertip_trajectory')
-    build_or_exit(lambda: TrajectoryNode(Params(private_lookup)))
+    TrajectoryNode(build_or_exit(lambda: fingertip_config(private_lookup)))
     rospy.spin()
 
 

@@ -20,53 +20,29 @@ import rospy
 from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import CameraInfo, JointState
 
-from sk_tracking.control.pan_tilt import JointLimits, PanTiltFollower, hand_centre_px
-from sk_tracking.control.pid import PID
 from sk_tracking.control.guards import TargetGuard
-from sk_tracking.control.safety import guard_settings, joint_limits_setting, speed_setting
-from sk_tracking.core.params import Params
+from sk_tracking.control.hand_follower_config import follower_config, gain_tunables
+from sk_tracking.control.pan_tilt import hand_centre_px
 from sk_tracking.msg import Holistic
 from sk_tracking.perception.image_geometry import pinhole_matrices
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 from sk_tracking.ros.reconfigure import ReconfigureServer
-from sk_tracking.rules.hand import HAND_CHOICES, select_hand
-
-TIMING_DEFAULTS = {'timeout_s': 0.5, 'rate_hz': 30.0}
-
-
-def follower_config(p):
-    """The node's settings from a :class:`Params` (raises ParameterError and friends naming one)."""
-    speed = speed_setting(p, 'max_speed_rps', 1.5, 'pan_tilt', 'joint_speed_radps')
-    pids = [PID(p.number(axis + '_kp', 1.5, 0.0), p.number(axis + '_ki', 0.2, 0.0),
-                p.number(axis + '_kd', 0.02, 0.0), -speed, speed) for axis in ('pan', 'tilt')]
-    limits = JointLimits(*joint_limits_setting(p, (('pan_min', -1.57), ('pan_max', 1.57),
-                                                   ('tilt_min', -0.5), ('tilt_max', 0.8)), 'pan_tilt'))
-    horizontal_fov_deg = p.number('horizontal_fov_deg', 60.0)
-    pinhole_matrices(640, 480, horizontal_fov_deg)  # refuses a bad field of view now, not per frame
-    timing = guard_settings(p, TIMING_DEFAULTS)
-    return {
-        'follower': PanTiltFollower(pids[0], pids[1], limits, (p.number('pan_home', 0.0), p.number('tilt_home', 0.0))),
-        'limits': limits, 'max_speed_rps': speed,
-        'names': [p.text('pan_joint', 'pan_joint'), p.text('tilt_joint', 'tilt_joint')],
-        'hand': p.text('hand', 'any', HAND_CHOICES),
-        'horizontal_fov_deg': horizontal_fov_deg,
-        'timing': {name: timing[name] for name in ('timeout_s', 'sync_timeout_s', 'rate_hz')},
-    }
+from sk_tracking.rules.hand import select_hand
 
 
 class HandFollowerNode:
     def __init__(self, config):
-        self.follower = config['follower']
-        self.names = config['names']
-        self.hand = config['hand']
-        self.horizontal_fov_deg = config['horizontal_fov_deg']
-        limits = config['limits']
+        self.follower = config.follower
+        self.names = config.names
+        self.hand = config.hand
+        self.horizontal_fov_deg = config.horizontal_fov_deg
+        limits = config.limits
         self.clock = ros_clock()
         self.guard = TargetGuard(((limits.pan_min, limits.pan_max), (limits.tilt_min, limits.tilt_max)),
-                                 config['max_speed_rps'], clock=self.clock, **config['timing'])
-        self.rate_hz = config['timing']['rate_hz']
+                                 config.max_speed_rps, clock=self.clock, **config.timing)
+        self.rate_hz = config.timing['rate_hz']
         self.reader = HolisticReader()
         self.lock = threading.Lock()
         self.last = None  # (centre px or None, width, height)
@@ -74,7 +50,7 @@ class HandFollowerNode:
         self.info_pub = rospy.Publisher('hand_centre/camera_info', CameraInfo, queue_size=1, latch=True)
         self.joint_pub = rospy.Publisher('pan_tilt/command', JointState, queue_size=1)
         self.loop = GuardLoop(self.guard, tick=self.on_tick, name='hand_follower').start()
-        self.reconfigure = ReconfigureServer(self.follower.tunables(), lambda values: self.follower.tune(**values),
+        self.reconfigure = ReconfigureServer(gain_tunables(self.follower.gains()), lambda values: self.follower.tune(**values),
                                              self.follower.gains, lock=self.lock, what='hand follower')
         rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
 
@@ -114,7 +90,7 @@ class HandFollowerNode:
 
 def main():
     init_node('hand_follower')
-    config = build_or_exit(lambda: follower_config(Params(private_lookup)))
+    config = build_or_exit(lambda: follower_config(private_lookup))
     HandFollowerNode(config)
     rospy.spin()
 

@@ -13,20 +13,13 @@ import time
 import rospy
 from sensor_msgs.msg import JointState
 
-from sk_tracking.control.pan_tilt import JointLimits
-from sk_tracking.control.safety import joint_limits_setting, speed_setting
-from sk_tracking.core.params import Params
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
-from sk_tracking.sim.pan_tilt import SimulatedPanTilt
+from sk_tracking.sim.device_config import pan_tilt_sim_config
 
 
 class PanTiltSimNode:
-    def __init__(self, p):
-        limits = JointLimits(*joint_limits_setting(p, (('pan_min', -1.57), ('pan_max', 1.57),
-                                                       ('tilt_min', -0.5), ('tilt_max', 0.8)), 'pan_tilt'))
-        self.sim = SimulatedPanTilt(limits, speed_setting(p, 'max_speed_rps', 2.0, 'pan_tilt', 'joint_speed_radps'))
-        self.names = [p.text('pan_joint', 'pan_joint'), p.text('tilt_joint', 'tilt_joint')]
-        self.rate_hz = p.number('rate_hz', 50.0, 1.0, 1000.0)
+    def __init__(self, config):
+        self.sim, self.names, self.rate_hz = config.sim, config.names, config.rate_hz
         self.lock = threading.Lock()
         self.pub = rospy.Publisher('joint_states', JointState, queue_size=5)
         rospy.Subscriber('pan_tilt/command', JointState, self.on_command, queue_size=1)
@@ -58,7 +51,7 @@ class PanTiltSimNode:
 
 def main():
     init_node('pan_tilt_sim')
-    build_or_exit(lambda: PanTiltSimNode(Params(private_lookup))).spin()
+    PanTiltSimNode(build_or_exit(lambda: pan_tilt_sim_config(private_lookup))).spin()
 
 
 if __name__ == '__main__':

@@ -8,24 +8,15 @@ frames. robot_control turns the action into a Twist. Nobody seen: an empty Gestu
 
 import rospy
 
-from sk_tracking.core.params import Params
 from sk_tracking.msg import Gesture, Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
-from sk_tracking.rules.body import HeldGesture, PostureRules
-
-
-def posture_config(p):
-    """The rules and the debounce from a :class:`Params` (raises ConfigurationError naming one)."""
-    return (PostureRules(arm_ratio_max=p.number('arm_ratio_max', 1.0, 0.0),
-                         leg_ratio_max=p.number('leg_ratio_max', 2.0, 0.0),
-                         min_visibility=p.number('min_visibility', 0.5, 0.0, 1.0)),
-            HeldGesture(p.integer('hold_frames', 3, 1)))
+from sk_tracking.rules.posture_config import posture_config
 
 
 class PostureControlNode:
     def __init__(self, config):
-        self.rules, self.held = config
+        self.rules, self.held = config.rules, config.held
         self.reader = HolisticReader(('pose',))
         self.pub = rospy.Publisher('gesture', Gesture, queue_size=10)
         rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
@@ -50,7 +41,7 @@ class PostureControlNode:
 
 def main():
     init_node('posture_control')
-    PostureControlNode(build_or_exit(lambda: posture_config(Params(private_lookup))))
+    PostureControlNode(build_or_exit(lambda: posture_config(private_lookup)))
     rospy.spin()
 
 

@@ -9,23 +9,17 @@ visible enough, so the movement node's window empties and the robot stops.
 import rospy
 from std_msgs.msg import String
 
-from sk_tracking.control.rccar import WristStates, rc_command
-from sk_tracking.core.params import Params
+from sk_tracking.control.rccar import rc_command
+from sk_tracking.control.rccar_config import rccar_command_config
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 
-#: This node's private parameters (typed reads that name the parameter on a bad value).
-PARAMS = Params(private_lookup)
-
-
 def main():
     init_node('rccar_command')
-    states = build_or_exit(lambda: WristStates(out_threshold=PARAMS.number('out_threshold', 1.0, 0.0),
-                                               vertical_threshold=PARAMS.number('vertical_threshold', 0.25, 0.0),
-                                               min_visibility=PARAMS.number('min_visibility', 0.5, 0.0, 1.0)))
-    topic = build_or_exit(lambda: PARAMS.topic('command_topic', '/cmd_command'))
+    config = build_or_exit(lambda: rccar_command_config(private_lookup))
+    states, topic = config.states, config.topic
     reader = HolisticReader(('pose',))
     pub = rospy.Publisher(topic, String, queue_size=10)
 

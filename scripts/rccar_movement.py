@@ -17,40 +17,26 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
-from sk_tracking.control.rccar import CommandAverager, RcCommandFormatError, parse_command
 from sk_tracking.control.guards import VelocityGuard
-from sk_tracking.control.safety import Periodic, check_bounded, device_maximum, guard_settings, speed_setting
-from sk_tracking.core.params import Params
+from sk_tracking.control.rccar import RcCommandFormatError, parse_command
+from sk_tracking.control.rccar_config import rccar_movement_config
+from sk_tracking.control.safety import Periodic
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
 CMD_VEL_TOPIC = 'rccar/cmd_vel'
-TIMING_DEFAULTS = {'timeout_s': 1.0}
-
-
-def movement_config(p):
-    """The node's settings from a :class:`Params` (raises ParameterError naming one)."""
-    velocity = speed_setting(p, 'velocity_speed', 0.3, 'rccar', 'linear_mps')
-    direction = speed_setting(p, 'direction_speed', 0.8, 'rccar', 'angular_radps')
-    return {
-        'averager': CommandAverager(velocity, direction),
-        'limits': (device_maximum('rccar', 'linear_mps'), device_maximum('rccar', 'angular_radps')),
-        'period_s': check_bounded('period_s', p.raw('period_s', 0.5), 0.0, 2.0),
-        'topic': p.topic('command_topic', '/cmd_command'),
-        'timing': guard_settings(p, TIMING_DEFAULTS),
-    }
 
 
 class RcCarMovementNode:
     def __init__(self, config):
-        self.averager = config['averager']
-        self.topic = config['topic']
+        self.averager = config.averager
+        self.topic = config.topic
         self.lock = threading.Lock()
         self.clock = ros_clock()
-        self.window = Periodic(config['period_s'])
+        self.window = Periodic(config.period_s)
         self.pub = rospy.Publisher(CMD_VEL_TOPIC, Twist, queue_size=1)
-        self.guard = VelocityGuard(self._send, config['limits'], clock=self.clock, warn=throttled_warn(),
-                                   input_name='command', **config['timing'])
+        self.guard = VelocityGuard(self._send, config.limits, clock=self.clock, warn=throttled_warn(),
+                                   input_name='command', **config.timing)
         self.loop = GuardLoop(self.guard, tick=self._tick, name='rccar_movement').start()
         rospy.Subscriber(self.topic, String, self._on_command, queue_size=50)
 
@@ -81,7 +67,7 @@ class RcCarMovementNode:
 
 def main():
     init_node('rccar_movement')
-    RcCarMovementNode(build_or_exit(lambda: movement_config(Params(private_lookup))))
+    RcCarMovementNode(build_or_exit(lambda: rccar_movement_config(private_lookup)))
     rospy.spin()
 
 

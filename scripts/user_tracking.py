@@ -17,41 +17,25 @@ import rospy
 from geometry_msgs.msg import Vector3
 from sensor_msgs.msg import JointState
 
-from sk_tracking.control.user_tracker import UserTracker
 from sk_tracking.control.guards import VelocityGuard
-from sk_tracking.control.safety import device_maximum, guard_settings, speed_setting
-from sk_tracking.core.params import Params
+from sk_tracking.control.safety import device_maximum
+from sk_tracking.control.user_tracking_config import tracking_config
 from sk_tracking.msg import Holistic
 from sk_tracking.ros.convert import HolisticReader
 from sk_tracking.ros.guard import GuardLoop, input_time, ros_clock, throttled_warn
 from sk_tracking.ros.params import build_or_exit, init_node, private_lookup
 
-TIMING_DEFAULTS = {'timeout_s': 1.0}
-
-
-def tracking_config(p):
-    """The node's settings from a :class:`Params` (raises ParameterError/BodyRuleError naming one)."""
-    return {
-        'tracker': UserTracker(epsilon=p.number('epsilon', 0.1, 0.0, 0.49),
-                               yaw_speed=speed_setting(p, 'yaw_speed', 0.5, 'gimbal', 'angular_radps'),
-                               pitch_speed=speed_setting(p, 'pitch_speed', 0.3, 'gimbal', 'angular_radps'),
-                               yaw_min=p.number('yaw_min', -4.0, -10.0, 10.0),
-                               yaw_max=p.number('yaw_max', 4.0, -10.0, 10.0)),
-        'yaw_joint': p.text('yaw_joint', 'gimbal_yaw_joint'),
-        'timing': guard_settings(p, TIMING_DEFAULTS),
-    }
-
 
 class UserTrackingNode:
     def __init__(self, config):
-        self.tracker = config['tracker']
-        self.yaw_joint = config['yaw_joint']
+        self.tracker = config.tracker
+        self.yaw_joint = config.yaw_joint
         self.lock = threading.Lock()
         self.reader = HolisticReader(('pose',))
         self.pub = rospy.Publisher('gimbal/cmd_speed', Vector3, queue_size=1)
         limit = device_maximum('gimbal', 'angular_radps')
         self.guard = VelocityGuard(self._send, (limit, limit), clock=ros_clock(), warn=throttled_warn(),
-                                   input_name='landmarks', **config['timing'])
+                                   input_name='landmarks', **config.timing)
         self.loop = GuardLoop(self.guard, name='user_tracking').start()
         rospy.Subscriber('joint_states', JointState, self._on_joints, queue_size=10)
         rospy.Subscriber('H_Topic', Holistic, self._on_holistic, queue_size=1, buff_size=2 ** 20)
@@ -76,7 +60,7 @@ class UserTrackingNode:
 
 def main():
     init_node('user_tracking')
-    UserTrackingNode(build_or_exit(lambda: tracking_config(Params(private_lookup))))
+    UserTrackingNode(build_or_exit(lambda: tracking_config(private_lookup)))
     rospy.spin()
 
 

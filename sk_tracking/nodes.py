@@ -7,9 +7,15 @@ declaration lives beside its config builder in the library; this module only col
 them.
 """
 
+from sk_tracking.control.arm_poses_config import ARM_POSES_PARAMETERS
+from sk_tracking.control.drone_control_config import DRONE_CONTROL_PARAMETERS
+from sk_tracking.control.fall_config import FALL_PARAMETERS
+from sk_tracking.control.hand_follower_config import HAND_FOLLOWER_PARAMETERS
 from sk_tracking.control.mux_config import MUX_PARAMETERS
 from sk_tracking.control.planned_path import PLAN_PARAMETERS
+from sk_tracking.control.rccar_config import RCCAR_COMMAND_PARAMETERS, RCCAR_MOVEMENT_PARAMETERS
 from sk_tracking.control.robot_control_config import ROBOT_CONTROL_PARAMETERS
+from sk_tracking.control.user_tracking_config import USER_TRACKING_PARAMETERS
 from sk_tracking.core.declarations import Declaration
 from sk_tracking.core.param_restore import RESTORE_PARAMETERS
 from sk_tracking.data.logger_config import LOGGER_PARAMETERS
@@ -23,7 +29,10 @@ from sk_tracking.people.operator_config import OPERATOR_PARAMETERS, SHARED_PUBLI
 from sk_tracking.perception.publisher_config import PUBLISHER_PARAMETERS
 from sk_tracking.perception.skeleton_config import SKELETON_PARAMETERS
 from sk_tracking.perception.video_time import VIDEO_TIME_PARAMETERS
+from sk_tracking.rules.fingertip_config import FINGERTIP_PARAMETERS
+from sk_tracking.rules.posture_config import POSTURE_PARAMETERS
 from sk_tracking.sim.config import SIMULATOR_PARAMETERS
+from sk_tracking.sim.device_config import DRONE_SIM_PARAMETERS, PAN_TILT_SIM_PARAMETERS
 from sk_tracking.viz.frames import STATIC_FRAME_PARAMETERS
 from sk_tracking.viz.trail import TRAIL_PARAMETERS
 
@@ -67,6 +76,17 @@ DECLARATIONS = {
     'dynparam.py': Declaration('dynparam.py', [], "dynamic_reconfigure's dynparam tool (arguments, no parameters)"),
 
     # the demos: drone, pan-tilt, rc-car, body poses, fingertip
+    'drone_control.py': DRONE_CONTROL_PARAMETERS,
+    'drone_sim.py': DRONE_SIM_PARAMETERS,
+    'hand_follower.py': HAND_FOLLOWER_PARAMETERS,
+    'pan_tilt_sim.py': PAN_TILT_SIM_PARAMETERS,
+    'rccar_command.py': RCCAR_COMMAND_PARAMETERS,
+    'rccar_movement.py': RCCAR_MOVEMENT_PARAMETERS,
+    'user_tracking.py': USER_TRACKING_PARAMETERS,
+    'posture_control.py': POSTURE_PARAMETERS,
+    'fall_detector.py': FALL_PARAMETERS,
+    'arm_poses.py': ARM_POSES_PARAMETERS,
+    'fingertip_trajectory.py': FINGERTIP_PARAMETERS,
 }
 
 

@@ -34,10 +34,10 @@ class BodyParamsTest(unittest.TestCase):
         self.assertNotIn('Traceback', out)
 
     def test_fingertip_negative_start_frames(self):
-        # The library's FingertipConfigError, not a ParameterError: build_or_exit's default takes it.
+        # The declaration's bound (rules/fingertip_config.py), before the library sees it.
         code, out = self.run_node('fingertip_trajectory.py', 'start_frames', -1)
         self.assertEqual(code, 2, out)
-        self.assert_one_fatal_line(out, 'start_frames must be >= 0')
+        self.assert_one_fatal_line(out, 'parameter start_frames must be a whole number >= 0')
 
     def test_rccar_command_infinite_threshold(self):
         code, out = self.run_node('rccar_command.py', 'out_threshold', float('inf'))

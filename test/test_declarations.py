@@ -27,17 +27,6 @@ SCRIPTS = os.path.join(ROOT, 'scripts')
 #: Programs still reading their parameters by hand, each to move onto a declaration
 #: (issue #25); the list only shrinks.
 PENDING = {
-    'arm_poses.py',
-    'drone_control.py',
-    'drone_sim.py',
-    'fall_detector.py',
-    'fingertip_trajectory.py',
-    'hand_follower.py',
-    'pan_tilt_sim.py',
-    'posture_control.py',
-    'rccar_command.py',
-    'rccar_movement.py',
-    'user_tracking.py',
 }
 #: Parameters of the holistic publisher (and the operator publisher) its declaration does
 #: not hold yet; the list only shrinks (empty: video time and the recording schedule are declared).

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import synthetic
+from sk_tracking.control.hand_follower_config import gain_tunables
 from sk_tracking.control.pan_tilt import GAIN_NAMES, MAX_TUNED_GAIN, JointLimits, PanTiltFollower
 from sk_tracking.control.pid import PID, PIDError
 from sk_tracking.core.tuning import TuningError, finite_number, whole_number
@@ -140,7 +141,7 @@ def test_follower_refuses_a_bad_gain_on_either_axis_without_changing_the_other()
 
 def test_follower_tunables_are_the_six_gains_up_to_the_tuned_maximum():
     f = PanTiltFollower(PID(30.0), PID(1.0), JointLimits(-1, 1, -1, 1))
-    by_name = {t.name: t for t in f.tunables()}
+    by_name = {t.name: t for t in gain_tunables(f.gains())}
     assert tuple(by_name) == GAIN_NAMES
     assert by_name['pan_kp'].maximum == 30.0 and by_name['tilt_kp'].maximum == MAX_TUNED_GAIN
 

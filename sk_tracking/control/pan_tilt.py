@@ -18,10 +18,11 @@ import numpy as np
 
 from sk_tracking.control.pid import PID, check_gains
 from sk_tracking.core.errors import ConfigurationError
-from sk_tracking.core.tuning import Tunable, check_names
+from sk_tracking.core.tuning import check_names
 from sk_tracking.perception.landmarks import Hand
 
-#: The highest gain live tuning offers (unless the node started with more). The error is
+#: The highest gain live tuning offers (unless the node started with more:
+#: :func:`sk_tracking.control.hand_follower_config.gain_tunables`). The error is
 #: in half-image units (at most about 1) and the output is capped at max_speed_rps, so at
 #: kp 20 an offset of a few percent already saturates the joint speed: beyond that the
 #: axis only switches between full speed left and right.
@@ -36,6 +37,13 @@ PAN, TILT = 'pan', 'tilt'
 PALM = (Hand.WRIST, Hand.INDEX_FINGER_MCP, Hand.MIDDLE_FINGER_MCP, Hand.RING_FINGER_MCP, Hand.PINKY_MCP)
 
 JointLimits = collections.namedtuple('JointLimits', ['pan_min', 'pan_max', 'tilt_min', 'tilt_max'])
+
+#: The pan-tilt's joint limits (rad) by parameter name, lower then upper of each joint, as
+#: urdf/pan_tilt.urdf has them.
+LIMIT_DEFAULTS = (('pan_min', -1.57), ('pan_max', 1.57), ('tilt_min', -0.5), ('tilt_max', 0.8))
+
+#: The default names of the pan and the tilt joint (urdf/pan_tilt.urdf).
+JOINT_NAMES = ('pan_joint', 'tilt_joint')
 
 
 class PanTiltError(ConfigurationError):
@@ -85,7 +93,6 @@ class PanTiltFollower:
         self.pan_pid, self.tilt_pid = pan_pid, tilt_pid
         self.deadband = float(deadband)
         self.target = [float(home[0]), float(home[1])]
-        self._start_gains = self.gains()
 
     def gains(self) -> Dict[str, float]:
         """dict ``pan_kp`` ... ``tilt_kd`` -> the gain in force."""
@@ -93,14 +100,6 @@ class PanTiltFollower:
         for axis, pid in (('pan', self.pan_pid), ('tilt', self.tilt_pid)):
             out.update(zip(('%s_kp' % axis, '%s_ki' % axis, '%s_kd' % axis), pid.gains))
         return out
-
-    def tunables(self):
-        """The PID gains as :class:`sk_tracking.core.tuning.Tunable` values, 0 to :data:`MAX_TUNED_GAIN`."""
-        units = {'kp': 'rad/s per half-image', 'ki': 'rad/s per half-image second',
-                 'kd': 'rad per half-image'}
-        return [Tunable(name, 'double', value, 0.0, max(MAX_TUNED_GAIN, self._start_gains[name]),
-                        '%s PID gain (%s)' % (name.replace('_', ' '), units[name[-2:]]))
-                for name, value in self.gains().items()]
 
     def tune(self, **changes: float) -> Dict[str, float]:
         """Changes PID gains while it runs (names of :data:`GAIN_NAMES`); returns :meth:`gains`.
