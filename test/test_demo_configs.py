@@ -105,3 +105,15 @@ def test_the_pan_tilts_live_gains_are_their_declarations():
     by_name = {t.name: t for t in tunables}
     assert by_name['pan_kp'].maximum == 30.0 and by_name['tilt_kd'].maximum == MAX_TUNED_GAIN
     assert set(HAND_FOLLOWER_PARAMETERS.tunable_names()) == set(GAIN_NAMES)
+
+
+def test_device_speeds_stop_at_the_hard_maxima_written_here():
+    # The numbers are written here, not read from the library, so a loosened limit fails.
+    for build, name, too_big in ((drone_sim_config, 'max_linear_mps', 2.5), (drone_sim_config, 'takeoff_height_m', 11),
+                                 (pan_tilt_sim_config, 'max_speed_rps', 5.5), (pan_tilt_sim_config, 'pan_max', 3.5),
+                                 (tracking_config, 'yaw_speed', 5.5), (rccar_movement_config, 'velocity_speed', 2.5),
+                                 (fall_config, 'sway_speed_mps', 3.5)):
+        with pytest.raises(ParameterError, match='parameter %s must be <= ' % name):
+            build(lookup_of({name: too_big}))
+        with pytest.raises(ParameterError, match='parameter %s must be ' % name):
+            build(lookup_of({name: -1.0 if name != 'pan_max' else -3.5}))

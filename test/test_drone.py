@@ -1,4 +1,4 @@
-"""Drone steering logic: YAML validation, debounce, one-shot, zero on loss; the simulated drone."""
+"""Drone steering logic: YAML validation, debounce, one-shot, zero on loss (the simulated drone: test_sim_drone.py)."""
 
 import copy
 import os
@@ -8,7 +8,6 @@ import yaml
 
 from sk_tracking.control.drone_commander import DroneCommander
 from sk_tracking.control.drone_commands import ZERO_TWIST, DroneConfig, DroneConfigError
-from sk_tracking.sim.drone import FLYING, LANDED, SimulatedDrone
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, 'config', 'drone_gestures.yaml')
@@ -90,35 +89,3 @@ def test_bad_config_entries_are_named():
         edit(doc)
         with pytest.raises(DroneConfigError, match=message):
             DroneConfig.from_dict(doc)
-
-
-def test_simulated_drone_takeoff_move_flip_land():
-    drone = SimulatedDrone(takeoff_height_m=1.2)
-    drone.command_velocity((0.5, 0, 0), (0, 0, 0))
-    drone.step(1.0)
-    assert drone.state == LANDED and drone.position == [0.0, 0.0, 0.0]  # no motion on the ground
-    drone.flip('l')
-    assert drone.flips == []
-    drone.takeoff()
-    assert drone.state == FLYING and drone.position[2] == pytest.approx(1.2)
-    for _ in range(10):
-        drone.command_velocity((0.5, 0, 0), (0, 0, 0))
-        drone.step(0.1)
-    assert drone.position[0] == pytest.approx(0.5)
-    drone.flip('b')
-    drone.land()
-    assert drone.state == LANDED and drone.position[2] == 0.0
-    assert drone.events == ['takeoff', 'flip b', 'land']
-
-
-def test_simulated_drone_clamps_and_stops_without_commands():
-    drone = SimulatedDrone(max_linear_mps=0.4, cmd_timeout_s=0.5)
-    drone.takeoff()
-    drone.command_velocity((3.0, 0, 0), (0, 0, 0))
-    assert drone.velocity[0][0] == 0.4
-    for _ in range(20):
-        drone.step(0.1)
-    assert not drone.moving
-    assert drone.position[0] == pytest.approx(0.4 * 0.5, abs=0.05)
-    with pytest.raises(DroneConfigError):
-        drone.flip('u')

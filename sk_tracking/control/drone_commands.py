@@ -79,7 +79,9 @@ def _parse_command(origin: str, action: str, entry: Any, max_linear_mps: float,
     hold = entry.get('hold_frames', 1)
     if isinstance(hold, bool) or not isinstance(hold, int) or hold < 1:
         raise DroneConfigError('%s: hold_frames must be an integer >= 1, got %r' % (where, hold))
-    topic, data, twist = '', '', ZERO_TWIST
+    topic: Any = ''
+    data: Any = ''
+    twist = ZERO_TWIST
     if kind in ('empty', 'string'):
         topic = entry.get('topic')
         if not isinstance(topic, str) or topic.startswith(('/', '~')) or topic_name_problem(topic):

@@ -96,7 +96,7 @@ class PanTiltFollower:
 
     def gains(self) -> Dict[str, float]:
         """dict ``pan_kp`` ... ``tilt_kd`` -> the gain in force."""
-        out = {}
+        out: Dict[str, float] = {}
         for axis, pid in (('pan', self.pan_pid), ('tilt', self.tilt_pid)):
             out.update(zip(('%s_kp' % axis, '%s_ki' % axis, '%s_kd' % axis), pid.gains))
         return out
