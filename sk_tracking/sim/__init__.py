@@ -1,4 +1,6 @@
-"""A headless PyBullet world standing in for Gazebo: a Husky base and an xarm6 arm.
+"""The simulated devices: a headless PyBullet world standing in for Gazebo (a Husky base and
+an xarm6 arm), and the plain-Python drone (:mod:`sk_tracking.sim.drone`) and pan-tilt
+(:mod:`sk_tracking.sim.pan_tilt`; their nodes' parameters: :mod:`sk_tracking.sim.device_config`).
 
 Plain Python, no rospy: :class:`~sk_tracking.sim.world.SimWorld` steps the physics;
 :class:`~sk_tracking.sim.base.DiffDriveBase` follows (linear, angular) velocity commands
