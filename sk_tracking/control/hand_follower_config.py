@@ -14,6 +14,7 @@ from sk_tracking.rules.hand import HAND_CHOICES
 #: What each gain multiplies: the error is the hand's offset in half-image units.
 _GAIN_UNITS = {'kp': 'rad/s per half-image', 'ki': 'rad/s per half-image second', 'kd': 'rad per half-image'}
 _GAIN_DEFAULTS = {'kp': 1.5, 'ki': 0.2, 'kd': 0.02}
+_GAIN_TERMS = {'kp': 'proportional', 'ki': 'integral', 'kd': 'derivative'}
 
 FollowerConfig = collections.namedtuple('FollowerConfig', ['follower', 'limits', 'max_speed_rps', 'names', 'hand',
                                                            'horizontal_fov_deg', 'timing'])
@@ -34,7 +35,7 @@ Attributes:
 HAND_FOLLOWER_PARAMETERS = Declaration.combine('hand_follower.py', [
     Declaration('hand follower', [
         Parameter('%s_%s' % (axis, gain), 'number', _GAIN_DEFAULTS[gain],
-                  '%s %s PID gain' % (axis, gain), minimum=0.0, unit=_GAIN_UNITS[gain], tunable=True)
+                  'the %s axis PID\'s %s gain' % (axis, _GAIN_TERMS[gain]), minimum=0.0, unit=_GAIN_UNITS[gain], tunable=True)
         for axis in ('pan', 'tilt') for gain in ('kp', 'ki', 'kd')
     ] + list(joint_limit_parameters('pan_tilt', LIMIT_DEFAULTS, "the pan-tilt's")) + [
         device_parameter('max_speed_rps', 1.5, 'pan_tilt', 'joint_speed_radps', 'the targets move at most this fast'),

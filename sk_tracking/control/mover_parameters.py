@@ -71,11 +71,14 @@ def joint_limit_parameters(kind: str, names_defaults: Sequence[Tuple[str, float]
     Args:
         kind: the device kind of :data:`DEVICE_LIMITS`.
         names_defaults: ((name, default), ...), lower then upper limit of each joint.
-        doc: what the joints are ("the pan-tilt's"); each limit's doc starts with its name.
+        doc: whose joints they are ("the pan-tilt's"): a limit ``pan_min`` reads
+            "the pan-tilt's lowest pan angle".
     """
     reach = device_maximum(kind, 'joint_position_rad')
-    return tuple(Parameter(name, 'number', default, '%s %s' % (doc, name.replace('_', ' ')), minimum=-reach,
-                           maximum=reach, unit='rad') for name, default in names_defaults)
+    ends = {'min': 'lowest', 'max': 'highest'}
+    return tuple(Parameter(name, 'number', default, '%s %s %s angle' % (doc, ends[name.rsplit('_', 1)[1]],
+                                                                       name.rsplit('_', 1)[0]),
+                           minimum=-reach, maximum=reach, unit='rad') for name, default in names_defaults)
 
 
 def ordered_limits(values: Mapping[str, Any], names: Sequence[str]) -> Tuple[float, ...]:
