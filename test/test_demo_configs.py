@@ -117,3 +117,48 @@ def test_device_speeds_stop_at_the_hard_maxima_written_here():
             build(lookup_of({name: too_big}))
         with pytest.raises(ParameterError, match='parameter %s must be ' % name):
             build(lookup_of({name: -1.0 if name != 'pan_max' else -3.5}))
+
+
+#: Each demo program's config builder, as its node calls it.
+BUILDERS = {
+    'drone_control.py': lambda lookup: drone_control_config(lookup, DRONE_YAML),
+    'drone_sim.py': drone_sim_config, 'pan_tilt_sim.py': pan_tilt_sim_config, 'hand_follower.py': follower_config,
+    'rccar_command.py': rccar_command_config, 'rccar_movement.py': rccar_movement_config,
+    'user_tracking.py': tracking_config, 'posture_control.py': posture_config, 'fall_detector.py': fall_config,
+    'arm_poses.py': lambda lookup: arm_config(lambda name: lookup(name) if name != 'config' or
+                                              lookup(name) is not MISSING else ARM_YAML),
+    'fingertip_trajectory.py': fingertip_config,
+}
+#: core/files.open_regular lets os.stat's ValueError for a NUL byte in a path through (every
+#: node reading a YAML file: not the demos' declarations); strict, so a fix there shows here.
+NUL_PATH_BUG = {('drone_control.py', 'config'), ('arm_poses.py', 'config')}
+
+
+@pytest.mark.parametrize('program', sorted(BUILDERS))
+def test_every_hostile_value_of_every_parameter_is_a_configuration_error_or_accepted(program):
+    # fuzz_params.test's values, as rosparam reads them from a command line, in-process.
+    import yaml
+    from fuzz_nodes import HOSTILE
+
+    from sk_tracking.core.errors import ConfigurationError
+    from sk_tracking.nodes import DECLARATIONS
+    wrong = []
+    for p in DECLARATIONS[program].parameters:
+        for text in HOSTILE:
+            value = yaml.safe_load(text)
+            try:
+                BUILDERS[program](lookup_of({p.name: value}))
+            except ConfigurationError:
+                pass
+            except Exception as exc:  # noqa: B902 - what the test looks for: anything else
+                if (program, p.name) in NUL_PATH_BUG and '\0' in str(value) and isinstance(exc, ValueError):
+                    continue
+                wrong.append('_%s:=%s: %s: %s' % (p.name, text[:40], type(exc).__name__, exc))
+    assert not wrong, '\n'.join(wrong)
+
+
+@pytest.mark.xfail(strict=True, reason='core/files.open_regular: a NUL byte in a path raises ValueError')
+def test_a_config_path_with_a_nul_byte_is_a_configuration_error():
+    from sk_tracking.core.errors import ConfigurationError
+    with pytest.raises(ConfigurationError):
+        drone_control_config(lookup_of({'config': 'a\0b'}), DRONE_YAML)
