@@ -150,7 +150,7 @@ def test_every_hostile_value_of_every_parameter_is_a_configuration_error_or_acce
                 BUILDERS[program](lookup_of({p.name: value}))
             except ConfigurationError:
                 pass
-            except Exception as exc:  # noqa: B902 - what the test looks for: anything else
+            except Exception as exc:  # what the test looks for: anything else
                 if (program, p.name) in NUL_PATH_BUG and '\0' in str(value) and isinstance(exc, ValueError):
                     continue
                 wrong.append('_%s:=%s: %s: %s' % (p.name, text[:40], type(exc).__name__, exc))
