@@ -50,8 +50,9 @@ class HandFollowerNode:
         self.info_pub = rospy.Publisher('hand_centre/camera_info', CameraInfo, queue_size=1, latch=True)
         self.joint_pub = rospy.Publisher('pan_tilt/command', JointState, queue_size=1)
         self.loop = GuardLoop(self.guard, tick=self.on_tick, name='hand_follower').start()
-        self.reconfigure = ReconfigureServer(gain_tunables(self.follower.gains()), lambda values: self.follower.tune(**values),
-                                             self.follower.gains, lock=self.lock, what='hand follower')
+        self.reconfigure = ReconfigureServer(gain_tunables(self.follower.gains()),
+                                             lambda values: self.follower.tune(**values), self.follower.gains,
+                                             lock=self.lock, what='hand follower')
         rospy.Subscriber('H_Topic', Holistic, self.on_holistic, queue_size=1)
 
     def on_holistic(self, msg):

@@ -4,8 +4,7 @@ import collections
 import math
 from typing import Any, Callable
 
-from sk_tracking.control.mover_parameters import device_parameter
-from sk_tracking.control.safety import device_maximum
+from sk_tracking.control.safety import device_maximum, speed_parameter
 from sk_tracking.core.declarations import REQUIRED, Declaration, Parameter
 from sk_tracking.core.params import ParameterError
 from sk_tracking.rules.arm_poses import load_arm_config
@@ -21,8 +20,8 @@ ARM_POSES_PARAMETERS = Declaration('arm_poses.py', [
               minimum=0.0, maximum=MAX_HOLD_S, unit='s'),
     Parameter('min_visibility', 'number', 0.5, 'shoulders, elbows and wrists must be at least this visible',
               minimum=0.0, maximum=1.0),
-    device_parameter('max_joint_speed_radps', 1.5, 'arm', 'joint_speed_radps',
-                     "no joint moves faster: a trajectory's move_s is stretched"),
+    speed_parameter('max_joint_speed_radps', 1.5, 'arm', 'joint_speed_radps',
+                    "no joint moves faster: a trajectory's move_s is stretched", 'rad/s'),
 ], 'arm poses on H_Topic -> JointTrajectory targets on arm/command')
 
 ArmPosesConfig = collections.namedtuple('ArmPosesConfig', ['arm', 'rules', 'max_joint_speed_radps', 'reach_rad'])

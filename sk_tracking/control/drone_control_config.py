@@ -5,7 +5,7 @@ from typing import Any, Callable
 
 from sk_tracking.control.drone_commands import DroneConfig
 from sk_tracking.control.drone_interpreters import INTERPRETERS, LearnedInterpreter, RulesInterpreter
-from sk_tracking.control.mover_parameters import device_parameter, timing_parameters, timing_values
+from sk_tracking.control.safety import DEFAULT_TIMING, speed_parameter, timing_parameters
 from sk_tracking.core.declarations import Declaration, Parameter
 from sk_tracking.rules.hand import HAND_CHOICES, ExtensionRules
 
@@ -36,8 +36,9 @@ DRONE_CONTROL_PARAMETERS = Declaration.combine('drone_control.py', [
                   minimum=0.0, unit='palm lengths'),
         Parameter('model', 'text', '', 'learned: the bundle name'),
         Parameter('data_dir', 'text', DEFAULT_DATA_DIR, 'learned: the data directory holding the bundle'),
-        device_parameter('max_linear_mps', 1.0, 'drone', 'linear_mps', 'the highest linear speed of a command'),
-        device_parameter('max_angular_rps', 1.5, 'drone', 'angular_radps', 'the highest turn rate of a command'),
+        speed_parameter('max_linear_mps', 1.0, 'drone', 'linear_mps', 'the highest linear speed of a command', 'm/s'),
+        speed_parameter('max_angular_rps', 1.5, 'drone', 'angular_radps', 'the highest turn rate of a command',
+                        'rad/s'),
     ]),
     timing_parameters(),
 ], 'hand gestures on H_Topic -> takeoff, land, emergency, flip and drone/cmd_vel')
@@ -62,4 +63,4 @@ def drone_control_config(lookup: Callable[[str], Any], default_config: str) -> D
     else:
         interpreter = LearnedInterpreter.load(v.model, v.data_dir)
     return DroneControlConfig(drone=drone, limits=(v.max_linear_mps,) * 3 + (v.max_angular_rps,) * 3, hand=v.hand,
-                              interpreter=interpreter, timing=timing_values(v))
+                              interpreter=interpreter, timing={name: v[name] for name in DEFAULT_TIMING})

@@ -3,7 +3,7 @@
 import collections
 from typing import Any, Callable
 
-from sk_tracking.control.mover_parameters import device_parameter, timing_parameters, timing_values
+from sk_tracking.control.safety import DEFAULT_TIMING, speed_parameter, timing_parameters
 from sk_tracking.core.declarations import Declaration, Parameter
 from sk_tracking.rules.fall import FallDetector, Sway
 
@@ -13,15 +13,16 @@ MAX_HALF_PERIOD_S = 10.0
 #: The fall_detector node's parameters.
 FALL_PARAMETERS = Declaration.combine('fall_detector.py', [
     Declaration('fall detector', [
-        Parameter('margin_px', 'number', 120.0, 'a frame is low when the mean landmark y is within this of the bottom', minimum=0.0,
-                  unit='px'),
-        Parameter('tilted_deg', 'number', 35.0, 'a low frame counts only with the torso tilted more than this', minimum=0.0,
-                  maximum=180.0, unit='deg'),
-        Parameter('lying_deg', 'number', 60.0, 'a frame with the torso tilted more than this counts wherever it is (>= tilted_deg)',
+        Parameter('margin_px', 'number', 120.0, 'a frame is low when the mean landmark y is within this of the bottom',
+                  minimum=0.0, unit='px'),
+        Parameter('tilted_deg', 'number', 35.0, 'a low frame counts only with the torso tilted more than this',
                   minimum=0.0, maximum=180.0, unit='deg'),
-        Parameter('min_visibility', 'number', 0.5, 'shoulders and hips less visible than this: the torso is unknown', minimum=0.0,
-                  maximum=1.0),
-        device_parameter('sway_speed_mps', 0.2, 'base', 'linear_mps', 'the speed of the sway while fallen'),
+        Parameter('lying_deg', 'number', 60.0,
+                  'a frame with the torso tilted more than this counts wherever it is (>= tilted_deg)',
+                  minimum=0.0, maximum=180.0, unit='deg'),
+        Parameter('min_visibility', 'number', 0.5, 'shoulders and hips less visible than this: the torso is unknown',
+                  minimum=0.0, maximum=1.0),
+        speed_parameter('sway_speed_mps', 0.2, 'base', 'linear_mps', 'the speed of the sway while fallen', 'm/s'),
         Parameter('sway_half_period_s', 'number', 0.2, 'the sway goes forward, then back, this long each',
                   minimum=0.0, above=True, maximum=MAX_HALF_PERIOD_S, unit='s'),
     ]),
@@ -43,4 +44,5 @@ def fall_config(lookup: Callable[[str], Any]) -> FallConfig:
     v = FALL_PARAMETERS.read(lookup)
     detector = FallDetector(margin_px=v.margin_px, tilted_deg=v.tilted_deg, lying_deg=v.lying_deg,
                             min_visibility=v.min_visibility)
-    return FallConfig(detector=detector, sway=Sway(v.sway_speed_mps, v.sway_half_period_s), timing=timing_values(v))
+    return FallConfig(detector=detector, sway=Sway(v.sway_speed_mps, v.sway_half_period_s),
+                      timing={name: v[name] for name in DEFAULT_TIMING})

@@ -4,13 +4,13 @@
 import collections
 from typing import Any, Callable
 
-from sk_tracking.control.mover_parameters import device_parameter, timing_parameters, timing_values
 from sk_tracking.control.rccar import CommandAverager, WristStates
-from sk_tracking.control.safety import device_maximum
+from sk_tracking.control.safety import DEFAULT_TIMING, device_maximum, speed_parameter, timing_parameters
 from sk_tracking.core.declarations import Declaration, Parameter
 
 #: The topic of the report's "direction,movement" strings (global, as the report has it).
-COMMAND_TOPIC = Parameter('command_topic', 'topic', '/cmd_command', 'the "direction,movement" strings (std_msgs/String)')
+COMMAND_TOPIC = Parameter('command_topic', 'topic', '/cmd_command',
+                          'the "direction,movement" strings (std_msgs/String)')
 
 #: The rccar_command node's parameters.
 RCCAR_COMMAND_PARAMETERS = Declaration('rccar_command.py', [
@@ -44,9 +44,10 @@ MAX_PERIOD_S = 2.0
 #: The rccar_movement node's parameters.
 RCCAR_MOVEMENT_PARAMETERS = Declaration.combine('rccar_movement.py', [
     Declaration('rccar movement', [
-        device_parameter('velocity_speed', 0.3, 'rccar', 'linear_mps', 'the linear speed of a mean movement of 1'),
-        device_parameter('direction_speed', 0.8, 'rccar', 'angular_radps',
-                         'the turn rate (positive left) of a mean direction of 1'),
+        speed_parameter('velocity_speed', 0.3, 'rccar', 'linear_mps', 'the linear speed of a mean movement of 1',
+                        'm/s'),
+        speed_parameter('direction_speed', 0.8, 'rccar', 'angular_radps',
+                        'the turn rate (positive left) of a mean direction of 1', 'rad/s'),
         Parameter('period_s', 'number', 0.5, 'the averaging window', minimum=0.0, above=True, maximum=MAX_PERIOD_S,
                   unit='s'),
         COMMAND_TOPIC,
@@ -77,4 +78,4 @@ def rccar_movement_config(lookup: Callable[[str], Any]) -> RcCarMovementConfig:
     return RcCarMovementConfig(
         averager=CommandAverager(v.velocity_speed, v.direction_speed),
         limits=(device_maximum('rccar', 'linear_mps'), device_maximum('rccar', 'angular_radps')),
-        period_s=v.period_s, topic=v.command_topic, timing=timing_values(v))
+        period_s=v.period_s, topic=v.command_topic, timing={name: v[name] for name in DEFAULT_TIMING})

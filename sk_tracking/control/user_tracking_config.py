@@ -3,7 +3,7 @@
 import collections
 from typing import Any, Callable
 
-from sk_tracking.control.mover_parameters import device_parameter, ordered_limits, timing_parameters, timing_values
+from sk_tracking.control.safety import DEFAULT_TIMING, check_joint_order, speed_parameter, timing_parameters
 from sk_tracking.control.user_tracker import UserTracker
 from sk_tracking.core.declarations import Declaration, Parameter
 
@@ -15,8 +15,8 @@ USER_TRACKING_PARAMETERS = Declaration.combine('user_tracking.py', [
     Declaration('user tracking', [
         Parameter('epsilon', 'number', 0.1, 'the dead band around the image centre', minimum=0.0, maximum=0.49,
                   unit='image fraction'),
-        device_parameter('yaw_speed', 0.5, 'gimbal', 'angular_radps', 'the yaw speed that centres and sweeps'),
-        device_parameter('pitch_speed', 0.3, 'gimbal', 'angular_radps', 'the pitch speed that centres'),
+        speed_parameter('yaw_speed', 0.5, 'gimbal', 'angular_radps', 'the yaw speed that centres and sweeps', 'rad/s'),
+        speed_parameter('pitch_speed', 0.3, 'gimbal', 'angular_radps', 'the pitch speed that centres', 'rad/s'),
         Parameter('yaw_min', 'number', -4.0, 'the sweep turns back at this yaw', minimum=-MAX_YAW_RAD,
                   maximum=MAX_YAW_RAD, unit='rad'),
         Parameter('yaw_max', 'number', 4.0, 'the sweep turns back at this yaw', minimum=-MAX_YAW_RAD,
@@ -38,6 +38,6 @@ def tracking_config(lookup: Callable[[str], Any]) -> UserTrackingConfig:
         ParameterError: naming the first parameter with a bad value, or a yaw_min not below yaw_max.
     """
     v = USER_TRACKING_PARAMETERS.read(lookup)
-    yaw_min, yaw_max = ordered_limits(v, ('yaw_min', 'yaw_max'))
-    return UserTrackingConfig(tracker=UserTracker(v.epsilon, v.yaw_speed, v.pitch_speed, yaw_min, yaw_max),
-                              yaw_joint=v.yaw_joint, timing=timing_values(v))
+    check_joint_order(v, ('yaw_min', 'yaw_max'))
+    return UserTrackingConfig(tracker=UserTracker(v.epsilon, v.yaw_speed, v.pitch_speed, v.yaw_min, v.yaw_max),
+                              yaw_joint=v.yaw_joint, timing={name: v[name] for name in DEFAULT_TIMING})

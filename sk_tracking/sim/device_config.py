@@ -8,9 +8,8 @@ watchdog's (:data:`~sk_tracking.control.safety.TIMING_LIMITS`).
 import collections
 from typing import Any, Callable
 
-from sk_tracking.control.mover_parameters import device_parameter, joint_limit_parameters, ordered_limits
 from sk_tracking.control.pan_tilt import JOINT_NAMES, LIMIT_DEFAULTS, JointLimits
-from sk_tracking.control.safety import TIMING_LIMITS
+from sk_tracking.control.safety import TIMING_LIMITS, check_joint_order, joint_limit_parameters, speed_parameter
 from sk_tracking.core.declarations import Declaration, Parameter
 from sk_tracking.sim.drone import SimulatedDrone
 from sk_tracking.sim.pan_tilt import SimulatedPanTilt
@@ -24,9 +23,10 @@ DroneSimConfig.__doc__ = """The drone_sim node's settings: a SimulatedDrone, its
 
 #: The drone_sim node's parameters.
 DRONE_SIM_PARAMETERS = Declaration('drone_sim.py', [
-    device_parameter('takeoff_height_m', 1.0, 'drone', 'height_m', 'the height a takeoff lifts it to'),
-    device_parameter('max_linear_mps', 1.0, 'drone', 'linear_mps', 'commanded linear speeds are clamped to this'),
-    device_parameter('max_angular_rps', 1.5, 'drone', 'angular_radps', 'commanded turn rates are clamped to this'),
+    speed_parameter('takeoff_height_m', 1.0, 'drone', 'height_m', 'the height a takeoff lifts it to', 'm'),
+    speed_parameter('max_linear_mps', 1.0, 'drone', 'linear_mps', 'commanded linear speeds are clamped to this', 'm/s'),
+    speed_parameter('max_angular_rps', 1.5, 'drone', 'angular_radps', 'commanded turn rates are clamped to this',
+                    'rad/s'),
     Parameter('cmd_timeout_s', 'number', 0.5, 'no drone/cmd_vel for this long: the drone stops',
               minimum=TIMING_LIMITS['timeout_s'][0], above=True, maximum=TIMING_LIMITS['timeout_s'][1], unit='s'),
     Parameter('rate_hz', 'number', 30.0, 'steps and drone/odom messages a second (wall clock)', minimum=1.0,
@@ -53,8 +53,9 @@ and its step rate (Hz)."""
 
 #: The pan_tilt_sim node's parameters.
 PAN_TILT_SIM_PARAMETERS = Declaration('pan_tilt_sim.py', (
-    joint_limit_parameters('pan_tilt', LIMIT_DEFAULTS, "the pan-tilt's") + (
-        device_parameter('max_speed_rps', 2.0, 'pan_tilt', 'joint_speed_radps', 'the joints move at most this fast'),
+    tuple(joint_limit_parameters(LIMIT_DEFAULTS, 'pan_tilt')) + (
+        speed_parameter('max_speed_rps', 2.0, 'pan_tilt', 'joint_speed_radps', 'the joints move at most this fast',
+                        'rad/s'),
         Parameter('pan_joint', 'text', JOINT_NAMES[0], 'the pan joint in pan_tilt/command and joint_states'),
         Parameter('tilt_joint', 'text', JOINT_NAMES[1], 'the tilt joint in pan_tilt/command and joint_states'),
         Parameter('rate_hz', 'number', 50.0, 'steps and joint_states messages a second (wall clock)', minimum=1.0,
@@ -70,6 +71,8 @@ def pan_tilt_sim_config(lookup: Callable[[str], Any]) -> PanTiltSimConfig:
             limit not below its upper one.
     """
     v = PAN_TILT_SIM_PARAMETERS.read(lookup)
-    limits = JointLimits(*ordered_limits(v, [name for name, _ in LIMIT_DEFAULTS]))
+    names = [name for name, _ in LIMIT_DEFAULTS]
+    check_joint_order(v, names)
+    limits = JointLimits(*[v[name] for name in names])
     return PanTiltSimConfig(sim=SimulatedPanTilt(limits, v.max_speed_rps), names=[v.pan_joint, v.tilt_joint],
                             rate_hz=v.rate_hz)
