@@ -25,9 +25,8 @@ LAUNCH = os.path.join(ROOT, 'launch')
 SCRIPTS = os.path.join(ROOT, 'scripts')
 
 #: Programs still reading their parameters by hand, each to move onto a declaration
-#: (issue #25); the list only shrinks.
-PENDING = {
-}
+#: (issue #25); the list only shrinks (empty: every program is declared).
+PENDING = set()
 #: Parameters of the holistic publisher (and the operator publisher) its declaration does
 #: not hold yet; the list only shrinks (empty: video time and the recording schedule are declared).
 PENDING_PUBLISHER = set()
