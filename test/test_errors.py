@@ -22,12 +22,9 @@ from sk_tracking.core.errors import ConfigurationError, DataError, ModelError, R
 FAMILIES = (ConfigurationError, DataError, ModelError, RuntimeFailure)
 
 #: Modules other engineers are splitting now (issue #25) whose exception classes are not
-#: checked yet: the lead empties this after merging them; it only shrinks. control/rccar's
-#: CommandError is a plain ValueError, and sk_tracking.commands has a CommandError too (its
-#: rename is the demos engineer's).
-PENDING = frozenset({
-    'sk_tracking.control.rccar',
-})
+#: checked yet: the lead empties this after merging them; it only shrinks (empty: control/rccar's
+#: CommandError is RcCommandFormatError, a DataError).
+PENDING = frozenset()
 #: The only modules PENDING may name: the five being split.
 PENDING_MODULES = {'sk_tracking.control.drone', 'sk_tracking.control.rccar', 'sk_tracking.control.pan_tilt',
                    'sk_tracking.learning.detection', 'sk_tracking.people.arbiter'}

@@ -17,6 +17,7 @@ from typing import Any, List, Optional, Tuple
 
 import numpy as np
 
+from sk_tracking.core.errors import DataError
 from sk_tracking.perception.landmarks import Pose
 from sk_tracking.rules.body import BodyRuleError, facing_camera
 
@@ -100,7 +101,7 @@ COMMAND_TABLE = collections.OrderedDict(
     for d in (1, 0, -1) for m in (1, 0, -1))
 
 
-class RcCommandFormatError(ValueError):
+class RcCommandFormatError(DataError):
     """A /cmd_command string that is not "direction,movement" with values in {1, 0, -1}."""
 
 
