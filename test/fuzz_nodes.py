@@ -147,6 +147,14 @@ class Run:
             time.sleep(0.1)
         return not self.alive()
 
+    def wait_ended(self, deadline_s):
+        """Waits up to ``deadline_s`` for the node to end; True if it did."""
+        try:
+            self.code = self.proc.wait(deadline_s)
+            return True
+        except subprocess.TimeoutExpired:
+            return False
+
     def stop(self, timeout_s=30.0):
         """SIGINT (as roslaunch and Ctrl-C); returns None when it ended, else 'hang' (then SIGKILL)."""
         if not self.alive():

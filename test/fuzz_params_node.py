@@ -36,6 +36,11 @@ def run_case(index, script, fixed, settings, log_dir):
     args = fixed + ['_%s:=%s' % (name, value) for name, value in settings]
     run = fuzz_nodes.Run(script, 'fuzz%d' % index, '/fuzz%d' % index, args, log_dir)
     ended = run.wait_up_or_ended(GRACE_S, DEADLINE_S)
+    if not ended and run.fatal_lines():
+        # A node that said FATAL must end, but it may say so late (motion_detector loads its
+        # model after registering, seconds on a busy machine) and take a moment to exit: wait
+        # for the end with the generous deadline, not the grace.
+        ended = run.wait_ended(DEADLINE_S)
     fatal_while_running = [] if ended else run.fatal_lines()
     hang = run.stop()
     problems = []
