@@ -5,9 +5,8 @@ import pytest
 from body_synthetic import H, W, figure
 
 from sk_tracking.perception.landmarks import Pose
-from sk_tracking.rules.body import (ArmPoseRules, BodyRuleError, HeldGesture, PostureRules, arm_angles,
-                                    joint_distance_ratios, parse_arm_pose_ranges, pixel_points,
-                                    signed_angle_deg)
+from sk_tracking.rules.arm_pose_rules import ArmPoseRules, arm_angles, parse_arm_pose_ranges, signed_angle_deg
+from sk_tracking.rules.body import BodyRuleError, HeldGesture, PostureRules, joint_distance_ratios, pixel_points
 
 RULES = PostureRules()
 ARMS = ArmPoseRules()

@@ -27,7 +27,8 @@ from media import registry, shared
 
 from sk_tracking.control.rccar import WristStates, rc_command
 from sk_tracking.perception.landmarks import Pose
-from sk_tracking.rules.body import ArmPoseRules, HeldGesture, PostureRules, pixel_points
+from sk_tracking.rules.arm_pose_rules import ArmPoseRules
+from sk_tracking.rules.body import HeldGesture, PostureRules, pixel_points
 
 ARMS = ArmPoseRules()
 POSTURE = PostureRules()

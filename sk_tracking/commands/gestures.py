@@ -48,7 +48,8 @@ def _body_rule_set(key, frame_rule, text):
 
 
 def _body_rule_sets():
-    from sk_tracking.rules.body import ArmPoseRules, PostureRules
+    from sk_tracking.rules.arm_pose_rules import ArmPoseRules
+    from sk_tracking.rules.body import PostureRules
     from sk_tracking.rules.fall import FallDetector
     from sk_tracking.control.rccar import WristStates, rc_command
     posture, arms, fall, wrists = PostureRules(), ArmPoseRules(), FallDetector(), WristStates()

@@ -8,7 +8,7 @@ from sk_tracking.control.safety import device_maximum, speed_parameter
 from sk_tracking.core.declarations import REQUIRED, Declaration, Parameter
 from sk_tracking.core.params import ParameterError
 from sk_tracking.rules.arm_poses import load_arm_config
-from sk_tracking.rules.body import ArmPoseRules
+from sk_tracking.rules.arm_pose_rules import ArmPoseRules
 
 #: The longest hold of a pose before the arm goes back to reset, s.
 MAX_HOLD_S = 600.0

@@ -13,7 +13,8 @@ import math
 
 from sk_tracking.core.config_files import load_yaml
 from sk_tracking.core.errors import ConfigurationError
-from sk_tracking.rules.body import ARM_POSES, BodyRuleError, HeldGesture
+from sk_tracking.rules.arm_pose_rules import ARM_POSES
+from sk_tracking.rules.body import BodyRuleError, HeldGesture
 
 
 class ArmConfigError(ConfigurationError):

@@ -20,7 +20,8 @@ This module never imports rospy.
 import collections
 
 from sk_tracking.perception.layout import Layout
-from sk_tracking.rules.body import ArmPoseRules, PostureRules
+from sk_tracking.rules.arm_pose_rules import ArmPoseRules
+from sk_tracking.rules.body import PostureRules
 from sk_tracking.rules.fall import FallDetector
 from sk_tracking.rules.hand import NO_GESTURE, AngleRules, ExtensionRules, select_hand
 
