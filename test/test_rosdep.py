@@ -85,10 +85,11 @@ def test_rosdep_check_misses_only_what_the_venv_or_no_python_user_needs(rosdep_e
 
 def test_pip_only_dependencies_are_listed_where_users_look():
     requirements = open(os.path.join(ROOT, 'requirements.txt')).read()
-    readme = open(os.path.join(ROOT, 'README.md')).read()
+    # docs/ros-integration.md's "rosdep" is where a user installing into a workspace reads it
+    docs = open(os.path.join(ROOT, 'docs', 'ros-integration.md')).read()
     for name in PIP_ONLY:
         assert re.search(r'^%s==' % re.escape(name), requirements, re.M), name
-        assert name in readme, name
+        assert name in docs, name
 
 
 @pytest.mark.skipif(not shutil.which('catkin_lint'), reason='catkin-lint not installed')
