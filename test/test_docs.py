@@ -7,7 +7,8 @@ makes anchors from headings), so the links into docs/parameters.md, which
 tools/parameter_docs.py writes from the declarations, break loudly when a heading there
 changes. docs/parameters-pending.md holds the hand-written tables of the parameters no
 declaration holds yet: a parameter that a declaration now holds must leave it (the
-generated table is then the one copy).
+generated table is then the one copy). The README's drawing of the library names every
+part of ``sk_tracking/`` and no arrow that ``test/test_layering.py`` forbids.
 """
 
 import os
@@ -16,6 +17,7 @@ import re
 import pytest
 
 from sk_tracking.nodes import DECLARATIONS
+from test_layering import ALLOWED
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOCS = os.path.join(ROOT, 'docs')
@@ -142,6 +144,36 @@ def test_no_pending_table_repeats_a_declared_parameter():
     declared = ['%s: %s' % row for row in rows if row[0] in DECLARATIONS and DECLARATIONS[row[0]].declares(row[1])]
     assert not declared, ('declared now, so docs/parameters.md holds them: remove them from '
                           'docs/parameters-pending.md and link parameters.md#<program> instead: %s' % declared)
+
+
+def house_entries(text):
+    """{part: the text after its last arrow} of the README's "Inside the library" drawing."""
+    section = text[text.index('### Inside the library'):]
+    drawing = FENCE.search(section).group(0).splitlines()[1:-1]
+    entries, parts = {}, ()
+    for line in drawing:
+        start = re.match(r'^  ((?:[a-z_]+(?:/|\.py)(?:, )?)+)', line)
+        if start:
+            parts = re.findall(r'([a-z_]+)(?:/|\.py)', start.group(1))
+            entries.update((part, line) for part in parts)
+        elif parts and re.match(r'^ {4,}\S', line):
+            entries.update((part, entries[part] + ' ' + line.strip()) for part in parts)
+    return {part: line.rsplit('─►', 1)[1] if '─►' in line else '' for part, line in entries.items()}
+
+
+def test_the_readme_draws_every_part_of_the_library_and_only_allowed_arrows():
+    entries = house_entries(read(README))
+    package = os.path.join(ROOT, 'sk_tracking')
+    parts = {name for name in os.listdir(package) if os.path.exists(os.path.join(package, name, '__init__.py'))}
+    parts.add('nodes')
+    assert parts <= set(entries), 'parts the README does not draw: %s' % sorted(parts - set(entries))
+    wrong = []
+    for part, arrow in entries.items():
+        if part not in ALLOWED:
+            continue  # scripts/: the programs, not a part of the library
+        named = set(re.findall(r'[a-z_]+', arrow.split(', but')[0])) & set(ALLOWED)
+        wrong += ['%s -> %s' % (part, target) for target in sorted(named - ALLOWED.get(part, set()))]
+    assert not wrong, 'arrows test_layering.py does not allow: %s' % wrong
 
 
 # ---- the checks themselves ----------------------------------------------------------------
