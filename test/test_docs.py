@@ -142,8 +142,10 @@ def test_no_pending_table_repeats_a_declared_parameter():
     rows = list(pending_rows())
     assert rows, 'docs/parameters-pending.md was not read'
     declared = ['%s: %s' % row for row in rows if row[0] in DECLARATIONS and DECLARATIONS[row[0]].declares(row[1])]
-    assert not declared, ('declared now, so docs/parameters.md holds them: remove them from '
-                          'docs/parameters-pending.md and link parameters.md#<program> instead: %s' % declared)
+    assert not declared, ('declared now, so docs/parameters.md holds them: remove them (a whole program: its '
+                          'section) from docs/parameters-pending.md, and point the links '
+                          'parameters-pending.md#<anchor> at parameters.md#<anchor> (the same anchor, e.g. '
+                          'listenerpy): %s' % declared)
 
 
 def house_entries(text):
