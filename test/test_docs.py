@@ -8,9 +8,12 @@ tools/parameter_docs.py writes from the declarations, break loudly when a headin
 changes. docs/parameters-pending.md holds the hand-written tables of the parameters no
 declaration holds yet: a parameter that a declaration now holds must leave it (the
 generated table is then the one copy). The README's drawing of the library names every
-part of ``sk_tracking/`` and no arrow that ``test/test_layering.py`` forbids.
+part of ``sk_tracking/`` and no arrow that ``test/test_layering.py`` forbids. Every
+``sk_tracking.module.NAME`` the pages name still exists (read from the source, nothing
+imported), so a module split cannot leave the docs pointing at the old place.
 """
 
+import functools
 import os
 import re
 
@@ -38,6 +41,7 @@ def pages():
     return [README] + sorted(os.path.join(DOCS, name) for name in os.listdir(DOCS) if name.endswith('.md'))
 
 
+@functools.lru_cache(maxsize=None)
 def read(path):
     with open(path, encoding='utf-8') as f:
         return f.read()
@@ -60,6 +64,7 @@ def slug(heading):
     return text.replace(' ', '-')
 
 
+@functools.lru_cache(maxsize=None)
 def anchors(text):
     """The anchors of every heading of ``text`` (a repeated heading gets -1, -2, ...)."""
     seen = {}
@@ -178,6 +183,31 @@ def test_the_readme_draws_every_part_of_the_library_and_only_allowed_arrows():
     assert not wrong, 'arrows test_layering.py does not allow: %s' % wrong
 
 
+def stale_library_names(text):
+    """The ``sk_tracking.a.b[.NAME]`` of ``text`` whose module or top-level NAME is gone."""
+    package = os.path.join(ROOT, 'sk_tracking')
+    stale = []
+    for dotted in sorted(set(re.findall(r'(?<![/\w])sk_tracking(?:\.[A-Za-z_][A-Za-z0-9_]*)+', text))):
+        parts = dotted.split('.')[1:]
+        path, rest = package, list(parts)
+        while rest and (os.path.isdir(os.path.join(path, rest[0])) or os.path.exists(os.path.join(path, rest[0] + '.py'))):
+            path = os.path.join(path, rest.pop(0))
+        if not rest:
+            continue
+        source = path + '.py'
+        defined = os.path.exists(source) and re.search(
+            r'^(?:class |def )?%s\b|^from \S+ import .*\b%s\b' % (rest[0], rest[0]), read(source), re.M)
+        if not defined:
+            stale.append(dotted)
+    return stale
+
+
+@pytest.mark.parametrize('page', pages(), ids=lambda p: os.path.relpath(p, ROOT))
+def test_every_library_name_the_docs_give_exists(page):
+    stale = stale_library_names(read(page))
+    assert not stale, '%s names what the library no longer has: %s' % (os.path.relpath(page, ROOT), stale)
+
+
 # ---- the checks themselves ----------------------------------------------------------------
 
 def test_slugs_are_githubs():
@@ -186,6 +216,12 @@ def test_slugs_are_githubs():
         'people-in-rviz-skeleton-markers-and-body_id-frames'
     assert slug('Checking a model on a new person: evaluate') == 'checking-a-model-on-a-new-person-evaluate'
     assert anchors('# A\n\n## A\n```\n# not a heading\n```\n') == {'a', 'a-1'}
+
+
+def test_a_moved_name_is_stale_and_a_present_one_is_not():
+    assert stale_library_names('`sk_tracking.control.limits.LIMITS`, `sk_tracking.core.paths`') == []
+    assert stale_library_names('`sk_tracking.control.robot_control.NO_SUCH_NAME`, `sk_tracking.nowhere.x`') == [
+        'sk_tracking.control.robot_control.NO_SUCH_NAME', 'sk_tracking.nowhere.x']
 
 
 def test_a_missing_file_a_missing_anchor_and_code_are_told_apart(tmp_path):
