@@ -5,9 +5,7 @@ README.md is the newcomer's page: at most ``README_MAX_LINES`` lines, linking ev
 exists, and every ``#anchor`` into a Markdown page names one of its headings (as GitHub
 makes anchors from headings), so the links into docs/parameters.md, which
 tools/parameter_docs.py writes from the declarations, break loudly when a heading there
-changes. docs/parameters-pending.md holds the hand-written tables of the parameters no
-declaration holds yet: a parameter that a declaration now holds must leave it (the
-generated table is then the one copy). The README's drawing of the library names every
+changes. The README's drawing of the library names every
 part of ``sk_tracking/`` and no arrow that ``test/test_layering.py`` forbids. Every
 ``sk_tracking.module.NAME`` the pages name still exists (read from the source, nothing
 imported), so a module split cannot leave the docs pointing at the old place.
@@ -19,13 +17,11 @@ import re
 
 import pytest
 
-from sk_tracking.nodes import DECLARATIONS
 from test_layering import ALLOWED
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOCS = os.path.join(ROOT, 'docs')
 README = os.path.join(ROOT, 'README.md')
-PENDING_PAGE = os.path.join(DOCS, 'parameters-pending.md')
 #: The longest the README may be (issue #25: "a README of a few hundred lines").
 README_MAX_LINES = 400
 
@@ -128,29 +124,6 @@ def test_the_pages_link_into_the_generated_parameter_tables():
     into = [t for p in pages() for t in links(read(p))
             if relative(t) and resolve(p, t)[0] == parameters and resolve(p, t)[1]]
     assert into, 'no page links a node of docs/parameters.md by its anchor'
-
-
-def pending_rows():
-    """(program, parameter) for every row of docs/parameters-pending.md's tables."""
-    program = None
-    for line in read(PENDING_PAGE).splitlines():
-        heading = re.match(r'^## `([^`]+)`', line)
-        if heading:
-            program = heading.group(1)
-        elif line.startswith('|') and program and not re.match(r'^\|[\s|:-]*$', line):
-            first = line.split('|')[1]
-            for name in re.findall(r'`~?([A-Za-z_][A-Za-z0-9_]*)`', first):
-                yield program, name
-
-
-def test_no_pending_table_repeats_a_declared_parameter():
-    rows = list(pending_rows())
-    assert rows, 'docs/parameters-pending.md was not read'
-    declared = ['%s: %s' % row for row in rows if row[0] in DECLARATIONS and DECLARATIONS[row[0]].declares(row[1])]
-    assert not declared, ('declared now, so docs/parameters.md holds them: remove them (a whole program: its '
-                          'section) from docs/parameters-pending.md, and point the links '
-                          'parameters-pending.md#<anchor> at parameters.md#<anchor> (the same anchor, e.g. '
-                          'listenerpy): %s' % declared)
 
 
 def house_entries(text):
