@@ -157,7 +157,6 @@ def test_every_hostile_value_of_every_parameter_is_a_configuration_error_or_acce
     assert not wrong, '\n'.join(wrong)
 
 
-@pytest.mark.xfail(strict=True, reason='core/files.open_regular: a NUL byte in a path raises ValueError')
 def test_a_config_path_with_a_nul_byte_is_a_configuration_error():
     from sk_tracking.core.errors import ConfigurationError
     with pytest.raises(ConfigurationError):

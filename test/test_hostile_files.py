@@ -267,3 +267,10 @@ def test_a_bag_that_is_a_fifo_or_dev_zero_is_refused_by_name(tmp_path, hostile, 
             print(exc)
     ''' % path)
     assert path in out and 'not a regular file' in out, out
+
+
+def test_a_path_with_a_nul_byte_is_an_os_error_not_a_value_error():
+    # os.stat raises ValueError for it, which no caller of a file read catches (a traceback).
+    from sk_tracking.core.files import open_regular
+    with pytest.raises(OSError, match='NUL byte'):
+        open_regular('config\0.yaml')

@@ -106,7 +106,11 @@ def open_regular(path: PathLike, max_bytes: Optional[int] = None) -> BinaryIO:
     Raises:
         FileNotFoundError, PermissionError, ...: as ``open`` would.
         IsADirectoryError, NotRegularFileError, FileTooLargeError: see :func:`check_regular`.
+        OSError (EINVAL): a path holding a NUL byte, which no file can be named (``os.stat``
+            itself raises ValueError there, which callers reading a file do not expect).
     """
+    if '\0' in os.fsdecode(path):
+        raise OSError(errno.EINVAL, 'a path cannot hold a NUL byte', os.fsdecode(path).replace('\0', '\\0'))
     check_regular(path, os.stat(path), max_bytes)
     # O_NONBLOCK: should the path have become a FIFO since the stat, the open returns at
     # once instead of waiting for a writer; fstat below then refuses it.
