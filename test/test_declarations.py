@@ -240,3 +240,20 @@ def test_no_config_builder_reads_a_parameter_around_its_declaration():
                     continue
                 wrong += ['%s:%d %s' % (rel, line, what) for line, what in hand_reads(path)]
     assert not wrong, 'read these through the node\'s Declaration:\n' + '\n'.join(wrong)
+
+
+def test_every_live_setting_comes_from_a_declaration():
+    """dynamic_reconfigure's descriptions are built from Declaration.tunables only: no
+    Tunable is written by hand outside core (its bounds and doc would be a second copy)."""
+    wrong = []
+    for base, _, files in os.walk(os.path.join(ROOT, 'sk_tracking')):
+        for name in sorted(files):
+            path = os.path.join(base, name)
+            rel = os.path.relpath(path, ROOT)
+            if not name.endswith('.py') or rel.startswith('sk_tracking/core/'):
+                continue
+            with open(path) as f:
+                tree = ast.parse(f.read(), path)
+            wrong += ['%s:%d' % (rel, node.lineno) for node in ast.walk(tree)
+                      if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == 'Tunable']
+    assert not wrong, 'Tunables written by hand: %s' % ', '.join(wrong)

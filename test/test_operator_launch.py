@@ -12,6 +12,10 @@ import yaml
 from sk_tracking.core.params import MISSING, ParameterError
 from sk_tracking.people.operator_config import operator_config
 
+#: It runs roslaunch --dump-params (about a CPU second a run): a system test, over the fast
+#: files' CPU budget on a busy machine.
+pytestmark = pytest.mark.system
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCH = os.path.join(ROOT, 'launch', 'operator.launch')
 OPERATOR_PARAMS = ('claim_gesture', 'release_gesture', 'claim_duration_s', 'release_duration_s',
