@@ -257,3 +257,63 @@ def test_every_live_setting_comes_from_a_declaration():
             wrong += ['%s:%d' % (rel, node.lineno) for node in ast.walk(tree)
                       if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == 'Tunable']
     assert not wrong, 'Tunables written by hand: %s' % ', '.join(wrong)
+
+
+#: Launch-file defaults that differ from the node's declared default on purpose, with why.
+#: Any other <arg default> passed straight to a declared parameter must be the declared
+#: default, so a default changed in the declaration cannot be silently kept old in a launch file.
+DELIBERATE_LAUNCH_DEFAULTS = {
+    ('drone_control.launch', 'model'): 'the drone demo names its own learned model',
+    ('record.launch', 'source'): 'recording starts the camera, the node defaults to webcam',
+    ('record.launch', 'parts'): 'recording writes hands and pose, the node asks its enables',
+    ('record.launch', 'classes'): 'the two classes the default action map drives',
+    ('record.launch', 'source_name'): 'the logger names the source the launch file reads',
+    ('rviz.launch', 'z'): 'the camera stands 1 m above the floor in the demo scene',
+}
+
+
+def straight_launch_defaults():
+    """(launch file, program, parameter, the launch file's default) of every <param
+    value="$(arg X)"> without if/unless whose arg X has a literal default."""
+    for name in sorted(os.listdir(LAUNCH)):
+        if not name.endswith('.launch'):
+            continue
+        root = ET.parse(os.path.join(LAUNCH, name)).getroot()
+        defaults = {a.get('name'): a.get('default') for a in root.iter('arg') if a.get('default') is not None}
+        for node in root.iter('node'):
+            if node.get('pkg') != 'sk_tracking' or node.get('type') not in DECLARATIONS:
+                continue
+            for param in node.findall('param'):
+                if param.get('if') or param.get('unless'):
+                    continue
+                value = param.get('value') or ''
+                if not (value.startswith('$(arg ') and value.endswith(')')):
+                    continue
+                arg = value[len('$(arg '):-1].strip()
+                if arg in defaults and '$(' not in defaults[arg]:
+                    yield name, node.get('type'), param.get('name'), defaults[arg]
+
+
+def test_launch_defaults_are_the_declared_defaults():
+    import yaml
+    found = list(straight_launch_defaults())
+    assert len(found) > 30, 'the launch files were not read'
+    wrong = []
+    for launch, program, name, raw in found:
+        declaration = DECLARATIONS[program]
+        if name not in declaration or declaration[name].default is REQUIRED or \
+                (launch, name) in DELIBERATE_LAUNCH_DEFAULTS:
+            continue
+        p = declaration[name]
+        given = yaml.safe_load(raw) if raw.strip() else ''
+        try:
+            same = p.read(lookup_of({name: given})) == p.read(lookup_of({}))
+        except ParameterError as exc:
+            wrong.append('%s: %s default %r is refused: %s' % (launch, name, raw, exc))
+            continue
+        if not same:
+            wrong.append('%s: %s defaults to %r, %s declares %r' % (launch, name, raw, program, p.default))
+    assert not wrong, '\n'.join(wrong)
+    unused = [key for key in DELIBERATE_LAUNCH_DEFAULTS
+              if not any((launch, name) == key for launch, _, name, _ in found)]
+    assert not unused, 'DELIBERATE_LAUNCH_DEFAULTS names what no launch file passes: %s' % unused
