@@ -317,3 +317,18 @@ def test_launch_defaults_are_the_declared_defaults():
     unused = [key for key in DELIBERATE_LAUNCH_DEFAULTS
               if not any((launch, name) == key for launch, _, name, _ in found)]
     assert not unused, 'DELIBERATE_LAUNCH_DEFAULTS names what no launch file passes: %s' % unused
+
+
+def test_a_raising_parser_becomes_a_check_with_its_own_words():
+    from sk_tracking.core.declarations import raises_check
+
+    def parse(value):
+        if value != 'ok':
+            raise KeyError('not ok')
+        return value
+    p = Parameter('mode', 'value', 'ok', 'mode', check=raises_check(parse, KeyError))
+    assert p.read(lookup_of({})) == 'ok'
+    with pytest.raises(ParameterError, match="parameter mode: 'not ok'"):
+        p.read(lookup_of({'mode': 'bad'}))
+    with pytest.raises(TypeError):  # an error it was not told of is not swallowed
+        Parameter('n', 'value', 'ok', 'n', check=raises_check(lambda v: len(None), KeyError)).read(lookup_of({}))

@@ -20,7 +20,7 @@ type, a bound or a default of its own. The registry of every node's declaration 
 
 import math
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, Iterable, Iterator, List, Mapping, Optional, Tuple
+from typing import Any, Callable, Dict, Iterable, Iterator, List, Mapping, Optional, Tuple, Type
 
 from sk_tracking.core.params import MISSING, ParameterError, Params
 from sk_tracking.core.tuning import Tunable
@@ -166,6 +166,22 @@ class Parameter:
         low = '' if self.minimum is None else ('> ' if self.above else '≥ ') + number % self.minimum
         high = '' if self.maximum is None else ('< ' if self.below else '≤ ') + number % self.maximum
         return ', '.join(p for p in (low, high) if p)
+
+
+def raises_check(parse: Callable[[Any], Any], *errors: Type[BaseException]) -> Callable[[Any], str]:
+    """A ``check=`` made of a parser that raises: '' when ``parse(value)`` returns, else
+    ``': <its message>'`` for one of ``errors`` (the message reads ``parameter NAME: why``).
+
+    So a value a library parser refuses (a project name, a parts list) is refused in
+    declaration order, with the parser's own words, and the rule is written once.
+    """
+    def check(value: Any) -> str:
+        try:
+            parse(value)
+        except errors as exc:
+            return ': %s' % exc
+        return ''
+    return check
 
 
 class _Required:

@@ -2,10 +2,10 @@
 configuration: the project files checked for writing before it subscribes."""
 
 import collections
-from typing import Any, Callable
+from typing import Callable
 
 from sk_tracking.core import paths
-from sk_tracking.core.declarations import Declaration, Parameter
+from sk_tracking.core.declarations import Declaration, Parameter, raises_check
 from sk_tracking.core.params import ParameterError
 from sk_tracking.data.parameters import DATA_DIR_PARAMETER, optional_parts, parts_problem
 from sk_tracking.data.project import DatasetError, check_project_name, expand_data_dir, project_paths
@@ -15,12 +15,7 @@ from sk_tracking.data.project import DatasetError, check_project_name, expand_da
 MAX_FLUSH_PERIOD_S = 1.0
 
 
-def _project_problem(name: Any) -> str:
-    try:
-        check_project_name(name)
-    except DatasetError as exc:
-        return ': %s' % exc
-    return ''
+_project_problem = raises_check(check_project_name, DatasetError)
 
 
 LOGGER_PARAMETERS = Declaration('listener.py', [

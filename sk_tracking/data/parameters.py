@@ -3,7 +3,7 @@ declared once and put in each node's Declaration."""
 
 from typing import Any, Optional, Tuple
 
-from sk_tracking.core.declarations import Parameter
+from sk_tracking.core.declarations import Parameter, raises_check
 from sk_tracking.data.project import DEFAULT_DATA_DIR
 from sk_tracking.perception.layout import LayoutError, parse_parts
 
@@ -17,16 +17,6 @@ DATA_DIR_PARAMETER = Parameter('data_dir', 'text', DEFAULT_DATA_DIR, 'the data d
                                check=_folder_problem)
 
 
-def parts_problem(value: Any) -> str:
-    """'' when ``value`` is "" (none) or a list of parts ``parse_parts`` reads, else the
-    problem: the ``check`` of a parts parameter, so it is refused in declaration order."""
-    try:
-        optional_parts(value)
-    except LayoutError as exc:
-        return ': %s' % exc
-    return ''
-
-
 def optional_parts(value: Any) -> Optional[Tuple[str, ...]]:
     """The parts a parts parameter lists, None for "" (none).
 
@@ -34,3 +24,8 @@ def optional_parts(value: Any) -> Optional[Tuple[str, ...]]:
         LayoutError: not a list of known, distinct parts (:func:`parts_problem` says it first).
     """
     return parse_parts(value) if value not in ('', None, []) else None
+
+
+#: The ``check`` of a parts parameter: "" (none) or a list of known, distinct parts, so it
+#: is refused in declaration order with parse_parts' own words.
+parts_problem = raises_check(optional_parts, LayoutError)

@@ -6,7 +6,7 @@ import os
 from typing import Any, Callable
 
 from sk_tracking.core.config_files import brief
-from sk_tracking.core.declarations import REQUIRED, Declaration, Parameter
+from sk_tracking.core.declarations import REQUIRED, Declaration, Parameter, raises_check
 from sk_tracking.core.params import ParameterError
 from sk_tracking.core.paths import PathError, check_data_dir
 from sk_tracking.data.parameters import DATA_DIR_PARAMETER, optional_parts, parts_problem
@@ -21,14 +21,13 @@ from sk_tracking.learning.trainer import output_paths
 NO_PNG = 'none'
 
 
+_parsed_algorithms_problem = raises_check(parse_algorithms, TrainingError)
+
+
 def _algorithms_problem(value: Any) -> str:
     if not isinstance(value, (str, list, tuple)):
         return 'must be a comma list of algorithm names, got %s' % brief(value)
-    try:
-        parse_algorithms(value)
-    except TrainingError as exc:
-        return ': %s' % exc
-    return ''
+    return _parsed_algorithms_problem(value)
 
 
 TRAINER_PARAMETERS = Declaration('trainer.py', [
