@@ -28,6 +28,7 @@ The file is named as camera_info_manager takes it: ``file:///abs/path``,
 
 import math
 import os
+from typing import Any
 
 from sk_tracking.core.config_files import brief, load_yaml
 from sk_tracking.perception.camera_model import DISTORTION_MODELS, CameraModel, CameraModelError
@@ -73,7 +74,7 @@ def package_file(url: str, parameter: str = PARAMETER) -> str:
     return os.path.join(root, inside.lstrip('/'))
 
 
-def calibration_path(url, parameter=PARAMETER):
+def calibration_path(url: str, parameter: str = PARAMETER) -> str:
     """The path of a ``camera_info_url``: ``file:///abs/path``, ``package://PKG/path`` or a plain path.
 
     Raises:
@@ -118,7 +119,7 @@ def _matrix(data, key, fail):
     return [float(v) for v in values]
 
 
-def calibration_from_data(data, where, parameter=PARAMETER):
+def calibration_from_data(data: Any, where: str, parameter: str = PARAMETER) -> CameraModel:
     """The :class:`CameraModel` of parsed calibration YAML (see the module docstring).
 
     Args:
@@ -181,7 +182,7 @@ def calibration_from_data(data, where, parameter=PARAMETER):
                        origin='calibration %s%s' % (where, ' (%s)' % name if name else ''))
 
 
-def load_calibration(url, parameter=PARAMETER):
+def load_calibration(url: str, parameter: str = PARAMETER) -> CameraModel:
     """The :class:`CameraModel` of a calibration file (``file://``, ``package://`` URL or path).
 
     Raises:

@@ -29,7 +29,7 @@ import math
 import struct
 import threading
 import time
-from typing import Any, Callable, Dict, Iterable, Optional
+from typing import Any, Callable, Dict, Iterable, List, Optional, Set
 
 from sk_tracking.core.declarations import Declaration, Parameter
 from sk_tracking.core.params import ParameterError
@@ -97,25 +97,25 @@ class VideoClock:
         start_s: the stamp of frame 0.
     """
 
-    def __init__(self, fps, start_s=DEFAULT_CLOCK_START_S):
+    def __init__(self, fps: float, start_s: float = DEFAULT_CLOCK_START_S) -> None:
         if not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
             raise ValueError('fps must be a positive number, got %r' % (fps,))
         self.fps = float(fps)
         self.start_s = float(start_s)
 
-    def stamp_s(self, frame_index):
+    def stamp_s(self, frame_index: int) -> float:
         """The ROS time (s) of frame ``frame_index``."""
         return self.start_s + frame_index / self.fps
 
     @property
-    def period_s(self):
+    def period_s(self) -> float:
         return 1.0 / self.fps
 
 
 _HEADER_STAMP = struct.Struct('<III')  # seq, stamp.secs, stamp.nsecs
 
 
-def header_stamp_s(buffer):
+def header_stamp_s(buffer: bytes) -> float:
     """The header stamp (s) of a serialized message whose first field is a std_msgs/Header.
 
     Gesture, Odometry, JointState, Image, std_msgs/Header itself and every *Stamped
@@ -160,16 +160,16 @@ class AckTracker:
     #: Stamps are compared with this slack: a stamp goes through a float and back.
     TOLERANCE_S = 1e-6
 
-    def __init__(self, topics, clock=time.monotonic):
+    def __init__(self, topics: Iterable[str], clock: Callable[[], float] = time.monotonic) -> None:
         self.topics = tuple(topics)
         self._clock = clock
         self._cond = threading.Condition()
-        self._latest = {t: None for t in self.topics}
+        self._latest: Dict[str, Optional[float]] = {t: None for t in self.topics}
         self.timeouts: collections.Counter = collections.Counter()
         #: Topics that timed out and are no longer waited for.
-        self.dropped = set()
+        self.dropped: Set[str] = set()
 
-    def ack(self, topic, stamp_s):
+    def ack(self, topic: str, stamp_s: float) -> None:
         """Records that ``topic`` published a message stamped ``stamp_s``."""
         with self._cond:
             latest = self._latest.get(topic)
@@ -177,25 +177,26 @@ class AckTracker:
                 self._latest[topic] = stamp_s
             self._cond.notify_all()
 
-    def latest(self, topic):
+    def latest(self, topic: str) -> Optional[float]:
         with self._cond:
             return self._latest.get(topic)
 
-    def lagging(self, stamp_s):
+    def lagging(self, stamp_s: float) -> List[str]:
         """The topics whose newest acknowledgement is older than ``stamp_s``."""
         with self._cond:
             return self._lagging_locked(stamp_s)
 
-    def _lagging_locked(self, stamp_s):
+    def _lagging_locked(self, stamp_s: float) -> List[str]:
         return [t for t, s in self._latest.items()
                 if t not in self.dropped and (s is None or s < stamp_s - self.TOLERANCE_S)]
 
-    def drop(self, topics):
+    def drop(self, topics: Iterable[str]) -> None:
         """Stops waiting for ``topics``."""
         with self._cond:
             self.dropped.update(topics)
 
-    def wait(self, stamp_s, timeout_s, should_stop=lambda: False, drop_on_timeout=True):
+    def wait(self, stamp_s: float, timeout_s: float, should_stop: Callable[[], bool] = lambda: False,
+             drop_on_timeout: bool = True) -> List[str]:
         """Blocks until every topic acknowledged ``stamp_s``, ``timeout_s`` passed, or should_stop().
 
         Args:
